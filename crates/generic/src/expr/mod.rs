@@ -1,0 +1,1 @@
+//! Formula expressions: parsing, exact symbolic derivatives, compiled evaluation.

@@ -1,0 +1,1 @@
+//! Adaptive Runge-Kutta integration with dense output.
