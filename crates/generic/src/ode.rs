@@ -1,1 +1,0 @@
-//! Adaptive Runge-Kutta integration with dense output.
