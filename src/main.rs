@@ -1,1 +1,32 @@
-fn main(){}
+//! The `segflux` command line: parses arguments, calls the library, renders the output.
+//! The contract (names, flags, JSON keys) is in DESIGN.md; errors go to stderr with exit 1.
+
+mod commands;
+mod output;
+
+use clap::{Parser, Subcommand};
+
+/// Exact steady solutions of particle-size segregation with asymmetric flux functions
+/// (Gajjar & Gray 2014).
+#[derive(Parser)]
+#[command(name = "segflux", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: commands::Command,
+}
+
+fn main() {
+    let cli = Cli::parse();
+    match commands::run(cli.command) {
+        Ok(text) => {
+            print!("{text}");
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(1);
+        }
+    }
+}
+
+#[allow(dead_code)]
+fn _assert_subcommand<T: Subcommand>() {}

@@ -1,0 +1,304 @@
+//! Flux analysis (section 3): validation against (2.13), the maximum and normalisation,
+//! convexity, inflection points, image points (3.6), phi_crit = 1° (3.3), phi_D (3.9), and
+//! the Oleinik admissibility of a jump (section 4).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::flux::Flux;
+use crate::numerics::{newton_bracketed, sign_changes};
+
+/// |F(0)| and |F(1)| up to this fraction of max |F| count as zero: formulas such as
+/// sin(pi phi) give F(1) ~ 1e-16 by rounding, which (2.13) must not reject.
+pub const END_ZERO_RTOL: f64 = 1e-12;
+/// Interior points where validation checks F > 0 and finite derivatives.
+pub const VALIDATION_POINTS: usize = 256;
+
+/// Check a flux against (2.13): F(0) = F(1) = 0, F > 0 and F, F', F'' finite inside, and
+/// F' finite at the ends (the characteristic speeds at the walls, (4.7)).
+pub fn validate<F: Flux + ?Sized>(flux: &F) -> Result<()> {
+    let name = flux.name();
+    let mut fmax = 0.0f64;
+    for i in 1..VALIDATION_POINTS {
+        let phi = i as f64 / VALIDATION_POINTS as f64;
+        let [f, d1, d2] = flux.eval2(phi);
+        for (what, v) in [("F", f), ("F'", d1), ("F''", d2)] {
+            if !v.is_finite() {
+                return Err(Error::NonFinite { flux: name, what: what.to_string(), phi, value: v });
+            }
+        }
+        if f <= 0.0 {
+            return Err(Error::NotPositive { flux: name, phi, value: f });
+        }
+        fmax = fmax.max(f);
+    }
+    for end in [0.0, 1.0] {
+        let f = flux.f(end);
+        if !f.is_finite() {
+            return Err(Error::Unsupported {
+                flux: name,
+                condition: format!(
+                    "F({end}) = {f}: the formula cannot be evaluated at the pure phase \
+                     phi = {end}, where (2.13) needs F = 0 and the wall characteristics (4.7) \
+                     need a finite F'({end}); write it so that it evaluates there, or \
+                     regularise it (e.g. phi ln((1 + eps)/(phi + eps)) for phi ln(1/phi))"
+                ),
+            });
+        }
+        if f.abs() > END_ZERO_RTOL * fmax {
+            return Err(Error::NotZeroAtEnd { flux: name, end, value: f });
+        }
+        let d = flux.df(end);
+        if !d.is_finite() {
+            return Err(Error::Unsupported {
+                flux: name,
+                condition: format!(
+                    "F'({end}) = {d} is not finite: the characteristics at the wall phi = {end} \
+                     would have infinite slope (4.7); regularise the flux there"
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The global maximum of F on [0, 1]: `(phi_max, F(phi_max))`.
+pub fn maximum<F: Flux + ?Sized>(flux: &F) -> Result<(f64, f64)> {
+    let crit = sign_changes("F'", 0.0, 1.0, &|x| flux.df(x))?;
+    crit.into_iter()
+        .map(|x| (x, flux.f(x)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .ok_or_else(|| Error::Unsupported {
+            flux: flux.name(),
+            condition: "F' has no sign change in (0, 1), so F has no interior maximum".into(),
+        })
+}
+
+/// The analysis of a flux: the key concentrations of section 3.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FluxAnalysis {
+    /// The factor A that makes max F = 1/4 for the underlying formula (the applied
+    /// normalisation times 1/(4 max F)); A_gamma for the cubic (3.4).
+    pub scale: f64,
+    /// Where F is largest.
+    pub phi_max: f64,
+    /// max F.
+    pub f_max: f64,
+    /// Convex in the paper's sense: -S_r F'' > 0 on (0, 1), i.e. no inflection point.
+    pub convex: bool,
+    /// Every point in (0, 1) where F'' changes sign, ascending.
+    pub inflections: Vec<f64>,
+    /// phi_crit = phi_C = 1°, the image point of 1 (3.3), (3.8); `None` if it does not exist.
+    pub phi_c: Option<f64>,
+    /// phi_D, the concentration whose image point is 1 (3.9); `None` if it does not exist.
+    pub phi_d: Option<f64>,
+}
+
+impl FluxAnalysis {
+    /// The single inflection point phi_inf in (phi_max, 1) of the paper's class of singly
+    /// non-convex fluxes, (3.5); `None` for a convex flux or one outside that class.
+    pub fn phi_inf(&self) -> Option<f64> {
+        match self.inflections.as_slice() {
+            [x] if *x > self.phi_max => Some(*x),
+            _ => None,
+        }
+    }
+}
+
+/// Analyse a flux: validate it, then find phi_max, the inflection points, phi_C and phi_D.
+pub fn analyse<F: Flux + ?Sized>(flux: &F) -> Result<FluxAnalysis> {
+    validate(flux)?;
+    let (phi_max, f_max) = maximum(flux)?;
+    let inflections = sign_changes("F''", 0.0, 1.0, &|x| flux.d2f(x))?;
+    let convex = inflections.is_empty();
+    let mut a = FluxAnalysis {
+        scale: flux.applied_scale() * 0.25 / f_max,
+        phi_max,
+        f_max,
+        convex,
+        inflections,
+        phi_c: None,
+        phi_d: None,
+    };
+    if !convex {
+        a.phi_c = image_point(flux, &a, 1.0)?;
+        a.phi_d = image_preimage_of_one(flux, &a)?;
+    }
+    Ok(a)
+}
+
+/// The tangent-chord function of (3.6): G(y) = F'(y)(phi - y) - (F(phi) - F(y)), zero when
+/// y is an image point of phi; returned with dG/dy = F''(y)(phi - y).
+#[inline]
+fn tangent_chord<F: Flux + ?Sized>(flux: &F, phi: f64, f_phi: f64, y: f64) -> (f64, f64) {
+    let [f, d1, d2] = flux.eval2(y);
+    (d1 * (phi - y) - (f_phi - f), d2 * (phi - y))
+}
+
+/// The image point phi° of `phi`, eq. (3.6): F'(phi°) = (F(phi) - F(phi°)) / (phi - phi°),
+/// phi° != phi, in [0, 1]; `None` if there is none (every phi of a convex flux, and
+/// phi < phi_D of a non-convex one). At an inflection point the image is the point itself.
+///
+/// Method: between consecutive inflection points F'' has one sign, so G (see
+/// [`tangent_chord`]) is strictly monotone on each piece of [0, 1] cut at the inflection
+/// points and at phi; the pieces not touching phi hold at most one root each, found by
+/// safeguarded Newton. With several candidates (fluxes with several inflections) the one
+/// nearest to phi is returned.
+pub fn image_point<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis, phi: f64) -> Result<Option<f64>> {
+    crate::error::check_unit("phi", phi)?;
+    if a.inflections.is_empty() {
+        return Ok(None);
+    }
+    #[allow(clippy::float_cmp)] // exactly at an inflection point, the tangent is the chord
+    if let Some(&x) = a.inflections.iter().find(|&&x| x == phi) {
+        return Ok(Some(x));
+    }
+    let f_phi = flux.f(phi);
+    let mut cuts: Vec<f64> = Vec::with_capacity(a.inflections.len() + 3);
+    cuts.push(0.0);
+    cuts.extend(a.inflections.iter().copied());
+    cuts.push(1.0);
+    let mut best: Option<f64> = None;
+    for w in cuts.windows(2) {
+        let (lo, hi) = (w[0], w[1]);
+        if phi >= lo && phi <= hi {
+            continue; // the pieces next to phi hold no other root: G is monotone from G(phi) = 0
+        }
+        let (glo, _) = tangent_chord(flux, phi, f_phi, lo);
+        let (ghi, _) = tangent_chord(flux, phi, f_phi, hi);
+        if glo == 0.0 || ghi == 0.0 || glo.signum() != ghi.signum() {
+            let y = newton_bracketed("image point (3.6)", lo, hi, |y| {
+                tangent_chord(flux, phi, f_phi, y)
+            })?;
+            if best.is_none_or(|b| (y - phi).abs() < (b - phi).abs()) {
+                best = Some(y);
+            }
+        }
+    }
+    Ok(best)
+}
+
+/// phi_D of (3.9): the phi whose image point is 1, i.e. where the tangent at 1 meets F
+/// again: F(phi) = F'(1)(phi - 1). Searched below the first inflection point, where
+/// k(phi) = F(phi) - F'(1)(phi - 1) is concave with k(0) = F'(1) <= 0; if F'(1) = 0 (a double
+/// zero at 1, as for the cubic with gamma = 1) phi_D = 0.
+fn image_preimage_of_one<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis) -> Result<Option<f64>> {
+    let d1 = flux.df(1.0);
+    if d1 >= 0.0 {
+        return Ok(Some(0.0));
+    }
+    let hi = a.inflections[0];
+    let k = |x: f64| {
+        let [f, d] = flux.eval1(x);
+        (f - d1 * (x - 1.0), d - d1)
+    };
+    if k(hi).0 <= 0.0 {
+        return Ok(None);
+    }
+    newton_bracketed("phi_D (3.9)", 0.0, hi, k).map(Some)
+}
+
+/// Outcome of the Oleinik admissibility test of a jump.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Admissibility {
+    /// The jump satisfies the Oleinik entropy condition (within [`OLEINIK_TOL`]).
+    pub admissible: bool,
+    /// min over phi between the states of [chord slope - secant slope from phi_-], in F
+    /// units; >= 0 for an admissible jump, ~0 where the chord is tangent (a semi-shock).
+    pub margin: f64,
+    /// The chord is tangent to F at phi_- or phi_+ (a semi-shock, section 4).
+    pub semi_shock: bool,
+}
+
+/// Slack of the Oleinik test, in units of F' (the flux is O(1)): the margin of an exact
+/// semi-shock is zero analytically and ~1e-15 numerically.
+pub const OLEINIK_TOL: f64 = 1e-9;
+/// Sample points of the Oleinik test between the two states.
+const OLEINIK_POINTS: usize = 2000;
+
+/// Oleinik's entropy condition for a jump from `phi_minus` (rearward, lower psi) to
+/// `phi_plus` (forward), section 4: the area between F and the chord lies to the left when
+/// traversed from phi_- to phi_+. For the law (4.3) with flux -S_r F this is
+/// (F(phi) - F(phi_-)) / (phi - phi_-) <= [[F]] / [[phi]] for every phi between the states.
+pub fn oleinik<F: Flux + ?Sized>(flux: &F, phi_minus: f64, phi_plus: f64) -> Admissibility {
+    let fm = flux.f(phi_minus);
+    let d = phi_plus - phi_minus;
+    let chord = (flux.f(phi_plus) - fm) / d;
+    let mut margin = f64::INFINITY;
+    for i in 1..OLEINIK_POINTS {
+        let phi = phi_minus + d * i as f64 / OLEINIK_POINTS as f64;
+        let secant = (flux.f(phi) - fm) / (phi - phi_minus);
+        margin = margin.min(chord - secant);
+    }
+    let tangent_minus = (flux.df(phi_minus) - chord).abs() <= OLEINIK_TOL.sqrt();
+    let tangent_plus = (flux.df(phi_plus) - chord).abs() <= OLEINIK_TOL.sqrt();
+    Admissibility {
+        admissible: margin >= -OLEINIK_TOL,
+        margin,
+        semi_shock: margin >= -OLEINIK_TOL && (tangent_minus || tangent_plus),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::flux::{FnFlux, Quadratic};
+    use approx::assert_relative_eq;
+
+    fn cubic(g: f64) -> impl Flux {
+        FnFlux {
+            f: move |p: f64| p * (1.0 - p) * (1.0 - g * p),
+            df: move |p: f64| 1.0 - 2.0 * (1.0 + g) * p + 3.0 * g * p * p,
+            d2f: move |p: f64| -2.0 * (1.0 + g) + 6.0 * g * p,
+            name: "cubic".into(),
+        }
+    }
+
+    #[test]
+    fn quadratic_is_convex_with_max_at_half() {
+        let a = analyse(&Quadratic).unwrap();
+        assert!(a.convex);
+        assert_relative_eq!(a.phi_max, 0.5, max_relative = 1e-14);
+        assert_relative_eq!(a.scale, 1.0, max_relative = 1e-14);
+        assert!(a.phi_c.is_none() && a.phi_d.is_none());
+        assert!(image_point(&Quadratic, &a, 0.3).unwrap().is_none());
+    }
+
+    #[test]
+    fn cubic_key_points_match_3_5_3_7_3_8_3_9() {
+        let g = 0.9;
+        let f = cubic(g);
+        let a = analyse(&f).unwrap();
+        assert!(!a.convex);
+        assert_relative_eq!(a.phi_inf().unwrap(), (1.0 + g) / (3.0 * g), max_relative = 1e-13);
+        assert_relative_eq!(a.phi_c.unwrap(), 1.0 / (2.0 * g), max_relative = 1e-13);
+        assert_relative_eq!(a.phi_d.unwrap(), (1.0 - g) / g, max_relative = 1e-13);
+        for phi in [0.2, 0.5, 0.6, 0.9, 1.0] {
+            let exact = 0.5 * ((1.0 + g) / g - phi);
+            let got = image_point(&f, &a, phi).unwrap();
+            if (0.0..=1.0).contains(&exact) {
+                assert_relative_eq!(got.unwrap(), exact, max_relative = 1e-12);
+            } else {
+                assert!(got.is_none(), "phi {phi}: {got:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn oleinik_examples_of_figure_6() {
+        let f = cubic(0.9);
+        assert!(oleinik(&f, 0.65, 0.0).admissible);
+        assert!(!oleinik(&f, 0.0, 1.0).admissible);
+        assert!(!oleinik(&f, 1.0, 0.75).admissible);
+        let semi = oleinik(&f, 1.0 / 1.8, 1.0);
+        assert!(semi.admissible && semi.semi_shock, "{semi:?}");
+    }
+
+    #[test]
+    fn validation_rejects_bad_fluxes() {
+        let not_zero = FnFlux { f: |p: f64| p * (1.0 - p) + 0.1, df: |p| 1.0 - 2.0 * p, d2f: |_| -2.0, name: "n".into() };
+        assert!(matches!(validate(&not_zero), Err(Error::NotZeroAtEnd { end, .. }) if end == 0.0));
+        let negative = FnFlux { f: |p: f64| p * (1.0 - p) * (0.5 - p), df: |p| p, d2f: |p| p, name: "m".into() };
+        assert!(matches!(validate(&negative), Err(Error::NotPositive { .. })));
+    }
+}

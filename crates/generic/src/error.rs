@@ -1,0 +1,193 @@
+//! The error type of segflux-generic.
+
+use crate::ode::OdeError;
+
+/// Everything that can go wrong in segflux-generic, with the values that explain it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A flux file is not valid RON, or does not match the family schema.
+    #[error("{source_name}:{line}:{column}: {message}")]
+    Ron {
+        /// File name or built-in family name.
+        source_name: String,
+        /// 1-based line of the error.
+        line: usize,
+        /// 1-based column of the error.
+        column: usize,
+        /// What the RON reader said.
+        message: String,
+    },
+    /// The formula of a family does not parse.
+    #[error("family `{family}`: formula, column {column}: {message}\n  {formula}\n  {caret}")]
+    Formula {
+        /// Family name.
+        family: String,
+        /// The formula text.
+        formula: String,
+        /// 1-based column in the formula.
+        column: usize,
+        /// What was expected or found.
+        message: String,
+        /// A caret line pointing at the column.
+        caret: String,
+    },
+    /// A file could not be read.
+    #[error("cannot read `{path}`: {message}")]
+    Io {
+        /// The path.
+        path: String,
+        /// The operating-system message.
+        message: String,
+    },
+    /// `--flux NAME` named neither a file nor a built-in family.
+    #[error("unknown flux `{name}`: not a file, and not a built-in family (built-in: {known})")]
+    UnknownFlux {
+        /// What was asked for.
+        name: String,
+        /// Comma-separated built-in names.
+        known: String,
+    },
+    /// A parameter was set that the family does not declare.
+    #[error("family `{family}` has no parameter `{name}` (parameters: {known})")]
+    UnknownParameter {
+        /// Family name.
+        family: String,
+        /// The offending name.
+        name: String,
+        /// Comma-separated declared parameters.
+        known: String,
+    },
+    /// A `--set` argument is not of the form `name=value` with a finite number.
+    #[error("cannot read `--set {text}`: {reason}")]
+    BadSetting {
+        /// The argument as given.
+        text: String,
+        /// Why it was rejected.
+        reason: String,
+    },
+    /// A parameter value lies outside the declared range.
+    #[error("family `{family}`: parameter `{name}` = {value} is outside its range [{min}, {max}]")]
+    ParameterOutOfRange {
+        /// Family name.
+        family: String,
+        /// Parameter name.
+        name: String,
+        /// The value given.
+        value: f64,
+        /// Declared minimum.
+        min: f64,
+        /// Declared maximum.
+        max: f64,
+    },
+    /// The family declaration itself is inconsistent (e.g. default outside [min, max]).
+    #[error("family `{family}`: {message}")]
+    BadFamily {
+        /// Family name.
+        family: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// F is not zero at a pure phase, violating (2.13).
+    #[error("flux `{flux}`: F({end}) = {value:e}, but (2.13) requires F = 0 at phi = 0 and phi = 1")]
+    NotZeroAtEnd {
+        /// Flux name.
+        flux: String,
+        /// 0 or 1.
+        end: f64,
+        /// The value of F there.
+        value: f64,
+    },
+    /// F is not positive somewhere inside (0, 1), so large particles would not rise.
+    #[error("flux `{flux}`: F({phi}) = {value:e} <= 0; a segregation flux must be positive inside (0, 1)")]
+    NotPositive {
+        /// Flux name.
+        flux: String,
+        /// Where.
+        phi: f64,
+        /// The value there.
+        value: f64,
+    },
+    /// F or a derivative is NaN or infinite where it must be finite.
+    #[error("flux `{flux}`: {what}({phi}) = {value} is not finite")]
+    NonFinite {
+        /// Flux name.
+        flux: String,
+        /// Which function (`F`, `F'`, `F''`).
+        what: String,
+        /// Where.
+        phi: f64,
+        /// The value.
+        value: f64,
+    },
+    /// A concentration argument outside [0, 1] (or not a number).
+    #[error("{name} = {value} is outside [0, 1]")]
+    OutOfUnitInterval {
+        /// Which argument.
+        name: String,
+        /// The value given.
+        value: f64,
+    },
+    /// An argument that must be positive and finite is not.
+    #[error("{name} = {value} must be positive and finite")]
+    NotPositiveFinite {
+        /// Which argument.
+        name: String,
+        /// The value given.
+        value: f64,
+    },
+    /// The flux lies outside the class a construction is derived for.
+    #[error("flux `{flux}`: {condition}")]
+    Unsupported {
+        /// Flux name.
+        flux: String,
+        /// The condition that fails, in words.
+        condition: String,
+    },
+    /// A root finder found no sign change where one must be.
+    #[error("no root of {what} in [{lo}, {hi}]: values {f_lo:e} and {f_hi:e} have the same sign")]
+    NoBracket {
+        /// What was being solved.
+        what: String,
+        /// Lower end.
+        lo: f64,
+        /// Upper end.
+        hi: f64,
+        /// Value at lo.
+        f_lo: f64,
+        /// Value at hi.
+        f_hi: f64,
+    },
+    /// The ODE integrator failed.
+    #[error("integrating {what}: {source}")]
+    Ode {
+        /// Which curve.
+        what: String,
+        /// The integrator's error.
+        source: OdeError,
+    },
+    /// A numerical linear-algebra step failed.
+    #[error("{0}")]
+    Numerical(String),
+}
+
+/// Result alias of this crate.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Check that a concentration lies in [0, 1].
+pub fn check_unit(name: &str, value: f64) -> Result<f64> {
+    if (0.0..=1.0).contains(&value) {
+        Ok(value)
+    } else {
+        Err(Error::OutOfUnitInterval { name: name.to_string(), value })
+    }
+}
+
+/// Check that a number is positive and finite.
+pub fn check_positive(name: &str, value: f64) -> Result<f64> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::NotPositiveFinite { name: name.to_string(), value })
+    }
+}

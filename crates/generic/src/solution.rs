@@ -1,0 +1,270 @@
+//! The exact steady solutions as data: regimes, key points, waves, and the curves they
+//! are made of. Both engines (generic here, closed forms in segflux-cubic) fill these
+//! same types, so the verification compares like with like; the concentration anywhere
+//! is evaluated from them by [`crate::field`].
+
+use serde::{Deserialize, Serialize};
+
+/// Serde helpers for lengths that may be infinite: finite numbers as numbers, +inf as the
+/// string "infinity" (the JSON contract of DESIGN.md). NaN is never produced.
+pub mod maybe_infinite {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    /// Serialize.
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if x.is_finite() {
+            s.serialize_f64(*x)
+        } else {
+            s.serialize_str("infinity")
+        }
+    }
+
+    /// Deserialize.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum NumOrStr {
+            Num(f64),
+            Str(String),
+        }
+        match NumOrStr::deserialize(d)? {
+            NumOrStr::Num(x) => Ok(x),
+            NumOrStr::Str(s) if s == "infinity" => Ok(f64::INFINITY),
+            NumOrStr::Str(s) => Err(serde::de::Error::custom(format!("expected a number or \"infinity\", got {s:?}"))),
+        }
+    }
+}
+
+/// Points sampled along every curved wave, uniformly in its parameter phi from the wave's
+/// start to its end (both engines use the same samples, so they compare point by point).
+pub const WAVE_SAMPLES: usize = 65;
+/// Degree of the Chebyshev interpolants of the curves DE and EF: their xi(phi) are analytic
+/// on [phi_D, phi_E], away from phi_inf, and degree 48 resolves them to rounding.
+pub const CURVE_DEGREE: usize = 48;
+
+/// The parameter values of [`WAVE_SAMPLES`] samples from `start` to `end`.
+pub fn wave_params(start: f64, end: f64) -> Vec<f64> {
+    let n = WAVE_SAMPLES - 1;
+    (0..=n).map(|i| start + (end - start) * i as f64 / n as f64).collect()
+}
+
+/// A point in mapped coordinates (xi, psi), eq. (4.2). `xi` is +inf for a point at
+/// infinity (F of the homogeneous problem when F'(1) = 0, e.g. the cubic with gamma = 1).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Point {
+    /// Downstream coordinate.
+    #[serde(with = "maybe_infinite")]
+    pub xi: f64,
+    /// Streamfunction coordinate in [0, 1].
+    pub psi: f64,
+}
+
+impl Point {
+    /// A point.
+    pub const fn new(xi: f64, psi: f64) -> Self {
+        Point { xi, psi }
+    }
+}
+
+/// The three structures of the homogeneous inflow problem, figure 8.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum HomogeneousRegime {
+    /// (a) three shocks AF, BF, FG (section 5.1).
+    ThreeShock,
+    /// (b) semi-shock AE with an adjacent fan (section 5.2).
+    SemiShock,
+    /// (c) a centred rarefaction fan at A (section 5.3).
+    Fan,
+}
+
+impl HomogeneousRegime {
+    /// The name in the JSON contract.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::ThreeShock => "three-shock",
+            Self::SemiShock => "semi-shock",
+            Self::Fan => "fan",
+        }
+    }
+}
+
+/// The three structures of the normally graded inflow problem, figure 10.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GradedRegime {
+    /// (a) convex flux: fan [0, 1] at A, shocks BF and CF (section 6.1).
+    Convex,
+    /// (b) non-convex, phi_F <= phi_D: semi-shock AC, shocks BF and CF (section 6.2).
+    NonConvex,
+    /// (c) non-convex, phi_F > phi_D: shocks BD and CE, semi-shock DE with a non-centred
+    /// fan, shock EF (section 6.2).
+    NonConvexSemiShock,
+}
+
+impl GradedRegime {
+    /// The name in the JSON contract.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Convex => "convex",
+            Self::NonConvex => "non-convex",
+            Self::NonConvexSemiShock => "non-convex-semi-shock",
+        }
+    }
+}
+
+/// How a wave is drawn and what it is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WaveKind {
+    /// A shock: characteristics meet it from both sides (4.9).
+    Shock,
+    /// A semi-shock: characteristics meet it from one side only (section 4).
+    SemiShock,
+    /// The edge characteristic of a rarefaction fan.
+    FanEdge,
+}
+
+/// A wave of the solution, with its geometry sampled for output and plotting.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Wave {
+    /// Its name in the paper, e.g. "AF", "BF", "FG", "AE", "EF", "DE".
+    pub name: String,
+    /// Shock, semi-shock or fan edge.
+    pub kind: WaveKind,
+    /// Points along it, from its start to its end (two points for a straight wave; the
+    /// last point of FG is at xi = +inf, written "infinity").
+    pub path: Vec<Point>,
+    /// For curved waves, the parameter phi of each point of `path` (the concentration of
+    /// the fan characteristic that meets the wave there).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phi: Option<Vec<f64>>,
+}
+
+/// A smooth function of phi on [lo, hi], stored by its values at Chebyshev points of the
+/// second kind and evaluated by barycentric interpolation: spectrally accurate for the
+/// analytic curves it holds (DE, EF of section 6.2), serialisable, and the same
+/// representation for the generic (ODE) and closed-form engines.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChebCurve {
+    /// Start of the parameter interval.
+    pub lo: f64,
+    /// End of the parameter interval.
+    pub hi: f64,
+    /// Values at x_k = (lo + hi)/2 + (hi - lo)/2 cos(pi k / n), k = 0..=n (so `values[0]`
+    /// is at `hi` and `values[n]` at `lo`).
+    pub values: Vec<f64>,
+}
+
+impl ChebCurve {
+    /// The Chebyshev points of degree `n` on [lo, hi], in storage order.
+    pub fn nodes(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+        (0..=n)
+            .map(|k| {
+                let t = (std::f64::consts::PI * k as f64 / n as f64).cos();
+                0.5 * (lo + hi) + 0.5 * (hi - lo) * t
+            })
+            .collect()
+    }
+
+    /// Build from a function sampled at [`ChebCurve::nodes`].
+    pub fn from_fn<E, G: FnMut(f64) -> Result<f64, E>>(lo: f64, hi: f64, n: usize, mut g: G) -> Result<Self, E> {
+        let values = Self::nodes(lo, hi, n).into_iter().map(&mut g).collect::<Result<Vec<_>, E>>()?;
+        Ok(ChebCurve { lo, hi, values })
+    }
+
+    /// Evaluate at `x` (clamped to [lo, hi]).
+    pub fn eval(&self, x: f64) -> f64 {
+        let n = self.values.len() - 1;
+        if n == 0 || self.hi - self.lo == 0.0 {
+            return self.values[0];
+        }
+        let x = x.clamp(self.lo.min(self.hi), self.lo.max(self.hi));
+        let t = (2.0 * x - (self.lo + self.hi)) / (self.hi - self.lo);
+        let mut num = 0.0;
+        let mut den = 0.0;
+        for (k, v) in self.values.iter().enumerate() {
+            let tk = (std::f64::consts::PI * k as f64 / n as f64).cos();
+            let d = t - tk;
+            if d == 0.0 {
+                return *v;
+            }
+            let mut w = if k % 2 == 0 { 1.0 } else { -1.0 };
+            if k == 0 || k == n {
+                w *= 0.5;
+            }
+            let q = w / d;
+            num += q * v;
+            den += q;
+        }
+        num / den
+    }
+}
+
+/// The exact solution of the homogeneous inflow problem, section 5: phi(0, psi) = phi0.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HomogeneousSolution {
+    /// Inflow concentration phi0 in (0, 1).
+    pub phi0: f64,
+    /// Segregation number S_r > 0.
+    pub sr: f64,
+    /// Which structure, figure 8.
+    pub regime: HomogeneousRegime,
+    /// phi0°, the image point of phi0 (3.6), where it exists in [0, 1].
+    pub phi0_image: Option<f64>,
+    /// The smallest concentration of the centred fan at A: phi0° in the semi-shock regime,
+    /// phi0 in the fan regime; `None` for three shocks. The fan spans [phi_fan, 1], (5.7).
+    pub phi_fan: Option<f64>,
+    /// A = (0, 0).
+    pub a: Point,
+    /// B = (0, 1).
+    pub b: Point,
+    /// E, where AE meets BE, (5.8); semi-shock and fan regimes only.
+    pub e: Option<Point>,
+    /// F, where the flow is fully segregated, (5.4) or (5.13).
+    pub f: Point,
+    /// The segregation distance xi_F, (5.14); +inf if F'(1) = 0.
+    #[serde(with = "maybe_infinite")]
+    pub xi_f: f64,
+    /// The waves, for output and plots.
+    pub waves: Vec<Wave>,
+}
+
+/// The exact solution of the normally graded inflow problem, section 6: phi = 1 above
+/// psi_A and 0 below at xi = 0, (6.1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GradedSolution {
+    /// Height psi_A of the initial discontinuity, in (0, 1).
+    pub psi_a: f64,
+    /// Segregation number S_r > 0.
+    pub sr: f64,
+    /// Which structure, figure 10.
+    pub regime: GradedRegime,
+    /// The top of the centred fan at A: 1 for a convex flux, phi_C = 1° otherwise.
+    pub phi_top: f64,
+    /// phi_D (3.9), for non-convex fluxes.
+    pub phi_d: Option<f64>,
+    /// phi_F of (6.9): the fan characteristic through F (regimes a and b).
+    pub phi_f: Option<f64>,
+    /// phi_E: the fan characteristic through E (regime c).
+    pub phi_e: Option<f64>,
+    /// A = (0, psi_A).
+    pub a: Point,
+    /// B = (xi_B, 0), (6.3).
+    pub b: Point,
+    /// C = (xi_C, 1), (6.4) or (6.13).
+    pub c: Point,
+    /// D, the end of shock BD, (6.14) (regime c).
+    pub d: Option<Point>,
+    /// E, where DE meets CE (regime c).
+    pub e: Option<Point>,
+    /// F = (xi_F, 1 - psi_A), (6.10) or the end of EF.
+    pub f: Point,
+    /// xi_DE(phi) for phi in [phi_D, phi_E], the semi-shock DE, (6.15) or (6.18) (regime c).
+    pub de: Option<ChebCurve>,
+    /// xi_EF as a function of the DE parameter phi in [phi_D, phi_E], (6.22) or (6.24)
+    /// (regime c): the EF point on the non-centred-fan characteristic that leaves DE(phi).
+    pub ef: Option<ChebCurve>,
+    /// The waves, for output and plots.
+    pub waves: Vec<Wave>,
+}

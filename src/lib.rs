@@ -1,0 +1,7 @@
+//! segflux: particle-size segregation with asymmetric flux functions
+//! (Gajjar & Gray, J. Fluid Mech. 2014). This package is the command line; the library
+//! crates are re-exported here.
+
+pub use segflux_cubic as cubic;
+pub use segflux_generic as generic;
+pub use segflux_verify as verify;

@@ -1,0 +1,21 @@
+//! JSON helpers: numbers as plain JSON numbers, infinite distances as the string
+//! "infinity", absent quantities as null, and never NaN.
+
+use serde_json::Value;
+
+/// A number for the JSON contract: finite as a number, +inf as "infinity".
+pub fn num(x: f64) -> Value {
+    if x.is_finite() {
+        serde_json::json!(x)
+    } else if x == f64::INFINITY {
+        Value::String("infinity".into())
+    } else {
+        // NaN or -inf never reaches the output: the library returns errors instead.
+        Value::Null
+    }
+}
+
+/// An optional number.
+pub fn opt(x: Option<f64>) -> Value {
+    x.map_or(Value::Null, num)
+}
