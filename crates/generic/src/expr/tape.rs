@@ -1,0 +1,546 @@
+//! Compiled evaluation of several single-variable expressions at once.
+//!
+//! Two back ends, chosen at compile time:
+//! * **polynomial**: every output is `scale * Π pᵢ(x)^kᵢ` with each `pᵢ` a polynomial
+//!   (found by exact symbolic expansion of the sums in the formula). Products are kept
+//!   factored, so `phi * (1 - phi)` still vanishes exactly at `phi = 1`; each factor is
+//!   evaluated by Horner's rule. No registers, no dispatch on opcodes.
+//! * **register tape**: a flat list of operations in static single assignment form,
+//!   common subexpressions shared across outputs (hash-consing), sums that are polynomials
+//!   in the variable fused into one Horner operation, integer powers by `powi`. Registers
+//!   live in a fixed-size stack buffer (a `Vec` only for very long tapes).
+
+use std::collections::HashMap;
+
+use super::poly::{horner, to_poly};
+use super::{pow_num, small_int, BinOp, Expr, Func, Node};
+
+/// Why a [`Tape`] could not be compiled.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TapeError {
+    /// The outputs still contain identifiers other than the tape variable.
+    #[error("identifiers other than `{var}` must be substituted before compiling: {}", names.join(", "))]
+    Unbound {
+        /// The tape variable.
+        var: String,
+        /// The offending identifiers, sorted.
+        names: Vec<String>,
+    },
+}
+
+/// A compiled program computing several outputs of one variable; see the
+/// [module docs](super). Cheap to clone, `Send + Sync`, no allocation in [`Tape::eval`].
+#[derive(Clone, Debug)]
+pub struct Tape {
+    pub(super) n_out: usize,
+    pub(super) prog: Prog,
+}
+
+#[derive(Clone, Debug)]
+pub(super) enum Prog {
+    Packed(Box<Packed>),
+    Poly(PolyProg),
+    Regs(RegProg),
+}
+
+#[derive(Clone, Debug)]
+pub(super) struct PolyProg {
+    /// All factors, output after output.
+    factors: Vec<PolyFactor>,
+    /// `(scale, number of factors)` per output.
+    outs: Vec<(f64, u32)>,
+    /// Coefficients of factors of degree above [`INLINE`] - 1.
+    long: Vec<f64>,
+}
+
+/// Fixed-shape polynomial program without branches: up to [`PACK_OUT`] outputs, each
+/// `scale * h[0] * .. * h[PACK_SLOTS-1]` of cubic (or lower) factors, unused factors being
+/// the constant 1. Coefficients are stored lane by lane so the Horner loop vectorises.
+#[derive(Clone, Debug)]
+pub(super) struct Packed {
+    c: [[f64; PACK_LANES]; INLINE],
+    scale: [f64; PACK_OUT],
+    /// Factor slots actually used per output (1..=PACK_SLOTS); slot `s` of output `o`
+    /// is lane `o * slots + s`.
+    slots: usize,
+}
+
+const PACK_OUT: usize = 4;
+const PACK_SLOTS: usize = 4;
+const PACK_LANES: usize = PACK_OUT * PACK_SLOTS;
+
+impl Packed {
+    fn new(prog: &PolyProg) -> Option<Packed> {
+        if prog.outs.len() > PACK_OUT {
+            return None;
+        }
+        let mut c = [[0.0; PACK_LANES]; INLINE];
+        c[0] = [1.0; PACK_LANES];
+        let mut scale = [0.0; PACK_OUT];
+        let mut need = 1;
+        let mut fs = prog.factors.iter();
+        for &(_, count) in &prog.outs {
+            let n: u32 = fs.by_ref().take(count as usize).map(|f| f.pow).sum();
+            need = need.max(n as usize);
+        }
+        if need > PACK_SLOTS {
+            return None;
+        }
+        let slots = need;
+        let mut fs = prog.factors.iter();
+        for (o, &(sc, count)) in prog.outs.iter().enumerate() {
+            scale[o] = sc;
+            let mut slot = 0;
+            for f in fs.by_ref().take(count as usize) {
+                if f.len as usize > INLINE {
+                    return None;
+                }
+                for _ in 0..f.pow {
+                    for (k, ck) in c.iter_mut().enumerate() {
+                        ck[o * slots + slot] = f.c[k];
+                    }
+                    slot += 1;
+                }
+            }
+        }
+        Some(Packed { c, scale, slots })
+    }
+
+    #[inline]
+    fn eval(&self, x: f64, out: &mut [f64]) {
+        match self.slots {
+            1 => self.eval_n::<1>(x, out),
+            2 => self.eval_n::<2>(x, out),
+            3 => self.eval_n::<3>(x, out),
+            _ => self.eval_n::<4>(x, out),
+        }
+    }
+
+    #[inline(always)]
+    fn eval_n<const S: usize>(&self, x: f64, out: &mut [f64]) {
+        let mut h = [0.0; PACK_LANES];
+        let c = &self.c;
+        for i in 0..PACK_OUT * S {
+            h[i] = ((c[3][i] * x + c[2][i]) * x + c[1][i]) * x + c[0][i];
+        }
+        for ((o, &s), h) in out.iter_mut().zip(&self.scale).zip(h.chunks_exact(S)) {
+            *o = h.iter().fold(s, |acc, &f| acc * f);
+        }
+    }
+}
+
+/// Coefficients stored inline up to this count (degree 3).
+const INLINE: usize = 4;
+
+/// One factor `p(x)^pow`.
+#[derive(Clone, Copy, Debug)]
+struct PolyFactor {
+    /// Ascending coefficients when `len <= INLINE`, else `[start, ..]` into `long`.
+    c: [f64; INLINE],
+    len: u32,
+    pow: u32,
+}
+
+impl PolyFactor {
+    #[inline(always)]
+    fn eval(&self, x: f64, long: &[f64]) -> f64 {
+        let c = &self.c;
+        // Inline coefficients are zero-padded: for finite x, `0 * x + c = c` exactly, so
+        // the padded Horner steps change nothing.
+        let h = if self.len as usize <= INLINE {
+            ((c[3] * x + c[2]) * x + c[1]) * x + c[0]
+        } else {
+            let start = c[0] as usize;
+            horner(&long[start..start + self.len as usize], x)
+        };
+        match self.pow {
+            1 => h,
+            2 => h * h,
+            n => h.powi(n as i32),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Op {
+    Const(f64),
+    Var,
+    Add(u32, u32),
+    Sub(u32, u32),
+    Mul(u32, u32),
+    Div(u32, u32),
+    Neg(u32),
+    Sqr(u32),
+    Powi(u32, i32),
+    Powf(u32, u32),
+    Ln(u32),
+    Exp(u32),
+    Sqrt(u32),
+    Sin(u32),
+    Cos(u32),
+    Tanh(u32),
+    Abs(u32),
+    Sign(u32),
+    /// Polynomial in the variable: `coeffs[start..start + len]`.
+    Horner(u32, u32),
+}
+
+#[derive(Clone, Debug)]
+pub(super) struct RegProg {
+    pub(super) ops: Vec<Op>,
+    coeffs: Vec<f64>,
+    outs: Vec<u32>,
+}
+
+impl Tape {
+    /// Compile `outputs`, all functions of `var` alone (substitute parameters first with
+    /// [`Expr::substitute`]). Fails naming any other identifier still present.
+    pub fn compile(outputs: &[Expr], var: &str) -> Result<Tape, TapeError> {
+        let mut names: Vec<String> = outputs
+            .iter()
+            .flat_map(|e| e.identifiers())
+            .filter(|n| n != var)
+            .collect();
+        names.sort();
+        names.dedup();
+        if !names.is_empty() {
+            return Err(TapeError::Unbound {
+                var: var.to_string(),
+                names,
+            });
+        }
+        let prog = match compile_poly(outputs, var) {
+            Some(p) => match Packed::new(&p) {
+                Some(packed) => Prog::Packed(Box::new(packed)),
+                None => Prog::Poly(p),
+            },
+            None => Prog::Regs(compile_regs(outputs, var)),
+        };
+        Ok(Tape {
+            n_out: outputs.len(),
+            prog,
+        })
+    }
+
+    /// Number of outputs.
+    pub fn outputs(&self) -> usize {
+        self.n_out
+    }
+
+    /// Whether the polynomial back end was chosen (every output a polynomial in the
+    /// variable).
+    pub fn is_polynomial(&self) -> bool {
+        matches!(self.prog, Prog::Poly(_) | Prog::Packed(_))
+    }
+
+    /// Evaluate all outputs at `x` into `out`. Meant for finite `x` (the polynomial back
+    /// end pads factors with zero coefficients, which turn into NaN at infinite `x`).
+    ///
+    /// # Panics
+    /// If `out.len() != self.outputs()`.
+    #[inline]
+    pub fn eval(&self, x: f64, out: &mut [f64]) {
+        assert_eq!(out.len(), self.n_out, "Tape::eval: wrong output length");
+        match &self.prog {
+            Prog::Packed(p) => p.eval(x, out),
+            Prog::Poly(p) => p.eval(x, out),
+            Prog::Regs(r) => match r.ops.len() {
+                0..=16 => r.run_fixed::<16>(x, out),
+                17..=64 => r.run_fixed::<64>(x, out),
+                65..=256 => r.run_fixed::<256>(x, out),
+                n => {
+                    let mut regs = vec![0.0; n];
+                    r.exec(&mut regs, x, out);
+                }
+            },
+        }
+    }
+
+    /// Evaluate the single output of a one-output tape.
+    ///
+    /// # Panics
+    /// If the tape does not have exactly one output.
+    #[inline]
+    pub fn eval1(&self, x: f64) -> f64 {
+        let mut out = [0.0];
+        self.eval(x, &mut out);
+        out[0]
+    }
+}
+
+impl PolyProg {
+    #[inline]
+    fn eval(&self, x: f64, out: &mut [f64]) {
+        const SMALL: usize = 12;
+        if self.factors.len() <= SMALL {
+            // All factors first (independent, so they pipeline), then the products.
+            let mut h = [0.0; SMALL];
+            for (h, f) in h.iter_mut().zip(&self.factors) {
+                *h = f.eval(x, &self.long);
+            }
+            let mut hs = h.iter();
+            for (o, &(scale, count)) in out.iter_mut().zip(&self.outs) {
+                *o = hs
+                    .by_ref()
+                    .take(count as usize)
+                    .fold(scale, |acc, &h| acc * h);
+            }
+        } else {
+            let mut fs = self.factors.iter();
+            for (o, &(scale, count)) in out.iter_mut().zip(&self.outs) {
+                let mut acc = scale;
+                for f in fs.by_ref().take(count as usize) {
+                    acc *= f.eval(x, &self.long);
+                }
+                *o = acc;
+            }
+        }
+    }
+}
+
+impl RegProg {
+    #[inline(never)]
+    fn run_fixed<const N: usize>(&self, x: f64, out: &mut [f64]) {
+        let mut regs = [0.0; N];
+        self.exec(&mut regs[..self.ops.len()], x, out);
+    }
+
+    #[inline]
+    fn exec(&self, regs: &mut [f64], x: f64, out: &mut [f64]) {
+        for (i, op) in self.ops.iter().enumerate() {
+            let r = |k: u32| regs[k as usize];
+            let v = match *op {
+                Op::Const(c) => c,
+                Op::Var => x,
+                Op::Add(a, b) => r(a) + r(b),
+                Op::Sub(a, b) => r(a) - r(b),
+                Op::Mul(a, b) => r(a) * r(b),
+                Op::Div(a, b) => r(a) / r(b),
+                Op::Neg(a) => -r(a),
+                Op::Sqr(a) => r(a) * r(a),
+                Op::Powi(a, n) => r(a).powi(n),
+                Op::Powf(a, b) => r(a).powf(r(b)),
+                Op::Ln(a) => r(a).ln(),
+                Op::Exp(a) => r(a).exp(),
+                Op::Sqrt(a) => r(a).sqrt(),
+                Op::Sin(a) => r(a).sin(),
+                Op::Cos(a) => r(a).cos(),
+                Op::Tanh(a) => r(a).tanh(),
+                Op::Abs(a) => r(a).abs(),
+                Op::Sign(a) => super::sign(r(a)),
+                Op::Horner(s, l) => horner(&self.coeffs[s as usize..(s + l) as usize], x),
+            };
+            regs[i] = v;
+        }
+        for (o, &k) in out.iter_mut().zip(&self.outs) {
+            *o = regs[k as usize];
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Polynomial back end
+
+fn compile_poly(outputs: &[Expr], var: &str) -> Option<PolyProg> {
+    let mut prog = PolyProg {
+        factors: Vec::new(),
+        outs: Vec::new(),
+        long: Vec::new(),
+    };
+    for e in outputs {
+        let mut fs = Vec::new();
+        let scale = factorize(e, var, 1, &mut fs)?;
+        for (p, pow) in &fs {
+            let mut c = [0.0; INLINE];
+            if p.len() <= INLINE {
+                c[..p.len()].copy_from_slice(p);
+            } else {
+                c[0] = prog.long.len() as f64;
+                prog.long.extend_from_slice(p);
+            }
+            prog.factors.push(PolyFactor {
+                c,
+                len: p.len() as u32,
+                pow: *pow,
+            });
+        }
+        prog.outs.push((scale, fs.len() as u32));
+    }
+    Some(prog)
+}
+
+/// Write `e^pow` as `scale * Π p(x)^k`, pushing the factors; returns the scale.
+fn factorize(e: &Expr, var: &str, pow: u32, fs: &mut Vec<(Vec<f64>, u32)>) -> Option<f64> {
+    match &e.node {
+        Node::Bin(BinOp::Mul, a, b) => {
+            let sa = factorize(a, var, pow, fs)?;
+            Some(sa * factorize(b, var, pow, fs)?)
+        }
+        Node::Neg(a) => Some(pow_num(-1.0, pow as f64) * factorize(a, var, pow, fs)?),
+        Node::Bin(BinOp::Pow, a, b)
+            if b.as_number().and_then(small_int).is_some_and(|n| n >= 0) =>
+        {
+            let n = small_int(b.as_number()?)? as u32;
+            if n == 0 {
+                // x^0 = 1 even where x is not finite: same as pow_num.
+                return Some(1.0);
+            }
+            factorize(a, var, pow.checked_mul(n)?, fs)
+        }
+        Node::Bin(BinOp::Div, a, b) if !b.depends_on(var) => {
+            let d = b.eval(&[]);
+            Some(factorize(a, var, pow, fs)? / pow_num(d, pow as f64))
+        }
+        _ => {
+            let p = to_poly(e, var)?;
+            if p.len() == 1 {
+                Some(pow_num(p[0], pow as f64))
+            } else {
+                fs.push((p, pow));
+                Some(1.0)
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Register back end
+
+struct Compiler<'a> {
+    var: &'a str,
+    ops: Vec<Op>,
+    coeffs: Vec<f64>,
+    seen: HashMap<(u8, u64, u64), u32>,
+    polys: HashMap<Vec<u64>, (u32, u32)>,
+}
+
+pub(super) fn compile_regs(outputs: &[Expr], var: &str) -> RegProg {
+    let mut c = Compiler {
+        var,
+        ops: Vec::new(),
+        coeffs: Vec::new(),
+        seen: HashMap::new(),
+        polys: HashMap::new(),
+    };
+    let outs = outputs.iter().map(|e| c.node(e)).collect();
+    RegProg {
+        ops: c.ops,
+        coeffs: c.coeffs,
+        outs,
+    }
+}
+
+impl Compiler<'_> {
+    /// Emit `op` unless an identical operation exists already; returns its register.
+    fn emit(&mut self, op: Op) -> u32 {
+        let key = op_key(op);
+        if let Some(&r) = self.seen.get(&key) {
+            return r;
+        }
+        let r = self.ops.len() as u32;
+        self.ops.push(op);
+        self.seen.insert(key, r);
+        r
+    }
+
+    fn node(&mut self, e: &Expr) -> u32 {
+        if !e.depends_on(self.var) {
+            return self.emit(Op::Const(e.eval(&[])));
+        }
+        match &e.node {
+            Node::Num(v) => self.emit(Op::Const(*v)),
+            Node::Var(_) => self.emit(Op::Var),
+            Node::Neg(a) => {
+                let a = self.node(a);
+                self.emit(Op::Neg(a))
+            }
+            Node::Bin(op, a, b) => {
+                if matches!(op, BinOp::Add | BinOp::Sub) {
+                    if let Some(p) = to_poly(e, self.var) {
+                        return self.horner(p);
+                    }
+                }
+                if *op == BinOp::Pow && !b.depends_on(self.var) {
+                    let n = b.eval(&[]);
+                    let ra = self.node(a);
+                    return match small_int(n) {
+                        Some(2) => self.emit(Op::Sqr(ra)),
+                        Some(k) => self.emit(Op::Powi(ra, k)),
+                        None => {
+                            let rb = self.emit(Op::Const(n));
+                            self.emit(Op::Powf(ra, rb))
+                        }
+                    };
+                }
+                let ra = self.node(a);
+                let rb = self.node(b);
+                self.emit(match op {
+                    BinOp::Add => Op::Add(ra, rb),
+                    BinOp::Sub => Op::Sub(ra, rb),
+                    BinOp::Mul => Op::Mul(ra, rb),
+                    BinOp::Div => Op::Div(ra, rb),
+                    BinOp::Pow => Op::Powf(ra, rb),
+                })
+            }
+            Node::Call(f, a) => {
+                let a = self.node(a);
+                self.emit(match f {
+                    Func::Ln => Op::Ln(a),
+                    Func::Exp => Op::Exp(a),
+                    Func::Sqrt => Op::Sqrt(a),
+                    Func::Sin => Op::Sin(a),
+                    Func::Cos => Op::Cos(a),
+                    Func::Tanh => Op::Tanh(a),
+                    Func::Abs => Op::Abs(a),
+                    Func::Sign => Op::Sign(a),
+                })
+            }
+        }
+    }
+
+    fn horner(&mut self, p: Vec<f64>) -> u32 {
+        match p.len() {
+            1 => return self.emit(Op::Const(p[0])),
+            // 0 + 1*x is exactly x.
+            2 if p[0] == 0.0 && p[1].to_bits() == 1f64.to_bits() => return self.emit(Op::Var),
+            _ => {}
+        }
+        let key: Vec<u64> = p.iter().map(|c| c.to_bits()).collect();
+        let (s, l) = match self.polys.get(&key) {
+            Some(&sl) => sl,
+            None => {
+                let sl = (self.coeffs.len() as u32, p.len() as u32);
+                self.coeffs.extend_from_slice(&p);
+                self.polys.insert(key, sl);
+                sl
+            }
+        };
+        self.emit(Op::Horner(s, l))
+    }
+}
+
+/// Structural key of an operation for hash-consing.
+fn op_key(op: Op) -> (u8, u64, u64) {
+    let u = |a: u32| a as u64;
+    match op {
+        Op::Const(c) => (0, c.to_bits(), 0),
+        Op::Var => (1, 0, 0),
+        Op::Add(a, b) => (2, u(a), u(b)),
+        Op::Sub(a, b) => (3, u(a), u(b)),
+        Op::Mul(a, b) => (4, u(a), u(b)),
+        Op::Div(a, b) => (5, u(a), u(b)),
+        Op::Neg(a) => (6, u(a), 0),
+        Op::Sqr(a) => (7, u(a), 0),
+        Op::Powi(a, n) => (8, u(a), n as u32 as u64),
+        Op::Powf(a, b) => (9, u(a), u(b)),
+        Op::Ln(a) => (10, u(a), 0),
+        Op::Exp(a) => (11, u(a), 0),
+        Op::Sqrt(a) => (12, u(a), 0),
+        Op::Sin(a) => (13, u(a), 0),
+        Op::Cos(a) => (14, u(a), 0),
+        Op::Tanh(a) => (15, u(a), 0),
+        Op::Abs(a) => (16, u(a), 0),
+        Op::Sign(a) => (17, u(a), 0),
+        Op::Horner(s, l) => (18, u(s), u(l)),
+    }
+}
