@@ -14,6 +14,48 @@ pub enum Command {
     Analyse(AnalyseArgs),
     /// The image point phi° of a concentration, eq. (3.6).
     Image(ImageArgs),
+    /// The homogeneous inflow problem, section 5.
+    Homogeneous(HomogeneousArgs),
+    /// The normally graded inflow problem, section 6.
+    Graded(GradedArgs),
+}
+
+/// `segflux homogeneous`.
+#[derive(Args)]
+pub struct HomogeneousArgs {
+    #[command(flatten)]
+    flux: FluxArgs,
+    /// Inflow concentration phi0 in (0, 1), (5.1).
+    #[arg(long, allow_hyphen_values = true)]
+    phi0: f64,
+    /// Segregation number S_r > 0, (2.19).
+    #[arg(long, allow_hyphen_values = true)]
+    sr: f64,
+    /// Also evaluate the concentration at XI,PSI (repeatable).
+    #[arg(long = "at", value_name = "XI,PSI")]
+    at: Vec<String>,
+    /// Include the wave geometry in the JSON.
+    #[arg(long)]
+    waves: bool,
+}
+
+/// `segflux graded`.
+#[derive(Args)]
+pub struct GradedArgs {
+    #[command(flatten)]
+    flux: FluxArgs,
+    /// Height psi_A of the initial discontinuity, in (0, 1), (6.1).
+    #[arg(long = "psi-a", allow_hyphen_values = true)]
+    psi_a: f64,
+    /// Segregation number S_r > 0, (2.19).
+    #[arg(long, allow_hyphen_values = true)]
+    sr: f64,
+    /// Also evaluate the concentration at XI,PSI (repeatable).
+    #[arg(long = "at", value_name = "XI,PSI")]
+    at: Vec<String>,
+    /// Include the wave geometry in the JSON.
+    #[arg(long)]
+    waves: bool,
 }
 
 /// Which engine computes the answer.
@@ -64,6 +106,8 @@ pub fn run(cmd: Command) -> Result<String, Error> {
     match cmd {
         Command::Analyse(a) => analyse(&a),
         Command::Image(a) => image(&a),
+        Command::Homogeneous(a) => homogeneous(&a),
+        Command::Graded(a) => graded(&a),
     }
 }
 
@@ -83,8 +127,11 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
     }
     let a = generic::analyse(&flux)?;
     let [f, d1, d2, _] = family.formulas();
-    let params: serde_json::Map<String, Value> =
-        flux.parameters().iter().map(|(k, v)| (k.clone(), num(*v))).collect();
+    let params: serde_json::Map<String, Value> = flux
+        .parameters()
+        .iter()
+        .map(|(k, v)| (k.clone(), num(*v)))
+        .collect();
     if args.flux.json {
         let v = json!({
             "flux": family.name(),
@@ -131,10 +178,134 @@ fn image(args: &ImageArgs) -> Result<String, Error> {
     let a = generic::analyse(&flux)?;
     let img = generic::image_point(&flux, &a, args.phi)?;
     if args.flux.json {
-        return Ok(format!("{}\n", json!({ "phi": num(args.phi), "image": opt(img) })));
+        return Ok(format!(
+            "{}\n",
+            json!({ "phi": num(args.phi), "image": opt(img) })
+        ));
     }
     Ok(match img {
         Some(y) => format!("image point of phi = {}: {y:.15}\n", args.phi),
         None => format!("phi = {} has no image point in [0, 1]\n", args.phi),
     })
+}
+
+fn point_json(p: &generic::Point) -> Value {
+    json!({ "xi": num(p.xi), "psi": num(p.psi) })
+}
+
+fn points_json(points: &[(&str, Option<generic::Point>)]) -> Value {
+    let m: serde_json::Map<String, Value> = points
+        .iter()
+        .filter_map(|(n, p)| p.as_ref().map(|p| (n.to_string(), point_json(p))))
+        .collect();
+    Value::Object(m)
+}
+
+fn waves_json(waves: &[generic::Wave]) -> Value {
+    serde_json::to_value(waves).unwrap_or(Value::Null)
+}
+
+fn points_text(points: &[(&str, Option<generic::Point>)]) -> String {
+    let mut s = String::new();
+    for (n, p) in points {
+        if let Some(p) = p {
+            s += &format!("  {n}  xi = {:<22} psi = {}\n", fmt_len(p.xi), p.psi);
+        }
+    }
+    s
+}
+
+fn fmt_len(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x}")
+    } else {
+        "infinity".into()
+    }
+}
+
+fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
+    let flux = generic::load_flux(&args.flux.flux, &args.flux.set)?;
+    if args.flux.path == Engine::ClosedForm {
+        return Err(closed_form_unavailable(&flux.name()));
+    }
+    let a = generic::analyse(&flux)?;
+    let sol = generic::solve_homogeneous(&flux, &a, args.phi0, args.sr)?;
+    let pts = [
+        ("A", Some(sol.a)),
+        ("B", Some(sol.b)),
+        ("E", sol.e),
+        ("F", Some(sol.f)),
+    ];
+    if args.flux.json {
+        let mut v = json!({
+            "flux": flux.name(),
+            "phi0": num(sol.phi0),
+            "sr": num(sol.sr),
+            "regime": sol.regime.as_str(),
+            "points": points_json(&pts),
+            "xi_f": num(sol.xi_f),
+            "phi0_image": opt(sol.phi0_image),
+        });
+        if args.waves {
+            v["waves"] = waves_json(&sol.waves);
+        }
+        return Ok(format!("{v}\n"));
+    }
+    let mut s = format!(
+        "flux {}  phi0 = {}  S_r = {}\nregime {}\n",
+        flux.name(),
+        sol.phi0,
+        sol.sr,
+        sol.regime.as_str()
+    );
+    s += &points_text(&pts);
+    s += &format!("xi_F = {}   (5.14)\n", fmt_len(sol.xi_f));
+    Ok(s)
+}
+
+fn graded(args: &GradedArgs) -> Result<String, Error> {
+    let flux = generic::load_flux(&args.flux.flux, &args.flux.set)?;
+    if args.flux.path == Engine::ClosedForm {
+        return Err(closed_form_unavailable(&flux.name()));
+    }
+    let a = generic::analyse(&flux)?;
+    let sol = generic::solve_graded(&flux, &a, args.psi_a, args.sr)?;
+    let pts = [
+        ("A", Some(sol.a)),
+        ("B", Some(sol.b)),
+        ("C", Some(sol.c)),
+        ("D", sol.d),
+        ("E", sol.e),
+        ("F", Some(sol.f)),
+    ];
+    if args.flux.json {
+        let mut v = json!({
+            "flux": flux.name(),
+            "psi_a": num(sol.psi_a),
+            "sr": num(sol.sr),
+            "regime": sol.regime.as_str(),
+            "points": points_json(&pts),
+            "phi_f": opt(sol.phi_f),
+            "phi_e": opt(sol.phi_e),
+        });
+        if args.waves {
+            v["waves"] = waves_json(&sol.waves);
+        }
+        return Ok(format!("{v}\n"));
+    }
+    let mut s = format!(
+        "flux {}  psi_A = {}  S_r = {}\nregime {}\n",
+        flux.name(),
+        sol.psi_a,
+        sol.sr,
+        sol.regime.as_str()
+    );
+    s += &points_text(&pts);
+    if let Some(p) = sol.phi_f {
+        s += &format!("phi_F = {p}   (6.9)\n");
+    }
+    if let Some(p) = sol.phi_e {
+        s += &format!("phi_E = {p}\n");
+    }
+    Ok(s)
 }

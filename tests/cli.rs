@@ -5,7 +5,14 @@ use crate::{segflux_err, segflux_json};
 #[test]
 fn analyse_json_has_the_contract_keys() {
     let v = segflux_json(&["analyse", "--flux", "quadratic", "--json"]);
-    for key in ["scale", "phi_max", "convex", "inflections", "phi_c", "phi_d"] {
+    for key in [
+        "scale",
+        "phi_max",
+        "convex",
+        "inflections",
+        "phi_c",
+        "phi_d",
+    ] {
         assert!(v.get(key).is_some(), "key {key}");
     }
     assert!(v["phi_c"].is_null());
@@ -14,9 +21,15 @@ fn analyse_json_has_the_contract_keys() {
 #[test]
 fn bad_inputs_give_clear_errors() {
     let e = segflux_err(&["analyse", "--flux", "nope"]);
-    assert!(e.contains("unknown flux `nope`") && e.contains("cubic"), "{e}");
+    assert!(
+        e.contains("unknown flux `nope`") && e.contains("cubic"),
+        "{e}"
+    );
     let e = segflux_err(&["analyse", "--flux", "cubic", "--set", "beta=1"]);
-    assert!(e.contains("no parameter `beta`") && e.contains("gamma"), "{e}");
+    assert!(
+        e.contains("no parameter `beta`") && e.contains("gamma"),
+        "{e}"
+    );
     let e = segflux_err(&["analyse", "--flux", "cubic", "--set", "gamma=1.5"]);
     assert!(e.contains("outside its range [0, 1]"), "{e}");
     let e = segflux_err(&["analyse", "--flux", "cubic", "--set", "gamma"]);
@@ -40,25 +53,43 @@ fn bad_flux_files_give_located_errors() {
     let p = write_temp("malformed.ron", "(\n  name: \"x\",\n  formula: phi,\n)\n");
     let e = segflux_err(&["analyse", "--flux", &p]);
     assert!(e.contains(":3:"), "line 3 is named: {e}");
-    let p = write_temp("unknown.ron", "(name: \"x\", formula: \"phi*(1-phi)\", colour: 1)");
+    let p = write_temp(
+        "unknown.ron",
+        "(name: \"x\", formula: \"phi*(1-phi)\", colour: 1)",
+    );
     let e = segflux_err(&["analyse", "--flux", &p]);
     assert!(e.contains("colour"), "{e}");
     let p = write_temp("parse.ron", "(name: \"x\", formula: \"phi * (1 - \")");
     let e = segflux_err(&["analyse", "--flux", &p]);
     assert!(e.contains("column"), "{e}");
-    let p = write_temp("ident.ron", "(name: \"x\", formula: \"phi * (1 - gama * phi)\")");
+    let p = write_temp(
+        "ident.ron",
+        "(name: \"x\", formula: \"phi * (1 - gama * phi)\")",
+    );
     let e = segflux_err(&["analyse", "--flux", &p]);
     assert!(e.contains("gama") && e.contains("column 12"), "{e}");
-    let p = write_temp("nonzero.ron", "(name: \"x\", formula: \"phi * (1 - phi) + 0.1\")");
+    let p = write_temp(
+        "nonzero.ron",
+        "(name: \"x\", formula: \"phi * (1 - phi) + 0.1\")",
+    );
     let e = segflux_err(&["analyse", "--flux", &p]);
     assert!(e.contains("F(0) = 1e-1"), "{e}");
-    let p = write_temp("negative.ron", "(name: \"x\", formula: \"phi * (1 - phi) * (0.5 - phi)\")");
+    let p = write_temp(
+        "negative.ron",
+        "(name: \"x\", formula: \"phi * (1 - phi) * (0.5 - phi)\")",
+    );
     let e = segflux_err(&["analyse", "--flux", &p]);
     assert!(e.contains("must be positive inside (0, 1)"), "{e}");
-    let p = write_temp("greenberg.ron", "(name: \"g\", formula: \"phi * ln(1 / phi)\")");
+    let p = write_temp(
+        "greenberg.ron",
+        "(name: \"g\", formula: \"phi * ln(1 / phi)\")",
+    );
     let e = segflux_err(&["analyse", "--flux", &p]);
     assert!(e.contains("F(0) = NaN") && e.contains("pure phase"), "{e}");
-    let p = write_temp("slope.ron", "(name: \"s\", formula: \"sqrt(phi) * (1 - phi)\")");
+    let p = write_temp(
+        "slope.ron",
+        "(name: \"s\", formula: \"sqrt(phi) * (1 - phi)\")",
+    );
     let e = segflux_err(&["analyse", "--flux", &p]);
     assert!(e.contains("F'(0) = inf is not finite"), "{e}");
     let p = write_temp("range.ron", "(name: \"r\", formula: \"phi*(1-phi)\", parameters: {\"k\": (default: 2.0, min: 0.0, max: 1.0)})");

@@ -21,7 +21,11 @@ fn every_flux_file_loads_and_is_analysed() {
         assert!(a.phi_max <= 0.5 + 1e-12, "{path:?}: phi_max {}", a.phi_max);
         count += 1;
     }
-    assert_eq!(count, segflux_generic::family::BUILTIN.len(), "one file per built-in");
+    assert_eq!(
+        count,
+        segflux_generic::family::BUILTIN.len(),
+        "one file per built-in"
+    );
 }
 
 #[test]

@@ -24,11 +24,20 @@ pub fn validate<F: Flux + ?Sized>(flux: &F) -> Result<()> {
         let [f, d1, d2] = flux.eval2(phi);
         for (what, v) in [("F", f), ("F'", d1), ("F''", d2)] {
             if !v.is_finite() {
-                return Err(Error::NonFinite { flux: name, what: what.to_string(), phi, value: v });
+                return Err(Error::NonFinite {
+                    flux: name,
+                    what: what.to_string(),
+                    phi,
+                    value: v,
+                });
             }
         }
         if f <= 0.0 {
-            return Err(Error::NotPositive { flux: name, phi, value: f });
+            return Err(Error::NotPositive {
+                flux: name,
+                phi,
+                value: f,
+            });
         }
         fmax = fmax.max(f);
     }
@@ -46,7 +55,11 @@ pub fn validate<F: Flux + ?Sized>(flux: &F) -> Result<()> {
             });
         }
         if f.abs() > END_ZERO_RTOL * fmax {
-            return Err(Error::NotZeroAtEnd { flux: name, end, value: f });
+            return Err(Error::NotZeroAtEnd {
+                flux: name,
+                end,
+                value: f,
+            });
         }
         let d = flux.df(end);
         if !d.is_finite() {
@@ -145,18 +158,27 @@ fn tangent_chord<F: Flux + ?Sized>(flux: &F, phi: f64, f_phi: f64, y: f64) -> (f
 /// safeguarded Newton. With several candidates (fluxes with several inflections) the one
 /// nearest to phi is returned.
 pub fn image_point<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis, phi: f64) -> Result<Option<f64>> {
+    image_point_with(flux, &a.inflections, phi)
+}
+
+/// [`image_point`] given only the inflection points of the flux.
+pub fn image_point_with<F: Flux + ?Sized>(
+    flux: &F,
+    inflections: &[f64],
+    phi: f64,
+) -> Result<Option<f64>> {
     crate::error::check_unit("phi", phi)?;
-    if a.inflections.is_empty() {
+    if inflections.is_empty() {
         return Ok(None);
     }
     #[allow(clippy::float_cmp)] // exactly at an inflection point, the tangent is the chord
-    if let Some(&x) = a.inflections.iter().find(|&&x| x == phi) {
+    if let Some(&x) = inflections.iter().find(|&&x| x == phi) {
         return Ok(Some(x));
     }
     let f_phi = flux.f(phi);
-    let mut cuts: Vec<f64> = Vec::with_capacity(a.inflections.len() + 3);
+    let mut cuts: Vec<f64> = Vec::with_capacity(inflections.len() + 3);
     cuts.push(0.0);
-    cuts.extend(a.inflections.iter().copied());
+    cuts.extend(inflections.iter().copied());
     cuts.push(1.0);
     let mut best: Option<f64> = None;
     for w in cuts.windows(2) {
@@ -270,7 +292,11 @@ mod tests {
         let f = cubic(g);
         let a = analyse(&f).unwrap();
         assert!(!a.convex);
-        assert_relative_eq!(a.phi_inf().unwrap(), (1.0 + g) / (3.0 * g), max_relative = 1e-13);
+        assert_relative_eq!(
+            a.phi_inf().unwrap(),
+            (1.0 + g) / (3.0 * g),
+            max_relative = 1e-13
+        );
         assert_relative_eq!(a.phi_c.unwrap(), 1.0 / (2.0 * g), max_relative = 1e-13);
         assert_relative_eq!(a.phi_d.unwrap(), (1.0 - g) / g, max_relative = 1e-13);
         for phi in [0.2, 0.5, 0.6, 0.9, 1.0] {
@@ -296,9 +322,22 @@ mod tests {
 
     #[test]
     fn validation_rejects_bad_fluxes() {
-        let not_zero = FnFlux { f: |p: f64| p * (1.0 - p) + 0.1, df: |p| 1.0 - 2.0 * p, d2f: |_| -2.0, name: "n".into() };
+        let not_zero = FnFlux {
+            f: |p: f64| p * (1.0 - p) + 0.1,
+            df: |p| 1.0 - 2.0 * p,
+            d2f: |_| -2.0,
+            name: "n".into(),
+        };
         assert!(matches!(validate(&not_zero), Err(Error::NotZeroAtEnd { end, .. }) if end == 0.0));
-        let negative = FnFlux { f: |p: f64| p * (1.0 - p) * (0.5 - p), df: |p| p, d2f: |p| p, name: "m".into() };
-        assert!(matches!(validate(&negative), Err(Error::NotPositive { .. })));
+        let negative = FnFlux {
+            f: |p: f64| p * (1.0 - p) * (0.5 - p),
+            df: |p| p,
+            d2f: |p| p,
+            name: "m".into(),
+        };
+        assert!(matches!(
+            validate(&negative),
+            Err(Error::NotPositive { .. })
+        ));
     }
 }

@@ -89,7 +89,9 @@ pub enum Error {
         message: String,
     },
     /// F is not zero at a pure phase, violating (2.13).
-    #[error("flux `{flux}`: F({end}) = {value:e}, but (2.13) requires F = 0 at phi = 0 and phi = 1")]
+    #[error(
+        "flux `{flux}`: F({end}) = {value:e}, but (2.13) requires F = 0 at phi = 0 and phi = 1"
+    )]
     NotZeroAtEnd {
         /// Flux name.
         flux: String,
@@ -179,7 +181,10 @@ pub fn check_unit(name: &str, value: f64) -> Result<f64> {
     if (0.0..=1.0).contains(&value) {
         Ok(value)
     } else {
-        Err(Error::OutOfUnitInterval { name: name.to_string(), value })
+        Err(Error::OutOfUnitInterval {
+            name: name.to_string(),
+            value,
+        })
     }
 }
 
@@ -188,6 +193,9 @@ pub fn check_positive(name: &str, value: f64) -> Result<f64> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(Error::NotPositiveFinite { name: name.to_string(), value })
+        Err(Error::NotPositiveFinite {
+            name: name.to_string(),
+            value,
+        })
     }
 }

@@ -70,7 +70,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("quadratic", include_str!("../../../fluxes/quadratic.ron")),
     ("cubic", include_str!("../../../fluxes/cubic.ron")),
     ("quartic", include_str!("../../../fluxes/quartic.ron")),
-    ("logarithmic", include_str!("../../../fluxes/logarithmic.ron")),
+    (
+        "logarithmic",
+        include_str!("../../../fluxes/logarithmic.ron"),
+    ),
 ];
 
 /// A parsed family: the formula and its exact symbolic derivatives.
@@ -99,11 +102,17 @@ impl FluxFamily {
     /// Build a family from its specification.
     pub fn from_spec(spec: FamilySpec) -> Result<Self> {
         for (name, p) in &spec.parameters {
-            let bad = |message: String| Error::BadFamily { family: spec.name.clone(), message };
+            let bad = |message: String| Error::BadFamily {
+                family: spec.name.clone(),
+                message,
+            };
             if name == VARIABLE || !is_identifier(name) {
                 return Err(bad(format!("`{name}` cannot be a parameter name")));
             }
-            let (lo, hi) = (p.min.unwrap_or(f64::NEG_INFINITY), p.max.unwrap_or(f64::INFINITY));
+            let (lo, hi) = (
+                p.min.unwrap_or(f64::NEG_INFINITY),
+                p.max.unwrap_or(f64::INFINITY),
+            );
             if !p.default.is_finite() || p.default < lo || p.default > hi {
                 return Err(bad(format!(
                     "default {} of `{name}` is outside its range [{lo}, {hi}]",
@@ -123,7 +132,10 @@ impl FluxFamily {
         let d1 = f.diff(VARIABLE);
         let d2 = d1.diff(VARIABLE);
         let d3 = d2.diff(VARIABLE);
-        Ok(FluxFamily { spec, derivatives: [f, d1, d2, d3] })
+        Ok(FluxFamily {
+            spec,
+            derivatives: [f, d1, d2, d3],
+        })
     }
 
     /// Load a family by built-in name or from a RON file path.
@@ -141,7 +153,11 @@ impl FluxFamily {
         }
         Err(Error::UnknownFlux {
             name: name_or_path.to_string(),
-            known: BUILTIN.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", "),
+            known: BUILTIN
+                .iter()
+                .map(|(n, _)| *n)
+                .collect::<Vec<_>>()
+                .join(", "),
         })
     }
 
@@ -186,8 +202,12 @@ impl FluxFamily {
 
     /// The full parameter set: defaults overridden by `settings`, each checked.
     pub fn resolve(&self, settings: &[(String, f64)]) -> Result<BTreeMap<String, f64>> {
-        let mut values: BTreeMap<String, f64> =
-            self.spec.parameters.iter().map(|(k, p)| (k.clone(), p.default)).collect();
+        let mut values: BTreeMap<String, f64> = self
+            .spec
+            .parameters
+            .iter()
+            .map(|(k, p)| (k.clone(), p.default))
+            .collect();
         for (name, value) in settings {
             let Some(p) = self.spec.parameters.get(name) else {
                 return Err(Error::UnknownParameter {
@@ -196,11 +216,19 @@ impl FluxFamily {
                     known: if self.spec.parameters.is_empty() {
                         "none".to_string()
                     } else {
-                        self.spec.parameters.keys().cloned().collect::<Vec<_>>().join(", ")
+                        self.spec
+                            .parameters
+                            .keys()
+                            .cloned()
+                            .collect::<Vec<_>>()
+                            .join(", ")
                     },
                 });
             };
-            let (lo, hi) = (p.min.unwrap_or(f64::NEG_INFINITY), p.max.unwrap_or(f64::INFINITY));
+            let (lo, hi) = (
+                p.min.unwrap_or(f64::NEG_INFINITY),
+                p.max.unwrap_or(f64::INFINITY),
+            );
             if !(lo..=hi).contains(value) {
                 return Err(Error::ParameterOutOfRange {
                     family: self.spec.name.clone(),

@@ -175,8 +175,23 @@ pub struct SegregationVelocities {
 }
 
 /// Segregation velocities (3.1) at `phi` for segregation number `sr`.
-pub fn segregation_velocities<F: Flux + ?Sized>(flux: &F, sr: f64, phi: f64) -> SegregationVelocities {
-    let large = if phi >= 1.0 { -flux.df(1.0) } else { flux.f(phi) / (1.0 - phi) };
-    let small = if phi <= 0.0 { flux.df(0.0) } else { flux.f(phi) / phi };
-    SegregationVelocities { large: sr * large, small: -sr * small }
+pub fn segregation_velocities<F: Flux + ?Sized>(
+    flux: &F,
+    sr: f64,
+    phi: f64,
+) -> SegregationVelocities {
+    let large = if phi >= 1.0 {
+        -flux.df(1.0)
+    } else {
+        flux.f(phi) / (1.0 - phi)
+    };
+    let small = if phi <= 0.0 {
+        flux.df(0.0)
+    } else {
+        flux.f(phi) / phi
+    };
+    SegregationVelocities {
+        large: sr * large,
+        small: -sr * small,
+    }
 }

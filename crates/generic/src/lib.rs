@@ -14,7 +14,10 @@ pub mod analysis;
 pub mod error;
 pub mod expr;
 pub mod family;
+pub mod field;
 pub mod flux;
+pub mod graded;
+pub mod homogeneous;
 pub mod numerics;
 pub mod ode;
 pub mod solution;
@@ -22,10 +25,13 @@ pub mod solution;
 pub use analysis::{analyse, image_point, oleinik, validate, Admissibility, FluxAnalysis};
 pub use error::{Error, Result};
 pub use family::{load_flux, ExprFlux, FluxFamily};
+pub use field::{Field, Law, Piece, Profile};
 pub use flux::{
     characteristic_speed, segregation_velocities, shock_speed, Flux, FnFlux, Quadratic,
     SegregationVelocities,
 };
+pub use graded::solve_graded;
+pub use homogeneous::solve_homogeneous;
 pub use solution::{
     ChebCurve, GradedRegime, GradedSolution, HomogeneousRegime, HomogeneousSolution, Point, Wave,
     WaveKind,

@@ -27,7 +27,13 @@ pub fn brent<F: FnMut(f64) -> f64>(what: &str, mut a: f64, mut b: f64, mut f: F)
         return Ok(b);
     }
     if !(fa.is_finite() && fb.is_finite()) || fa.signum() == fb.signum() {
-        return Err(Error::NoBracket { what: what.to_string(), lo: a, hi: b, f_lo: fa, f_hi: fb });
+        return Err(Error::NoBracket {
+            what: what.to_string(),
+            lo: a,
+            hi: b,
+            f_lo: fa,
+            f_hi: fb,
+        });
     }
     let mut c = a;
     let mut fc = fa;
@@ -56,7 +62,10 @@ pub fn brent<F: FnMut(f64) -> f64>(what: &str, mut a: f64, mut b: f64, mut f: F)
         if e.abs() >= tol && fa.abs() > fb.abs() {
             let s = fb / fa;
             let (mut p, mut q);
-            if a == c {
+            // Brent's test for a secant step: c is a itself (a copy, not a close value).
+            #[allow(clippy::float_cmp)]
+            let secant = a == c;
+            if secant {
                 p = 2.0 * m * s;
                 q = 1.0 - s;
             } else {
@@ -86,7 +95,9 @@ pub fn brent<F: FnMut(f64) -> f64>(what: &str, mut a: f64, mut b: f64, mut f: F)
         b += if d.abs() > tol { d } else { tol.copysign(m) };
         fb = f(b);
         if !fb.is_finite() {
-            return Err(Error::Numerical(format!("{what}: non-finite value {fb} at {b}")));
+            return Err(Error::Numerical(format!(
+                "{what}: non-finite value {fb} at {b}"
+            )));
         }
     }
     Ok(b)
@@ -110,7 +121,13 @@ pub fn newton_bracketed<G: FnMut(f64) -> (f64, f64)>(
         return Ok(hi);
     }
     if !(glo.is_finite() && ghi.is_finite()) || glo.signum() == ghi.signum() {
-        return Err(Error::NoBracket { what: what.to_string(), lo, hi, f_lo: glo, f_hi: ghi });
+        return Err(Error::NoBracket {
+            what: what.to_string(),
+            lo,
+            hi,
+            f_lo: glo,
+            f_hi: ghi,
+        });
     }
     // Orient so that g(neg) < 0 < g(pos).
     let (mut neg, mut pos) = if glo < 0.0 { (lo, hi) } else { (hi, lo) };
@@ -172,7 +189,9 @@ impl roots::Convergency<f64> for UlpConvergency {
 /// Polish a bracketed root with the `roots` crate's Brent solver (not on hot paths).
 pub fn polish_root<F: FnMut(f64) -> f64>(what: &str, lo: f64, hi: f64, f: F) -> Result<f64> {
     roots::find_root_brent(lo, hi, f, &mut UlpConvergency).map_err(|e| {
-        Error::Numerical(format!("{what}: root polishing in [{lo}, {hi}] failed: {e}"))
+        Error::Numerical(format!(
+            "{what}: root polishing in [{lo}, {hi}] failed: {e}"
+        ))
     })
 }
 
@@ -233,7 +252,7 @@ pub fn sign_changes<G: Fn(f64) -> f64>(what: &str, a: f64, b: f64, g: &G) -> Res
     }
     let mut roots_found: Vec<f64> = Vec::new();
     for (lo, hi) in brackets {
-        let r = polish_root(what, lo, hi, |x| g(x))?;
+        let r = polish_root(what, lo, hi, g)?;
         roots_found.push(r);
     }
     roots_found.sort_by(f64::total_cmp);
@@ -280,7 +299,9 @@ fn chebyshev_candidates<G: Fn(f64) -> f64>(
     if cmax == 0.0 {
         return Ok(()); // identically zero: no sign change
     }
-    let resolved = c[n - 2..].iter().all(|x| x.abs() <= 10.0 * CHEB_TAIL_RTOL * cmax);
+    let resolved = c[n - 2..]
+        .iter()
+        .all(|x| x.abs() <= 10.0 * CHEB_TAIL_RTOL * cmax);
     if !resolved && (b - a) > CHEB_MIN_WIDTH && depth < 12 {
         let m = 0.5 * (a + b);
         chebyshev_candidates(g, a, m, depth + 1, out)?;
@@ -340,7 +361,10 @@ mod tests {
         assert_relative_eq!(r, 2.094_551_481_542_326_5, max_relative = 1e-15);
         let r2 = newton_bracketed("t", 2.0, 3.0, |x| (f(x), 3.0 * x * x - 2.0)).unwrap();
         assert_relative_eq!(r2, r, max_relative = 1e-15);
-        assert!(matches!(brent("t", 3.0, 4.0, f), Err(Error::NoBracket { .. })));
+        assert!(matches!(
+            brent("t", 3.0, 4.0, f),
+            Err(Error::NoBracket { .. })
+        ));
     }
 
     #[test]

@@ -30,7 +30,9 @@ pub mod maybe_infinite {
         match NumOrStr::deserialize(d)? {
             NumOrStr::Num(x) => Ok(x),
             NumOrStr::Str(s) if s == "infinity" => Ok(f64::INFINITY),
-            NumOrStr::Str(s) => Err(serde::de::Error::custom(format!("expected a number or \"infinity\", got {s:?}"))),
+            NumOrStr::Str(s) => Err(serde::de::Error::custom(format!(
+                "expected a number or \"infinity\", got {s:?}"
+            ))),
         }
     }
 }
@@ -45,7 +47,9 @@ pub const CURVE_DEGREE: usize = 48;
 /// The parameter values of [`WAVE_SAMPLES`] samples from `start` to `end`.
 pub fn wave_params(start: f64, end: f64) -> Vec<f64> {
     let n = WAVE_SAMPLES - 1;
-    (0..=n).map(|i| start + (end - start) * i as f64 / n as f64).collect()
+    (0..=n)
+        .map(|i| start + (end - start) * i as f64 / n as f64)
+        .collect()
 }
 
 /// A point in mapped coordinates (xi, psi), eq. (4.2). `xi` is +inf for a point at
@@ -168,8 +172,16 @@ impl ChebCurve {
     }
 
     /// Build from a function sampled at [`ChebCurve::nodes`].
-    pub fn from_fn<E, G: FnMut(f64) -> Result<f64, E>>(lo: f64, hi: f64, n: usize, mut g: G) -> Result<Self, E> {
-        let values = Self::nodes(lo, hi, n).into_iter().map(&mut g).collect::<Result<Vec<_>, E>>()?;
+    pub fn from_fn<E, G: FnMut(f64) -> Result<f64, E>>(
+        lo: f64,
+        hi: f64,
+        n: usize,
+        mut g: G,
+    ) -> Result<Self, E> {
+        let values = Self::nodes(lo, hi, n)
+            .into_iter()
+            .map(&mut g)
+            .collect::<Result<Vec<_>, E>>()?;
         Ok(ChebCurve { lo, hi, values })
     }
 
@@ -248,6 +260,10 @@ pub struct GradedSolution {
     pub phi_f: Option<f64>,
     /// phi_E: the fan characteristic through E (regime c).
     pub phi_e: Option<f64>,
+    /// The single inflection point phi_inf, for non-convex fluxes.
+    pub phi_inf: Option<f64>,
+    /// The inflection points of the flux (to evaluate image points in the non-centred fan).
+    pub inflections: Vec<f64>,
     /// A = (0, psi_A).
     pub a: Point,
     /// B = (xi_B, 0), (6.3).

@@ -1,0 +1,561 @@
+//! The concentration field of an exact solution: the piecewise profile across the depth at
+//! one downstream station, and phi(xi, psi) anywhere in [0, inf) x [0, 1].
+
+use serde::{Deserialize, Serialize};
+
+use crate::analysis::image_point_with;
+use crate::error::{Error, Result};
+use crate::flux::Flux;
+use crate::graded::{xi_bf, xi_cf};
+use crate::homogeneous::slope_at_one;
+use crate::numerics::{brent, newton_bracketed};
+
+use crate::solution::{
+    GradedRegime, GradedSolution, HomogeneousRegime, HomogeneousSolution, Point,
+};
+
+/// How phi varies within one piece of a profile.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Law {
+    /// A constant concentration.
+    Constant {
+        /// The value.
+        phi: f64,
+    },
+    /// A centred rarefaction fan: phi solves psi = psi_c - S_r F'(phi)(xi - xi_c), (5.7),
+    /// (6.2), with phi in [phi_lo, phi_hi].
+    CentredFan {
+        /// The centre.
+        centre: Point,
+        /// Smallest concentration of the fan.
+        phi_lo: f64,
+        /// Largest concentration of the fan.
+        phi_hi: f64,
+    },
+    /// The non-centred fan of section 6.2, (6.19): the point lies on the characteristic
+    /// tangent to DE at DE(p) with p in [p_lo, p_hi], and phi = p°.
+    NonCentredFan {
+        /// Smallest DE parameter of the characteristics present here.
+        p_lo: f64,
+        /// Largest DE parameter of the characteristics present here.
+        p_hi: f64,
+    },
+}
+
+/// One piece [psi_lo, psi_hi] of a profile.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Piece {
+    /// Lower end.
+    pub psi_lo: f64,
+    /// Upper end.
+    pub psi_hi: f64,
+    /// The concentration law on the piece.
+    pub law: Law,
+}
+
+/// The exact profile phi(psi) across the depth at one station xi: breakpoints and the
+/// law in each piece, from the base psi = 0 to the surface psi = 1.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Profile {
+    /// The station.
+    pub xi: f64,
+    /// The pieces, ascending and contiguous.
+    pub pieces: Vec<Piece>,
+}
+
+/// Evaluation of an exact solution anywhere.
+pub trait Field {
+    /// The profile at station `xi >= 0`.
+    fn profile_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<Profile>;
+    /// The concentration at a point of a piece of a profile at `xi`.
+    fn eval_law<F: Flux + ?Sized>(&self, flux: &F, law: &Law, xi: f64, psi: f64) -> Result<f64>;
+    /// The concentration phi(xi, psi). On a wave either side's value may be returned.
+    fn phi_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64, psi: f64) -> Result<f64> {
+        let p = self.profile_at(flux, xi)?;
+        self.phi_in_profile(flux, &p, psi)
+    }
+    /// The concentration at `psi` in a profile already computed.
+    fn phi_in_profile<F: Flux + ?Sized>(&self, flux: &F, p: &Profile, psi: f64) -> Result<f64> {
+        crate::error::check_unit("psi", psi)?;
+        let piece = p
+            .pieces
+            .iter()
+            .find(|q| psi <= q.psi_hi)
+            .or(p.pieces.last())
+            .ok_or_else(|| Error::Numerical("empty profile".into()))?;
+        self.eval_law(flux, &piece.law, p.xi, psi)
+    }
+    /// The integral of phi over psi in [0, 1] at `xi` (Gauss-Legendre on each piece): the
+    /// mass in mapped coordinates, equal to its inflow value at every xi.
+    fn mass_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<f64> {
+        let p = self.profile_at(flux, xi)?;
+        let mut m = 0.0;
+        for q in &p.pieces {
+            let w = q.psi_hi - q.psi_lo;
+            if w <= 0.0 {
+                continue;
+            }
+            if let Law::Constant { phi } = q.law {
+                m += phi * w;
+                continue;
+            }
+            // Composite rule: the fan laws are analytic on the piece but can have a branch
+            // point (F'' = 0 at phi_inf) close to it, which slows a single Gauss rule.
+            // The non-centred fan meets DE, the envelope of its characteristics, where
+            // phi ~ sqrt(psi_DE - psi): psi = psi_hi - w t^2 removes that singularity.
+            let envelope = matches!(q.law, Law::NonCentredFan { .. });
+            let h = 1.0 / MASS_PANELS as f64;
+            for k in 0..MASS_PANELS {
+                let lo = h * k as f64;
+                for (x, wt) in GAUSS_20 {
+                    let t = lo + 0.5 * h * (1.0 + x);
+                    let (psi, jac) = if envelope {
+                        (q.psi_hi - w * t * t, 2.0 * w * t)
+                    } else {
+                        (q.psi_lo + w * t, w)
+                    };
+                    m += 0.5 * h * wt * jac * self.eval_law(flux, &q.law, p.xi, psi)?;
+                }
+            }
+        }
+        Ok(m)
+    }
+}
+
+fn check_xi(xi: f64) -> Result<f64> {
+    if xi >= 0.0 && xi.is_finite() {
+        Ok(xi)
+    } else {
+        Err(Error::NotPositiveFinite {
+            name: "xi (>= 0)".into(),
+            value: xi,
+        })
+    }
+}
+
+fn constant(lo: f64, hi: f64, phi: f64) -> Piece {
+    Piece {
+        psi_lo: lo,
+        psi_hi: hi,
+        law: Law::Constant { phi },
+    }
+}
+
+/// Append pieces bottom-up, dropping empty ones and clamping to [0, 1].
+fn assemble(xi: f64, mut pieces: Vec<Piece>) -> Profile {
+    for p in &mut pieces {
+        p.psi_lo = p.psi_lo.clamp(0.0, 1.0);
+        p.psi_hi = p.psi_hi.clamp(0.0, 1.0);
+    }
+    pieces.retain(|p| p.psi_hi > p.psi_lo);
+    Profile { xi, pieces }
+}
+
+/// The concentration of the centred fan at (xi, psi): F'(phi) = -(psi - psi_c)/(S_r (xi - xi_c)),
+/// solved on [lo, hi] where F' is monotone.
+fn centred_fan<F: Flux + ?Sized>(
+    flux: &F,
+    sr: f64,
+    c: Point,
+    lo: f64,
+    hi: f64,
+    xi: f64,
+    psi: f64,
+) -> Result<f64> {
+    let dx = xi - c.xi;
+    if dx <= 0.0 {
+        return Ok(lo);
+    }
+    let target = -(psi - c.psi) / (sr * dx);
+    let g = |p: f64| {
+        let [_, d1, d2] = flux.eval2(p);
+        (d1 - target, d2)
+    };
+    let (glo, _) = g(lo);
+    let (ghi, _) = g(hi);
+    // Outside the fan's range (a point on its edge, up to rounding): the nearer edge.
+    if glo.signum() == ghi.signum() {
+        return Ok(if glo.abs() < ghi.abs() { lo } else { hi });
+    }
+    newton_bracketed("centred fan (6.2)", lo, hi, g)
+}
+
+/// Invert a monotone curve xi(p) on [lo, hi] at `xi`.
+fn invert<G: Fn(f64) -> f64>(what: &str, lo: f64, hi: f64, xi: f64, g: G) -> Result<f64> {
+    let (a, b) = (g(lo) - xi, g(hi) - xi);
+    if a == 0.0 {
+        return Ok(lo);
+    }
+    if b == 0.0 || a.signum() == b.signum() {
+        return Ok(if a.abs() < b.abs() { lo } else { hi });
+    }
+    brent(what, lo, hi, |p| g(p) - xi)
+}
+
+impl Field for HomogeneousSolution {
+    fn profile_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<Profile> {
+        let xi = check_xi(xi)?;
+        let (phi0, sr) = (self.phi0, self.sr);
+        if xi >= self.xi_f {
+            return Ok(assemble(
+                xi,
+                vec![constant(0.0, phi0, 1.0), constant(phi0, 1.0, 0.0)],
+            ));
+        }
+        let f0 = flux.f(phi0);
+        let psi_bf = 1.0 - sr * f0 / phi0 * xi; // (5.3)
+        match (self.regime, self.phi_fan, self.e) {
+            (HomogeneousRegime::ThreeShock, _, _) => {
+                let psi_af = sr * f0 / (1.0 - phi0) * xi; // (5.2)
+                Ok(assemble(
+                    xi,
+                    vec![
+                        constant(0.0, psi_af, 1.0),
+                        constant(psi_af, psi_bf, phi0),
+                        constant(psi_bf, 1.0, 0.0),
+                    ],
+                ))
+            }
+            (_, Some(phi_fan), Some(e)) => {
+                let psi_one = -sr * slope_at_one(flux) * xi; // the phi = 1 characteristic
+                let fan = Law::CentredFan {
+                    centre: Point::new(0.0, 0.0),
+                    phi_lo: phi_fan,
+                    phi_hi: 1.0,
+                };
+                if xi < e.xi {
+                    let psi_ae = -sr * flux.df(phi_fan) * xi; // (5.6)
+                    Ok(assemble(
+                        xi,
+                        vec![
+                            constant(0.0, psi_one, 1.0),
+                            Piece {
+                                psi_lo: psi_one,
+                                psi_hi: psi_ae,
+                                law: fan,
+                            },
+                            constant(psi_ae, psi_bf, phi0),
+                            constant(psi_bf, 1.0, 0.0),
+                        ],
+                    ))
+                } else {
+                    // EF (5.12): xi_EF increases with phi above phi_inf.
+                    let p = invert("shock EF (5.12)", phi_fan, 1.0, xi, |p| {
+                        crate::homogeneous::ef_point(flux, phi0, sr, p).xi
+                    })?;
+                    let psi_ef = -sr * flux.df(p) * xi;
+                    Ok(assemble(
+                        xi,
+                        vec![
+                            constant(0.0, psi_one, 1.0),
+                            Piece {
+                                psi_lo: psi_one,
+                                psi_hi: psi_ef,
+                                law: fan,
+                            },
+                            constant(psi_ef, 1.0, 0.0),
+                        ],
+                    ))
+                }
+            }
+            _ => Err(Error::Numerical("inconsistent homogeneous solution".into())),
+        }
+    }
+
+    fn eval_law<F: Flux + ?Sized>(&self, flux: &F, law: &Law, xi: f64, psi: f64) -> Result<f64> {
+        match *law {
+            Law::Constant { phi } => Ok(phi),
+            Law::CentredFan {
+                centre,
+                phi_lo,
+                phi_hi,
+            } => centred_fan(flux, self.sr, centre, phi_lo, phi_hi, xi, psi),
+            Law::NonCentredFan { .. } => {
+                Err(Error::Numerical("no non-centred fan in section 5".into()))
+            }
+        }
+    }
+}
+
+impl GradedSolution {
+    /// psi on the semi-shock DE at DE parameter p (on the fan characteristic p, (6.18b)).
+    pub fn psi_de<F: Flux + ?Sized>(&self, flux: &F, xi_de: f64, p: f64) -> f64 {
+        self.psi_a - self.sr * flux.df(p) * xi_de
+    }
+
+    /// The image point p° of a DE parameter (3.6).
+    pub fn image_of<F: Flux + ?Sized>(&self, flux: &F, p: f64) -> Result<f64> {
+        image_point_with(flux, &self.inflections, p)?
+            .ok_or_else(|| Error::Numerical(format!("no image point of {p}")))
+    }
+
+    /// psi at `xi` on the non-centred-fan characteristic leaving DE at parameter p, (6.19).
+    fn psi_on_tangent<F: Flux + ?Sized>(
+        &self,
+        flux: &F,
+        de: &crate::solution::ChebCurve,
+        p: f64,
+        xi: f64,
+    ) -> Result<f64> {
+        let x_de = de.eval(p);
+        let q = self.image_of(flux, p)?;
+        Ok(self.psi_de(flux, x_de, p) - self.sr * flux.df(q) * (xi - x_de))
+    }
+}
+
+impl Field for GradedSolution {
+    fn profile_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<Profile> {
+        let xi = check_xi(xi)?;
+        let (psi_a, sr) = (self.psi_a, self.sr);
+        let top_final = 1.0 - psi_a;
+        if xi >= self.f.xi {
+            return Ok(assemble(
+                xi,
+                vec![constant(0.0, top_final, 1.0), constant(top_final, 1.0, 0.0)],
+            ));
+        }
+        let fan = |lo: f64, hi: f64| Law::CentredFan {
+            centre: self.a,
+            phi_lo: lo,
+            phi_hi: hi,
+        };
+        let char_psi = |phi: f64| psi_a - sr * flux.df(phi) * xi;
+        let mut pieces: Vec<Piece> = Vec::new();
+        // Lower part: the region of 0 below the phi = 0 characteristic, or of 1 below BF/BD
+        // or below the phi = 1 characteristic DF.
+        let (lower_top, fan_lo) = if xi < self.b.xi {
+            let y = char_psi(0.0);
+            pieces.push(constant(0.0, y, 0.0));
+            (y, 0.0)
+        } else {
+            match (self.regime, self.d) {
+                (GradedRegime::NonConvexSemiShock, Some(d)) if xi >= d.xi => {
+                    let y = d.psi - sr * slope_at_one(flux) * (xi - d.xi);
+                    pieces.push(constant(0.0, y, 1.0));
+                    (y, f64::NAN) // the non-centred fan follows
+                }
+                _ => {
+                    let hi = self.phi_f.or(self.phi_d).unwrap_or(1.0);
+                    let p = invert("shock BF (6.8)", 0.0, hi, xi, |p| xi_bf(flux, psi_a, sr, p))?;
+                    let y = char_psi(p);
+                    pieces.push(constant(0.0, y, 1.0));
+                    (y, p)
+                }
+            }
+        };
+        // Upper boundary of the centred fan (or of the non-centred fan past E).
+        let phi_top = self.phi_top;
+        let (upper_bottom, upper_law, fan_hi) = if xi < self.c.xi {
+            let y = char_psi(phi_top);
+            (y, Law::Constant { phi: 1.0 }, phi_top)
+        } else {
+            let lo_param = self.phi_f.or(self.phi_e).unwrap_or(phi_top);
+            let at_e = self.e.is_some_and(|e| xi >= e.xi);
+            if at_e {
+                (f64::NAN, Law::Constant { phi: 0.0 }, f64::NAN)
+            } else {
+                let p = invert("shock CF (6.6)", lo_param, phi_top, xi, |p| {
+                    xi_cf(flux, psi_a, sr, p)
+                })?;
+                (char_psi(p), Law::Constant { phi: 0.0 }, p)
+            }
+        };
+        let ncf = match (&self.de, &self.ef, self.d, self.e) {
+            (Some(de), Some(ef), Some(d), Some(e)) if xi >= d.xi => Some((de, ef, d, e)),
+            _ => None,
+        };
+        match ncf {
+            None => {
+                pieces.push(Piece {
+                    psi_lo: lower_top,
+                    psi_hi: upper_bottom,
+                    law: fan(fan_lo, fan_hi),
+                });
+                pieces.push(Piece {
+                    psi_lo: upper_bottom,
+                    psi_hi: 1.0,
+                    law: upper_law,
+                });
+            }
+            Some((de, ef, d, e)) => {
+                let phi_d = de.lo;
+                let phi_e = de.hi;
+                if xi < e.xi {
+                    // Non-centred fan up to DE, then the centred fan up to CE or AC.
+                    let p = invert("semi-shock DE (6.15)", phi_d, phi_e, xi, |p| de.eval(p))?;
+                    let y = self.psi_de(flux, de.eval(p), p);
+                    pieces.push(Piece {
+                        psi_lo: lower_top,
+                        psi_hi: y,
+                        law: Law::NonCentredFan {
+                            p_lo: phi_d,
+                            p_hi: p,
+                        },
+                    });
+                    pieces.push(Piece {
+                        psi_lo: y,
+                        psi_hi: upper_bottom,
+                        law: fan(p, fan_hi),
+                    });
+                    pieces.push(Piece {
+                        psi_lo: upper_bottom,
+                        psi_hi: 1.0,
+                        law: upper_law,
+                    });
+                } else {
+                    // Non-centred fan up to EF, then the large particles.
+                    let p = invert("shock EF (6.22)", phi_d, phi_e, xi, |p| ef.eval(p))?;
+                    let y = self.psi_on_tangent(flux, de, p, ef.eval(p))?;
+                    pieces.push(Piece {
+                        psi_lo: lower_top,
+                        psi_hi: y,
+                        law: Law::NonCentredFan {
+                            p_lo: phi_d,
+                            p_hi: p,
+                        },
+                    });
+                    pieces.push(constant(y, 1.0, 0.0));
+                }
+                let _ = d;
+            }
+        }
+        Ok(assemble(xi, pieces))
+    }
+
+    fn eval_law<F: Flux + ?Sized>(&self, flux: &F, law: &Law, xi: f64, psi: f64) -> Result<f64> {
+        match *law {
+            Law::Constant { phi } => Ok(phi),
+            Law::CentredFan {
+                centre,
+                phi_lo,
+                phi_hi,
+            } => centred_fan(flux, self.sr, centre, phi_lo, phi_hi, xi, psi),
+            Law::NonCentredFan { p_lo, p_hi } => {
+                let de = self
+                    .de
+                    .as_ref()
+                    .ok_or_else(|| Error::Numerical("no DE curve".into()))?;
+                // The tangents do not cross inside the fan: psi on them is monotone in p.
+                let h = |p: f64| self.psi_on_tangent(flux, de, p, xi).map(|y| y - psi);
+                let (a, b) = (h(p_lo)?, h(p_hi)?);
+                let p = if a.signum() == b.signum() {
+                    if a.abs() < b.abs() {
+                        p_lo
+                    } else {
+                        p_hi
+                    }
+                } else {
+                    brent("non-centred fan (6.19)", p_lo, p_hi, |p| {
+                        h(p).unwrap_or(f64::NAN)
+                    })?
+                };
+                self.image_of(flux, p)
+            }
+        }
+    }
+}
+
+/// Panels of the composite Gauss rule of [`Field::mass_at`].
+const MASS_PANELS: usize = 8;
+
+/// 20-point Gauss-Legendre nodes and weights on [-1, 1].
+const GAUSS_20: [(f64, f64); 20] = [
+    (-0.993_128_599_185_094_9, 0.017_614_007_139_152_118),
+    (-0.963_971_927_277_913_8, 0.040_601_429_800_386_94),
+    (-0.912_234_428_251_326, 0.062_672_048_334_109_06),
+    (-0.839_116_971_822_218_8, 0.083_276_741_576_704_75),
+    (-0.746_331_906_460_150_8, 0.101_930_119_817_240_44),
+    (-0.636_053_680_726_515, 0.118_194_531_961_518_42),
+    (-0.510_867_001_950_827_1, 0.131_688_638_449_176_63),
+    (-0.373_706_088_715_419_56, 0.142_096_109_318_382_05),
+    (-0.227_785_851_141_645_08, 0.149_172_986_472_603_75),
+    (-0.076_526_521_133_497_33, 0.152_753_387_130_725_85),
+    (0.076_526_521_133_497_33, 0.152_753_387_130_725_85),
+    (0.227_785_851_141_645_08, 0.149_172_986_472_603_75),
+    (0.373_706_088_715_419_56, 0.142_096_109_318_382_05),
+    (0.510_867_001_950_827_1, 0.131_688_638_449_176_63),
+    (0.636_053_680_726_515, 0.118_194_531_961_518_42),
+    (0.746_331_906_460_150_8, 0.101_930_119_817_240_44),
+    (0.839_116_971_822_218_8, 0.083_276_741_576_704_75),
+    (0.912_234_428_251_326, 0.062_672_048_334_109_06),
+    (0.963_971_927_277_913_8, 0.040_601_429_800_386_94),
+    (0.993_128_599_185_094_9, 0.017_614_007_139_152_118),
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{analyse, family::load_flux, solve_graded, solve_homogeneous};
+    use approx::assert_relative_eq;
+
+    /// Mass is integrated piecewise by 20-point Gauss-Legendre on smooth fan laws whose
+    /// values come from root finding to a few ulps: 1e-10 absolute is far above that and
+    /// far below any construction error (a misplaced wave moves mass by its offset).
+    const MASS_TOL: f64 = 1e-10;
+
+    fn stations(xi_end: f64) -> Vec<f64> {
+        (0..=60).map(|i| xi_end * 1.2 * i as f64 / 60.0).collect()
+    }
+
+    #[test]
+    fn homogeneous_mass_is_conserved_in_every_regime() {
+        for (g, phi0) in [
+            (0.35, 0.4),
+            (0.9, 0.08),
+            (0.9, 0.5),
+            (0.9, 0.8),
+            (0.65, 0.3),
+            (0.65, 0.9),
+        ] {
+            let flux = load_flux("cubic", &[format!("gamma={g}")]).unwrap();
+            let a = analyse(&flux).unwrap();
+            let sol = solve_homogeneous(&flux, &a, phi0, 0.5).unwrap();
+            for xi in stations(sol.xi_f) {
+                let m = sol.mass_at(&flux, xi).unwrap();
+                assert!(
+                    (m - phi0).abs() < MASS_TOL,
+                    "gamma {g} phi0 {phi0} xi {xi}: mass {m}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn graded_mass_is_conserved_in_every_regime() {
+        for (g, psi_a) in [
+            (0.35, 0.5),
+            (0.65, 0.5),
+            (0.9, 0.5),
+            (0.9, 0.2),
+            (0.75, 0.7),
+        ] {
+            let flux = load_flux("cubic", &[format!("gamma={g}")]).unwrap();
+            let a = analyse(&flux).unwrap();
+            let sol = solve_graded(&flux, &a, psi_a, 0.5).unwrap();
+            for xi in stations(sol.f.xi) {
+                let m = sol.mass_at(&flux, xi).unwrap();
+                assert!(
+                    (m - (1.0 - psi_a)).abs() < MASS_TOL,
+                    "gamma {g} psi_a {psi_a} xi {xi}: mass {m} regime {:?}",
+                    sol.regime
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn phi_at_inflow_and_far_field() {
+        let flux = load_flux("cubic", &["gamma=0.9".to_string()]).unwrap();
+        let a = analyse(&flux).unwrap();
+        let sol = solve_graded(&flux, &a, 0.5, 0.5).unwrap();
+        assert_relative_eq!(sol.phi_at(&flux, 0.0, 0.25).unwrap(), 0.0);
+        assert_relative_eq!(sol.phi_at(&flux, 0.0, 0.75).unwrap(), 1.0);
+        assert_relative_eq!(sol.phi_at(&flux, 100.0, 0.25).unwrap(), 1.0);
+        assert_relative_eq!(sol.phi_at(&flux, 100.0, 0.75).unwrap(), 0.0);
+        // Inside the centred fan the characteristic through the point has the value found.
+        let (xi, psi) = (0.3, 0.5);
+        let phi = sol.phi_at(&flux, xi, psi).unwrap();
+        assert_relative_eq!(0.5 - 0.5 * flux.df(phi) * xi, psi, max_relative = 1e-13);
+    }
+}
