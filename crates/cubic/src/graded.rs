@@ -1,0 +1,1 @@
+//! Normally graded inflow, section 6 (in progress).

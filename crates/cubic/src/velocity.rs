@@ -1,0 +1,1 @@
+//! Velocity profiles, section 6.4 (in progress).
