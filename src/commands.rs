@@ -18,6 +18,12 @@ pub enum Command {
     Homogeneous(HomogeneousArgs),
     /// The normally graded inflow problem, section 6.
     Graded(GradedArgs),
+    /// Reproduce figure N of the paper (SVG and PNG).
+    Figure(crate::plot_cmd::FigureArgs),
+    /// Draw the solutions or the flux of any flux family.
+    Plot(crate::plot_cmd::PlotArgs),
+    /// March the segregation equation with the finite-volume solver.
+    Simulate(crate::simulate_cmd::SimulateArgs),
 }
 
 /// `segflux homogeneous`.
@@ -102,13 +108,16 @@ pub struct ImageArgs {
 }
 
 /// Run a command; the text to print on success.
-pub fn run(cmd: Command) -> Result<String, Error> {
-    match cmd {
-        Command::Analyse(a) => analyse(&a),
-        Command::Image(a) => image(&a),
-        Command::Homogeneous(a) => homogeneous(&a),
-        Command::Graded(a) => graded(&a),
-    }
+pub fn run(cmd: Command) -> Result<String, Box<dyn std::error::Error>> {
+    Ok(match cmd {
+        Command::Analyse(a) => analyse(&a)?,
+        Command::Image(a) => image(&a)?,
+        Command::Homogeneous(a) => homogeneous(&a)?,
+        Command::Graded(a) => graded(&a)?,
+        Command::Figure(a) => crate::plot_cmd::figure(&a)?,
+        Command::Plot(a) => crate::plot_cmd::plot(&a)?,
+        Command::Simulate(a) => crate::simulate_cmd::simulate(&a)?,
+    })
 }
 
 fn closed_form_unavailable(what: &str) -> Error {

@@ -3,8 +3,10 @@
 
 mod commands;
 mod output;
+mod plot_cmd;
+mod simulate_cmd;
 
-use clap::{Parser, Subcommand};
+use clap::Parser;
 
 /// Exact steady solutions of particle-size segregation with asymmetric flux functions
 /// (Gajjar & Gray 2014).
@@ -27,6 +29,3 @@ fn main() {
         }
     }
 }
-
-#[allow(dead_code)]
-fn _assert_subcommand<T: Subcommand>() {}

@@ -1,0 +1,1 @@
+//! Finite-volume solver (placeholder until the solver lands).

@@ -1,0 +1,1 @@
+//! Figures of segregation solutions (placeholder until the plotting crate lands).
