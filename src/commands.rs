@@ -18,12 +18,77 @@ pub enum Command {
     Homogeneous(HomogeneousArgs),
     /// The normally graded inflow problem, section 6.
     Graded(GradedArgs),
+    /// The exact concentration profile through the depth at one station xi.
+    Profile(ProfileArgs),
+    /// The exact concentration on a grid, written as CSV (for plotting).
+    Field(FieldArgs),
     /// Reproduce figure N of the paper (SVG and PNG).
     Figure(crate::plot_cmd::FigureArgs),
     /// Draw the solutions or the flux of any flux family.
     Plot(crate::plot_cmd::PlotArgs),
     /// March the segregation equation with the finite-volume solver.
     Simulate(crate::simulate_cmd::SimulateArgs),
+}
+
+/// Which inflow problem: exactly one of `--phi0` (section 5) or `--psi-a` (section 6).
+#[derive(Args)]
+#[group(required = true, multiple = false)]
+pub struct ProblemArgs {
+    /// Homogeneous inflow concentration phi0 in (0, 1), (5.1).
+    #[arg(long, allow_hyphen_values = true)]
+    phi0: Option<f64>,
+    /// Normally graded inflow with the discontinuity at psi_A in (0, 1), (6.1).
+    #[arg(long = "psi-a", allow_hyphen_values = true)]
+    psi_a: Option<f64>,
+}
+
+/// `segflux profile`.
+#[derive(Args)]
+pub struct ProfileArgs {
+    #[command(flatten)]
+    flux: FluxArgs,
+    #[command(flatten)]
+    problem: ProblemArgs,
+    /// Segregation number S_r > 0, (2.19).
+    #[arg(long, allow_hyphen_values = true)]
+    sr: f64,
+    /// The downstream station xi >= 0 (x in physical coordinates).
+    #[arg(long, allow_hyphen_values = true)]
+    xi: f64,
+    /// Velocity profile for physical coordinates: bagnold, plug, exponential:BETA,
+    /// linear:SLIP, or a RON file `(name: "..", formula: "u(z)")`.
+    #[arg(long)]
+    velocity: Option<String>,
+    /// Sample points through the depth, besides the exact pieces.
+    #[arg(long, default_value_t = 21)]
+    points: usize,
+}
+
+/// `segflux field`.
+#[derive(Args)]
+pub struct FieldArgs {
+    #[command(flatten)]
+    flux: FluxArgs,
+    #[command(flatten)]
+    problem: ProblemArgs,
+    /// Segregation number S_r > 0, (2.19).
+    #[arg(long, allow_hyphen_values = true)]
+    sr: f64,
+    /// Grid points downstream.
+    #[arg(long, default_value_t = 200)]
+    nx: usize,
+    /// Grid points through the depth.
+    #[arg(long, default_value_t = 100)]
+    nz: usize,
+    /// Downstream extent (default: 1.25 xi_F, or 3 xi_E when F is at infinity).
+    #[arg(long = "xi-max", allow_hyphen_values = true)]
+    xi_max: Option<f64>,
+    /// Velocity profile for physical coordinates (as for `profile`).
+    #[arg(long)]
+    velocity: Option<String>,
+    /// The CSV file to write.
+    #[arg(long)]
+    out: String,
 }
 
 /// `segflux homogeneous`.
@@ -114,29 +179,120 @@ pub fn run(cmd: Command) -> Result<String, Box<dyn std::error::Error>> {
         Command::Image(a) => image(&a)?,
         Command::Homogeneous(a) => homogeneous(&a)?,
         Command::Graded(a) => graded(&a)?,
+        Command::Profile(a) => profile(&a)?,
+        Command::Field(a) => field(&a)?,
         Command::Figure(a) => crate::plot_cmd::figure(&a)?,
         Command::Plot(a) => crate::plot_cmd::plot(&a)?,
         Command::Simulate(a) => crate::simulate_cmd::simulate(&a)?,
     })
 }
 
-fn closed_form_unavailable(what: &str) -> Error {
-    Error::Unsupported {
-        flux: what.to_string(),
-        condition: "`--path closed-form` is not available for this command yet".into(),
+/// A loaded flux and the engine that answers for it.
+struct Setup {
+    family: FluxFamily,
+    /// The flux the answers are evaluated with: the RON family member (generic), or the
+    /// hand-coded `Cubic` (closed form).
+    flux: Box<dyn Flux>,
+    /// `Some(gamma)` on the closed-form path.
+    cubic: Option<f64>,
+    name: String,
+}
+
+impl Setup {
+    fn load(args: &FluxArgs) -> Result<Setup, Error> {
+        let family = FluxFamily::load(&args.flux)?;
+        let settings = family.parse_settings(&args.set)?;
+        let member = family.instantiate(&settings)?;
+        let name = member.name();
+        match args.path {
+            Engine::Generic => Ok(Setup {
+                family,
+                flux: Box::new(member),
+                cubic: None,
+                name,
+            }),
+            Engine::ClosedForm => {
+                let gamma = cubic_gamma(&family, &member)?;
+                let cubic = segflux_cubic::Cubic::new(gamma).map_err(to_generic)?;
+                Ok(Setup {
+                    family,
+                    flux: Box::new(cubic),
+                    cubic: Some(gamma),
+                    name,
+                })
+            }
+        }
+    }
+
+    fn analysis(&self) -> Result<generic::FluxAnalysis, Error> {
+        match self.cubic {
+            Some(g) => segflux_cubic::analyse(g).map_err(to_generic),
+            None => generic::analyse(&self.flux),
+        }
+    }
+
+    fn solve(&self, problem: &ProblemArgs, sr: f64) -> Result<Solved, Error> {
+        match (problem.phi0, problem.psi_a) {
+            (Some(phi0), _) => self.solve_homogeneous(phi0, sr).map(Solved::Homogeneous),
+            (_, Some(psi_a)) => self.solve_graded(psi_a, sr).map(Solved::Graded),
+            _ => unreachable!("clap requires one of --phi0, --psi-a"),
+        }
+    }
+
+    fn solve_homogeneous(&self, phi0: f64, sr: f64) -> Result<generic::HomogeneousSolution, Error> {
+        match self.cubic {
+            Some(g) => segflux_cubic::solve_homogeneous(g, phi0, sr).map_err(to_generic),
+            None => generic::solve_homogeneous(&self.flux, &self.analysis()?, phi0, sr),
+        }
+    }
+
+    fn solve_graded(&self, psi_a: f64, sr: f64) -> Result<generic::GradedSolution, Error> {
+        match self.cubic {
+            Some(g) => segflux_cubic::graded::solve_graded(g, psi_a, sr).map_err(to_generic),
+            None => generic::solve_graded(&self.flux, &self.analysis()?, psi_a, sr),
+        }
+    }
+}
+
+/// The closed forms are for the built-in cubic family (3.4): the same formula, normalised.
+fn cubic_gamma(family: &FluxFamily, member: &generic::ExprFlux) -> Result<f64, Error> {
+    let builtin = FluxFamily::load("cubic")?;
+    let same = family.spec().formula.replace(' ', "") == builtin.spec().formula.replace(' ', "")
+        && family.spec().normalise
+        && family
+            .spec()
+            .parameters
+            .keys()
+            .eq(builtin.spec().parameters.keys());
+    match member.parameters().get("gamma") {
+        Some(&g) if same => Ok(g),
+        _ => Err(Error::Unsupported {
+            flux: member.name(),
+            condition: "`--path closed-form` exists for the cubic family (3.4) only \
+                        (`--flux cubic`); use `--path generic` for this flux"
+                .into(),
+        }),
+    }
+}
+
+/// The cubic crate's errors, in the generic crate's type for the CLI.
+fn to_generic(e: segflux_cubic::Error) -> Error {
+    match e {
+        segflux_cubic::Error::Generic(g) => g,
+        other => Error::Unsupported {
+            flux: "cubic".into(),
+            condition: other.to_string(),
+        },
     }
 }
 
 fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
-    let family = FluxFamily::load(&args.flux.flux)?;
-    let settings = family.parse_settings(&args.flux.set)?;
-    let flux = family.instantiate(&settings)?;
-    if args.flux.path == Engine::ClosedForm {
-        return Err(closed_form_unavailable(&flux.name()));
-    }
-    let a = generic::analyse(&flux)?;
+    let setup = Setup::load(&args.flux)?;
+    let a = setup.analysis()?;
+    let family = &setup.family;
     let [f, d1, d2, _] = family.formulas();
-    let params: serde_json::Map<String, Value> = flux
+    let member = family.instantiate(&family.parse_settings(&args.flux.set)?)?;
+    let params: serde_json::Map<String, Value> = member
         .parameters()
         .iter()
         .map(|(k, v)| (k.clone(), num(*v)))
@@ -144,6 +300,7 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
     if args.flux.json {
         let v = json!({
             "flux": family.name(),
+            "path": if setup.cubic.is_some() { "closed-form" } else { "generic" },
             "parameters": params,
             "scale": num(a.scale),
             "phi_max": num(a.phi_max),
@@ -161,10 +318,10 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
     }
     let show = |x: Option<f64>| x.map_or("none".to_string(), |v| format!("{v:.12}"));
     let mut s = String::new();
-    s += &format!("flux        {}\n", flux.name());
-    s += &format!("F(phi)      = {} * ({f})\n", fmt_scale(a.scale));
-    s += &format!("F'(phi)     = {} * ({d1})\n", fmt_scale(a.scale));
-    s += &format!("F''(phi)    = {} * ({d2})\n", fmt_scale(a.scale));
+    s += &format!("flux        {}\n", setup.name);
+    s += &format!("F(phi)      = A * ({f})\n");
+    s += &format!("F'(phi)     = A * ({d1})\n");
+    s += &format!("F''(phi)    = A * ({d2})\n");
     s += &format!("scale A     {:.12}   (max F = 1/4)\n", a.scale);
     s += &format!("phi_max     {:.12}\n", a.phi_max);
     s += &format!("convex      {}   (-S_r F'' > 0 on (0, 1))\n", a.convex);
@@ -175,17 +332,12 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
     Ok(s)
 }
 
-fn fmt_scale(a: f64) -> String {
-    format!("{a:.12}")
-}
-
 fn image(args: &ImageArgs) -> Result<String, Error> {
-    let flux = generic::load_flux(&args.flux.flux, &args.flux.set)?;
-    if args.flux.path == Engine::ClosedForm {
-        return Err(closed_form_unavailable(&flux.name()));
-    }
-    let a = generic::analyse(&flux)?;
-    let img = generic::image_point(&flux, &a, args.phi)?;
+    let setup = Setup::load(&args.flux)?;
+    let img = match setup.cubic {
+        Some(g) => segflux_cubic::image_point(g, args.phi).map_err(to_generic)?,
+        None => generic::image_point(&setup.flux, &setup.analysis()?, args.phi)?,
+    };
     if args.flux.json {
         return Ok(format!(
             "{}\n",
@@ -196,6 +348,103 @@ fn image(args: &ImageArgs) -> Result<String, Error> {
         Some(y) => format!("image point of phi = {}: {y:.15}\n", args.phi),
         None => format!("phi = {} has no image point in [0, 1]\n", args.phi),
     })
+}
+
+fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
+    let setup = Setup::load(&args.flux)?;
+    let at = parse_at(&args.at)?;
+    let sol = setup.solve_homogeneous(args.phi0, args.sr)?;
+    let pts = [
+        ("A", Some(sol.a)),
+        ("B", Some(sol.b)),
+        ("E", sol.e),
+        ("F", Some(sol.f)),
+    ];
+    if args.flux.json {
+        let mut v = json!({
+            "flux": setup.name,
+            "phi0": num(sol.phi0),
+            "sr": num(sol.sr),
+            "regime": sol.regime.as_str(),
+            "points": points_json(&pts),
+            "xi_f": num(sol.xi_f),
+            "phi0_image": opt(sol.phi0_image),
+        });
+        if args.waves {
+            v["waves"] = waves_json(&sol.waves);
+        }
+        if !at.is_empty() {
+            v["at"] = at_json(&Solved::Homogeneous(sol), &setup.flux, &at)?;
+        }
+        return Ok(format!("{v}\n"));
+    }
+    let mut s = format!(
+        "flux {}  phi0 = {}  S_r = {}\nregime {}\n",
+        setup.name,
+        sol.phi0,
+        sol.sr,
+        sol.regime.as_str()
+    );
+    s += &points_text(&pts);
+    s += &format!("xi_F = {}   (5.14)\n", fmt_len(sol.xi_f));
+    s += &at_text(&Solved::Homogeneous(sol), &setup.flux, &at)?;
+    Ok(s)
+}
+
+fn graded(args: &GradedArgs) -> Result<String, Error> {
+    let setup = Setup::load(&args.flux)?;
+    let at = parse_at(&args.at)?;
+    let sol = setup.solve_graded(args.psi_a, args.sr)?;
+    let pts = [
+        ("A", Some(sol.a)),
+        ("B", Some(sol.b)),
+        ("C", Some(sol.c)),
+        ("D", sol.d),
+        ("E", sol.e),
+        ("F", Some(sol.f)),
+    ];
+    if args.flux.json {
+        let mut v = json!({
+            "flux": setup.name,
+            "psi_a": num(sol.psi_a),
+            "sr": num(sol.sr),
+            "regime": sol.regime.as_str(),
+            "points": points_json(&pts),
+            "phi_f": opt(sol.phi_f),
+            "phi_e": opt(sol.phi_e),
+        });
+        if args.waves {
+            v["waves"] = waves_json(&sol.waves);
+        }
+        if !at.is_empty() {
+            v["at"] = at_json(&Solved::Graded(sol), &setup.flux, &at)?;
+        }
+        return Ok(format!("{v}\n"));
+    }
+    let mut s = format!(
+        "flux {}  psi_A = {}  S_r = {}\nregime {}\n",
+        setup.name,
+        sol.psi_a,
+        sol.sr,
+        sol.regime.as_str()
+    );
+    s += &points_text(&pts);
+    if let Some(p) = sol.phi_f {
+        s += &format!("phi_F = {p}   (6.9)\n");
+    }
+    if let Some(p) = sol.phi_e {
+        s += &format!("phi_E = {p}\n");
+    }
+    s += &at_text(&Solved::Graded(sol), &setup.flux, &at)?;
+    Ok(s)
+}
+
+fn at_text(sol: &Solved, flux: &impl Flux, at: &[(f64, f64)]) -> Result<String, Error> {
+    let mut s = String::new();
+    for &(xi, psi) in at {
+        s += &format!("phi({xi}, {psi}) = {}\n", sol.phi_at(flux, xi, psi)?);
+    }
+    Ok(s)
 }
 
 fn point_json(p: &generic::Point) -> Value {
@@ -232,89 +481,223 @@ fn fmt_len(x: f64) -> String {
     }
 }
 
-fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
-    let flux = generic::load_flux(&args.flux.flux, &args.flux.set)?;
-    if args.flux.path == Engine::ClosedForm {
-        return Err(closed_form_unavailable(&flux.name()));
-    }
-    let a = generic::analyse(&flux)?;
-    let sol = generic::solve_homogeneous(&flux, &a, args.phi0, args.sr)?;
-    let pts = [
-        ("A", Some(sol.a)),
-        ("B", Some(sol.b)),
-        ("E", sol.e),
-        ("F", Some(sol.f)),
-    ];
-    if args.flux.json {
-        let mut v = json!({
-            "flux": flux.name(),
-            "phi0": num(sol.phi0),
-            "sr": num(sol.sr),
-            "regime": sol.regime.as_str(),
-            "points": points_json(&pts),
-            "xi_f": num(sol.xi_f),
-            "phi0_image": opt(sol.phi0_image),
-        });
-        if args.waves {
-            v["waves"] = waves_json(&sol.waves);
+/// An exact solution of either problem.
+enum Solved {
+    Homogeneous(generic::HomogeneousSolution),
+    Graded(generic::GradedSolution),
+}
+
+impl Solved {
+    fn phi_at(&self, flux: &impl Flux, xi: f64, psi: f64) -> Result<f64, Error> {
+        use generic::Field;
+        match self {
+            Solved::Homogeneous(s) => s.phi_at(flux, xi, psi),
+            Solved::Graded(s) => s.phi_at(flux, xi, psi),
         }
+    }
+    fn profile_at(&self, flux: &impl Flux, xi: f64) -> Result<generic::Profile, Error> {
+        use generic::Field;
+        match self {
+            Solved::Homogeneous(s) => s.profile_at(flux, xi),
+            Solved::Graded(s) => s.profile_at(flux, xi),
+        }
+    }
+    fn phi_in_profile(
+        &self,
+        flux: &impl Flux,
+        p: &generic::Profile,
+        psi: f64,
+    ) -> Result<f64, Error> {
+        use generic::Field;
+        match self {
+            Solved::Homogeneous(s) => s.phi_in_profile(flux, p, psi),
+            Solved::Graded(s) => s.phi_in_profile(flux, p, psi),
+        }
+    }
+    /// A sensible downstream extent for a grid: past F, or past E when F is at infinity.
+    fn xi_extent(&self) -> f64 {
+        let (f, e) = match self {
+            Solved::Homogeneous(s) => (s.f.xi, s.e.map(|p| p.xi)),
+            Solved::Graded(s) => (s.f.xi, s.e.map(|p| p.xi).or(Some(s.c.xi.max(s.b.xi)))),
+        };
+        if f.is_finite() {
+            1.25 * f
+        } else {
+            3.0 * e.filter(|x| x.is_finite() && *x > 0.0).unwrap_or(1.0)
+        }
+    }
+}
+
+fn profile(args: &ProfileArgs) -> Result<String, Error> {
+    let setup = Setup::load(&args.flux)?;
+    let flux = &setup.flux;
+    let sol = setup.solve(&args.problem, args.sr)?;
+    let velocity = args
+        .velocity
+        .as_deref()
+        .map(generic::VelocityProfile::parse)
+        .transpose()?;
+    let prof = sol.profile_at(flux, args.xi)?;
+    let n = args.points.max(2);
+    let mut samples = Vec::with_capacity(n);
+    for i in 0..n {
+        let t = i as f64 / (n - 1) as f64;
+        // Uniform in z with a velocity profile, uniform in psi otherwise.
+        let (z, psi) = match &velocity {
+            Some(v) => (Some(t), v.psi(t)),
+            None => (None, t),
+        };
+        let phi = sol.phi_in_profile(flux, &prof, psi.clamp(0.0, 1.0))?;
+        samples.push((z, psi, phi));
+    }
+    let pieces: Vec<Value> = prof
+        .pieces
+        .iter()
+        .map(|q| {
+            let mut v = json!({ "psi_lo": num(q.psi_lo), "psi_hi": num(q.psi_hi), "law": q.law });
+            if let Some(vel) = &velocity {
+                v["z_lo"] = opt(vel.z(q.psi_lo).ok());
+                v["z_hi"] = opt(vel.z(q.psi_hi).ok());
+            }
+            v
+        })
+        .collect();
+    if args.flux.json {
+        let pts: Vec<Value> = samples
+            .iter()
+            .map(|(z, psi, phi)| {
+                let mut v = json!({ "psi": num(*psi), "phi": num(*phi) });
+                if let Some(z) = z {
+                    v["z"] = num(*z);
+                }
+                v
+            })
+            .collect();
+        let v = json!({
+            "flux": setup.name,
+            "xi": num(args.xi),
+            "velocity": velocity.as_ref().map(|v| v.name()),
+            "pieces": pieces,
+            "samples": pts,
+        });
         return Ok(format!("{v}\n"));
     }
-    let mut s = format!(
-        "flux {}  phi0 = {}  S_r = {}\nregime {}\n",
-        flux.name(),
-        sol.phi0,
-        sol.sr,
-        sol.regime.as_str()
-    );
-    s += &points_text(&pts);
-    s += &format!("xi_F = {}   (5.14)\n", fmt_len(sol.xi_f));
+    let mut s = format!("profile at xi = {} ({})\n", args.xi, setup.name);
+    for q in &prof.pieces {
+        let law = match &q.law {
+            generic::Law::Constant { phi } => format!("phi = {phi}"),
+            generic::Law::CentredFan {
+                centre,
+                phi_lo,
+                phi_hi,
+            } => format!(
+                "centred fan at ({}, {}), phi in [{phi_lo:.6}, {phi_hi:.6}]",
+                centre.xi, centre.psi
+            ),
+            generic::Law::NonCentredFan { .. } => "non-centred fan (6.19)".to_string(),
+        };
+        s += &format!("  psi [{:.6}, {:.6}]  {law}\n", q.psi_lo, q.psi_hi);
+    }
+    s += if velocity.is_some() {
+        "      z        psi       phi\n"
+    } else {
+        "    psi       phi\n"
+    };
+    for (z, psi, phi) in samples {
+        match z {
+            Some(z) => s += &format!("  {z:8.5}  {psi:8.5}  {phi:8.5}\n"),
+            None => s += &format!("  {psi:8.5}  {phi:8.5}\n"),
+        }
+    }
     Ok(s)
 }
 
-fn graded(args: &GradedArgs) -> Result<String, Error> {
-    let flux = generic::load_flux(&args.flux.flux, &args.flux.set)?;
-    if args.flux.path == Engine::ClosedForm {
-        return Err(closed_form_unavailable(&flux.name()));
+fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
+    let setup = Setup::load(&args.flux)?;
+    let flux = &setup.flux;
+    if args.nx < 2 || args.nz < 2 {
+        return Err("--nx and --nz must be at least 2".into());
     }
-    let a = generic::analyse(&flux)?;
-    let sol = generic::solve_graded(&flux, &a, args.psi_a, args.sr)?;
-    let pts = [
-        ("A", Some(sol.a)),
-        ("B", Some(sol.b)),
-        ("C", Some(sol.c)),
-        ("D", sol.d),
-        ("E", sol.e),
-        ("F", Some(sol.f)),
-    ];
-    if args.flux.json {
-        let mut v = json!({
-            "flux": flux.name(),
-            "psi_a": num(sol.psi_a),
-            "sr": num(sol.sr),
-            "regime": sol.regime.as_str(),
-            "points": points_json(&pts),
-            "phi_f": opt(sol.phi_f),
-            "phi_e": opt(sol.phi_e),
-        });
-        if args.waves {
-            v["waves"] = waves_json(&sol.waves);
+    let sol = setup.solve(&args.problem, args.sr)?;
+    let velocity = args
+        .velocity
+        .as_deref()
+        .map(generic::VelocityProfile::parse)
+        .transpose()?;
+    let xi_max = match args.xi_max {
+        Some(x) => generic::error::check_positive("--xi-max", x)?,
+        None => sol.xi_extent(),
+    };
+    // The depth coordinate of the grid: z with a velocity profile, psi otherwise.
+    let depth: Vec<(f64, f64)> = (0..args.nz)
+        .map(|j| {
+            let t = j as f64 / (args.nz - 1) as f64;
+            (t, velocity.as_ref().map_or(t, |v| v.psi(t).clamp(0.0, 1.0)))
+        })
+        .collect();
+    let total = (args.nx * args.nz) as u64;
+    let bar = if total > 200_000 && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        let b = indicatif::ProgressBar::new(args.nx as u64);
+        b.set_message("columns");
+        Some(b)
+    } else {
+        None
+    };
+    let mut out = String::with_capacity(args.nx * args.nz * 32);
+    out += if velocity.is_some() {
+        "x,z,psi,phi\n"
+    } else {
+        "xi,psi,phi\n"
+    };
+    for i in 0..args.nx {
+        let xi = xi_max * i as f64 / (args.nx - 1) as f64;
+        let prof = sol.profile_at(flux, xi)?;
+        for &(t, psi) in &depth {
+            let phi = sol.phi_in_profile(flux, &prof, psi)?;
+            if velocity.is_some() {
+                out += &format!("{xi},{t},{psi},{phi}\n");
+            } else {
+                out += &format!("{xi},{psi},{phi}\n");
+            }
         }
-        return Ok(format!("{v}\n"));
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
     }
-    let mut s = format!(
-        "flux {}  psi_A = {}  S_r = {}\nregime {}\n",
-        flux.name(),
-        sol.psi_a,
-        sol.sr,
-        sol.regime.as_str()
-    );
-    s += &points_text(&pts);
-    if let Some(p) = sol.phi_f {
-        s += &format!("phi_F = {p}   (6.9)\n");
+    if let Some(b) = bar {
+        b.finish_and_clear();
     }
-    if let Some(p) = sol.phi_e {
-        s += &format!("phi_E = {p}\n");
+    std::fs::write(&args.out, out).map_err(|e| format!("cannot write `{}`: {e}", args.out))?;
+    Ok(format!(
+        "wrote {} x {} grid to {}\n",
+        args.nx, args.nz, args.out
+    ))
+}
+
+/// Parse `--at XI,PSI` arguments.
+fn parse_at(at: &[String]) -> Result<Vec<(f64, f64)>, Error> {
+    at.iter()
+        .map(|s| {
+            let bad = |reason: &str| Error::BadSetting {
+                text: format!("--at {s}"),
+                reason: reason.into(),
+            };
+            let (x, y) = s.split_once(',').ok_or_else(|| bad("expected XI,PSI"))?;
+            let x: f64 = x.trim().parse().map_err(|_| bad("XI is not a number"))?;
+            let y: f64 = y.trim().parse().map_err(|_| bad("PSI is not a number"))?;
+            if !(x.is_finite() && x >= 0.0) {
+                return Err(bad("XI must be finite and >= 0"));
+            }
+            generic::error::check_unit("psi", y)?;
+            Ok((x, y))
+        })
+        .collect()
+}
+
+fn at_json(sol: &Solved, flux: &impl Flux, at: &[(f64, f64)]) -> Result<Value, Error> {
+    let mut v = Vec::with_capacity(at.len());
+    for &(xi, psi) in at {
+        v.push(json!({ "xi": num(xi), "psi": num(psi), "phi": num(sol.phi_at(flux, xi, psi)?) }));
     }
-    Ok(s)
+    Ok(Value::Array(v))
 }

@@ -21,7 +21,11 @@ pub struct PlotArgs {
 
 /// Draw figure N.
 pub fn figure(args: &FigureArgs) -> Result<String, Box<dyn std::error::Error>> {
-    Err(format!("figure {} into {}: the plotting crate is not built yet", args.number, args.out).into())
+    Err(format!(
+        "figure {} into {}: the plotting crate is not built yet",
+        args.number, args.out
+    )
+    .into())
 }
 
 /// Draw a plot.

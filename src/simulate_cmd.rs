@@ -12,5 +12,9 @@ pub struct SimulateArgs {
 
 /// Run a simulation.
 pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error>> {
-    Err(format!("simulate --flux {}: the finite-volume solver is not built yet", args.flux).into())
+    Err(format!(
+        "simulate --flux {}: the finite-volume solver is not built yet",
+        args.flux
+    )
+    .into())
 }

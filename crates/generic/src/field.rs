@@ -460,7 +460,7 @@ impl Field for GradedSolution {
 const MASS_PANELS: usize = 8;
 
 /// 20-point Gauss-Legendre nodes and weights on [-1, 1].
-const GAUSS_20: [(f64, f64); 20] = [
+pub(crate) const GAUSS_20: [(f64, f64); 20] = [
     (-0.993_128_599_185_094_9, 0.017_614_007_139_152_118),
     (-0.963_971_927_277_913_8, 0.040_601_429_800_386_94),
     (-0.912_234_428_251_326, 0.062_672_048_334_109_06),

@@ -21,6 +21,7 @@ pub mod homogeneous;
 pub mod numerics;
 pub mod ode;
 pub mod solution;
+pub mod velocity;
 
 pub use analysis::{analyse, image_point, oleinik, validate, Admissibility, FluxAnalysis};
 pub use error::{Error, Result};
@@ -36,3 +37,4 @@ pub use solution::{
     ChebCurve, GradedRegime, GradedSolution, HomogeneousRegime, HomogeneousSolution, Point, Wave,
     WaveKind,
 };
+pub use velocity::VelocityProfile;

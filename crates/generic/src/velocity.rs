@@ -1,0 +1,349 @@
+//! Downslope velocity profiles u(z) and the map (4.2) between physical (x, z) and mapped
+//! (xi, psi) coordinates: psi(z) = integral of u from 0 to z, scaled so that psi(1) = 1
+//! (section 6.4), and its inverse z(psi).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::expr::{self, Tape};
+use crate::numerics::newton_bracketed;
+use crate::solution::{Point, Wave};
+
+/// A velocity profile through the depth z in [0, 1].
+#[derive(Debug, Clone)]
+#[non_exhaustive]
+pub enum VelocityProfile {
+    /// Bagnold, (6.34): u = 5/3 (1 - (1 - z)^(3/2)); psi = 5/3 z - 2/3 (1 - (1 - z)^(5/2)), (6.35).
+    Bagnold,
+    /// Exponential, (6.30): u = beta e^(beta z) / (e^beta - 1); psi = (e^(beta z) - 1)/(e^beta - 1).
+    Exponential {
+        /// Growth rate beta != 0 (3.3 fits run 22 of Wiederseiner et al. 2011, section 6.3).
+        beta: f64,
+    },
+    /// Linear shear with basal slip: u = s + 2 (1 - s) z, s in [0, 1] (s = 1 is a plug).
+    LinearShear {
+        /// Basal velocity u(0) = s, as a fraction of the depth-averaged velocity.
+        slip: f64,
+    },
+    /// Plug flow: u = 1, psi = z.
+    Plug,
+    /// A formula u(z) given by the user (RON, same expression engine as the fluxes), scaled
+    /// so that psi(1) = 1.
+    User(UserProfile),
+}
+
+/// A user-given profile: u(z) compiled, with its normalising integral.
+#[derive(Debug, Clone)]
+pub struct UserProfile {
+    name: String,
+    formula: String,
+    tape: Tape,
+    /// The integral of the raw u over [0, 1].
+    norm: f64,
+}
+
+/// A user profile as written in RON: `(name: "power", formula: "z^0.25")`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProfileSpec {
+    /// Name for messages.
+    pub name: String,
+    /// u(z), a formula in `z`.
+    pub formula: String,
+}
+
+/// Panels of the composite 20-point Gauss-Legendre rule for user profiles: 64 panels
+/// integrate any smooth u, and a z^(1/2)-type endpoint behaviour, to ~1e-13.
+const USER_PANELS: usize = 64;
+/// Points at which a user profile is checked for u >= 0 and finiteness.
+const USER_CHECK_POINTS: usize = 256;
+
+impl UserProfile {
+    /// Parse and check a profile formula in `z`.
+    pub fn new(name: &str, formula: &str) -> Result<Self> {
+        let e = expr::parse(formula, &["z"]).map_err(|e| Error::Formula {
+            family: name.to_string(),
+            formula: formula.to_string(),
+            column: e.column,
+            message: e.message.clone(),
+            caret: format!("{}^", " ".repeat(e.column.saturating_sub(1))),
+        })?;
+        let tape = Tape::compile(&[e.simplify()], "z").map_err(|e| Error::BadFamily {
+            family: name.to_string(),
+            message: format!("cannot compile: {e}"),
+        })?;
+        let mut p = UserProfile {
+            name: name.into(),
+            formula: formula.into(),
+            tape,
+            norm: 1.0,
+        };
+        for i in 0..=USER_CHECK_POINTS {
+            let z = i as f64 / USER_CHECK_POINTS as f64;
+            let u = p.raw(z);
+            if !u.is_finite() || u < 0.0 {
+                return Err(Error::BadFamily {
+                    family: name.into(),
+                    message: format!(
+                        "u({z}) = {u}: a velocity profile must be finite and >= 0 on [0, 1]"
+                    ),
+                });
+            }
+        }
+        let norm = p.raw_integral(1.0);
+        if !(norm > 0.0 && norm.is_finite()) {
+            return Err(Error::BadFamily {
+                family: name.into(),
+                message: format!("the integral of u over [0, 1] is {norm}; it must be positive"),
+            });
+        }
+        p.norm = norm;
+        Ok(p)
+    }
+
+    /// Load from RON text.
+    pub fn from_ron(text: &str, source_name: &str) -> Result<Self> {
+        let spec: ProfileSpec = ron::from_str(text).map_err(|e| Error::Ron {
+            source_name: source_name.to_string(),
+            line: e.span.start.line,
+            column: e.span.start.col,
+            message: e.code.to_string(),
+        })?;
+        Self::new(&spec.name, &spec.formula)
+    }
+
+    fn raw(&self, z: f64) -> f64 {
+        let mut o = [0.0];
+        self.tape.eval(z, &mut o);
+        o[0]
+    }
+
+    fn raw_integral(&self, z: f64) -> f64 {
+        let h = z / USER_PANELS as f64;
+        let mut s = 0.0;
+        for k in 0..USER_PANELS {
+            let lo = h * k as f64;
+            for (x, w) in crate::field::GAUSS_20 {
+                s += 0.5 * h * w * self.raw(lo + 0.5 * h * (1.0 + x));
+            }
+        }
+        s
+    }
+
+    /// The formula as given.
+    pub fn formula(&self) -> &str {
+        &self.formula
+    }
+}
+
+impl VelocityProfile {
+    /// Parse a CLI name: `bagnold`, `plug`, `exponential:BETA`, `linear:SLIP`, or a RON file
+    /// with a user profile.
+    pub fn parse(text: &str) -> Result<Self> {
+        let bad = |m: String| Error::BadSetting {
+            text: text.to_string(),
+            reason: m,
+        };
+        let (name, arg) = match text.split_once(':') {
+            Some((n, a)) => (n, Some(a)),
+            None => (text, None),
+        };
+        let num = |a: Option<&str>| -> Result<f64> {
+            let a = a.ok_or_else(|| bad(format!("`{name}` needs a value: `{name}:VALUE`")))?;
+            a.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| bad(format!("`{a}` is not a finite number")))
+        };
+        let p = match name {
+            "bagnold" => VelocityProfile::Bagnold,
+            "plug" => VelocityProfile::Plug,
+            "exponential" => VelocityProfile::Exponential { beta: num(arg)? },
+            "linear" => VelocityProfile::LinearShear { slip: num(arg)? },
+            _ if std::path::Path::new(text).exists() => {
+                let t = std::fs::read_to_string(text).map_err(|e| Error::Io {
+                    path: text.into(),
+                    message: e.to_string(),
+                })?;
+                VelocityProfile::User(UserProfile::from_ron(&t, text)?)
+            }
+            _ => {
+                return Err(bad(
+                    "expected bagnold, plug, exponential:BETA, linear:SLIP or a RON file".into(),
+                ))
+            }
+        };
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Check the parameters.
+    pub fn validate(&self) -> Result<()> {
+        match *self {
+            VelocityProfile::Exponential { beta } if beta == 0.0 || !beta.is_finite() => {
+                Err(Error::BadSetting {
+                    text: format!("exponential:{beta}"),
+                    reason: "beta must be finite and non-zero (beta -> 0 is the plug profile)"
+                        .into(),
+                })
+            }
+            VelocityProfile::LinearShear { slip } if !(0.0..=1.0).contains(&slip) => {
+                Err(Error::BadSetting {
+                    text: format!("linear:{slip}"),
+                    reason: "the basal slip s must lie in [0, 1] so that u >= 0".into(),
+                })
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// A short name.
+    pub fn name(&self) -> String {
+        match self {
+            VelocityProfile::Bagnold => "bagnold".into(),
+            VelocityProfile::Exponential { beta } => format!("exponential(beta={beta})"),
+            VelocityProfile::LinearShear { slip } => format!("linear(slip={slip})"),
+            VelocityProfile::Plug => "plug".into(),
+            VelocityProfile::User(u) => u.name.clone(),
+        }
+    }
+
+    /// u(z), normalised so that its integral over [0, 1] is 1.
+    pub fn u(&self, z: f64) -> f64 {
+        match self {
+            VelocityProfile::Bagnold => 5.0 / 3.0 * (1.0 - (1.0 - z).powf(1.5)),
+            VelocityProfile::Exponential { beta } => beta * (beta * z).exp() / beta.exp_m1(),
+            VelocityProfile::LinearShear { slip } => slip + 2.0 * (1.0 - slip) * z,
+            VelocityProfile::Plug => 1.0,
+            VelocityProfile::User(p) => p.raw(z) / p.norm,
+        }
+    }
+
+    /// psi(z), (4.2), with psi(1) = 1.
+    pub fn psi(&self, z: f64) -> f64 {
+        match self {
+            VelocityProfile::Bagnold => 5.0 / 3.0 * z - 2.0 / 3.0 * (1.0 - (1.0 - z).powf(2.5)),
+            VelocityProfile::Exponential { beta } => (beta * z).exp_m1() / beta.exp_m1(),
+            VelocityProfile::LinearShear { slip } => slip * z + (1.0 - slip) * z * z,
+            VelocityProfile::Plug => z,
+            VelocityProfile::User(p) => p.raw_integral(z) / p.norm,
+        }
+    }
+
+    /// z(psi), the inverse of (4.2), by safeguarded Newton on [0, 1] (exactly for the
+    /// exponential and plug profiles).
+    pub fn z(&self, psi: f64) -> Result<f64> {
+        crate::error::check_unit("psi", psi)?;
+        match self {
+            VelocityProfile::Plug => Ok(psi),
+            VelocityProfile::Exponential { beta } => Ok((psi * beta.exp_m1()).ln_1p() / beta),
+            _ if psi <= 0.0 => Ok(0.0),
+            _ if psi >= 1.0 => Ok(1.0),
+            _ => newton_bracketed("z(psi), inverse of (4.2)", 0.0, 1.0, |z| {
+                (self.psi(z) - psi, self.u(z))
+            }),
+        }
+    }
+
+    /// A point of mapped coordinates in physical ones: (x, z) = (xi, z(psi)).
+    pub fn to_physical(&self, p: Point) -> Result<Point> {
+        Ok(Point::new(p.xi, self.z(p.psi.clamp(0.0, 1.0))?))
+    }
+
+    /// A wave in physical coordinates: straight segments are refined into `samples` points
+    /// each first (they become curves), then every point is mapped.
+    pub fn wave_to_physical(&self, w: &Wave, samples: usize) -> Result<Wave> {
+        let mut path = Vec::new();
+        if w.phi.is_none() {
+            for seg in w.path.windows(2) {
+                let (p, q) = (seg[0], seg[1]);
+                if !q.xi.is_finite() || !p.xi.is_finite() {
+                    path.push(self.to_physical(p)?);
+                    path.push(self.to_physical(q)?);
+                    continue;
+                }
+                for i in 0..samples {
+                    let t = i as f64 / (samples - 1).max(1) as f64;
+                    path.push(self.to_physical(Point::new(
+                        p.xi + t * (q.xi - p.xi),
+                        p.psi + t * (q.psi - p.psi),
+                    ))?);
+                }
+            }
+        } else {
+            for p in &w.path {
+                path.push(self.to_physical(*p)?);
+            }
+        }
+        Ok(Wave {
+            name: w.name.clone(),
+            kind: w.kind,
+            path,
+            phi: w.phi.clone(),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn bagnold_maps_psi_half_to_the_papers_z_a() {
+        // Figure 13: psi_A = 0.5 maps to z_A = 0.676.
+        let z = VelocityProfile::Bagnold.z(0.5).unwrap();
+        assert!((z - 0.676).abs() < 5e-4, "{z}");
+        assert_relative_eq!(VelocityProfile::Bagnold.psi(z), 0.5, max_relative = 1e-14);
+    }
+
+    #[test]
+    fn exponential_profile_of_section_6_3() {
+        // Section 6.3 quotes psi_A = 0.374 for z_A = 0.7 and beta = 3.3, but (4.2) with (6.30)
+        // gives (e^(2.31) - 1)/(e^(3.3) - 1) = 0.3475; 0.374 needs beta ~ 3.02 or z_A ~ 0.720
+        // (README, "Notes on the paper").
+        let p = VelocityProfile::Exponential { beta: 3.3 };
+        let exact = ((3.3f64 * 0.7).exp() - 1.0) / (3.3f64.exp() - 1.0);
+        assert_relative_eq!(p.psi(0.7), exact, max_relative = 1e-14);
+        assert!((p.psi(0.7) - 0.3475).abs() < 1e-4);
+        assert!((p.z(0.374).unwrap() - 0.720).abs() < 1e-3);
+        assert_relative_eq!(p.z(p.psi(0.7)).unwrap(), 0.7, max_relative = 1e-14);
+    }
+
+    #[test]
+    fn every_profile_is_normalised_and_inverts() {
+        let user = VelocityProfile::User(UserProfile::new("sqrt", "sqrt(z) + 0.1").unwrap());
+        for p in [
+            VelocityProfile::Bagnold,
+            VelocityProfile::Plug,
+            VelocityProfile::LinearShear { slip: 0.3 },
+            VelocityProfile::Exponential { beta: -1.5 },
+            user,
+        ] {
+            assert_relative_eq!(p.psi(1.0), 1.0, max_relative = 1e-13);
+            for i in 0..=20 {
+                let z = i as f64 / 20.0;
+                let back = p.z(p.psi(z)).unwrap();
+                assert!((back - z).abs() < 1e-12, "{}: z {z} back {back}", p.name());
+            }
+        }
+    }
+
+    #[test]
+    fn user_profile_matches_closed_form_bagnold() {
+        let u = VelocityProfile::User(UserProfile::new("b", "1 - (1 - z)^1.5").unwrap());
+        for i in 0..=10 {
+            let z = i as f64 / 10.0;
+            assert!((u.psi(z) - VelocityProfile::Bagnold.psi(z)).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn bad_profiles_are_rejected() {
+        assert!(UserProfile::new("neg", "z - 0.5").is_err());
+        assert!(VelocityProfile::parse("linear:2").is_err());
+        assert!(VelocityProfile::parse("exponential").is_err());
+        assert!(VelocityProfile::parse("warp").is_err());
+    }
+}
