@@ -58,7 +58,6 @@ pub(crate) fn g_minus(g: f64, phi: f64) -> f64 {
 
 /// (F + (1 - phi) F')/A_g = (1 - phi)^2 (1 - 2 g phi): the denominator of (6.8).
 #[inline]
-#[allow(dead_code)] // used by the graded module
 pub(crate) fn g_plus(g: f64, phi: f64) -> f64 {
     let m = 1.0 - phi;
     m * m * (1.0 - 2.0 * g * phi)

@@ -31,6 +31,23 @@ pub enum Error {
         /// The value given.
         ratio: f64,
     },
+    /// Normally graded inflow below [`crate::graded::graded_lower_limit`]: the semi-shock
+    /// DE (6.18) reaches the semi-shock AC (the phi_C characteristic) before C, so the
+    /// centred fan is cut off below the surface and neither structure (b) nor (c) of section
+    /// 6.2 applies. The paper does not construct this case (figure 11 omits it).
+    #[error(
+        "psi_a = {psi_a} is below {psi_a_min} for gamma = {gamma}: the semi-shock DE (6.18) \
+         reaches the semi-shock AC before C (xi_DE(phi_C) < xi_C), a structure that section \
+         6.2 and figure 11 of the paper do not construct"
+    )]
+    GradedNotCovered {
+        /// gamma.
+        gamma: f64,
+        /// The psi_A given.
+        psi_a: f64,
+        /// The smallest psi_A the construction covers, for this gamma.
+        psi_a_min: f64,
+    },
     /// An error of the generic crate (argument checks, root finders).
     #[error(transparent)]
     Generic(#[from] segflux_generic::Error),

@@ -65,7 +65,7 @@ pub(crate) fn ef_point(gamma: f64, phi0: f64, sr: f64, phi: f64) -> Point {
 /// this equals (5.8a) because F(phi0) - phi0 F'(phi0°) = F(phi0°) - phi0° F'(phi0°) by the
 /// image-point definition (3.6) (the same identity the paper uses to reach (5.12)), and it
 /// has no cancellation. At gamma = 1 the phi = 1 characteristic AF is psi = 0 and never
-/// reaches F = (+inf, phi0): the wave is stored as [A, F] all the same.
+/// reaches F = (+inf, phi0): the wave AF then ends at (+inf, 0).
 ///
 /// Errors: gamma outside [0, 1], phi0 not strictly inside (0, 1), S_r not positive.
 pub fn solve_homogeneous(gamma: f64, phi0: f64, sr: f64) -> Result<HomogeneousSolution> {
@@ -125,7 +125,16 @@ pub fn solve_homogeneous(gamma: f64, phi0: f64, sr: f64) -> Result<HomogeneousSo
                     path,
                     phi: Some(params),
                 },
-                straight("AF", WaveKind::FanEdge, a, f),
+                straight(
+                    "AF",
+                    WaveKind::FanEdge,
+                    a,
+                    if f.xi.is_finite() {
+                        f
+                    } else {
+                        Point::new(f64::INFINITY, 0.0)
+                    },
+                ),
                 straight("FG", WaveKind::Shock, f, Point::new(f64::INFINITY, f.psi)),
             ];
             (Some(phi_fan), Some(e), f, waves)
@@ -334,6 +343,46 @@ mod tests {
             let ef = wave(&s, "EF");
             // The samples before the end approach psi = phi0 as xi -> infinity.
             assert!((ef.path[63].psi - phi0).abs() < 0.1);
+        }
+    }
+
+    /// The generic engine (root finders to ulps) vs the closed forms.
+    const GENERIC_TOL: f64 = 1e-10;
+
+    #[test]
+    fn agrees_with_the_generic_engine() {
+        for &g in GAMMAS {
+            let c = Cubic { gamma: g };
+            let an = segflux_generic::analyse(&c).unwrap();
+            for &phi0 in &[0.01, 0.2, 0.5, 0.68, 0.75, 0.99] {
+                let a = solve_homogeneous(g, phi0, 0.5).unwrap();
+                let b =
+                    segflux_generic::homogeneous::solve_homogeneous(&c, &an, phi0, 0.5).unwrap();
+                assert_eq!(a.regime, b.regime, "g {g} phi0 {phi0}");
+                let names = |s: &HomogeneousSolution| {
+                    s.waves.iter().map(|w| w.name.clone()).collect::<Vec<_>>()
+                };
+                assert_eq!(names(&a), names(&b));
+                for (p, q) in [(Some(a.f), Some(b.f)), (a.e, b.e)] {
+                    assert_eq!(p.is_some(), q.is_some());
+                    if let (Some(p), Some(q)) = (p, q) {
+                        assert_eq!(p.xi.is_finite(), q.xi.is_finite(), "g {g} phi0 {phi0}");
+                        if p.xi.is_finite() {
+                            assert_relative_eq!(p.xi, q.xi, max_relative = GENERIC_TOL);
+                        }
+                        assert_relative_eq!(p.psi, q.psi, epsilon = GENERIC_TOL);
+                    }
+                }
+                for (w, v) in a.waves.iter().zip(&b.waves) {
+                    assert_eq!(w.kind, v.kind);
+                    for (p, q) in w.path.iter().zip(&v.path) {
+                        if p.xi.is_finite() || q.xi.is_finite() {
+                            assert_relative_eq!(p.xi, q.xi, max_relative = GENERIC_TOL);
+                        }
+                        assert_relative_eq!(p.psi, q.psi, epsilon = GENERIC_TOL);
+                    }
+                }
+            }
         }
     }
 

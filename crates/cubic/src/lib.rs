@@ -42,4 +42,8 @@ pub use analysis::{
     analyse, image_point, phi_c, phi_d, phi_inf, phi_max, scale, segregation_velocities, Cubic,
 };
 pub use error::{Error, Result};
+pub use graded::{
+    gamma_from_ratio, graded_boundary, graded_lower_limit, graded_regime, phi_f, ratio_xi_c_xi_b,
+    solve_graded,
+};
 pub use homogeneous::{homogeneous_regime, solve_homogeneous};
