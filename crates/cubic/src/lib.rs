@@ -47,3 +47,4 @@ pub use graded::{
     solve_graded,
 };
 pub use homogeneous::{homogeneous_regime, solve_homogeneous};
+pub use velocity::{bagnold_psi, bagnold_u, bagnold_z, exponential_psi, exponential_z};
