@@ -175,29 +175,127 @@ pub fn image_point_with<F: Flux + ?Sized>(
     if let Some(&x) = inflections.iter().find(|&&x| x == phi) {
         return Ok(Some(x));
     }
+    // Next to an inflection point x the image is close to phi and G is O(|phi - x|^3):
+    // its value there is lost to rounding. Solve instead K(y) = 0, where
+    // G(y) = -(phi - y)^2 K(y) and K(y) = integral_0^1 (1 - u) F''(y + (phi - y) u) du
+    // has a simple root at the image point and no cancellation.
+    if let Some(&x) = inflections
+        .iter()
+        .find(|&&x| (x - phi).abs() < NEAR_INFLECTION)
+    {
+        return image_near_inflection(flux, inflections, x, phi).map(Some);
+    }
     let f_phi = flux.f(phi);
-    let mut cuts: Vec<f64> = Vec::with_capacity(inflections.len() + 3);
-    cuts.push(0.0);
-    cuts.extend(inflections.iter().copied());
-    cuts.push(1.0);
+    let n = inflections.len() + 1;
+    let cut = |k: usize| {
+        if k == 0 {
+            0.0
+        } else if k == n {
+            1.0
+        } else {
+            inflections[k - 1]
+        }
+    };
     let mut best: Option<f64> = None;
-    for w in cuts.windows(2) {
-        let (lo, hi) = (w[0], w[1]);
+    for k in 0..n {
+        let (lo, hi) = (cut(k), cut(k + 1));
         if phi >= lo && phi <= hi {
             continue; // the pieces next to phi hold no other root: G is monotone from G(phi) = 0
         }
         let (glo, _) = tangent_chord(flux, phi, f_phi, lo);
         let (ghi, _) = tangent_chord(flux, phi, f_phi, hi);
-        if glo == 0.0 || ghi == 0.0 || glo.signum() != ghi.signum() {
-            let y = newton_bracketed("image point (3.6)", lo, hi, |y| {
-                tangent_chord(flux, phi, f_phi, y)
-            })?;
+        // An image at a wall (phi = phi_D has image 1) makes G vanish at the piece's end,
+        // where rounding may give it either sign: accept the end within IMAGE_END_RTOL.
+        let tol = IMAGE_END_RTOL * (f_phi.abs() + flux.df(lo).abs() + flux.df(hi).abs());
+        let end_root = if (k == 0 && glo.abs() <= tol) || (k + 1 == n && ghi.abs() <= tol) {
+            Some(if k + 1 == n && ghi.abs() <= tol {
+                hi
+            } else {
+                lo
+            })
+        } else {
+            None
+        };
+        if glo == 0.0 || ghi == 0.0 || glo.signum() != ghi.signum() || end_root.is_some() {
+            let y = match end_root {
+                Some(y) if glo.signum() == ghi.signum() => y,
+                _ => newton_bracketed("image point (3.6)", lo, hi, |y| {
+                    tangent_chord(flux, phi, f_phi, y)
+                })?,
+            };
             if best.is_none_or(|b| (y - phi).abs() < (b - phi).abs()) {
                 best = Some(y);
             }
         }
     }
     Ok(best)
+}
+
+/// |G| at a wall below this fraction of the flux's scale counts as zero: G's rounding there
+/// is a few ulps of F(phi) and F'.
+pub const IMAGE_END_RTOL: f64 = 1e-13;
+
+/// Within this distance of an inflection point the image point is found from the
+/// integral form K of (3.6) (see [`image_point_with`]): G is O(d^3) there and its rounding
+/// of ~1e-16 would bound the image's accuracy by ~(1e-16)^(1/3) relative.
+pub const NEAR_INFLECTION: f64 = 1e-2;
+
+/// 8-point Gauss-Legendre on [0, 1]: exact for polynomial F'' up to degree 14, and to
+/// rounding for an analytic F'' over the short intervals (< 2 NEAR_INFLECTION) it is used on.
+const GAUSS_8_UNIT: [(f64, f64); 8] = [
+    (0.019_855_071_751_231_856, 0.050_614_268_145_188_13),
+    (0.101_666_761_293_186_63, 0.111_190_517_226_687_24),
+    (0.237_233_795_041_835_5, 0.156_853_322_938_943_64),
+    (0.408_282_678_752_175_1, 0.181_341_891_689_181),
+    (0.591_717_321_247_825, 0.181_341_891_689_181),
+    (0.762_766_204_958_164_5, 0.156_853_322_938_943_64),
+    (0.898_333_238_706_813_4, 0.111_190_517_226_687_24),
+    (0.980_144_928_248_768_1, 0.050_614_268_145_188_13),
+];
+
+fn image_near_inflection<F: Flux + ?Sized>(
+    flux: &F,
+    inflections: &[f64],
+    x: f64,
+    phi: f64,
+) -> Result<f64> {
+    let k = |y: f64| -> f64 {
+        GAUSS_8_UNIT
+            .iter()
+            .map(|(u, w)| w * (1.0 - u) * flux.d2f(y + (phi - y) * u))
+            .sum()
+    };
+    // The image lies on the other side of x, within the piece up to the next inflection.
+    let (lo, hi) = if phi < x {
+        (
+            x,
+            inflections.iter().copied().find(|&v| v > x).unwrap_or(1.0),
+        )
+    } else {
+        (
+            inflections
+                .iter()
+                .copied()
+                .rev()
+                .find(|&v| v < x)
+                .unwrap_or(0.0),
+            x,
+        )
+    };
+    // Start with a bracket a few times the distance to x wide, then widen to the piece.
+    let d = 4.0 * (x - phi).abs();
+    let (a, b) = if phi < x {
+        (lo, (x + d).min(hi))
+    } else {
+        ((x - d).max(lo), hi)
+    };
+    let (ka, kb) = (k(a), k(b));
+    let (a, b) = if ka.signum() != kb.signum() {
+        (a, b)
+    } else {
+        (lo, hi)
+    };
+    crate::numerics::brent("image point near an inflection (3.6)", a, b, k)
 }
 
 /// phi_D of (3.9): the phi whose image point is 1, i.e. where the tangent at 1 meets F

@@ -66,6 +66,8 @@ pub struct Profile {
 
 /// Evaluation of an exact solution anywhere.
 pub trait Field {
+    /// The segregation number S_r of the solution.
+    fn sr(&self) -> f64;
     /// The profile at station `xi >= 0`.
     fn profile_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<Profile>;
     /// The concentration at a point of a piece of a profile at `xi`.
@@ -96,15 +98,31 @@ pub trait Field {
             if w <= 0.0 {
                 continue;
             }
-            if let Law::Constant { phi } = q.law {
-                m += phi * w;
-                continue;
+            match q.law {
+                Law::Constant { phi } => {
+                    m += phi * w;
+                    continue;
+                }
+                Law::CentredFan { centre, .. } => {
+                    // Exactly: psi = psi_c - S_r F'(phi)(xi - xi_c) on the fan, so
+                    // integral phi dpsi = -S_r (xi - xi_c) [phi F' - F] between the end values.
+                    let dx = p.xi - centre.xi;
+                    let ends = [q.psi_lo, q.psi_hi].map(|y| self.eval_law(flux, &q.law, p.xi, y));
+                    let [a, b] = [ends[0].clone()?, ends[1].clone()?];
+                    let g = |v: f64| {
+                        let [f, d1] = flux.eval1(v);
+                        v * d1 - f
+                    };
+                    m += -self.sr() * dx * (g(b) - g(a));
+                    continue;
+                }
+                Law::NonCentredFan { .. } => {}
             }
             // Composite rule: the fan laws are analytic on the piece but can have a branch
             // point (F'' = 0 at phi_inf) close to it, which slows a single Gauss rule.
             // The non-centred fan meets DE, the envelope of its characteristics, where
             // phi ~ sqrt(psi_DE - psi): psi = psi_hi - w t^2 removes that singularity.
-            let envelope = matches!(q.law, Law::NonCentredFan { .. });
+            let envelope = true;
             let h = 1.0 / MASS_PANELS as f64;
             for k in 0..MASS_PANELS {
                 let lo = h * k as f64;
@@ -194,6 +212,9 @@ fn invert<G: Fn(f64) -> f64>(what: &str, lo: f64, hi: f64, xi: f64, g: G) -> Res
 }
 
 impl Field for HomogeneousSolution {
+    fn sr(&self) -> f64 {
+        self.sr
+    }
     fn profile_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<Profile> {
         let xi = check_xi(xi)?;
         let (phi0, sr) = (self.phi0, self.sr);
@@ -305,6 +326,9 @@ impl GradedSolution {
 }
 
 impl Field for GradedSolution {
+    fn sr(&self) -> f64 {
+        self.sr
+    }
     fn profile_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<Profile> {
         let xi = check_xi(xi)?;
         let (psi_a, sr) = (self.psi_a, self.sr);
@@ -457,7 +481,7 @@ impl Field for GradedSolution {
 }
 
 /// Panels of the composite Gauss rule of [`Field::mass_at`].
-const MASS_PANELS: usize = 8;
+const MASS_PANELS: usize = 16;
 
 /// 20-point Gauss-Legendre nodes and weights on [-1, 1].
 pub(crate) const GAUSS_20: [(f64, f64); 20] = [

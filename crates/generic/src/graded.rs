@@ -203,6 +203,18 @@ pub fn solve_graded<F: Flux + ?Sized>(
     })?;
     // E: DE and CE on the same fan characteristic, xi_DE(phi) = xi_CE(phi) (6.6).
     let gap = |p: f64| fwd.eval(p)[0] - cf_or_c(flux, psi_a, sr, p, phi_c, xi_c);
+    if gap(phi_c) < 0.0 {
+        let x = fwd.eval(phi_c)[0];
+        return Err(Error::Unsupported {
+            flux: flux.name(),
+            condition: format!(
+                "for psi_A = {psi_a} the semi-shock DE reaches the top characteristic phi_C of \
+                 the centred fan at xi = {x:.6} < xi_C = {xi_c:.6}, i.e. it meets the semi-shock \
+                 AC below C instead of the shock CE: a structure the construction of section 6.2 \
+                 does not cover"
+            ),
+        });
+    }
     let phi_e = brent("E: DE meets CE", phi_d, phi_c, gap)?;
     let [xi_e, image_e] = fwd.eval(phi_e);
     let pe = Point::new(xi_e, psi_fan(flux, psi_a, sr, phi_e, xi_e));

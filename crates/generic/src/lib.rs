@@ -23,6 +23,9 @@ pub mod ode;
 pub mod solution;
 pub mod velocity;
 
+#[cfg(test)]
+mod invariants;
+
 pub use analysis::{analyse, image_point, oleinik, validate, Admissibility, FluxAnalysis};
 pub use error::{Error, Result};
 pub use family::{load_flux, ExprFlux, FluxFamily};

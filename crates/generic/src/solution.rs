@@ -40,9 +40,8 @@ pub mod maybe_infinite {
 /// Points sampled along every curved wave, uniformly in its parameter phi from the wave's
 /// start to its end (both engines use the same samples, so they compare point by point).
 pub const WAVE_SAMPLES: usize = 65;
-/// Degree of the Chebyshev interpolants of the curves DE and EF: their xi(phi) are analytic
-/// on [phi_D, phi_E], away from phi_inf, and degree 48 resolves them to rounding.
-pub const CURVE_DEGREE: usize = 48;
+/// Degree of each Chebyshev piece of the curves DE and EF (see [`ChebCurve`]).
+pub const CURVE_DEGREE: usize = 24;
 
 /// The parameter values of [`WAVE_SAMPLES`] samples from `start` to `end`.
 pub fn wave_params(start: f64, end: f64) -> Vec<f64> {
@@ -145,9 +144,11 @@ pub struct Wave {
     pub phi: Option<Vec<f64>>,
 }
 
-/// A smooth function of phi on [lo, hi], stored by its values at Chebyshev points of the
-/// second kind and evaluated by barycentric interpolation: spectrally accurate for the
-/// analytic curves it holds (DE, EF of section 6.2), serialisable, and the same
+/// A smooth function of phi on [lo, hi], stored piecewise by its values at Chebyshev points
+/// of the second kind and evaluated by barycentric interpolation. The pieces are chosen
+/// adaptively: a piece is split until the interpolant matches the function at test points
+/// between the nodes to [`CURVE_RTOL`], so curves with a pole just outside their range
+/// (EF near D when F'(1) is small) are resolved too. Serialisable, and the same
 /// representation for the generic (ODE) and closed-form engines.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ChebCurve {
@@ -155,43 +156,35 @@ pub struct ChebCurve {
     pub lo: f64,
     /// End of the parameter interval.
     pub hi: f64,
+    /// The pieces, ascending, covering [lo, hi].
+    pub pieces: Vec<ChebPiece>,
+}
+
+/// One piece of a [`ChebCurve`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChebPiece {
+    /// Start.
+    pub lo: f64,
+    /// End.
+    pub hi: f64,
     /// Values at x_k = (lo + hi)/2 + (hi - lo)/2 cos(pi k / n), k = 0..=n (so `values[0]`
     /// is at `hi` and `values[n]` at `lo`).
     pub values: Vec<f64>,
 }
 
-impl ChebCurve {
-    /// The Chebyshev points of degree `n` on [lo, hi], in storage order.
-    pub fn nodes(lo: f64, hi: f64, n: usize) -> Vec<f64> {
-        (0..=n)
-            .map(|k| {
-                let t = (std::f64::consts::PI * k as f64 / n as f64).cos();
-                0.5 * (lo + hi) + 0.5 * (hi - lo) * t
-            })
-            .collect()
-    }
+/// Relative accuracy asked of a [`ChebCurve`] at its test points: 1e-13 keeps the
+/// interpolation one decade below the 1e-12 wanted on key points.
+pub const CURVE_RTOL: f64 = 1e-13;
+/// Splitting stops at this depth (pieces 2^-12 of the range), where a function is taken
+/// as resolved as well as it can be.
+const CURVE_MAX_DEPTH: usize = 12;
 
-    /// Build from a function sampled at [`ChebCurve::nodes`].
-    pub fn from_fn<E, G: FnMut(f64) -> Result<f64, E>>(
-        lo: f64,
-        hi: f64,
-        n: usize,
-        mut g: G,
-    ) -> Result<Self, E> {
-        let values = Self::nodes(lo, hi, n)
-            .into_iter()
-            .map(&mut g)
-            .collect::<Result<Vec<_>, E>>()?;
-        Ok(ChebCurve { lo, hi, values })
-    }
-
-    /// Evaluate at `x` (clamped to [lo, hi]).
-    pub fn eval(&self, x: f64) -> f64 {
+impl ChebPiece {
+    fn eval(&self, x: f64) -> f64 {
         let n = self.values.len() - 1;
         if n == 0 || self.hi - self.lo == 0.0 {
             return self.values[0];
         }
-        let x = x.clamp(self.lo.min(self.hi), self.lo.max(self.hi));
         let t = (2.0 * x - (self.lo + self.hi)) / (self.hi - self.lo);
         let mut num = 0.0;
         let mut den = 0.0;
@@ -210,6 +203,77 @@ impl ChebCurve {
             den += q;
         }
         num / den
+    }
+}
+
+impl ChebCurve {
+    /// The Chebyshev points of degree `n` on [lo, hi], in storage order.
+    pub fn nodes(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+        (0..=n)
+            .map(|k| {
+                let t = (std::f64::consts::PI * k as f64 / n as f64).cos();
+                0.5 * (lo + hi) + 0.5 * (hi - lo) * t
+            })
+            .collect()
+    }
+
+    /// Build from a function, with pieces of degree `n` split adaptively.
+    pub fn from_fn<E, G: FnMut(f64) -> Result<f64, E>>(
+        lo: f64,
+        hi: f64,
+        n: usize,
+        mut g: G,
+    ) -> Result<Self, E> {
+        let (a, b) = (lo.min(hi), lo.max(hi));
+        let mut pieces = Vec::new();
+        let mut stack = vec![(a, b, 0usize)];
+        while let Some((p, q, depth)) = stack.pop() {
+            let values = Self::nodes(p, q, n)
+                .into_iter()
+                .map(&mut g)
+                .collect::<Result<Vec<_>, E>>()?;
+            let piece = ChebPiece {
+                lo: p,
+                hi: q,
+                values,
+            };
+            let mut ok = true;
+            if depth < CURVE_MAX_DEPTH {
+                // Test points between the nodes, away from any symmetry of the node set.
+                for t in [0.137, 0.419, 0.731, 0.977] {
+                    let x = p + (q - p) * t;
+                    let exact = g(x)?;
+                    let approx = piece.eval(x);
+                    if (exact - approx).abs() > CURVE_RTOL * exact.abs().max(1e-300) {
+                        ok = false;
+                        break;
+                    }
+                }
+            }
+            if ok {
+                pieces.push(piece);
+            } else {
+                let m = 0.5 * (p + q);
+                // Push the upper half first so pieces come out ascending.
+                stack.push((m, q, depth + 1));
+                stack.push((p, m, depth + 1));
+            }
+        }
+        Ok(ChebCurve {
+            lo: a,
+            hi: b,
+            pieces,
+        })
+    }
+
+    /// Evaluate at `x` (clamped to [lo, hi]).
+    pub fn eval(&self, x: f64) -> f64 {
+        let x = x.clamp(self.lo, self.hi);
+        let i = self
+            .pieces
+            .partition_point(|p| p.hi < x)
+            .min(self.pieces.len() - 1);
+        self.pieces[i].eval(x)
     }
 }
 
