@@ -455,6 +455,24 @@ mod tests {
     }
 
     proptest! {
+        /// Mass in the three-shock structure at any xi < xi_F: pure fines below AF, phi0
+        /// between AF and BF, large particles above: psi_AF + phi0 (psi_BF - psi_AF) = phi0,
+        /// with the heights read off the returned wave paths.
+        #[test]
+        fn three_shock_conserves_mass(
+            g in 0.0f64..=1.0, phi0 in 1e-6f64..(1.0 - 1e-6), sr in 1e-3f64..1e3, t in 0.0f64..1.0
+        ) {
+            let s = solve_homogeneous(g, phi0, sr).unwrap();
+            prop_assume!(s.regime == HomogeneousRegime::ThreeShock);
+            let xi = t * s.xi_f;
+            let at = |w: &Wave| {
+                let (p, q) = (w.path[0], w.path[1]);
+                p.psi + (q.psi - p.psi) * (xi - p.xi) / (q.xi - p.xi)
+            };
+            let (lo, hi) = (at(&s.waves[0]), at(&s.waves[1]));
+            prop_assert!((lo + phi0 * (hi - lo) - phi0).abs() <= 1e-12);
+        }
+
         #[test]
         fn psi_f_is_phi0_and_xi_scales_as_one_over_sr(
             g in 0.0f64..=1.0, phi0 in 1e-6f64..(1.0 - 1e-6), sr in 1e-3f64..1e3
