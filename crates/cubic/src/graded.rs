@@ -319,10 +319,13 @@ impl Graded {
 /// as phi -> 0 cannot be held by a Chebyshev interpolant (and a +inf node value would make
 /// every evaluation infinite); the EF wave samples still describe it.
 ///
-/// Accuracy of `ef` near gamma = 1: xi_EF grows like 1/phi towards phi_D -> 0, a pole just
-/// outside [phi_D, phi_E], which the degree-[`CURVE_DEGREE`] interpolant of the shared type
-/// resolves to rounding for gamma <= 0.95 but only to ~1e-6 relative at gamma = 0.99 and
-/// ~1e-1 at 0.999 (measured; the EF wave samples and the key points are exact).
+/// Accuracy of `ef` near gamma = 1: xi_EF grows like 1/phi towards phi_D = (1 - g)/g, a pole
+/// just outside [phi_D, phi_E]. The shared adaptive [`ChebCurve`] resolves it to ~1e-14
+/// relative up to gamma = 0.999 (9 pieces), to ~1e-6 at gamma = 1 - 1e-5, and not at all
+/// at gamma = 1 - 1e-9 (its splitting depth runs out; measured). The key points and the
+/// EF wave samples are closed forms and exact at every gamma; xi_EF(phi) is exactly
+/// (g_1(phi_E) xi_E + g_2(phi) - g_2(phi_E))/g_1(phi), whose numerator is smooth for all
+/// gamma, if a caller needs it beyond that.
 ///
 /// Errors: gamma outside [0, 1], psi_A not strictly inside (0, 1), S_r not positive, and
 /// psi_A below [`graded_lower_limit`] (a structure the paper does not construct).
@@ -868,8 +871,8 @@ mod tests {
                 }
                 let xi = (gg(pe_phi) * e.xi + sum * h / 3.0) / gg(p);
                 assert_relative_eq!(xi, ef.path[k].xi, max_relative = 1e-7);
-                if g <= 0.95 {
-                    // See solve_graded: the shared degree-48 curve cannot resolve EF near 1.
+                if g <= 0.999 {
+                    // See solve_graded: the shared curve cannot resolve EF as gamma -> 1.
                     assert_relative_eq!(
                         s.ef.as_ref().unwrap().eval(p),
                         ef.path[k].xi,
@@ -961,7 +964,13 @@ mod tests {
 
     #[test]
     fn curves_interpolate_the_closed_forms() {
-        for &(g, pa) in &[(0.6, 0.01), (0.75, 0.3), (0.9, 0.06), (0.95, 0.5)] {
+        for &(g, pa) in &[
+            (0.6, 0.01),
+            (0.75, 0.3),
+            (0.9, 0.06),
+            (0.95, 0.5),
+            (0.999, 0.1),
+        ] {
             let s = solve_graded(g, pa, 1.0).unwrap();
             let sg = Graded {
                 g,

@@ -356,7 +356,7 @@ mod tests {
             let an = segflux_generic::analyse(&c).unwrap();
             for &phi0 in &[0.01, 0.2, 0.5, 0.68, 0.75, 0.99] {
                 if (g - 0.500001).abs() < 1e-9 && phi0 > 0.9 {
-                    // The generic engine (commit 5d440e5) fails here: "no root of image point
+                    // The generic engine (as of commit 0554b64) fails here: "no root of image point
                     // near an inflection (3.6) in [0.99999867, 1]" for a phi0 < phi_D whose
                     // image lies above 1. Reported to its owner; the closed form is checked
                     // against direct constructions above.
