@@ -105,7 +105,7 @@ fn quadratic() -> Result<ExprFlux> {
     Ok(load_flux("quadratic", &[])?)
 }
 
-const SAMPLES: usize = 241;
+const SAMPLES: usize = 81;
 
 fn samples() -> impl Iterator<Item = f64> {
     (0..SAMPLES).map(|i| i as f64 / (SAMPLES - 1) as f64)
@@ -117,9 +117,9 @@ fn neg_flux<F: Flux + ?Sized>(f: &F, sr: f64) -> Vec<(f64, f64)> {
 }
 
 fn neg_flux_on<F: Flux + ?Sized>(f: &F, sr: f64, a: f64, b: f64) -> Vec<(f64, f64)> {
-    (0..=120)
+    (0..=60)
         .map(|i| {
-            let p = a + (b - a) * i as f64 / 120.0;
+            let p = a + (b - a) * i as f64 / 60.0;
             (p, -sr * f.f(p))
         })
         .collect()
@@ -219,7 +219,7 @@ fn figure_4(set: &FluxSet) -> Result<Scene> {
         1,
         1,
         false,
-        2,
+        1,
     );
     let fluxes: Vec<(ExprFlux, Dash, String)> = vec![
         (quadratic()?, Dash::Solid, "quadratic (2.14)".into()),
@@ -489,10 +489,10 @@ fn figure_6(set: &FluxSet) -> Result<Scene> {
     e.line(vec![(pp, nf(pp)), (1.0, 0.0)], Stroke::new(BLACK, 2, Dash::Dashed));
     e.marker((pp, nf(pp)), Shape::Dot, 6, BLACK);
     e.marker((1.0, 0.0), Shape::Dot, 6, BLACK);
-    e.text((pp, nf(pp)), (0, 18), "φ+ = 0.75", Anchor::Center);
+    e.text((pp, nf(pp)), (10, 12), "φ+ = 0.75", Anchor::Left);
     if let Some(pi) = an.phi_inf() {
         e.marker((pi, nf(pi)), Shape::Dot, 6, GREY);
-        e.text((pi, nf(pi)), (-10, 0), "φ_inf", Anchor::Right);
+        e.text((pi, nf(pi)), (-10, -6), "φ_inf", Anchor::Right);
     }
     let mut ff = sketch(rects[5], "(f) rarefaction fan");
     parallel(&mut ff, c(pp), 1.0, None);
@@ -586,7 +586,7 @@ fn figure_9(set: &FluxSet) -> Result<Scene> {
         (set.at(0.65)?, thick(Dash::Solid), set.label(0.65)),
         (set.at(0.9)?, thick(Dash::DashDot), set.label(0.9)),
     ];
-    let phis: Vec<f64> = (1..200).map(|i| i as f64 / 200.0).collect();
+    let phis: Vec<f64> = (1..80).map(|i| i as f64 / 80.0).collect();
     let mut curves = Vec::new();
     let mut ymax: f64 = 0.0;
     let mut emax: f64 = 0.0;
@@ -661,7 +661,8 @@ fn figure_10(set: &FluxSet, velocity: Option<VelocityProfile>) -> Result<Scene> 
     let (sr, psi_a) = (0.5, 0.5);
     let n = if velocity.is_some() { 13 } else { 10 };
     let space = match &velocity {
-        Some(v) => format!(" in physical space, {} velocity", v.name()),
+        Some(VelocityProfile::Bagnold) => " in physical space (Bagnold velocity (6.34))".to_string(),
+        Some(v) => format!(" in physical space ({} velocity)", v.name()),
         None => String::new(),
     };
     let (mut scene, rects) = Scene::grid(

@@ -59,6 +59,7 @@ fn regime_panel(
     y: Axis,
     classify: &Classify<'_>,
     names: [&str; 3],
+    avoid: &[(f64, f64)],
 ) -> Panel {
     let (xr, yr) = (x.range, y.range);
     let (nx, ny) = CELLS;
@@ -126,21 +127,42 @@ fn regime_panel(
             panel.line(r, stroke);
         }
     }
-    // Region labels at the centroid of each region's cells.
+    // Region labels where the region is widest: the cell farthest from the region's
+    // edge and from the marked points (labels are wide, so x distances count less).
+    let to_cells = |p: &(f64, f64)| ((p.0 - xr.0) / dx - 0.5, (p.1 - yr.0) / dy - 0.5);
+    let avoid: Vec<(f64, f64)> = avoid.iter().map(to_cells).collect();
     for (k, name) in names.iter().enumerate() {
-        let (mut sx, mut sy, mut n) = (0.0, 0.0, 0usize);
-        for i in 0..nx {
-            for j in 0..ny {
-                if cat[j * nx + i] == Some(k) {
-                    sx += cx(i);
-                    sy += cy(j);
-                    n += 1;
+        let inside = |i: i64, j: i64| {
+            i >= 0 && j >= 0 && (i as usize) < nx && (j as usize) < ny
+                && cat[j as usize * nx + i as usize] == Some(k)
+        };
+        let mut members = Vec::new();
+        let mut edge: Vec<(f64, f64)> = avoid.clone();
+        for i in 0..nx as i64 {
+            for j in 0..ny as i64 {
+                if !inside(i, j) {
+                    continue;
+                }
+                members.push((i as f64, j as f64));
+                if !(inside(i - 1, j) && inside(i + 1, j) && inside(i, j - 1) && inside(i, j + 1)) {
+                    edge.push((i as f64, j as f64));
                 }
             }
         }
-        if n > 20 {
-            panel.text((sx / n as f64, sy / n as f64), (0, 0), name, Anchor::Center);
+        if members.len() < 20 {
+            continue;
         }
+        let dist = |m: &(f64, f64)| {
+            edge.iter()
+                .map(|e| ((m.0 - e.0) / 2.5).powi(2) + (m.1 - e.1).powi(2))
+                .fold(f64::INFINITY, f64::min)
+        };
+        let best = members
+            .iter()
+            .max_by(|a, b| dist(a).total_cmp(&dist(b)))
+            .expect("non-empty");
+        let at = (xr.0 + (best.0 + 0.5) * dx, yr.0 + (best.1 + 0.5) * dy);
+        panel.text(at, (0, 0), name, Anchor::Center);
     }
     panel
 }
@@ -196,14 +218,15 @@ pub fn figure_8(set: &FluxSet) -> Result<Scene> {
         Axis::new(0.0, 1.0, "inflow concentration φ0"),
         &classify,
         names,
+        &[(0.9, 0.08), (0.9, 0.5), (0.9, 0.65), (0.9, 0.75)],
     );
     let v = 0.9;
     for (k, phi0) in FIG7_PHI0.iter().enumerate() {
         p.marker((v, *phi0), Shape::Cross, 7, BLACK);
-        p.text((v, *phi0), (-12, 0), &format!("7({})", ["a", "b", "c"][k]), Anchor::Right);
+        p.text((v, *phi0), (12, 0), &format!("7({})", ["a", "b", "c"][k]), Anchor::Left);
     }
     p.marker((v, 0.65), Shape::Ring, 6, BLACK);
-    p.text((v, 0.65), (-12, 0), "caption's 7(c)", Anchor::Right);
+    p.text((v, 0.65), (-12, 0), "caption 7(c)", Anchor::Right);
     scene.panels = vec![p];
     scene.legend = legend(names);
     scene.legend.push((Key::Marker(Shape::Cross, BLACK), "figure 7 as drawn".into()));
@@ -243,6 +266,7 @@ pub fn figure_11(set: &FluxSet) -> Result<Scene> {
         Axis::new(0.0, 1.0, "initial interface height ψ_A"),
         &classify,
         names,
+        &[(0.35, 0.5), (0.65, 0.5), (0.9, 0.5)],
     );
     for (k, v) in [0.35, 0.65, 0.9].iter().enumerate() {
         p.marker((*v, 0.5), Shape::Cross, 7, BLACK);
@@ -251,6 +275,10 @@ pub fn figure_11(set: &FluxSet) -> Result<Scene> {
     scene.panels = vec![p];
     scene.legend = legend(names);
     scene.legend.push((Key::Marker(Shape::Cross, BLACK), "figures 10 and 13".into()));
+    scene.legend.push((
+        Key::Swatch(crate::scene::WHITE),
+        "white: the solver gives no solution".into(),
+    ));
     Ok(scene)
 }
 

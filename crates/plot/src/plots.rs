@@ -94,7 +94,7 @@ pub fn flux_scene(flux: &ExprFlux) -> Result<Scene> {
         false,
         1,
     );
-    let n = 241;
+    let n = 81;
     let ph: Vec<f64> = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();
     let ymin = ph.iter().map(|&p| -flux.f(p)).fold(0.0, f64::min);
     let mut a = Panel::new(

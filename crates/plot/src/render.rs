@@ -112,6 +112,12 @@ pub fn render_png(scene: &Scene, path: &Path) -> Result<()> {
     })
 }
 
+/// Tick labels: shortest decimal to 1e-6, and never "-0".
+fn tick(v: &f64) -> String {
+    let r = (v * 1e6).round() / 1e6 + 0.0;
+    format!("{r}")
+}
+
 fn font(size: u32) -> TextStyle<'static> {
     TextStyle::from(("sans-serif", size).into_font())
 }
@@ -176,7 +182,7 @@ fn draw_panel<DB: DrawingBackend>(
         .x_label_area_size(if p.small { 36 } else { 50 })
         .y_label_area_size(if p.small { 46 } else { 64 });
     if p.top.is_some() {
-        b.top_x_label_area_size(50);
+        b.margin_top(64);
     }
     let (x, y) = (p.x.range, p.y.range);
     let mut chart = b
@@ -196,6 +202,8 @@ fn draw_panel<DB: DrawingBackend>(
             .axis_desc_style(font(ds))
             .x_labels(if p.small { 5 } else { 8 })
             .y_labels(if p.small { 5 } else { 7 })
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
             .draw()
             .map_err(draw_err)?;
     }
@@ -208,17 +216,24 @@ fn draw_panel<DB: DrawingBackend>(
         py: (c0.1 as f64, c1.1 as f64),
     };
     if let Some(top) = &p.top {
-        let (a, s) = (top.a, top.b);
-        let fmt = move |v: &f64| format!("{:.1}", a + s * v);
-        let mut dual = chart.set_secondary_coord(x.0..x.1, y.0..y.1);
-        dual.configure_secondary_axes()
-            .x_label_formatter(&fmt)
-            .x_desc(top.label.as_str())
-            .label_style(font(ls))
-            .axis_desc_style(font(ds))
-            .x_labels(8)
-            .draw()
-            .map_err(draw_err)?;
+        // A secondary axis along the top showing a + b x (plotters would repeat the
+        // primary labels in a top label area, so it is drawn here).
+        let style = font(ls).pos(Pos::new(HPos::Center, VPos::Bottom));
+        for k in 0..=5 {
+            let v = x.0 + (x.1 - x.0) * k as f64 / 5.0;
+            let (px, py) = frame.pix((v, y.1));
+            root.draw(&PathElement::new(vec![(px, py), (px, py - 6)], BLACK))
+                .map_err(draw_err)?;
+            root.draw(&Text::new(tick(&(top.a + top.b * v)), (px, py - 9), style.clone()))
+                .map_err(draw_err)?;
+        }
+        let (cx, cy) = frame.pix((0.5 * (x.0 + x.1), y.1));
+        root.draw(&Text::new(
+            top.label.clone(),
+            (cx, cy - 32),
+            font(ds).pos(Pos::new(HPos::Center, VPos::Bottom)),
+        ))
+        .map_err(draw_err)?;
     }
     for item in &p.items {
         draw_item(root, &frame, item, markers, tags)?;
@@ -237,6 +252,16 @@ fn draw_item<DB: DrawingBackend>(
     markers: bool,
     tags: &mut Vec<WaveTag>,
 ) -> Result<()> {
+    // Markers and labels outside the axes are not drawn (nothing spills out of a panel).
+    let outside = |(x, y): (f64, f64)| {
+        let tx = 1e-9 * (f.x.1 - f.x.0).abs();
+        let ty = 1e-9 * (f.y.1 - f.y.0).abs();
+        !(x >= f.x.0 - tx && x <= f.x.1 + tx && y >= f.y.0 - ty && y <= f.y.1 + ty)
+    };
+    match item {
+        Item::Marker { at, .. } | Item::Text { at, .. } if outside(*at) => return Ok(()),
+        _ => {}
+    }
     match item {
         Item::Raster {
             nx,
@@ -290,12 +315,16 @@ fn draw_item<DB: DrawingBackend>(
                 Anchor::Center => HPos::Center,
                 Anchor::Right => HPos::Right,
             };
-            root.draw(&Text::new(
-                text.clone(),
-                (p.0 + offset.0, p.1 + offset.1),
-                font(*size).pos(Pos::new(h, VPos::Center)),
-            ))
-            .map_err(draw_err)?;
+            let at = (p.0 + offset.0, p.1 + offset.1);
+            let style = font(*size).pos(Pos::new(h, VPos::Center));
+            // A white halo keeps labels readable over lines and fills.
+            let halo = style.color(&WHITE);
+            for d in [(-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (1, 1), (-1, 1), (1, -1)] {
+                root.draw(&Text::new(text.clone(), (at.0 + d.0, at.1 + d.1), halo.clone()))
+                    .map_err(draw_err)?;
+            }
+            root.draw(&Text::new(text.clone(), at, style))
+                .map_err(draw_err)?;
             Ok(())
         }
     }
@@ -462,8 +491,8 @@ pub fn concentration_color(phi: f64, levels: usize) -> Rgba {
         (0.25, [199.0, 233.0, 180.0]),
         (0.5, [127.0, 205.0, 187.0]),
         (0.7, [65.0, 182.0, 196.0]),
-        (0.85, [44.0, 127.0, 184.0]),
-        (1.0, [58.0, 72.0, 160.0]),
+        (0.85, [52.0, 140.0, 190.0]),
+        (1.0, [72.0, 100.0, 178.0]),
     ];
     let n = levels.max(1);
     let band = ((phi * n as f64).floor() as i64).clamp(0, n as i64 - 1) as f64;
