@@ -10,8 +10,8 @@ use segflux_generic::{
 
 use crate::panels::{solution_legend, solution_panel, Sol, LEVELS};
 use crate::scene::{
-    Anchor, Axis, ColorBar, Dash, Item, Key, Palette, Panel, Rgba, Scene, Shape, Stroke,
-    TopAxis, WaveTag, BLACK, GREY,
+    Anchor, Axis, ColorBar, Dash, Item, Key, Palette, Panel, Rgba, Scene, Shape, Stroke, TopAxis,
+    WaveTag, BLACK, GREY,
 };
 use crate::{Error, Result};
 
@@ -206,7 +206,10 @@ fn figure_3(set: &FluxSet) -> Result<Scene> {
         (Key::Line(thick(Dash::Dashed)), set.label(0.35)),
         (Key::Line(thick(Dash::Solid)), set.label(0.9)),
         (Key::Marker(Shape::Dot, GREY), "inflection point".into()),
-        (Key::Line(Stroke::new(BLACK, 2, Dash::Dashed)), "chords {1, φ_C}, {φ_D, 1}".into()),
+        (
+            Key::Line(Stroke::new(BLACK, 2, Dash::Dashed)),
+            "chords {1, φ_C}, {φ_D, 1}".into(),
+        ),
     ];
     Ok(scene)
 }
@@ -214,7 +217,10 @@ fn figure_3(set: &FluxSet) -> Result<Scene> {
 /// Figure 4: |w_l - w| (grey) and |w_s - w| (black), (3.1), per unit S_r.
 fn figure_4(set: &FluxSet) -> Result<Scene> {
     let (mut scene, rects) = Scene::grid(
-        &format!("Figure 4: normal segregation velocities (3.1), {}", set.title()),
+        &format!(
+            "Figure 4: normal segregation velocities (3.1), {}",
+            set.title()
+        ),
         (1000, 720),
         1,
         1,
@@ -277,8 +283,14 @@ fn figure_4(set: &FluxSet) -> Result<Scene> {
     }
     scene.panels = vec![p];
     scene.legend = vec![
-        (Key::Line(Stroke::new(GREY, 3, Dash::Solid)), "large particles".into()),
-        (Key::Line(Stroke::new(BLACK, 3, Dash::Solid)), "small particles".into()),
+        (
+            Key::Line(Stroke::new(GREY, 3, Dash::Solid)),
+            "large particles".into(),
+        ),
+        (
+            Key::Line(Stroke::new(BLACK, 3, Dash::Solid)),
+            "small particles".into(),
+        ),
     ];
     for (_, dash, label) in &fluxes {
         scene
@@ -370,7 +382,10 @@ fn figure_5(set: &FluxSet) -> Result<Scene> {
     let mut a = flux_panel(rects[0], "(a) gradient c(1/2)", ylab, -0.3);
     a.line(neg_flux(&f, sr), thick(Dash::Solid));
     a.line(
-        vec![(0.2, nf(0.5) + c(0.5) * -0.3), (0.8, nf(0.5) + c(0.5) * 0.3)],
+        vec![
+            (0.2, nf(0.5) + c(0.5) * -0.3),
+            (0.8, nf(0.5) + c(0.5) * 0.3),
+        ],
         Stroke::new(BLACK, 2, Dash::Dashed),
     );
     a.marker((0.5, nf(0.5)), Shape::Dot, 6, BLACK);
@@ -402,7 +417,10 @@ fn figure_5(set: &FluxSet) -> Result<Scene> {
     let s = shock_speed(&f, sr, 0.4, 1.0);
     let mut e = flux_panel(rects[2], "(e) chord c(2/5, 1)", ylab, -0.3);
     e.line(neg_flux(&f, sr), thick(Dash::Solid));
-    e.line(vec![(0.4, nf(0.4)), (1.0, 0.0)], Stroke::new(BLACK, 2, Dash::Dashed));
+    e.line(
+        vec![(0.4, nf(0.4)), (1.0, 0.0)],
+        Stroke::new(BLACK, 2, Dash::Dashed),
+    );
     e.marker((0.4, nf(0.4)), Shape::Dot, 6, BLACK);
     e.marker((1.0, 0.0), Shape::Dot, 6, BLACK);
     e.text((0.4, nf(0.4)), (0, 18), "φ+ = 2/5", Anchor::Center);
@@ -419,7 +437,10 @@ fn figure_5(set: &FluxSet) -> Result<Scene> {
             "tangent or chord".into(),
         ),
         (Key::Line(Stroke::wave(WaveKind::Shock)), "shock".into()),
-        (Key::Line(Stroke::wave(WaveKind::FanEdge)), "fan edge".into()),
+        (
+            Key::Line(Stroke::wave(WaveKind::FanEdge)),
+            "fan edge".into(),
+        ),
         (Key::Line(thin()), "characteristic".into()),
     ];
     Ok(scene)
@@ -451,7 +472,10 @@ fn figure_6(set: &FluxSet) -> Result<Scene> {
     let mut a = flux_panel(rects[0], "(a) φ− = 0.65 to φ+ = 0: admissible", ylab, -0.3);
     shade(&mut a, neg_flux_on(&f, sr, 0.0, pm), &[], ADMISSIBLE);
     a.line(neg_flux(&f, sr), thick(Dash::Solid));
-    a.line(vec![(0.0, 0.0), (pm, nf(pm))], Stroke::new(BLACK, 2, Dash::Dashed));
+    a.line(
+        vec![(0.0, 0.0), (pm, nf(pm))],
+        Stroke::new(BLACK, 2, Dash::Dashed),
+    );
     a.marker((0.0, 0.0), Shape::Dot, 6, BLACK);
     a.marker((pm, nf(pm)), Shape::Dot, 6, BLACK);
     a.text((pm, nf(pm)), (10, 10), "φ− = 0.65", Anchor::Left);
@@ -467,7 +491,10 @@ fn figure_6(set: &FluxSet) -> Result<Scene> {
     let mut d = sketch(rects[4], "(d) semi-shock and adjacent fan");
     if let Some(pc) = an.phi_c {
         shade(&mut cc, neg_flux_on(&f, sr, pc, 1.0), &[], ADMISSIBLE);
-        cc.line(vec![(pc, nf(pc)), (1.0, 0.0)], Stroke::new(BLACK, 2, Dash::Dashed));
+        cc.line(
+            vec![(pc, nf(pc)), (1.0, 0.0)],
+            Stroke::new(BLACK, 2, Dash::Dashed),
+        );
         cc.marker((pc, nf(pc)), Shape::Dot, 6, BLACK);
         cc.text((pc, nf(pc)), (0, 18), "1°", Anchor::Center);
         let ss = c(pc);
@@ -478,7 +505,10 @@ fn figure_6(set: &FluxSet) -> Result<Scene> {
         sketch_wave(&mut d, "phi=0 edge", WaveKind::FanEdge, c(0.0));
     }
     cc.line(neg_flux(&f, sr), thick(Dash::Solid));
-    cc.line(vec![(0.0, 0.0), (1.0, 0.0)], Stroke::new(BLACK, 2, Dash::Dashed));
+    cc.line(
+        vec![(0.0, 0.0), (1.0, 0.0)],
+        Stroke::new(BLACK, 2, Dash::Dashed),
+    );
     cc.marker((0.0, 0.0), Shape::Dot, 6, BLACK);
     cc.marker((1.0, 0.0), Shape::Dot, 6, BLACK);
     // (e), (f): phi- = 1 below, phi+ = 0.75 above: a fan.
@@ -486,7 +516,10 @@ fn figure_6(set: &FluxSet) -> Result<Scene> {
     let mut e = flux_panel(rects[2], "(e) φ− = 1 to φ+ = 0.75: a fan", ylab, -0.3);
     shade(&mut e, neg_flux_on(&f, sr, pp, 1.0), &[], INADMISSIBLE);
     e.line(neg_flux(&f, sr), thick(Dash::Solid));
-    e.line(vec![(pp, nf(pp)), (1.0, 0.0)], Stroke::new(BLACK, 2, Dash::Dashed));
+    e.line(
+        vec![(pp, nf(pp)), (1.0, 0.0)],
+        Stroke::new(BLACK, 2, Dash::Dashed),
+    );
     e.marker((pp, nf(pp)), Shape::Dot, 6, BLACK);
     e.marker((1.0, 0.0), Shape::Dot, 6, BLACK);
     e.text((pp, nf(pp)), (10, 12), "φ+ = 0.75", Anchor::Left);
@@ -507,14 +540,23 @@ fn figure_6(set: &FluxSet) -> Result<Scene> {
             Key::Line(Stroke::new(BLACK, 2, Dash::Dashed)),
             "chord φ− → φ+".into(),
         ),
-        (Key::Swatch(ADMISSIBLE), "area left of the chord (admissible)".into()),
+        (
+            Key::Swatch(ADMISSIBLE),
+            "area left of the chord (admissible)".into(),
+        ),
         (
             Key::Swatch(INADMISSIBLE),
             "area right of the chord (not admissible)".into(),
         ),
         (Key::Line(Stroke::wave(WaveKind::Shock)), "shock".into()),
-        (Key::Line(Stroke::wave(WaveKind::SemiShock)), "semi-shock".into()),
-        (Key::Line(Stroke::wave(WaveKind::FanEdge)), "fan edge".into()),
+        (
+            Key::Line(Stroke::wave(WaveKind::SemiShock)),
+            "semi-shock".into(),
+        ),
+        (
+            Key::Line(Stroke::wave(WaveKind::FanEdge)),
+            "fan edge".into(),
+        ),
         (Key::Line(thin()), "characteristic".into()),
     ];
     Ok(scene)
@@ -581,7 +623,11 @@ fn figure_9(set: &FluxSet) -> Result<Scene> {
         1,
     );
     let cases: Vec<(ExprFlux, Stroke, String)> = vec![
-        (quadratic()?, Stroke::new(GREY, 3, Dash::Solid), "quadratic (2.14)".into()),
+        (
+            quadratic()?,
+            Stroke::new(GREY, 3, Dash::Solid),
+            "quadratic (2.14)".into(),
+        ),
         (set.at(0.35)?, thick(Dash::Dashed), set.label(0.35)),
         (set.at(0.65)?, thick(Dash::Solid), set.label(0.65)),
         (set.at(0.9)?, thick(Dash::DashDot), set.label(0.9)),
@@ -627,7 +673,12 @@ fn figure_9(set: &FluxSet) -> Result<Scene> {
     // The inset: xi_E, top left.
     let (l, t, w, h) = rects[0];
     let mut inset = Panel::new(
-        (l + 80, t + 20, (w as f64 * 0.42) as i32, (h as f64 * 0.45) as i32),
+        (
+            l + 80,
+            t + 30,
+            (w as f64 * 0.42) as i32,
+            (h as f64 * 0.45) as i32,
+        ),
         "inset: ξ_E (5.8)",
         Axis::new(0.0, 1.0, "φ0"),
         Axis::new(0.0, 1.08 * emax.max(1e-3), "ξ_E"),
@@ -635,7 +686,12 @@ fn figure_9(set: &FluxSet) -> Result<Scene> {
     inset.small = true;
     inset.grid = true;
     inset.items.push(Item::Polygon {
-        points: vec![(0.0, 0.0), (1.0, 0.0), (1.0, 1.08 * emax), (0.0, 1.08 * emax)],
+        points: vec![
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (1.0, 1.08 * emax),
+            (0.0, 1.08 * emax),
+        ],
         fill: Rgba::rgb(255, 255, 255),
     });
     for (_, xe, _, stroke, _) in &curves {
@@ -661,7 +717,9 @@ fn figure_10(set: &FluxSet, velocity: Option<VelocityProfile>) -> Result<Scene> 
     let (sr, psi_a) = (0.5, 0.5);
     let n = if velocity.is_some() { 13 } else { 10 };
     let space = match &velocity {
-        Some(VelocityProfile::Bagnold) => " in physical space (Bagnold velocity (6.34))".to_string(),
+        Some(VelocityProfile::Bagnold) => {
+            " in physical space (Bagnold velocity (6.34))".to_string()
+        }
         Some(v) => format!(" in physical space ({} velocity)", v.name()),
         None => String::new(),
     };

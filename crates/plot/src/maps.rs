@@ -5,7 +5,9 @@
 use segflux_generic::{analyse, solve_graded, solve_homogeneous, GradedRegime, HomogeneousRegime};
 
 use crate::figures::{FluxSet, FIG7_PHI0};
-use crate::scene::{Anchor, Axis, Dash, Item, Key, Palette, Panel, Rgba, Scene, Shape, Stroke, BLACK};
+use crate::scene::{
+    Anchor, Axis, Dash, Item, Key, Palette, Panel, Rgba, Scene, Shape, Stroke, BLACK,
+};
 use crate::Result;
 
 /// Cells of the regime raster (each cell is one solve).
@@ -118,11 +120,19 @@ fn regime_panel(
     }
     let stroke = Stroke::new(BLACK, 2, Dash::Solid);
     for key in [(0, 1), (0, 2), (1, 2)] {
-        let pts: Vec<(f64, f64)> = col_pts.iter().filter(|(k, _)| *k == key).map(|x| x.1).collect();
+        let pts: Vec<(f64, f64)> = col_pts
+            .iter()
+            .filter(|(k, _)| *k == key)
+            .map(|x| x.1)
+            .collect();
         for r in runs(pts, true, 2.5 * dx) {
             panel.line(r, stroke);
         }
-        let pts: Vec<(f64, f64)> = row_pts.iter().filter(|(k, _)| *k == key).map(|x| x.1).collect();
+        let pts: Vec<(f64, f64)> = row_pts
+            .iter()
+            .filter(|(k, _)| *k == key)
+            .map(|x| x.1)
+            .collect();
         for r in runs(pts, false, 2.5 * dy) {
             panel.line(r, stroke);
         }
@@ -133,7 +143,10 @@ fn regime_panel(
     let avoid: Vec<(f64, f64)> = avoid.iter().map(to_cells).collect();
     for (k, name) in names.iter().enumerate() {
         let inside = |i: i64, j: i64| {
-            i >= 0 && j >= 0 && (i as usize) < nx && (j as usize) < ny
+            i >= 0
+                && j >= 0
+                && (i as usize) < nx
+                && (j as usize) < ny
                 && cat[j as usize * nx + i as usize] == Some(k)
         };
         let mut members = Vec::new();
@@ -189,7 +202,10 @@ fn legend(names: [&str; 3]) -> Vec<(Key, String)> {
         .zip(COLORS)
         .map(|(n, c)| (Key::Swatch(c), n.to_string()))
         .collect();
-    v.push((Key::Line(Stroke::new(BLACK, 2, Dash::Solid)), "regime boundary".into()));
+    v.push((
+        Key::Line(Stroke::new(BLACK, 2, Dash::Solid)),
+        "regime boundary".into(),
+    ));
     v
 }
 
@@ -211,7 +227,11 @@ pub fn figure_8(set: &FluxSet) -> Result<Scene> {
             .ok()
             .map(|s| homogeneous_index(s.regime))
     };
-    let names = ["(a) three shocks", "(b) semi-shock + fan", "(c) rarefaction fan"];
+    let names = [
+        "(a) three shocks",
+        "(b) semi-shock + fan",
+        "(c) rarefaction fan",
+    ];
     let mut p = regime_panel(
         rects[0],
         Axis::new(set.range.0, set.range.1, &format!("asymmetry {}", sym(set))),
@@ -223,13 +243,20 @@ pub fn figure_8(set: &FluxSet) -> Result<Scene> {
     let v = 0.9;
     for (k, phi0) in FIG7_PHI0.iter().enumerate() {
         p.marker((v, *phi0), Shape::Cross, 7, BLACK);
-        p.text((v, *phi0), (12, 0), &format!("7({})", ["a", "b", "c"][k]), Anchor::Left);
+        p.text(
+            (v, *phi0),
+            (12, 0),
+            &format!("7({})", ["a", "b", "c"][k]),
+            Anchor::Left,
+        );
     }
     p.marker((v, 0.65), Shape::Ring, 6, BLACK);
     p.text((v, 0.65), (-12, 0), "caption 7(c)", Anchor::Right);
     scene.panels = vec![p];
     scene.legend = legend(names);
-    scene.legend.push((Key::Marker(Shape::Cross, BLACK), "figure 7 as drawn".into()));
+    scene
+        .legend
+        .push((Key::Marker(Shape::Cross, BLACK), "figure 7 as drawn".into()));
     scene.legend.push((
         Key::Marker(Shape::Ring, BLACK),
         "figure 7(c) caption: φ0 = 0.65 (a semi-shock)".into(),
@@ -241,12 +268,15 @@ pub fn figure_8(set: &FluxSet) -> Result<Scene> {
 pub fn figure_11(set: &FluxSet) -> Result<Scene> {
     let sr = 0.5;
     let (mut scene, rects) = Scene::grid(
-        &format!("Figure 11: normally graded inflow regimes, {}", set_title(set)),
+        &format!(
+            "Figure 11: normally graded inflow regimes, {}",
+            set_title(set)
+        ),
         (1000, 820),
         1,
         1,
         false,
-        1,
+        2,
     );
     let classify = |v: f64, psi_a: f64| -> Option<usize> {
         let f = set.at(v).ok()?;
@@ -270,11 +300,18 @@ pub fn figure_11(set: &FluxSet) -> Result<Scene> {
     );
     for (k, v) in [0.35, 0.65, 0.9].iter().enumerate() {
         p.marker((*v, 0.5), Shape::Cross, 7, BLACK);
-        p.text((*v, 0.5), (0, -16), &format!("10({})", ["a", "b", "c"][k]), Anchor::Center);
+        p.text(
+            (*v, 0.5),
+            (0, -16),
+            &format!("10({})", ["a", "b", "c"][k]),
+            Anchor::Center,
+        );
     }
     scene.panels = vec![p];
     scene.legend = legend(names);
-    scene.legend.push((Key::Marker(Shape::Cross, BLACK), "figures 10 and 13".into()));
+    scene
+        .legend
+        .push((Key::Marker(Shape::Cross, BLACK), "figures 10 and 13".into()));
     scene.legend.push((
         Key::Swatch(crate::scene::WHITE),
         "white: the solver gives no solution".into(),

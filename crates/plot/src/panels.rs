@@ -107,11 +107,15 @@ impl Sol<'_> {
             match self {
                 Sol::Homogeneous(s) => {
                     let p = s.profile_at(flux, xi)?;
-                    psis.iter().map(|&y| s.phi_in_profile(flux, &p, y)).collect()
+                    psis.iter()
+                        .map(|&y| s.phi_in_profile(flux, &p, y))
+                        .collect()
                 }
                 Sol::Graded(s) => {
                     let p = s.profile_at(flux, xi)?;
-                    psis.iter().map(|&y| s.phi_in_profile(flux, &p, y)).collect()
+                    psis.iter()
+                        .map(|&y| s.phi_in_profile(flux, &p, y))
+                        .collect()
                 }
             }
         };
@@ -281,12 +285,13 @@ fn to_physical(v: &VelocityProfile, pts: &[(f64, f64)]) -> Vec<(f64, f64)> {
             if i == 0 && !out.is_empty() {
                 continue;
             }
-            let t = i as f64 / (n - 1) as f64;
-            let (x, psi) = if t == 0.0 {
+            // The end points exactly (one of them may be at infinity).
+            let (x, psi) = if i == 0 {
                 a
-            } else if t == 1.0 {
+            } else if i == n - 1 {
                 b
             } else {
+                let t = i as f64 / (n - 1) as f64;
                 (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))
             };
             let z = v.z(psi.clamp(0.0, 1.0)).unwrap_or(f64::NAN);

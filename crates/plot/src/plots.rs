@@ -3,8 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use segflux_generic::{
-    analyse, image_point, segregation_velocities, solve_graded, solve_homogeneous, ExprFlux,
-    Flux, VelocityProfile,
+    analyse, image_point, segregation_velocities, solve_graded, solve_homogeneous, ExprFlux, Flux,
+    VelocityProfile,
 };
 
 use crate::panels::{solution_legend, solution_panel, Sol, LEVELS};
@@ -49,9 +49,14 @@ pub fn homogeneous_scene(
         true,
     );
     let title = format!("{} structure", sol.regime.as_str());
-    scene
-        .panels
-        .push(solution_panel(flux, s, rect, &title, s.default_xi_max(), velocity)?);
+    scene.panels.push(solution_panel(
+        flux,
+        s,
+        rect,
+        &title,
+        s.default_xi_max(),
+        velocity,
+    )?);
     scene.legend = solution_legend();
     Ok(scene)
 }
@@ -75,9 +80,14 @@ pub fn graded_scene(
         true,
     );
     let title = format!("{} structure", sol.regime.as_str());
-    scene
-        .panels
-        .push(solution_panel(flux, s, rect, &title, s.default_xi_max(), velocity)?);
+    scene.panels.push(solution_panel(
+        flux,
+        s,
+        rect,
+        &title,
+        s.default_xi_max(),
+        velocity,
+    )?);
     scene.legend = solution_legend();
     Ok(scene)
 }
@@ -153,8 +163,14 @@ pub fn flux_scene(flux: &ExprFlux) -> Result<Scene> {
         b: -1.0,
         label: "large-particle concentration 1 − φ".into(),
     });
-    b.line(v.iter().map(|x| (x.0, x.1)).collect(), Stroke::new(GREY, 3, Dash::Solid));
-    b.line(v.iter().map(|x| (x.0, x.2)).collect(), Stroke::new(BLACK, 3, Dash::Solid));
+    b.line(
+        v.iter().map(|x| (x.0, x.1)).collect(),
+        Stroke::new(GREY, 3, Dash::Solid),
+    );
+    b.line(
+        v.iter().map(|x| (x.0, x.2)).collect(),
+        Stroke::new(BLACK, 3, Dash::Solid),
+    );
     if let Some(c) = an.phi_c {
         let w = segregation_velocities(flux, 1.0, c);
         b.marker((c, w.large.abs()), Shape::Dot, 6, GREY);
@@ -162,10 +178,19 @@ pub fn flux_scene(flux: &ExprFlux) -> Result<Scene> {
     }
     scene.panels = vec![a, b];
     scene.legend = vec![
-        (Key::Line(Stroke::new(BLACK, 3, Dash::Solid)), "−F(φ); small particles".into()),
-        (Key::Line(Stroke::new(GREY, 3, Dash::Solid)), "large particles".into()),
+        (
+            Key::Line(Stroke::new(BLACK, 3, Dash::Solid)),
+            "−F(φ); small particles".into(),
+        ),
+        (
+            Key::Line(Stroke::new(GREY, 3, Dash::Solid)),
+            "large particles".into(),
+        ),
         (Key::Marker(Shape::Dot, GREY), "inflection point".into()),
-        (Key::Line(Stroke::new(BLACK, 2, Dash::Dashed)), "chords {φ_C, 1}, {φ_D, 1}".into()),
+        (
+            Key::Line(Stroke::new(BLACK, 2, Dash::Dashed)),
+            "chords {φ_C, 1}, {φ_D, 1}".into(),
+        ),
     ];
     Ok(scene)
 }

@@ -47,13 +47,16 @@ pub fn render_svg(scene: &Scene) -> Result<String> {
     register_font();
     let mut buf = String::new();
     let tags = {
-        let root = SVGBackend::with_string(&mut buf, (scene.width, scene.height))
-            .into_drawing_area();
+        let root =
+            SVGBackend::with_string(&mut buf, (scene.width, scene.height)).into_drawing_area();
         let tags = draw_scene(&root, scene, true)?;
         root.present().map_err(draw_err)?;
         tags
     };
-    let open = format!("fill=\"#{:02X}{:02X}{:02X}\"", OPEN_MARK.0, OPEN_MARK.1, OPEN_MARK.2);
+    let open = format!(
+        "fill=\"#{:02X}{:02X}{:02X}\"",
+        OPEN_MARK.0, OPEN_MARK.1, OPEN_MARK.2
+    );
     let close = format!(
         "fill=\"#{:02X}{:02X}{:02X}\"",
         CLOSE_MARK.0, CLOSE_MARK.1, CLOSE_MARK.2
@@ -185,9 +188,7 @@ fn draw_panel<DB: DrawingBackend>(
         b.margin_top(64);
     }
     let (x, y) = (p.x.range, p.y.range);
-    let mut chart = b
-        .build_cartesian_2d(x.0..x.1, y.0..y.1)
-        .map_err(draw_err)?;
+    let mut chart = b.build_cartesian_2d(x.0..x.1, y.0..y.1).map_err(draw_err)?;
     {
         let mut m = chart.configure_mesh();
         if !p.grid {
@@ -224,8 +225,12 @@ fn draw_panel<DB: DrawingBackend>(
             let (px, py) = frame.pix((v, y.1));
             root.draw(&PathElement::new(vec![(px, py), (px, py - 6)], BLACK))
                 .map_err(draw_err)?;
-            root.draw(&Text::new(tick(&(top.a + top.b * v)), (px, py - 9), style.clone()))
-                .map_err(draw_err)?;
+            root.draw(&Text::new(
+                tick(&(top.a + top.b * v)),
+                (px, py - 9),
+                style.clone(),
+            ))
+            .map_err(draw_err)?;
         }
         let (cx, cy) = frame.pix((0.5 * (x.0 + x.1), y.1));
         root.draw(&Text::new(
@@ -240,8 +245,11 @@ fn draw_panel<DB: DrawingBackend>(
     }
     // The frame on top of everything.
     let (a, b2) = (frame.pix((x.0, y.1)), frame.pix((x.1, y.0)));
-    root.draw(&Rectangle::new([a, b2], ShapeStyle::from(&BLACK).stroke_width(1)))
-        .map_err(draw_err)?;
+    root.draw(&Rectangle::new(
+        [a, b2],
+        ShapeStyle::from(&BLACK).stroke_width(1),
+    ))
+    .map_err(draw_err)?;
     Ok(())
 }
 
@@ -319,9 +327,22 @@ fn draw_item<DB: DrawingBackend>(
             let style = font(*size).pos(Pos::new(h, VPos::Center));
             // A white halo keeps labels readable over lines and fills.
             let halo = style.color(&WHITE);
-            for d in [(-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (1, 1), (-1, 1), (1, -1)] {
-                root.draw(&Text::new(text.clone(), (at.0 + d.0, at.1 + d.1), halo.clone()))
-                    .map_err(draw_err)?;
+            for d in [
+                (-1, 0),
+                (1, 0),
+                (0, -1),
+                (0, 1),
+                (-1, -1),
+                (1, 1),
+                (-1, 1),
+                (1, -1),
+            ] {
+                root.draw(&Text::new(
+                    text.clone(),
+                    (at.0 + d.0, at.1 + d.1),
+                    halo.clone(),
+                ))
+                .map_err(draw_err)?;
             }
             root.draw(&Text::new(text.clone(), at, style))
                 .map_err(draw_err)?;
@@ -363,8 +384,7 @@ fn stroke_path<DB: DrawingBackend>(
             .map(|&(a, b)| (a.round() as i32, b.round() as i32))
             .collect();
         if pts.len() >= 2 {
-            root.draw(&PathElement::new(pts, style))
-                .map_err(draw_err)?;
+            root.draw(&PathElement::new(pts, style)).map_err(draw_err)?;
         }
     }
     Ok(())
@@ -409,11 +429,7 @@ pub fn dash_polyline(pts: &[(f64, f64)], pattern: &[f64]) -> Vec<Vec<(f64, f64)>
 
 /// Clip a polyline to the rectangle `xr` x `yr` (Liang-Barsky per segment); x = +inf
 /// stands for "far to the right". Returns the visible runs.
-pub fn clip_polyline(
-    pts: &[(f64, f64)],
-    xr: (f64, f64),
-    yr: (f64, f64),
-) -> Vec<Vec<(f64, f64)>> {
+pub fn clip_polyline(pts: &[(f64, f64)], xr: (f64, f64), yr: (f64, f64)) -> Vec<Vec<(f64, f64)>> {
     let far = xr.1 + 10.0 * (xr.1 - xr.0);
     let fix = |(x, y): (f64, f64)| (if x.is_finite() { x } else { far }, y);
     let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
@@ -497,7 +513,11 @@ pub fn concentration_color(phi: f64, levels: usize) -> Rgba {
     let n = levels.max(1);
     let band = ((phi * n as f64).floor() as i64).clamp(0, n as i64 - 1) as f64;
     let v = (band + 0.5) / n as f64;
-    let i = STOPS.iter().rposition(|s| s.0 <= v).unwrap_or(0).min(STOPS.len() - 2);
+    let i = STOPS
+        .iter()
+        .rposition(|s| s.0 <= v)
+        .unwrap_or(0)
+        .min(STOPS.len() - 2);
     let (a, b) = (STOPS[i], STOPS[i + 1]);
     let t = (v - a.0) / (b.0 - a.0);
     let c = |k: usize| (a.1[k] + t * (b.1[k] - a.1[k])).round() as u8;
@@ -558,13 +578,19 @@ fn draw_key<DB: DrawingBackend>(
     y: i32,
 ) -> Result<()> {
     match key {
-        Key::Line(s) => {
-            stroke_path(root, &[(x as f64, y as f64), (x as f64 + 44.0, y as f64)], s)
-        }
+        Key::Line(s) => stroke_path(
+            root,
+            &[(x as f64, y as f64), (x as f64 + 44.0, y as f64)],
+            s,
+        ),
         Key::Marker(shape, c) => draw_marker(root, (x + 22, y), *shape, 6, *c),
-        Key::Swatch(c) => root
-            .draw(&Rectangle::new([(x + 4, y - 9), (x + 40, y + 9)], rgba(*c).filled()))
-            .map_err(draw_err),
+        Key::Swatch(c) => {
+            let r = [(x + 4, y - 9), (x + 40, y + 9)];
+            root.draw(&Rectangle::new(r, rgba(*c).filled()))
+                .map_err(draw_err)?;
+            root.draw(&Rectangle::new(r, RGBColor(120, 120, 120).stroke_width(1)))
+                .map_err(draw_err)
+        }
     }
 }
 
@@ -640,10 +666,17 @@ fn draw_colorbar<DB: DrawingBackend>(
     for k in 0..=5 {
         let v = k as f64 / 5.0;
         let y = bottom - (v * span).round() as i32;
-        root.draw(&PathElement::new(vec![(x0 + bw, y), (x0 + bw + 5, y)], BLACK))
-            .map_err(draw_err)?;
-        root.draw(&Text::new(format!("{v:.1}"), (x0 + bw + 8, y), style.clone()))
-            .map_err(draw_err)?;
+        root.draw(&PathElement::new(
+            vec![(x0 + bw, y), (x0 + bw + 5, y)],
+            BLACK,
+        ))
+        .map_err(draw_err)?;
+        root.draw(&Text::new(
+            format!("{v:.1}"),
+            (x0 + bw + 8, y),
+            style.clone(),
+        ))
+        .map_err(draw_err)?;
     }
     root.draw(&Text::new(
         cb.label.clone(),
@@ -668,11 +701,7 @@ mod tests {
 
     #[test]
     fn clipping_keeps_the_inside_and_handles_infinity() {
-        let runs = clip_polyline(
-            &[(0.5, 0.5), (f64::INFINITY, 0.5)],
-            (0.0, 1.0),
-            (0.0, 1.0),
-        );
+        let runs = clip_polyline(&[(0.5, 0.5), (f64::INFINITY, 0.5)], (0.0, 1.0), (0.0, 1.0));
         assert_eq!(runs.len(), 1);
         assert!((runs[0][1].0 - 1.0).abs() < 1e-12);
         let runs = clip_polyline(&[(-1.0, 2.0), (-0.5, 3.0)], (0.0, 1.0), (0.0, 1.0));

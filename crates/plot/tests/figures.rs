@@ -83,7 +83,11 @@ fn figures_build_for_non_cubic_fluxes() {
     for n in FIGURES {
         let scene = figure_scene(n, &quartic).unwrap_or_else(|e| panic!("quartic figure {n}: {e}"));
         let svg = check(&scene);
-        assert_eq!(svg_waves(&svg).len(), expected_waves(&quartic, n), "quartic figure {n}");
+        assert_eq!(
+            svg_waves(&svg).len(),
+            expected_waves(&quartic, n),
+            "quartic figure {n}"
+        );
     }
 }
 
