@@ -315,17 +315,9 @@ impl Graded {
 ///
 /// gamma = 1: phi_D = 0, so D = B and g_1(phi_D) = 0: F is at infinity,
 /// (+inf, 1 - psi_A), the last EF sample too, and DF (the horizontal phi = 1
-/// characteristic psi = 0) ends at (+inf, 0). The curve `ef` is then `None`: xi_EF ~ 1/phi
-/// as phi -> 0 cannot be held by a Chebyshev interpolant (and a +inf node value would make
-/// every evaluation infinite); the EF wave samples still describe it.
-///
-/// Accuracy of `ef` near gamma = 1: xi_EF grows like 1/phi towards phi_D = (1 - g)/g, a pole
-/// just outside [phi_D, phi_E]. The shared adaptive [`ChebCurve`] resolves it to ~1e-14
-/// relative up to gamma = 0.999 (9 pieces), to ~1e-6 at gamma = 1 - 1e-5, and not at all
-/// at gamma = 1 - 1e-9 (its splitting depth runs out; measured). The key points and the
-/// EF wave samples are closed forms and exact at every gamma; xi_EF(phi) is exactly
-/// (g_1(phi_E) xi_E + g_2(phi) - g_2(phi_E))/g_1(phi), whose numerator is smooth for all
-/// gamma, if a caller needs it beyond that.
+/// characteristic psi = 0) ends at (+inf, 0). The curve `ef` holds 1/xi_EF (the generic
+/// crate's convention), which is 0 at phi_D and smooth for every gamma: xi_EF itself has a
+/// pole at (or, for gamma < 1, just outside) phi_D that no polynomial interpolant holds.
 ///
 /// Errors: gamma outside [0, 1], psi_A not strictly inside (0, 1), S_r not positive, and
 /// psi_A below [`graded_lower_limit`] (a structure the paper does not construct).
@@ -468,13 +460,10 @@ pub fn solve_graded(gamma: f64, psi_a: f64, sr: f64) -> Result<GradedSolution> {
     let de = ChebCurve::from_fn(pd_phi, pe_phi, CURVE_DEGREE, |p| {
         Ok::<f64, Error>(s.xi_de(p))
     })?;
-    let ef = if pf.xi.is_finite() {
-        Some(ChebCurve::from_fn(pd_phi, pe_phi, CURVE_DEGREE, |p| {
-            Ok::<f64, Error>(xi_ef(p))
-        })?)
-    } else {
-        None
-    };
+    // Stored as 1/xi_EF (the generic crate's convention): 0 where F is at infinity.
+    let ef = Some(ChebCurve::from_fn(pd_phi, pe_phi, CURVE_DEGREE, |p| {
+        Ok::<f64, Error>(if s.g1(p) <= 0.0 { 0.0 } else { 1.0 / xi_ef(p) })
+    })?);
     waves.push(curve(
         "BD",
         WaveKind::Shock,
@@ -871,14 +860,12 @@ mod tests {
                 }
                 let xi = (gg(pe_phi) * e.xi + sum * h / 3.0) / gg(p);
                 assert_relative_eq!(xi, ef.path[k].xi, max_relative = 1e-7);
-                if g <= 0.999 {
-                    // See solve_graded: the shared curve cannot resolve EF as gamma -> 1.
-                    assert_relative_eq!(
-                        s.ef.as_ref().unwrap().eval(p),
-                        ef.path[k].xi,
-                        max_relative = 1e-11
-                    );
-                }
+                // The stored curve is 1/xi_EF, smooth for every gamma (see GradedSolution::ef).
+                assert_relative_eq!(
+                    1.0 / s.ef.as_ref().unwrap().eval(p),
+                    ef.path[k].xi,
+                    max_relative = 1e-11
+                );
             }
             // EF by direct march in xi: the shock between 0 above and the non-centred-fan
             // state phi° below, phi° from the tangent of DE through the current point.
@@ -984,7 +971,7 @@ mod tests {
                 let p = pd + (pe - pd) * i as f64 / 200.0;
                 let x = (sg.g1(pe) * e.xi + sg.g2(p) - sg.g2(pe)) / sg.g1(p);
                 // Chebyshev interpolation of analytic functions: rounding level here.
-                assert_relative_eq!(ef.eval(p), x, max_relative = 1e-12);
+                assert_relative_eq!(1.0 / ef.eval(p), x, max_relative = 1e-12);
                 assert_relative_eq!(de.eval(p), sg.xi_de(p), max_relative = 1e-12);
             }
         }
@@ -999,7 +986,10 @@ mod tests {
             assert!(s.f.xi.is_infinite());
             assert_relative_eq!(s.f.psi, 1.0 - pa);
             assert_relative_eq!(s.d.unwrap().xi, s.b.xi, max_relative = EXACT);
-            assert!(s.ef.is_none() && s.de.is_some());
+            // 1/xi_EF is 0 at phi_D = 0, where F is at infinity.
+            assert!(s.de.is_some());
+            let ef = s.ef.as_ref().unwrap();
+            assert!(ef.eval(ef.lo).abs() <= f64::MIN_POSITIVE && ef.eval(ef.hi) > 0.0);
             for w in &s.waves {
                 for p in &w.path {
                     assert!(!p.xi.is_nan() && !p.psi.is_nan(), "{}: {p:?}", w.name);

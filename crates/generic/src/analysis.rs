@@ -183,7 +183,7 @@ pub fn image_point_with<F: Flux + ?Sized>(
         .iter()
         .find(|&&x| (x - phi).abs() < NEAR_INFLECTION)
     {
-        return image_near_inflection(flux, inflections, x, phi).map(Some);
+        return image_near_inflection(flux, inflections, x, phi);
     }
     let f_phi = flux.f(phi);
     let n = inflections.len() + 1;
@@ -258,7 +258,7 @@ fn image_near_inflection<F: Flux + ?Sized>(
     inflections: &[f64],
     x: f64,
     phi: f64,
-) -> Result<f64> {
+) -> Result<Option<f64>> {
     let k = |y: f64| -> f64 {
         GAUSS_8_UNIT
             .iter()
@@ -289,13 +289,15 @@ fn image_near_inflection<F: Flux + ?Sized>(
     } else {
         ((x - d).max(lo), hi)
     };
-    let (ka, kb) = (k(a), k(b));
-    let (a, b) = if ka.signum() != kb.signum() {
+    let (a, b) = if k(a).signum() != k(b).signum() {
         (a, b)
     } else {
         (lo, hi)
     };
-    crate::numerics::brent("image point near an inflection (3.6)", a, b, k)
+    if k(a).signum() == k(b).signum() {
+        return Ok(None); // the tangent meets F again only outside [0, 1]
+    }
+    crate::numerics::brent("image point near an inflection (3.6)", a, b, k).map(Some)
 }
 
 /// phi_D of (3.9): the phi whose image point is 1, i.e. where the tangent at 1 meets F
@@ -308,6 +310,27 @@ fn image_preimage_of_one<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis) -> Result
         return Ok(Some(0.0));
     }
     let hi = a.inflections[0];
+    if 1.0 - hi < NEAR_INFLECTION {
+        // phi_D, phi_inf and 1 nearly coincide (the cubic near gamma = 1/2): k is then
+        // O((1 - phi)^3) and lost to rounding. As for image points, solve the integral form
+        // k(phi) = (1 - phi)^2 K(phi), K(phi) = integral_0^1 (1 - u) F''(1 + (phi - 1) u) du.
+        let kk = |x: f64| -> f64 {
+            GAUSS_8_UNIT
+                .iter()
+                .map(|(u, w)| w * (1.0 - u) * flux.d2f(1.0 + (x - 1.0) * u))
+                .sum()
+        };
+        let lo = (1.0 - 8.0 * (1.0 - hi)).max(0.0);
+        let lo = if kk(lo).signum() == kk(hi).signum() {
+            0.0
+        } else {
+            lo
+        };
+        if kk(lo).signum() == kk(hi).signum() {
+            return Ok(None);
+        }
+        return crate::numerics::brent("phi_D (3.9) near phi_inf", lo, hi, kk).map(Some);
+    }
     let k = |x: f64| {
         let [f, d] = flux.eval1(x);
         (f - d1 * (x - 1.0), d - d1)

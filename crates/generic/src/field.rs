@@ -429,8 +429,9 @@ impl Field for GradedSolution {
                     });
                 } else {
                     // Non-centred fan up to EF, then the large particles.
-                    let p = invert("shock EF (6.22)", phi_d, phi_e, xi, |p| ef.eval(p))?;
-                    let y = self.psi_on_tangent(flux, de, p, ef.eval(p))?;
+                    let xi_ef = |p: f64| 1.0 / ef.eval(p); // +inf where F is at infinity
+                    let p = invert("shock EF (6.22)", phi_d, phi_e, xi, xi_ef)?;
+                    let y = self.psi_on_tangent(flux, de, p, xi_ef(p))?;
                     pieces.push(Piece {
                         psi_lo: lower_top,
                         psi_hi: y,

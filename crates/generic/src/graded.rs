@@ -17,6 +17,10 @@ use crate::solution::{
 pub const CURVE_RTOL: f64 = 1e-13;
 /// Absolute tolerance of the same: xi and phi are O(1/S_r) and O(1).
 pub const CURVE_ATOL: f64 = 1e-15;
+/// For a double zero of F at 1 the EF integration stops this fraction of [phi_D, phi_E]
+/// short of phi_D, where its equation is singular; 1/xi_EF is linear over that last
+/// stretch, so the continuation to 0 is exact to O(offset^2) ~ 1e-18.
+pub const EF_END_OFFSET: f64 = 1e-9;
 
 /// xi on the shock CF/CE (6.6) for fan characteristic phi: (1 - psi_A)/(S_r (F - phi F')).
 pub fn xi_cf<F: Flux + ?Sized>(flux: &F, psi_a: f64, sr: f64, phi: f64) -> f64 {
@@ -201,8 +205,13 @@ pub fn solve_graded<F: Flux + ?Sized>(
             source,
         }
     })?;
-    // E: DE and CE on the same fan characteristic, xi_DE(phi) = xi_CE(phi) (6.6).
-    let gap = |p: f64| fwd.eval(p)[0] - cf_or_c(flux, psi_a, sr, p, phi_c, xi_c);
+    // E: DE and CE on the same fan characteristic, xi_DE(phi) = xi_CE(phi) (6.6), written
+    // as xi_DE (F - phi F') - (1 - psi_A)/S_r: the same sign (F - phi F' > 0 below phi_inf)
+    // and finite at phi_D = 0 (a double zero of F at 1).
+    let gap = |p: f64| {
+        let [f, d] = flux.eval1(p);
+        fwd.eval(p)[0] * (f - p * d) - (1.0 - psi_a) / sr
+    };
     if gap(phi_c) < 0.0 {
         let x = fwd.eval(phi_c)[0];
         return Err(Error::Unsupported {
@@ -218,31 +227,62 @@ pub fn solve_graded<F: Flux + ?Sized>(
     let phi_e = brent("E: DE meets CE", phi_d, phi_c, gap)?;
     let [xi_e, image_e] = fwd.eval(phi_e);
     let pe = Point::new(xi_e, psi_fan(flux, psi_a, sr, phi_e, xi_e));
-    // EF backward from E: state [xi_DE, phi°, xi_EF].
+    // EF backward from E: state [xi_DE, phi°, w = 1/xi_EF]. With w the EF equation reads
+    // dw/dphi = -a w (1 - xi_DE w), a = phi° F''(phi°) (dphi°/dphi)/(F(phi°) - phi° F'(phi°)),
+    // and w stays smooth where xi_EF has a pole: at phi_D itself for a double zero of F at 1
+    // (F'(1) = 0: F at infinity, w(phi_D) = 0), just outside [phi_D, phi_E] when F'(1) is small.
     let ef_rhs = |p: f64, y: &[f64; 3]| {
         let q = y[1];
         let (fq, dq) = image_slope(flux, p, q);
         let dp = flux.eval2(p);
         let dxi_de = y[0] * dp[2] / (fq[1] - dp[1]);
-        let dxi_ef = q * fq[2] * dq * (y[2] - y[0]) / (fq[0] - q * fq[1]);
-        [dxi_de, dq, dxi_ef]
+        let a = q * fq[2] * dq / (fq[0] - q * fq[1]);
+        [dxi_de, dq, -a * y[2] * (1.0 - y[0] * y[2])]
     };
-    let bwd = integrate(ef_rhs, phi_e, [xi_e, image_e, xi_e], phi_d, &opts).map_err(|source| {
-        Error::Ode {
-            what: "shock EF (6.22)".into(),
-            source,
-        }
-    })?;
-    let xi_f = bwd.y_end()[2];
     let d1 = slope_at_one(flux);
+    // With F'(1) = 0 the equation is singular at phi_D (a ~ 1/(phi - phi_D), w ~ phi - phi_D):
+    // stop just short of it; w is linear there and is continued to w(phi_D) = 0.
+    let p_end = if d1 == 0.0 {
+        phi_d + EF_END_OFFSET * (phi_e - phi_d)
+    } else {
+        phi_d
+    };
+    let bwd =
+        integrate(ef_rhs, phi_e, [xi_e, image_e, 1.0 / xi_e], p_end, &opts).map_err(|source| {
+            Error::Ode {
+                what: "shock EF (6.22)".into(),
+                source,
+            }
+        })?;
+    let w_ef = |p: f64| -> f64 {
+        let p = p.clamp(phi_d, phi_e);
+        if p < p_end {
+            bwd.y_end()[2] * (p - phi_d) / (p_end - phi_d)
+        } else {
+            bwd.eval(p)[2]
+        }
+    };
+    let ef_point = |p: f64| -> Point {
+        let w = w_ef(p);
+        if w <= 0.0 {
+            return far(1.0 - psi_a);
+        }
+        let [x_de, q, _] = bwd.eval(p.max(p_end));
+        let x_ef = 1.0 / w;
+        let psi_de = psi_fan(flux, psi_a, sr, p, x_de);
+        Point::new(x_ef, psi_de - sr * flux.df(q) * (x_ef - x_de))
+    };
     // F on the phi = 1 characteristic tangent to DE at D.
-    let pf = Point::new(xi_f, pd.psi - sr * d1 * (xi_f - xi_d));
+    let pf = if d1 == 0.0 {
+        far(1.0 - psi_a)
+    } else {
+        let xi_f = 1.0 / bwd.y_end()[2];
+        Point::new(xi_f, pd.psi - sr * d1 * (xi_f - xi_d))
+    };
     let de = ChebCurve::from_fn(phi_d, phi_e, CURVE_DEGREE, |p| {
         Ok::<f64, Error>(fwd.eval(p)[0])
     })?;
-    let ef = ChebCurve::from_fn(phi_d, phi_e, CURVE_DEGREE, |p| {
-        Ok::<f64, Error>(bwd.eval(p)[2])
-    })?;
+    let ef = ChebCurve::from_fn(phi_d, phi_e, CURVE_DEGREE, |p| Ok::<f64, Error>(w_ef(p)))?;
     waves.push(curve("BD", wave_params(0.0, phi_d), &|p| {
         xi_bf(flux, psi_a, sr, p)
     }));
@@ -266,17 +306,11 @@ pub fn solve_graded<F: Flux + ?Sized>(
     waves.push(Wave {
         name: "EF".into(),
         kind: WaveKind::Shock,
-        path: ef_params
-            .iter()
-            .map(|&p| {
-                let [x_de, q, x_ef] = bwd.eval(p);
-                let psi_de = psi_fan(flux, psi_a, sr, p, x_de);
-                Point::new(x_ef, psi_de - sr * flux.df(q) * (x_ef - x_de))
-            })
-            .collect(),
+        path: ef_params.iter().map(|&p| ef_point(p)).collect(),
         phi: Some(ef_params),
     });
-    waves.push(straight("DF", WaveKind::FanEdge, pd, pf));
+    let df_end = if pf.xi.is_finite() { pf } else { far(pd.psi) };
+    waves.push(straight("DF", WaveKind::FanEdge, pd, df_end));
     waves.push(straight("FG", WaveKind::Shock, pf, far(1.0 - psi_a)));
     Ok(GradedSolution {
         psi_a,

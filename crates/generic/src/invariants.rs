@@ -188,7 +188,7 @@ fn check_graded(flux: &ExprFlux, a: &FluxAnalysis, psi_a: f64, sr: f64) -> bool 
             let ef_pt = |p: f64| {
                 let q = image_point(flux, a, p).unwrap().unwrap();
                 let x_de = de.eval(p);
-                let x = ef.eval(p);
+                let x = 1.0 / ef.eval(p);
                 (x, psi_on(p, x_de) - sr * flux.df(q) * (x - x_de))
             };
             let ((xa, ya), (xb, yb)) = (ef_pt(p - FD_STEP), ef_pt(p + FD_STEP));

@@ -342,8 +342,10 @@ pub struct GradedSolution {
     pub f: Point,
     /// xi_DE(phi) for phi in [phi_D, phi_E], the semi-shock DE, (6.15) or (6.18) (regime c).
     pub de: Option<ChebCurve>,
-    /// xi_EF as a function of the DE parameter phi in [phi_D, phi_E], (6.22) or (6.24)
-    /// (regime c): the EF point on the non-centred-fan characteristic that leaves DE(phi).
+    /// 1/xi_EF as a function of the DE parameter phi in [phi_D, phi_E], (6.22) or (6.24)
+    /// (regime c): the EF point lies on the non-centred-fan characteristic that leaves
+    /// DE(phi). The reciprocal is smooth where xi_EF is not: it is 0 at phi_D when F is at
+    /// infinity (F'(1) = 0, the cubic with gamma = 1).
     pub ef: Option<ChebCurve>,
     /// The waves, for output and plots.
     pub waves: Vec<Wave>,

@@ -52,8 +52,10 @@ pub struct ProfileSpec {
     pub formula: String,
 }
 
-/// Panels of the composite 20-point Gauss-Legendre rule for user profiles: 64 panels
-/// integrate any smooth u, and a z^(1/2)-type endpoint behaviour, to ~1e-13.
+/// Panels of the composite 20-point Gauss-Legendre rule for user profiles, applied after
+/// the substitution z = Z (3t^2 - 2t^3) that clusters points at both ends: it turns
+/// endpoint behaviours such as Bagnold's (1 - z)^(3/2) or sqrt(z) into smooth integrands,
+/// and 64 panels then integrate them to ~1e-15.
 const USER_PANELS: usize = 64;
 /// Points at which a user profile is checked for u >= 0 and finiteness.
 const USER_CHECK_POINTS: usize = 256;
@@ -119,12 +121,15 @@ impl UserProfile {
     }
 
     fn raw_integral(&self, z: f64) -> f64 {
-        let h = z / USER_PANELS as f64;
+        let h = 1.0 / USER_PANELS as f64;
         let mut s = 0.0;
         for k in 0..USER_PANELS {
             let lo = h * k as f64;
             for (x, w) in crate::field::GAUSS_20 {
-                s += 0.5 * h * w * self.raw(lo + 0.5 * h * (1.0 + x));
+                let t = lo + 0.5 * h * (1.0 + x);
+                let zz = z * t * t * (3.0 - 2.0 * t);
+                let jac = z * 6.0 * t * (1.0 - t);
+                s += 0.5 * h * w * jac * self.raw(zz);
             }
         }
         s
@@ -176,6 +181,11 @@ impl VelocityProfile {
         };
         p.validate()?;
         Ok(p)
+    }
+
+    /// A user profile from a formula in `z`.
+    pub fn parse_user(name: &str, formula: &str) -> Result<Self> {
+        Ok(VelocityProfile::User(UserProfile::new(name, formula)?))
     }
 
     /// Check the parameters.
