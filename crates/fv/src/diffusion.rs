@@ -1,0 +1,196 @@
+//! Diffusive remixing, the right-hand side of (2.18): d/dpsi (D_r dphi/dz) in mapped
+//! coordinates, treated implicitly, with tridiagonal systems solved by the Thomas algorithm.
+
+use segflux_generic::expr::{parse, Tape};
+
+use crate::error::{Error, Result};
+
+/// Points of [0, 1] where a diffusivity formula is checked to be finite and >= 0.
+const DIFFUSIVITY_CHECK_POINTS: usize = 1024;
+
+/// The diffusive-remixing number D_r of (2.19b): none, a constant, or a formula in phi.
+#[derive(Debug, Clone)]
+#[non_exhaustive]
+pub enum Diffusivity {
+    /// D_r = 0: the non-diffuse limit (2.20).
+    None,
+    /// A constant D_r > 0.
+    Constant(f64),
+    /// D_r(phi), a formula in `phi`, finite and >= 0 on [0, 1].
+    Formula {
+        /// The formula as given.
+        text: String,
+        /// Its compiled form.
+        tape: Tape,
+    },
+}
+
+impl Diffusivity {
+    /// A constant; 0 gives [`Diffusivity::None`].
+    pub fn constant(d: f64) -> Result<Self> {
+        crate::error::non_negative("D_r", d)?;
+        Ok(if d > 0.0 {
+            Diffusivity::Constant(d)
+        } else {
+            Diffusivity::None
+        })
+    }
+
+    /// A formula in `phi`, checked to be finite and >= 0 on [0, 1].
+    pub fn formula(text: &str) -> Result<Self> {
+        let e = parse(text, &["phi"]).map_err(|e| Error::Formula {
+            what: "diffusivity D(phi)".into(),
+            formula: text.to_string(),
+            column: e.column,
+            message: e.message.clone(),
+            caret: format!("{}^", " ".repeat(e.column.saturating_sub(1))),
+        })?;
+        let tape = Tape::compile(&[e], "phi").map_err(|e| Error::Formula {
+            what: "diffusivity D(phi)".into(),
+            formula: text.to_string(),
+            column: 1,
+            message: e.to_string(),
+            caret: "^".into(),
+        })?;
+        for i in 0..=DIFFUSIVITY_CHECK_POINTS {
+            let phi = i as f64 / DIFFUSIVITY_CHECK_POINTS as f64;
+            let v = tape.eval1(phi);
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::BadDiffusivity {
+                    formula: text.to_string(),
+                    phi,
+                    value: v,
+                });
+            }
+        }
+        Ok(Diffusivity::Formula {
+            text: text.to_string(),
+            tape,
+        })
+    }
+
+    /// A number (`0.1`) as a constant, anything else as a formula in phi.
+    pub fn parse(text: &str) -> Result<Self> {
+        match text.trim().parse::<f64>() {
+            Ok(d) => Self::constant(d),
+            Err(_) => Self::formula(text),
+        }
+    }
+
+    /// D_r at phi.
+    #[inline]
+    pub fn at(&self, phi: f64) -> f64 {
+        match self {
+            Diffusivity::None => 0.0,
+            Diffusivity::Constant(d) => *d,
+            Diffusivity::Formula { tape, .. } => tape.eval1(phi.clamp(0.0, 1.0)),
+        }
+    }
+
+    /// Whether there is no diffusion.
+    pub fn is_none(&self) -> bool {
+        matches!(self, Diffusivity::None)
+    }
+
+    /// Whether D_r depends on phi (the implicit step is then nonlinear).
+    pub fn is_nonlinear(&self) -> bool {
+        matches!(self, Diffusivity::Formula { .. })
+    }
+
+    /// A description for output: the number or the formula.
+    pub fn describe(&self) -> String {
+        match self {
+            Diffusivity::None => "0".into(),
+            Diffusivity::Constant(d) => d.to_string(),
+            Diffusivity::Formula { text, .. } => text.clone(),
+        }
+    }
+}
+
+/// Solve the tridiagonal system `lower[i] x[i-1] + diag[i] x[i] + upper[i] x[i+1] = rhs[i]`
+/// in place (the solution overwrites `rhs`), by the Thomas algorithm. `lower[0]` and
+/// `upper[n-1]` are ignored; `scratch` must have length n.
+///
+/// No pivoting: the implicit diffusion matrices are symmetric and strictly diagonally
+/// dominant (diagonal = cell width + the sum of the off-diagonal magnitudes), for which
+/// elimination without pivoting is stable.
+pub fn thomas(lower: &[f64], diag: &[f64], upper: &[f64], rhs: &mut [f64], scratch: &mut [f64]) {
+    let n = diag.len();
+    debug_assert!(lower.len() == n && upper.len() == n && rhs.len() == n && scratch.len() == n);
+    if n == 0 {
+        return;
+    }
+    let mut beta = diag[0];
+    scratch[0] = upper[0] / beta;
+    rhs[0] /= beta;
+    for i in 1..n {
+        beta = diag[i] - lower[i] * scratch[i - 1];
+        scratch[i] = upper[i] / beta;
+        rhs[i] = (rhs[i] - lower[i] * rhs[i - 1]) / beta;
+    }
+    for i in (0..n - 1).rev() {
+        rhs[i] -= scratch[i] * rhs[i + 1];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thomas_solves_a_dominant_system() {
+        let n = 50;
+        let lower: Vec<f64> = (0..n).map(|i| -0.3 - 0.01 * i as f64).collect();
+        let upper: Vec<f64> = (0..n).map(|i| -0.2 + 0.005 * i as f64).collect();
+        let diag: Vec<f64> = (0..n).map(|i| 2.0 + 0.1 * (i as f64).sin()).collect();
+        let x: Vec<f64> = (0..n).map(|i| (0.3 * i as f64).cos()).collect();
+        let mut b: Vec<f64> = (0..n)
+            .map(|i| {
+                let mut s = diag[i] * x[i];
+                if i > 0 {
+                    s += lower[i] * x[i - 1];
+                }
+                if i + 1 < n {
+                    s += upper[i] * x[i + 1];
+                }
+                s
+            })
+            .collect();
+        let mut scratch = vec![0.0; n];
+        thomas(&lower, &diag, &upper, &mut b, &mut scratch);
+        for (got, want) in b.iter().zip(&x) {
+            assert!((got - want).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn diffusivity_inputs() {
+        assert!(Diffusivity::parse("0").unwrap().is_none());
+        assert!(matches!(
+            Diffusivity::parse("0.1").unwrap(),
+            Diffusivity::Constant(d) if (d - 0.1).abs() < 1e-16
+        ));
+        let f = Diffusivity::parse("0.1 * (1 + phi)").unwrap();
+        assert!((f.at(1.0) - 0.2).abs() < 1e-15);
+        assert!(matches!(
+            Diffusivity::parse("-0.1"),
+            Err(Error::InvalidParameter { .. })
+        ));
+        assert!(matches!(
+            Diffusivity::parse("0.1 - phi"),
+            Err(Error::BadDiffusivity { .. })
+        ));
+        assert!(matches!(
+            Diffusivity::parse("0.1 * (1 + "),
+            Err(Error::Formula { .. })
+        ));
+        assert!(matches!(
+            Diffusivity::parse("0.1 * ln(phi)"),
+            Err(Error::BadDiffusivity { .. })
+        ));
+        assert!(matches!(
+            Diffusivity::parse("nan"),
+            Err(Error::InvalidParameter { .. })
+        ));
+    }
+}
