@@ -1,20 +1,296 @@
 //! `segflux simulate`: the finite-volume solver of segflux-fv.
+//!
+//! ```text
+//! segflux simulate --flux F [--set k=v]... (--phi0 X | --psi-a X | --inflow FILE) --sr S
+//!                  [--dr D] --cells N --xi-end X [--order 1|2] [--limiter L] [--cfl C]
+//!                  [--stations XI,...] [--csv FILE] [--json]
+//! ```
+//! JSON keys: `mass_drift` (largest relative change of the depth integral of phi over the
+//! run), `l1_error` (L1 distance in psi between the cell averages and the exact solution's
+//! cell averages at xi-end; `null` unless D_r = 0 with homogeneous or graded inflow), and
+//! the run's details (`steps`, `step`, `phi_min`, `phi_max`, `profile`, ...).
 
-use clap::Args;
+use std::io::IsTerminal;
+
+use clap::{ArgGroup, Args, ValueEnum};
+use serde_json::{json, Value};
+
+use segflux_fv::{
+    l1_error, simulate as run_simulation, Config, Diffusivity, Grid, Inflow, Limiter, Order,
+};
+use segflux_generic::{analyse, load_flux, solve_graded, solve_homogeneous};
+
+use crate::output::num;
+
+/// Draw a progress bar only for runs of more than this many cell updates (~1 s).
+const PROGRESS_MIN_WORK: f64 = 5e7;
+
+/// Slope limiter names on the command line.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum LimiterArg {
+    /// minmod.
+    Minmod,
+    /// van Leer (default).
+    VanLeer,
+    /// Monotonised central.
+    Mc,
+}
 
 /// `segflux simulate ...`.
 #[derive(Args)]
+#[command(group(ArgGroup::new("inflow_kind").required(true).args(["phi0", "psi_a", "inflow"])))]
 pub struct SimulateArgs {
     /// A built-in family or a RON file.
     #[arg(long)]
     pub flux: String,
+    /// Set a family parameter, NAME=VALUE (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Homogeneous inflow phi0 in [0, 1], (5.1).
+    #[arg(long, allow_hyphen_values = true)]
+    pub phi0: Option<f64>,
+    /// Normally graded inflow (6.1): phi = 0 below psi_A, 1 above.
+    #[arg(long = "psi-a", allow_hyphen_values = true)]
+    pub psi_a: Option<f64>,
+    /// Inflow profile from a RON file: Homogeneous(phi0: X), Graded(psi_a: X),
+    /// Layers([(top: PSI, phi: X), ...]) or Formula("... psi ...").
+    #[arg(long, value_name = "FILE")]
+    pub inflow: Option<String>,
+    /// Segregation number S_r > 0, (2.19a).
+    #[arg(long, allow_hyphen_values = true)]
+    pub sr: f64,
+    /// Diffusive-remixing number D_r >= 0, (2.19b): a number or a formula in phi.
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    pub dr: String,
+    /// Number of cells across the depth.
+    #[arg(long)]
+    pub cells: usize,
+    /// March from xi = 0 to this station.
+    #[arg(long = "xi-end", allow_hyphen_values = true)]
+    pub xi_end: f64,
+    /// 1: Godunov; 2: MUSCL + SSP Runge-Kutta.
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(1..=2))]
+    pub order: u8,
+    /// Slope limiter of the second-order scheme.
+    #[arg(long, value_enum, default_value_t = LimiterArg::VanLeer)]
+    pub limiter: LimiterArg,
+    /// Step as a fraction of the stability limit, in (0, 1].
+    #[arg(long, default_value_t = segflux_fv::solver::DEFAULT_CFL, allow_hyphen_values = true)]
+    pub cfl: f64,
+    /// Also keep the profiles at these stations (comma-separated) for --csv.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub stations: Vec<f64>,
+    /// Write the field at the stations and xi-end as CSV (xi,psi,z,phi) to this file.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<std::path::PathBuf>,
+    /// Largest number of steps the run may take.
+    #[arg(long = "max-steps", default_value_t = segflux_fv::solver::DEFAULT_MAX_STEPS)]
+    pub max_steps: usize,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Run a simulation.
 pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error>> {
-    Err(format!(
-        "simulate --flux {}: the finite-volume solver is not built yet",
-        args.flux
-    )
-    .into())
+    let flux = load_flux(&args.flux, &args.set)?;
+    let inflow = match (args.phi0, args.psi_a, &args.inflow) {
+        (Some(phi0), _, _) => Inflow::Homogeneous { phi0 },
+        (_, Some(psi_a), _) => Inflow::Graded { psi_a },
+        (_, _, Some(path)) => Inflow::from_file(path)?,
+        _ => return Err("one of --phi0, --psi-a, --inflow is required".into()),
+    };
+    let source = match (&args.phi0, &args.psi_a) {
+        (Some(_), _) => "--phi0".to_string(),
+        (_, Some(_)) => "--psi-a".to_string(),
+        _ => args.inflow.clone().unwrap_or_default(),
+    };
+    inflow.validate(&source)?;
+    let diffusivity = Diffusivity::parse(&args.dr)?;
+    let order = if args.order == 1 {
+        Order::First
+    } else {
+        Order::Second
+    };
+    let limiter = match args.limiter {
+        LimiterArg::Minmod => Limiter::Minmod,
+        LimiterArg::VanLeer => Limiter::VanLeer,
+        LimiterArg::Mc => Limiter::MonotonisedCentral,
+    };
+    let mut cfg = Config::new(args.sr)
+        .order(order)
+        .limiter(limiter)
+        .cfl(args.cfl)
+        .diffusivity(diffusivity.clone());
+    cfg.max_steps = args.max_steps;
+    let grid = Grid::uniform(args.cells)?;
+
+    // A progress bar on stderr, for long runs on a terminal only.
+    let bar = (std::io::stderr().is_terminal()
+        && args.xi_end.is_finite()
+        && args.sr.is_finite()
+        && estimated_work(args) > PROGRESS_MIN_WORK)
+        .then(|| {
+            let pb = indicatif::ProgressBar::with_draw_target(
+                Some(1000),
+                indicatif::ProgressDrawTarget::stderr(),
+            );
+            pb.set_message("simulate");
+            pb
+        });
+    let mut last_tick = 0u64;
+    let xi_end = args.xi_end;
+    let mut progress = |xi: f64| {
+        if let Some(pb) = &bar {
+            let tick = ((xi / xi_end) * 1000.0) as u64;
+            if tick > last_tick {
+                last_tick = tick;
+                pb.set_position(tick);
+            }
+        }
+    };
+    let result = run_simulation(
+        &flux,
+        grid,
+        &inflow,
+        cfg,
+        args.xi_end,
+        &args.stations,
+        &mut progress,
+    );
+    if let Some(pb) = &bar {
+        pb.finish_and_clear();
+    }
+    let run = result?;
+
+    // The exact solution, where one exists.
+    let mut exact_note: Option<String> = None;
+    let l1 = if diffusivity.is_none() {
+        let st = run.last();
+        let exact = || -> Result<Option<f64>, Box<dyn std::error::Error>> {
+            let a = analyse(&flux)?;
+            Ok(match inflow {
+                Inflow::Homogeneous { phi0 } => {
+                    let sol = solve_homogeneous(&flux, &a, phi0, args.sr)?;
+                    Some(l1_error(&sol, &flux, &run.grid, st.xi, &st.phi)?)
+                }
+                Inflow::Graded { psi_a } => {
+                    let sol = solve_graded(&flux, &a, psi_a, args.sr)?;
+                    Some(l1_error(&sol, &flux, &run.grid, st.xi, &st.phi)?)
+                }
+                _ => None,
+            })
+        };
+        let exact = exact().map_err(|e| e.to_string());
+        match exact {
+            Ok(v) => v,
+            Err(e) => {
+                exact_note = Some(e);
+                None
+            }
+        }
+    } else {
+        None
+    };
+
+    // With diffusion: the distance to the fully developed balance S_r F = -D_r dphi/dz
+    // (meaningful far downstream, where the march has converged to it).
+    let balance_l1 = if diffusivity.is_none() {
+        None
+    } else {
+        segflux_fv::fully_developed(&flux, args.sr, &diffusivity, s_mass(&run))
+            .ok()
+            .map(|b| {
+                run.grid
+                    .l1_distance(&run.last().phi, &b.cell_averages(&run.grid))
+            })
+    };
+
+    if let Some(path) = &args.csv {
+        std::fs::write(path, run.to_csv())
+            .map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
+    }
+
+    let s = &run.stats;
+    if args.json {
+        let last = run.last();
+        let v = json!({
+            "flux": segflux_generic::Flux::name(&flux),
+            "sr": num(args.sr),
+            "dr": match &diffusivity {
+                Diffusivity::Constant(d) => num(*d),
+                Diffusivity::None => num(0.0),
+                other => Value::String(other.describe()),
+            },
+            "cells": args.cells,
+            "order": args.order,
+            "limiter": format!("{:?}", limiter),
+            "cfl": num(args.cfl),
+            "xi_end": num(args.xi_end),
+            "steps": s.steps,
+            "step": num(s.step),
+            "mass_inflow": num(s.mass_inflow),
+            "mass": num(s.mass),
+            "mass_drift": num(s.mass_drift),
+            "max_step_mass_change": num(s.max_step_mass_change),
+            "phi_min": num(s.phi_min),
+            "phi_max": num(s.phi_max),
+            "l1_error": l1.map_or(Value::Null, num),
+            "balance_l1_error": balance_l1.map_or(Value::Null, num),
+            "exact_unavailable": exact_note.map_or(Value::Null, Value::String),
+            "profile": {
+                "xi": num(last.xi),
+                "psi": run.grid.psi_centres().iter().map(|&p| num(p)).collect::<Vec<_>>(),
+                "phi": last.phi.iter().map(|&p| num(p)).collect::<Vec<_>>(),
+            },
+        });
+        Ok(format!("{v}\n"))
+    } else {
+        let mut out = format!(
+            "{} | S_r = {} | D_r = {} | {} cells, order {} ({:?}), CFL {}\n\
+             marched to xi = {} in {} steps of {:.3e}\n\
+             mass {:.15} (inflow {:.15}), largest drift {:.2e}, largest change in one step {:.2e}\n\
+             phi in [{:.3e}, {:.15}]\n",
+            segflux_generic::Flux::name(&flux),
+            args.sr,
+            diffusivity.describe(),
+            args.cells,
+            args.order,
+            limiter,
+            args.cfl,
+            args.xi_end,
+            s.steps,
+            s.step,
+            s.mass,
+            s.mass_inflow,
+            s.mass_drift,
+            s.max_step_mass_change,
+            s.phi_min,
+            s.phi_max
+        );
+        if let Some(b) = balance_l1 {
+            out.push_str(&format!(
+                "L1 distance to the fully developed balance S_r F = -D_r dphi/dz: {b:.6e}\n"
+            ));
+        }
+        match (l1, exact_note) {
+            (Some(e), _) => out.push_str(&format!("L1 distance to the exact solution: {e:.6e}\n")),
+            (None, Some(note)) => out.push_str(&format!("no exact comparison: {note}\n")),
+            _ => {}
+        }
+        Ok(out)
+    }
+}
+
+/// Cell updates a run will take, for deciding whether to draw a progress bar.
+fn estimated_work(args: &SimulateArgs) -> f64 {
+    // S_r max|F'| is at most ~2 S_r for normalised fluxes; an estimate is enough here.
+    let n = args.cells as f64;
+    let per_step = if args.order == 1 { 1.0 } else { 4.0 };
+    args.xi_end * 2.0 * args.sr * n / args.cfl.max(1e-3) * n * per_step
+}
+
+/// The mass of a run at its inflow.
+fn s_mass(run: &segflux_fv::Run) -> f64 {
+    run.stats.mass_inflow
 }

@@ -52,7 +52,7 @@ pub enum Error {
         value: f64,
     },
     /// The run would need more steps than allowed.
-    #[error("reaching xi = {xi_end} needs about {steps} steps of {step:e} (CFL limit with {cells} cells), more than the limit of {max_steps}; use fewer cells, a shorter xi-end, or raise max_steps")]
+    #[error("reaching xi = {xi_end} needs about {steps} steps of {step:e} (CFL limit with {cells} cells), more than the limit of {max_steps}; use fewer cells, a shorter xi-end, or raise the step limit (--max-steps)")]
     TooManySteps {
         /// Requested end station.
         xi_end: f64,

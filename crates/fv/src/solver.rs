@@ -25,6 +25,9 @@
 //! dxi S_r max|F'| <= w_min (first order) or w_min / 2 (second order), scaled by the CFL
 //! number of the [`Config`].
 
+// Stencil loops read neighbours i - 1 and i + 1 of several arrays: index form is clearer.
+#![allow(clippy::needless_range_loop)]
+
 use segflux_generic::{analyse, Flux};
 use serde::{Deserialize, Serialize};
 

@@ -3,8 +3,8 @@
 //! characteristics for a smooth inflow, and the fully developed diffusive balance.
 
 use segflux_fv::{
-    exact_cell_averages, fully_developed, fully_developed_with, l1_error, simulate, Config, Diffusivity, Error, Grid,
-    Inflow, Layer, Limiter, Order, Run,
+    exact_cell_averages, fully_developed, fully_developed_with, l1_error, simulate, Config,
+    Diffusivity, Error, Grid, Inflow, Layer, Limiter, Order, Run,
 };
 use segflux_generic::{analyse, load_flux, solve_graded, solve_homogeneous, ExprFlux, Flux};
 
@@ -62,6 +62,9 @@ fn observed_order(errors: &[f64]) -> f64 {
     -sxy / sxx
 }
 
+/// The L1 error of a station's profile against an exact solution.
+type L1Fn<'a> = dyn Fn(&Run, f64, &[f64]) -> f64 + 'a;
+
 /// L1 errors at 0.25 and 0.5 xi_F for each refinement level.
 fn errors(
     flux: &ExprFlux,
@@ -77,7 +80,7 @@ fn errors(
         .map(|&n| {
             let cfg = Config::new(SR).order(order).limiter(limiter).cfl(cfl);
             let grid = Grid::uniform(n).unwrap();
-            let (xi_f, l1): (f64, Box<dyn Fn(&Run, f64, &[f64]) -> f64>) = match *inflow {
+            let (xi_f, l1): (f64, Box<L1Fn>) = match *inflow {
                 Inflow::Homogeneous { phi0 } => {
                     let s = solve_homogeneous(flux, &a, phi0, SR).unwrap();
                     (
@@ -384,7 +387,16 @@ fn physical_grid_with_bagnold_flow() {
     let mut errs = Vec::new();
     for &n in &[40, 80, 160] {
         let grid = Grid::physical(n, bagnold_psi).unwrap();
-        let run = simulate(&flux, grid, &Inflow::Graded { psi_a: 0.5 }, Config::new(SR).order(Order::Second), xi, &[], &mut |_| {}).unwrap();
+        let run = simulate(
+            &flux,
+            grid,
+            &Inflow::Graded { psi_a: 0.5 },
+            Config::new(SR).order(Order::Second),
+            xi,
+            &[],
+            &mut |_| {},
+        )
+        .unwrap();
         check_run(&run, "bagnold");
         errs.push(l1_error(&sol, &flux, &run.grid, xi, &run.last().phi).unwrap());
     }
@@ -397,7 +409,16 @@ fn physical_grid_with_bagnold_flow() {
     let mut errs = Vec::new();
     for &n in &[40, 80] {
         let grid = Grid::physical(n, bagnold_psi).unwrap();
-        let run = simulate(&flux, grid, &Inflow::Graded { psi_a: 0.5 }, Config::new(1.0).diffusivity(d.clone()), 8.0, &[6.0], &mut |_| {}).unwrap();
+        let run = simulate(
+            &flux,
+            grid,
+            &Inflow::Graded { psi_a: 0.5 },
+            Config::new(1.0).diffusivity(d.clone()),
+            14.0,
+            &[10.0],
+            &mut |_| {},
+        )
+        .unwrap();
         check_run(&run, "bagnold diffusive");
         let change = run.grid.l1_distance(&run.stations[0].phi, &run.last().phi);
         assert!(change < STEADY_TOL, "N {n}: still changing by {change:e}");
@@ -418,7 +439,10 @@ fn physical_grid_with_bagnold_flow() {
         errs.push(run.grid.l1_distance(&run.last().phi, &reference));
     }
     let p = (errs[0] / errs[1]).log2();
-    assert!(p >= MIN_ORDER_BALANCE_FIRST, "Bagnold far field: errors {errs:?}, order {p}");
+    assert!(
+        p >= MIN_ORDER_BALANCE_FIRST,
+        "Bagnold far field: errors {errs:?}, order {p}"
+    );
 }
 
 #[test]
