@@ -1,15 +1,25 @@
-//! Criterion benchmarks: generic vs closed form on identical inputs. See benches/README.md.
+//! Criterion benchmarks: the generic engine against the cubic closed forms on identical
+//! inputs, and the RON expression engine against the hand-coded `Cubic` flux. See
+//! benches/README.md for the commands and the latest figures.
 
 use std::hint::black_box;
 
-use criterion::{criterion_group, criterion_main, Criterion};
-use segflux_generic::{load_flux, Flux};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use segflux_cubic::Cubic;
+use segflux_generic::{
+    analyse, image_point, load_flux, solve_graded, solve_homogeneous, ExprFlux, Field, Flux,
+};
 
-/// F, F', F'' of the cubic (3.4) from a RON formula (compiled tape) against a hand-written
-/// closure of the same cubic.
+fn ron(gamma: f64) -> ExprFlux {
+    load_flux("cubic", &[format!("gamma={gamma}")]).expect("built-in cubic")
+}
+
+/// F, F', F'' of the cubic (3.4) from a RON formula (compiled tape), the `Cubic` type, and
+/// a hand-written closure of the same cubic.
 fn flux_evaluation(c: &mut Criterion) {
     let gamma = 0.9;
-    let ron = load_flux("cubic", &[format!("gamma={gamma}")]).expect("built-in cubic");
+    let ron = ron(gamma);
+    let cubic = Cubic::new(gamma).unwrap();
     let a = ron.scale();
     let hand = move |p: f64| {
         let f = a * p * (1.0 - p) * (1.0 - gamma * p);
@@ -18,29 +28,186 @@ fn flux_evaluation(c: &mut Criterion) {
         [f, d1, d2]
     };
     let phis: Vec<f64> = (0..1000).map(|i| (i as f64 + 0.5) / 1000.0).collect();
-    let mut g = c.benchmark_group("flux_eval_f_df_d2f");
+    let mut g = c.benchmark_group("flux_eval_f_df_d2f_x1000");
     g.bench_function("ron_tape", |b| {
         b.iter(|| {
-            let mut s = 0.0;
-            for &p in black_box(&phis) {
-                let [f, d1, d2] = ron.eval2(p);
-                s += f + d1 + d2;
-            }
-            s
+            black_box(&phis)
+                .iter()
+                .map(|&p| ron.eval2(p).iter().sum::<f64>())
+                .sum::<f64>()
+        })
+    });
+    g.bench_function("cubic_type", |b| {
+        b.iter(|| {
+            black_box(&phis)
+                .iter()
+                .map(|&p| cubic.eval2(p).iter().sum::<f64>())
+                .sum::<f64>()
         })
     });
     g.bench_function("hand_closure", |b| {
         b.iter(|| {
-            let mut s = 0.0;
-            for &p in black_box(&phis) {
-                let [f, d1, d2] = hand(black_box(p));
-                s += f + d1 + d2;
-            }
-            s
+            black_box(&phis)
+                .iter()
+                .map(|&p| hand(p).iter().sum::<f64>())
+                .sum::<f64>()
         })
     });
     g.finish();
 }
 
-criterion_group!(benches, flux_evaluation);
+fn flux_analysis(c: &mut Criterion) {
+    let gamma = 0.9;
+    let ron = ron(gamma);
+    let cubic = Cubic::new(gamma).unwrap();
+    let mut g = c.benchmark_group("analysis");
+    g.bench_function("generic_ron", |b| {
+        b.iter(|| analyse(black_box(&ron)).unwrap())
+    });
+    g.bench_function("generic_cubic_type", |b| {
+        b.iter(|| analyse(black_box(&cubic)).unwrap())
+    });
+    g.bench_function("closed_form", |b| {
+        b.iter(|| segflux_cubic::analyse(black_box(gamma)).unwrap())
+    });
+    g.finish();
+}
+
+fn image_points(c: &mut Criterion) {
+    let gamma = 0.9;
+    let ron = ron(gamma);
+    let cubic = Cubic::new(gamma).unwrap();
+    let a = analyse(&ron).unwrap();
+    let phi = 0.3;
+    let mut g = c.benchmark_group("image_point");
+    g.bench_function("generic_ron", |b| {
+        b.iter(|| image_point(&ron, &a, black_box(phi)).unwrap())
+    });
+    g.bench_function("generic_cubic_type", |b| {
+        b.iter(|| image_point(&cubic, &a, black_box(phi)).unwrap())
+    });
+    g.bench_function("closed_form", |b| {
+        b.iter(|| segflux_cubic::image_point(gamma, black_box(phi)).unwrap())
+    });
+    g.finish();
+}
+
+fn homogeneous(c: &mut Criterion) {
+    let gamma = 0.9;
+    let ron = ron(gamma);
+    let cubic = Cubic::new(gamma).unwrap();
+    let a = analyse(&ron).unwrap();
+    let mut g = c.benchmark_group("solve_homogeneous");
+    for (regime, phi0) in [("three-shock", 0.08), ("semi-shock", 0.5), ("fan", 0.8)] {
+        g.bench_with_input(BenchmarkId::new("generic_ron", regime), &phi0, |b, &p| {
+            b.iter(|| solve_homogeneous(&ron, &a, black_box(p), 0.5).unwrap())
+        });
+        g.bench_with_input(
+            BenchmarkId::new("generic_cubic_type", regime),
+            &phi0,
+            |b, &p| b.iter(|| solve_homogeneous(&cubic, &a, black_box(p), 0.5).unwrap()),
+        );
+        g.bench_with_input(BenchmarkId::new("closed_form", regime), &phi0, |b, &p| {
+            b.iter(|| segflux_cubic::solve_homogeneous(gamma, black_box(p), 0.5).unwrap())
+        });
+    }
+    g.finish();
+}
+
+fn graded(c: &mut Criterion) {
+    let mut g = c.benchmark_group("solve_graded");
+    for (regime, gamma) in [
+        ("convex", 0.35),
+        ("non-convex", 0.65),
+        ("non-convex-semi-shock", 0.9),
+    ] {
+        let ron = ron(gamma);
+        let cubic = Cubic::new(gamma).unwrap();
+        let a = analyse(&ron).unwrap();
+        g.bench_function(BenchmarkId::new("generic_ron", regime), |b| {
+            b.iter(|| solve_graded(&ron, &a, black_box(0.5), 0.5).unwrap())
+        });
+        g.bench_function(BenchmarkId::new("generic_cubic_type", regime), |b| {
+            b.iter(|| solve_graded(&cubic, &a, black_box(0.5), 0.5).unwrap())
+        });
+        g.bench_function(BenchmarkId::new("closed_form", regime), |b| {
+            b.iter(|| segflux_cubic::solve_graded(gamma, black_box(0.5), 0.5).unwrap())
+        });
+    }
+    g.finish();
+}
+
+/// phi_at over a 1000 x 1000 grid of the graded regime (c) solution (gamma = 0.9), through
+/// one profile per column: generic solution with the RON flux vs closed-form solution with
+/// the `Cubic` flux.
+fn field(c: &mut Criterion) {
+    let gamma = 0.9;
+    let ron = ron(gamma);
+    let cubic = Cubic::new(gamma).unwrap();
+    let a = analyse(&ron).unwrap();
+    let gs = solve_graded(&ron, &a, 0.5, 0.5).unwrap();
+    let cs = segflux_cubic::solve_graded(gamma, 0.5, 0.5).unwrap();
+    let n = 1000;
+    let xi_end = 1.2 * gs.f.xi;
+    fn grid<S: Field, F: Flux>(s: &S, f: &F, n: usize, xi_end: f64) -> f64 {
+        let mut sum = 0.0;
+        for i in 0..n {
+            let xi = xi_end * i as f64 / n as f64;
+            let p = s.profile_at(f, xi).unwrap();
+            for j in 0..n {
+                sum += s.phi_in_profile(f, &p, j as f64 / (n - 1) as f64).unwrap();
+            }
+        }
+        sum
+    }
+    let mut g = c.benchmark_group("phi_at_1000x1000");
+    g.sample_size(10);
+    g.bench_function("generic_ron", |b| {
+        b.iter(|| grid(&gs, &ron, n, black_box(xi_end)))
+    });
+    g.bench_function("closed_form_cubic_type", |b| {
+        b.iter(|| grid(&cs, &cubic, n, black_box(xi_end)))
+    });
+    g.finish();
+}
+
+/// The segregation distance xi_F over 10^4 inflow concentrations, as for figure 9.
+fn sweep(c: &mut Criterion) {
+    let gamma = 0.9;
+    let ron = ron(gamma);
+    let a = analyse(&ron).unwrap();
+    let phis: Vec<f64> = (1..=10_000).map(|i| i as f64 / 10_001.0).collect();
+    let mut g = c.benchmark_group("xi_f_sweep_10k");
+    g.sample_size(10);
+    g.bench_function("generic_ron", |b| {
+        b.iter(|| {
+            phis.iter()
+                .map(|&p| solve_homogeneous(&ron, &a, p, 0.5).unwrap().xi_f)
+                .sum::<f64>()
+        })
+    });
+    g.bench_function("closed_form", |b| {
+        b.iter(|| {
+            phis.iter()
+                .map(|&p| {
+                    segflux_cubic::solve_homogeneous(gamma, p, 0.5)
+                        .unwrap()
+                        .xi_f
+                })
+                .sum::<f64>()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    flux_evaluation,
+    flux_analysis,
+    image_points,
+    homogeneous,
+    graded,
+    field,
+    sweep
+);
 criterion_main!(benches);

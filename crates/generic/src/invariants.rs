@@ -16,6 +16,8 @@ use crate::{analyse, solve_graded, solve_homogeneous, Error, Flux, FluxAnalysis}
 /// the O(h^2) truncation of ~1e-10 and the rounding of ~1e-16/h ~ 1e-11 both stay far
 /// below [`SLOPE_TOL`].
 const FD_STEP: f64 = 1e-5;
+/// DE/EF ranges in phi below which their slopes are not checked by differences.
+const MIN_CURVE_RANGE: f64 = 1e-2;
 /// Tolerance on shock slopes (relative to max(1, |slope|)).
 const SLOPE_TOL: f64 = 1e-7;
 /// psi_F from the integrated EF against 1 - psi_A: the integrations run at rtol 1e-13.
@@ -164,7 +166,14 @@ fn check_graded(flux: &ExprFlux, a: &FluxAnalysis, psi_a: f64, sr: f64) -> bool 
         let adm = oleinik(flux, pc, 1.0);
         assert!(adm.admissible && adm.semi_shock, "AC semi-shock {adm:?}");
     }
-    if let (Some(de), Some(ef)) = (&sol.de, &sol.ef) {
+    // Slopes of DE and EF by differences of their interpolants: on a curve shorter than
+    // MIN_CURVE_RANGE in phi (next to the (b)/(c) boundary, where D, E and F merge) the
+    // interpolation error over the step dominates, so only mass and psi_F check those.
+    let long_curve = sol
+        .de
+        .as_ref()
+        .is_some_and(|de| de.hi - de.lo > MIN_CURVE_RANGE);
+    if let (Some(de), Some(ef), true) = (&sol.de, &sol.ef, long_curve) {
         for i in 1..16 {
             let p = de.lo + (de.hi - de.lo) * i as f64 / 16.0;
             if p - FD_STEP <= de.lo || p + FD_STEP >= de.hi {
@@ -217,7 +226,13 @@ fn check_graded(flux: &ExprFlux, a: &FluxAnalysis, psi_a: f64, sr: f64) -> bool 
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
+    // A fixed seed: CI runs the same cases every time (new seeds are explored by changing it).
+    #![proptest_config(ProptestConfig {
+        cases: 48,
+        failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(1),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn homogeneous_invariants(kind in 0u8..3, p in 0.0f64..1.0, phi0 in 0.02f64..0.98, sr in 0.1f64..5.0) {

@@ -206,8 +206,27 @@ const CHEB_MIN_WIDTH: f64 = 1.0 / 4096.0;
 /// Imaginary parts of colleague eigenvalues below this are treated as real roots; the
 /// eigenvalues of a double root split by ~sqrt(eps) ~ 1e-8 into a complex pair.
 const CHEB_IMAG_TOL: f64 = 1e-6;
-/// Points of the sign scan that runs alongside the interpolant, as a second opinion.
-const SCAN_POINTS: usize = 512;
+/// Points of the sign scan that runs alongside the interpolant, as a second opinion for
+/// sign changes the interpolant might not resolve (the interpolant is what finds close
+/// pairs of roots; 128 points cost ~1 us).
+const SCAN_POINTS: usize = 128;
+
+/// cos(pi j (k + 1/2) / (n + 1)) for the Chebyshev transform of degree [`CHEB_DEGREE`]:
+/// row 0 holds the node positions t_k (j = 1), rows j the transform's cosines.
+fn cheb_table() -> &'static [[f64; CHEB_DEGREE + 1]; CHEB_DEGREE + 1] {
+    static TABLE: std::sync::OnceLock<[[f64; CHEB_DEGREE + 1]; CHEB_DEGREE + 1]> =
+        std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let n = CHEB_DEGREE;
+        let mut t = [[0.0; CHEB_DEGREE + 1]; CHEB_DEGREE + 1];
+        for (j, row) in t.iter_mut().enumerate() {
+            for (k, v) in row.iter_mut().enumerate() {
+                *v = (std::f64::consts::PI * j as f64 * (k as f64 + 0.5) / (n + 1) as f64).cos();
+            }
+        }
+        t
+    })
+}
 
 /// All points in the open interval (a, b) where `g` changes sign, ascending.
 ///
@@ -275,23 +294,20 @@ fn chebyshev_candidates<G: Fn(f64) -> f64>(
     out: &mut Vec<f64>,
 ) -> Result<()> {
     let n = CHEB_DEGREE;
+    let table = cheb_table();
     // Values at Chebyshev points of the first kind (interior: endpoint singularities of
     // g, such as F'' of phi ln(phi), are not sampled).
     let mut vals = [0.0; CHEB_DEGREE + 1];
     for (k, v) in vals.iter_mut().enumerate() {
-        let t = (std::f64::consts::PI * (k as f64 + 0.5) / (n + 1) as f64).cos();
-        let x = 0.5 * (a + b) + 0.5 * (b - a) * t;
+        let x = 0.5 * (a + b) + 0.5 * (b - a) * table[1][k];
         *v = g(x);
         if !v.is_finite() {
             return Err(Error::Numerical(format!("non-finite value {v} at {x}")));
         }
     }
     let mut c = [0.0; CHEB_DEGREE + 1];
-    for (j, cj) in c.iter_mut().enumerate() {
-        let mut s = 0.0;
-        for (k, v) in vals.iter().enumerate() {
-            s += v * (std::f64::consts::PI * j as f64 * (k as f64 + 0.5) / (n + 1) as f64).cos();
-        }
+    for (cj, row) in c.iter_mut().zip(table.iter()) {
+        let s: f64 = vals.iter().zip(row).map(|(v, cs)| v * cs).sum();
         *cj = s * 2.0 / (n + 1) as f64;
     }
     c[0] *= 0.5;
@@ -315,6 +331,19 @@ fn chebyshev_candidates<G: Fn(f64) -> f64>(
     match deg {
         0 => {}
         1 => out.push(map(-c[0] / c[1])),
+        2 => {
+            // c0 + c1 t + c2 (2 t^2 - 1): the quadratic formula, in its stable form.
+            let (qa, qb, qc) = (2.0 * c[2], c[1], c[0] - c[2]);
+            let disc = qb * qb - 4.0 * qa * qc;
+            if disc >= 0.0 {
+                let q = -0.5 * (qb + disc.sqrt().copysign(qb));
+                for t in [q / qa, if q == 0.0 { 0.0 } else { qc / q }] {
+                    if t.abs() <= 1.0 + 1e-9 {
+                        out.push(map(t.clamp(-1.0, 1.0)));
+                    }
+                }
+            }
+        }
         _ => {
             for t in colleague_roots(&c[..=deg])? {
                 if t.im.abs() <= CHEB_IMAG_TOL && t.re.abs() <= 1.0 + 1e-9 {

@@ -53,78 +53,67 @@ pub(super) struct PolyProg {
     long: Vec<f64>,
 }
 
-/// Fixed-shape polynomial program without branches: up to [`PACK_OUT`] outputs, each
-/// `scale * h[0] * .. * h[PACK_SLOTS-1]` of cubic (or lower) factors, unused factors being
-/// the constant 1. Coefficients are stored lane by lane so the Horner loop vectorises.
+/// Small polynomial program: up to [`PACK_OUT`] outputs, each `scale * h[..]` a product of
+/// cubic (or lower) factors, all factors in one flat array of at most [`PACK_LANES`]
+/// lanes, output after output. Only the lanes in use are evaluated (for the cubic's F, F',
+/// F'': 3 + 1 + 1 = 5 Horner evaluations instead of a padded 4 x 3 block).
 #[derive(Clone, Debug)]
 pub(super) struct Packed {
-    c: [[f64; PACK_LANES]; INLINE],
+    c: [[f64; INLINE]; PACK_LANES],
     scale: [f64; PACK_OUT],
-    /// Factor slots actually used per output (1..=PACK_SLOTS); slot `s` of output `o`
-    /// is lane `o * slots + s`.
-    slots: usize,
+    /// Lanes in use.
+    lanes: usize,
+    /// `[start, end)` lanes of each output.
+    ranges: [(u8, u8); PACK_OUT],
 }
 
 const PACK_OUT: usize = 4;
-const PACK_SLOTS: usize = 4;
-const PACK_LANES: usize = PACK_OUT * PACK_SLOTS;
+const PACK_LANES: usize = 12;
 
 impl Packed {
     fn new(prog: &PolyProg) -> Option<Packed> {
         if prog.outs.len() > PACK_OUT {
             return None;
         }
-        let mut c = [[0.0; PACK_LANES]; INLINE];
-        c[0] = [1.0; PACK_LANES];
+        let mut c = [[0.0; INLINE]; PACK_LANES];
         let mut scale = [0.0; PACK_OUT];
-        let mut need = 1;
-        let mut fs = prog.factors.iter();
-        for &(_, count) in &prog.outs {
-            let n: u32 = fs.by_ref().take(count as usize).map(|f| f.pow).sum();
-            need = need.max(n as usize);
-        }
-        if need > PACK_SLOTS {
-            return None;
-        }
-        let slots = need;
+        let mut ranges = [(0u8, 0u8); PACK_OUT];
+        let mut lane = 0usize;
         let mut fs = prog.factors.iter();
         for (o, &(sc, count)) in prog.outs.iter().enumerate() {
             scale[o] = sc;
-            let mut slot = 0;
+            let start = lane;
             for f in fs.by_ref().take(count as usize) {
                 if f.len as usize > INLINE {
                     return None;
                 }
                 for _ in 0..f.pow {
-                    for (k, ck) in c.iter_mut().enumerate() {
-                        ck[o * slots + slot] = f.c[k];
+                    if lane == PACK_LANES {
+                        return None;
                     }
-                    slot += 1;
+                    c[lane] = f.c;
+                    lane += 1;
                 }
             }
+            ranges[o] = (start as u8, lane as u8);
         }
-        Some(Packed { c, scale, slots })
+        Some(Packed {
+            c,
+            scale,
+            lanes: lane,
+            ranges,
+        })
     }
 
     #[inline]
     fn eval(&self, x: f64, out: &mut [f64]) {
-        match self.slots {
-            1 => self.eval_n::<1>(x, out),
-            2 => self.eval_n::<2>(x, out),
-            3 => self.eval_n::<3>(x, out),
-            _ => self.eval_n::<4>(x, out),
+        let mut h = [1.0; PACK_LANES];
+        for (hi, c) in h.iter_mut().zip(&self.c).take(self.lanes) {
+            // Zero-padded coefficients: for finite x the padded Horner steps are exact.
+            *hi = ((c[3] * x + c[2]) * x + c[1]) * x + c[0];
         }
-    }
-
-    #[inline(always)]
-    fn eval_n<const S: usize>(&self, x: f64, out: &mut [f64]) {
-        let mut h = [0.0; PACK_LANES];
-        let c = &self.c;
-        for i in 0..PACK_OUT * S {
-            h[i] = ((c[3][i] * x + c[2][i]) * x + c[1][i]) * x + c[0][i];
-        }
-        for ((o, &s), h) in out.iter_mut().zip(&self.scale).zip(h.chunks_exact(S)) {
-            *o = h.iter().fold(s, |acc, &f| acc * f);
+        for ((o, &s), &(a, b)) in out.iter_mut().zip(&self.scale).zip(&self.ranges) {
+            *o = h[a as usize..b as usize].iter().fold(s, |acc, &f| acc * f);
         }
     }
 }
