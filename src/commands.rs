@@ -22,6 +22,8 @@ pub enum Command {
     Profile(ProfileArgs),
     /// The exact concentration on a grid, written as CSV (for plotting).
     Field(FieldArgs),
+    /// Verify the generic engine against every cubic closed form; non-zero exit on failure.
+    Verify(VerifyArgs),
     /// Reproduce figure N of the paper (SVG and PNG).
     Figure(crate::plot_cmd::FigureArgs),
     /// Draw the solutions or the flux of any flux family.
@@ -40,6 +42,17 @@ pub struct ProblemArgs {
     /// Normally graded inflow with the discontinuity at psi_A in (0, 1), (6.1).
     #[arg(long = "psi-a", allow_hyphen_values = true)]
     psi_a: Option<f64>,
+}
+
+/// `segflux verify`.
+#[derive(Args)]
+pub struct VerifyArgs {
+    /// The grid: `full` (gamma densely over (0, 1]) or `ci` (the smaller grid the tests run).
+    #[arg(long, default_value = "full")]
+    grid: String,
+    /// Print the report as one JSON object.
+    #[arg(long)]
+    json: bool,
 }
 
 /// `segflux profile`.
@@ -181,6 +194,7 @@ pub fn run(cmd: Command) -> Result<String, Box<dyn std::error::Error>> {
         Command::Graded(a) => graded(&a)?,
         Command::Profile(a) => profile(&a)?,
         Command::Field(a) => field(&a)?,
+        Command::Verify(a) => verify(&a)?,
         Command::Figure(a) => crate::plot_cmd::figure(&a)?,
         Command::Plot(a) => crate::plot_cmd::plot(&a)?,
         Command::Simulate(a) => crate::simulate_cmd::simulate(&a)?,
@@ -700,4 +714,37 @@ fn at_json(sol: &Solved, flux: &impl Flux, at: &[(f64, f64)]) -> Result<Value, E
         v.push(json!({ "xi": num(xi), "psi": num(psi), "phi": num(sol.phi_at(flux, xi, psi)?) }));
     }
     Ok(Value::Array(v))
+}
+
+/// Verification failed: the report is printed on stdout and the exit code is 2.
+#[derive(Debug)]
+pub struct VerificationFailed(pub String);
+
+impl std::fmt::Display for VerificationFailed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "verification failed")
+    }
+}
+
+impl std::error::Error for VerificationFailed {}
+
+fn verify(args: &VerifyArgs) -> Result<String, Box<dyn std::error::Error>> {
+    let grid = match args.grid.as_str() {
+        "full" => segflux_verify::Grid::full(),
+        "ci" => segflux_verify::Grid::ci(),
+        other => return Err(format!("--grid {other}: expected `full` or `ci`").into()),
+    };
+    let report = segflux_verify::run(&grid);
+    let text = if args.json {
+        let mut v = serde_json::to_value(&report)?;
+        v["passed"] = Value::Bool(report.passed());
+        format!("{v}\n")
+    } else {
+        report.table()
+    };
+    if report.passed() {
+        Ok(text)
+    } else {
+        Err(Box::new(VerificationFailed(text)))
+    }
 }

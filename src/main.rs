@@ -24,6 +24,11 @@ fn main() {
             print!("{text}");
         }
         Err(e) => {
+            if let Some(commands::VerificationFailed(report)) = e.downcast_ref() {
+                print!("{report}");
+                eprintln!("error: verification failed");
+                std::process::exit(2);
+            }
             eprintln!("error: {e}");
             std::process::exit(1);
         }

@@ -55,6 +55,9 @@ pub const CONDITIONED_TOL: f64 = 1e-9;
 /// boundary from 1e-7 and 2e-7 away, leaving an O(1e-14) curvature term times a second
 /// derivative that grows like 1/(1 - gamma)^2: 1e-6 relative.
 pub const CONTINUITY_TOL: f64 = 1e-6;
+/// A parameter this close to a regime boundary counts as on it: the generic boundary
+/// values (phi_D, phi_inf) come from root finding to a few ulps.
+pub const BOUNDARY_EPS: f64 = 1e-12;
 /// Conditioning allowance, in units of the unit roundoff u divided by the smallness of the
 /// quantity the generic path must compute from F and F' by cancellation: F'(1) = A(gamma - 1)
 /// near gamma = 1 (an O(1) sum of terms, so relative error ~8u/(1 - gamma)), and
@@ -489,6 +492,24 @@ fn compare_homogeneous_case(
                 continue;
             }
         };
+        // Exactly on a figure 8 boundary (phi0 = phi_D or phi_inf to rounding, e.g.
+        // gamma = 0.625, phi0 = 0.6 = phi_D) the two structures coincide and rounding picks
+        // the label: there the same solution is required, not the same name.
+        let on_boundary = [segflux_cubic::phi_d(g), segflux_cubic::phi_inf(g)]
+            .iter()
+            .flatten()
+            .any(|b| (b - phi0).abs() <= BOUNDARY_EPS);
+        if gs.regime != cs.regime && on_boundary {
+            ck.get("homogeneous regime (fig. 8)", "fig. 8", ALGEBRAIC_TOL)
+                .cases += 1;
+            ck.get(
+                "homogeneous continuity",
+                "fig. 8 boundaries",
+                CONTINUITY_TOL,
+            )
+            .num(&format!("{at} on the boundary, xi_F"), gs.xi_f, cs.xi_f);
+            continue;
+        }
         ck.get("homogeneous regime (fig. 8)", "fig. 8", ALGEBRAIC_TOL)
             .same(&at, gs.regime, segflux_cubic::homogeneous_regime(g, phi0));
         if gs.regime != cs.regime {
@@ -573,12 +594,20 @@ fn compare_homogeneous(
         } else {
             4.0 * gs.e.map_or(1.0, |e| e.xi)
         };
-        compare_field(ck, "homogeneous phi_at", at, n, xi_end, |xi, psi| {
-            (
-                gs.phi_at(flux, xi, psi).ok(),
-                cs.phi_at(&cubic, xi, psi).ok(),
-            )
-        });
+        compare_field(
+            ck,
+            "homogeneous phi_at",
+            at,
+            n,
+            xi_end,
+            ALGEBRAIC_TOL,
+            |xi, psi| {
+                (
+                    gs.phi_at(flux, xi, psi).ok(),
+                    cs.phi_at(&cubic, xi, psi).ok(),
+                )
+            },
+        );
     }
 }
 
@@ -596,6 +625,7 @@ fn compare_field<G: Fn(f64, f64) -> (Option<f64>, Option<f64>)>(
     at: &str,
     n: usize,
     xi_end: f64,
+    tol: f64,
     eval: G,
 ) {
     let chk = ck.get(name, "phi(xi, psi)", ALGEBRAIC_TOL);
@@ -604,7 +634,11 @@ fn compare_field<G: Fn(f64, f64) -> (Option<f64>, Option<f64>)>(
         for j in 0..n {
             let psi = (j as f64 + 0.5 * std::f64::consts::FRAC_1_SQRT_2 + 0.1) / (n as f64 + 0.2);
             let (g, c) = eval(xi, psi);
-            chk.opt(&format!("{at} at ({xi:.6}, {psi:.6})"), g, c);
+            let label = format!("{at} at ({xi:.6}, {psi:.6})");
+            match (g, c) {
+                (Some(a), Some(b)) => chk.num_tol(&label, a, b, tol),
+                _ => chk.opt(&label, g, c),
+            }
         }
     }
 }
@@ -771,7 +805,13 @@ fn compare_graded(
     );
     if field {
         let cubic = segflux_cubic::Cubic::new(gamma_of(at)).expect("gamma");
-        compare_field(ck, "graded phi_at", at, n, 1.3 * gs.f.xi, |xi, psi| {
+        // In regime (c) the non-centred fan's values come through the integrated DE.
+        let tol = if gs.regime == segflux_generic::GradedRegime::NonConvexSemiShock {
+            ODE_TOL
+        } else {
+            ALGEBRAIC_TOL
+        };
+        compare_field(ck, "graded phi_at", at, n, 1.3 * gs.f.xi, tol, |xi, psi| {
             (
                 gs.phi_at(flux, xi, psi).ok(),
                 cs.phi_at(&cubic, xi, psi).ok(),
