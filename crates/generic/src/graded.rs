@@ -81,8 +81,9 @@ pub fn graded_regime<F: Flux + ?Sized>(
 /// d(phi°)/d(phi) from implicit differentiation of (3.6):
 /// (F'(phi) - F'(phi°)) / (F''(phi°) (phi - phi°)).
 #[inline]
-fn image_slope<F: Flux + ?Sized>(flux: &F, p: f64, q: f64) -> ([f64; 3], f64) {
-    let dp = flux.df(p);
+/// Takes F'(p) already evaluated, and returns [F, F', F''](q) with the slope.
+#[inline]
+fn image_slope<F: Flux + ?Sized>(flux: &F, p: f64, dp: f64, q: f64) -> ([f64; 3], f64) {
     let fq = flux.eval2(q);
     (fq, (dp - fq[1]) / (fq[2] * (p - q)))
 }
@@ -194,9 +195,9 @@ pub fn solve_graded<F: Flux + ?Sized>(
     };
     // DE forward from D: state [xi_DE, phi°], (6.15) and d(phi°)/d(phi).
     let de_rhs = |p: f64, y: &[f64; 2]| {
-        let (fq, dq) = image_slope(flux, p, y[1]);
-        let d2p = flux.d2f(p);
-        [y[0] * d2p / (fq[1] - flux.df(p)), dq]
+        let [_, d1p, d2p] = flux.eval2(p);
+        let (fq, dq) = image_slope(flux, p, d1p, y[1]);
+        [y[0] * d2p / (fq[1] - d1p), dq]
     };
     let start_image = 1.0;
     let fwd = integrate(de_rhs, phi_d, [xi_d, start_image], phi_c, &opts).map_err(|source| {
@@ -233,8 +234,8 @@ pub fn solve_graded<F: Flux + ?Sized>(
     // (F'(1) = 0: F at infinity, w(phi_D) = 0), just outside [phi_D, phi_E] when F'(1) is small.
     let ef_rhs = |p: f64, y: &[f64; 3]| {
         let q = y[1];
-        let (fq, dq) = image_slope(flux, p, q);
         let dp = flux.eval2(p);
+        let (fq, dq) = image_slope(flux, p, dp[1], q);
         let dxi_de = y[0] * dp[2] / (fq[1] - dp[1]);
         let a = q * fq[2] * dq / (fq[0] - q * fq[1]);
         [dxi_de, dq, -a * y[2] * (1.0 - y[0] * y[2])]

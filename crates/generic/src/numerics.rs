@@ -257,7 +257,8 @@ pub fn sign_changes<G: Fn(f64) -> f64>(what: &str, a: f64, b: f64, g: &G) -> Res
         x_prev = x;
         g_prev = gx;
     }
-    // Confirm the Chebyshev candidates with a small bracket around each.
+    // Confirm the Chebyshev candidates with a small bracket around each, and polish them.
+    let mut roots_found: Vec<f64> = Vec::new();
     for &c in &candidates {
         let w = 1e-7 * (b - a);
         let lo = (c - w).max(a + 1e-15);
@@ -265,14 +266,17 @@ pub fn sign_changes<G: Fn(f64) -> f64>(what: &str, a: f64, b: f64, g: &G) -> Res
         if lo < hi {
             let (gl, gh) = (g(lo), g(hi));
             if gl.signum() != gh.signum() && gl != 0.0 && gh != 0.0 {
-                brackets.push((lo, hi));
+                roots_found.push(polish_root(what, lo, hi, g)?);
             }
         }
     }
-    let mut roots_found: Vec<f64> = Vec::new();
+    // A scan bracket holds an odd number of sign changes: if the interpolant's roots in it
+    // are an even number, one was missed there and is polished from the bracket.
     for (lo, hi) in brackets {
-        let r = polish_root(what, lo, hi, g)?;
-        roots_found.push(r);
+        let inside = roots_found.iter().filter(|&&r| r >= lo && r <= hi).count();
+        if inside % 2 == 0 {
+            roots_found.push(polish_root(what, lo, hi, g)?);
+        }
     }
     roots_found.sort_by(f64::total_cmp);
     // The same root found by both searches: merge.
