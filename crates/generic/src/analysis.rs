@@ -153,7 +153,7 @@ fn tangent_chord<F: Flux + ?Sized>(flux: &F, phi: f64, f_phi: f64, y: f64) -> (f
 /// phi < phi_D of a non-convex one). At an inflection point the image is the point itself.
 ///
 /// Method: between consecutive inflection points F'' has one sign, so G (see
-/// [`tangent_chord`]) is strictly monotone on each piece of [0, 1] cut at the inflection
+/// `tangent_chord`) is strictly monotone on each piece of [0, 1] cut at the inflection
 /// points and at phi; the pieces not touching phi hold at most one root each, found by
 /// safeguarded Newton. With several candidates (fluxes with several inflections) the one
 /// nearest to phi is returned.
@@ -362,7 +362,7 @@ const OLEINIK_POINTS: usize = 2000;
 /// Oleinik's entropy condition for a jump from `phi_minus` (rearward, lower psi) to
 /// `phi_plus` (forward), section 4: the area between F and the chord lies to the left when
 /// traversed from phi_- to phi_+. For the law (4.3) with flux -S_r F this is
-/// (F(phi) - F(phi_-)) / (phi - phi_-) <= [[F]] / [[phi]] for every phi between the states.
+/// (F(phi) - F(phi_-)) / (phi - phi_-) <= `[[F]] / [[phi]]` for every phi between the states.
 pub fn oleinik<F: Flux + ?Sized>(flux: &F, phi_minus: f64, phi_plus: f64) -> Admissibility {
     let fm = flux.f(phi_minus);
     let d = phi_plus - phi_minus;

@@ -150,7 +150,7 @@ pub fn characteristic_speed<F: Flux + ?Sized>(flux: &F, sr: f64, phi: f64) -> f6
     -sr * flux.df(phi)
 }
 
-/// Gradient c(phi_+, phi_-) = -S_r [[F]] / [[phi]] of a shock, eq. (4.9). For equal states
+/// Gradient c(phi_+, phi_-) = -S_r `[[F]] / [[phi]]` of a shock, eq. (4.9). For equal states
 /// it is the characteristic speed, the limit of the chord.
 pub fn shock_speed<F: Flux + ?Sized>(flux: &F, sr: f64, phi_plus: f64, phi_minus: f64) -> f64 {
     let d = phi_plus - phi_minus;

@@ -79,9 +79,8 @@ pub fn graded_regime<F: Flux + ?Sized>(
 }
 
 /// d(phi°)/d(phi) from implicit differentiation of (3.6):
-/// (F'(phi) - F'(phi°)) / (F''(phi°) (phi - phi°)).
-#[inline]
-/// Takes F'(p) already evaluated, and returns [F, F', F''](q) with the slope.
+/// (F'(phi) - F'(phi°)) / (F''(phi°) (phi - phi°)). Takes F'(p) already evaluated, and
+/// returns `[F, F', F'']` at q with the slope.
 #[inline]
 fn image_slope<F: Flux + ?Sized>(flux: &F, p: f64, dp: f64, q: f64) -> ([f64; 3], f64) {
     let fq = flux.eval2(q);
