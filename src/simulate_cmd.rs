@@ -83,6 +83,10 @@ pub struct SimulateArgs {
     /// Write the field at the stations and xi-end as CSV (xi,psi,z,phi) to this file.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<std::path::PathBuf>,
+    /// March in physical coordinates: cells uniform in z, mapped to psi through this
+    /// velocity profile (bagnold, plug, exponential:BETA, linear:SLIP, or a RON file).
+    #[arg(long)]
+    pub velocity: Option<String>,
     /// Largest number of steps the run may take.
     #[arg(long = "max-steps", default_value_t = segflux_fv::solver::DEFAULT_MAX_STEPS)]
     pub max_steps: usize,
@@ -123,7 +127,13 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
         .cfl(args.cfl)
         .diffusivity(diffusivity.clone());
     cfg.max_steps = args.max_steps;
-    let grid = Grid::uniform(args.cells)?;
+    let grid = match &args.velocity {
+        Some(v) => {
+            let profile = segflux_generic::VelocityProfile::parse(v)?;
+            Grid::physical(args.cells, |z| profile.psi(z))?
+        }
+        None => Grid::uniform(args.cells)?,
+    };
 
     // A progress bar on stderr, for long runs on a terminal only.
     let bar = (std::io::stderr().is_terminal()
