@@ -54,6 +54,21 @@ fn flux_evaluation(c: &mut Criterion) {
         })
     });
     g.finish();
+    // As inside a root finder: each evaluation point depends on the previous result, so
+    // nothing is vectorised across calls and the latency of one call is what counts.
+    let chain = |eval: &dyn Fn(f64) -> [f64; 3]| {
+        let mut p = 0.3;
+        for _ in 0..1000 {
+            let [f, d1, d2] = eval(black_box(p));
+            p = 0.05 + 0.9 * (f + 0.1 * d1 + 0.01 * d2).abs().fract();
+        }
+        p
+    };
+    let mut g = c.benchmark_group("flux_eval_dependent_chain_x1000");
+    g.bench_function("ron_tape", |b| b.iter(|| chain(&|p| ron.eval2(p))));
+    g.bench_function("cubic_type", |b| b.iter(|| chain(&|p| cubic.eval2(p))));
+    g.bench_function("hand_closure", |b| b.iter(|| chain(&hand)));
+    g.finish();
 }
 
 fn flux_analysis(c: &mut Criterion) {
@@ -160,12 +175,21 @@ fn field(c: &mut Criterion) {
         }
         sum
     }
+    // Straight waves only: the homogeneous three-shock solution (constant states).
+    let hs = solve_homogeneous(&ron, &a, 0.08, 0.5).unwrap();
+    let hc = segflux_cubic::solve_homogeneous(gamma, 0.08, 0.5).unwrap();
     let mut g = c.benchmark_group("phi_at_1000x1000");
     g.sample_size(10);
-    g.bench_function("generic_ron", |b| {
+    g.bench_function("three_shock_generic_ron", |b| {
+        b.iter(|| grid(&hs, &ron, n, black_box(1.2 * hs.xi_f)))
+    });
+    g.bench_function("three_shock_closed_form_cubic_type", |b| {
+        b.iter(|| grid(&hc, &cubic, n, black_box(1.2 * hc.xi_f)))
+    });
+    g.bench_function("graded_c_generic_ron", |b| {
         b.iter(|| grid(&gs, &ron, n, black_box(xi_end)))
     });
-    g.bench_function("closed_form_cubic_type", |b| {
+    g.bench_function("graded_c_closed_form_cubic_type", |b| {
         b.iter(|| grid(&cs, &cubic, n, black_box(xi_end)))
     });
     g.finish();

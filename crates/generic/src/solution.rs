@@ -179,6 +179,19 @@ pub const CURVE_RTOL: f64 = 1e-13;
 /// as resolved as well as it can be.
 const CURVE_MAX_DEPTH: usize = 12;
 
+/// cos(pi k / n) for the default degree n = [`CURVE_DEGREE`], computed once (interpolation
+/// is on hot paths: field evaluation in the non-centred fan, curve fitting).
+fn curve_nodes() -> &'static [f64; CURVE_DEGREE + 1] {
+    static NODES: std::sync::OnceLock<[f64; CURVE_DEGREE + 1]> = std::sync::OnceLock::new();
+    NODES.get_or_init(|| {
+        let mut t = [0.0; CURVE_DEGREE + 1];
+        for (k, v) in t.iter_mut().enumerate() {
+            *v = (std::f64::consts::PI * k as f64 / CURVE_DEGREE as f64).cos();
+        }
+        t
+    })
+}
+
 impl ChebPiece {
     fn eval(&self, x: f64) -> f64 {
         let n = self.values.len() - 1;
@@ -186,10 +199,14 @@ impl ChebPiece {
             return self.values[0];
         }
         let t = (2.0 * x - (self.lo + self.hi)) / (self.hi - self.lo);
+        let cached = (n == CURVE_DEGREE).then(curve_nodes);
         let mut num = 0.0;
         let mut den = 0.0;
         for (k, v) in self.values.iter().enumerate() {
-            let tk = (std::f64::consts::PI * k as f64 / n as f64).cos();
+            let tk = match cached {
+                Some(nodes) => nodes[k],
+                None => (std::f64::consts::PI * k as f64 / n as f64).cos(),
+            };
             let d = t - tk;
             if d == 0.0 {
                 return *v;

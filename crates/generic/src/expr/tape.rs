@@ -107,13 +107,37 @@ impl Packed {
 
     #[inline]
     fn eval(&self, x: f64, out: &mut [f64]) {
-        let mut h = [1.0; PACK_LANES];
-        for (hi, c) in h.iter_mut().zip(&self.c).take(self.lanes) {
+        // One monomorphised body per lane count, so the Horner loop is unrolled.
+        match self.lanes {
+            0 => self.eval_lanes::<0>(x, out),
+            1 => self.eval_lanes::<1>(x, out),
+            2 => self.eval_lanes::<2>(x, out),
+            3 => self.eval_lanes::<3>(x, out),
+            4 => self.eval_lanes::<4>(x, out),
+            5 => self.eval_lanes::<5>(x, out),
+            6 => self.eval_lanes::<6>(x, out),
+            7 => self.eval_lanes::<7>(x, out),
+            8 => self.eval_lanes::<8>(x, out),
+            9 => self.eval_lanes::<9>(x, out),
+            10 => self.eval_lanes::<10>(x, out),
+            11 => self.eval_lanes::<11>(x, out),
+            _ => self.eval_lanes::<PACK_LANES>(x, out),
+        }
+    }
+
+    #[inline(always)]
+    fn eval_lanes<const L: usize>(&self, x: f64, out: &mut [f64]) {
+        let mut h = [1.0; L];
+        for (hi, c) in h.iter_mut().zip(&self.c[..L]) {
             // Zero-padded coefficients: for finite x the padded Horner steps are exact.
             *hi = ((c[3] * x + c[2]) * x + c[1]) * x + c[0];
         }
         for ((o, &s), &(a, b)) in out.iter_mut().zip(&self.scale).zip(&self.ranges) {
-            *o = h[a as usize..b as usize].iter().fold(s, |acc, &f| acc * f);
+            let mut acc = s;
+            for &f in &h[a as usize..b as usize] {
+                acc *= f;
+            }
+            *o = acc;
         }
     }
 }
