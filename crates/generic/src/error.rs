@@ -130,6 +130,14 @@ pub enum Error {
         /// The value given.
         value: f64,
     },
+    /// An inflow parameter (phi0, psi_A) that must lie strictly inside (0, 1) does not.
+    #[error("{name} = {value} must lie strictly inside (0, 1): at 0 or 1 the inflow is a single pure phase, which does not segregate")]
+    NotInOpenUnit {
+        /// Which argument.
+        name: String,
+        /// The value given.
+        value: f64,
+    },
     /// An argument that must be positive and finite is not.
     #[error("{name} = {value} must be positive and finite")]
     NotPositiveFinite {

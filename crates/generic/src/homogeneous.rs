@@ -63,13 +63,7 @@ pub fn check_open_unit(name: &str, value: f64) -> Result<f64> {
     if value > 0.0 && value < 1.0 {
         Ok(value)
     } else {
-        Err(Error::Unsupported {
-            flux: String::new(),
-            condition: format!(
-                "{name} = {value} must lie strictly inside (0, 1): at 0 or 1 the inflow is a \
-                 single pure phase, which does not segregate"
-            ),
-        })
+        Err(Error::NotInOpenUnit { name: name.to_string(), value })
     }
 }
 
