@@ -63,7 +63,10 @@ pub fn check_open_unit(name: &str, value: f64) -> Result<f64> {
     if value > 0.0 && value < 1.0 {
         Ok(value)
     } else {
-        Err(Error::NotInOpenUnit { name: name.to_string(), value })
+        Err(Error::NotInOpenUnit {
+            name: name.to_string(),
+            value,
+        })
     }
 }
 
