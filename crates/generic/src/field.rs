@@ -386,7 +386,7 @@ impl Field for GradedSolution {
             }
         };
         let ncf = match (&self.de, &self.ef, self.d, self.e) {
-            (Some(de), Some(ef), Some(d), Some(e)) if xi >= d.xi => Some((de, ef, d, e)),
+            (Some(de), Some(ef), Some(d), Some(e)) if xi >= d.xi => Some((de, ef, e)),
             _ => None,
         };
         match ncf {
@@ -402,7 +402,7 @@ impl Field for GradedSolution {
                     law: upper_law,
                 });
             }
-            Some((de, ef, d, e)) => {
+            Some((de, ef, e)) => {
                 let phi_d = de.lo;
                 let phi_e = de.hi;
                 if xi < e.xi {
@@ -442,7 +442,6 @@ impl Field for GradedSolution {
                     });
                     pieces.push(constant(y, 1.0, 0.0));
                 }
-                let _ = d;
             }
         }
         Ok(assemble(xi, pieces))

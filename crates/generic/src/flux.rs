@@ -37,59 +37,39 @@ pub trait Flux {
     }
 }
 
-impl<T: Flux + ?Sized> Flux for &T {
-    fn f(&self, phi: f64) -> f64 {
-        (**self).f(phi)
-    }
-    fn df(&self, phi: f64) -> f64 {
-        (**self).df(phi)
-    }
-    fn d2f(&self, phi: f64) -> f64 {
-        (**self).d2f(phi)
-    }
-    fn d3f(&self, phi: f64) -> Option<f64> {
-        (**self).d3f(phi)
-    }
-    fn eval2(&self, phi: f64) -> [f64; 3] {
-        (**self).eval2(phi)
-    }
-    fn eval1(&self, phi: f64) -> [f64; 2] {
-        (**self).eval1(phi)
-    }
-    fn name(&self) -> String {
-        (**self).name()
-    }
-    fn applied_scale(&self) -> f64 {
-        (**self).applied_scale()
-    }
+/// Forward every method to the pointee (references and boxes of fluxes are fluxes).
+macro_rules! forward_flux {
+    ($($ty:ty),*) => {$(
+        impl<T: Flux + ?Sized> Flux for $ty {
+            fn f(&self, phi: f64) -> f64 {
+                (**self).f(phi)
+            }
+            fn df(&self, phi: f64) -> f64 {
+                (**self).df(phi)
+            }
+            fn d2f(&self, phi: f64) -> f64 {
+                (**self).d2f(phi)
+            }
+            fn d3f(&self, phi: f64) -> Option<f64> {
+                (**self).d3f(phi)
+            }
+            fn eval2(&self, phi: f64) -> [f64; 3] {
+                (**self).eval2(phi)
+            }
+            fn eval1(&self, phi: f64) -> [f64; 2] {
+                (**self).eval1(phi)
+            }
+            fn name(&self) -> String {
+                (**self).name()
+            }
+            fn applied_scale(&self) -> f64 {
+                (**self).applied_scale()
+            }
+        }
+    )*};
 }
 
-impl<T: Flux + ?Sized> Flux for Box<T> {
-    fn f(&self, phi: f64) -> f64 {
-        (**self).f(phi)
-    }
-    fn df(&self, phi: f64) -> f64 {
-        (**self).df(phi)
-    }
-    fn d2f(&self, phi: f64) -> f64 {
-        (**self).d2f(phi)
-    }
-    fn d3f(&self, phi: f64) -> Option<f64> {
-        (**self).d3f(phi)
-    }
-    fn eval2(&self, phi: f64) -> [f64; 3] {
-        (**self).eval2(phi)
-    }
-    fn eval1(&self, phi: f64) -> [f64; 2] {
-        (**self).eval1(phi)
-    }
-    fn name(&self) -> String {
-        (**self).name()
-    }
-    fn applied_scale(&self) -> f64 {
-        (**self).applied_scale()
-    }
-}
+forward_flux!(&T, Box<T>);
 
 /// A flux given by Rust closures (for tests and quick experiments).
 pub struct FnFlux<F, D, D2> {
