@@ -65,10 +65,16 @@ pub(super) struct Packed {
     lanes: usize,
     /// `[start, end)` lanes of each output.
     ranges: [(u8, u8); PACK_OUT],
+    /// `Some(k)` when there are three outputs shaped like F, F', F'' of a polynomial in
+    /// factored form: the first a product of lanes 0..k, the others one lane each. That
+    /// shape gets a fully unrolled evaluation.
+    k11: Option<usize>,
 }
 
 const PACK_OUT: usize = 4;
 const PACK_LANES: usize = 12;
+/// Largest factor count of the unrolled F, F', F'' shape.
+const K11_MAX: usize = 6;
 
 impl Packed {
     fn new(prog: &PolyProg) -> Option<Packed> {
@@ -97,16 +103,47 @@ impl Packed {
             }
             ranges[o] = (start as u8, lane as u8);
         }
+        let n_out = prog.outs.len();
+        let k = ranges[0].1 as usize;
+        let k11 = (n_out == 3
+            && ranges[0].0 == 0
+            && (1..=K11_MAX).contains(&k)
+            && ranges[1] == (k as u8, k as u8 + 1)
+            && ranges[2] == (k as u8 + 1, k as u8 + 2))
+            .then_some(k);
         Some(Packed {
             c,
             scale,
             lanes: lane,
             ranges,
+            k11,
         })
+    }
+
+    /// F, F', F'' shape: `out[0] = s0 h_0 .. h_{K-1}`, `out[1] = s1 h_K`, `out[2] = s2 h_{K+1}`.
+    #[inline(always)]
+    fn eval_k11<const K: usize>(&self, x: f64, out: &mut [f64]) {
+        let horner = |c: &[f64; INLINE]| ((c[3] * x + c[2]) * x + c[1]) * x + c[0];
+        let mut p = self.scale[0];
+        for c in &self.c[..K] {
+            p *= horner(c);
+        }
+        out[0] = p;
+        out[1] = self.scale[1] * horner(&self.c[K]);
+        out[2] = self.scale[2] * horner(&self.c[K + 1]);
     }
 
     #[inline]
     fn eval(&self, x: f64, out: &mut [f64]) {
+        match self.k11 {
+            Some(1) => return self.eval_k11::<1>(x, out),
+            Some(2) => return self.eval_k11::<2>(x, out),
+            Some(3) => return self.eval_k11::<3>(x, out),
+            Some(4) => return self.eval_k11::<4>(x, out),
+            Some(5) => return self.eval_k11::<5>(x, out),
+            Some(6) => return self.eval_k11::<6>(x, out),
+            _ => {}
+        }
         // One monomorphised body per lane count, so the Horner loop is unrolled.
         match self.lanes {
             0 => self.eval_lanes::<0>(x, out),
