@@ -199,6 +199,19 @@ fn centred_fan<F: Flux + ?Sized>(
     newton_bracketed("centred fan (6.2)", lo, hi, g)
 }
 
+/// The laws both problems share: constants and centred fans.
+fn eval_centred<F: Flux + ?Sized>(flux: &F, sr: f64, law: &Law, xi: f64, psi: f64) -> Result<f64> {
+    match *law {
+        Law::Constant { phi } => Ok(phi),
+        Law::CentredFan {
+            centre,
+            phi_lo,
+            phi_hi,
+        } => centred_fan(flux, sr, centre, phi_lo, phi_hi, xi, psi),
+        Law::NonCentredFan { .. } => Err(Error::Numerical("not a centred law".into())),
+    }
+}
+
 /// Invert a monotone curve xi(p) on [lo, hi] at `xi`.
 fn invert<G: Fn(f64) -> f64>(what: &str, lo: f64, hi: f64, xi: f64, g: G) -> Result<f64> {
     let (a, b) = (g(lo) - xi, g(hi) - xi);
@@ -285,16 +298,11 @@ impl Field for HomogeneousSolution {
     }
 
     fn eval_law<F: Flux + ?Sized>(&self, flux: &F, law: &Law, xi: f64, psi: f64) -> Result<f64> {
-        match *law {
-            Law::Constant { phi } => Ok(phi),
-            Law::CentredFan {
-                centre,
-                phi_lo,
-                phi_hi,
-            } => centred_fan(flux, self.sr, centre, phi_lo, phi_hi, xi, psi),
+        match law {
             Law::NonCentredFan { .. } => {
                 Err(Error::Numerical("no non-centred fan in section 5".into()))
             }
+            _ => eval_centred(flux, self.sr, law, xi, psi),
         }
     }
 }
@@ -449,12 +457,6 @@ impl Field for GradedSolution {
 
     fn eval_law<F: Flux + ?Sized>(&self, flux: &F, law: &Law, xi: f64, psi: f64) -> Result<f64> {
         match *law {
-            Law::Constant { phi } => Ok(phi),
-            Law::CentredFan {
-                centre,
-                phi_lo,
-                phi_hi,
-            } => centred_fan(flux, self.sr, centre, phi_lo, phi_hi, xi, psi),
             Law::NonCentredFan { p_lo, p_hi } => {
                 let de = self
                     .de
@@ -476,6 +478,7 @@ impl Field for GradedSolution {
                 };
                 self.image_of(flux, p)
             }
+            _ => eval_centred(flux, self.sr, law, xi, psi),
         }
     }
 }

@@ -39,26 +39,17 @@ pub fn homogeneous_scene(
 ) -> Result<Scene> {
     let an = analyse(flux)?;
     let sol = solve_homogeneous(flux, &an, phi0, sr)?;
-    let s = Sol::Homogeneous(&sol);
-    let (mut scene, rect) = one_panel(
-        &format!(
-            "Homogeneous inflow, {}, φ0 = {phi0}, S_r = {sr}{}",
-            flux.name(),
-            space(velocity)
-        ),
-        true,
+    let title = format!(
+        "Homogeneous inflow, {}, φ0 = {phi0}, S_r = {sr}",
+        flux.name()
     );
-    let title = format!("{} structure", sol.regime.as_str());
-    scene.panels.push(solution_panel(
+    solution_scene(
         flux,
-        s,
-        rect,
+        Sol::Homogeneous(&sol),
         &title,
-        s.default_xi_max(),
+        sol.regime.as_str(),
         velocity,
-    )?);
-    scene.legend = solution_legend();
-    Ok(scene)
+    )
 }
 
 /// The normally graded solution (section 6) of any flux as a scene.
@@ -70,21 +61,34 @@ pub fn graded_scene(
 ) -> Result<Scene> {
     let an = analyse(flux)?;
     let sol = solve_graded(flux, &an, psi_a, sr)?;
-    let s = Sol::Graded(&sol);
-    let (mut scene, rect) = one_panel(
-        &format!(
-            "Normally graded inflow, {}, ψ_A = {psi_a}, S_r = {sr}{}",
-            flux.name(),
-            space(velocity)
-        ),
-        true,
+    let title = format!(
+        "Normally graded inflow, {}, ψ_A = {psi_a}, S_r = {sr}",
+        flux.name()
     );
-    let title = format!("{} structure", sol.regime.as_str());
+    solution_scene(
+        flux,
+        Sol::Graded(&sol),
+        &title,
+        sol.regime.as_str(),
+        velocity,
+    )
+}
+
+/// One solution panel with its legend, titled by the problem and the regime.
+fn solution_scene(
+    flux: &ExprFlux,
+    s: Sol,
+    title: &str,
+    regime: &str,
+    velocity: Option<&VelocityProfile>,
+) -> Result<Scene> {
+    let (mut scene, rect) = one_panel(&format!("{title}{}", space(velocity)), true);
+    let panel_title = format!("{regime} structure");
     scene.panels.push(solution_panel(
         flux,
         s,
         rect,
-        &title,
+        &panel_title,
         s.default_xi_max(),
         velocity,
     )?);
