@@ -280,24 +280,15 @@ fn cubic_gamma(family: &FluxFamily, member: &generic::ExprFlux) -> Result<f64, E
             .eq(builtin.spec().parameters.keys());
     match member.parameters().get("gamma") {
         Some(&g) if same => Ok(g),
-        _ => Err(Error::Unsupported {
+        _ => Err(Error::NoClosedForm {
             flux: member.name(),
-            condition: "`--path closed-form` exists for the cubic family (3.4) only \
-                        (`--flux cubic`); use `--path generic` for this flux"
-                .into(),
         }),
     }
 }
 
 /// The cubic crate's errors, in the generic crate's type for the CLI.
 fn to_generic(e: segflux_cubic::Error) -> Error {
-    match e {
-        segflux_cubic::Error::Generic(g) => g,
-        other => Error::Unsupported {
-            flux: "cubic".into(),
-            condition: other.to_string(),
-        },
-    }
+    e.into()
 }
 
 fn analyse(args: &AnalyseArgs) -> Result<String, Error> {

@@ -12,14 +12,15 @@ pub enum Error {
     },
     /// An inflow parameter (phi0 or psi_A) that must lie strictly inside (0, 1) does not:
     /// at 0 or 1 the inflow is a pure phase and there is nothing to segregate.
-    #[error("{name} = {value} must lie strictly inside (0, 1): {reason}")]
+    #[error(
+        "{name} = {value} must lie strictly inside (0, 1): at 0 or 1 the inflow is a single \
+         pure phase and nothing segregates"
+    )]
     NotInOpenUnit {
         /// `phi0` or `psi_a`.
         name: String,
         /// The value given.
         value: f64,
-        /// Why the ends are excluded.
-        reason: String,
     },
     /// A normalised ratio (xi_C/xi_B)/((1 - psi_A)/psi_A) that no cubic produces: (6.28)
     /// gives [1, 2] for gamma in [0, 1/2], (6.29) gives (2, 4] for gamma in (1/2, 1].
@@ -48,9 +49,56 @@ pub enum Error {
         /// The smallest psi_A the construction covers, for this gamma.
         psi_a_min: f64,
     },
+    /// A flux that is not a member of the cubic family (3.4), so the closed forms do not
+    /// apply (see [`crate::Cubic`]'s `TryFrom<&ExprFlux>`).
+    #[error(
+        "flux `{flux}` is not the cubic family (3.4) A phi (1 - phi)(1 - gamma phi), \
+         normalised to max F = 1/4: the closed forms do not apply"
+    )]
+    NotCubic {
+        /// The flux's name.
+        flux: String,
+    },
     /// An error of the generic crate (argument checks, root finders).
     #[error(transparent)]
     Generic(#[from] segflux_generic::Error),
+}
+
+/// The cubic crate's errors as the generic crate's, for callers that handle both engines
+/// with one type (the same conditions map to the same variants).
+impl From<Error> for segflux_generic::Error {
+    fn from(e: Error) -> Self {
+        use segflux_generic::Error as G;
+        match e {
+            Error::GammaOutOfRange { gamma } => G::ParameterOutOfRange {
+                family: "cubic".into(),
+                name: "gamma".into(),
+                value: gamma,
+                min: 0.0,
+                max: 1.0,
+            },
+            Error::NotInOpenUnit { name, value } => G::NotInOpenUnit { name, value },
+            Error::RatioOutOfRange { ratio } => G::ParameterOutOfRange {
+                family: "cubic".into(),
+                name: "(xi_C/xi_B)/((1 - psi_A)/psi_A)".into(),
+                value: ratio,
+                min: 1.0,
+                max: 4.0,
+            },
+            Error::GradedNotCovered {
+                gamma,
+                psi_a,
+                psi_a_min,
+            } => G::NotCovered {
+                flux: segflux_generic::Flux::name(&crate::Cubic { gamma }),
+                structure: segflux_generic::error::Structure::DeMeetsAcBelowC,
+                psi_a,
+                psi_a_min: Some(psi_a_min),
+            },
+            Error::NotCubic { flux } => G::NoClosedForm { flux },
+            Error::Generic(g) => g,
+        }
+    }
 }
 
 /// Result alias of this crate.
@@ -73,7 +121,6 @@ pub(crate) fn check_open_unit(name: &str, value: f64) -> Result<f64> {
         Err(Error::NotInOpenUnit {
             name: name.to_string(),
             value,
-            reason: "at 0 or 1 the inflow is a single pure phase and nothing segregates".into(),
         })
     }
 }

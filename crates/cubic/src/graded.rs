@@ -943,8 +943,10 @@ mod tests {
             let s = solve_graded(g, lim * (1.0 + 1e-9), 1.0).unwrap();
             assert_relative_eq!(s.phi_e.unwrap(), pc, max_relative = 1e-6);
             let e = solve_graded(g, lim * (1.0 - 1e-9), 1.0).unwrap_err();
-            assert!(matches!(e, Error::GradedNotCovered { .. }), "{e}");
-            assert!(e.to_string().contains("reaches the semi-shock AC before C"));
+            assert!(
+                matches!(e, Error::GradedNotCovered { psi_a_min, .. } if psi_a_min.to_bits() == lim.to_bits()),
+                "{e}"
+            );
         }
         assert_eq!(graded_lower_limit(0.5).to_bits(), 0.0f64.to_bits());
     }

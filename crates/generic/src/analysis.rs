@@ -44,14 +44,11 @@ pub fn validate<F: Flux + ?Sized>(flux: &F) -> Result<()> {
     for end in [0.0, 1.0] {
         let f = flux.f(end);
         if !f.is_finite() {
-            return Err(Error::Unsupported {
+            return Err(Error::SingularAtEnd {
                 flux: name,
-                condition: format!(
-                    "F({end}) = {f}: the formula cannot be evaluated at the pure phase \
-                     phi = {end}, where (2.13) needs F = 0 and the wall characteristics (4.7) \
-                     need a finite F'({end}); write it so that it evaluates there, or \
-                     regularise it (e.g. phi ln((1 + eps)/(phi + eps)) for phi ln(1/phi))"
-                ),
+                what: "F".into(),
+                end,
+                value: f,
             });
         }
         if f.abs() > END_ZERO_RTOL * fmax {
@@ -63,12 +60,11 @@ pub fn validate<F: Flux + ?Sized>(flux: &F) -> Result<()> {
         }
         let d = flux.df(end);
         if !d.is_finite() {
-            return Err(Error::Unsupported {
+            return Err(Error::SingularAtEnd {
                 flux: name,
-                condition: format!(
-                    "F'({end}) = {d} is not finite: the characteristics at the wall phi = {end} \
-                     would have infinite slope (4.7); regularise the flux there"
-                ),
+                what: "F'".into(),
+                end,
+                value: d,
             });
         }
     }
@@ -81,10 +77,7 @@ pub fn maximum<F: Flux + ?Sized>(flux: &F) -> Result<(f64, f64)> {
     crit.into_iter()
         .map(|x| (x, flux.f(x)))
         .max_by(|a, b| a.1.total_cmp(&b.1))
-        .ok_or_else(|| Error::Unsupported {
-            flux: flux.name(),
-            condition: "F' has no sign change in (0, 1), so F has no interior maximum".into(),
-        })
+        .ok_or_else(|| Error::NoInteriorMaximum { flux: flux.name() })
 }
 
 /// The analysis of a flux: the key concentrations of section 3.

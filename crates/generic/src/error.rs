@@ -146,13 +146,90 @@ pub enum Error {
         /// The value given.
         value: f64,
     },
-    /// The flux lies outside the class a construction is derived for.
-    #[error("flux `{flux}`: {condition}")]
-    Unsupported {
+    /// F or F' cannot be evaluated (or is infinite) at a pure phase phi = 0 or 1, where
+    /// (2.13) needs F = 0 and the wall characteristics (4.7) need a finite F'.
+    #[error(
+        "flux `{flux}`: {what}({end}) = {value} is not finite at the pure phase phi = {end}: \
+         (2.13) needs F = 0 there and the wall characteristics (4.7) need a finite F'; write \
+         the formula so that it evaluates there, or regularise it \
+         (e.g. phi ln((1 + eps)/(phi + eps)) for phi ln(1/phi))"
+    )]
+    SingularAtEnd {
         /// Flux name.
         flux: String,
-        /// The condition that fails, in words.
-        condition: String,
+        /// `F` or `F'`.
+        what: String,
+        /// 0 or 1.
+        end: f64,
+        /// The value there (NaN or infinite).
+        value: f64,
+    },
+    /// F' has no sign change in (0, 1), so F has no interior maximum to normalise by.
+    #[error("flux `{flux}`: F' has no sign change in (0, 1), so F has no interior maximum")]
+    NoInteriorMaximum {
+        /// Flux name.
+        flux: String,
+    },
+    /// The flux lies outside the class the constructions of sections 5-6 are derived for:
+    /// convex, or a single inflection point in (phi_max, 1) where F'' turns from negative
+    /// to positive (3.5).
+    #[error(
+        "flux `{flux}`: the constructions of sections 5-6 need a convex flux or a single \
+         inflection point in (phi_max, 1) = ({phi_max:.6}, 1) where F'' turns from negative \
+         to positive; this flux has inflection points at {inflections:?}"
+    )]
+    OutsideClass {
+        /// Flux name.
+        flux: String,
+        /// Where F is largest.
+        phi_max: f64,
+        /// Every point in (0, 1) where F'' changes sign, ascending.
+        inflections: Vec<f64>,
+    },
+    /// A concentration that the construction needs an image point (3.6) of has none in
+    /// [0, 1].
+    #[error("flux `{flux}`: phi = {phi} has no image point (3.6) in [0, 1]")]
+    NoImagePoint {
+        /// Flux name.
+        flux: String,
+        /// The concentration.
+        phi: f64,
+    },
+    /// A non-convex flux without phi_D (3.9), the concentration whose image point is 1.
+    #[error(
+        "flux `{flux}`: non-convex, but no concentration has the image point 1 (phi_D, (3.9))"
+    )]
+    NoPhiD {
+        /// Flux name.
+        flux: String,
+    },
+    /// The problem's parameters fall in a part of the parameter space whose solution
+    /// structure the construction does not build. `psi_a_min`, when known, is the smallest
+    /// psi_A the construction covers for this flux.
+    #[error(
+        "flux `{flux}`: psi_a = {psi_a}{}: {structure}",
+        .psi_a_min.map_or(String::new(), |m| format!(" is below {m}"))
+    )]
+    NotCovered {
+        /// Flux name.
+        flux: String,
+        /// Which structure arises instead.
+        structure: Structure,
+        /// The psi_A given.
+        psi_a: f64,
+        /// The smallest psi_A the construction covers (independent of S_r: xi scales as
+        /// 1/S_r), where it has been computed.
+        psi_a_min: Option<f64>,
+    },
+    /// The closed-form engine (`--path closed-form`) was asked for a flux
+    /// that is not the cubic family (3.4).
+    #[error(
+        "flux `{flux}`: closed forms exist for the cubic family (3.4) only \
+         (`--flux cubic`); use the generic path for this flux"
+    )]
+    NoClosedForm {
+        /// Flux name.
+        flux: String,
     },
     /// A root finder found no sign change where one must be.
     #[error("no root of {what} in [{lo}, {hi}]: values {f_lo:e} and {f_hi:e} have the same sign")]
@@ -168,17 +245,101 @@ pub enum Error {
         /// Value at hi.
         f_hi: f64,
     },
+    /// A root finder (or a scan for sign changes) met a NaN or infinite function value.
+    #[error("{what}: non-finite value {value} at {x}")]
+    NonFiniteValue {
+        /// What was being solved.
+        what: String,
+        /// Where.
+        x: f64,
+        /// The value there.
+        value: f64,
+    },
+    /// A root finder reached its iteration cap without meeting its tolerance.
+    #[error("{what}: no convergence in {iterations} iterations (bracket [{lo}, {hi}])")]
+    IterationCap {
+        /// What was being solved.
+        what: String,
+        /// Iterations done (the cap).
+        iterations: usize,
+        /// The bracket when it stopped.
+        lo: f64,
+        /// The bracket when it stopped.
+        hi: f64,
+    },
+    /// The eigenvalue solver behind the Chebyshev root search failed.
+    #[error("{what}: eigenvalues of the degree-{degree} colleague matrix failed")]
+    Eigenvalues {
+        /// What was being solved.
+        what: String,
+        /// Degree of the Chebyshev interpolant.
+        degree: usize,
+    },
     /// The ODE integrator failed.
     #[error("integrating {what}: {source}")]
     Ode {
         /// Which curve.
         what: String,
-        /// The integrator's error.
+        /// The integrator's error (it says where).
         source: OdeError,
     },
-    /// A numerical linear-algebra step failed.
-    #[error("{0}")]
-    Numerical(String),
+    /// A solution value (e.g. one deserialised from JSON, or built by hand) is not one the
+    /// solvers produce, so it cannot be evaluated.
+    #[error("malformed solution: {defect}")]
+    MalformedSolution {
+        /// What is wrong with it.
+        defect: Defect,
+    },
+}
+
+/// A solution structure that a construction does not build (see [`Error::NotCovered`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[non_exhaustive]
+pub enum Structure {
+    /// Normally graded inflow, non-convex flux: the semi-shock DE (6.18) reaches the
+    /// semi-shock AC (the phi_C characteristic) before C, so the centred fan is cut off
+    /// below the surface and neither structure (b) nor (c) of section 6.2 applies.
+    DeMeetsAcBelowC,
+}
+
+impl std::fmt::Display for Structure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Structure::DeMeetsAcBelowC => write!(
+                f,
+                "the semi-shock DE (6.18) reaches the semi-shock AC before C \
+                 (xi_DE(phi_C) < xi_C), a structure that section 6.2 and figure 11 of the \
+                 paper do not construct"
+            ),
+        }
+    }
+}
+
+/// What is wrong with a malformed solution (see [`Error::MalformedSolution`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Defect {
+    /// A profile with no pieces.
+    EmptyProfile,
+    /// A non-centred fan where only constants and centred fans can be.
+    UnexpectedNonCentredFan,
+    /// The waves do not match the regime.
+    WavesDoNotMatchRegime,
+    /// A graded solution with a non-centred fan but no DE curve.
+    NoDeCurve,
+}
+
+impl std::fmt::Display for Defect {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Defect::EmptyProfile => "a profile with no pieces",
+            Defect::UnexpectedNonCentredFan => {
+                "a non-centred fan where only constants and centred fans arise"
+            }
+            Defect::WavesDoNotMatchRegime => "its waves do not match its regime",
+            Defect::NoDeCurve => "a non-centred fan without the semi-shock DE it leaves",
+        })
+    }
 }
 
 /// Result alias of this crate.

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::image_point_with;
-use crate::error::{Error, Result};
+use crate::error::{Defect, Error, Result};
 use crate::flux::Flux;
 use crate::graded::{xi_bf, xi_cf};
 use crate::homogeneous::slope_at_one;
@@ -85,7 +85,9 @@ pub trait Field {
             .iter()
             .find(|q| psi <= q.psi_hi)
             .or(p.pieces.last())
-            .ok_or_else(|| Error::Numerical("empty profile".into()))?;
+            .ok_or(Error::MalformedSolution {
+                defect: Defect::EmptyProfile,
+            })?;
         self.eval_law(flux, &piece.law, p.xi, psi)
     }
     /// The integral of phi over psi in [0, 1] at `xi` (Gauss-Legendre on each piece): the
@@ -208,7 +210,9 @@ fn eval_centred<F: Flux + ?Sized>(flux: &F, sr: f64, law: &Law, xi: f64, psi: f6
             phi_lo,
             phi_hi,
         } => centred_fan(flux, sr, centre, phi_lo, phi_hi, xi, psi),
-        Law::NonCentredFan { .. } => Err(Error::Numerical("not a centred law".into())),
+        Law::NonCentredFan { .. } => Err(Error::MalformedSolution {
+            defect: Defect::UnexpectedNonCentredFan,
+        }),
     }
 }
 
@@ -293,15 +297,17 @@ impl Field for HomogeneousSolution {
                     ))
                 }
             }
-            _ => Err(Error::Numerical("inconsistent homogeneous solution".into())),
+            _ => Err(Error::MalformedSolution {
+                defect: Defect::WavesDoNotMatchRegime,
+            }),
         }
     }
 
     fn eval_law<F: Flux + ?Sized>(&self, flux: &F, law: &Law, xi: f64, psi: f64) -> Result<f64> {
         match law {
-            Law::NonCentredFan { .. } => {
-                Err(Error::Numerical("no non-centred fan in section 5".into()))
-            }
+            Law::NonCentredFan { .. } => Err(Error::MalformedSolution {
+                defect: Defect::UnexpectedNonCentredFan,
+            }),
             _ => eval_centred(flux, self.sr, law, xi, psi),
         }
     }
@@ -315,8 +321,10 @@ impl GradedSolution {
 
     /// The image point p° of a DE parameter (3.6).
     pub fn image_of<F: Flux + ?Sized>(&self, flux: &F, p: f64) -> Result<f64> {
-        image_point_with(flux, &self.inflections, p)?
-            .ok_or_else(|| Error::Numerical(format!("no image point of {p}")))
+        image_point_with(flux, &self.inflections, p)?.ok_or_else(|| Error::NoImagePoint {
+            flux: flux.name(),
+            phi: p,
+        })
     }
 
     /// psi at `xi` on the non-centred-fan characteristic leaving DE at parameter p, (6.19).
@@ -458,10 +466,9 @@ impl Field for GradedSolution {
     fn eval_law<F: Flux + ?Sized>(&self, flux: &F, law: &Law, xi: f64, psi: f64) -> Result<f64> {
         match *law {
             Law::NonCentredFan { p_lo, p_hi } => {
-                let de = self
-                    .de
-                    .as_ref()
-                    .ok_or_else(|| Error::Numerical("no DE curve".into()))?;
+                let de = self.de.as_ref().ok_or(Error::MalformedSolution {
+                    defect: Defect::NoDeCurve,
+                })?;
                 // The tangents do not cross inside the fan: psi on them is monotone in p.
                 let h = |p: f64| self.psi_on_tangent(flux, de, p, xi).map(|y| y - psi);
                 let (a, b) = (h(p_lo)?, h(p_hi)?);

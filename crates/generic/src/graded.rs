@@ -3,7 +3,7 @@
 //! EF (6.22) are integrated numerically (DOP853, [`crate::ode`]).
 
 use crate::analysis::FluxAnalysis;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, Structure};
 use crate::flux::Flux;
 use crate::homogeneous::{check_open_unit, construction_class, slope_at_one, straight};
 use crate::numerics::{brent, newton_bracketed};
@@ -62,10 +62,7 @@ pub fn graded_regime<F: Flux + ?Sized>(
             Ok((GradedRegime::Convex, Some(r)))
         }
         Some(_) => {
-            let pd = a.phi_d.ok_or_else(|| Error::Unsupported {
-                flux: flux.name(),
-                condition: "non-convex flux without phi_D (3.9)".into(),
-            })?;
+            let pd = a.phi_d.ok_or_else(|| Error::NoPhiD { flux: flux.name() })?;
             let (h_d, _) = phi_f_residual(flux, psi_a, pd);
             if h_d >= 0.0 {
                 let r =
@@ -213,15 +210,12 @@ pub fn solve_graded<F: Flux + ?Sized>(
         fwd.eval(p)[0] * (f - p * d) - (1.0 - psi_a) / sr
     };
     if gap(phi_c) < 0.0 {
-        let x = fwd.eval(phi_c)[0];
-        return Err(Error::Unsupported {
+        // The DE reaches the phi_C characteristic at xi = fwd.eval(phi_c)[0] < xi_C.
+        return Err(Error::NotCovered {
             flux: flux.name(),
-            condition: format!(
-                "for psi_A = {psi_a} the semi-shock DE reaches the top characteristic phi_C of \
-                 the centred fan at xi = {x:.6} < xi_C = {xi_c:.6}, i.e. it meets the semi-shock \
-                 AC below C instead of the shock CE: a structure the construction of section 6.2 \
-                 does not cover"
-            ),
+            structure: Structure::DeMeetsAcBelowC,
+            psi_a,
+            psi_a_min: None,
         });
     }
     let phi_e = brent("E: DE meets CE", phi_d, phi_c, gap)?;

@@ -17,14 +17,10 @@ pub fn construction_class<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis) -> Resul
     match a.inflections.as_slice() {
         [] => Ok(None),
         [x] if *x > a.phi_max && flux.d2f(0.5 * (x + 1.0)) > 0.0 => Ok(Some(*x)),
-        infl => Err(Error::Unsupported {
+        infl => Err(Error::OutsideClass {
             flux: flux.name(),
-            condition: format!(
-                "the constructions of sections 5-6 need a convex flux or a single inflection \
-                 point in (phi_max, 1) = ({:.6}, 1) where F'' turns from negative to positive; \
-                 this flux has inflection points at {infl:?}",
-                a.phi_max
-            ),
+            phi_max: a.phi_max,
+            inflections: infl.to_vec(),
         }),
     }
 }
@@ -117,9 +113,9 @@ pub fn solve_homogeneous<F: Flux + ?Sized>(
         }
         HomogeneousRegime::SemiShock | HomogeneousRegime::Fan => {
             let phi_fan = if regime == HomogeneousRegime::SemiShock {
-                phi0_image.ok_or_else(|| Error::Unsupported {
+                phi0_image.ok_or_else(|| Error::NoImagePoint {
                     flux: flux.name(),
-                    condition: format!("phi0 = {phi0} lies above phi_D but has no image point"),
+                    phi: phi0,
                 })?
             } else {
                 phi0

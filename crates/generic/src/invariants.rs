@@ -46,7 +46,7 @@ fn analysed(flux: &ExprFlux) -> Option<FluxAnalysis> {
     let a = analyse(flux).expect("built-in fluxes are valid");
     match crate::homogeneous::construction_class(flux, &a) {
         Ok(_) => Some(a),
-        Err(Error::Unsupported { .. }) => None,
+        Err(Error::OutsideClass { .. }) => None,
         Err(e) => panic!("{e}"),
     }
 }
@@ -123,11 +123,10 @@ fn check_homogeneous(flux: &ExprFlux, a: &FluxAnalysis, phi0: f64, sr: f64) {
 fn check_graded(flux: &ExprFlux, a: &FluxAnalysis, psi_a: f64, sr: f64) -> bool {
     let sol = match solve_graded(flux, a, psi_a, sr) {
         Ok(s) => s,
-        Err(Error::Unsupported { condition, .. })
-            if condition.contains("meets the semi-shock AC") =>
-        {
-            return false
-        }
+        Err(Error::NotCovered {
+            structure: crate::error::Structure::DeMeetsAcBelowC,
+            ..
+        }) => return false,
         Err(e) => panic!("{e}"),
     };
     let chord = |p: f64, q: f64| crate::shock_speed(flux, sr, p, q);

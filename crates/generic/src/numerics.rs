@@ -12,19 +12,42 @@ pub const ROOT_X_ATOL: f64 = 1e-300;
 /// 55 steps, so 200 leaves ample room for the interpolation steps that fail.
 pub const ROOT_MAX_ITER: usize = 200;
 
-/// Brent's method (zeroin) on a bracket [a, b] with f(a) f(b) <= 0.
+/// A root and the work it took.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Root {
+    /// The root.
+    pub x: f64,
+    /// Iterations of the solver's main loop (0 when an end of the bracket was an exact
+    /// zero); each costs one function evaluation, besides the two at the bracket ends.
+    pub iterations: usize,
+}
+
+/// Brent's method (zeroin) on a bracket [a, b] with f(a) f(b) <= 0: the root only. See
+/// [`brent_root`] for the iteration count.
+pub fn brent<F: FnMut(f64) -> f64>(what: &str, a: f64, b: f64, f: F) -> Result<f64> {
+    brent_root(what, a, b, f).map(|r| r.x)
+}
+
+/// Brent's method (zeroin) on a bracket [a, b] with f(a) f(b) <= 0, with its iteration
+/// count; [`Error::IterationCap`] after [`ROOT_MAX_ITER`] iterations without convergence.
 ///
 /// One evaluation per iteration. (The `roots` crate's `find_root_brent` evaluates f at the
 /// bracket ends again in every iteration, doubling the cost in our hot paths; it is used
 /// where that does not matter, see [`polish_root`].)
-pub fn brent<F: FnMut(f64) -> f64>(what: &str, mut a: f64, mut b: f64, mut f: F) -> Result<f64> {
+pub fn brent_root<F: FnMut(f64) -> f64>(
+    what: &str,
+    mut a: f64,
+    mut b: f64,
+    mut f: F,
+) -> Result<Root> {
     let mut fa = f(a);
     let mut fb = f(b);
+    let done = |x: f64, iterations: usize| Ok(Root { x, iterations });
     if fa == 0.0 {
-        return Ok(a);
+        return done(a, 0);
     }
     if fb == 0.0 {
-        return Ok(b);
+        return done(b, 0);
     }
     if !(fa.is_finite() && fb.is_finite()) || fa.signum() == fb.signum() {
         return Err(Error::NoBracket {
@@ -39,7 +62,7 @@ pub fn brent<F: FnMut(f64) -> f64>(what: &str, mut a: f64, mut b: f64, mut f: F)
     let mut fc = fa;
     let mut d = b - a;
     let mut e = d;
-    for _ in 0..ROOT_MAX_ITER {
+    for it in 0..ROOT_MAX_ITER {
         if fb.signum() == fc.signum() {
             c = a;
             fc = fa;
@@ -57,7 +80,7 @@ pub fn brent<F: FnMut(f64) -> f64>(what: &str, mut a: f64, mut b: f64, mut f: F)
         let tol = 2.0 * ROOT_X_RTOL * b.abs() + ROOT_X_ATOL;
         let m = 0.5 * (c - b);
         if m.abs() <= tol || fb == 0.0 {
-            return Ok(b);
+            return done(b, it);
         }
         if e.abs() >= tol && fa.abs() > fb.abs() {
             let s = fb / fa;
@@ -95,30 +118,50 @@ pub fn brent<F: FnMut(f64) -> f64>(what: &str, mut a: f64, mut b: f64, mut f: F)
         b += if d.abs() > tol { d } else { tol.copysign(m) };
         fb = f(b);
         if !fb.is_finite() {
-            return Err(Error::Numerical(format!(
-                "{what}: non-finite value {fb} at {b}"
-            )));
+            return Err(Error::NonFiniteValue {
+                what: what.to_string(),
+                x: b,
+                value: fb,
+            });
         }
     }
-    Ok(b)
+    Err(Error::IterationCap {
+        what: what.to_string(),
+        iterations: ROOT_MAX_ITER,
+        lo: b.min(c),
+        hi: b.max(c),
+    })
 }
 
-/// Safeguarded Newton on a bracket [lo, hi] with g(lo) g(hi) <= 0; `g` returns the value and
-/// the derivative. Falls back to bisection whenever the Newton step leaves the bracket or
-/// does not halve the bracket fast enough.
+/// Safeguarded Newton on a bracket [lo, hi] with g(lo) g(hi) <= 0: the root only. See
+/// [`newton_root`] for the iteration count.
 pub fn newton_bracketed<G: FnMut(f64) -> (f64, f64)>(
     what: &str,
     lo: f64,
     hi: f64,
-    mut g: G,
+    g: G,
 ) -> Result<f64> {
+    newton_root(what, lo, hi, g).map(|r| r.x)
+}
+
+/// Safeguarded Newton on a bracket [lo, hi] with g(lo) g(hi) <= 0, with its iteration
+/// count; `g` returns the value and the derivative. Falls back to bisection whenever the
+/// Newton step leaves the bracket or does not halve the bracket fast enough.
+/// [`Error::IterationCap`] after [`ROOT_MAX_ITER`] iterations without convergence.
+pub fn newton_root<G: FnMut(f64) -> (f64, f64)>(
+    what: &str,
+    lo: f64,
+    hi: f64,
+    mut g: G,
+) -> Result<Root> {
     let (glo, _) = g(lo);
     let (ghi, _) = g(hi);
+    let done = |x: f64, iterations: usize| Ok(Root { x, iterations });
     if glo == 0.0 {
-        return Ok(lo);
+        return done(lo, 0);
     }
     if ghi == 0.0 {
-        return Ok(hi);
+        return done(hi, 0);
     }
     if !(glo.is_finite() && ghi.is_finite()) || glo.signum() == ghi.signum() {
         return Err(Error::NoBracket {
@@ -135,14 +178,20 @@ pub fn newton_bracketed<G: FnMut(f64) -> (f64, f64)>(
     let mut dx_old = (hi - lo).abs();
     let mut dx = dx_old;
     let (mut gx, mut dgx) = g(x);
-    for _ in 0..ROOT_MAX_ITER {
+    for it in 0..ROOT_MAX_ITER {
         if gx == 0.0 {
-            return Ok(x);
+            return done(x, it);
         }
         if gx < 0.0 {
             neg = x;
         } else {
             pos = x;
+        }
+        // Converged when the Newton step itself is below the tolerance. Without this test
+        // a residual at the rounding level fails the step-size safeguard and the far end of
+        // the bracket is bisected down to x: 11 wasted steps on x^3 - 2x - 5 in [2, 3].
+        if dgx != 0.0 && (gx / dgx).abs() <= ROOT_X_RTOL * x.abs() + ROOT_X_ATOL {
+            return done(x, it + 1);
         }
         let newton_ok = dgx != 0.0 && {
             let xn = x - gx / dgx;
@@ -158,15 +207,24 @@ pub fn newton_bracketed<G: FnMut(f64) -> (f64, f64)>(
         };
         let tol = ROOT_X_RTOL * x_new.abs() + ROOT_X_ATOL;
         if (x_new - x).abs() <= tol {
-            return Ok(x_new);
+            return done(x_new, it + 1);
         }
         x = x_new;
         (gx, dgx) = g(x);
         if !gx.is_finite() {
-            return Err(Error::Numerical(format!("{what}: non-finite value at {x}")));
+            return Err(Error::NonFiniteValue {
+                what: what.to_string(),
+                x,
+                value: gx,
+            });
         }
     }
-    Ok(x)
+    Err(Error::IterationCap {
+        what: what.to_string(),
+        iterations: ROOT_MAX_ITER,
+        lo: neg.min(pos),
+        hi: neg.max(pos),
+    })
 }
 
 /// Convergence test for the `roots` crate: found only at an exact zero, converged when the
@@ -187,11 +245,26 @@ impl roots::Convergency<f64> for UlpConvergency {
 }
 
 /// Polish a bracketed root with the `roots` crate's Brent solver (not on hot paths).
-pub fn polish_root<F: FnMut(f64) -> f64>(what: &str, lo: f64, hi: f64, f: F) -> Result<f64> {
-    roots::find_root_brent(lo, hi, f, &mut UlpConvergency).map_err(|e| {
-        Error::Numerical(format!(
-            "{what}: root polishing in [{lo}, {hi}] failed: {e}"
-        ))
+pub fn polish_root<F: FnMut(f64) -> f64>(what: &str, lo: f64, hi: f64, mut f: F) -> Result<f64> {
+    roots::find_root_brent(lo, hi, &mut f, &mut UlpConvergency).map_err(|e| match e {
+        roots::SearchError::NoConvergency => Error::IterationCap {
+            what: what.to_string(),
+            iterations: ROOT_MAX_ITER,
+            lo,
+            hi,
+        },
+        roots::SearchError::NoBracketing => Error::NoBracket {
+            what: what.to_string(),
+            lo,
+            hi,
+            f_lo: f(lo),
+            f_hi: f(hi),
+        },
+        roots::SearchError::ZeroDerivative => Error::NonFiniteValue {
+            what: what.to_string(),
+            x: lo,
+            value: f(lo),
+        },
     })
 }
 
@@ -238,7 +311,7 @@ fn cheb_table() -> &'static [[f64; CHEB_DEGREE + 1]; CHEB_DEGREE + 1] {
 /// changing sign are not returned: for F'' those are not inflection points.
 pub fn sign_changes<G: Fn(f64) -> f64>(what: &str, a: f64, b: f64, g: &G) -> Result<Vec<f64>> {
     let mut candidates: Vec<f64> = Vec::new();
-    chebyshev_candidates(g, a, b, 0, &mut candidates)?;
+    chebyshev_candidates(what, g, a, b, 0, &mut candidates)?;
     // The scan: every sign change between neighbours is a bracket.
     let mut brackets: Vec<(f64, f64)> = Vec::new();
     let n = SCAN_POINTS;
@@ -249,7 +322,11 @@ pub fn sign_changes<G: Fn(f64) -> f64>(what: &str, a: f64, b: f64, g: &G) -> Res
         let x = x_at(i);
         let gx = g(x);
         if !gx.is_finite() {
-            return Err(Error::Numerical(format!("{what}: value {gx} at {x}")));
+            return Err(Error::NonFiniteValue {
+                what: what.to_string(),
+                x,
+                value: gx,
+            });
         }
         if gx == 0.0 || gx.signum() != g_prev.signum() && g_prev != 0.0 {
             brackets.push((x_prev, x));
@@ -291,6 +368,7 @@ pub fn sign_changes<G: Fn(f64) -> f64>(what: &str, a: f64, b: f64, g: &G) -> Res
 }
 
 fn chebyshev_candidates<G: Fn(f64) -> f64>(
+    what: &str,
     g: &G,
     a: f64,
     b: f64,
@@ -306,7 +384,11 @@ fn chebyshev_candidates<G: Fn(f64) -> f64>(
         let x = 0.5 * (a + b) + 0.5 * (b - a) * table[1][k];
         *v = g(x);
         if !v.is_finite() {
-            return Err(Error::Numerical(format!("non-finite value {v} at {x}")));
+            return Err(Error::NonFiniteValue {
+                what: what.to_string(),
+                x,
+                value: *v,
+            });
         }
     }
     let mut c = [0.0; CHEB_DEGREE + 1];
@@ -324,8 +406,8 @@ fn chebyshev_candidates<G: Fn(f64) -> f64>(
         .all(|x| x.abs() <= 10.0 * CHEB_TAIL_RTOL * cmax);
     if !resolved && (b - a) > CHEB_MIN_WIDTH && depth < 12 {
         let m = 0.5 * (a + b);
-        chebyshev_candidates(g, a, m, depth + 1, out)?;
-        return chebyshev_candidates(g, m, b, depth + 1, out);
+        chebyshev_candidates(what, g, a, m, depth + 1, out)?;
+        return chebyshev_candidates(what, g, m, b, depth + 1, out);
     }
     let mut deg = n;
     while deg > 0 && c[deg].abs() <= CHEB_TAIL_RTOL * cmax {
@@ -349,7 +431,7 @@ fn chebyshev_candidates<G: Fn(f64) -> f64>(
             }
         }
         _ => {
-            for t in colleague_roots(&c[..=deg])? {
+            for t in colleague_roots(what, &c[..=deg])? {
                 if t.im.abs() <= CHEB_IMAG_TOL && t.re.abs() <= 1.0 + 1e-9 {
                     out.push(map(t.re.clamp(-1.0, 1.0)));
                 }
@@ -360,7 +442,7 @@ fn chebyshev_candidates<G: Fn(f64) -> f64>(
 }
 
 /// Eigenvalues of the colleague matrix of the Chebyshev series sum c_k T_k(t) (Good 1961).
-fn colleague_roots(c: &[f64]) -> Result<Vec<faer::c64>> {
+fn colleague_roots(what: &str, c: &[f64]) -> Result<Vec<faer::c64>> {
     let n = c.len() - 1;
     let lead = c[n];
     let m = faer::Mat::<f64>::from_fn(n, n, |i, j| {
@@ -378,8 +460,10 @@ fn colleague_roots(c: &[f64]) -> Result<Vec<faer::c64>> {
     if n == 1 {
         return Ok(vec![faer::c64::new(-c[0] / c[1], 0.0)]);
     }
-    m.eigenvalues()
-        .map_err(|e| Error::Numerical(format!("colleague eigenvalues failed: {e:?}")))
+    m.eigenvalues().map_err(|_| Error::Eigenvalues {
+        what: what.to_string(),
+        degree: n,
+    })
 }
 
 #[cfg(test)]
@@ -398,6 +482,53 @@ mod tests {
             brent("t", 3.0, 4.0, f),
             Err(Error::NoBracket { .. })
         ));
+    }
+
+    /// The work, not only the answer: iteration counts on reference cases, so that a change
+    /// that silently degrades convergence fails. (Counts as measured when written.)
+    #[test]
+    fn iteration_counts_are_pinned() {
+        let f = |x: f64| x * x * x - 2.0 * x - 5.0;
+        let r = brent_root("t", 2.0, 3.0, f).unwrap();
+        assert_eq!(r.iterations, BRENT_CUBIC_ITERATIONS, "{r:?}");
+        let r = newton_root("t", 2.0, 3.0, |x| (f(x), 3.0 * x * x - 2.0)).unwrap();
+        assert_eq!(r.iterations, NEWTON_CUBIC_ITERATIONS, "{r:?}");
+        // An exact zero at an end costs no iteration.
+        assert_eq!(brent_root("t", 0.0, 1.0, |x| x).unwrap().iterations, 0);
+    }
+    const BRENT_CUBIC_ITERATIONS: usize = 6;
+    const NEWTON_CUBIC_ITERATIONS: usize = 6;
+
+    /// A sign change that is not a root (a step at 0): the bracket shrinks towards 0 by
+    /// bisection, and reaching the absolute tolerance 1e-300 takes ~1000 halvings, far past
+    /// the cap. That must be an error, not a silent `Ok`.
+    #[test]
+    fn iteration_cap_is_an_error() {
+        let step = |x: f64| if x < 0.0 { -1.0 } else { 1.0 };
+        match brent_root("step", -1.0, 3.0, step) {
+            Err(Error::IterationCap {
+                iterations, lo, hi, ..
+            }) => {
+                assert_eq!(iterations, ROOT_MAX_ITER);
+                assert!(lo <= 0.0 && hi >= 0.0 && hi - lo < 1e-50, "[{lo}, {hi}]");
+            }
+            other => panic!("{other:?}"),
+        }
+        match newton_root("step", -1.0, 3.0, |x| (step(x), 0.0)) {
+            Err(Error::IterationCap { iterations, .. }) => assert_eq!(iterations, ROOT_MAX_ITER),
+            other => panic!("{other:?}"),
+        }
+        // NaN inside the bracket is reported with where it was met.
+        match brent_root("nan", 0.0, 1.0, |x| {
+            if x > 0.2 && x < 0.8 {
+                f64::NAN
+            } else {
+                x - 0.5
+            }
+        }) {
+            Err(Error::NonFiniteValue { x, .. }) => assert!(x > 0.2 && x < 0.8),
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]

@@ -706,7 +706,10 @@ fn compare_graded_case(
         let (gs, cs) = match (gs, cs) {
             (Ok(a), Ok(b)) => (a, b),
             (
-                Err(segflux_generic::Error::Unsupported { .. }),
+                Err(segflux_generic::Error::NotCovered {
+                    structure: segflux_generic::error::Structure::DeMeetsAcBelowC,
+                    ..
+                }),
                 Err(segflux_cubic::Error::GradedNotCovered { .. }),
             ) => {
                 // The same kind of answer: both say the structure is not covered.
