@@ -3,7 +3,9 @@
 use clap::{Args, Subcommand, ValueEnum};
 use serde_json::{json, Value};
 
-use segflux_generic::{self as generic, Error, Flux, FluxFamily};
+use segflux_generic::{
+    self as generic, Error, Exact, Flux, FluxFamily, Graded, Grid, Homogeneous, Model, Solution,
+};
 
 use crate::output::{num, opt};
 
@@ -201,14 +203,10 @@ pub fn run(cmd: Command) -> Result<String, Box<dyn std::error::Error>> {
     })
 }
 
-/// A loaded flux and the engine that answers for it.
+/// A loaded flux and the model (flux, engine and analysis) that answers for it.
 struct Setup {
     family: FluxFamily,
-    /// The flux the answers are evaluated with: the RON family member (generic), or the
-    /// hand-coded `Cubic` (closed form).
-    flux: Box<dyn Flux>,
-    /// `Some(gamma)` on the closed-form path.
-    cubic: Option<f64>,
+    model: Model<Box<dyn generic::Engine>>,
     name: String,
 }
 
@@ -218,82 +216,36 @@ impl Setup {
         let settings = family.parse_settings(&args.set)?;
         let member = family.instantiate(&settings)?;
         let name = member.name();
-        match args.path {
-            Engine::Generic => Ok(Setup {
-                family,
-                flux: Box::new(member),
-                cubic: None,
-                name,
-            }),
-            Engine::ClosedForm => {
-                let gamma = cubic_gamma(&family, &member)?;
-                let cubic = segflux_cubic::Cubic::new(gamma).map_err(to_generic)?;
-                Ok(Setup {
-                    family,
-                    flux: Box::new(cubic),
-                    cubic: Some(gamma),
-                    name,
-                })
-            }
-        }
+        // The closed forms are for the cubic family (3.4), recognised by its structure.
+        let engine: Box<dyn generic::Engine> = match args.path {
+            Engine::Generic => Box::new(member),
+            Engine::ClosedForm => Box::new(segflux_cubic::Cubic::try_from(&member)?),
+        };
+        Ok(Setup {
+            family,
+            model: Model::new(engine)?,
+            name,
+        })
     }
 
-    fn analysis(&self) -> Result<generic::FluxAnalysis, Error> {
-        match self.cubic {
-            Some(g) => segflux_cubic::analyse(g).map_err(to_generic),
-            None => generic::analyse(&self.flux),
-        }
-    }
-
-    fn solve(&self, problem: &ProblemArgs, sr: f64) -> Result<Solved, Error> {
+    fn solve(
+        &self,
+        problem: &ProblemArgs,
+        sr: f64,
+    ) -> Result<Solution<'_, Box<dyn generic::Engine>>, Error> {
         match (problem.phi0, problem.psi_a) {
-            (Some(phi0), _) => self.solve_homogeneous(phi0, sr).map(Solved::Homogeneous),
-            (_, Some(psi_a)) => self.solve_graded(psi_a, sr).map(Solved::Graded),
+            (Some(phi0), _) => self.model.solve(Homogeneous::new(phi0, sr)?),
+            (_, Some(psi_a)) => self.model.solve(Graded::new(psi_a, sr)?),
             _ => unreachable!("clap requires one of --phi0, --psi-a"),
         }
     }
-
-    fn solve_homogeneous(&self, phi0: f64, sr: f64) -> Result<generic::HomogeneousSolution, Error> {
-        match self.cubic {
-            Some(g) => segflux_cubic::solve_homogeneous(g, phi0, sr).map_err(to_generic),
-            None => generic::solve_homogeneous(&self.flux, &self.analysis()?, phi0, sr),
-        }
-    }
-
-    fn solve_graded(&self, psi_a: f64, sr: f64) -> Result<generic::GradedSolution, Error> {
-        match self.cubic {
-            Some(g) => segflux_cubic::graded::solve_graded(g, psi_a, sr).map_err(to_generic),
-            None => generic::solve_graded(&self.flux, &self.analysis()?, psi_a, sr),
-        }
-    }
 }
 
-/// The closed forms are for the built-in cubic family (3.4): the same formula, normalised.
-fn cubic_gamma(family: &FluxFamily, member: &generic::ExprFlux) -> Result<f64, Error> {
-    let builtin = FluxFamily::load("cubic")?;
-    let same = family.spec().formula.replace(' ', "") == builtin.spec().formula.replace(' ', "")
-        && family.spec().normalise
-        && family
-            .spec()
-            .parameters
-            .keys()
-            .eq(builtin.spec().parameters.keys());
-    match member.parameters().get("gamma") {
-        Some(&g) if same => Ok(g),
-        _ => Err(Error::NoClosedForm {
-            flux: member.name(),
-        }),
-    }
-}
-
-/// The cubic crate's errors, in the generic crate's type for the CLI.
-fn to_generic(e: segflux_cubic::Error) -> Error {
-    e.into()
-}
+type Sol<'m> = Solution<'m, Box<dyn generic::Engine>>;
 
 fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
     let setup = Setup::load(&args.flux)?;
-    let a = setup.analysis()?;
+    let a = setup.model.analysis().clone();
     let family = &setup.family;
     let [f, d1, d2, _] = family.formulas();
     let member = family.instantiate(&family.parse_settings(&args.flux.set)?)?;
@@ -305,7 +257,7 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
     if args.flux.json {
         let v = json!({
             "flux": family.name(),
-            "path": if setup.cubic.is_some() { "closed-form" } else { "generic" },
+            "path": setup.model.flux().engine_name(),
             "parameters": params,
             "scale": num(a.scale),
             "phi_max": num(a.phi_max),
@@ -339,10 +291,7 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
 
 fn image(args: &ImageArgs) -> Result<String, Error> {
     let setup = Setup::load(&args.flux)?;
-    let img = match setup.cubic {
-        Some(g) => segflux_cubic::image_point(g, args.phi).map_err(to_generic)?,
-        None => generic::image_point(&setup.flux, &setup.analysis()?, args.phi)?,
-    };
+    let img = setup.model.image_point(args.phi)?;
     if args.flux.json {
         return Ok(format!(
             "{}\n",
@@ -358,7 +307,10 @@ fn image(args: &ImageArgs) -> Result<String, Error> {
 fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
     let setup = Setup::load(&args.flux)?;
     let at = parse_at(&args.at)?;
-    let sol = setup.solve_homogeneous(args.phi0, args.sr)?;
+    let solution = setup.model.solve(Homogeneous::new(args.phi0, args.sr)?)?;
+    let Exact::Homogeneous(sol) = solution.exact() else {
+        unreachable!("a homogeneous problem has a homogeneous solution")
+    };
     let pts = [
         ("A", Some(sol.a)),
         ("B", Some(sol.b)),
@@ -379,7 +331,7 @@ fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
             v["waves"] = waves_json(&sol.waves);
         }
         if !at.is_empty() {
-            v["at"] = at_json(&Solved::Homogeneous(sol), &setup.flux, &at)?;
+            v["at"] = at_json(&solution, &at)?;
         }
         return Ok(format!("{v}\n"));
     }
@@ -392,14 +344,17 @@ fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
     );
     s += &points_text(&pts);
     s += &format!("xi_F = {}   (5.14)\n", fmt_len(sol.xi_f));
-    s += &at_text(&Solved::Homogeneous(sol), &setup.flux, &at)?;
+    s += &at_text(&solution, &at)?;
     Ok(s)
 }
 
 fn graded(args: &GradedArgs) -> Result<String, Error> {
     let setup = Setup::load(&args.flux)?;
     let at = parse_at(&args.at)?;
-    let sol = setup.solve_graded(args.psi_a, args.sr)?;
+    let solution = setup.model.solve(Graded::new(args.psi_a, args.sr)?)?;
+    let Exact::Graded(sol) = solution.exact() else {
+        unreachable!("a graded problem has a graded solution")
+    };
     let pts = [
         ("A", Some(sol.a)),
         ("B", Some(sol.b)),
@@ -422,7 +377,7 @@ fn graded(args: &GradedArgs) -> Result<String, Error> {
             v["waves"] = waves_json(&sol.waves);
         }
         if !at.is_empty() {
-            v["at"] = at_json(&Solved::Graded(sol), &setup.flux, &at)?;
+            v["at"] = at_json(&solution, &at)?;
         }
         return Ok(format!("{v}\n"));
     }
@@ -440,14 +395,14 @@ fn graded(args: &GradedArgs) -> Result<String, Error> {
     if let Some(p) = sol.phi_e {
         s += &format!("phi_E = {p}\n");
     }
-    s += &at_text(&Solved::Graded(sol), &setup.flux, &at)?;
+    s += &at_text(&solution, &at)?;
     Ok(s)
 }
 
-fn at_text(sol: &Solved, flux: &impl Flux, at: &[(f64, f64)]) -> Result<String, Error> {
+fn at_text(sol: &Sol, at: &[(f64, f64)]) -> Result<String, Error> {
     let mut s = String::new();
     for &(xi, psi) in at {
-        s += &format!("phi({xi}, {psi}) = {}\n", sol.phi_at(flux, xi, psi)?);
+        s += &format!("phi({xi}, {psi}) = {}\n", sol.phi_at(xi, psi)?);
     }
     Ok(s)
 }
@@ -486,63 +441,15 @@ fn fmt_len(x: f64) -> String {
     }
 }
 
-/// An exact solution of either problem.
-enum Solved {
-    Homogeneous(generic::HomogeneousSolution),
-    Graded(generic::GradedSolution),
-}
-
-impl Solved {
-    fn phi_at(&self, flux: &impl Flux, xi: f64, psi: f64) -> Result<f64, Error> {
-        use generic::Field;
-        match self {
-            Solved::Homogeneous(s) => s.phi_at(flux, xi, psi),
-            Solved::Graded(s) => s.phi_at(flux, xi, psi),
-        }
-    }
-    fn profile_at(&self, flux: &impl Flux, xi: f64) -> Result<generic::Profile, Error> {
-        use generic::Field;
-        match self {
-            Solved::Homogeneous(s) => s.profile_at(flux, xi),
-            Solved::Graded(s) => s.profile_at(flux, xi),
-        }
-    }
-    fn phi_in_profile(
-        &self,
-        flux: &impl Flux,
-        p: &generic::Profile,
-        psi: f64,
-    ) -> Result<f64, Error> {
-        use generic::Field;
-        match self {
-            Solved::Homogeneous(s) => s.phi_in_profile(flux, p, psi),
-            Solved::Graded(s) => s.phi_in_profile(flux, p, psi),
-        }
-    }
-    /// A sensible downstream extent for a grid: past F, or past E when F is at infinity.
-    fn xi_extent(&self) -> f64 {
-        let (f, e) = match self {
-            Solved::Homogeneous(s) => (s.f.xi, s.e.map(|p| p.xi)),
-            Solved::Graded(s) => (s.f.xi, s.e.map(|p| p.xi).or(Some(s.c.xi.max(s.b.xi)))),
-        };
-        if f.is_finite() {
-            1.25 * f
-        } else {
-            3.0 * e.filter(|x| x.is_finite() && *x > 0.0).unwrap_or(1.0)
-        }
-    }
-}
-
 fn profile(args: &ProfileArgs) -> Result<String, Error> {
     let setup = Setup::load(&args.flux)?;
-    let flux = &setup.flux;
     let sol = setup.solve(&args.problem, args.sr)?;
     let velocity = args
         .velocity
         .as_deref()
         .map(generic::VelocityProfile::parse)
         .transpose()?;
-    let prof = sol.profile_at(flux, args.xi)?;
+    let prof = sol.profile_at(args.xi)?;
     let n = args.points.max(2);
     let mut samples = Vec::with_capacity(n);
     for i in 0..n {
@@ -552,7 +459,7 @@ fn profile(args: &ProfileArgs) -> Result<String, Error> {
             Some(v) => (Some(t), v.psi(t)),
             None => (None, t),
         };
-        let phi = sol.phi_in_profile(flux, &prof, psi.clamp(0.0, 1.0))?;
+        let phi = sol.phi_in_profile(&prof, psi.clamp(0.0, 1.0))?;
         samples.push((z, psi, phi));
     }
     let pieces: Vec<Value> = prof
@@ -619,7 +526,6 @@ fn profile(args: &ProfileArgs) -> Result<String, Error> {
 
 fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
     let setup = Setup::load(&args.flux)?;
-    let flux = &setup.flux;
     if args.nx < 2 || args.nz < 2 {
         return Err("--nx and --nz must be at least 2".into());
     }
@@ -633,13 +539,10 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
         Some(x) => generic::error::check_positive("--xi-max", x)?,
         None => sol.xi_extent(),
     };
-    // The depth coordinate of the grid: z with a velocity profile, psi otherwise.
-    let depth: Vec<(f64, f64)> = (0..args.nz)
-        .map(|j| {
-            let t = j as f64 / (args.nz - 1) as f64;
-            (t, velocity.as_ref().map_or(t, |v| v.psi(t).clamp(0.0, 1.0)))
-        })
-        .collect();
+    let grid = match &velocity {
+        Some(v) => Grid::physical(xi_max, args.nx, args.nz, v)?,
+        None => Grid::uniform(xi_max, args.nx, args.nz)?,
+    };
     let total = (args.nx * args.nz) as u64;
     let bar = if total > 200_000 && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
         let b = indicatif::ProgressBar::new(args.nx as u64);
@@ -648,29 +551,29 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
     } else {
         None
     };
+    let values = sol.field_with_progress(&grid, |_| {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+    })?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
     let mut out = String::with_capacity(args.nx * args.nz * 32);
     out += if velocity.is_some() {
         "x,z,psi,phi\n"
     } else {
         "xi,psi,phi\n"
     };
-    for i in 0..args.nx {
-        let xi = xi_max * i as f64 / (args.nx - 1) as f64;
-        let prof = sol.profile_at(flux, xi)?;
-        for &(t, psi) in &depth {
-            let phi = sol.phi_in_profile(flux, &prof, psi)?;
-            if velocity.is_some() {
-                out += &format!("{xi},{t},{psi},{phi}\n");
-            } else {
-                out += &format!("{xi},{psi},{phi}\n");
+    let nz = values.psi.len();
+    for (i, xi) in values.xi.iter().enumerate() {
+        for (j, psi) in values.psi.iter().enumerate() {
+            let phi = values.phi[i * nz + j];
+            match &values.z {
+                Some(z) => out += &format!("{xi},{},{psi},{phi}\n", z[j]),
+                None => out += &format!("{xi},{psi},{phi}\n"),
             }
         }
-        if let Some(b) = &bar {
-            b.inc(1);
-        }
-    }
-    if let Some(b) = bar {
-        b.finish_and_clear();
     }
     std::fs::write(&args.out, out).map_err(|e| format!("cannot write `{}`: {e}", args.out))?;
     Ok(format!(
@@ -699,10 +602,10 @@ fn parse_at(at: &[String]) -> Result<Vec<(f64, f64)>, Error> {
         .collect()
 }
 
-fn at_json(sol: &Solved, flux: &impl Flux, at: &[(f64, f64)]) -> Result<Value, Error> {
+fn at_json(sol: &Sol, at: &[(f64, f64)]) -> Result<Value, Error> {
     let mut v = Vec::with_capacity(at.len());
     for &(xi, psi) in at {
-        v.push(json!({ "xi": num(xi), "psi": num(psi), "phi": num(sol.phi_at(flux, xi, psi)?) }));
+        v.push(json!({ "xi": num(xi), "psi": num(psi), "phi": num(sol.phi_at(xi, psi)?) }));
     }
     Ok(Value::Array(v))
 }

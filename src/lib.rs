@@ -5,3 +5,8 @@
 pub use segflux_cubic as cubic;
 pub use segflux_generic as generic;
 pub use segflux_verify as verify;
+
+/// The README's Rust examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

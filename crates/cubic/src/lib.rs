@@ -30,6 +30,7 @@
 #![deny(clippy::float_cmp)]
 
 pub mod analysis;
+pub mod engine;
 pub mod error;
 pub mod graded;
 pub mod homogeneous;
@@ -37,6 +38,9 @@ pub mod velocity;
 
 #[cfg(test)]
 mod testing;
+
+#[cfg(test)]
+mod model_tests;
 
 pub use analysis::{
     analyse, image_point, phi_c, phi_d, phi_inf, phi_max, scale, segregation_velocities, Cubic,

@@ -269,6 +269,7 @@ impl FluxFamily {
             tape_d2f: compile(std::slice::from_ref(&d2))?,
             tape_d3f: compile(std::slice::from_ref(&d3))?,
             tape_01: compile(&[f.clone(), d1.clone()])?,
+            polynomial: crate::expr::polynomial_coefficients(&f, VARIABLE),
             tape_012: compile(&[f, d1, d2])?,
             parameters: values,
         };
@@ -299,9 +300,16 @@ pub struct ExprFlux {
     tape_01: Tape,
     tape_012: Tape,
     parameters: BTreeMap<String, f64>,
+    polynomial: Option<Vec<f64>>,
 }
 
 impl ExprFlux {
+    /// The ascending coefficients of the formula (before the normalisation scale) when it
+    /// is a polynomial in phi, found by exact symbolic expansion; `None` otherwise. This is
+    /// the family's structure that engines with closed forms recognise their flux by.
+    pub fn polynomial(&self) -> Option<&[f64]> {
+        self.polynomial.as_deref()
+    }
     /// The parameter values this member was built with.
     pub fn parameters(&self) -> &BTreeMap<String, f64> {
         &self.parameters

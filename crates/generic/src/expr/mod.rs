@@ -38,6 +38,12 @@ use std::collections::BTreeSet;
 pub use parse::{parse, ParseError};
 pub use tape::{Tape, TapeError};
 
+/// The ascending coefficients of `e` as a polynomial in `var`, or `None` if it is not one
+/// (exact symbolic expansion, see `poly.rs`).
+pub(crate) fn polynomial_coefficients(e: &Expr, var: &str) -> Option<Vec<f64>> {
+    poly::to_poly(e, var)
+}
+
 /// An expression tree over `f64`: numbers, identifiers, arithmetic, powers and the
 /// built-in functions. Build one with [`parse`] (or the constructors and operator impls).
 #[derive(Clone, Debug, PartialEq)]
