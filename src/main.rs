@@ -4,6 +4,7 @@
 mod commands;
 mod output;
 mod plot_cmd;
+mod riemann_cmd;
 mod simulate_cmd;
 
 use clap::Parser;

@@ -74,6 +74,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "logarithmic",
         include_str!("../../../fluxes/logarithmic.ron"),
     ),
+    (
+        "two-inflection",
+        include_str!("../../../fluxes/two-inflection.ron"),
+    ),
 ];
 
 /// A parsed family: the formula and its exact symbolic derivatives.

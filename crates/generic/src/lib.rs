@@ -20,6 +20,7 @@ pub mod graded;
 pub mod homogeneous;
 pub mod numerics;
 pub mod ode;
+pub mod riemann;
 pub mod solution;
 pub mod velocity;
 
