@@ -1,0 +1,256 @@
+//! Model values for measurements: the average of a concentration profile over a depth
+//! interval.
+//!
+//! A measurement that averages over [psi_lo, psi_hi] (binned DEM or imaging data) is
+//! compared with the average of the model over the same interval, not with its value at
+//! the midpoint: the average moves continuously as a shock crosses the bin, so the
+//! least-squares objective stays continuous in the parameters (a point value jumps).
+//! Point measurements get the same treatment over a small window of half-width
+//! [`POINT_HALF_WIDTH`] centred on the point (clipped to [0, 1]): the model value of a
+//! point datum is the average of the model over that window. This is a smoothing of the
+//! model, documented as such; its bias is at most the change of phi across the window away
+//! from waves.
+//!
+//! For the exact solution the average over psi is computed piece by piece of the exact
+//! profile ([`segflux_generic::Profile`]): constants exactly; centred fans in closed form
+//! (on a fan psi = psi_c - S_r F'(phi)(xi - xi_c), (6.2), so the integral of phi dpsi is
+//! -S_r (xi - xi_c) [phi F'(phi) - F(phi)] between the end concentrations, the same
+//! identity `mass_at` uses); non-centred fans (6.19) by composite Gauss-Legendre after the
+//! substitution psi = psi_hi - s^2 that removes the square-root behaviour at their
+//! envelope DE. Averages over z (physical data) integrate phi(psi(z)) over z by the same
+//! rules in z, split at the pieces' ends.
+
+use std::sync::OnceLock;
+
+use segflux_generic::{Field, Flux, Law, Profile, VelocityProfile};
+
+use crate::error::Result;
+
+/// Half-width of the window over which a point measurement is compared with the model
+/// (in the data's depth coordinate, psi or z). 0.005 is a tenth of the spacing of a
+/// 50-point profile, so a smooth profile changes by well under its noise across the
+/// window, while a shock passing the point changes the model value over a parameter range
+/// instead of jumping.
+pub const POINT_HALF_WIDTH: f64 = 0.005;
+
+/// Panels of the composite Gauss rule on a fan piece.
+const PANELS: usize = 6;
+/// Gauss-Legendre points per panel. Six panels of 20 points integrate the fan laws
+/// (analytic on each piece once the envelope substitution is made) to ~1e-13, inside the
+/// 1e-10 the averages are promised to.
+const GAUSS_POINTS: usize = 20;
+
+/// Gauss-Legendre nodes and weights on [-1, 1] (Newton on the Legendre recurrence).
+fn gauss() -> &'static [(f64, f64)] {
+    static RULE: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
+    RULE.get_or_init(|| {
+        let n = GAUSS_POINTS;
+        (0..n)
+            .map(|i| {
+                let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+                let mut dp = 1.0;
+                for _ in 0..100 {
+                    let (mut p0, mut p1) = (1.0, x);
+                    for k in 2..=n {
+                        let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
+                        p0 = p1;
+                        p1 = p2;
+                    }
+                    dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+                    let dx = p1 / dp;
+                    x -= dx;
+                    if dx.abs() < 1e-16 {
+                        break;
+                    }
+                }
+                (x, 2.0 / ((1.0 - x * x) * dp * dp))
+            })
+            .collect()
+    })
+}
+
+/// Integral of `g(s)` over [a, b] by the composite rule.
+fn composite(a: f64, b: f64, mut g: impl FnMut(f64) -> Result<f64>) -> Result<f64> {
+    let h = (b - a) / PANELS as f64;
+    let mut sum = 0.0;
+    for k in 0..PANELS {
+        let lo = a + h * k as f64;
+        for &(x, w) in gauss() {
+            sum += 0.5 * h * w * g(lo + 0.5 * h * (1.0 + x))?;
+        }
+    }
+    Ok(sum)
+}
+
+/// The window of a point measurement at `c`: [c - h, c + h] clipped to [0, 1].
+pub fn point_window(c: f64, half_width: f64) -> (f64, f64) {
+    ((c - half_width).max(0.0), (c + half_width).min(1.0))
+}
+
+/// The integral of phi over psi in [a, b] at the station of `profile`.
+pub fn integral_psi<S: Field, F: Flux + ?Sized>(
+    sol: &S,
+    flux: &F,
+    profile: &Profile,
+    a: f64,
+    b: f64,
+) -> Result<f64> {
+    let mut m = 0.0;
+    let xi = profile.xi;
+    for q in &profile.pieces {
+        let (lo, hi) = (q.psi_lo.max(a), q.psi_hi.min(b));
+        if hi <= lo {
+            continue;
+        }
+        m += match q.law {
+            Law::Constant { phi } => phi * (hi - lo),
+            Law::CentredFan { centre, .. } => {
+                let g = |v: f64| {
+                    let [f, d1] = flux.eval1(v);
+                    v * d1 - f
+                };
+                let pa = sol.eval_law(flux, &q.law, xi, lo)?;
+                let pb = sol.eval_law(flux, &q.law, xi, hi)?;
+                -sol.sr() * (xi - centre.xi) * (g(pb) - g(pa))
+            }
+            Law::NonCentredFan { .. } => {
+                let top = q.psi_hi;
+                composite((top - hi).sqrt(), (top - lo).sqrt(), |s| {
+                    Ok(2.0 * s * sol.eval_law(flux, &q.law, xi, top - s * s)?)
+                })?
+            }
+        };
+    }
+    Ok(m)
+}
+
+/// The average of phi over psi in [a, b] (a < b).
+pub fn average_psi<S: Field, F: Flux + ?Sized>(
+    sol: &S,
+    flux: &F,
+    profile: &Profile,
+    a: f64,
+    b: f64,
+) -> Result<f64> {
+    Ok(integral_psi(sol, flux, profile, a, b)? / (b - a))
+}
+
+/// The average of phi over z in [a, b] (a < b) through the velocity profile `v`.
+pub fn average_z<S: Field, F: Flux + ?Sized>(
+    sol: &S,
+    flux: &F,
+    profile: &Profile,
+    v: &VelocityProfile,
+    a: f64,
+    b: f64,
+) -> Result<f64> {
+    let xi = profile.xi;
+    let mut m = 0.0;
+    for q in &profile.pieces {
+        let (zlo, zhi) = (v.z(q.psi_lo)?, v.z(q.psi_hi)?);
+        let (lo, hi) = (zlo.max(a), zhi.min(b));
+        if hi <= lo {
+            continue;
+        }
+        m += match q.law {
+            Law::Constant { phi } => phi * (hi - lo),
+            _ => composite((zhi - hi).sqrt(), (zhi - lo).sqrt(), |s| {
+                let z = zhi - s * s;
+                let psi = v.psi(z).clamp(q.psi_lo, q.psi_hi);
+                Ok(2.0 * s * sol.eval_law(flux, &q.law, xi, psi)?)
+            })?,
+        };
+    }
+    Ok(m / (b - a))
+}
+
+/// The average over [a, b] of a piecewise-constant profile: `values[i]` on
+/// [edges[i], edges[i + 1]] (finite-volume cell averages).
+pub fn average_cells(edges: &[f64], values: &[f64], a: f64, b: f64) -> f64 {
+    let mut m = 0.0;
+    // First cell that can overlap: edges ascending.
+    let start = edges.partition_point(|&e| e <= a).saturating_sub(1);
+    for i in start..values.len() {
+        let (lo, hi) = (edges[i].max(a), edges[i + 1].min(b));
+        if edges[i] >= b {
+            break;
+        }
+        if hi > lo {
+            m += values[i] * (hi - lo);
+        }
+    }
+    m / (b - a)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use segflux_generic::{analyse, load_flux, solve_graded, solve_homogeneous};
+
+    /// The averages are promised to 1e-10.
+    const AVERAGE_TOL: f64 = 1e-10;
+
+    /// Bins tiling [0, 1] add up to `mass_at` (its own Gauss rule, independent of the
+    /// closed-form fan integral here) and to the inflow mass, 1 - psi_A, which the exact
+    /// solution conserves: a check of every piece law, including the non-centred fan.
+    #[test]
+    fn bins_tile_the_mass() {
+        for (gamma, psi_a) in [(0.35, 0.5), (0.65, 0.5), (0.9, 0.5), (0.9, 0.3)] {
+            let flux = load_flux("cubic", &[format!("gamma={gamma}")]).unwrap();
+            let a = analyse(&flux).unwrap();
+            let sol = solve_graded(&flux, &a, psi_a, 0.5).unwrap();
+            let xi_f = sol.f.xi;
+            for k in 1..12 {
+                let xi = xi_f * k as f64 / 10.0;
+                let p = sol.profile_at(&flux, xi).unwrap();
+                let edges: Vec<f64> = (0..=37).map(|i| (i as f64 / 37.0).powf(1.3)).collect();
+                let sum: f64 = edges
+                    .windows(2)
+                    .map(|w| integral_psi(&sol, &flux, &p, w[0], w[1]).unwrap())
+                    .sum();
+                let mass = sol.mass_at(&flux, xi).unwrap();
+                assert!(
+                    (sum - mass).abs() < AVERAGE_TOL,
+                    "gamma {gamma} xi {xi}: {sum} vs {mass}"
+                );
+                assert!((sum - (1.0 - psi_a)).abs() < AVERAGE_TOL, "{sum}");
+            }
+        }
+    }
+
+    /// A z-average through the plug profile (z = psi) equals the psi-average, and a
+    /// z-average through Bagnold flow integrates to the depth integral of phi over z, which
+    /// a fine midpoint sum of phi(psi(z)) reproduces.
+    #[test]
+    fn z_averages() {
+        let flux = load_flux("cubic", &["gamma=0.9".to_string()]).unwrap();
+        let a = analyse(&flux).unwrap();
+        let sol = solve_homogeneous(&flux, &a, 0.5, 0.5).unwrap();
+        let p = sol.profile_at(&flux, 0.6 * sol.xi_f).unwrap();
+        let plug = VelocityProfile::Plug;
+        let za = average_z(&sol, &flux, &p, &plug, 0.1, 0.7).unwrap();
+        let pa = average_psi(&sol, &flux, &p, 0.1, 0.7).unwrap();
+        assert!((za - pa).abs() < AVERAGE_TOL, "{za} vs {pa}");
+        let bag = VelocityProfile::Bagnold;
+        let zb = average_z(&sol, &flux, &p, &bag, 0.0, 1.0).unwrap();
+        let n = 200_000;
+        let mid: f64 = (0..n)
+            .map(|i| {
+                let z = (i as f64 + 0.5) / n as f64;
+                sol.phi_in_profile(&flux, &p, bag.psi(z)).unwrap()
+            })
+            .sum::<f64>()
+            / n as f64;
+        // The midpoint sum errs by O(1/n) at the discontinuities: 2 jumps / n.
+        assert!((zb - mid).abs() < 2.0 / n as f64, "{zb} vs {mid}");
+    }
+
+    #[test]
+    fn cell_averages() {
+        let edges = [0.0, 0.25, 0.5, 1.0];
+        let v = [1.0, 0.0, 0.5];
+        assert!((average_cells(&edges, &v, 0.0, 1.0) - 0.5).abs() < 1e-15);
+        assert!((average_cells(&edges, &v, 0.2, 0.3) - 0.5).abs() < 1e-15);
+        assert!((average_cells(&edges, &v, 0.6, 0.7) - 0.5).abs() < 1e-15);
+    }
+}

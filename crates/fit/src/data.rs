@@ -1,0 +1,658 @@
+//! The data a fit reads: concentration profiles and observables, from CSV files.
+//!
+//! **Profiles**: a header naming the columns, then one measurement per row.
+//! - mapped coordinates: `xi`, then either `psi` (a point) or `psi_lo,psi_hi` (the depth
+//!   interval the measurement averages over), and `phi`;
+//! - physical coordinates: `x`, then `z` or `z_lo,z_hi`, and `phi` (the fit then needs a
+//!   velocity profile, which maps z to psi by (4.2));
+//! - optionally `sigma`, the standard deviation of each `phi` (every row must then give one).
+//!
+//! A file may have both the point and the interval columns; each row fills one or the other
+//! (an empty cell is absent). Columns may come in any order; blank lines and lines starting
+//! with `#` are skipped.
+//!
+//! **Observables**: `name,value[,sigma]`, where `name` is a key of the solvers' JSON
+//! (`B.xi`, `C.xi`, `E.xi`, `F.xi` and the other points' `.xi` and `.psi`, `xi_f`, `phi_f`,
+//! `phi_e`), or a ratio of two of them (`C.xi/B.xi`).
+//!
+//! Every problem is an [`Error::Data`] naming the file, the line and the column.
+
+use crate::error::{Error, Result};
+
+/// Where in the depth a measurement sits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Sample {
+    /// A point measurement at this depth (psi, or z for physical data).
+    Point(f64),
+    /// The average over [lo, hi] (psi, or z for physical data).
+    Bin {
+        /// Lower end.
+        lo: f64,
+        /// Upper end.
+        hi: f64,
+    },
+}
+
+/// One measured concentration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measurement {
+    /// Downstream station xi (= x).
+    pub xi: f64,
+    /// The depth sample.
+    pub sample: Sample,
+    /// The measured small-particle concentration.
+    pub phi: f64,
+    /// Its standard deviation, if given.
+    pub sigma: Option<f64>,
+    /// 1-based line in the file (0 for data built in code).
+    pub line: usize,
+}
+
+/// Concentration profiles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profiles {
+    /// Source name for messages.
+    pub file: String,
+    /// `true` for `x,z` columns (depths are z and need a velocity profile), `false` for
+    /// `xi,psi`.
+    pub physical: bool,
+    /// The measurements, in file order.
+    pub rows: Vec<Measurement>,
+}
+
+/// A scalar quantity of an exact solution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    /// xi of a key point `A`..`F`.
+    PointXi(char),
+    /// psi of a key point `A`..`F`.
+    PointPsi(char),
+    /// The segregation distance (5.14) of the homogeneous problem.
+    XiF,
+    /// phi_F, (6.9).
+    PhiF,
+    /// phi_E, section 6.2.
+    PhiE,
+}
+
+impl Quantity {
+    /// Parse a JSON key (`B.xi`, `xi_f`, ...).
+    pub fn parse(name: &str) -> Option<Quantity> {
+        match name {
+            "xi_f" => return Some(Quantity::XiF),
+            "phi_f" => return Some(Quantity::PhiF),
+            "phi_e" => return Some(Quantity::PhiE),
+            _ => {}
+        }
+        let (p, coord) = name.split_once('.')?;
+        let mut chars = p.chars();
+        let c = chars.next()?;
+        if chars.next().is_some() || !('A'..='F').contains(&c) {
+            return None;
+        }
+        match coord {
+            "xi" => Some(Quantity::PointXi(c)),
+            "psi" => Some(Quantity::PointPsi(c)),
+            _ => None,
+        }
+    }
+}
+
+/// An observable: one quantity, or the ratio of two.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Observable {
+    /// A quantity.
+    Single(Quantity),
+    /// numerator / denominator.
+    Ratio(Quantity, Quantity),
+}
+
+/// The names an observables file accepts, for messages.
+pub const OBSERVABLE_NAMES: &str =
+    "A.xi..F.xi, A.psi..F.psi, xi_f, phi_f, phi_e, and ratios such as C.xi/B.xi";
+
+impl Observable {
+    /// Parse `B.xi` or `C.xi/B.xi`.
+    pub fn parse(name: &str) -> Option<Observable> {
+        match name.split_once('/') {
+            Some((a, b)) => Some(Observable::Ratio(
+                Quantity::parse(a.trim())?,
+                Quantity::parse(b.trim())?,
+            )),
+            None => Quantity::parse(name.trim()).map(Observable::Single),
+        }
+    }
+}
+
+/// One measured observable.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObservableRow {
+    /// The name as written.
+    pub name: String,
+    /// What it measures.
+    pub observable: Observable,
+    /// The measured value.
+    pub value: f64,
+    /// Its standard deviation, if given.
+    pub sigma: Option<f64>,
+    /// 1-based line in the file (0 for data built in code).
+    pub line: usize,
+}
+
+/// Observables.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Observables {
+    /// Source name for messages.
+    pub file: String,
+    /// The rows, in file order.
+    pub rows: Vec<ObservableRow>,
+}
+
+/// What a fit is fitted to.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Data {
+    /// Concentration profiles.
+    Profiles(Profiles),
+    /// Observables.
+    Observables(Observables),
+}
+
+impl Data {
+    /// Number of data values.
+    pub fn len(&self) -> usize {
+        match self {
+            Data::Profiles(p) => p.rows.len(),
+            Data::Observables(o) => o.rows.len(),
+        }
+    }
+    /// No data values.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// The measured values.
+    pub fn values(&self) -> Vec<f64> {
+        match self {
+            Data::Profiles(p) => p.rows.iter().map(|r| r.phi).collect(),
+            Data::Observables(o) => o.rows.iter().map(|r| r.value).collect(),
+        }
+    }
+    /// The standard deviations, `None` if the data give none.
+    pub fn sigmas(&self) -> Option<Vec<f64>> {
+        match self {
+            Data::Profiles(p) => p.rows.iter().map(|r| r.sigma).collect(),
+            Data::Observables(o) => o.rows.iter().map(|r| r.sigma).collect(),
+        }
+    }
+}
+
+fn read(path: &str) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|e| Error::Io {
+        path: path.to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// A CSV table: header names and rows of cells, with their line numbers.
+struct Table<'a> {
+    file: &'a str,
+    header: Vec<String>,
+    header_line: usize,
+    rows: Vec<(usize, Vec<&'a str>)>,
+}
+
+impl<'a> Table<'a> {
+    fn parse(file: &'a str, text: &'a str) -> Result<Table<'a>> {
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .map(|(i, l)| (i + 1, l.trim()))
+            .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
+        let Some((header_line, h)) = lines.next() else {
+            return Err(Error::Data {
+                file: file.into(),
+                line: 1,
+                column: 1,
+                message: "empty file: expected a header line naming the columns".into(),
+            });
+        };
+        let header: Vec<String> = h.split(',').map(|s| s.trim().to_string()).collect();
+        for (i, name) in header.iter().enumerate() {
+            if header[..i].contains(name) {
+                return Err(Error::Data {
+                    file: file.into(),
+                    line: header_line,
+                    column: i + 1,
+                    message: format!("column `{name}` appears twice"),
+                });
+            }
+        }
+        let mut rows = Vec::new();
+        for (line, l) in lines {
+            let cells: Vec<&str> = l.split(',').map(str::trim).collect();
+            if cells.len() != header.len() {
+                return Err(Error::Data {
+                    file: file.into(),
+                    line,
+                    column: cells.len().min(header.len()) + 1,
+                    message: format!(
+                        "{} fields, but the header has {} ({})",
+                        cells.len(),
+                        header.len(),
+                        header.join(",")
+                    ),
+                });
+            }
+            rows.push((line, cells));
+        }
+        if rows.is_empty() {
+            return Err(Error::Data {
+                file: file.into(),
+                line: header_line,
+                column: 1,
+                message: "no data rows after the header".into(),
+            });
+        }
+        Ok(Table {
+            file,
+            header,
+            header_line,
+            rows,
+        })
+    }
+
+    fn column(&self, name: &str) -> Option<usize> {
+        self.header.iter().position(|h| h == name)
+    }
+
+    fn err(&self, line: usize, column: usize, message: String) -> Error {
+        Error::Data {
+            file: self.file.into(),
+            line,
+            column,
+            message,
+        }
+    }
+
+    /// The number in a cell; `None` if the cell is empty.
+    fn number(&self, line: usize, cells: &[&str], col: usize) -> Result<Option<f64>> {
+        let s = cells[col];
+        if s.is_empty() {
+            return Ok(None);
+        }
+        let v: f64 = s.parse().map_err(|_| {
+            self.err(
+                line,
+                col + 1,
+                format!("`{}`: `{s}` is not a number", self.header[col]),
+            )
+        })?;
+        if !v.is_finite() {
+            return Err(self.err(
+                line,
+                col + 1,
+                format!("`{}` = {s}: must be a finite number", self.header[col]),
+            ));
+        }
+        Ok(Some(v))
+    }
+
+    fn required(&self, line: usize, cells: &[&str], col: usize) -> Result<f64> {
+        self.number(line, cells, col)?
+            .ok_or_else(|| self.err(line, col + 1, format!("`{}` is empty", self.header[col])))
+    }
+}
+
+/// Read a profiles CSV file (see the [module documentation](self)).
+pub fn read_profiles(path: &str) -> Result<Profiles> {
+    parse_profiles(path, &read(path)?)
+}
+
+/// Parse profiles CSV text; `file` names it in messages.
+pub fn parse_profiles(file: &str, text: &str) -> Result<Profiles> {
+    let t = Table::parse(file, text)?;
+    let (physical, station, depth) = match (t.column("xi"), t.column("x")) {
+        (Some(c), None) => (false, c, "psi"),
+        (None, Some(c)) => (true, c, "z"),
+        (Some(_), Some(c)) => {
+            return Err(t.err(
+                t.header_line,
+                c + 1,
+                "both `xi` (mapped) and `x` (physical) columns: give one".into(),
+            ))
+        }
+        (None, None) => {
+            return Err(t.err(
+                t.header_line,
+                1,
+                format!(
+                    "missing column `xi` (mapped: xi,psi,phi) or `x` (physical: x,z,phi); \
+                     the header has {}",
+                    t.header.join(",")
+                ),
+            ))
+        }
+    };
+    let lo_name = format!("{depth}_lo");
+    let hi_name = format!("{depth}_hi");
+    let point = t.column(depth);
+    let lo = t.column(&lo_name);
+    let hi = t.column(&hi_name);
+    let phi = t.column("phi").ok_or_else(|| {
+        t.err(
+            t.header_line,
+            t.header.len() + 1,
+            format!(
+                "missing column `phi`; the header has {}",
+                t.header.join(",")
+            ),
+        )
+    })?;
+    let sigma = t.column("sigma");
+    let bins = match (lo, hi) {
+        (Some(a), Some(b)) => Some((a, b)),
+        (None, None) => None,
+        (Some(a), None) | (None, Some(a)) => {
+            return Err(t.err(
+                t.header_line,
+                a + 1,
+                format!("`{lo_name}` and `{hi_name}` come together: one is missing"),
+            ))
+        }
+    };
+    if point.is_none() && bins.is_none() {
+        return Err(t.err(
+            t.header_line,
+            t.header.len() + 1,
+            format!("missing column `{depth}` (or `{lo_name},{hi_name}`)"),
+        ));
+    }
+    let known = [
+        "xi", "x", "psi", "z", "psi_lo", "psi_hi", "z_lo", "z_hi", "phi", "sigma",
+    ];
+    for (i, h) in t.header.iter().enumerate() {
+        let foreign = if physical {
+            ["xi", "psi", "psi_lo", "psi_hi"].contains(&h.as_str())
+        } else {
+            ["x", "z", "z_lo", "z_hi"].contains(&h.as_str())
+        };
+        if !known.contains(&h.as_str()) || foreign {
+            return Err(t.err(
+                t.header_line,
+                i + 1,
+                format!(
+                    "unknown column `{h}` (profiles have {}, optional `sigma`)",
+                    if physical {
+                        "x, z or z_lo,z_hi, phi"
+                    } else {
+                        "xi, psi or psi_lo,psi_hi, phi"
+                    }
+                ),
+            ));
+        }
+    }
+    let in_unit = |line: usize, col: usize, v: f64| -> Result<f64> {
+        if (0.0..=1.0).contains(&v) {
+            Ok(v)
+        } else {
+            Err(t.err(
+                line,
+                col + 1,
+                format!("`{}` = {v} is outside the depth [0, 1]", t.header[col]),
+            ))
+        }
+    };
+    let mut rows = Vec::with_capacity(t.rows.len());
+    for (line, cells) in &t.rows {
+        let line = *line;
+        let xi = t.required(line, cells, station)?;
+        if xi < 0.0 {
+            return Err(t.err(
+                line,
+                station + 1,
+                format!(
+                    "`{}` = {xi}: stations lie downstream of the inflow, >= 0",
+                    t.header[station]
+                ),
+            ));
+        }
+        let p = match point {
+            Some(c) => t
+                .number(line, cells, c)?
+                .map(|v| in_unit(line, c, v))
+                .transpose()?,
+            None => None,
+        };
+        let b = match bins {
+            Some((a, c)) => {
+                let l = t.number(line, cells, a)?;
+                let h = t.number(line, cells, c)?;
+                match (l, h) {
+                    (Some(l), Some(h)) => {
+                        let l = in_unit(line, a, l)?;
+                        let h = in_unit(line, c, h)?;
+                        if h <= l {
+                            return Err(t.err(
+                                line,
+                                c + 1,
+                                format!("`{hi_name}` = {h} must exceed `{lo_name}` = {l}"),
+                            ));
+                        }
+                        Some((l, h))
+                    }
+                    (None, None) => None,
+                    (None, Some(_)) => {
+                        return Err(t.err(line, a + 1, format!("`{lo_name}` is empty")))
+                    }
+                    (Some(_), None) => {
+                        return Err(t.err(line, c + 1, format!("`{hi_name}` is empty")))
+                    }
+                }
+            }
+            None => None,
+        };
+        let sample = match (p, b) {
+            (Some(v), None) => Sample::Point(v),
+            (None, Some((lo, hi))) => Sample::Bin { lo, hi },
+            (Some(_), Some(_)) => {
+                return Err(t.err(
+                    line,
+                    point.map_or(1, |c| c + 1),
+                    format!("give `{depth}` or `{lo_name},{hi_name}`, not both"),
+                ))
+            }
+            (None, None) => {
+                return Err(t.err(
+                    line,
+                    point.or(bins.map(|b| b.0)).map_or(1, |c| c + 1),
+                    format!("no depth: `{depth}` or `{lo_name},{hi_name}` is needed"),
+                ))
+            }
+        };
+        let v = t.required(line, cells, phi)?;
+        if !(0.0..=1.0).contains(&v) {
+            return Err(t.err(line, phi + 1, format!("`phi` = {v} is outside [0, 1]")));
+        }
+        let s = match sigma {
+            Some(c) => Some(positive_sigma(&t, line, cells, c)?),
+            None => None,
+        };
+        rows.push(Measurement {
+            xi,
+            sample,
+            phi: v,
+            sigma: s,
+            line,
+        });
+    }
+    Ok(Profiles {
+        file: file.to_string(),
+        physical,
+        rows,
+    })
+}
+
+fn positive_sigma(t: &Table, line: usize, cells: &[&str], c: usize) -> Result<f64> {
+    let s = t.required(line, cells, c)?;
+    if s > 0.0 {
+        Ok(s)
+    } else {
+        Err(t.err(line, c + 1, format!("`sigma` = {s} must be > 0")))
+    }
+}
+
+/// Read an observables CSV file (see the [module documentation](self)).
+pub fn read_observables(path: &str) -> Result<Observables> {
+    parse_observables(path, &read(path)?)
+}
+
+/// Parse observables CSV text; `file` names it in messages.
+pub fn parse_observables(file: &str, text: &str) -> Result<Observables> {
+    let t = Table::parse(file, text)?;
+    let missing = |name: &str| {
+        t.err(
+            t.header_line,
+            t.header.len() + 1,
+            format!(
+                "missing column `{name}` (observables have name,value[,sigma]); the header has {}",
+                t.header.join(",")
+            ),
+        )
+    };
+    let name = t.column("name").ok_or_else(|| missing("name"))?;
+    let value = t.column("value").ok_or_else(|| missing("value"))?;
+    let sigma = t.column("sigma");
+    for (i, h) in t.header.iter().enumerate() {
+        if !["name", "value", "sigma"].contains(&h.as_str()) {
+            return Err(t.err(
+                t.header_line,
+                i + 1,
+                format!("unknown column `{h}` (observables have name,value[,sigma])"),
+            ));
+        }
+    }
+    let mut rows = Vec::with_capacity(t.rows.len());
+    for (line, cells) in &t.rows {
+        let line = *line;
+        let n = cells[name];
+        let observable = Observable::parse(n).ok_or_else(|| {
+            t.err(
+                line,
+                name + 1,
+                format!("unknown observable `{n}` (known: {OBSERVABLE_NAMES})"),
+            )
+        })?;
+        if rows.iter().any(|r: &ObservableRow| r.name == n) {
+            return Err(t.err(line, name + 1, format!("observable `{n}` given twice")));
+        }
+        let v = t.required(line, cells, value)?;
+        let s = match sigma {
+            Some(c) => Some(positive_sigma(&t, line, cells, c)?),
+            None => None,
+        };
+        rows.push(ObservableRow {
+            name: n.to_string(),
+            observable,
+            value: v,
+            sigma: s,
+            line,
+        });
+    }
+    Ok(Observables {
+        file: file.to_string(),
+        rows,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn data_err(r: Result<impl std::fmt::Debug>) -> (usize, usize, String) {
+        match r {
+            Err(Error::Data {
+                line,
+                column,
+                message,
+                ..
+            }) => (line, column, message),
+            other => panic!("expected a data error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn profiles_mapped_points_and_bins() {
+        let p = parse_profiles(
+            "p.csv",
+            "# comment\nxi,psi,psi_lo,psi_hi,phi,sigma\n0.5,0.2,,,0.1,0.02\n0.5,,0.3,0.4,0.6,0.02\n",
+        )
+        .unwrap();
+        assert!(!p.physical);
+        assert_eq!(p.rows[0].sample, Sample::Point(0.2));
+        assert_eq!(p.rows[1].sample, Sample::Bin { lo: 0.3, hi: 0.4 });
+        assert_eq!(p.rows[1].line, 4);
+        assert_eq!(p.rows[1].sigma, Some(0.02));
+    }
+
+    #[test]
+    fn profiles_errors_name_line_and_column() {
+        let (l, c, m) = data_err(parse_profiles("p.csv", "xi,psi\n0.5,0.2\n"));
+        assert_eq!((l, c), (1, 3));
+        assert!(m.contains("missing column `phi`"), "{m}");
+        let (l, c, m) = data_err(parse_profiles("p.csv", "xi,psi,phi\n0.5,0.2,NaN\n"));
+        assert_eq!((l, c), (2, 3));
+        assert!(m.contains("finite"), "{m}");
+        let (l, c, m) = data_err(parse_profiles(
+            "p.csv",
+            "xi,psi,phi\n0.5,0.2,0.1\n1,0.3,1.2\n",
+        ));
+        assert_eq!((l, c), (3, 3));
+        assert!(m.contains("outside [0, 1]"), "{m}");
+        let (l, c, m) = data_err(parse_profiles("p.csv", "xi,psi,phi\n0.5,1.5,0.1\n"));
+        assert_eq!((l, c), (2, 2));
+        assert!(m.contains("outside the depth"), "{m}");
+        let (l, c, _) = data_err(parse_profiles("p.csv", "xi,psi,phi\n-1,0.5,0.1\n"));
+        assert_eq!((l, c), (2, 1));
+        let (l, c, m) = data_err(parse_profiles("p.csv", "x,z,phi,w\n1,0.5,0.1,3\n"));
+        assert_eq!((l, c), (1, 4));
+        assert!(m.contains("unknown column `w`"), "{m}");
+        let (l, c, _) = data_err(parse_profiles("p.csv", "xi,psi,phi\n1,0.5\n"));
+        assert_eq!((l, c), (2, 3));
+        let (l, c, m) = data_err(parse_profiles(
+            "p.csv",
+            "xi,psi_lo,psi_hi,phi\n1,0.5,0.4,0.2\n",
+        ));
+        assert_eq!((l, c), (2, 3));
+        assert!(m.contains("must exceed"), "{m}");
+        let (_, _, m) = data_err(parse_profiles("p.csv", "xi,psi,phi,sigma\n1,0.5,0.2,0\n"));
+        assert!(m.contains("sigma"), "{m}");
+        let (_, _, m) = data_err(parse_profiles("p.csv", ""));
+        assert!(m.contains("empty file"), "{m}");
+    }
+
+    #[test]
+    fn observables_and_ratios() {
+        let o = parse_observables(
+            "o.csv",
+            "name,value,sigma\nB.xi,0.17,0.01\nC.xi/B.xi,3.1,0.2\n",
+        )
+        .unwrap();
+        assert_eq!(
+            o.rows[0].observable,
+            Observable::Single(Quantity::PointXi('B'))
+        );
+        assert_eq!(
+            o.rows[1].observable,
+            Observable::Ratio(Quantity::PointXi('C'), Quantity::PointXi('B'))
+        );
+        let (l, c, m) = data_err(parse_observables(
+            "o.csv",
+            "name,value\nB.xi,0.17\nG.xi,1\n",
+        ));
+        assert_eq!((l, c), (3, 1));
+        assert!(m.contains("unknown observable `G.xi`"), "{m}");
+        let (l, c, _) = data_err(parse_observables("o.csv", "name,value\nB.xi,abc\n"));
+        assert_eq!((l, c), (2, 2));
+        let (_, _, m) = data_err(parse_observables("o.csv", "name\nB.xi\n"));
+        assert!(m.contains("missing column `value`"), "{m}");
+    }
+}

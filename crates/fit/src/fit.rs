@@ -1,0 +1,777 @@
+//! The fit: weighted least squares over the free parameters, from several starts, with
+//! standard errors, correlations, profile-likelihood intervals, information criteria and
+//! identifiability warnings.
+//!
+//! The objective is chi^2 = sum_i ((m_i(p) - d_i) / sigma_i)^2 over the data d_i with
+//! model values m_i ([`crate::model`]). Without sigmas in the data every sigma_i is 1 and
+//! the noise level is estimated from the fit, s^2 = chi^2 / dof; errors and intervals are
+//! then scaled by s^2 (the usual practice when the measurement error is unknown).
+//!
+//! **Coordinates.** The optimiser works in internal coordinates of order one: a parameter
+//! with finite bounds [lo, hi] (the RON range of a family parameter, (0, 1) for psi_a and
+//! phi0) as u = (p - lo)/(hi - lo); `sr` and `dr`, in (0, inf), as u = ln p; a family
+//! parameter with an open side as p itself over max(|default|, 1).
+//!
+//! **Starts.** The regime changes of the exact solutions (figure 11) make the objective
+//! piecewise smooth, so one local descent can stop in the wrong piece. The fit evaluates a
+//! set of starts spread over the bounds (the given values, and for up to two free
+//! parameters the 3^n grid at 15 %, 50 % and 85 % of each range, or for a log coordinate
+//! the value times 1/4, 1 and 4; for more, a Halton set of 12 points), runs
+//! Levenberg-Marquardt ([`crate::lm`]) from the [`LM_STARTS`] best, and keeps the lowest
+//! minimum.
+//!
+//! **Uncertainty.** With J the Jacobian of the weighted residuals at the optimum (in the
+//! parameters themselves), the covariance is (J^T J)^-1 = V S^-2 V^T from the SVD of J,
+//! times s^2 when sigma is estimated; standard errors are the square roots of its
+//! diagonal, correlations its normalised entries. The 95 % interval of each parameter is
+//! the profile-likelihood interval {p_k : min over the others of chi^2 <= chi^2_min + Delta}
+//! with Delta = 3.841 (the 95 % point of chi^2 with one degree of freedom; times s^2 when
+//! sigma is estimated), found by re-minimising over the other free parameters at each
+//! trial p_k. Intervals are computed for up to [`MAX_PROFILED`] free parameters.
+//!
+//! **Model choice.** AIC = chi^2 + 2k and BIC = chi^2 + k ln n for known sigma (minus twice
+//! the Gaussian log-likelihood up to a constant common to all models fitted to the same
+//! data); with sigma estimated, n ln(chi^2/n) + 2k and n ln(chi^2/n) + k ln n.
+
+use std::collections::BTreeMap;
+
+use faer::Mat;
+
+use crate::data::Data;
+use crate::error::{Error, Result};
+use crate::lm::{jacobian, minimise, svd};
+use crate::model::{Problem, PROBLEM_PARAMETERS};
+
+/// Levenberg-Marquardt runs from the best starts.
+pub const LM_STARTS: usize = 4;
+/// Iterations of one Levenberg-Marquardt run.
+const LM_MAX_ITER: usize = 100;
+/// Iterations of each re-minimisation along a profile (warm-started from its neighbour).
+const PROFILE_MAX_ITER: usize = 40;
+/// Profile-likelihood intervals for at most this many free parameters.
+pub const MAX_PROFILED: usize = 3;
+/// The 95 % point of the chi^2 distribution with one degree of freedom.
+pub const CHI2_1_95: f64 = 3.841_458_820_694_124;
+/// Margin kept from an open bound (psi_a, phi0 in (0, 1)): the solvers reject the ends.
+const OPEN_MARGIN: f64 = 1e-6;
+/// Range of ln p for the (0, inf) parameters sr and dr: 1e-8 to 1e8 is beyond any physical
+/// segregation or diffusion number, and keeps the march and the solutions finite.
+const LOG_RANGE: (f64, f64) = (-18.420_680_743_952_367, 18.420_680_743_952_367);
+/// A Jacobian whose smallest singular value is below this fraction of the largest is
+/// near-singular: 1e-6 means a parameter combination 10^6 times less determined than the
+/// best one, which in double precision with difference Jacobians (~1e-8 relative error)
+/// is still resolved, but whose standard error is no longer meaningful.
+const SINGULAR_RATIO: f64 = 1e-6;
+/// Interval ends are found to this fraction of the standard error (in internal
+/// coordinates): far below the interval's own statistical uncertainty.
+const INTERVAL_TOL: f64 = 1e-4;
+/// Two minima are distinct when some parameter differs by more than this many standard
+/// errors.
+const DISTINCT_MINIMA: f64 = 3.0;
+
+/// How a parameter maps to internal coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Scale {
+    /// u = (p - offset) / width.
+    Affine {
+        /// Offset.
+        offset: f64,
+        /// Width.
+        width: f64,
+    },
+    /// u = ln p.
+    Log,
+}
+
+/// A free parameter: name, bounds and scaling.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FreeParameter {
+    /// Name (a family parameter, `sr`, `dr`, `psi_a` or `phi0`).
+    pub name: String,
+    /// Lower bound.
+    pub lo: f64,
+    /// Upper bound.
+    pub hi: f64,
+    /// Internal coordinate.
+    pub scale: Scale,
+}
+
+impl FreeParameter {
+    fn to_u(&self, p: f64) -> f64 {
+        match self.scale {
+            Scale::Affine { offset, width } => (p - offset) / width,
+            Scale::Log => p.ln(),
+        }
+    }
+    fn to_p(&self, u: f64) -> f64 {
+        match self.scale {
+            Scale::Affine { offset, width } => offset + width * u,
+            Scale::Log => u.exp(),
+        }
+    }
+    /// dp/du.
+    fn dp_du(&self, u: f64) -> f64 {
+        match self.scale {
+            Scale::Affine { width, .. } => width,
+            Scale::Log => u.exp(),
+        }
+    }
+    fn u_bounds(&self) -> (f64, f64) {
+        match self.scale {
+            Scale::Affine { .. } => (self.to_u(self.lo), self.to_u(self.hi)),
+            Scale::Log => LOG_RANGE,
+        }
+    }
+}
+
+/// The free parameter `name` of `problem`, with its bounds; `default` scales an unbounded
+/// family parameter.
+pub fn free_parameter(problem: &Problem, name: &str, default: f64) -> Result<FreeParameter> {
+    let (lo, hi, scale) = match name {
+        "sr" | "dr" => (0.0, f64::INFINITY, Scale::Log),
+        "psi_a" | "phi0" => {
+            if name != problem.inflow.parameter() {
+                return Err(Error::Setup(format!(
+                    "`{name}` cannot be free: the inflow is {} (given by --{})",
+                    match problem.inflow {
+                        crate::model::InflowKind::Graded => "normally graded",
+                        crate::model::InflowKind::Homogeneous => "homogeneous",
+                    },
+                    problem.inflow.parameter().replace('_', "-")
+                )));
+            }
+            (
+                OPEN_MARGIN,
+                1.0 - OPEN_MARGIN,
+                Scale::Affine {
+                    offset: 0.0,
+                    width: 1.0,
+                },
+            )
+        }
+        _ => {
+            let spec = problem.family.spec();
+            let p = spec.parameters.get(name).ok_or_else(|| {
+                let mut known: Vec<String> = spec.parameters.keys().cloned().collect();
+                known.extend(["sr", "dr", problem.inflow.parameter()].map(String::from));
+                Error::Setup(format!(
+                    "`{name}` is not a parameter of family `{}` nor of the problem (free names: {})",
+                    spec.name,
+                    known.join(", ")
+                ))
+            })?;
+            let lo = p.min.unwrap_or(f64::NEG_INFINITY);
+            let hi = p.max.unwrap_or(f64::INFINITY);
+            let scale = if lo.is_finite() && hi.is_finite() {
+                Scale::Affine {
+                    offset: lo,
+                    width: hi - lo,
+                }
+            } else {
+                Scale::Affine {
+                    offset: 0.0,
+                    width: default.abs().max(1.0),
+                }
+            };
+            (lo, hi, scale)
+        }
+    };
+    Ok(FreeParameter {
+        name: name.to_string(),
+        lo,
+        hi,
+        scale,
+    })
+}
+
+/// One fitted parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Estimate {
+    /// Name.
+    pub name: String,
+    /// Best value.
+    pub value: f64,
+    /// Standard error from the Jacobian (None where it is not defined: a singular
+    /// Jacobian, or sigma estimated with no degrees of freedom left).
+    pub stderr: Option<f64>,
+    /// 95 % profile-likelihood interval (None where not computed). An end that reached a
+    /// bound is that bound (infinity for sr, dr).
+    pub interval: Option<(f64, f64)>,
+}
+
+/// The outcome of a fit.
+#[derive(Debug, Clone)]
+pub struct FitResult {
+    /// The free parameters, in the order asked.
+    pub parameters: Vec<Estimate>,
+    /// Every parameter value at the optimum (free and fixed).
+    pub values: BTreeMap<String, f64>,
+    /// Correlation matrix of the free parameters (None where the covariance is undefined).
+    pub correlation: Option<Vec<Vec<f64>>>,
+    /// chi^2 at the optimum.
+    pub chi2: f64,
+    /// Degrees of freedom: data minus free parameters.
+    pub dof: i64,
+    /// Whether the data gave sigmas.
+    pub sigma_known: bool,
+    /// Number of data.
+    pub n: usize,
+    /// AIC (None if undefined: sigma estimated from a perfect fit).
+    pub aic: Option<f64>,
+    /// BIC.
+    pub bic: Option<f64>,
+    /// Regime of the exact solution at the optimum.
+    pub regime: Option<String>,
+    /// Identifiability and quality warnings.
+    pub warnings: Vec<String>,
+    /// The model values at the optimum, one per datum.
+    pub model: Vec<f64>,
+    /// Starts evaluated and LM runs made.
+    pub starts: (usize, usize),
+}
+
+impl FitResult {
+    /// chi^2 / dof (None for dof <= 0).
+    pub fn reduced_chi2(&self) -> Option<f64> {
+        (self.dof > 0).then(|| self.chi2 / self.dof as f64)
+    }
+}
+
+/// What to fit: the problem, the data, the starting (and fixed) values of every parameter,
+/// and the names of the free ones.
+pub struct Fit<'a> {
+    problem: &'a Problem,
+    data: &'a Data,
+    values: BTreeMap<String, f64>,
+    free: Vec<FreeParameter>,
+    obs: Vec<f64>,
+    sigma: Vec<f64>,
+    sigma_known: bool,
+    /// Compute profile-likelihood intervals.
+    pub intervals: bool,
+}
+
+impl<'a> Fit<'a> {
+    /// Set up a fit. `values` must hold every family parameter, `sr`, `dr` and the inflow
+    /// parameter; the free ones start from these values.
+    pub fn new(
+        problem: &'a Problem,
+        data: &'a Data,
+        values: BTreeMap<String, f64>,
+        free: &[String],
+    ) -> Result<Fit<'a>> {
+        if data.is_empty() {
+            return Err(Error::Setup("no data".into()));
+        }
+        let mut params = Vec::new();
+        for name in free {
+            if params.iter().any(|p: &FreeParameter| &p.name == name) {
+                return Err(Error::Setup(format!("`{name}` is listed twice in --free")));
+            }
+            let v = values
+                .get(name)
+                .copied()
+                .ok_or_else(|| Error::Setup(format!("no starting value for `{name}`")))?;
+            let p = free_parameter(problem, name, v)?;
+            let inside = match p.scale {
+                Scale::Log => v > 0.0 && v.is_finite(),
+                Scale::Affine { .. } => (p.lo..=p.hi).contains(&v),
+            };
+            if !inside {
+                return Err(Error::Setup(format!(
+                    "the starting value {name} = {v} is outside its range [{}, {}]",
+                    p.lo, p.hi
+                )));
+            }
+            params.push(p);
+        }
+        if free.iter().any(|f| f == "dr") && problem.model == crate::model::ModelKind::Exact {
+            return Err(Error::Setup(
+                "`dr` cannot be free with the exact model, which is non-diffuse (D_r = 0): \
+                 use --model fv"
+                    .into(),
+            ));
+        }
+        for k in PROBLEM_PARAMETERS {
+            if k != "phi0" && k != "psi_a" && !values.contains_key(k) {
+                return Err(Error::Setup(format!("no value for `{k}`")));
+            }
+        }
+        let obs = data.values();
+        let (sigma, sigma_known) = match data.sigmas() {
+            Some(s) => (s, true),
+            None => (vec![1.0; obs.len()], false),
+        };
+        Ok(Fit {
+            problem,
+            data,
+            values,
+            free: params,
+            obs,
+            sigma,
+            sigma_known,
+            intervals: true,
+        })
+    }
+
+    fn values_at(&self, u: &[f64], fixed: Option<(usize, f64)>) -> BTreeMap<String, f64> {
+        let mut v = self.values.clone();
+        let mut k = 0;
+        for (i, p) in self.free.iter().enumerate() {
+            let ui = match fixed {
+                Some((j, x)) if j == i => x,
+                _ => {
+                    let x = u[k];
+                    k += 1;
+                    x
+                }
+            };
+            v.insert(p.name.clone(), p.to_p(ui));
+        }
+        v
+    }
+
+    fn residuals(&self, values: &BTreeMap<String, f64>) -> Option<Vec<f64>> {
+        let pred = self.problem.predict(values, self.data).ok()?;
+        let r: Vec<f64> = pred
+            .values
+            .iter()
+            .zip(&self.obs)
+            .zip(&self.sigma)
+            .map(|((m, d), s)| (m - d) / s)
+            .collect();
+        r.iter().all(|x| x.is_finite()).then_some(r)
+    }
+
+    fn bounds(&self, skip: Option<usize>) -> (Vec<f64>, Vec<f64>) {
+        self.free
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| Some(*i) != skip)
+            .map(|(_, p)| p.u_bounds())
+            .unzip()
+    }
+
+    fn starts(&self) -> Vec<Vec<f64>> {
+        let n = self.free.len();
+        let u0: Vec<f64> = self
+            .free
+            .iter()
+            .map(|p| {
+                let (lo, hi) = p.u_bounds();
+                p.to_u(self.values[&p.name]).clamp(lo, hi)
+            })
+            .collect();
+        let axis = |i: usize, t: f64| -> f64 {
+            let p = &self.free[i];
+            match p.scale {
+                // 1/4, 1, 4 times the given value.
+                Scale::Log => u0[i] + (t - 0.5) * 2.0 * 4f64.ln() / 0.7,
+                Scale::Affine { .. } => {
+                    let (lo, hi) = p.u_bounds();
+                    if lo.is_finite() && hi.is_finite() {
+                        lo + t * (hi - lo)
+                    } else {
+                        u0[i] + (t - 0.5) * 2.0
+                    }
+                }
+            }
+        };
+        let mut out = vec![u0.clone()];
+        if n <= 2 {
+            let levels = [0.15, 0.5, 0.85];
+            let total = 3usize.pow(n as u32);
+            for m in 0..total {
+                let mut idx = m;
+                let pt: Vec<f64> = (0..n)
+                    .map(|i| {
+                        let l = levels[idx % 3];
+                        idx /= 3;
+                        axis(i, l)
+                    })
+                    .collect();
+                out.push(pt);
+            }
+        } else {
+            const PRIMES: [u64; 8] = [2, 3, 5, 7, 11, 13, 17, 19];
+            for m in 1..=12u64 {
+                let pt: Vec<f64> = (0..n)
+                    .map(|i| {
+                        let b = PRIMES[i % PRIMES.len()];
+                        let (mut f, mut x, mut k) = (1.0, 0.0, m);
+                        while k > 0 {
+                            f /= b as f64;
+                            x += f * (k % b) as f64;
+                            k /= b;
+                        }
+                        axis(i, 0.1 + 0.8 * x)
+                    })
+                    .collect();
+                out.push(pt);
+            }
+        }
+        for (i, p) in self.free.iter().enumerate() {
+            let (lo, hi) = p.u_bounds();
+            for s in &mut out {
+                s[i] = s[i].clamp(lo, hi);
+            }
+        }
+        out
+    }
+
+    /// Minimise over the free parameters other than `fixed` (index, internal value).
+    fn descend(
+        &self,
+        u0: &[f64],
+        fixed: Option<(usize, f64)>,
+        max_iter: usize,
+    ) -> Result<crate::lm::Minimum> {
+        let (lo, hi) = self.bounds(fixed.map(|f| f.0));
+        let mut f = |u: &[f64]| self.residuals(&self.values_at(u, fixed));
+        minimise(&mut f, u0, &lo, &hi, max_iter)
+    }
+
+    /// Run the fit.
+    pub fn run(&self) -> Result<FitResult> {
+        let n_data = self.obs.len();
+        let k = self.free.len();
+        let mut warnings = Vec::new();
+        // Evaluate every start; descend from the best few.
+        let starts = self.starts();
+        let mut scored: Vec<(f64, Vec<f64>)> = starts
+            .iter()
+            .filter_map(|u| {
+                self.residuals(&self.values_at(u, None))
+                    .map(|r| (r.iter().map(|x| x * x).sum(), u.clone()))
+            })
+            .collect();
+        if scored.is_empty() {
+            // Report why the model fails at the given values.
+            let why = match self.problem.predict(&self.values, self.data) {
+                Err(e) => e.to_string(),
+                Ok(_) => "non-finite model values".into(),
+            };
+            return Err(Error::Failed(format!(
+                "the model cannot be evaluated at any start ({} tried); at the given values: {why}",
+                starts.len()
+            )));
+        }
+        scored.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut minima = Vec::new();
+        for (_, u) in scored.iter().take(LM_STARTS) {
+            if let Ok(m) = self.descend(u, None, LM_MAX_ITER) {
+                minima.push(m);
+            }
+        }
+        minima.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+        let best = minima
+            .first()
+            .cloned()
+            .ok_or_else(|| Error::Failed("no descent succeeded".into()))?;
+        let chi2 = best.cost;
+        let dof = n_data as i64 - k as i64;
+        let values = self.values_at(&best.u, None);
+        let pred = self.problem.predict(&values, self.data)?;
+        let s2 = if self.sigma_known {
+            Some(1.0)
+        } else if dof > 0 {
+            Some(chi2 / dof as f64)
+        } else {
+            None
+        };
+        if !self.sigma_known && dof <= 0 {
+            warnings.push(format!(
+                "{n_data} data for {k} free parameters (dof = {dof}) and no sigma in the data: \
+                 the noise cannot be estimated, so there are no standard errors or intervals; \
+                 give a sigma column"
+            ));
+        }
+        // The Jacobian in the parameters themselves: J_p = J_u / (dp/du).
+        let jp = if k > 0 {
+            let (lo, hi) = self.bounds(None);
+            let mut f = |u: &[f64]| self.residuals(&self.values_at(u, None));
+            let ju = jacobian(&mut f, &best.u, &best.r, &lo, &hi).unwrap_or(best.jacobian.clone());
+            Mat::<f64>::from_fn(ju.nrows(), k, |i, c| {
+                ju[(i, c)] / self.free[c].dp_du(best.u[c])
+            })
+        } else {
+            Mat::<f64>::zeros(n_data, 0)
+        };
+        let mut cov: Option<Vec<Vec<f64>>> = None;
+        if k > 0 {
+            let d = svd(&jp)?;
+            let smax = d.s.first().copied().unwrap_or(0.0);
+            let smin = d.s.last().copied().unwrap_or(0.0);
+            for (c, p) in self.free.iter().enumerate() {
+                let col: f64 = (0..n_data).map(|i| jp[(i, c)].powi(2)).sum::<f64>().sqrt();
+                if col * p.dp_du(best.u[c]) < SINGULAR_RATIO * smax.max(f64::MIN_POSITIVE)
+                    || col == 0.0
+                {
+                    warnings.push(format!(
+                        "the data do not constrain `{}`: the model does not change with it here",
+                        p.name
+                    ));
+                }
+            }
+            if smax > 0.0 && smin < SINGULAR_RATIO * smax && k > 1 {
+                let v = &d.v;
+                let last = d.s.len() - 1;
+                let names: Vec<String> = (0..k)
+                    .filter(|&c| v[(c, last)].abs() > 0.3)
+                    .map(|c| format!("`{}`", self.free[c].name))
+                    .collect();
+                warnings.push(format!(
+                    "near-singular Jacobian (condition number {:.2e}): the data cannot \
+                     separate {}",
+                    smax / smin.max(f64::MIN_POSITIVE),
+                    names.join(" and ")
+                ));
+            }
+            if let (Some(s2), true) = (s2, smin > 0.0) {
+                let mut c = vec![vec![0.0; k]; k];
+                for (i, row) in c.iter_mut().enumerate() {
+                    for (j, x) in row.iter_mut().enumerate() {
+                        *x = s2
+                            * d.s
+                                .iter()
+                                .enumerate()
+                                .map(|(q, sq)| d.v[(i, q)] * d.v[(j, q)] / (sq * sq))
+                                .sum::<f64>();
+                    }
+                }
+                cov = Some(c);
+            }
+        }
+        let stderr: Vec<Option<f64>> = (0..k)
+            .map(|i| {
+                cov.as_ref()
+                    .map(|c| c[i][i].sqrt())
+                    .filter(|s| s.is_finite())
+            })
+            .collect();
+        let correlation = cov.as_ref().map(|c| {
+            (0..k)
+                .map(|i| {
+                    (0..k)
+                        .map(|j| c[i][j] / (c[i][i] * c[j][j]).sqrt())
+                        .collect()
+                })
+                .collect()
+        });
+        // Parameters at a bound.
+        for (c, p) in self.free.iter().enumerate() {
+            let (lo, hi) = p.u_bounds();
+            if best.u[c] <= lo || best.u[c] >= hi {
+                warnings.push(format!(
+                    "`{}` = {} is at the end of its range: the best fit may lie outside it",
+                    p.name,
+                    p.to_p(best.u[c])
+                ));
+            }
+        }
+        // Other minima nearly as good but elsewhere.
+        if let Some(s2) = s2 {
+            for m in minima.iter().skip(1) {
+                if m.cost - chi2 < CHI2_1_95 * s2 {
+                    let far = (0..k).any(|c| {
+                        let se = stderr[c].unwrap_or(f64::INFINITY);
+                        let dp = (self.free[c].to_p(m.u[c]) - self.free[c].to_p(best.u[c])).abs();
+                        dp > DISTINCT_MINIMA * se
+                    });
+                    if far {
+                        let at: Vec<String> = (0..k)
+                            .map(|c| {
+                                format!("{} = {:.6}", self.free[c].name, self.free[c].to_p(m.u[c]))
+                            })
+                            .collect();
+                        warnings.push(format!(
+                            "another minimum at {} has chi2 = {:.6} (best {:.6}): the data \
+                             do not single out one solution",
+                            at.join(", "),
+                            m.cost,
+                            chi2
+                        ));
+                        break;
+                    }
+                }
+            }
+        }
+        let mut estimates: Vec<Estimate> = (0..k)
+            .map(|c| Estimate {
+                name: self.free[c].name.clone(),
+                value: self.free[c].to_p(best.u[c]),
+                stderr: stderr[c],
+                interval: None,
+            })
+            .collect();
+        if self.intervals && k > 0 && k <= MAX_PROFILED {
+            if let Some(s2) = s2 {
+                let delta = CHI2_1_95 * s2;
+                for c in 0..k {
+                    let se_u = stderr[c]
+                        .map(|s| s / self.free[c].dp_du(best.u[c]))
+                        .filter(|s| s.is_finite() && *s > 0.0);
+                    let (lo, lo_bound) = self.profile_end(&best, c, chi2, delta, -1.0, se_u);
+                    let (hi, hi_bound) = self.profile_end(&best, c, chi2, delta, 1.0, se_u);
+                    if lo_bound && hi_bound {
+                        warnings.push(format!(
+                            "the 95 % interval of `{}` spans its whole range: the data do not \
+                             constrain it",
+                            self.free[c].name
+                        ));
+                    }
+                    estimates[c].interval = Some((lo, hi));
+                }
+            }
+        }
+        if self.sigma_known && dof > 0 {
+            // chi^2 beyond mean + 4 standard deviations: the model or the sigmas are wrong.
+            let limit = dof as f64 + 4.0 * (2.0 * dof as f64).sqrt();
+            if chi2 > limit {
+                warnings.push(format!(
+                    "poor fit: chi2 = {chi2:.4} for {dof} degrees of freedom (reduced {:.3}): \
+                     the model or the sigmas do not describe the data",
+                    chi2 / dof as f64
+                ));
+            }
+        }
+        let (aic, bic) = information(chi2, n_data, k, self.sigma_known);
+        Ok(FitResult {
+            parameters: estimates,
+            values,
+            correlation,
+            chi2,
+            dof,
+            sigma_known: self.sigma_known,
+            n: n_data,
+            aic,
+            bic,
+            regime: pred.regime,
+            warnings,
+            model: pred.values,
+            starts: (starts.len(), scored.len().min(LM_STARTS)),
+        })
+    }
+
+    /// chi^2 minimised over the other free parameters with parameter `c` held at internal
+    /// value `x`, warm-started from `warm` (updated).
+    fn profile_cost(&self, c: usize, x: f64, warm: &mut Vec<f64>) -> Option<f64> {
+        if self.free.len() == 1 {
+            return self
+                .residuals(&self.values_at(&[], Some((0, x))))
+                .map(|r| r.iter().map(|v| v * v).sum());
+        }
+        let m = self.descend(warm, Some((c, x)), PROFILE_MAX_ITER).ok()?;
+        *warm = m.u.clone();
+        Some(m.cost)
+    }
+
+    /// One end of the profile-likelihood interval of parameter `c` in direction `dir`:
+    /// (value, whether it is the bound of the range).
+    fn profile_end(
+        &self,
+        best: &crate::lm::Minimum,
+        c: usize,
+        chi2: f64,
+        delta: f64,
+        dir: f64,
+        se_u: Option<f64>,
+    ) -> (f64, bool) {
+        let p = &self.free[c];
+        let (lo, hi) = p.u_bounds();
+        let bound = if dir > 0.0 { hi } else { lo };
+        let bound_p = match (p.scale, dir > 0.0) {
+            (Scale::Log, true) => f64::INFINITY,
+            (Scale::Log, false) => 0.0,
+            _ => p.to_p(bound),
+        };
+        let u_hat = best.u[c];
+        let others: Vec<f64> = (0..best.u.len())
+            .filter(|&i| i != c)
+            .map(|i| best.u[i])
+            .collect();
+        let mut warm = others.clone();
+        let g = |x: f64, warm: &mut Vec<f64>| -> Option<f64> {
+            self.profile_cost(c, x, warm).map(|v| (v - chi2).max(0.0))
+        };
+        // Bracket: steps of 1, 2, 4, ... standard errors (internal coordinates).
+        let mut step = se_u.unwrap_or(0.05).min((bound - u_hat).abs().max(1e-12));
+        let (mut a, mut ga) = (u_hat, 0.0);
+        let mut b;
+        let mut gb;
+        loop {
+            b = u_hat + dir * step;
+            let at_bound = (b - bound) * dir >= 0.0;
+            if at_bound {
+                b = bound;
+            }
+            match g(b, &mut warm) {
+                Some(v) => gb = v,
+                // The model fails here: treat the failing region as excluded.
+                None => {
+                    gb = f64::INFINITY;
+                }
+            }
+            if gb >= delta {
+                break;
+            }
+            if at_bound {
+                return (bound_p, true);
+            }
+            a = b;
+            ga = gb;
+            step *= 2.0;
+        }
+        // Solve sqrt(g) = sqrt(delta) (sqrt(g) is nearly linear in the parameter) by
+        // regula falsi with bisection when the bracket does not shrink.
+        let target = delta.sqrt();
+        let tol = INTERVAL_TOL * se_u.unwrap_or(0.05);
+        for _ in 0..60 {
+            if (b - a).abs() < tol {
+                break;
+            }
+            let (sa, sb) = (ga.sqrt(), gb.sqrt());
+            let mut x = if sb.is_finite() && sb > sa {
+                a + (b - a) * (target - sa) / (sb - sa)
+            } else {
+                0.5 * (a + b)
+            };
+            // Keep away from the ends so the bracket shrinks from both sides.
+            let lo_x = a.min(b) + 0.05 * (b - a).abs();
+            let hi_x = a.max(b) - 0.05 * (b - a).abs();
+            x = x.clamp(lo_x, hi_x);
+            let mut w = warm.clone();
+            let gx = g(x, &mut w).unwrap_or(f64::INFINITY);
+            if gx < delta {
+                a = x;
+                ga = gx;
+                warm = w;
+            } else {
+                b = x;
+                gb = gx;
+            }
+        }
+        let x = if gb.is_finite() && gb > ga {
+            a + (b - a) * (target - ga.sqrt()) / (gb.sqrt() - ga.sqrt())
+        } else {
+            0.5 * (a + b)
+        };
+        (p.to_p(x), false)
+    }
+}
+
+/// AIC and BIC; see the [module documentation](self).
+pub fn information(chi2: f64, n: usize, k: usize, sigma_known: bool) -> (Option<f64>, Option<f64>) {
+    let nf = n as f64;
+    let base = if sigma_known {
+        Some(chi2)
+    } else if chi2 > 0.0 {
+        Some(nf * (chi2 / nf).ln())
+    } else {
+        None
+    };
+    (
+        base.map(|b| b + 2.0 * k as f64),
+        base.map(|b| b + k as f64 * nf.ln()),
+    )
+}

@@ -1,0 +1,404 @@
+//! The forward models a fit calls: given every parameter value, the model's value for each
+//! datum.
+//!
+//! - [`ModelKind::Exact`]: the exact non-diffuse solution (section 5 or 6) of the generic
+//!   engine, `solve_homogeneous` / `solve_graded`, for any flux family;
+//! - [`ModelKind::Fv`]: the finite-volume solver of segflux-fv with diffusion D_r, marched
+//!   to the data's stations.
+
+use std::cell::Cell;
+use std::collections::BTreeMap;
+
+use segflux_fv::{Config, Diffusivity, Godunov, Grid, Inflow, Order, Solver};
+use segflux_generic::{
+    analyse, solve_graded, solve_homogeneous, ExprFlux, Field, FluxFamily, GradedSolution,
+    HomogeneousSolution, Profile, VelocityProfile,
+};
+
+use crate::average::{average_cells, average_psi, average_z, point_window};
+use crate::data::{Data, Observable, Quantity, Sample};
+use crate::error::{Error, Result};
+
+/// The inflow problem.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InflowKind {
+    /// Homogeneous inflow phi0, (5.1); parameter `phi0`.
+    Homogeneous,
+    /// Normally graded inflow with the jump at psi_A, (6.1); parameter `psi_a`.
+    Graded,
+}
+
+impl InflowKind {
+    /// The parameter name of the inflow.
+    pub fn parameter(self) -> &'static str {
+        match self {
+            InflowKind::Homogeneous => "phi0",
+            InflowKind::Graded => "psi_a",
+        }
+    }
+}
+
+/// Which forward model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ModelKind {
+    /// The exact non-diffuse solution.
+    Exact,
+    /// The finite-volume solver with diffusion.
+    Fv {
+        /// Cells across the depth.
+        cells: usize,
+    },
+}
+
+impl ModelKind {
+    /// The name used on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Exact => "exact",
+            ModelKind::Fv { .. } => "fv",
+        }
+    }
+}
+
+/// Cells of the FV model unless told otherwise.
+pub const FV_DEFAULT_CELLS: usize = 200;
+/// The CFL number the FV model's fixed step count is chosen with at the first evaluation.
+/// The step is then held fixed (the same step sequence for every parameter value, so the
+/// model is a smooth function of the parameters and finite-difference Jacobians see no
+/// jumps from a changing step count); 0.5 leaves room for the largest characteristic speed
+/// to grow by 1.8x before [`FV_CFL_MAX`] is reached.
+const FV_CFL_START: f64 = 0.5;
+/// Above this CFL number the fixed step count is increased (a rare jump in the model).
+const FV_CFL_MAX: f64 = 0.9;
+
+/// The parameters that are not family parameters.
+pub const PROBLEM_PARAMETERS: [&str; 4] = ["sr", "dr", "psi_a", "phi0"];
+
+/// Everything the forward model needs besides the parameter values.
+#[derive(Debug)]
+pub struct Problem {
+    /// The flux family.
+    pub family: FluxFamily,
+    /// The inflow problem.
+    pub inflow: InflowKind,
+    /// The velocity profile for physical data (x, z), or None.
+    pub velocity: Option<VelocityProfile>,
+    /// The forward model.
+    pub model: ModelKind,
+    /// Half-width of the averaging window of point data ([`crate::average::POINT_HALF_WIDTH`]).
+    pub point_half_width: f64,
+    /// FV: the fixed number of steps to the last station (0 until the first evaluation).
+    fv_steps: Cell<usize>,
+}
+
+/// A model evaluation: the value for each datum, and the regime of the exact solution.
+#[derive(Debug, Clone)]
+pub struct Prediction {
+    /// One per datum.
+    pub values: Vec<f64>,
+    /// The regime name of the exact solution (as in the solvers' JSON).
+    pub regime: Option<String>,
+}
+
+/// An exact solution of either problem.
+pub enum Exact {
+    /// Section 5.
+    Homogeneous(HomogeneousSolution),
+    /// Section 6.
+    Graded(GradedSolution),
+}
+
+impl Exact {
+    /// The regime name.
+    pub fn regime(&self) -> &'static str {
+        match self {
+            Exact::Homogeneous(s) => s.regime.as_str(),
+            Exact::Graded(s) => s.regime.as_str(),
+        }
+    }
+
+    fn quantity(&self, q: Quantity) -> Option<f64> {
+        let point = |c: char| -> Option<segflux_generic::Point> {
+            match self {
+                Exact::Homogeneous(s) => match c {
+                    'A' => Some(s.a),
+                    'B' => Some(s.b),
+                    'E' => s.e,
+                    'F' => Some(s.f),
+                    _ => None,
+                },
+                Exact::Graded(s) => match c {
+                    'A' => Some(s.a),
+                    'B' => Some(s.b),
+                    'C' => Some(s.c),
+                    'D' => s.d,
+                    'E' => s.e,
+                    'F' => Some(s.f),
+                    _ => None,
+                },
+            }
+        };
+        match (q, self) {
+            (Quantity::PointXi(c), _) => point(c).map(|p| p.xi),
+            (Quantity::PointPsi(c), _) => point(c).map(|p| p.psi),
+            (Quantity::XiF, Exact::Homogeneous(s)) => Some(s.xi_f),
+            (Quantity::PhiF, Exact::Graded(s)) => s.phi_f,
+            (Quantity::PhiE, Exact::Graded(s)) => s.phi_e,
+            _ => None,
+        }
+    }
+
+    fn profile(&self, flux: &ExprFlux, xi: f64) -> Result<Profile> {
+        Ok(match self {
+            Exact::Homogeneous(s) => s.profile_at(flux, xi)?,
+            Exact::Graded(s) => s.profile_at(flux, xi)?,
+        })
+    }
+
+    fn average(
+        &self,
+        flux: &ExprFlux,
+        p: &Profile,
+        v: Option<&VelocityProfile>,
+        a: f64,
+        b: f64,
+    ) -> Result<f64> {
+        Ok(match (self, v) {
+            (Exact::Homogeneous(s), None) => average_psi(s, flux, p, a, b)?,
+            (Exact::Graded(s), None) => average_psi(s, flux, p, a, b)?,
+            (Exact::Homogeneous(s), Some(v)) => average_z(s, flux, p, v, a, b)?,
+            (Exact::Graded(s), Some(v)) => average_z(s, flux, p, v, a, b)?,
+        })
+    }
+}
+
+fn describe(q: Quantity) -> String {
+    match q {
+        Quantity::PointXi(c) => format!("{c}.xi"),
+        Quantity::PointPsi(c) => format!("{c}.psi"),
+        Quantity::XiF => "xi_f".into(),
+        Quantity::PhiF => "phi_f".into(),
+        Quantity::PhiE => "phi_e".into(),
+    }
+}
+
+impl Problem {
+    /// A problem; `velocity` is needed for physical data.
+    pub fn new(
+        family: FluxFamily,
+        inflow: InflowKind,
+        velocity: Option<VelocityProfile>,
+        model: ModelKind,
+    ) -> Self {
+        Problem {
+            family,
+            inflow,
+            velocity,
+            model,
+            point_half_width: crate::average::POINT_HALF_WIDTH,
+            fv_steps: Cell::new(0),
+        }
+    }
+
+    /// The family member with the family parameters in `values`.
+    pub fn flux(&self, values: &BTreeMap<String, f64>) -> Result<ExprFlux> {
+        let settings: Vec<(String, f64)> = self
+            .family
+            .spec()
+            .parameters
+            .keys()
+            .filter_map(|k| values.get(k).map(|v| (k.clone(), *v)))
+            .collect();
+        Ok(self.family.instantiate(&settings)?)
+    }
+
+    fn get(values: &BTreeMap<String, f64>, name: &str) -> Result<f64> {
+        values
+            .get(name)
+            .copied()
+            .ok_or_else(|| Error::Setup(format!("no value for `{name}`")))
+    }
+
+    /// The exact solution at these parameter values.
+    pub fn exact(&self, flux: &ExprFlux, values: &BTreeMap<String, f64>) -> Result<Exact> {
+        let a = analyse(flux)?;
+        let sr = Self::get(values, "sr")?;
+        let x = Self::get(values, self.inflow.parameter())?;
+        Ok(match self.inflow {
+            InflowKind::Homogeneous => Exact::Homogeneous(solve_homogeneous(flux, &a, x, sr)?),
+            InflowKind::Graded => Exact::Graded(solve_graded(flux, &a, x, sr)?),
+        })
+    }
+
+    fn window(&self, s: Sample) -> (f64, f64) {
+        match s {
+            Sample::Point(c) => point_window(c, self.point_half_width),
+            Sample::Bin { lo, hi } => (lo, hi),
+        }
+    }
+
+    fn check_data(&self, data: &Data) -> Result<()> {
+        if let Data::Profiles(p) = data {
+            if p.physical && self.velocity.is_none() {
+                return Err(Error::Setup(format!(
+                    "{}: physical columns (x, z) need a velocity profile (--velocity) to map z \
+                     to psi by (4.2)",
+                    p.file
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// The model's value for every datum.
+    pub fn predict(&self, values: &BTreeMap<String, f64>, data: &Data) -> Result<Prediction> {
+        self.check_data(data)?;
+        let flux = self.flux(values)?;
+        match self.model {
+            ModelKind::Exact => self.predict_exact(&flux, values, data),
+            ModelKind::Fv { cells } => self.predict_fv(&flux, values, data, cells),
+        }
+    }
+
+    fn predict_exact(
+        &self,
+        flux: &ExprFlux,
+        values: &BTreeMap<String, f64>,
+        data: &Data,
+    ) -> Result<Prediction> {
+        let sol = self.exact(flux, values)?;
+        let regime = Some(sol.regime().to_string());
+        let out = match data {
+            Data::Observables(o) => o
+                .rows
+                .iter()
+                .map(|r| {
+                    let get = |q: Quantity| {
+                        sol.quantity(q).ok_or_else(|| {
+                            Error::Failed(format!(
+                                "the {} solution has no {} (regime {})",
+                                match sol {
+                                    Exact::Homogeneous(_) => "homogeneous",
+                                    Exact::Graded(_) => "graded",
+                                },
+                                describe(q),
+                                sol.regime()
+                            ))
+                        })
+                    };
+                    let v = match r.observable {
+                        Observable::Single(q) => get(q)?,
+                        Observable::Ratio(a, b) => get(a)? / get(b)?,
+                    };
+                    if v.is_finite() {
+                        Ok(v)
+                    } else {
+                        Err(Error::Failed(format!("{} is not finite here", r.name)))
+                    }
+                })
+                .collect::<Result<Vec<f64>>>()?,
+            Data::Profiles(p) => {
+                let v = if p.physical {
+                    self.velocity.as_ref()
+                } else {
+                    None
+                };
+                let mut cache: Option<Profile> = None;
+                let mut out = Vec::with_capacity(p.rows.len());
+                for r in &p.rows {
+                    let same = cache
+                        .as_ref()
+                        .is_some_and(|c| c.xi.to_bits() == r.xi.to_bits());
+                    if !same {
+                        cache = Some(sol.profile(flux, r.xi)?);
+                    }
+                    let prof = cache.as_ref().expect("set above");
+                    let (a, b) = self.window(r.sample);
+                    out.push(sol.average(flux, prof, v, a, b)?);
+                }
+                out
+            }
+        };
+        Ok(Prediction {
+            values: out,
+            regime,
+        })
+    }
+
+    fn predict_fv(
+        &self,
+        flux: &ExprFlux,
+        values: &BTreeMap<String, f64>,
+        data: &Data,
+        cells: usize,
+    ) -> Result<Prediction> {
+        let Data::Profiles(p) = data else {
+            return Err(Error::Setup(
+                "the fv model fits profiles only: the key points of observables are \
+                 properties of the non-diffuse exact solution (use --model exact)"
+                    .into(),
+            ));
+        };
+        let sr = Self::get(values, "sr")?;
+        let dr = Self::get(values, "dr")?;
+        let x = Self::get(values, self.inflow.parameter())?;
+        let inflow = match self.inflow {
+            InflowKind::Homogeneous => Inflow::Homogeneous { phi0: x },
+            InflowKind::Graded => Inflow::Graded { psi_a: x },
+        };
+        inflow.validate(self.inflow.parameter())?;
+        let grid = match &self.velocity {
+            Some(v) => Grid::physical(cells, |z| v.psi(z))?,
+            None => Grid::uniform(cells)?,
+        };
+        let analysis = analyse(flux)?;
+        let god = Godunov::new(flux, &analysis, sr)?;
+        // Second order: the stable step is half the first-order limit.
+        let limit = 0.5 * grid.min_width() / god.max_speed();
+        let mut stations: Vec<f64> = p.rows.iter().map(|r| r.xi).collect();
+        stations.sort_by(f64::total_cmp);
+        stations.dedup();
+        let xi_end = *stations
+            .last()
+            .ok_or_else(|| Error::Setup("no data".into()))?;
+        let mut steps = self.fv_steps.get();
+        if steps == 0 || xi_end / steps as f64 > FV_CFL_MAX * limit {
+            steps = ((xi_end / (FV_CFL_START * limit)).ceil() as usize).max(1);
+            self.fv_steps.set(steps);
+        }
+        let cfl = (xi_end / steps as f64) / limit;
+        let cfg = Config::new(sr)
+            .order(Order::Second)
+            .diffusivity(Diffusivity::constant(dr)?)
+            .cfl(cfl.min(1.0));
+        let mut solver = Solver::new(flux, grid, &inflow, cfg)?;
+        let mut profiles = Vec::with_capacity(stations.len());
+        for &s in &stations {
+            solver.advance_to(s, &mut |_| {})?;
+            profiles.push(solver.phi().to_vec());
+        }
+        let edges = if p.physical {
+            solver.grid().z_edges()
+        } else {
+            solver.grid().psi_edges()
+        };
+        let out = p
+            .rows
+            .iter()
+            .map(|r| {
+                let k = stations.partition_point(|&s| s < r.xi);
+                let (a, b) = self.window(r.sample);
+                average_cells(edges, &profiles[k], a, b)
+            })
+            .collect();
+        // The regime of the non-diffuse solution at the same parameters, for orientation.
+        let regime = self
+            .exact(flux, values)
+            .ok()
+            .map(|e| e.regime().to_string());
+        Ok(Prediction {
+            values: out,
+            regime,
+        })
+    }
+}
