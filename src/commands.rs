@@ -551,8 +551,16 @@ fn profile(args: &ProfileArgs) -> Result<String, Error> {
         .as_deref()
         .map(generic::VelocityProfile::parse)
         .transpose()?;
+    if args.points < 2 {
+        return Err(Error::BadSetting {
+            text: format!("--points {}", args.points),
+            reason: "at least 2 sample points are needed (both ends of the depth)".into(),
+        });
+    }
+    // A sample costs its tuple and its JSON or text line: about 200 bytes.
+    generic::input::check_memory("--points", args.points as u128, 200)?;
     let prof = sol.profile_at(flux, args.xi)?;
-    let n = args.points.max(2);
+    let n = args.points;
     let mut samples = Vec::with_capacity(n);
     for i in 0..n {
         let t = i as f64 / (n - 1) as f64;
@@ -632,6 +640,8 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
     if args.nx < 2 || args.nz < 2 {
         return Err("--nx and --nz must be at least 2".into());
     }
+    // A grid point costs one CSV line of three or four shortest round-trip numbers.
+    generic::input::check_memory("--nx * --nz", args.nx as u128 * args.nz as u128, 80)?;
     let sol = setup.solve(&args.problem, args.sr)?;
     let velocity = args
         .velocity

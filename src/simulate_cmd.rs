@@ -97,6 +97,9 @@ pub struct SimulateArgs {
 
 /// Run a simulation.
 pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error>> {
+    // The solver keeps about a dozen f64 arrays over the cells (state, stages, slopes,
+    // fluxes, the tridiagonal diffusion system): ~128 bytes a cell.
+    segflux_generic::input::check_memory("--cells", args.cells as u128, 128)?;
     let flux = load_flux(&args.flux, &args.set)?;
     let inflow = match (args.phi0, args.psi_a, &args.inflow) {
         (Some(phi0), _, _) => Inflow::Homogeneous { phi0 },

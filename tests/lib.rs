@@ -3,6 +3,7 @@
 
 mod cli;
 mod fluxes;
+mod harden;
 mod paper;
 mod verify;
 

@@ -179,6 +179,42 @@ pub enum Error {
     /// A numerical linear-algebra step failed.
     #[error("{0}")]
     Numerical(String),
+    /// An input path names a device, FIFO, directory or other non-regular file.
+    #[error("`{path}` is not a regular file (devices, FIFOs and directories are not read)")]
+    NotARegularFile {
+        /// The path.
+        path: String,
+    },
+    /// An input file is larger than the cap.
+    #[error("`{path}` has {bytes} bytes, more than the limit of {limit} bytes for an input file")]
+    FileTooLarge {
+        /// The path.
+        path: String,
+        /// Its size (at least; reading stops one byte past the limit).
+        bytes: u64,
+        /// The cap, [`crate::input::MAX_INPUT_FILE_BYTES`].
+        limit: u64,
+    },
+    /// An input file is not UTF-8 text.
+    #[error("`{path}` is not UTF-8 text (invalid byte at offset {byte_offset})")]
+    NotUtf8 {
+        /// The path.
+        path: String,
+        /// Offset of the first invalid byte.
+        byte_offset: usize,
+    },
+    /// A requested grid or sample count would need more memory than allowed.
+    #[error("{what} = {count} needs about {bytes} bytes, more than the limit of {limit} bytes; use fewer points")]
+    TooLarge {
+        /// Which count (e.g. `--nx * --nz`).
+        what: String,
+        /// The count asked for.
+        count: u128,
+        /// The estimated memory.
+        bytes: u128,
+        /// The cap.
+        limit: u128,
+    },
 }
 
 /// Result alias of this crate.

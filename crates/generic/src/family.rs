@@ -16,7 +16,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::expr::{self, Expr, Tape};
+use crate::expr::{self, Expr, Tape, TaylorTape};
 use crate::flux::Flux;
 
 /// The variable of every flux formula.
@@ -80,8 +80,11 @@ pub const BUILTIN: &[(&str, &str)] = &[
 #[derive(Debug, Clone)]
 pub struct FluxFamily {
     spec: FamilySpec,
-    /// F, F', F'', F''' with parameters still symbolic.
-    derivatives: [Expr; 4],
+    /// F with parameters still symbolic.
+    formula: Expr,
+    /// F', F'', F''' with parameters still symbolic; `None` from the first that is larger
+    /// than [`expr::MAX_DERIVATIVE_NODES`] (the numerics then use Taylor propagation).
+    derivatives: [Option<Expr>; 3],
 }
 
 impl FluxFamily {
@@ -90,12 +93,14 @@ impl FluxFamily {
         // Optional fields are written bare (`min: 0.0`, not `min: Some(0.0)`).
         let options = ron::Options::default()
             .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
-        let spec: FamilySpec = options.from_str(text).map_err(|e| Error::Ron {
-            source_name: source_name.to_string(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            message: e.code.to_string(),
-        })?;
+        let spec: FamilySpec = options
+            .from_str(crate::input::strip_bom(text))
+            .map_err(|e| Error::Ron {
+                source_name: source_name.to_string(),
+                line: e.span.start.line,
+                column: e.span.start.col,
+                message: e.code.to_string(),
+            })?;
         Self::from_spec(spec)
     }
 
@@ -129,12 +134,16 @@ impl FluxFamily {
             message: e.message.clone(),
             caret: format!("{}^", " ".repeat(e.column.saturating_sub(1))),
         })?;
-        let d1 = f.diff(VARIABLE);
-        let d2 = d1.diff(VARIABLE);
-        let d3 = d2.diff(VARIABLE);
+        let cap = expr::MAX_DERIVATIVE_NODES;
+        // Differentiate the simplified formula: repeated factors are collected into powers
+        // first, so a product of n equal factors has a 3-term derivative, not n terms.
+        let d1 = f.simplify().diff_capped(VARIABLE, cap);
+        let d2 = d1.as_ref().and_then(|d| d.diff_capped(VARIABLE, cap));
+        let d3 = d2.as_ref().and_then(|d| d.diff_capped(VARIABLE, cap));
         Ok(FluxFamily {
             spec,
-            derivatives: [f, d1, d2, d3],
+            formula: f,
+            derivatives: [d1, d2, d3],
         })
     }
 
@@ -145,10 +154,7 @@ impl FluxFamily {
         }
         let path = std::path::Path::new(name_or_path);
         if path.exists() {
-            let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
-                path: name_or_path.to_string(),
-                message: e.to_string(),
-            })?;
+            let text = crate::input::read_text_file(name_or_path)?;
             return Self::from_ron(&text, name_or_path);
         }
         Err(Error::UnknownFlux {
@@ -171,9 +177,18 @@ impl FluxFamily {
         &self.spec.name
     }
 
-    /// F, F', F'' and F''' as simplified formulas with the parameters still symbolic.
+    /// F, F', F'' and F''' as simplified formulas with the parameters still symbolic. A
+    /// derivative larger than [`expr::MAX_DERIVATIVE_NODES`] nodes is not written out; its
+    /// text says so.
     pub fn formulas(&self) -> [String; 4] {
-        self.derivatives.clone().map(|e| e.to_string())
+        let [d1, d2, d3] = self.derivatives.clone().map(|d| match d {
+            Some(e) => e.to_string(),
+            None => format!(
+                "(not shown: more than {} terms and factors; evaluated by Taylor propagation)",
+                expr::MAX_DERIVATIVE_NODES
+            ),
+        });
+        [self.formula.to_string(), d1, d2, d3]
     }
 
     /// Parse `name=value` settings (the CLI's `--set`).
@@ -248,7 +263,7 @@ impl FluxFamily {
     pub fn instantiate(&self, settings: &[(String, f64)]) -> Result<ExprFlux> {
         let values = self.resolve(settings)?;
         let subs: Vec<(&str, f64)> = values.iter().map(|(k, v)| (k.as_str(), *v)).collect();
-        let [f, d1, d2, d3] = self.derivatives.clone().map(|e| e.substitute(&subs));
+        let f = self.formula.substitute(&subs);
         let compile = |outs: &[Expr]| {
             Tape::compile(outs, VARIABLE).map_err(|e| Error::BadFamily {
                 family: self.spec.name.clone(),
@@ -261,15 +276,29 @@ impl FluxFamily {
             let p: Vec<String> = values.iter().map(|(k, v)| format!("{k}={v}")).collect();
             format!("{}({})", self.spec.name, p.join(", "))
         };
+        let symbolic = match &self.derivatives {
+            [Some(d1), Some(d2), Some(d3)] => {
+                let [d1, d2, d3] = [d1, d2, d3].map(|e| e.substitute(&subs));
+                Some(Box::new(SymbolicTapes {
+                    tape_df: compile(std::slice::from_ref(&d1))?,
+                    tape_d2f: compile(std::slice::from_ref(&d2))?,
+                    tape_d3f: compile(std::slice::from_ref(&d3))?,
+                    tape_01: compile(&[f.clone(), d1.clone()])?,
+                    tape_012: compile(&[f.clone(), d1, d2])?,
+                }))
+            }
+            _ => None,
+        };
+        let taylor = TaylorTape::compile(&f, VARIABLE).map_err(|e| Error::BadFamily {
+            family: self.spec.name.clone(),
+            message: format!("cannot compile: {e}"),
+        })?;
         let mut flux = ExprFlux {
             label,
             scale: 1.0,
             tape_f: compile(std::slice::from_ref(&f))?,
-            tape_df: compile(std::slice::from_ref(&d1))?,
-            tape_d2f: compile(std::slice::from_ref(&d2))?,
-            tape_d3f: compile(std::slice::from_ref(&d3))?,
-            tape_01: compile(&[f.clone(), d1.clone()])?,
-            tape_012: compile(&[f, d1, d2])?,
+            symbolic,
+            taylor,
             parameters: values,
         };
         crate::analysis::validate(&flux)?;
@@ -293,12 +322,23 @@ pub struct ExprFlux {
     label: String,
     scale: f64,
     tape_f: Tape,
+    /// Tapes of the symbolic derivatives, when they are small enough to exist.
+    symbolic: Option<Box<SymbolicTapes>>,
+    /// F compiled for forward-mode Taylor propagation: the derivatives when `symbolic` is
+    /// `None`, and the interval enclosures of the validation in any case.
+    taylor: TaylorTape,
+    parameters: BTreeMap<String, f64>,
+}
+
+/// Compiled symbolic derivatives: faster than Taylor propagation for small formulas
+/// (polynomials get the factored Horner back ends).
+#[derive(Debug, Clone)]
+struct SymbolicTapes {
     tape_df: Tape,
     tape_d2f: Tape,
     tape_d3f: Tape,
     tape_01: Tape,
     tape_012: Tape,
-    parameters: BTreeMap<String, f64>,
 }
 
 impl ExprFlux {
@@ -309,6 +349,18 @@ impl ExprFlux {
     /// The normalisation factor applied (1 when the family does not normalise).
     pub fn scale(&self) -> f64 {
         self.scale
+    }
+    /// F compiled for Taylor propagation (unscaled: multiply by [`ExprFlux::scale`]).
+    pub fn taylor_tape(&self) -> &TaylorTape {
+        &self.taylor
+    }
+    /// Whether F', F'', F''' come from symbolic derivatives (else from Taylor propagation).
+    pub fn has_symbolic_derivatives(&self) -> bool {
+        self.symbolic.is_some()
+    }
+    #[inline]
+    fn jet(&self, phi: f64) -> [f64; 4] {
+        self.taylor.eval(phi).map(|v| v * self.scale)
     }
 }
 
@@ -326,26 +378,51 @@ impl Flux for ExprFlux {
     }
     #[inline]
     fn df(&self, phi: f64) -> f64 {
-        self.scale * one(&self.tape_df, phi)
+        match &self.symbolic {
+            Some(s) => self.scale * one(&s.tape_df, phi),
+            None => self.jet(phi)[1],
+        }
     }
     #[inline]
     fn d2f(&self, phi: f64) -> f64 {
-        self.scale * one(&self.tape_d2f, phi)
+        match &self.symbolic {
+            Some(s) => self.scale * one(&s.tape_d2f, phi),
+            None => self.jet(phi)[2],
+        }
     }
     fn d3f(&self, phi: f64) -> Option<f64> {
-        Some(self.scale * one(&self.tape_d3f, phi))
+        Some(match &self.symbolic {
+            Some(s) => self.scale * one(&s.tape_d3f, phi),
+            None => self.jet(phi)[3],
+        })
     }
     #[inline]
     fn eval2(&self, phi: f64) -> [f64; 3] {
-        let mut o = [0.0; 3];
-        self.tape_012.eval(phi, &mut o);
-        o.map(|v| v * self.scale)
+        match &self.symbolic {
+            Some(s) => {
+                let mut o = [0.0; 3];
+                s.tape_012.eval(phi, &mut o);
+                o.map(|v| v * self.scale)
+            }
+            None => {
+                let [f, d1, d2, _] = self.jet(phi);
+                [f, d1, d2]
+            }
+        }
     }
     #[inline]
     fn eval1(&self, phi: f64) -> [f64; 2] {
-        let mut o = [0.0; 2];
-        self.tape_01.eval(phi, &mut o);
-        o.map(|v| v * self.scale)
+        match &self.symbolic {
+            Some(s) => {
+                let mut o = [0.0; 2];
+                s.tape_01.eval(phi, &mut o);
+                o.map(|v| v * self.scale)
+            }
+            None => {
+                let [f, d1, _, _] = self.jet(phi);
+                [f, d1]
+            }
+        }
     }
     fn name(&self) -> String {
         self.label.clone()

@@ -18,6 +18,7 @@ pub mod field;
 pub mod flux;
 pub mod graded;
 pub mod homogeneous;
+pub mod input;
 pub mod numerics;
 pub mod ode;
 pub mod solution;

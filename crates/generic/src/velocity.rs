@@ -105,12 +105,13 @@ impl UserProfile {
 
     /// Load from RON text.
     pub fn from_ron(text: &str, source_name: &str) -> Result<Self> {
-        let spec: ProfileSpec = ron::from_str(text).map_err(|e| Error::Ron {
-            source_name: source_name.to_string(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            message: e.code.to_string(),
-        })?;
+        let spec: ProfileSpec =
+            ron::from_str(crate::input::strip_bom(text)).map_err(|e| Error::Ron {
+                source_name: source_name.to_string(),
+                line: e.span.start.line,
+                column: e.span.start.col,
+                message: e.code.to_string(),
+            })?;
         Self::new(&spec.name, &spec.formula)
     }
 
@@ -167,10 +168,7 @@ impl VelocityProfile {
             "exponential" => VelocityProfile::Exponential { beta: num(arg)? },
             "linear" => VelocityProfile::LinearShear { slip: num(arg)? },
             _ if std::path::Path::new(text).exists() => {
-                let t = std::fs::read_to_string(text).map_err(|e| Error::Io {
-                    path: text.into(),
-                    message: e.to_string(),
-                })?;
+                let t = crate::input::read_text_file(text)?;
                 VelocityProfile::User(UserProfile::from_ron(&t, text)?)
             }
             _ => {

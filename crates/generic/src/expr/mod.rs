@@ -26,6 +26,7 @@
 
 mod diff;
 mod display;
+mod jet;
 mod parse;
 mod poly;
 mod simplify;
@@ -35,8 +36,10 @@ mod tests;
 
 use std::collections::BTreeSet;
 
-pub use parse::{parse, ParseError};
-pub use tape::{Tape, TapeError};
+pub use diff::MAX_DERIVATIVE_NODES;
+pub use jet::{Jet, Scalar};
+pub use parse::{parse, ParseError, MAX_DEPTH, MAX_FORMULA_CHARS, MAX_NESTING};
+pub use tape::{Tape, TapeError, TaylorTape};
 
 /// An expression tree over `f64`: numbers, identifiers, arithmetic, powers and the
 /// built-in functions. Build one with [`parse`] (or the constructors and operator impls).
@@ -273,13 +276,40 @@ impl Expr {
         }
     }
 
-    /// Number of nodes in the tree (a rough size measure).
+    /// Number of nodes in the tree (a rough size measure). Iterative: any depth is fine.
     pub fn size(&self) -> usize {
-        match &self.node {
-            Node::Num(_) | Node::Var(_) => 1,
-            Node::Neg(a) | Node::Call(_, a) => 1 + a.size(),
-            Node::Bin(_, a, b) => 1 + a.size() + b.size(),
+        let mut n = 0;
+        let mut stack = vec![self];
+        while let Some(e) = stack.pop() {
+            n += 1;
+            match &e.node {
+                Node::Num(_) | Node::Var(_) => {}
+                Node::Neg(a) | Node::Call(_, a) => stack.push(a),
+                Node::Bin(_, a, b) => {
+                    stack.push(a);
+                    stack.push(b);
+                }
+            }
         }
+        n
+    }
+
+    /// Depth of the tree (1 for a number or identifier). Iterative: any depth is fine.
+    pub fn depth(&self) -> usize {
+        let mut deepest = 0;
+        let mut stack = vec![(self, 1usize)];
+        while let Some((e, k)) = stack.pop() {
+            deepest = deepest.max(k);
+            match &e.node {
+                Node::Num(_) | Node::Var(_) => {}
+                Node::Neg(a) | Node::Call(_, a) => stack.push((a, k + 1)),
+                Node::Bin(_, a, b) => {
+                    stack.push((a, k + 1));
+                    stack.push((b, k + 1));
+                }
+            }
+        }
+        deepest
     }
 }
 

@@ -12,6 +12,19 @@ pub struct ParseError {
     pub message: String,
 }
 
+/// Longest formula accepted, in characters: far beyond any hand-written flux (the longest
+/// built-in is under 100), small enough that the token list stays under 10 MB.
+pub const MAX_FORMULA_CHARS: usize = 200_000;
+/// Deepest expression tree accepted. Every tree walk (differentiation, simplification,
+/// printing, compilation, dropping) recurses once per level, and a level costs at most a
+/// few hundred bytes of stack: 2000 levels keep the deepest walk under 1 MB, half of a
+/// test thread's 2 MB stack. Each term of a sum, factor of a product and unary sign adds a
+/// level (a product of 1000 factors is about 1000 deep).
+pub const MAX_DEPTH: usize = 2000;
+/// Deepest nesting of parentheses, function calls and unary signs accepted. The parser
+/// recurses about five frames per parenthesis, so this is kept well below [`MAX_DEPTH`].
+pub const MAX_NESTING: usize = 250;
+
 fn err<T>(column: usize, message: impl Into<String>) -> Result<T, ParseError> {
     Err(ParseError {
         column,
@@ -48,6 +61,15 @@ impl Tok {
 type Spanned = (Tok, usize);
 
 fn lex(src: &str) -> Result<Vec<Spanned>, ParseError> {
+    let n_chars = src.chars().count();
+    if n_chars > MAX_FORMULA_CHARS {
+        return err(
+            MAX_FORMULA_CHARS + 1,
+            format!(
+                "formula of {n_chars} characters is longer than the limit of {MAX_FORMULA_CHARS}"
+            ),
+        );
+    }
     let chars: Vec<char> = src.chars().collect();
     let mut toks = Vec::new();
     let mut i = 0;
@@ -132,7 +154,12 @@ struct Parser<'a> {
     toks: Vec<Spanned>,
     pos: usize,
     known: &'a [&'a str],
+    /// Current nesting of parentheses, calls and unary signs.
+    nesting: usize,
 }
+
+/// A parsed subexpression with the depth of its tree.
+type Parsed = (Expr, usize);
 
 /// Parse a formula. Every identifier that is not a function name or the constant `pi` or
 /// `e` must be listed in `known` (a listed name shadows a constant).
@@ -145,8 +172,9 @@ pub fn parse(src: &str, known: &[&str]) -> Result<Expr, ParseError> {
         toks,
         pos: 0,
         known,
+        nesting: 0,
     };
-    let e = p.expr()?;
+    let (e, _) = p.expr()?;
     let (tok, col) = p.peek().clone();
     if tok != Tok::End {
         let hint = if tok == Tok::RParen {
@@ -185,7 +213,7 @@ impl Parser<'_> {
     }
 
     // expr := term (('+'|'-') term)*
-    fn expr(&mut self) -> Result<Expr, ParseError> {
+    fn expr(&mut self) -> Result<Parsed, ParseError> {
         let mut acc = self.term()?;
         loop {
             let op = match self.peek().0 {
@@ -193,14 +221,14 @@ impl Parser<'_> {
                 Tok::Op('-') => BinOp::Sub,
                 _ => return Ok(acc),
             };
-            self.next();
+            let col = self.next().1;
             let rhs = self.term()?;
-            acc = Expr::bin(op, acc, rhs);
+            acc = bin(op, acc, rhs, col)?;
         }
     }
 
     // term := unary (('*'|'/') unary)*
-    fn term(&mut self) -> Result<Expr, ParseError> {
+    fn term(&mut self) -> Result<Parsed, ParseError> {
         let mut acc = self.unary()?;
         loop {
             let op = match self.peek().0 {
@@ -208,44 +236,63 @@ impl Parser<'_> {
                 Tok::Op('/') => BinOp::Div,
                 _ => return Ok(acc),
             };
-            self.next();
+            let col = self.next().1;
             let rhs = self.unary()?;
-            acc = Expr::bin(op, acc, rhs);
+            acc = bin(op, acc, rhs, col)?;
         }
     }
 
+    /// Enter one level of nesting at `col`, failing beyond [`MAX_NESTING`].
+    fn enter(&mut self, col: usize) -> Result<(), ParseError> {
+        self.nesting += 1;
+        if self.nesting > MAX_NESTING {
+            return err(
+                col,
+                format!("parentheses, function calls and unary signs nest deeper than the limit of {MAX_NESTING} levels"),
+            );
+        }
+        Ok(())
+    }
+
     // unary := ('-'|'+') unary | power
-    fn unary(&mut self) -> Result<Expr, ParseError> {
+    fn unary(&mut self) -> Result<Parsed, ParseError> {
         match self.peek().0 {
-            Tok::Op('-') => {
-                self.next();
-                Ok(Expr::neg_of(self.unary()?))
-            }
-            Tok::Op('+') => {
-                self.next();
-                self.unary()
+            Tok::Op(sign @ ('-' | '+')) => {
+                let col = self.next().1;
+                self.enter(col)?;
+                let (a, d) = self.unary()?;
+                self.nesting -= 1;
+                if sign == '+' {
+                    Ok((a, d))
+                } else {
+                    Ok((Expr::neg_of(a), deeper(d, col)?))
+                }
             }
             _ => self.power(),
         }
     }
 
     // power := atom ('^' unary)?     (right-associative; `2^-1` allowed)
-    fn power(&mut self) -> Result<Expr, ParseError> {
+    fn power(&mut self) -> Result<Parsed, ParseError> {
         let base = self.atom()?;
         if self.peek().0 == Tok::Op('^') {
-            self.next();
+            let col = self.next().1;
+            self.enter(col)?;
             let exp = self.unary()?;
-            return Ok(Expr::bin(BinOp::Pow, base, exp));
+            self.nesting -= 1;
+            return bin(BinOp::Pow, base, exp, col);
         }
         Ok(base)
     }
 
-    fn atom(&mut self) -> Result<Expr, ParseError> {
+    fn atom(&mut self) -> Result<Parsed, ParseError> {
         let (tok, col) = self.next();
         match tok {
-            Tok::Num(v) => Ok(Expr::num(v)),
+            Tok::Num(v) => Ok((Expr::num(v), 1)),
             Tok::LParen => {
+                self.enter(col)?;
                 let e = self.expr()?;
+                self.nesting -= 1;
                 self.expect(Tok::RParen, "`)` or an operator")?;
                 Ok(e)
             }
@@ -257,7 +304,7 @@ impl Parser<'_> {
         }
     }
 
-    fn identifier(&mut self, name: String, col: usize) -> Result<Expr, ParseError> {
+    fn identifier(&mut self, name: String, col: usize) -> Result<Parsed, ParseError> {
         let is_call = self.peek().0 == Tok::LParen;
         if is_call {
             if self.known.contains(&name.as_str()) {
@@ -267,6 +314,7 @@ impl Parser<'_> {
                 );
             }
             self.next();
+            self.enter(col)?;
             if name == "pow" {
                 let a = self.expr()?;
                 self.expect(
@@ -275,7 +323,8 @@ impl Parser<'_> {
                 )?;
                 let b = self.expr()?;
                 self.expect(Tok::RParen, "`)` after the second argument of pow")?;
-                return Ok(Expr::bin(BinOp::Pow, a, b));
+                self.nesting -= 1;
+                return bin(BinOp::Pow, a, b, col);
             }
             let Some(&(_, f)) = Func::ALL.iter().find(|(n, _)| *n == name) else {
                 return err(
@@ -283,20 +332,21 @@ impl Parser<'_> {
                     format!("unknown function `{name}`; known functions: ln, log, exp, sqrt, pow, sin, cos, tanh, abs, sign"),
                 );
             };
-            let a = self.expr()?;
+            let (a, d) = self.expr()?;
             if self.peek().0 == Tok::Comma {
                 let c = self.peek().1;
                 return err(c, format!("`{name}` takes one argument; expected `)`"));
             }
             self.expect(Tok::RParen, &format!("`)` closing the argument of {name}"))?;
-            return Ok(Expr::call(f, a));
+            self.nesting -= 1;
+            return Ok((Expr::call(f, a), deeper(d, col)?));
         }
         if self.known.contains(&name.as_str()) {
-            return Ok(Expr::new(Node::Var(name)));
+            return Ok((Expr::new(Node::Var(name)), 1));
         }
         match name.as_str() {
-            "pi" => Ok(Expr::num(std::f64::consts::PI)),
-            "e" => Ok(Expr::num(std::f64::consts::E)),
+            "pi" => Ok((Expr::num(std::f64::consts::PI), 1)),
+            "e" => Ok((Expr::num(std::f64::consts::E), 1)),
             _ if name == "pow" || Func::ALL.iter().any(|(n, _)| *n == name) => {
                 err(col, format!("function `{name}` must be followed by `(`"))
             }
@@ -309,4 +359,20 @@ impl Parser<'_> {
             ),
         }
     }
+}
+
+/// Depth of a node above a subtree of depth `d`, failing beyond [`MAX_DEPTH`].
+fn deeper(d: usize, col: usize) -> Result<usize, ParseError> {
+    if d >= MAX_DEPTH {
+        return err(
+            col,
+            format!("the formula's tree is deeper than the limit of {MAX_DEPTH} levels (each term of a sum, factor of a product, unary sign and function call adds one)"),
+        );
+    }
+    Ok(d + 1)
+}
+
+fn bin(op: BinOp, (a, da): Parsed, (b, db): Parsed, col: usize) -> Result<Parsed, ParseError> {
+    let d = deeper(da.max(db), col)?;
+    Ok((Expr::bin(op, a, b), d))
 }

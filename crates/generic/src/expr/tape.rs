@@ -12,6 +12,7 @@
 
 use std::collections::HashMap;
 
+use super::jet::{Jet, Scalar};
 use super::poly::{horner, to_poly};
 use super::{pow_num, small_int, BinOp, Expr, Func, Node};
 
@@ -385,6 +386,83 @@ impl RegProg {
         for (o, &k) in out.iter_mut().zip(&self.outs) {
             *o = regs[k as usize];
         }
+    }
+}
+
+/// One formula compiled for forward-mode Taylor propagation: [`TaylorTape::eval`] gives F,
+/// F', F'', F''' at a point for a fixed multiple (about ten) of the cost of F alone, so
+/// its cost is linear in the size of the formula whatever the size of its symbolic
+/// derivatives. The same program evaluates over intervals ([`TaylorTape::eval_jet`]).
+#[derive(Clone, Debug)]
+pub struct TaylorTape {
+    prog: RegProg,
+}
+
+impl TaylorTape {
+    /// Compile `e`, a function of `var` alone.
+    pub fn compile(e: &Expr, var: &str) -> Result<TaylorTape, TapeError> {
+        let mut names: Vec<String> = e.identifiers().into_iter().filter(|n| n != var).collect();
+        if !names.is_empty() {
+            names.sort();
+            return Err(TapeError::Unbound {
+                var: var.to_string(),
+                names,
+            });
+        }
+        Ok(TaylorTape {
+            prog: compile_regs(std::slice::from_ref(e), var),
+        })
+    }
+
+    /// Number of operations of the program.
+    pub fn len(&self) -> usize {
+        self.prog.ops.len()
+    }
+
+    /// Whether the program is empty (never: a formula has at least one operation).
+    pub fn is_empty(&self) -> bool {
+        self.prog.ops.is_empty()
+    }
+
+    /// `[F, F', F'', F''']` at `x`.
+    pub fn eval(&self, x: f64) -> [f64; 4] {
+        self.eval_jet(x).derivatives()
+    }
+
+    /// The jet of the output at the point (or interval) `x`.
+    pub fn eval_jet<S: Scalar>(&self, x: S) -> Jet<S> {
+        let xj = Jet::variable(x);
+        let ops = &self.prog.ops;
+        let mut regs: Vec<Jet<S>> = Vec::with_capacity(ops.len());
+        for op in ops {
+            let r = |k: u32| regs[k as usize];
+            let v = match *op {
+                Op::Const(c) => Jet::constant(S::cst(c)),
+                Op::Var => xj,
+                Op::Add(a, b) => r(a).plus(r(b)),
+                Op::Sub(a, b) => r(a).minus(r(b)),
+                Op::Mul(a, b) => r(a).times(r(b)),
+                Op::Div(a, b) => r(a).over(r(b)),
+                Op::Neg(a) => r(a).negate(),
+                Op::Sqr(a) => r(a).times(r(a)),
+                Op::Powi(a, n) => r(a).powi(n),
+                Op::Powf(a, b) => match ops[b as usize] {
+                    Op::Const(c) => r(a).powf_const(c),
+                    _ => r(a).powf(r(b)),
+                },
+                Op::Ln(a) => r(a).ln(),
+                Op::Exp(a) => r(a).exp(),
+                Op::Sqrt(a) => r(a).sqrt(),
+                Op::Sin(a) => r(a).sin(),
+                Op::Cos(a) => r(a).cos(),
+                Op::Tanh(a) => r(a).tanh(),
+                Op::Abs(a) => r(a).abs(),
+                Op::Sign(a) => r(a).sign(),
+                Op::Horner(s, l) => xj.horner(&self.prog.coeffs[s as usize..(s + l) as usize]),
+            };
+            regs.push(v);
+        }
+        regs[self.prog.outs[0] as usize]
     }
 }
 

@@ -587,3 +587,175 @@ fn timing() {
         }
     });
 }
+
+// ------------------------------------------------------------------ resource limits
+
+/// Run `f` on a thread with the default 2 MB test stack, as the limits are sized for.
+fn on_small_stack<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
+    std::thread::Builder::new()
+        .stack_size(2 << 20)
+        .spawn(f)
+        .unwrap()
+        .join()
+        .unwrap()
+}
+
+#[test]
+fn deep_nesting_is_a_clear_error_not_a_stack_overflow() {
+    let n = 10_000;
+    let cases = [
+        format!("{}phi{}", "(".repeat(n), ")".repeat(n)),
+        format!("{}phi{}", "exp(".repeat(n), ")".repeat(n)),
+        // A Horner chain 1 + phi*(1 + phi*(...)).
+        format!("{}1{}", "1 + phi * (".repeat(n), ")".repeat(n)),
+        format!("{}phi", "-".repeat(n)),
+        format!("{}phi", "+".repeat(n)),
+        format!("phi^{}", "-phi^".repeat(n) + "2"),
+    ];
+    for src in cases {
+        let e = on_small_stack(move || parse(&src, &["phi"]).unwrap_err());
+        assert!(
+            e.message
+                .contains(&format!("limit of {MAX_NESTING} levels")),
+            "{}",
+            e.message
+        );
+    }
+    // Exactly at the limit is fine.
+    let ok = format!("{}phi{}", "(".repeat(MAX_NESTING), ")".repeat(MAX_NESTING));
+    assert!(parse(&ok, &["phi"]).is_ok());
+}
+
+#[test]
+fn long_sums_and_products_are_a_clear_error() {
+    let sum = vec!["phi"; 40_000].join("+");
+    let e = on_small_stack(move || parse(&sum, &["phi"]).unwrap_err());
+    assert!(
+        e.message.contains(&format!("limit of {MAX_DEPTH} levels")),
+        "{}",
+        e.message
+    );
+    let prod = vec!["(1 + phi)"; MAX_DEPTH + 1].join(" * ");
+    let e = on_small_stack(move || parse(&prod, &["phi"]).unwrap_err());
+    assert!(e.message.contains("tree is deeper"), "{}", e.message);
+    let long = "phi + ".repeat(MAX_FORMULA_CHARS / 6 + 1) + "phi";
+    let e = parse(&long, &["phi"]).unwrap_err();
+    assert!(e.message.contains("longer than the limit"), "{}", e.message);
+    // 10^5 unary minus signs: over the length limit too.
+    let e = parse(&format!("{}phi", "-".repeat(100_000)), &["phi"]).unwrap_err();
+    assert!(e.message.contains("limit"), "{}", e.message);
+}
+
+#[test]
+fn trees_at_the_depth_limit_survive_every_walk_on_a_small_stack() {
+    // The deepest accepted product, through differentiation, simplification, printing,
+    // compilation and evaluation, on a 2 MB stack.
+    let src = vec!["(1 + 0.001 * phi)"; MAX_DEPTH - 4].join(" * ");
+    let (v, text_len) = on_small_stack(move || {
+        let e = parse(&src, &["phi"]).unwrap();
+        let s = e.simplify();
+        let text = s.to_string();
+        let again = parse(&text, &["phi"]).unwrap();
+        let t = Tape::compile(&[e.clone(), again], "phi").unwrap();
+        let mut out = [0.0; 2];
+        t.eval(0.5, &mut out);
+        let r = compile_regs(std::slice::from_ref(&e), "phi");
+        assert!(!r.ops.is_empty());
+        (out, text.len())
+    });
+    let exact = 1.0005f64.powi((MAX_DEPTH - 4) as i32);
+    assert_relative_eq!(v[0], exact, max_relative = 1e-12);
+    assert_relative_eq!(v[1], exact, max_relative = 1e-12);
+    assert!(text_len > 0);
+}
+
+// ------------------------------------------------------------------ Taylor propagation
+
+/// Taylor propagation and the symbolic derivatives are two independent constructions of
+/// F', F'', F''': they must agree to rounding.
+fn check_taylor(src: &str, v: &[(&str, f64)]) -> Result<(), TestCaseError> {
+    let phi = v[0].1;
+    if src.contains("0.5") && (phi - 0.5).abs() < 0.01 {
+        return Ok(());
+    }
+    let params: Vec<(&str, f64)> = v[1..].to_vec();
+    let e = p(src, KNOWN).substitute(&params);
+    let taylor = TaylorTape::compile(&e, "phi").unwrap().eval(phi);
+    let mut d = e.clone();
+    for (order, got) in taylor.iter().enumerate() {
+        let exact = d.eval(&[("phi", phi)]);
+        // Both sides round differently: ~100 ulps of the size of the terms.
+        let tol = 1e-12 * (1.0 + exact.abs());
+        prop_assert!(
+            (got - exact).abs() <= tol,
+            "{src}: order {order} at phi = {phi}: taylor {got} vs symbolic {exact} ({d})"
+        );
+        d = d.diff("phi");
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(cfg(64))]
+
+    #[test]
+    fn taylor_matches_symbolic_derivatives(phi in 0.05f64..0.95, gamma in -1.0f64..1.0,
+                                           a in 0.1f64..2.0, b in -1.0f64..1.0,
+                                           k in 0.1f64..5.0) {
+        let v = vals(phi, gamma, a, b, k);
+        for src in SAMPLES {
+            check_taylor(src, &v)?;
+        }
+        for src in ["ln(1 + phi)", "log(phi)", "exp(k*phi)", "sqrt(phi + a)", "sin(k*phi)",
+                    "cos(k*phi)", "tanh(k*phi)", "abs(phi - 0.5)", "abs(0.5 - phi)^3",
+                    "pow(phi, k)", "pow(k, phi)", "phi^phi", "phi^-2.5", "1 / phi",
+                    "sign(phi - 0.5) * phi^2", "phi^7 - 3 * phi^5", "(phi - a)^-3"] {
+            check_taylor(src, &v)?;
+        }
+    }
+}
+
+#[test]
+fn taylor_of_a_long_product_matches_its_logarithmic_derivative() {
+    // F = phi (1 - phi) prod (1 + c_k phi) with 998 distinct c_k: its symbolic derivatives
+    // are beyond the cap, and (ln F)' = 1/phi - 1/(1 - phi) + sum c_k / (1 + c_k phi) is an
+    // independent closed form for F'/F.
+    let cs: Vec<f64> = (0..998).map(|k| 1e-3 + k as f64 * 1e-6).collect();
+    let src = String::from("phi * (1 - phi) * ")
+        + &cs
+            .iter()
+            .map(|c| format!("(1 + {c} * phi)"))
+            .collect::<Vec<_>>()
+            .join(" * ");
+    let e = p(&src, &["phi"]);
+    assert!(e
+        .simplify()
+        .diff_capped("phi", MAX_DERIVATIVE_NODES)
+        .is_none());
+    let t = TaylorTape::compile(&e, "phi").unwrap();
+    for phi in [0.1, 0.37, 0.9] {
+        let [f, d1, d2, _] = t.eval(phi);
+        let g: f64 =
+            1.0 / phi - 1.0 / (1.0 - phi) + cs.iter().map(|c| c / (1.0 + c * phi)).sum::<f64>();
+        // (ln F)'' = -1/phi^2 - 1/(1-phi)^2 - sum c^2/(1 + c phi)^2 and F''/F = g' + g^2.
+        let gp: f64 = -1.0 / (phi * phi)
+            - 1.0 / ((1.0 - phi) * (1.0 - phi))
+            - cs.iter()
+                .map(|c| (c / (1.0 + c * phi)).powi(2))
+                .sum::<f64>();
+        assert_relative_eq!(d1 / f, g, max_relative = 1e-12);
+        assert_relative_eq!(d2 / f, gp + g * g, max_relative = 1e-11);
+    }
+}
+
+#[test]
+fn capped_derivative_gives_up_early() {
+    let src = ["(1 + phi)"; 10].join(" * ");
+    let e = p(&src, &["phi"]);
+    // Unsimplified, the product rule makes 10 terms of 10 factors: beyond a cap of 50.
+    assert!(e.diff_capped("phi", 50).is_none());
+    assert!(e.diff_capped("phi", 100_000).is_some());
+    // Simplified first it is one power: small.
+    let d = e.simplify().diff_capped("phi", 50).unwrap();
+    assert_eq!(d.to_string(), "10 * (1 + phi)^9");
+}
