@@ -3,7 +3,9 @@
 
 mod cli;
 mod fluxes;
+mod harden;
 mod paper;
+mod riemann;
 mod verify;
 
 use std::process::{Command, Output};

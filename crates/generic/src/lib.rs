@@ -52,9 +52,11 @@ pub mod field;
 pub mod flux;
 pub mod graded;
 pub mod homogeneous;
+pub mod input;
 pub mod model;
 pub mod numerics;
 pub mod ode;
+pub mod riemann;
 pub mod solution;
 pub mod velocity;
 
