@@ -7,7 +7,7 @@ use segflux_generic::{
     self as generic, Error, Exact, Flux, FluxFamily, Graded, Grid, Homogeneous, Model, Solution,
 };
 
-use crate::output::{num, opt};
+use crate::output::{flux_json, num, opt};
 
 /// The subcommands.
 #[derive(Subcommand)]
@@ -211,6 +211,8 @@ struct Setup {
     family: FluxFamily,
     model: Model<Box<dyn generic::Engine>>,
     name: String,
+    /// `{"family": .., "parameters": {..}}` for the JSON.
+    identity: Value,
 }
 
 impl Setup {
@@ -219,6 +221,7 @@ impl Setup {
         let settings = family.parse_settings(&args.set)?;
         let member = family.instantiate(&settings)?;
         let name = member.name();
+        let identity = flux_json(&member);
         // The closed forms are for the cubic family (3.4), recognised by its structure.
         let engine: Box<dyn generic::Engine> = match args.path {
             Engine::Generic => Box::new(member),
@@ -228,7 +231,13 @@ impl Setup {
             family,
             model: Model::new(engine)?,
             name,
+            identity,
         })
+    }
+
+    /// `flux` and `path`, the keys every command's JSON starts from.
+    fn json(&self) -> Value {
+        json!({ "flux": self.identity, "path": self.model.flux().engine_name() })
     }
 
     fn solve(
@@ -251,29 +260,24 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
     let a = setup.model.analysis().clone();
     let family = &setup.family;
     let [f, d1, d2, _] = family.formulas();
-    let member = family.instantiate(&family.parse_settings(&args.flux.set)?)?;
-    let params: serde_json::Map<String, Value> = member
-        .parameters()
-        .iter()
-        .map(|(k, v)| (k.clone(), num(*v)))
-        .collect();
     if args.flux.json {
-        let v = json!({
-            "flux": family.name(),
-            "path": setup.model.flux().engine_name(),
-            "parameters": params,
-            "scale": num(a.scale),
-            "phi_max": num(a.phi_max),
-            "f_max": num(a.f_max),
-            "convex": a.convex,
-            "inflections": a.inflections.iter().map(|x| num(*x)).collect::<Vec<_>>(),
-            "phi_inf": opt(a.phi_inf()),
-            "phi_c": opt(a.phi_c),
-            "phi_d": opt(a.phi_d),
-            "formula": f,
-            "derivative": d1,
-            "second_derivative": d2,
-        });
+        let mut v = setup.json();
+        extend(
+            &mut v,
+            json!({
+                "scale": num(a.scale),
+                "phi_max": num(a.phi_max),
+                "f_max": num(a.f_max),
+                "convex": a.convex,
+                "inflections": a.inflections.iter().map(|x| num(*x)).collect::<Vec<_>>(),
+                "phi_inf": opt(a.phi_inf()),
+                "phi_c": opt(a.phi_c),
+                "phi_d": opt(a.phi_d),
+                "formula": f,
+                "derivative": d1,
+                "second_derivative": d2,
+            }),
+        );
         return Ok(format!("{v}\n"));
     }
     let show = |x: Option<f64>| x.map_or("none".to_string(), |v| format!("{v:.12}"));
@@ -296,10 +300,9 @@ fn image(args: &ImageArgs) -> Result<String, Error> {
     let setup = Setup::load(&args.flux)?;
     let img = setup.model.image_point(args.phi)?;
     if args.flux.json {
-        return Ok(format!(
-            "{}\n",
-            json!({ "phi": num(args.phi), "image": opt(img) })
-        ));
+        let mut v = setup.json();
+        extend(&mut v, json!({ "phi": num(args.phi), "image": opt(img) }));
+        return Ok(format!("{v}\n"));
     }
     Ok(match img {
         Some(y) => format!("image point of phi = {}: {y:.15}\n", args.phi),
@@ -321,15 +324,19 @@ fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
         ("F", Some(sol.f)),
     ];
     if args.flux.json {
-        let mut v = json!({
-            "flux": setup.name,
-            "phi0": num(sol.phi0),
-            "sr": num(sol.sr),
-            "regime": sol.regime.as_str(),
-            "points": points_json(&pts),
-            "xi_f": num(sol.xi_f),
-            "phi0_image": opt(sol.phi0_image),
-        });
+        let mut v = setup.json();
+        extend(
+            &mut v,
+            json!({
+                "phi0": num(sol.phi0),
+                "sr": num(sol.sr),
+                "regime": sol.regime.as_str(),
+                "points": points_json(&pts),
+                "xi_f": num(sol.xi_f),
+                "image": opt(sol.phi0_image),
+                "phi_fan": opt(sol.phi_fan),
+            }),
+        );
         if args.waves {
             v["waves"] = waves_json(&sol.waves);
         }
@@ -367,15 +374,18 @@ fn graded(args: &GradedArgs) -> Result<String, Error> {
         ("F", Some(sol.f)),
     ];
     if args.flux.json {
-        let mut v = json!({
-            "flux": setup.name,
-            "psi_a": num(sol.psi_a),
-            "sr": num(sol.sr),
-            "regime": sol.regime.as_str(),
-            "points": points_json(&pts),
-            "phi_f": opt(sol.phi_f),
-            "phi_e": opt(sol.phi_e),
-        });
+        let mut v = setup.json();
+        extend(
+            &mut v,
+            json!({
+                "psi_a": num(sol.psi_a),
+                "sr": num(sol.sr),
+                "regime": sol.regime.as_str(),
+                "points": points_json(&pts),
+                "phi_f": opt(sol.phi_f),
+                "phi_e": opt(sol.phi_e),
+            }),
+        );
         if args.waves {
             v["waves"] = waves_json(&sol.waves);
         }
@@ -496,13 +506,16 @@ fn profile(args: &ProfileArgs) -> Result<String, Error> {
                 v
             })
             .collect();
-        let v = json!({
-            "flux": setup.name,
-            "xi": num(args.xi),
-            "velocity": velocity.as_ref().map(|v| v.name()),
-            "pieces": pieces,
-            "samples": pts,
-        });
+        let mut v = setup.json();
+        extend(
+            &mut v,
+            json!({
+                "xi": num(args.xi),
+                "velocity": velocity.as_ref().map(|v| v.name()),
+                "pieces": pieces,
+                "samples": pts,
+            }),
+        );
         return Ok(format!("{v}\n"));
     }
     let mut s = format!("profile at xi = {} ({})\n", args.xi, setup.name);
@@ -593,6 +606,13 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
         "wrote {} x {} grid to {}\n",
         args.nx, args.nz, args.out
     ))
+}
+
+/// Add the keys of `more` (an object) to `v` (an object).
+fn extend(v: &mut Value, more: Value) {
+    if let (Value::Object(v), Value::Object(more)) = (v, more) {
+        v.extend(more);
+    }
 }
 
 /// Parse `--at XI,PSI` arguments.

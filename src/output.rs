@@ -19,3 +19,13 @@ pub fn num(x: f64) -> Value {
 pub fn opt(x: Option<f64>) -> Value {
     x.map_or(Value::Null, num)
 }
+
+/// The identity of a flux in every command's JSON: `{"family": NAME, "parameters": {..}}`.
+pub fn flux_json(flux: &segflux_generic::ExprFlux) -> Value {
+    let params: serde_json::Map<String, Value> = flux
+        .parameters()
+        .iter()
+        .map(|(k, v)| (k.clone(), num(*v)))
+        .collect();
+    serde_json::json!({ "family": flux.family(), "parameters": params })
+}

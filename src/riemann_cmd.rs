@@ -102,7 +102,7 @@ pub fn riemann(args: &RiemannArgs) -> Result<String, Box<dyn std::error::Error>>
     let name = segflux_generic::Flux::name(&flux);
     if args.json {
         let mut v = json!({
-            "flux": name,
+            "flux": crate::output::flux_json(&flux),
             "left": num(sol.left),
             "right": num(sol.right),
             "sr": num(sol.sr),

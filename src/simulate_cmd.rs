@@ -80,7 +80,8 @@ pub struct SimulateArgs {
     /// Also keep the profiles at these stations (comma-separated) for --csv.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub stations: Vec<f64>,
-    /// Write the field at the stations and xi-end as CSV (xi,psi,z,phi) to this file.
+    /// Write the field at the stations and xi-end as CSV to this file: `xi,psi,phi`, or
+    /// `x,z,psi,phi` with `--velocity` (the columns of `segflux field`).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<std::path::PathBuf>,
     /// March in physical coordinates: cells uniform in z, mapped to psi through this
@@ -220,7 +221,7 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
     };
 
     if let Some(path) = &args.csv {
-        std::fs::write(path, run.to_csv())
+        std::fs::write(path, field_csv(&run, args.velocity.is_some()))
             .map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
     }
 
@@ -228,7 +229,7 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
     if args.json {
         let last = run.last();
         let v = json!({
-            "flux": segflux_generic::Flux::name(&flux),
+            "flux": crate::output::flux_json(&flux),
             "sr": num(args.sr),
             "dr": match &diffusivity {
                 Diffusivity::Constant(d) => num(*d),
@@ -237,7 +238,7 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
             },
             "cells": args.cells,
             "order": args.order,
-            "limiter": format!("{:?}", limiter),
+            "limiter": args.limiter.to_possible_value().map(|v| v.get_name().to_string()),
             "cfl": num(args.cfl),
             "xi_end": num(args.xi_end),
             "steps": s.steps,
@@ -246,8 +247,8 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
             "mass": num(s.mass),
             "mass_drift": num(s.mass_drift),
             "max_step_mass_change": num(s.max_step_mass_change),
-            "phi_min": num(s.phi_min),
-            "phi_max": num(s.phi_max),
+            "march_phi_min": num(s.phi_min),
+            "march_phi_max": num(s.phi_max),
             "l1_error": l1.map_or(Value::Null, num),
             "balance_l1_error": balance_l1.map_or(Value::Null, num),
             "exact_unavailable": exact_note.map_or(Value::Null, Value::String),
@@ -293,6 +294,27 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
         }
         Ok(out)
     }
+}
+
+/// The kept profiles as CSV, in the columns of `segflux field`: `xi,psi,phi` in mapped
+/// coordinates, `x,z,psi,phi` in physical ones (with `--velocity`; x = xi, (4.2)).
+fn field_csv(run: &segflux_fv::Run, physical: bool) -> String {
+    let mut s = String::from(if physical {
+        "x,z,psi,phi\n"
+    } else {
+        "xi,psi,phi\n"
+    });
+    let (psi, z) = (run.grid.psi_centres(), run.grid.z_centres());
+    for st in &run.stations {
+        for (j, phi) in st.phi.iter().enumerate() {
+            if physical {
+                s.push_str(&format!("{},{},{},{phi}\n", st.xi, z[j], psi[j]));
+            } else {
+                s.push_str(&format!("{},{},{phi}\n", st.xi, psi[j]));
+            }
+        }
+    }
+    s
 }
 
 /// Cell updates a run will take, for deciding whether to draw a progress bar.

@@ -6,6 +6,7 @@ mod fluxes;
 mod harden;
 mod paper;
 mod riemann;
+mod schema;
 mod verify;
 
 use std::process::{Command, Output};

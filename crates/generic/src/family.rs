@@ -304,6 +304,7 @@ impl FluxFamily {
             symbolic,
             taylor,
             polynomial: crate::expr::polynomial_coefficients(&f, VARIABLE),
+            family: self.spec.name.clone(),
             parameters: values,
         };
         crate::analysis::validate(&flux)?;
@@ -335,6 +336,8 @@ pub struct ExprFlux {
     parameters: BTreeMap<String, f64>,
     /// The formula's polynomial coefficients, when it is a polynomial in phi.
     polynomial: Option<Vec<f64>>,
+    /// The family's name.
+    family: String,
 }
 
 /// Compiled symbolic derivatives: faster than Taylor propagation for small formulas
@@ -354,6 +357,10 @@ impl ExprFlux {
     /// the family's structure that engines with closed forms recognise their flux by.
     pub fn polynomial(&self) -> Option<&[f64]> {
         self.polynomial.as_deref()
+    }
+    /// The name of the family this member belongs to (`cubic` for `cubic(gamma=0.9)`).
+    pub fn family(&self) -> &str {
+        &self.family
     }
     /// The parameter values this member was built with.
     pub fn parameters(&self) -> &BTreeMap<String, f64> {
