@@ -245,7 +245,12 @@ impl roots::Convergency<f64> for UlpConvergency {
 }
 
 /// Polish a bracketed root with the `roots` crate's Brent solver (not on hot paths).
-pub(crate) fn polish_root<F: FnMut(f64) -> f64>(what: &str, lo: f64, hi: f64, mut f: F) -> Result<f64> {
+pub(crate) fn polish_root<F: FnMut(f64) -> f64>(
+    what: &str,
+    lo: f64,
+    hi: f64,
+    mut f: F,
+) -> Result<f64> {
     roots::find_root_brent(lo, hi, &mut f, &mut UlpConvergency).map_err(|e| match e {
         roots::SearchError::NoConvergency => Error::IterationCap {
             what: what.to_string(),
@@ -309,7 +314,12 @@ fn cheb_table() -> &'static [[f64; CHEB_DEGREE + 1]; CHEB_DEGREE + 1] {
 /// scan on a fine grid. Every candidate is then confirmed by a sign change of g on a small
 /// bracket around it and polished to full precision. Roots where g touches zero without
 /// changing sign are not returned: for F'' those are not inflection points.
-pub(crate) fn sign_changes<G: Fn(f64) -> f64>(what: &str, a: f64, b: f64, g: &G) -> Result<Vec<f64>> {
+pub(crate) fn sign_changes<G: Fn(f64) -> f64>(
+    what: &str,
+    a: f64,
+    b: f64,
+    g: &G,
+) -> Result<Vec<f64>> {
     let mut candidates: Vec<f64> = Vec::new();
     chebyshev_candidates(what, g, a, b, 0, &mut candidates)?;
     // The scan: every sign change between neighbours is a bracket.
