@@ -165,7 +165,7 @@ pub fn average_z<S: Field, F: Flux + ?Sized>(
 }
 
 /// The average over [a, b] of a piecewise-constant profile: `values[i]` on
-/// [edges[i], edges[i + 1]] (finite-volume cell averages).
+/// \[edges\[i\], edges\[i + 1\]\] (finite-volume cell averages).
 pub fn average_cells(edges: &[f64], values: &[f64], a: f64, b: f64) -> f64 {
     let mut m = 0.0;
     // First cell that can overlap: edges ascending.
