@@ -416,6 +416,8 @@ fn graded(args: &GradedArgs) -> Result<String, Error> {
         ("D", sol.d),
         ("E", sol.e),
         ("F", Some(sol.f)),
+        ("G", sol.g),
+        ("H", sol.h),
     ];
     if args.flux.json {
         let mut v = json!({
@@ -495,7 +497,9 @@ fn fmt_len(x: f64) -> String {
     }
 }
 
-/// An exact solution of either problem.
+/// An exact solution of either problem (one per command, so the size of the larger
+/// variant does not matter).
+#[allow(clippy::large_enum_variant)]
 enum Solved {
     Homogeneous(generic::HomogeneousSolution),
     Graded(generic::GradedSolution),

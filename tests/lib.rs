@@ -4,6 +4,7 @@
 mod cli;
 mod fluxes;
 mod paper;
+mod pinched;
 mod verify;
 
 use std::process::{Command, Output};

@@ -12,6 +12,7 @@
 //! - D (6.14), the semi-shock DE (6.18), E (DE meets CE), the shock EF (6.24)-(6.25).
 
 use segflux_generic::numerics::{brent, newton_bracketed};
+use segflux_generic::solution::WaveName;
 use segflux_generic::solution::{wave_params, CURVE_DEGREE};
 use segflux_generic::{ChebCurve, GradedRegime, GradedSolution, Point, Wave, WaveKind};
 
@@ -50,7 +51,7 @@ pub fn graded_boundary(gamma: f64) -> f64 {
 /// xi_DE(phi_C) = psi_A g^2 2^(16/3)/(S_r A (2g - 1)^3), and (6.13) xi_C = 4 g (1 - psi_A)/(S_r A);
 /// equality is psi_A/(1 - psi_A) = 2^(-10/3) (2g - 1)^3/g. Below it DE runs into the
 /// semi-shock AC first, a structure that section 6.2 does not construct; [`solve_graded`]
-/// returns [`Error::GradedNotCovered`] there. psi_A* rises from 0 at gamma = 1/2 to
+/// returns the pinched structure there ([`GradedRegime::NonConvexPinched`]). psi_A* rises from 0 at gamma = 1/2 to
 /// 0.0902 at gamma = 1 (0.0534 at gamma = 0.9), always below the (b)/(c) boundary (6.26).
 pub fn graded_lower_limit(gamma: f64) -> f64 {
     if gamma <= 0.5 {
@@ -62,16 +63,19 @@ pub fn graded_lower_limit(gamma: f64) -> f64 {
 }
 
 /// The structure of the graded solution, figure 11: (a) convex for gamma <= 1/2;
-/// for gamma > 1/2, (b) non-convex if psi_A >= [`graded_boundary`] (phi_F <= phi_D) and
-/// (c) non-convex with a semi-shock if psi_A is below it (phi_F > phi_D). On the boundary
+/// for gamma > 1/2, (b) non-convex if psi_A >= [`graded_boundary`] (phi_F <= phi_D),
+/// (c) non-convex with a semi-shock if psi_A is below it (phi_F > phi_D) down to
+/// [`graded_lower_limit`], and the pinched structure below that. On the boundary
 /// the two coincide (D = E = F).
 pub fn graded_regime(gamma: f64, psi_a: f64) -> GradedRegime {
     if gamma <= 0.5 {
         GradedRegime::Convex
     } else if psi_a >= graded_boundary(gamma) {
         GradedRegime::NonConvex
-    } else {
+    } else if psi_a >= graded_lower_limit(gamma) {
         GradedRegime::NonConvexSemiShock
+    } else {
+        GradedRegime::NonConvexPinched
     }
 }
 
@@ -281,11 +285,169 @@ impl Graded {
     /// g_2 of (6.25b): (psi_A g/S_r) (4/(2g - 1))^(1/3) u (3 g u - (1 + g))^(-2/3), with the
     /// power of the negative base read as the real value (w^2)^(-1/3) > 0.
     fn g2(&self, u: f64) -> f64 {
+        self.g2_factor(u) * u
+    }
+    /// (psi_A g/S_r) (4/(2g - 1))^(1/3) (w^2)^(-1/3), the common factor of g_2 and h_2.
+    fn g2_factor(&self, u: f64) -> f64 {
         let g = self.g;
         let w = 3.0 * g * u - (1.0 + g);
-        self.psi_a * g / self.sr * (4.0 / (2.0 * g - 1.0)).cbrt() * u / (w * w).cbrt()
+        self.psi_a * g / self.sr * (4.0 / (2.0 * g - 1.0)).cbrt() / (w * w).cbrt()
+    }
+    /// h_1(u) = K(u°) = F(u°) + (1 - u°) F'(u°) = A G+(u°) in the DE parameter u:
+    /// -(A/(4g)) (1 - u) (g u - (1 - g))^2, the GH denominator (zero at u = phi_D, u° = 1).
+    fn h1(&self, u: f64) -> f64 {
+        let g = self.g;
+        let t = g * u - (1.0 - g);
+        -self.a / (4.0 * g) * (1.0 - u) * t * t
+    }
+    /// h_2(u) = (psi_A g/S_r) (4/(2g - 1))^(1/3) (1 - u) (w^2)^(-1/3), the GH analogue of g_2.
+    fn h2(&self, u: f64) -> f64 {
+        self.g2_factor(u) * (1.0 - u)
+    }
+    /// xi on GH from G: (h_1(phi_C) xi_G + h_2(phi_C) - h_2(u))/h_1(u).
+    fn xi_gh(&self, xi_g: f64, u: f64) -> f64 {
+        let uc = 0.5 / self.g;
+        (self.h1(uc) * xi_g + self.h2(uc) - self.h2(u)) / self.h1(u)
+    }
+    /// psi at `xi` on the non-centred-fan characteristic tangent to DE at u, (6.19).
+    fn lens_psi(&self, u: f64, xi: f64) -> f64 {
+        let x_de = self.xi_de(u);
+        let image = image_unchecked(self.g, u);
+        self.fan_psi(u, x_de) - self.sr * self.a * df_unit(self.g, image) * (xi - x_de)
+    }
+
+    /// The pinched structure below [`graded_lower_limit`] (see `segflux_generic::graded`).
+    ///
+    /// - G = DE (6.18) at phi_C = 1/(2g).
+    /// - GH: d/du° [K(u°) xi] = (1 - u°) d/du° (psi_DE/S_r + F'(u°) xi_DE) with
+    ///   K(u°) = h_1(u). By (6.17) psi_DE/S_r + F'(u°) xi_DE = psi_A/S_r - g_2(u)/u, and
+    ///   u° = (k - u)/2 (3.7); integrating by parts as for (6.24), the constant drops out and
+    ///   (1 - u°) (-g_2/u) - (1/2) integral of g_2/u du collapses to -h_2(u), so
+    ///   xi_GH(u) = (h_1(phi_C) xi_G + h_2(phi_C) - h_2(u))/h_1(u), u from phi_C down to phi_H.
+    /// - H: psi_GH(phi_H) = 1 (Brent; psi_GH increases as u decreases and grows without
+    ///   bound as u -> phi_D, where h_1 -> 0).
+    /// - HF: (6.24) from H instead of E, xi = (g_1(phi_H) xi_H + g_2(u) - g_2(phi_H))/g_1(u).
+    /// - F = HF at phi_D, on DF.
+    fn pinched(
+        &self,
+        pa: Point,
+        pb: Point,
+        pd: Point,
+        mut waves: Vec<Wave>,
+        inflections: Vec<f64>,
+    ) -> Result<GradedSolution> {
+        let (gamma, psi_a, sr) = (self.g, self.psi_a, self.sr);
+        let far = |psi: f64| Point::new(f64::INFINITY, psi);
+        let pd_phi = phi_d(gamma).expect("pinched structure is non-convex");
+        let top = phi_top(gamma);
+        let xi_g = self.xi_de(top);
+        let pg = self.on_fan(top, xi_g);
+        // AC ends at G.
+        if let Some(ac) = waves.iter_mut().find(|w| w.is(WaveName::AC)) {
+            ac.path[1] = pg;
+        }
+        let psi_gh = |u: f64| self.lens_psi(u, self.xi_gh(xi_g, u)) - 1.0;
+        let lo = pd_phi + PINCH_SEARCH_OFFSET * (top - pd_phi);
+        let ph_phi = if psi_gh(top) >= 0.0 {
+            top // at graded_lower_limit up to rounding: G = H = C
+        } else {
+            brent("H: GH reaches the surface", lo, top, psi_gh)?
+        };
+        let xi_h = self.xi_gh(xi_g, ph_phi);
+        let ph = Point::new(xi_h, 1.0);
+        let (g1_h, g2_h) = (self.g1(ph_phi), self.g2(ph_phi));
+        let xi_hf = |p: f64| (g1_h * xi_h + self.g2(p) - g2_h) / self.g1(p);
+        let hf_point = |p: f64| {
+            if self.g1(p) <= 0.0 {
+                return far(1.0 - psi_a); // gamma = 1 at phi_D = 0: F at infinity
+            }
+            let x = xi_hf(p);
+            Point::new(x, self.lens_psi(p, x))
+        };
+        let pf = hf_point(pd_phi);
+        let params = |a: f64, b: f64| segflux_generic::solution::wave_params(a, b);
+        let curve = |name: WaveName, kind, ps: Vec<f64>, point: &dyn Fn(f64) -> Point| Wave {
+            name: name.as_str().into(),
+            kind,
+            path: ps.iter().map(|&p| point(p)).collect(),
+            phi: Some(ps),
+        };
+        waves.push(curve(
+            WaveName::BD,
+            WaveKind::Shock,
+            params(0.0, pd_phi),
+            &|p| self.on_fan(p, self.xi_bf(p)),
+        ));
+        waves.push(curve(
+            WaveName::DE,
+            WaveKind::SemiShock,
+            params(pd_phi, top),
+            &|p| self.on_fan(p, self.xi_de(p)),
+        ));
+        waves.push(curve(
+            WaveName::GH,
+            WaveKind::Shock,
+            params(top, ph_phi),
+            &|p| {
+                let x = self.xi_gh(xi_g, p);
+                Point::new(x, self.lens_psi(p, x))
+            },
+        ));
+        waves.push(curve(
+            WaveName::HF,
+            WaveKind::Shock,
+            params(ph_phi, pd_phi),
+            &hf_point,
+        ));
+        let df_end = if pf.xi.is_finite() { pf } else { far(pd.psi) };
+        waves.push(Wave {
+            name: WaveName::DF.as_str().into(),
+            kind: WaveKind::FanEdge,
+            path: vec![pd, df_end],
+            phi: None,
+        });
+        waves.push(Wave {
+            name: WaveName::FG.as_str().into(),
+            kind: WaveKind::Shock,
+            path: vec![pf, far(1.0 - psi_a)],
+            phi: None,
+        });
+        let mut sol = GradedSolution::assemble(
+            psi_a,
+            sr,
+            GradedRegime::NonConvexPinched,
+            top,
+            Some(pd_phi),
+            phi_inf(gamma),
+            inflections,
+            [pa, pb, ph, pf],
+        );
+        sol.d = Some(pd);
+        sol.g = Some(pg);
+        sol.h = Some(ph);
+        sol.phi_h = Some(ph_phi);
+        sol.de = Some(ChebCurve::from_fn(pd_phi, top, CURVE_DEGREE, |p| {
+            Ok::<f64, Error>(self.xi_de(p))
+        })?);
+        // Stored as 1/xi (the generic crate's convention): 0 where F is at infinity.
+        sol.ef = Some(ChebCurve::from_fn(pd_phi, ph_phi, CURVE_DEGREE, |p| {
+            Ok::<f64, Error>(if self.g1(p) <= 0.0 {
+                0.0
+            } else {
+                1.0 / xi_hf(p)
+            })
+        })?);
+        sol.gh = Some(ChebCurve::from_fn(ph_phi, top, CURVE_DEGREE, |p| {
+            Ok::<f64, Error>(1.0 / self.xi_gh(xi_g, p))
+        })?);
+        sol.waves = waves;
+        Ok(sol)
     }
 }
+
+/// The search for H on GH starts this fraction of [phi_D, phi_C] above phi_D, where h_1 = 0;
+/// psi_GH there is O(1/offset) >> 1, so the bracket always holds.
+const PINCH_SEARCH_OFFSET: f64 = 1e-6;
 
 /// The exact solution of the normally graded inflow problem, section 6, for the cubic
 /// (3.4) with asymmetry `gamma`, initial discontinuity height `psi_a` and segregation number
@@ -319,8 +481,10 @@ impl Graded {
 /// crate's convention), which is 0 at phi_D and smooth for every gamma: xi_EF itself has a
 /// pole at (or, for gamma < 1, just outside) phi_D that no polynomial interpolant holds.
 ///
-/// Errors: gamma outside [0, 1], psi_A not strictly inside (0, 1), S_r not positive, and
-/// psi_A below [`graded_lower_limit`] (a structure the paper does not construct).
+/// Below [`graded_lower_limit`] the pinched structure (not in the paper): AB, AC (A -> G),
+/// BD, DE (phi_D -> phi_C), GH, HF, DF, FG; see `Graded::pinched` for its closed forms.
+///
+/// Errors: gamma outside [0, 1], psi_A not strictly inside (0, 1), S_r not positive.
 pub fn solve_graded(gamma: f64, psi_a: f64, sr: f64) -> Result<GradedSolution> {
     check_gamma(gamma)?;
     check_open_unit("psi_a", psi_a)?;
@@ -376,7 +540,7 @@ pub fn solve_graded(gamma: f64, psi_a: f64, sr: f64) -> Result<GradedSolution> {
     };
     let phi_inf = phi_inf(gamma);
     let inflections: Vec<f64> = phi_inf.into_iter().collect();
-    if regime != GradedRegime::NonConvexSemiShock {
+    if !regime.has_non_centred_fan() {
         let pf_phi = phi_f(gamma, psi_a)?;
         // (6.10), psi from the fan characteristic phi_F (6.6b).
         let pf = s.on_fan(pf_phi, s.xi_cf(pf_phi));
@@ -393,26 +557,19 @@ pub fn solve_graded(gamma: f64, psi_a: f64, sr: f64) -> Result<GradedSolution> {
             &cf_point,
         ));
         waves.push(straight("FG", WaveKind::Shock, pf, far(1.0 - psi_a)));
-        return Ok(GradedSolution {
+        let mut sol = GradedSolution::assemble(
             psi_a,
             sr,
             regime,
-            phi_top: top,
-            phi_d: phi_d(gamma),
-            phi_f: Some(pf_phi),
-            phi_e: None,
+            top,
+            phi_d(gamma),
             phi_inf,
             inflections,
-            a: pa,
-            b: pb,
-            c: pc,
-            d: None,
-            e: None,
-            f: pf,
-            de: None,
-            ef: None,
-            waves,
-        });
+            [pa, pb, pc, pf],
+        );
+        sol.phi_f = Some(pf_phi);
+        sol.waves = waves;
+        return Ok(sol);
     }
     // Regime (c).
     let pd_phi = phi_d(gamma).expect("regime c is non-convex");
@@ -423,13 +580,8 @@ pub fn solve_graded(gamma: f64, psi_a: f64, sr: f64) -> Result<GradedSolution> {
         psi_a * gamma * gamma / (sr * s.a * m * m * m),
         psi_a * n * n * (3.0 * gamma - 1.0) / (m * m * m),
     );
-    let psi_a_min = graded_lower_limit(gamma);
-    if psi_a < psi_a_min {
-        return Err(Error::GradedNotCovered {
-            gamma,
-            psi_a,
-            psi_a_min,
-        });
+    if regime == GradedRegime::NonConvexPinched {
+        return s.pinched(pa, pb, pd, waves, inflections);
     }
     // E: xi_DE = xi_CE, as xi_DE G- - (1 - psi_A)/(S_r A) (same sign, finite at phi = 0).
     let gap = |p: f64| s.xi_de(p) * g_minus(gamma, p) - (1.0 - psi_a) / (sr * s.a);
@@ -491,26 +643,23 @@ pub fn solve_graded(gamma: f64, psi_a: f64, sr: f64) -> Result<GradedSolution> {
     let df_end = if pf.xi.is_finite() { pf } else { far(pd.psi) };
     waves.push(straight("DF", WaveKind::FanEdge, pd, df_end));
     waves.push(straight("FG", WaveKind::Shock, pf, far(1.0 - psi_a)));
-    Ok(GradedSolution {
+    let mut sol = GradedSolution::assemble(
         psi_a,
         sr,
         regime,
-        phi_top: top,
-        phi_d: Some(pd_phi),
-        phi_f: None,
-        phi_e: Some(pe_phi),
+        top,
+        Some(pd_phi),
         phi_inf,
         inflections,
-        a: pa,
-        b: pb,
-        c: pc,
-        d: Some(pd),
-        e: Some(pe),
-        f: pf,
-        de: Some(de),
-        ef,
-        waves,
-    })
+        [pa, pb, pc, pf],
+    );
+    sol.phi_e = Some(pe_phi);
+    sol.d = Some(pd);
+    sol.e = Some(pe);
+    sol.de = Some(de);
+    sol.ef = ef;
+    sol.waves = waves;
+    Ok(sol)
 }
 
 #[cfg(test)]
@@ -925,6 +1074,46 @@ mod tests {
         }
     }
 
+    /// The closed forms of GH and HF against the jump condition (4.9) itself, by finite
+    /// differences along the closed-form paths (independent of the integration by parts):
+    /// GH has dpsi/dxi = S_r F(u°)/(1 - u°) (1 above), HF -S_r F(u°)/u° (0 above), and both
+    /// lie on the lens characteristic (6.19) of their parameter.
+    #[test]
+    fn pinched_shocks_satisfy_the_jump_condition() {
+        for &(g, pa, sr) in &[(0.9, 0.03, 0.5), (0.75, 0.01, 1.0), (0.99, 0.02, 2.0)] {
+            let sol = solve_graded(g, pa, sr).unwrap();
+            assert_eq!(sol.regime, GradedRegime::NonConvexPinched);
+            let s = Graded {
+                g,
+                psi_a: pa,
+                sr,
+                a: scale(g),
+            };
+            let c = Cubic { gamma: g };
+            let (pd, pc, ph) = (phi_d(g).unwrap(), phi_c(g).unwrap(), sol.phi_h.unwrap());
+            let xi_g = sol.g.unwrap().xi;
+            let xi_h = sol.h.unwrap().xi;
+            let gh_xi = |u: f64| s.xi_gh(xi_g, u);
+            let hf_xi = |u: f64| (s.g1(ph) * xi_h + s.g2(u) - s.g2(ph)) / s.g1(u);
+            for k in 1..20 {
+                let t = k as f64 / 20.0;
+                for (u, xi_of, above) in [
+                    (ph + (pc - ph) * t, &gh_xi as &dyn Fn(f64) -> f64, 1.0),
+                    (pd + (ph - pd) * t, &hf_xi as &dyn Fn(f64) -> f64, 0.0),
+                ] {
+                    let q = image_unchecked(g, u);
+                    let slope =
+                        central_diff(|v| s.lens_psi(v, xi_of(v)), u) / central_diff(xi_of, u);
+                    let jump = -sr * (c.f(above) - c.f(q)) / (above - q);
+                    assert_relative_eq!(slope, jump, epsilon = SLOPE_TOL, max_relative = SLOPE_TOL);
+                }
+            }
+            // GH starts on DE at G, HF at H on the surface.
+            assert_relative_eq!(gh_xi(pc), s.xi_de(pc), max_relative = EXACT);
+            assert_relative_eq!(s.lens_psi(ph, xi_h), 1.0, max_relative = EXACT);
+        }
+    }
+
     #[test]
     fn below_the_lower_limit_de_reaches_ac_first() {
         for &g in &[0.6, 0.75, 0.9, 0.99, 1.0] {
@@ -939,12 +1128,19 @@ mod tests {
             let pc = phi_c(g).unwrap();
             let xi_de_c = xi_d * (w(pd) / w(pc)).abs().powf(8.0 / 3.0);
             assert_relative_eq!(xi_de_c, -(1.0 - lim) / c.df(pc), max_relative = 1e-12);
-            // Just above: E -> C. Just below: a clear error.
+            // Just above: E -> C. Just below: the pinched structure, with G and H -> C.
             let s = solve_graded(g, lim * (1.0 + 1e-9), 1.0).unwrap();
             assert_relative_eq!(s.phi_e.unwrap(), pc, max_relative = 1e-6);
-            let e = solve_graded(g, lim * (1.0 - 1e-9), 1.0).unwrap_err();
-            assert!(matches!(e, Error::GradedNotCovered { .. }), "{e}");
-            assert!(e.to_string().contains("reaches the semi-shock AC before C"));
+            let p = solve_graded(g, lim * (1.0 - 1e-9), 1.0).unwrap();
+            assert_eq!(p.regime, GradedRegime::NonConvexPinched);
+            let (pg, ph) = (p.g.unwrap(), p.h.unwrap());
+            assert_relative_eq!(pg.xi, s.c.xi, max_relative = 1e-6);
+            assert_relative_eq!(pg.psi, 1.0, max_relative = 1e-6);
+            assert_relative_eq!(ph.xi, s.c.xi, max_relative = 1e-6);
+            // phi_H approaches phi_C more slowly than linearly in psi_A* - psi_A (H is where
+            // two nearly tangent curves, GH and the surface, meet): 3e-6 measured at 1e-9
+            // below for gamma = 0.6.
+            assert_relative_eq!(p.phi_h.unwrap(), pc, max_relative = 1e-4);
         }
         assert_eq!(graded_lower_limit(0.5).to_bits(), 0.0f64.to_bits());
     }
@@ -979,7 +1175,10 @@ mod tests {
 
     #[test]
     fn gamma_one_has_f_at_infinity_and_no_nan() {
-        assert!(solve_graded(1.0, 0.05, 0.5).is_err()); // below graded_lower_limit(1) = 0.0902
+        // Below graded_lower_limit(1) = 0.0902: pinched, F at infinity, H finite.
+        let p = solve_graded(1.0, 0.05, 0.5).unwrap();
+        assert_eq!(p.regime, GradedRegime::NonConvexPinched);
+        assert!(p.f.xi.is_infinite() && p.h.unwrap().xi.is_finite());
         for pa in [0.1, 0.3, 0.5, 0.99] {
             let s = solve_graded(1.0, pa, 0.5).unwrap();
             assert_eq!(s.regime, GradedRegime::NonConvexSemiShock);
@@ -1070,12 +1269,6 @@ mod tests {
         fn psi_f_is_one_minus_psi_a_and_xi_scales_as_one_over_sr(
             g in 0.0f64..=1.0, pa in 1e-3f64..(1.0 - 1e-3), sr in 1e-3f64..1e3
         ) {
-            if pa < graded_lower_limit(g) {
-                let e = solve_graded(g, pa, sr).unwrap_err();
-                let covered = matches!(e, Error::GradedNotCovered { .. });
-                prop_assert!(covered, "{}", e);
-                return Ok(());
-            }
             let s = solve_graded(g, pa, sr).unwrap();
             prop_assert!((s.f.psi - (1.0 - pa)).abs() <= 1e-12, "{:?} {:?}", s.regime, s.f);
             let s1 = solve_graded(g, pa, 1.0).unwrap();

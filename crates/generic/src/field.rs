@@ -10,9 +10,7 @@ use crate::graded::{xi_bf, xi_cf};
 use crate::homogeneous::slope_at_one;
 use crate::numerics::{brent, newton_bracketed};
 
-use crate::solution::{
-    GradedRegime, GradedSolution, HomogeneousRegime, HomogeneousSolution, Point,
-};
+use crate::solution::{GradedSolution, HomogeneousRegime, HomogeneousSolution, Point};
 
 /// How phi varies within one piece of a profile.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -361,8 +359,8 @@ impl Field for GradedSolution {
             pieces.push(constant(0.0, y, 0.0));
             (y, 0.0)
         } else {
-            match (self.regime, self.d) {
-                (GradedRegime::NonConvexSemiShock, Some(d)) if xi >= d.xi => {
+            match self.d {
+                Some(d) if self.regime.has_non_centred_fan() && xi >= d.xi => {
                     let y = d.psi - sr * slope_at_one(flux) * (xi - d.xi);
                     pieces.push(constant(0.0, y, 1.0));
                     (y, f64::NAN) // the non-centred fan follows
@@ -376,82 +374,82 @@ impl Field for GradedSolution {
                 }
             }
         };
-        // Upper boundary of the centred fan (or of the non-centred fan past E).
+        // Upper boundary of the centred fan: the phi_top characteristic (or AC) before C,
+        // CF/CE after it (only asked for where the centred fan is present).
         let phi_top = self.phi_top;
-        let (upper_bottom, upper_law, fan_hi) = if xi < self.c.xi {
-            let y = char_psi(phi_top);
-            (y, Law::Constant { phi: 1.0 }, phi_top)
-        } else {
-            let lo_param = self.phi_f.or(self.phi_e).unwrap_or(phi_top);
-            let at_e = self.e.is_some_and(|e| xi >= e.xi);
-            if at_e {
-                (f64::NAN, Law::Constant { phi: 0.0 }, f64::NAN)
+        let upper = || -> Result<(f64, Law, f64)> {
+            if xi < self.c.xi || self.g.is_some() {
+                Ok((char_psi(phi_top), Law::Constant { phi: 1.0 }, phi_top))
             } else {
+                let lo_param = self.phi_f.or(self.phi_e).unwrap_or(phi_top);
                 let p = invert("shock CF (6.6)", lo_param, phi_top, xi, |p| {
                     xi_cf(flux, psi_a, sr, p)
                 })?;
-                (char_psi(p), Law::Constant { phi: 0.0 }, p)
+                Ok((char_psi(p), Law::Constant { phi: 0.0 }, p))
             }
         };
-        let ncf = match (&self.de, &self.ef, self.d, self.e) {
-            (Some(de), Some(ef), Some(d), Some(e)) if xi >= d.xi => Some((de, ef, e)),
+        let ncf = match (&self.de, &self.ef, self.d) {
+            (Some(de), Some(ef), Some(d)) if xi >= d.xi => Some((de, ef)),
             _ => None,
         };
-        match ncf {
-            None => {
-                pieces.push(Piece {
-                    psi_lo: lower_top,
-                    psi_hi: upper_bottom,
-                    law: fan(fan_lo, fan_hi),
-                });
-                pieces.push(Piece {
-                    psi_lo: upper_bottom,
-                    psi_hi: 1.0,
-                    law: upper_law,
-                });
-            }
-            Some((de, ef, e)) => {
-                let phi_d = de.lo;
-                let phi_e = de.hi;
-                if xi < e.xi {
-                    // Non-centred fan up to DE, then the centred fan up to CE or AC.
-                    let p = invert("semi-shock DE (6.15)", phi_d, phi_e, xi, |p| de.eval(p))?;
-                    let y = self.psi_de(flux, de.eval(p), p);
-                    pieces.push(Piece {
-                        psi_lo: lower_top,
-                        psi_hi: y,
-                        law: Law::NonCentredFan {
-                            p_lo: phi_d,
-                            p_hi: p,
-                        },
-                    });
-                    pieces.push(Piece {
-                        psi_lo: y,
-                        psi_hi: upper_bottom,
-                        law: fan(p, fan_hi),
-                    });
-                    pieces.push(Piece {
-                        psi_lo: upper_bottom,
-                        psi_hi: 1.0,
-                        law: upper_law,
-                    });
-                } else {
-                    // Non-centred fan up to EF, then the large particles.
-                    let xi_ef = |p: f64| 1.0 / ef.eval(p); // +inf where F is at infinity
-                    let p = invert("shock EF (6.22)", phi_d, phi_e, xi, xi_ef)?;
-                    let y = self.psi_on_tangent(flux, de, p, xi_ef(p))?;
-                    pieces.push(Piece {
-                        psi_lo: lower_top,
-                        psi_hi: y,
-                        law: Law::NonCentredFan {
-                            p_lo: phi_d,
-                            p_hi: p,
-                        },
-                    });
-                    pieces.push(constant(y, 1.0, 0.0));
-                }
-            }
+        let Some((de, ef)) = ncf else {
+            let (upper_bottom, upper_law, fan_hi) = upper()?;
+            pieces.push(Piece {
+                psi_lo: lower_top,
+                psi_hi: upper_bottom,
+                law: fan(fan_lo, fan_hi),
+            });
+            pieces.push(Piece {
+                psi_lo: upper_bottom,
+                psi_hi: 1.0,
+                law: upper_law,
+            });
+            return Ok(assemble(xi, pieces));
+        };
+        let phi_d = de.lo;
+        // Where DE ends: E (regime c) or G (pinched).
+        let de_end = self
+            .e
+            .or(self.g)
+            .ok_or_else(|| Error::Numerical("semi-shock DE without an end point".into()))?;
+        let lens = |p_hi: f64| Law::NonCentredFan { p_lo: phi_d, p_hi };
+        if xi < de_end.xi {
+            // Non-centred fan up to DE, then the centred fan up to CE or AC.
+            let (upper_bottom, upper_law, fan_hi) = upper()?;
+            let p = invert("semi-shock DE (6.15)", phi_d, de.hi, xi, |p| de.eval(p))?;
+            let y = self.psi_de(flux, de.eval(p), p);
+            pieces.push(Piece {
+                psi_lo: lower_top,
+                psi_hi: y,
+                law: lens(p),
+            });
+            pieces.push(Piece {
+                psi_lo: y,
+                psi_hi: upper_bottom,
+                law: fan(p, fan_hi),
+            });
+            pieces.push(Piece {
+                psi_lo: upper_bottom,
+                psi_hi: 1.0,
+                law: upper_law,
+            });
+            return Ok(assemble(xi, pieces));
         }
+        // Past the end of DE: the non-centred fan up to the shock above it, GH (small
+        // particles above, pinched structure before H) or EF/HF (large particles above).
+        let (curve, above, what) = match (&self.gh, self.h) {
+            (Some(gh), Some(h)) if xi < h.xi => (gh, 1.0, "shock GH"),
+            _ => (ef, 0.0, "shock EF (6.22)"),
+        };
+        // The curves hold 1/xi (0 where F is at infinity): invert that, which stays finite.
+        let p = invert(what, curve.lo, curve.hi, 1.0 / xi, |p| curve.eval(p))?;
+        let y = self.psi_on_tangent(flux, de, p, 1.0 / curve.eval(p))?;
+        pieces.push(Piece {
+            psi_lo: lower_top,
+            psi_hi: y,
+            law: lens(p),
+        });
+        pieces.push(constant(y, 1.0, above));
         Ok(assemble(xi, pieces))
     }
 
@@ -513,6 +511,7 @@ pub(crate) const GAUSS_20: [(f64, f64); 20] = [
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::solution::GradedRegime;
     use crate::{analyse, family::load_flux, solve_graded, solve_homogeneous};
     use approx::assert_relative_eq;
 
@@ -567,6 +566,119 @@ mod tests {
                     "gamma {g} psi_a {psi_a} xi {xi}: mass {m} regime {:?}",
                     sol.regime
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn pinched_mass_is_conserved() {
+        for (name, set, psi_a) in [
+            ("cubic", "gamma=0.9", 0.03),
+            ("cubic", "gamma=0.9", 0.003),
+            ("cubic", "gamma=0.75", 0.01),
+            ("cubic", "gamma=1", 0.05),
+            ("quartic", "gamma=0.8", 0.02),
+        ] {
+            let flux = load_flux(name, &[set.to_string()]).unwrap();
+            let a = analyse(&flux).unwrap();
+            let sol = solve_graded(&flux, &a, psi_a, 0.5).unwrap();
+            assert_eq!(
+                sol.regime,
+                GradedRegime::NonConvexPinched,
+                "{name} {set} {psi_a}"
+            );
+            let h = sol.h.unwrap();
+            assert_relative_eq!(sol.c.xi, h.xi);
+            let end = if sol.f.xi.is_finite() {
+                sol.f.xi
+            } else {
+                3.0 * h.xi
+            };
+            // Stations through every part of the structure, and just either side of G and H.
+            let g = sol.g.unwrap();
+            let mut xs = stations(end);
+            xs.extend([
+                g.xi * (1.0 - 1e-9),
+                g.xi * (1.0 + 1e-9),
+                h.xi * (1.0 - 1e-9),
+            ]);
+            xs.push(h.xi * (1.0 + 1e-9));
+            for xi in xs {
+                let m = sol.mass_at(&flux, xi).unwrap();
+                assert!(
+                    (m - (1.0 - psi_a)).abs() < MASS_TOL,
+                    "{name} {set} psi_a {psi_a} xi {xi}: mass {m}"
+                );
+            }
+            // F on the final interface (mass conservation of the construction itself).
+            assert!(
+                (sol.f.psi - (1.0 - psi_a)).abs() < MASS_TOL,
+                "psi_F {}",
+                sol.f.psi
+            );
+        }
+    }
+
+    /// The lower limit psi_A* of regime (c), by bisection on the regime the solver returns.
+    fn lower_limit(flux: &crate::ExprFlux, a: &crate::FluxAnalysis) -> f64 {
+        let (mut lo, mut hi) = (1e-6, 0.5);
+        for _ in 0..60 {
+            let m = 0.5 * (lo + hi);
+            let r = solve_graded(flux, a, m, 0.5).unwrap().regime;
+            if r == GradedRegime::NonConvexPinched {
+                lo = m;
+            } else {
+                hi = m;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    /// Across psi_A* the pinched structure joins regime (c): G, E, H and C all tend to C,
+    /// F is continuous, and so is the field everywhere.
+    #[test]
+    fn pinched_joins_regime_c_continuously() {
+        /// The two sides are solved 2e-9 apart in psi_A; every quantity here is Lipschitz in
+        /// psi_A with constants O(10-100) (xi_F ~ 10), so 1e-6 is far above that and far
+        /// below any jump a wrong join would make (O(0.1) in xi, O(1) in phi).
+        const JOIN_TOL: f64 = 1e-6;
+        for (name, set) in [
+            ("cubic", "gamma=0.9"),
+            ("cubic", "gamma=0.75"),
+            ("quartic", "gamma=0.8"),
+        ] {
+            let flux = load_flux(name, &[set.to_string()]).unwrap();
+            let a = analyse(&flux).unwrap();
+            let star = lower_limit(&flux, &a);
+            let below = solve_graded(&flux, &a, star - 1e-9, 0.5).unwrap();
+            let above = solve_graded(&flux, &a, star + 1e-9, 0.5).unwrap();
+            assert_eq!(below.regime, GradedRegime::NonConvexPinched);
+            assert_eq!(above.regime, GradedRegime::NonConvexSemiShock);
+            let (g, h, e) = (below.g.unwrap(), below.h.unwrap(), above.e.unwrap());
+            for (p, q) in [(g, e), (h, above.c), (below.c, above.c), (below.f, above.f)] {
+                assert!(
+                    (p.xi - q.xi).abs() < JOIN_TOL * q.xi && (p.psi - q.psi).abs() < JOIN_TOL,
+                    "{name} {set}: {p:?} vs {q:?}"
+                );
+            }
+            for i in 1..40 {
+                let xi = 1.1 * above.f.xi * f64::from(i) / 40.0;
+                for j in 0..=20 {
+                    let psi = f64::from(j) / 20.0;
+                    let (u, v) = (
+                        below.phi_at(&flux, xi, psi).unwrap(),
+                        above.phi_at(&flux, xi, psi).unwrap(),
+                    );
+                    // A point within JOIN_TOL of a wave may take either side's value.
+                    if (u - v).abs() > JOIN_TOL {
+                        let near = [-1.0, 1.0].iter().any(|s| {
+                            let d = 1e-5 * s;
+                            (below.phi_at(&flux, xi + d, psi).unwrap() - v).abs() < JOIN_TOL
+                                || (above.phi_at(&flux, xi + d, psi).unwrap() - u).abs() < JOIN_TOL
+                        });
+                        assert!(near, "{name} {set} ({xi}, {psi}): {u} vs {v}");
+                    }
+                }
             }
         }
     }

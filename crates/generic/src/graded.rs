@@ -1,15 +1,64 @@
 //! The normally graded inflow problem, section 6: phi = 1 above psi_A and 0 below at
 //! xi = 0 (6.1), for any flux of the paper's class. The semi-shock DE (6.15) and the shock
 //! EF (6.22) are integrated numerically (DOP853, [`crate::ode`]).
+//!
+//! # Below psi_A*: the pinched structure (not in the paper)
+//!
+//! Regime (c) needs the semi-shock DE, climbing through the centred fan from D with its
+//! parameter phi increasing, to meet the shock CE (phi = phi_E < phi_C). For psi_A below a
+//! lower limit psi_A* (for the cubic psi_A* = k/(1 + k), k = 2^(-10/3) (2g - 1)^3/g: 0.0534
+//! at gamma = 0.9, see `segflux_cubic::graded::graded_lower_limit`) DE reaches the top
+//! characteristic phi_C of the fan first, i.e. meets the semi-shock AC below C. Then
+//! ([`GradedRegime::NonConvexPinched`], `non-convex-pinched`):
+//!
+//! - **A, B, D, AB, BD, DE, DF** as in regime (c). DE is the semi-shock (6.15) on
+//!   phi in [phi_D, phi_C], with the non-centred fan (6.19) of states phi° in [phi_C°, 1]
+//!   below it.
+//! - **G** = DE at phi = phi_C = AC ∩ DE: xi_G = xi_DE(phi_C), psi_G = psi_A - S_r F'(phi_C) xi_G.
+//!   The semi-shock AC (6.12) ends there, and the centred fan is pinched off: past G the
+//!   non-centred fan (the "lens") lies directly below phi = 1. The Riemann problem at G is
+//!   phi_- = phi_C° below, phi_+ = 1 above: both states lie above phi_inf, where -S_r F is
+//!   concave, so it is a single compressive shock (Lax, hence Oleinik admissible).
+//! - **GH**, a shock between the lens below (phi_- = phi° of the characteristic tangent to
+//!   DE at phi) and phi_+ = 1 above, slope (4.9) dpsi/dxi = S_r F(phi°)/(1 - phi°), which lies
+//!   strictly between c(phi°) and c(1) (F convex on (phi_inf, 1)): both sides' characteristics
+//!   run into it. As for (6.20)-(6.22), eliminating psi between (4.9) and the lens
+//!   characteristic (6.19) gives, with K(u) = F(u) + (1 - u) F'(u) (so K' = (1 - u) F''),
+//!
+//!   d/dphi° [K(phi°) xi_GH] = (1 - phi°) d/dphi° (psi_DE/S_r + F'(phi°) xi_DE),      (GH)
+//!
+//!   the analogue of (6.22) with the states 0 and 1 exchanged (the extra psi_A/S_r in
+//!   psi_DE/S_r drops out), from xi_GH = xi_G at phi = phi_C. GH consumes the lens
+//!   characteristics from the top (phi decreasing from phi_C); it never reaches DF (the
+//!   phi° = 1 characteristic, slope c(1) < slope of GH), where K = 0 and (GH) is singular.
+//! - **H**, where GH reaches the surface psi = 1: the first large particle at the surface,
+//!   so C = H in this structure (`points.C` = `points.H`); phi_H is the DE parameter of the
+//!   lens characteristic through H. For F'(1) < 0 DF rises, GH above it rises faster, and H
+//!   is finite; for F'(1) = 0 (the cubic with gamma = 1) psi_GH still grows like
+//!   1/(phi - phi_D) near phi_D, so H is finite too.
+//! - **HF**, the shock between the lens below and the layer of large particles (phi_+ = 0)
+//!   that grows at the surface from H: exactly the equation of EF, (6.22), started from H
+//!   instead of E, for phi from phi_H down to phi_D. Admissibility as for EF: F - u F' > 0 on
+//!   (phi_inf, 1], so the chord from phi° to 0 keeps the flux on its left.
+//! - **F**, where HF meets DF (the lens is used up), on the phi = 1 characteristic from D;
+//!   psi_F = 1 - psi_A follows from mass conservation and is checked, not imposed. F is at
+//!   infinity when F'(1) = 0, as in regime (c). **FG** as (6.11).
+//!
+//! The field: below DF phi = 1; between DF and the top of the lens, the lens (6.19); above
+//! it, for xi < xi_G the centred fan up to AC and 1 above; for xi_G <= xi < xi_H phi = 1
+//! above GH; for xi_H <= xi < xi_F phi = 0 above HF. At psi_A = psi_A* the points G, E, H
+//! and C coincide and the pinched structure joins regime (c) continuously (tested).
+//! The cubic closed forms of GH and HF are in `segflux_cubic::graded`.
 
 use crate::analysis::FluxAnalysis;
 use crate::error::{Error, Result};
 use crate::flux::Flux;
 use crate::homogeneous::{check_open_unit, construction_class, slope_at_one, straight};
 use crate::numerics::{brent, newton_bracketed};
-use crate::ode::{integrate, OdeOptions};
+use crate::ode::{integrate, integrate_until, OdeOptions};
 use crate::solution::{
-    wave_params, ChebCurve, GradedRegime, GradedSolution, Point, Wave, WaveKind, CURVE_DEGREE,
+    wave_params, ChebCurve, GradedRegime, GradedSolution, Point, Wave, WaveKind, WaveName,
+    CURVE_DEGREE,
 };
 
 /// Relative tolerance of the DE and EF integrations: one decade below the 1e-12 wanted on
@@ -21,6 +70,10 @@ pub const CURVE_ATOL: f64 = 1e-15;
 /// short of phi_D, where its equation is singular; 1/xi_EF is linear over that last
 /// stretch, so the continuation to 0 is exact to O(offset^2) ~ 1e-18.
 pub const EF_END_OFFSET: f64 = 1e-9;
+/// The search for H along GH stops this fraction of [phi_D, phi_C] short of phi_D, where
+/// GH's equation is singular (phi° = 1): H is far from it in every case of the class with
+/// F'(1) < 0, and for F'(1) = 0 psi_GH grows like 1/(phi - phi_D) there.
+pub const GH_END_OFFSET: f64 = 1e-6;
 
 /// xi on the shock CF/CE (6.6) for fan characteristic phi: (1 - psi_A)/(S_r (F - phi F')).
 pub fn xi_cf<F: Flux + ?Sized>(flux: &F, psi_a: f64, sr: f64, phi: f64) -> f64 {
@@ -49,7 +102,9 @@ pub fn phi_f_residual<F: Flux + ?Sized>(flux: &F, psi_a: f64, phi: f64) -> (f64,
     (h, dh)
 }
 
-/// The regime of figure 10 and, where it exists, phi_F of (6.9).
+/// The regime of figure 10 and, where it exists, phi_F of (6.9). The pinched structure
+/// below regime (c) is told from (c) only by integrating DE (in [`solve_graded`]): this
+/// returns [`GradedRegime::NonConvexSemiShock`] for both.
 pub fn graded_regime<F: Flux + ?Sized>(
     flux: &F,
     a: &FluxAnalysis,
@@ -99,7 +154,11 @@ fn image_slope<F: Flux + ?Sized>(flux: &F, p: f64, dp: f64, q: f64) -> ([f64; 3]
 /// which is (6.22) expanded with the tangency of DE to the phi° characteristic,
 /// dpsi_DE = -S_r F'(phi°) dxi_DE, and written in the DE parameter phi. The image point phi°
 /// is carried as a third ODE state with d(phi°)/d(phi) from (3.6), starting from
-/// phi_D° = 1, so no root finding runs inside the right-hand side.
+/// phi_D° = 1, so no root finding runs inside the right-hand side. The DE integration stops
+/// at the first step past E (an event on the gap DE - CE), not at phi_C.
+///
+/// Below psi_A* (DE reaches phi_C before CE exists) the pinched structure of the module
+/// documentation: G, the shock GH by (GH) below, H, the shock HF by the EF equation from H.
 pub fn solve_graded<F: Flux + ?Sized>(
     flux: &F,
     a: &FluxAnalysis,
@@ -136,12 +195,8 @@ pub fn solve_graded<F: Flux + ?Sized>(
     } else {
         WaveKind::SemiShock
     };
-    let mut waves = vec![
-        straight("AB", WaveKind::FanEdge, pa, pb),
-        straight("AC", ac_kind, pa, pc),
-    ];
-    let curve = |name: &str, params: Vec<f64>, xi_of: &dyn Fn(f64) -> f64| Wave {
-        name: name.into(),
+    let curve = |name: WaveName, params: Vec<f64>, xi_of: &dyn Fn(f64) -> f64| Wave {
+        name: name.as_str().into(),
         kind: WaveKind::Shock,
         path: params
             .iter()
@@ -149,40 +204,38 @@ pub fn solve_graded<F: Flux + ?Sized>(
             .collect(),
         phi: Some(params),
     };
-    let inflections = a.inflections.clone();
-    if regime != GradedRegime::NonConvexSemiShock {
-        let pf_phi = phi_f.expect("regimes a and b have phi_F");
-        let xi_f = xi_cf(flux, psi_a, sr, pf_phi);
-        let pf = Point::new(xi_f, 1.0 - psi_a);
-        waves.push(curve("BF", wave_params(0.0, pf_phi), &|p| {
-            xi_bf(flux, psi_a, sr, p)
-        }));
-        waves.push(curve("CF", wave_params(phi_top, pf_phi), &|p| {
-            cf_or_c(flux, psi_a, sr, p, phi_top, xi_c)
-        }));
-        waves.push(straight("FG", WaveKind::Shock, pf, far(1.0 - psi_a)));
-        return Ok(GradedSolution {
+    let assemble = |regime, c: Point, f: Point| {
+        GradedSolution::assemble(
             psi_a,
             sr,
             regime,
             phi_top,
-            phi_d: a.phi_d,
-            phi_f,
-            phi_e: None,
+            a.phi_d,
             phi_inf,
-            inflections,
-            a: pa,
-            b: pb,
-            c: pc,
-            d: None,
-            e: None,
-            f: pf,
-            de: None,
-            ef: None,
-            waves,
-        });
+            a.inflections.clone(),
+            [pa, pb, c, f],
+        )
+    };
+    if regime != GradedRegime::NonConvexSemiShock {
+        let pf_phi = phi_f.expect("regimes a and b have phi_F");
+        let xi_f = xi_cf(flux, psi_a, sr, pf_phi);
+        let pf = Point::new(xi_f, 1.0 - psi_a);
+        let mut sol = assemble(regime, pc, pf);
+        sol.phi_f = phi_f;
+        sol.waves = vec![
+            straight(WaveName::AB.as_str(), WaveKind::FanEdge, pa, pb),
+            straight(WaveName::AC.as_str(), ac_kind, pa, pc),
+            curve(WaveName::BF, wave_params(0.0, pf_phi), &|p| {
+                xi_bf(flux, psi_a, sr, p)
+            }),
+            curve(WaveName::CF, wave_params(phi_top, pf_phi), &|p| {
+                cf_or_c(flux, psi_a, sr, p, phi_top, xi_c)
+            }),
+            straight(WaveName::FG.as_str(), WaveKind::Shock, pf, far(1.0 - psi_a)),
+        ];
+        return Ok(sol);
     }
-    // Regime (c).
+    // Regime (c), or the pinched structure below it.
     let phi_d = a.phi_d.expect("regime c has phi_D");
     let phi_c = phi_top;
     let xi_d = xi_bf(flux, psi_a, sr, phi_d);
@@ -198,39 +251,46 @@ pub fn solve_graded<F: Flux + ?Sized>(
         let (fq, dq) = image_slope(flux, p, d1p, y[1]);
         [y[0] * d2p / (fq[1] - d1p), dq]
     };
-    let start_image = 1.0;
-    let fwd = integrate(de_rhs, phi_d, [xi_d, start_image], phi_c, &opts).map_err(|source| {
-        Error::Ode {
-            what: "semi-shock DE (6.15)".into(),
-            source,
-        }
-    })?;
     // E: DE and CE on the same fan characteristic, xi_DE(phi) = xi_CE(phi) (6.6), written
     // as xi_DE (F - phi F') - (1 - psi_A)/S_r: the same sign (F - phi F' > 0 below phi_inf)
     // and finite at phi_D = 0 (a double zero of F at 1).
-    let gap = |p: f64| {
+    let gap_at = |p: f64, xi_de: f64| {
         let [f, d] = flux.eval1(p);
-        fwd.eval(p)[0] * (f - p * d) - (1.0 - psi_a) / sr
+        xi_de * (f - p * d) - (1.0 - psi_a) / sr
     };
-    if gap(phi_c) < 0.0 {
-        let x = fwd.eval(phi_c)[0];
-        return Err(Error::Unsupported {
-            flux: flux.name(),
-            condition: format!(
-                "for psi_A = {psi_a} the semi-shock DE reaches the top characteristic phi_C of \
-                 the centred fan at xi = {x:.6} < xi_C = {xi_c:.6}, i.e. it meets the semi-shock \
-                 AC below C instead of the shock CE: a structure the construction of section 6.2 \
-                 does not cover"
-            ),
-        });
-    }
-    let phi_e = brent("E: DE meets CE", phi_d, phi_c, gap)?;
-    let [xi_e, image_e] = fwd.eval(phi_e);
-    let pe = Point::new(xi_e, psi_fan(flux, psi_a, sr, phi_e, xi_e));
-    // EF backward from E: state [xi_DE, phi°, w = 1/xi_EF]. With w the EF equation reads
-    // dw/dphi = -a w (1 - xi_DE w), a = phi° F''(phi°) (dphi°/dphi)/(F(phi°) - phi° F'(phi°)),
-    // and w stays smooth where xi_EF has a pole: at phi_D itself for a double zero of F at 1
-    // (F'(1) = 0: F at infinity, w(phi_D) = 0), just outside [phi_D, phi_E] when F'(1) is small.
+    let start_image = 1.0;
+    let fwd = integrate_until(de_rhs, phi_d, [xi_d, start_image], phi_c, &opts, |p, y| {
+        gap_at(p, y[0]) >= 0.0
+    })
+    .map_err(|source| Error::Ode {
+        what: "semi-shock DE (6.15)".into(),
+        source,
+    })?;
+    let gap = |p: f64| gap_at(p, fwd.eval(p)[0]);
+    let p_top = fwd.t_end();
+    let pinched = gap(p_top) < 0.0;
+    // Where DE ends (E, or G at phi_C) and the shock with the large particles above starts
+    // (E, or H).
+    let (phi_end_de, phi_ef_start, ef_start, gh_part) = if pinched {
+        let [xi_g, image_g] = fwd.y_end();
+        let pg = Point::new(xi_g, psi_fan(flux, psi_a, sr, phi_c, xi_g));
+        let gh = shock_gh(flux, psi_a, sr, phi_d, phi_c, [xi_g, image_g], &opts)?;
+        let start = gh.h_state;
+        (phi_c, gh.phi_h, start, Some((pg, gh)))
+    } else {
+        let phi_e = if gap(phi_d) >= 0.0 {
+            phi_d // on the (b)/(c) boundary up to rounding: E = D
+        } else {
+            brent("E: DE meets CE", phi_d, p_top, gap)?
+        };
+        let [xi_e, image_e] = fwd.eval(phi_e);
+        (phi_e, phi_e, [xi_e, image_e, 1.0 / xi_e], None)
+    };
+    // EF (or HF) backward from E (or H): state [xi_DE, phi°, w = 1/xi_EF]. With w the EF
+    // equation reads dw/dphi = -a w (1 - xi_DE w),
+    // a = phi° F''(phi°) (dphi°/dphi)/(F(phi°) - phi° F'(phi°)), and w stays smooth where
+    // xi_EF has a pole: at phi_D itself for a double zero of F at 1 (F'(1) = 0: F at
+    // infinity, w(phi_D) = 0), just outside [phi_D, phi_E] when F'(1) is small.
     let ef_rhs = |p: f64, y: &[f64; 3]| {
         let q = y[1];
         let dp = flux.eval2(p);
@@ -243,34 +303,39 @@ pub fn solve_graded<F: Flux + ?Sized>(
     // With F'(1) = 0 the equation is singular at phi_D (a ~ 1/(phi - phi_D), w ~ phi - phi_D):
     // stop just short of it; w is linear there and is continued to w(phi_D) = 0.
     let p_end = if d1 == 0.0 {
-        phi_d + EF_END_OFFSET * (phi_e - phi_d)
+        phi_d + EF_END_OFFSET * (phi_ef_start - phi_d)
     } else {
         phi_d
     };
+    let ef_name = if pinched {
+        "shock HF (6.22)"
+    } else {
+        "shock EF (6.22)"
+    };
     let bwd =
-        integrate(ef_rhs, phi_e, [xi_e, image_e, 1.0 / xi_e], p_end, &opts).map_err(|source| {
-            Error::Ode {
-                what: "shock EF (6.22)".into(),
-                source,
-            }
+        integrate(ef_rhs, phi_ef_start, ef_start, p_end, &opts).map_err(|source| Error::Ode {
+            what: ef_name.into(),
+            source,
         })?;
     let w_ef = |p: f64| -> f64 {
-        let p = p.clamp(phi_d, phi_e);
+        let p = p.clamp(phi_d, phi_ef_start);
         if p < p_end {
             bwd.y_end()[2] * (p - phi_d) / (p_end - phi_d)
         } else {
             bwd.eval(p)[2]
         }
     };
-    let ef_point = |p: f64| -> Point {
-        let w = w_ef(p);
+    let tangent_point = |p: f64, x_de: f64, q: f64, w: f64| -> Point {
         if w <= 0.0 {
             return far(1.0 - psi_a);
         }
-        let [x_de, q, _] = bwd.eval(p.max(p_end));
-        let x_ef = 1.0 / w;
+        let x = 1.0 / w;
         let psi_de = psi_fan(flux, psi_a, sr, p, x_de);
-        Point::new(x_ef, psi_de - sr * flux.df(q) * (x_ef - x_de))
+        Point::new(x, psi_de - sr * flux.df(q) * (x - x_de))
+    };
+    let ef_point = |p: f64| -> Point {
+        let [x_de, q, _] = bwd.eval(p.max(p_end));
+        tangent_point(p, x_de, q, w_ef(p))
     };
     // F on the phi = 1 characteristic tangent to DE at D.
     let pf = if d1 == 0.0 {
@@ -279,19 +344,52 @@ pub fn solve_graded<F: Flux + ?Sized>(
         let xi_f = 1.0 / bwd.y_end()[2];
         Point::new(xi_f, pd.psi - sr * d1 * (xi_f - xi_d))
     };
-    let de = ChebCurve::from_fn(phi_d, phi_e, CURVE_DEGREE, |p| {
+    let de = ChebCurve::from_fn(phi_d, phi_end_de, CURVE_DEGREE, |p| {
         Ok::<f64, Error>(fwd.eval(p)[0])
     })?;
-    let ef = ChebCurve::from_fn(phi_d, phi_e, CURVE_DEGREE, |p| Ok::<f64, Error>(w_ef(p)))?;
-    waves.push(curve("BD", wave_params(0.0, phi_d), &|p| {
-        xi_bf(flux, psi_a, sr, p)
-    }));
-    waves.push(curve("CE", wave_params(phi_c, phi_e), &|p| {
-        cf_or_c(flux, psi_a, sr, p, phi_c, xi_c)
-    }));
-    let de_params = wave_params(phi_d, phi_e);
+    let ef = ChebCurve::from_fn(phi_d, phi_ef_start, CURVE_DEGREE, |p| {
+        Ok::<f64, Error>(w_ef(p))
+    })?;
+    let end_of_de = match &gh_part {
+        Some((pg, _)) => *pg,
+        None => {
+            let [xi_e, _] = fwd.eval(phi_end_de);
+            Point::new(xi_e, psi_fan(flux, psi_a, sr, phi_end_de, xi_e))
+        }
+    };
+    let c_point = match &gh_part {
+        Some((_, gh)) => Point::new(1.0 / gh.h_state[2], 1.0),
+        None => pc,
+    };
+    let mut sol = assemble(
+        if pinched {
+            GradedRegime::NonConvexPinched
+        } else {
+            GradedRegime::NonConvexSemiShock
+        },
+        c_point,
+        pf,
+    );
+    let mut waves = vec![
+        straight(WaveName::AB.as_str(), WaveKind::FanEdge, pa, pb),
+        straight(
+            WaveName::AC.as_str(),
+            WaveKind::SemiShock,
+            pa,
+            if pinched { end_of_de } else { pc },
+        ),
+        curve(WaveName::BD, wave_params(0.0, phi_d), &|p| {
+            xi_bf(flux, psi_a, sr, p)
+        }),
+    ];
+    if !pinched {
+        waves.push(curve(WaveName::CE, wave_params(phi_c, phi_end_de), &|p| {
+            cf_or_c(flux, psi_a, sr, p, phi_c, xi_c)
+        }));
+    }
+    let de_params = wave_params(phi_d, phi_end_de);
     waves.push(Wave {
-        name: "DE".into(),
+        name: WaveName::DE.as_str().into(),
         kind: WaveKind::SemiShock,
         path: de_params
             .iter()
@@ -302,35 +400,134 @@ pub fn solve_graded<F: Flux + ?Sized>(
             .collect(),
         phi: Some(de_params),
     });
-    let ef_params = wave_params(phi_e, phi_d);
+    if let Some((pg, gh)) = gh_part {
+        let gh_params = wave_params(phi_c, gh.phi_h);
+        waves.push(Wave {
+            name: WaveName::GH.as_str().into(),
+            kind: WaveKind::Shock,
+            path: gh_params
+                .iter()
+                .map(|&p| {
+                    let [x_de, q, w] = gh.sol.eval(p);
+                    tangent_point(p, x_de, q, w)
+                })
+                .collect(),
+            phi: Some(gh_params),
+        });
+        let curve_gh = ChebCurve::from_fn(gh.phi_h, phi_c, CURVE_DEGREE, |p| {
+            Ok::<f64, Error>(gh.sol.eval(p)[2])
+        })?;
+        sol.g = Some(pg);
+        sol.h = Some(c_point);
+        sol.phi_h = Some(gh.phi_h);
+        sol.gh = Some(curve_gh);
+    } else {
+        sol.e = Some(end_of_de);
+        sol.phi_e = Some(phi_end_de);
+    }
+    let ef_params = wave_params(phi_ef_start, phi_d);
     waves.push(Wave {
-        name: "EF".into(),
+        name: if pinched { WaveName::HF } else { WaveName::EF }
+            .as_str()
+            .into(),
         kind: WaveKind::Shock,
         path: ef_params.iter().map(|&p| ef_point(p)).collect(),
         phi: Some(ef_params),
     });
     let df_end = if pf.xi.is_finite() { pf } else { far(pd.psi) };
-    waves.push(straight("DF", WaveKind::FanEdge, pd, df_end));
-    waves.push(straight("FG", WaveKind::Shock, pf, far(1.0 - psi_a)));
-    Ok(GradedSolution {
-        psi_a,
-        sr,
-        regime,
-        phi_top,
-        phi_d: Some(phi_d),
-        phi_f: None,
-        phi_e: Some(phi_e),
-        phi_inf,
-        inflections,
-        a: pa,
-        b: pb,
-        c: pc,
-        d: Some(pd),
-        e: Some(pe),
-        f: pf,
-        de: Some(de),
-        ef: Some(ef),
-        waves,
+    waves.push(straight(
+        WaveName::DF.as_str(),
+        WaveKind::FanEdge,
+        pd,
+        df_end,
+    ));
+    waves.push(straight(
+        WaveName::FG.as_str(),
+        WaveKind::Shock,
+        pf,
+        far(1.0 - psi_a),
+    ));
+    sol.d = Some(pd);
+    sol.de = Some(de);
+    sol.ef = Some(ef);
+    sol.waves = waves;
+    Ok(sol)
+}
+
+/// The shock GH of the pinched structure, integrated from G.
+struct ShockGh {
+    /// [xi_DE, phi°, 1/xi_GH] against the DE parameter, from phi_C down to phi_H (or a
+    /// little further).
+    sol: crate::ode::OdeSolution<3>,
+    /// The DE parameter of the characteristic through H.
+    phi_h: f64,
+    /// The state at H.
+    h_state: [f64; 3],
+}
+
+/// GH: the jump (4.9) between the non-centred fan below (phi_- = phi°) and phi_+ = 1 above,
+/// dpsi/dxi = S_r F(phi°)/(1 - phi°), on the characteristic (6.19) tangent to DE at phi.
+/// Differentiating (6.19) along the shock as for (6.20)-(6.22) gives
+///
+/// d/dphi° [(F(phi°) + (1 - phi°) F'(phi°)) xi_GH] = (1 - phi°) d/dphi° (psi_DE/S_r + F'(phi°) xi_DE),
+///
+/// the analogue of (6.22) with the roles of 0 and 1 exchanged; expanded like EF,
+/// dxi_GH/dphi = b (xi_GH - xi_DE), b = -(1 - phi°) F''(phi°) (dphi°/dphi) / (F(phi°) +
+/// (1 - phi°) F'(phi°)), integrated in w = 1/xi_GH from G (w = 1/xi_G, xi_GH = xi_DE) with
+/// decreasing phi until psi_GH = 1 (H). F + (1 - phi) F' < 0 on (phi_inf, 1) (it is 0 at 1
+/// and increasing there), so b is finite until phi° = 1, i.e. phi = phi_D.
+fn shock_gh<F: Flux + ?Sized>(
+    flux: &F,
+    psi_a: f64,
+    sr: f64,
+    phi_d: f64,
+    phi_c: f64,
+    [xi_g, image_g]: [f64; 2],
+    opts: &OdeOptions,
+) -> Result<ShockGh> {
+    let rhs = |p: f64, y: &[f64; 3]| {
+        let q = y[1];
+        let dp = flux.eval2(p);
+        let (fq, dq) = image_slope(flux, p, dp[1], q);
+        let dxi_de = y[0] * dp[2] / (fq[1] - dp[1]);
+        let k = fq[0] + (1.0 - q) * fq[1];
+        let b = -(1.0 - q) * fq[2] * dq / k;
+        [dxi_de, dq, -b * y[2] * (1.0 - y[0] * y[2])]
+    };
+    let psi_gh = |p: f64, y: &[f64; 3]| {
+        let x = 1.0 / y[2];
+        psi_fan(flux, psi_a, sr, p, y[0]) - sr * flux.df(y[1]) * (x - y[0])
+    };
+    // phi° -> 1 at phi_D, where GH's equation is singular (xi_GH ~ (phi - phi_D)^-2): the
+    // surface is reached before; stop the search that close to it.
+    let p_end = phi_d + GH_END_OFFSET * (phi_c - phi_d);
+    let sol = integrate_until(
+        rhs,
+        phi_c,
+        [xi_g, image_g, 1.0 / xi_g],
+        p_end,
+        opts,
+        |p, y| psi_gh(p, y) >= 1.0,
+    )
+    .map_err(|source| Error::Ode {
+        what: "shock GH".into(),
+        source,
+    })?;
+    let t_stop = sol.t_end();
+    if psi_gh(t_stop, &sol.y_end()) < 1.0 {
+        return Err(Error::Numerical(format!(
+            "the shock GH does not reach the surface before the phi = 1 characteristic \
+             (psi_A = {psi_a}, S_r = {sr})"
+        )));
+    }
+    let phi_h = brent("H: GH reaches the surface", t_stop, phi_c, |p| {
+        psi_gh(p, &sol.eval(p)) - 1.0
+    })?;
+    let h_state = sol.eval(phi_h);
+    Ok(ShockGh {
+        sol,
+        phi_h,
+        h_state,
     })
 }
 

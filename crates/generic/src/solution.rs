@@ -103,6 +103,13 @@ pub enum GradedRegime {
     /// (c) non-convex, phi_F > phi_D: shocks BD and CE, semi-shock DE with a non-centred
     /// fan, shock EF (section 6.2).
     NonConvexSemiShock,
+    /// Non-convex, psi_A below the lower limit psi_A* of (c) (not in the paper): the
+    /// semi-shock DE meets the semi-shock AC at G below the surface and pinches the centred
+    /// fan off; the non-centred fan (a lens of mixed material) rises through the small
+    /// particles behind a shock GH, reaches the surface at H (= C) and is used up by the
+    /// shock HF, with the large particles above, which meets the phi = 1 characteristic DF
+    /// at F. See [`crate::graded`].
+    NonConvexPinched,
 }
 
 impl GradedRegime {
@@ -112,7 +119,68 @@ impl GradedRegime {
             Self::Convex => "convex",
             Self::NonConvex => "non-convex",
             Self::NonConvexSemiShock => "non-convex-semi-shock",
+            Self::NonConvexPinched => "non-convex-pinched",
         }
+    }
+
+    /// Whether the structure has the semi-shock DE and its non-centred fan (regime (c) and
+    /// the pinched structure below it).
+    pub fn has_non_centred_fan(self) -> bool {
+        matches!(self, Self::NonConvexSemiShock | Self::NonConvexPinched)
+    }
+}
+
+/// The name of a wave, typed: the engines and the field address waves by these instead of
+/// by position or string search. [`Wave::name`] holds [`WaveName::as_str`] (the JSON name).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[allow(missing_docs)]
+pub enum WaveName {
+    AB,
+    AC,
+    AE,
+    AF,
+    BD,
+    BE,
+    BF,
+    CE,
+    CF,
+    DE,
+    DF,
+    EF,
+    /// The final shock from F to the far field (its "G" is the point at infinity, not the
+    /// key point G of the pinched structure).
+    FG,
+    GH,
+    HF,
+}
+
+impl WaveName {
+    /// The name in the JSON output and in the paper.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::AB => "AB",
+            Self::AC => "AC",
+            Self::AE => "AE",
+            Self::AF => "AF",
+            Self::BD => "BD",
+            Self::BE => "BE",
+            Self::BF => "BF",
+            Self::CE => "CE",
+            Self::CF => "CF",
+            Self::DE => "DE",
+            Self::DF => "DF",
+            Self::EF => "EF",
+            Self::FG => "FG",
+            Self::GH => "GH",
+            Self::HF => "HF",
+        }
+    }
+
+    /// Whether the wave's samples are parametrised by the DE parameter (the point lies on
+    /// the non-centred-fan characteristic leaving DE there) rather than by the centred-fan
+    /// characteristic that meets it: EF, GH and HF.
+    pub fn on_non_centred_fan(self) -> bool {
+        matches!(self, Self::EF | Self::GH | Self::HF)
     }
 }
 
@@ -142,6 +210,13 @@ pub struct Wave {
     /// the fan characteristic that meets the wave there).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub phi: Option<Vec<f64>>,
+}
+
+impl Wave {
+    /// Whether this is the wave `name`.
+    pub fn is(&self, name: WaveName) -> bool {
+        self.name == name.as_str()
+    }
 }
 
 /// A smooth function of phi on [lo, hi], stored piecewise by its values at Chebyshev points
@@ -349,21 +424,90 @@ pub struct GradedSolution {
     pub a: Point,
     /// B = (xi_B, 0), (6.3).
     pub b: Point,
-    /// C = (xi_C, 1), (6.4) or (6.13).
+    /// C = (xi_C, 1), where the first large particle reaches the surface: (6.4) or (6.13);
+    /// H in the pinched structure.
     pub c: Point,
     /// D, the end of shock BD, (6.14) (regime c).
     pub d: Option<Point>,
     /// E, where DE meets CE (regime c).
     pub e: Option<Point>,
-    /// F = (xi_F, 1 - psi_A), (6.10) or the end of EF.
+    /// F = (xi_F, 1 - psi_A), (6.10) or the end of EF (or HF).
     pub f: Point,
+    /// G, where DE meets the semi-shock AC and pinches the centred fan off (pinched
+    /// structure only): DE at phi = phi_C.
+    #[serde(default)]
+    pub g: Option<Point>,
+    /// H, where the shock GH reaches the surface (pinched structure only); C = H there.
+    #[serde(default)]
+    pub h: Option<Point>,
+    /// The DE parameter of the non-centred-fan characteristic through H (pinched only).
+    #[serde(default)]
+    pub phi_h: Option<f64>,
+    /// 1/xi_GH as a function of the DE parameter phi in [phi_H, phi_C]: the shock GH between
+    /// the non-centred fan below and phi = 1 above (pinched structure only).
+    #[serde(default)]
+    pub gh: Option<ChebCurve>,
     /// xi_DE(phi) for phi in [phi_D, phi_E], the semi-shock DE, (6.15) or (6.18) (regime c).
     pub de: Option<ChebCurve>,
     /// 1/xi_EF as a function of the DE parameter phi in [phi_D, phi_E], (6.22) or (6.24)
     /// (regime c): the EF point lies on the non-centred-fan characteristic that leaves
     /// DE(phi). The reciprocal is smooth where xi_EF is not: it is 0 at phi_D when F is at
-    /// infinity (F'(1) = 0, the cubic with gamma = 1).
+    /// infinity (F'(1) = 0, the cubic with gamma = 1). In the pinched structure the same
+    /// curve for the shock HF, on [phi_D, phi_H].
     pub ef: Option<ChebCurve>,
     /// The waves, for output and plots.
     pub waves: Vec<Wave>,
+}
+
+impl GradedSolution {
+    /// The shared assembly of every graded structure: the parts all of them have, with the
+    /// optional points and curves empty (each engine then sets those its structure has).
+    #[allow(clippy::too_many_arguments)]
+    pub fn assemble(
+        psi_a: f64,
+        sr: f64,
+        regime: GradedRegime,
+        phi_top: f64,
+        phi_d: Option<f64>,
+        phi_inf: Option<f64>,
+        inflections: Vec<f64>,
+        [a, b, c, f]: [Point; 4],
+    ) -> Self {
+        GradedSolution {
+            psi_a,
+            sr,
+            regime,
+            phi_top,
+            phi_d,
+            phi_f: None,
+            phi_e: None,
+            phi_inf,
+            inflections,
+            a,
+            b,
+            c,
+            d: None,
+            e: None,
+            f,
+            g: None,
+            h: None,
+            phi_h: None,
+            gh: None,
+            de: None,
+            ef: None,
+            waves: Vec::new(),
+        }
+    }
+
+    /// The wave `name`, if the structure has it.
+    pub fn wave(&self, name: WaveName) -> Option<&Wave> {
+        self.waves.iter().find(|w| w.is(name))
+    }
+}
+
+impl HomogeneousSolution {
+    /// The wave `name`, if the structure has it.
+    pub fn wave(&self, name: WaveName) -> Option<&Wave> {
+        self.waves.iter().find(|w| w.is(name))
+    }
 }

@@ -193,6 +193,7 @@ fn graded_index(r: GradedRegime) -> usize {
         GradedRegime::Convex => 0,
         GradedRegime::NonConvex => 1,
         GradedRegime::NonConvexSemiShock => 2,
+        GradedRegime::NonConvexPinched => 3,
     }
 }
 

@@ -2,9 +2,10 @@
 //! concentration as a filled contour, the waves, thin characteristics and the key points.
 //! Everything is read from the `Solution` and the `Flux`; nothing is solved here.
 
+use segflux_generic::solution::WaveName;
 use segflux_generic::{
-    characteristic_speed, Field, Flux, GradedRegime, GradedSolution, HomogeneousSolution, Point,
-    VelocityProfile, Wave, WaveKind,
+    characteristic_speed, Field, Flux, GradedSolution, HomogeneousSolution, Point, VelocityProfile,
+    Wave, WaveKind,
 };
 
 use crate::scene::{Anchor, Axis, Item, Key, Palette, Panel, Shape, Stroke, WaveTag, BLACK};
@@ -168,15 +169,26 @@ pub fn characteristics<F: Flux + ?Sized>(
     let mut out: Vec<[(f64, f64); 2]> = Vec::new();
     let mut ends: Vec<(f64, f64)> = Vec::new();
     let centre = sol.centre();
-    let non_centred = matches!(sol, Sol::Graded(g) if g.regime == GradedRegime::NonConvexSemiShock);
+    let non_centred = matches!(sol, Sol::Graded(g) if g.regime.has_non_centred_fan());
     let waves = sol.waves();
-    let de = waves.iter().find(|w| w.name == "DE");
+    let de = waves.iter().find(|w| w.is(WaveName::DE));
     for w in waves {
         let Some(params) = &w.phi else { continue };
-        if non_centred && w.name == "EF" {
+        let on_lens = [WaveName::EF, WaveName::GH, WaveName::HF]
+            .into_iter()
+            .any(|n| w.is(n));
+        if non_centred && on_lens {
             let Some(de) = de else { continue };
             let Some(dp) = &de.phi else { continue };
+            let (lo, hi) = params
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &p| {
+                    (a.min(p), b.max(p))
+                });
             for i in (CHAR_STEP..dp.len()).step_by(CHAR_STEP) {
+                if dp[i] < lo || dp[i] > hi {
+                    continue; // this characteristic ends on the other lens shock
+                }
                 let j = nearest(params, dp[i]);
                 let (p, q) = (de.path[i], w.path[j]);
                 if p.xi.is_finite() && q.xi.is_finite() {

@@ -26,9 +26,9 @@
 //! | `homogeneous_regime` | `homogeneous regime (fig. 8)` |
 //! | `solve_homogeneous` | `homogeneous key points`, `homogeneous xi_F (5.14)`, `homogeneous waves`, `homogeneous phi_at`, `homogeneous continuity` |
 //! | `graded_regime`, `graded_boundary` | `graded regime (fig. 11)`, `graded boundary (6.26)` |
-//! | `graded_lower_limit` | `graded lower limit` |
+//! | `graded_lower_limit` | `graded lower limit`, `graded continuity across psi_A*` |
 //! | `phi_f` | `phi_F (6.9)` |
-//! | `solve_graded` | `graded key points`, `graded phi_E`, `graded DE (6.18)`, `graded EF (6.24)`, `graded waves`, `graded phi_at` |
+//! | `solve_graded` | `graded key points`, `graded phi_E`, `graded DE (6.18)`, `graded EF (6.24)`, `graded pinched G, H`, `graded GH (closed form)`, `graded waves`, `graded phi_at` |
 //! | `ratio_xi_c_xi_b`, `gamma_from_ratio` | `ratio xi_C/xi_B (6.28)-(6.29)`, `gamma from ratio (6.32)` |
 //! | `bagnold_u`, `bagnold_psi`, `bagnold_z`, `exponential_psi`, `exponential_z` | `velocity profiles (6.30), (6.35)` |
 #![warn(missing_docs)]
@@ -36,6 +36,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use segflux_generic::solution::WaveName;
 use segflux_generic::{
     analyse, image_point, load_flux, segregation_velocities, solve_graded, solve_homogeneous,
     Field, Flux, FluxAnalysis, GradedSolution, HomogeneousSolution, Point, VelocityProfile,
@@ -665,7 +666,14 @@ fn compare_waves(
         }
         ck.get(name, eq, tol)
             .same(&format!("{at} {} kind", a.name), a.kind, b.kind);
-        let t = if matches!(a.name.as_str(), "DE" | "EF") && name.starts_with("graded") {
+        // The waves the generic engine integrates (DE, and the lens shocks EF, GH, HF), and
+        // AC, which ends at G on DE in the pinched structure.
+        let pinched = gw.iter().any(|w| w.is(WaveName::GH));
+        let integrated = [WaveName::DE, WaveName::EF, WaveName::GH, WaveName::HF]
+            .into_iter()
+            .any(|n| a.is(n))
+            || (pinched && a.is(WaveName::AC));
+        let t = if integrated && name.starts_with("graded") {
             ODE_TOL
         } else {
             tol
@@ -723,7 +731,9 @@ fn compare_graded_case(
                 continue;
             }
         };
-        if psi_a > lower * 1.005 && psi_a < lower * 1.02 {
+        if (psi_a > lower * 1.005 && psi_a < lower * 1.02)
+            || (psi_a < lower * 0.995 && psi_a > lower * 0.98)
+        {
             ck.get("graded lower limit", "DE meets AC", ALGEBRAIC_TOL)
                 .cases += 1;
         }
@@ -745,6 +755,53 @@ fn compare_graded_case(
             ck.get("phi_F (6.9)", "(6.9)", ALGEBRAIC_TOL).num(&at, a, b);
         }
     }
+    if lower > 1e-6 {
+        // Across psi_A*: the pinched structure (below) joins regime (c) (above). Each side
+        // is extrapolated linearly to psi_A* from 1e-7 and 2e-7 (relative) away, generic
+        // below against closed form above and the other way round. G tends to E, and H, C
+        // and F are continuous.
+        type Keys = [f64; 4];
+        let keys = |s: &GradedSolution| -> Keys {
+            let g_or_e = s.g.or(s.e).map_or(f64::NAN, |p| p.xi);
+            [g_or_e, s.c.xi, s.f.xi, s.f.psi]
+        };
+        let gen = |p: f64| solve_graded(flux, ga, p, sr).ok().map(|s| keys(&s));
+        let clo = |p: f64| segflux_cubic::solve_graded(g, p, sr).ok().map(|s| keys(&s));
+        let label = format!("{at} psi_A*={lower} S_r={sr}");
+        let chk = ck.get(
+            "graded continuity across psi_A*",
+            "DE meets AC, (GH)",
+            CONTINUITY_TOL,
+        );
+        let (dn1, dn2, up1, up2) = (
+            lower * (1.0 - 1e-7),
+            lower * (1.0 - 2e-7),
+            lower * (1.0 + 1e-7),
+            lower * (1.0 + 2e-7),
+        );
+        for (below, above, what) in [
+            ((gen(dn1), gen(dn2)), (clo(up1), clo(up2)), "generic below"),
+            (
+                (clo(dn1), clo(dn2)),
+                (gen(up1), gen(up2)),
+                "closed form below",
+            ),
+        ] {
+            match (below, above) {
+                ((Some(l1), Some(l2)), (Some(r1), Some(r2))) => {
+                    let ex = |a: f64, b: f64| if a.is_finite() { 2.0 * a - b } else { a };
+                    for (i, name) in ["G/E xi", "C xi", "F xi", "F psi"].iter().enumerate() {
+                        chk.num(
+                            &format!("{label} {what} {name}"),
+                            ex(l1[i], l2[i]),
+                            ex(r1[i], r2[i]),
+                        );
+                    }
+                }
+                other => chk.fail(&label, format!("a side failed to solve: {other:?}")),
+            }
+        }
+    }
 }
 
 fn compare_graded(
@@ -757,11 +814,11 @@ fn compare_graded(
     n: usize,
 ) {
     let base = ck.1;
-    if gs.regime == segflux_generic::GradedRegime::NonConvexSemiShock {
+    if gs.regime.has_non_centred_fan() {
         let m = (2.0 * gamma_of(at) - 1.0).abs();
         ck.1 = base + CONDITIONING_FACTOR * f64::EPSILON / (m * m * m);
     }
-    let c_tol = if gs.regime == segflux_generic::GradedRegime::NonConvexSemiShock {
+    let c_tol = if gs.regime.has_non_centred_fan() {
         ODE_TOL
     } else {
         ALGEBRAIC_TOL
@@ -779,6 +836,23 @@ fn compare_graded(
     ode.num_tol(&format!("{at} F psi"), gs.f.psi, cs.f.psi, c_tol);
     ck.get("graded phi_E", "DE meets CE", ODE_TOL)
         .opt(at, gs.phi_e, cs.phi_e);
+    if gs.regime == segflux_generic::GradedRegime::NonConvexPinched
+        || cs.regime == segflux_generic::GradedRegime::NonConvexPinched
+    {
+        let pin = ck.get("graded pinched G, H", "DE meets AC, (GH)", ODE_TOL);
+        pin.point(&format!("{at} G"), gs.g, cs.g);
+        pin.point(&format!("{at} H"), gs.h, cs.h);
+        pin.opt(&format!("{at} phi_H"), gs.phi_h, cs.phi_h);
+        if let (Some(ga), Some(ca)) = (&gs.gh, &cs.gh) {
+            let gh = ck.get("graded GH (closed form)", "(GH)", ODE_TOL);
+            for k in 0..=32 {
+                let p = ca.lo + (ca.hi - ca.lo) * k as f64 / 32.0;
+                gh.num(&format!("{at} phi={p}"), ga.eval(p), ca.eval(p));
+            }
+        } else {
+            pin.fail(at, "GH curve missing on one side".into());
+        }
+    }
     if let (Some(gd), Some(cd), Some(ge), Some(ce)) = (&gs.de, &cs.de, &gs.ef, &cs.ef) {
         for k in 0..=32 {
             let p = cd.lo + (cd.hi - cd.lo) * k as f64 / 32.0;
@@ -787,6 +861,9 @@ fn compare_graded(
                 gd.eval(p),
                 cd.eval(p),
             );
+        }
+        for k in 0..=32 {
+            let p = ce.lo + (ce.hi - ce.lo) * k as f64 / 32.0;
             ck.get("graded EF (6.24)", "(6.22), (6.24)", ODE_TOL).num(
                 &format!("{at} phi={p}"),
                 ge.eval(p),
@@ -806,7 +883,7 @@ fn compare_graded(
     if field {
         let cubic = segflux_cubic::Cubic::new(gamma_of(at)).expect("gamma");
         // In regime (c) the non-centred fan's values come through the integrated DE.
-        let tol = if gs.regime == segflux_generic::GradedRegime::NonConvexSemiShock {
+        let tol = if gs.regime.has_non_centred_fan() {
             ODE_TOL
         } else {
             ALGEBRAIC_TOL

@@ -157,7 +157,8 @@ impl<const N: usize> OdeSolution<N> {
         self.times[0]
     }
 
-    /// End of the integration, exactly the `t1` given to [`integrate`].
+    /// End of the integration: exactly the `t1` given to [`integrate`], or the step point
+    /// where [`integrate_until`] stopped.
     pub fn t_end(&self) -> f64 {
         self.times[self.times.len() - 1]
     }
@@ -366,6 +367,25 @@ pub fn integrate<const N: usize, F>(
 where
     F: FnMut(f64, &[f64; N]) -> [f64; N],
 {
+    integrate_until(f, t0, y0, t1, opts, |_, _| false)
+}
+
+/// Like [`integrate`], but the integration ends after the first accepted step whose end
+/// state satisfies `stop(t, y)` (an event, e.g. a sign change of a gap function, then lies
+/// inside the last step and is found on the dense output). If `stop` never holds the
+/// integration ends at `t1` as with [`integrate`]; [`OdeSolution::t_end`] says where it ended.
+pub fn integrate_until<const N: usize, F, S>(
+    f: F,
+    t0: f64,
+    y0: [f64; N],
+    t1: f64,
+    opts: &OdeOptions,
+    mut stop: S,
+) -> Result<OdeSolution<N>, OdeError>
+where
+    F: FnMut(f64, &[f64; N]) -> [f64; N],
+    S: FnMut(f64, &[f64; N]) -> bool,
+{
     if !(t0.is_finite() && t1.is_finite() && y0.iter().all(|y| y.is_finite())) {
         return Err(OdeError::InvalidInterval { t0, t1 });
     }
@@ -474,7 +494,7 @@ where
             t = t_new;
             y = y_new;
             k[0] = k[FSAL];
-            if last {
+            if last || stop(t, &y) {
                 break;
             }
             let fac = (fac11 / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
