@@ -5,6 +5,7 @@ mod cli;
 mod fluxes;
 mod paper;
 mod pinched;
+mod riemann;
 mod verify;
 
 use std::process::{Command, Output};

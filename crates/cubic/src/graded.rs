@@ -12,8 +12,8 @@
 //! - D (6.14), the semi-shock DE (6.18), E (DE meets CE), the shock EF (6.24)-(6.25).
 
 use segflux_generic::numerics::{brent, newton_bracketed};
-use segflux_generic::solution::WaveName;
 use segflux_generic::solution::{wave_params, CURVE_DEGREE};
+use segflux_generic::solution::{PinchedParts, WaveName};
 use segflux_generic::{ChebCurve, GradedRegime, GradedSolution, Point, Wave, WaveKind};
 
 use crate::analysis::{df_unit, g_minus, g_plus, image_unchecked, phi_c, phi_d, phi_inf, scale};
@@ -423,9 +423,6 @@ impl Graded {
             [pa, pb, ph, pf],
         );
         sol.d = Some(pd);
-        sol.g = Some(pg);
-        sol.h = Some(ph);
-        sol.phi_h = Some(ph_phi);
         sol.de = Some(ChebCurve::from_fn(pd_phi, top, CURVE_DEGREE, |p| {
             Ok::<f64, Error>(self.xi_de(p))
         })?);
@@ -437,9 +434,14 @@ impl Graded {
                 1.0 / xi_hf(p)
             })
         })?);
-        sol.gh = Some(ChebCurve::from_fn(ph_phi, top, CURVE_DEGREE, |p| {
-            Ok::<f64, Error>(1.0 / self.xi_gh(xi_g, p))
-        })?);
+        sol.pinched = Some(Box::new(PinchedParts {
+            g: pg,
+            h: ph,
+            phi_h: ph_phi,
+            gh: ChebCurve::from_fn(ph_phi, top, CURVE_DEGREE, |p| {
+                Ok::<f64, Error>(1.0 / self.xi_gh(xi_g, p))
+            })?,
+        }));
         sol.waves = waves;
         Ok(sol)
     }
@@ -1090,9 +1092,9 @@ mod tests {
                 a: scale(g),
             };
             let c = Cubic { gamma: g };
-            let (pd, pc, ph) = (phi_d(g).unwrap(), phi_c(g).unwrap(), sol.phi_h.unwrap());
-            let xi_g = sol.g.unwrap().xi;
-            let xi_h = sol.h.unwrap().xi;
+            let (pd, pc, ph) = (phi_d(g).unwrap(), phi_c(g).unwrap(), sol.phi_h().unwrap());
+            let xi_g = sol.g().unwrap().xi;
+            let xi_h = sol.h().unwrap().xi;
             let gh_xi = |u: f64| s.xi_gh(xi_g, u);
             let hf_xi = |u: f64| (s.g1(ph) * xi_h + s.g2(u) - s.g2(ph)) / s.g1(u);
             for k in 1..20 {
@@ -1133,14 +1135,14 @@ mod tests {
             assert_relative_eq!(s.phi_e.unwrap(), pc, max_relative = 1e-6);
             let p = solve_graded(g, lim * (1.0 - 1e-9), 1.0).unwrap();
             assert_eq!(p.regime, GradedRegime::NonConvexPinched);
-            let (pg, ph) = (p.g.unwrap(), p.h.unwrap());
+            let (pg, ph) = (p.g().unwrap(), p.h().unwrap());
             assert_relative_eq!(pg.xi, s.c.xi, max_relative = 1e-6);
             assert_relative_eq!(pg.psi, 1.0, max_relative = 1e-6);
             assert_relative_eq!(ph.xi, s.c.xi, max_relative = 1e-6);
             // phi_H approaches phi_C more slowly than linearly in psi_A* - psi_A (H is where
             // two nearly tangent curves, GH and the surface, meet): 3e-6 measured at 1e-9
             // below for gamma = 0.6.
-            assert_relative_eq!(p.phi_h.unwrap(), pc, max_relative = 1e-4);
+            assert_relative_eq!(p.phi_h().unwrap(), pc, max_relative = 1e-4);
         }
         assert_eq!(graded_lower_limit(0.5).to_bits(), 0.0f64.to_bits());
     }
@@ -1178,7 +1180,7 @@ mod tests {
         // Below graded_lower_limit(1) = 0.0902: pinched, F at infinity, H finite.
         let p = solve_graded(1.0, 0.05, 0.5).unwrap();
         assert_eq!(p.regime, GradedRegime::NonConvexPinched);
-        assert!(p.f.xi.is_infinite() && p.h.unwrap().xi.is_finite());
+        assert!(p.f.xi.is_infinite() && p.h().unwrap().xi.is_finite());
         for pa in [0.1, 0.3, 0.5, 0.99] {
             let s = solve_graded(1.0, pa, 0.5).unwrap();
             assert_eq!(s.regime, GradedRegime::NonConvexSemiShock);

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::image_point_with;
-use crate::error::{Error, Result};
+use crate::error::{Defect, Error, Result};
 use crate::flux::Flux;
 use crate::graded::{xi_bf, xi_cf};
 use crate::homogeneous::slope_at_one;
@@ -83,7 +83,9 @@ pub trait Field {
             .iter()
             .find(|q| psi <= q.psi_hi)
             .or(p.pieces.last())
-            .ok_or_else(|| Error::Numerical("empty profile".into()))?;
+            .ok_or(Error::MalformedSolution {
+                defect: Defect::EmptyProfile,
+            })?;
         self.eval_law(flux, &piece.law, p.xi, psi)
     }
     /// The integral of phi over psi in [0, 1] at `xi` (Gauss-Legendre on each piece): the
@@ -206,7 +208,9 @@ fn eval_centred<F: Flux + ?Sized>(flux: &F, sr: f64, law: &Law, xi: f64, psi: f6
             phi_lo,
             phi_hi,
         } => centred_fan(flux, sr, centre, phi_lo, phi_hi, xi, psi),
-        Law::NonCentredFan { .. } => Err(Error::Numerical("not a centred law".into())),
+        Law::NonCentredFan { .. } => Err(Error::MalformedSolution {
+            defect: Defect::UnexpectedNonCentredFan,
+        }),
     }
 }
 
@@ -291,15 +295,17 @@ impl Field for HomogeneousSolution {
                     ))
                 }
             }
-            _ => Err(Error::Numerical("inconsistent homogeneous solution".into())),
+            _ => Err(Error::MalformedSolution {
+                defect: Defect::WavesDoNotMatchRegime,
+            }),
         }
     }
 
     fn eval_law<F: Flux + ?Sized>(&self, flux: &F, law: &Law, xi: f64, psi: f64) -> Result<f64> {
         match law {
-            Law::NonCentredFan { .. } => {
-                Err(Error::Numerical("no non-centred fan in section 5".into()))
-            }
+            Law::NonCentredFan { .. } => Err(Error::MalformedSolution {
+                defect: Defect::UnexpectedNonCentredFan,
+            }),
             _ => eval_centred(flux, self.sr, law, xi, psi),
         }
     }
@@ -313,8 +319,10 @@ impl GradedSolution {
 
     /// The image point p° of a DE parameter (3.6).
     pub fn image_of<F: Flux + ?Sized>(&self, flux: &F, p: f64) -> Result<f64> {
-        image_point_with(flux, &self.inflections, p)?
-            .ok_or_else(|| Error::Numerical(format!("no image point of {p}")))
+        image_point_with(flux, &self.inflections, p)?.ok_or_else(|| Error::NoImagePoint {
+            flux: flux.name(),
+            phi: p,
+        })
     }
 
     /// psi at `xi` on the non-centred-fan characteristic leaving DE at parameter p, (6.19).
@@ -378,7 +386,7 @@ impl Field for GradedSolution {
         // CF/CE after it (only asked for where the centred fan is present).
         let phi_top = self.phi_top;
         let upper = || -> Result<(f64, Law, f64)> {
-            if xi < self.c.xi || self.g.is_some() {
+            if xi < self.c.xi || self.pinched.is_some() {
                 Ok((char_psi(phi_top), Law::Constant { phi: 1.0 }, phi_top))
             } else {
                 let lo_param = self.phi_f.or(self.phi_e).unwrap_or(phi_top);
@@ -408,10 +416,9 @@ impl Field for GradedSolution {
         };
         let phi_d = de.lo;
         // Where DE ends: E (regime c) or G (pinched).
-        let de_end = self
-            .e
-            .or(self.g)
-            .ok_or_else(|| Error::Numerical("semi-shock DE without an end point".into()))?;
+        let de_end = self.e.or(self.g()).ok_or(Error::MalformedSolution {
+            defect: Defect::WavesDoNotMatchRegime,
+        })?;
         let lens = |p_hi: f64| Law::NonCentredFan { p_lo: phi_d, p_hi };
         if xi < de_end.xi {
             // Non-centred fan up to DE, then the centred fan up to CE or AC.
@@ -437,7 +444,7 @@ impl Field for GradedSolution {
         }
         // Past the end of DE: the non-centred fan up to the shock above it, GH (small
         // particles above, pinched structure before H) or EF/HF (large particles above).
-        let (curve, above, what) = match (&self.gh, self.h) {
+        let (curve, above, what) = match (self.gh(), self.h()) {
             (Some(gh), Some(h)) if xi < h.xi => (gh, 1.0, "shock GH"),
             _ => (ef, 0.0, "shock EF (6.22)"),
         };
@@ -456,10 +463,9 @@ impl Field for GradedSolution {
     fn eval_law<F: Flux + ?Sized>(&self, flux: &F, law: &Law, xi: f64, psi: f64) -> Result<f64> {
         match *law {
             Law::NonCentredFan { p_lo, p_hi } => {
-                let de = self
-                    .de
-                    .as_ref()
-                    .ok_or_else(|| Error::Numerical("no DE curve".into()))?;
+                let de = self.de.as_ref().ok_or(Error::MalformedSolution {
+                    defect: Defect::NoDeCurve,
+                })?;
                 // The tangents do not cross inside the fan: psi on them is monotone in p.
                 let h = |p: f64| self.psi_on_tangent(flux, de, p, xi).map(|y| y - psi);
                 let (a, b) = (h(p_lo)?, h(p_hi)?);
@@ -587,7 +593,7 @@ mod tests {
                 GradedRegime::NonConvexPinched,
                 "{name} {set} {psi_a}"
             );
-            let h = sol.h.unwrap();
+            let h = sol.h().unwrap();
             assert_relative_eq!(sol.c.xi, h.xi);
             let end = if sol.f.xi.is_finite() {
                 sol.f.xi
@@ -595,7 +601,7 @@ mod tests {
                 3.0 * h.xi
             };
             // Stations through every part of the structure, and just either side of G and H.
-            let g = sol.g.unwrap();
+            let g = sol.g().unwrap();
             let mut xs = stations(end);
             xs.extend([
                 g.xi * (1.0 - 1e-9),
@@ -654,7 +660,7 @@ mod tests {
             let above = solve_graded(&flux, &a, star + 1e-9, 0.5).unwrap();
             assert_eq!(below.regime, GradedRegime::NonConvexPinched);
             assert_eq!(above.regime, GradedRegime::NonConvexSemiShock);
-            let (g, h, e) = (below.g.unwrap(), below.h.unwrap(), above.e.unwrap());
+            let (g, h, e) = (below.g().unwrap(), below.h().unwrap(), above.e.unwrap());
             for (p, q) in [(g, e), (h, above.c), (below.c, above.c), (below.f, above.f)] {
                 assert!(
                     (p.xi - q.xi).abs() < JOIN_TOL * q.xi && (p.psi - q.psi).abs() < JOIN_TOL,

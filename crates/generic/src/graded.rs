@@ -51,14 +51,14 @@
 //! The cubic closed forms of GH and HF are in `segflux_cubic::graded`.
 
 use crate::analysis::FluxAnalysis;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, Structure};
 use crate::flux::Flux;
 use crate::homogeneous::{check_open_unit, construction_class, slope_at_one, straight};
 use crate::numerics::{brent, newton_bracketed};
 use crate::ode::{integrate, integrate_until, OdeOptions};
 use crate::solution::{
-    wave_params, ChebCurve, GradedRegime, GradedSolution, Point, Wave, WaveKind, WaveName,
-    CURVE_DEGREE,
+    wave_params, ChebCurve, GradedRegime, GradedSolution, PinchedParts, Point, Wave, WaveKind,
+    WaveName, CURVE_DEGREE,
 };
 
 /// Relative tolerance of the DE and EF integrations: one decade below the 1e-12 wanted on
@@ -117,10 +117,7 @@ pub fn graded_regime<F: Flux + ?Sized>(
             Ok((GradedRegime::Convex, Some(r)))
         }
         Some(_) => {
-            let pd = a.phi_d.ok_or_else(|| Error::Unsupported {
-                flux: flux.name(),
-                condition: "non-convex flux without phi_D (3.9)".into(),
-            })?;
+            let pd = a.phi_d.ok_or_else(|| Error::NoPhiD { flux: flux.name() })?;
             let (h_d, _) = phi_f_residual(flux, psi_a, pd);
             if h_d >= 0.0 {
                 let r =
@@ -417,10 +414,12 @@ pub fn solve_graded<F: Flux + ?Sized>(
         let curve_gh = ChebCurve::from_fn(gh.phi_h, phi_c, CURVE_DEGREE, |p| {
             Ok::<f64, Error>(gh.sol.eval(p)[2])
         })?;
-        sol.g = Some(pg);
-        sol.h = Some(c_point);
-        sol.phi_h = Some(gh.phi_h);
-        sol.gh = Some(curve_gh);
+        sol.pinched = Some(Box::new(PinchedParts {
+            g: pg,
+            h: c_point,
+            phi_h: gh.phi_h,
+            gh: curve_gh,
+        }));
     } else {
         sol.e = Some(end_of_de);
         sol.phi_e = Some(phi_end_de);
@@ -515,10 +514,12 @@ fn shock_gh<F: Flux + ?Sized>(
     })?;
     let t_stop = sol.t_end();
     if psi_gh(t_stop, &sol.y_end()) < 1.0 {
-        return Err(Error::Numerical(format!(
-            "the shock GH does not reach the surface before the phi = 1 characteristic \
-             (psi_A = {psi_a}, S_r = {sr})"
-        )));
+        return Err(Error::NotCovered {
+            flux: flux.name(),
+            structure: Structure::GhMissesSurface,
+            psi_a,
+            psi_a_min: None,
+        });
     }
     let phi_h = brent("H: GH reaches the surface", t_stop, phi_c, |p| {
         psi_gh(p, &sol.eval(p)) - 1.0

@@ -433,20 +433,10 @@ pub struct GradedSolution {
     pub e: Option<Point>,
     /// F = (xi_F, 1 - psi_A), (6.10) or the end of EF (or HF).
     pub f: Point,
-    /// G, where DE meets the semi-shock AC and pinches the centred fan off (pinched
-    /// structure only): DE at phi = phi_C.
-    #[serde(default)]
-    pub g: Option<Point>,
-    /// H, where the shock GH reaches the surface (pinched structure only); C = H there.
-    #[serde(default)]
-    pub h: Option<Point>,
-    /// The DE parameter of the non-centred-fan characteristic through H (pinched only).
-    #[serde(default)]
-    pub phi_h: Option<f64>,
-    /// 1/xi_GH as a function of the DE parameter phi in [phi_H, phi_C]: the shock GH between
-    /// the non-centred fan below and phi = 1 above (pinched structure only).
-    #[serde(default)]
-    pub gh: Option<ChebCurve>,
+    /// The parts only the pinched structure has (G, H, phi_H, GH), boxed so the solution
+    /// stays small for the other structures.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pinched: Option<Box<PinchedParts>>,
     /// xi_DE(phi) for phi in [phi_D, phi_E], the semi-shock DE, (6.15) or (6.18) (regime c).
     pub de: Option<ChebCurve>,
     /// 1/xi_EF as a function of the DE parameter phi in [phi_D, phi_E], (6.22) or (6.24)
@@ -489,10 +479,7 @@ impl GradedSolution {
             d: None,
             e: None,
             f,
-            g: None,
-            h: None,
-            phi_h: None,
-            gh: None,
+            pinched: None,
             de: None,
             ef: None,
             waves: Vec::new(),
@@ -503,6 +490,38 @@ impl GradedSolution {
     pub fn wave(&self, name: WaveName) -> Option<&Wave> {
         self.waves.iter().find(|w| w.is(name))
     }
+
+    /// G (pinched structure only).
+    pub fn g(&self) -> Option<Point> {
+        self.pinched.as_ref().map(|p| p.g)
+    }
+    /// H (pinched structure only).
+    pub fn h(&self) -> Option<Point> {
+        self.pinched.as_ref().map(|p| p.h)
+    }
+    /// phi_H (pinched structure only).
+    pub fn phi_h(&self) -> Option<f64> {
+        self.pinched.as_ref().map(|p| p.phi_h)
+    }
+    /// The curve 1/xi_GH (pinched structure only).
+    pub fn gh(&self) -> Option<&ChebCurve> {
+        self.pinched.as_ref().map(|p| &p.gh)
+    }
+}
+
+/// The parts of the pinched graded structure ([`GradedRegime::NonConvexPinched`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PinchedParts {
+    /// G, where DE meets the semi-shock AC and pinches the centred fan off: DE at
+    /// phi = phi_C.
+    pub g: Point,
+    /// H, where the shock GH reaches the surface; C = H.
+    pub h: Point,
+    /// The DE parameter of the non-centred-fan characteristic through H.
+    pub phi_h: f64,
+    /// 1/xi_GH as a function of the DE parameter phi in [phi_H, phi_C]: the shock GH between
+    /// the non-centred fan below and phi = 1 above.
+    pub gh: ChebCurve,
 }
 
 impl HomogeneousSolution {

@@ -714,7 +714,10 @@ fn compare_graded_case(
         let (gs, cs) = match (gs, cs) {
             (Ok(a), Ok(b)) => (a, b),
             (
-                Err(segflux_generic::Error::Unsupported { .. }),
+                Err(segflux_generic::Error::NotCovered {
+                    structure: segflux_generic::error::Structure::DeMeetsAcBelowC,
+                    ..
+                }),
                 Err(segflux_cubic::Error::GradedNotCovered { .. }),
             ) => {
                 // The same kind of answer: both say the structure is not covered.
@@ -762,7 +765,7 @@ fn compare_graded_case(
         // and F are continuous.
         type Keys = [f64; 4];
         let keys = |s: &GradedSolution| -> Keys {
-            let g_or_e = s.g.or(s.e).map_or(f64::NAN, |p| p.xi);
+            let g_or_e = s.g().or(s.e).map_or(f64::NAN, |p| p.xi);
             [g_or_e, s.c.xi, s.f.xi, s.f.psi]
         };
         let gen = |p: f64| solve_graded(flux, ga, p, sr).ok().map(|s| keys(&s));
@@ -840,10 +843,10 @@ fn compare_graded(
         || cs.regime == segflux_generic::GradedRegime::NonConvexPinched
     {
         let pin = ck.get("graded pinched G, H", "DE meets AC, (GH)", ODE_TOL);
-        pin.point(&format!("{at} G"), gs.g, cs.g);
-        pin.point(&format!("{at} H"), gs.h, cs.h);
-        pin.opt(&format!("{at} phi_H"), gs.phi_h, cs.phi_h);
-        if let (Some(ga), Some(ca)) = (&gs.gh, &cs.gh) {
+        pin.point(&format!("{at} G"), gs.g(), cs.g());
+        pin.point(&format!("{at} H"), gs.h(), cs.h());
+        pin.opt(&format!("{at} phi_H"), gs.phi_h(), cs.phi_h());
+        if let (Some(ga), Some(ca)) = (gs.gh(), cs.gh()) {
             let gh = ck.get("graded GH (closed form)", "(GH)", ODE_TOL);
             for k in 0..=32 {
                 let p = ca.lo + (ca.hi - ca.lo) * k as f64 / 32.0;
