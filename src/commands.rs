@@ -365,6 +365,8 @@ fn graded(args: &GradedArgs) -> Result<String, Error> {
         ("D", sol.d),
         ("E", sol.e),
         ("F", Some(sol.f)),
+        ("G", sol.g()),
+        ("H", sol.h()),
     ];
     if args.flux.json {
         let mut v = json!({

@@ -5,6 +5,7 @@ mod cli;
 mod fluxes;
 mod harden;
 mod paper;
+mod pinched;
 mod riemann;
 mod verify;
 
