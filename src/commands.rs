@@ -32,6 +32,8 @@ pub enum Command {
     Simulate(crate::simulate_cmd::SimulateArgs),
     /// The exact Riemann problem of (4.3) for any flux: the waves from A below to B above.
     Riemann(crate::riemann_cmd::RiemannArgs),
+    /// Wave-front tracking for any flux and any inflow (exact for the piecewise-linear F_delta).
+    Track(crate::track_cmd::TrackArgs),
 }
 
 /// Which inflow problem: exactly one of `--phi0` (section 5) or `--psi-a` (section 6).
@@ -201,6 +203,7 @@ pub fn run(cmd: Command) -> Result<String, Box<dyn std::error::Error>> {
         Command::Plot(a) => crate::plot_cmd::plot(&a)?,
         Command::Simulate(a) => crate::simulate_cmd::simulate(&a)?,
         Command::Riemann(a) => crate::riemann_cmd::riemann(&a)?,
+        Command::Track(a) => crate::track_cmd::track(&a)?,
     })
 }
 

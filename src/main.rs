@@ -6,6 +6,7 @@ mod output;
 mod plot_cmd;
 mod riemann_cmd;
 mod simulate_cmd;
+mod track_cmd;
 
 use clap::Parser;
 

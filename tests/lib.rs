@@ -5,6 +5,7 @@ mod cli;
 mod fluxes;
 mod paper;
 mod riemann;
+mod track;
 mod verify;
 
 use std::process::{Command, Output};

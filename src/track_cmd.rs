@@ -1,0 +1,145 @@
+//! `segflux track`: wave-front tracking (segflux-track) for any flux and any inflow.
+//!
+//! ```text
+//! segflux track --flux F [--set k=v]... --sr S (--phi0 X | --psi-a X | --inflow FILE)
+//!               --delta D --xi-end X [--json] [--at XI,PSI]... [--fronts FILE.csv]
+//! ```
+//! JSON keys: `fronts` (number of fronts created), `interactions` (number of collisions
+//! resolved), `mass_drift` (largest relative change of the integral of phi over psi in
+//! [0, 1] from the inflow's, over 17 stations from 0 to xi-end), `at` (with `--at`), and
+//! `flux`, `sr`, `delta`, `nodes`, `xi_end`, `mass_inflow`, `fronts_at_end`, `groups`
+//! ({`centred_fan`, `non_centred_fan`, `shock`}: counts). `--fronts FILE.csv` writes every
+//! front: geometry, states, kind, group and the events that created and ended it.
+
+use clap::{ArgGroup, Args};
+use serde_json::{json, Value};
+
+use segflux_fv::Inflow;
+use segflux_generic::{load_flux, Flux};
+use segflux_track::{solve_with, GroupKind};
+
+use crate::output::num;
+
+/// Stations at which the mass is measured for `mass_drift`.
+const MASS_STATIONS: usize = 17;
+
+/// `segflux track ...`.
+#[derive(Args)]
+#[command(group(ArgGroup::new("inflow_kind").required(true).args(["phi0", "psi_a", "inflow"])))]
+pub struct TrackArgs {
+    /// A built-in family or a RON file.
+    #[arg(long)]
+    pub flux: String,
+    /// Set a family parameter, NAME=VALUE (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Segregation number S_r > 0, (2.19a).
+    #[arg(long, allow_hyphen_values = true)]
+    pub sr: f64,
+    /// Homogeneous inflow phi0 in [0, 1], (5.1).
+    #[arg(long, allow_hyphen_values = true)]
+    pub phi0: Option<f64>,
+    /// Normally graded inflow (6.1): phi = 0 below psi_A, 1 above.
+    #[arg(long = "psi-a", allow_hyphen_values = true)]
+    pub psi_a: Option<f64>,
+    /// Inflow profile from a RON file, as for `simulate`: Homogeneous(phi0: X),
+    /// Graded(psi_a: X), Layers([(top: PSI, phi: X), ...]) or Formula("... psi ...").
+    #[arg(long, value_name = "FILE")]
+    pub inflow: Option<String>,
+    /// Node spacing of the piecewise-linear flux F_delta, in (0, 0.1].
+    #[arg(long, allow_hyphen_values = true)]
+    pub delta: f64,
+    /// Track from xi = 0 to this station.
+    #[arg(long = "xi-end", allow_hyphen_values = true)]
+    pub xi_end: f64,
+    /// Also evaluate the concentration at XI,PSI (repeatable).
+    #[arg(long = "at", value_name = "XI,PSI")]
+    pub at: Vec<String>,
+    /// Write every front (geometry, states, group, topology) as CSV to this file.
+    #[arg(long, value_name = "FILE.csv")]
+    pub fronts: Option<std::path::PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Run `segflux track`.
+pub fn track(args: &TrackArgs) -> Result<String, Box<dyn std::error::Error>> {
+    let flux = load_flux(&args.flux, &args.set)?;
+    let (inflow, flag) = match (args.phi0, args.psi_a, &args.inflow) {
+        (Some(phi0), _, _) => (Inflow::Homogeneous { phi0 }, "--phi0".to_string()),
+        (_, Some(psi_a), _) => (Inflow::Graded { psi_a }, "--psi-a".to_string()),
+        (_, _, Some(path)) => (
+            segflux_track::inflow::read_inflow(path)?,
+            format!("--inflow {path}"),
+        ),
+        _ => return Err("one of --phi0, --psi-a, --inflow is required".into()),
+    };
+    let at = crate::riemann_cmd::parse_at_line(&args.at)?;
+    let sol = solve_with(&flux, args.sr, &inflow, &flag, args.delta, args.xi_end)?;
+    let stations: Vec<f64> = (0..MASS_STATIONS)
+        .map(|i| args.xi_end * i as f64 / (MASS_STATIONS - 1) as f64)
+        .collect();
+    let drift = sol.mass_drift(&stations)?;
+    let mut values = Vec::with_capacity(at.len());
+    for &(xi, psi) in &at {
+        values.push((xi, psi, sol.phi_at(xi, psi)?));
+    }
+    if let Some(path) = &args.fronts {
+        std::fs::write(path, sol.fronts_csv())
+            .map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
+    }
+    let count = |k: GroupKind| sol.groups.iter().filter(|g| g.kind == k).count();
+    let alive = sol.fronts.iter().filter(|f| f.ended_by.is_none()).count();
+    if args.json {
+        let mut v = json!({
+            "flux": flux.name(),
+            "sr": num(args.sr),
+            "delta": num(args.delta),
+            "nodes": sol.flux_delta.intervals() + 1,
+            "xi_end": num(args.xi_end),
+            "fronts": sol.fronts.len(),
+            "interactions": sol.interactions,
+            "mass_drift": num(drift),
+            "mass_inflow": num(sol.mass_inflow),
+            "fronts_at_end": alive,
+            "groups": {
+                "centred_fan": count(GroupKind::CentredFan),
+                "non_centred_fan": count(GroupKind::NonCentredFan),
+                "shock": count(GroupKind::Shock),
+            },
+        });
+        if !values.is_empty() {
+            v["at"] = Value::Array(
+                values
+                    .iter()
+                    .map(|&(xi, psi, phi)| json!({"xi": num(xi), "psi": num(psi), "phi": num(phi)}))
+                    .collect(),
+            );
+        }
+        return Ok(format!("{v}\n"));
+    }
+    let mut s = format!(
+        "{} | S_r = {} | F_delta on {} nodes (delta = {})\n\
+         tracked to xi = {}: {} fronts, {} interactions, {} fronts at the end\n\
+         groups: {} centred fans, {} non-centred fans, {} shocks\n\
+         mass {:.15} (inflow), largest relative drift {:.2e}\n",
+        flux.name(),
+        args.sr,
+        sol.flux_delta.intervals() + 1,
+        args.delta,
+        args.xi_end,
+        sol.fronts.len(),
+        sol.interactions,
+        alive,
+        count(GroupKind::CentredFan),
+        count(GroupKind::NonCentredFan),
+        count(GroupKind::Shock),
+        sol.mass_inflow,
+        drift
+    );
+    for (xi, psi, phi) in values {
+        s += &format!("phi({xi}, {psi}) = {phi}\n");
+    }
+    Ok(s)
+}
