@@ -44,7 +44,7 @@ pub struct Front {
     pub xi0: f64,
     /// Its position at `xi0`.
     pub psi0: f64,
-    /// d(psi)/d(xi) = -S_r [[F_delta]] / [[phi]], (4.9).
+    /// d(psi)/d(xi) = -S_r (jump of F_delta) / (jump of phi), (4.9).
     pub speed: f64,
     /// The state below (lower psi).
     pub below: f64,
