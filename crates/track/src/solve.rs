@@ -563,6 +563,34 @@ impl TrackSolution {
         Ok(out)
     }
 
+    /// Averages of the profile at xi over cells with the given edges (ascending in [0, 1]):
+    /// exact, the profile being piecewise constant.
+    pub fn cell_averages(&self, xi: f64, edges: &[f64]) -> Result<Vec<f64>> {
+        let prof = self.profile_at(xi)?;
+        let mut out = Vec::with_capacity(edges.len().saturating_sub(1));
+        let mut j = 0;
+        for w in edges.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            while j > 0 && prof[j].psi_lo > a {
+                j -= 1;
+            }
+            while j + 1 < prof.len() && prof[j].psi_hi <= a {
+                j += 1;
+            }
+            let mut sum = 0.0;
+            let mut k = j;
+            while k < prof.len() && prof[k].psi_lo < b {
+                let overlap = prof[k].psi_hi.min(b) - prof[k].psi_lo.max(a);
+                if overlap > 0.0 {
+                    sum += overlap * prof[k].phi;
+                }
+                k += 1;
+            }
+            out.push(if b > a { sum / (b - a) } else { 0.0 });
+        }
+        Ok(out)
+    }
+
     /// phi at (xi, psi); on a front, the value above it.
     pub fn phi_at(&self, xi: f64, psi: f64) -> Result<f64> {
         self.check_xi(xi, psi)?;

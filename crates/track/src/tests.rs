@@ -266,3 +266,41 @@ fn bad_input_is_a_typed_error_naming_the_flag() {
     .unwrap_err();
     assert!(e.to_string().starts_with("--phi0: phi0 = 1.5"), "{e}");
 }
+
+#[test]
+fn agrees_with_finite_volumes_for_two_inflections_and_three_layers() {
+    // The two-inflection family and a three-layer inflow: no exact construction exists, so
+    // the finite-volume solver of segflux-fv (MUSCL + SSP-RK2, exact Godunov flux) is the
+    // independent opinion. The distance between the engines must shrink as the FV grid is
+    // refined (FV converging to the tracked solution), down to the FV error itself.
+    use segflux_fv::{simulate, Config, Grid, Order};
+    let f = flux("two-inflection", &[]);
+    let inflow = Inflow::Layers(vec![
+        Layer { top: 0.3, phi: 0.8 },
+        Layer { top: 0.6, phi: 0.1 },
+        Layer { top: 1.0, phi: 0.5 },
+    ]);
+    let (sr, xi) = (1.0, 0.6);
+    let s = solve(&f, sr, &inflow, 1.0 / 1024.0, xi).unwrap();
+    let mut d = Vec::new();
+    for cells in [100, 200, 400] {
+        let grid = Grid::uniform(cells).unwrap();
+        let run = simulate(
+            &f,
+            grid.clone(),
+            &inflow,
+            Config::new(sr).order(Order::Second),
+            xi,
+            &[],
+            &mut |_| {},
+        )
+        .unwrap();
+        let st = run.last();
+        assert!((st.xi - xi).abs() < 1e-12);
+        let t = s.cell_averages(xi, grid.psi_edges()).unwrap();
+        d.push(grid.l1_distance(&st.phi, &t));
+    }
+    eprintln!("L1 distance track (delta = 1/1024) to FV at 100, 200, 400 cells: {d:?}");
+    assert!(d[0] > 1.5 * d[1] && d[1] > 1.5 * d[2], "{d:?}");
+    assert!(d[2] < 5e-3, "{d:?}");
+}
