@@ -224,6 +224,46 @@ fn sweep(c: &mut Criterion) {
     g.finish();
 }
 
+/// Front tracking (segflux-track): the graded problem with gamma = 0.9 to xi_F at
+/// delta = 1/1024, the two-inflection family with a three-layer inflow, and interactions per
+/// second (criterion's throughput in elements = interactions of the run).
+fn track(c: &mut Criterion) {
+    use segflux_fv::{Inflow, Layer};
+    let mut g = c.benchmark_group("track");
+    let cubic = ron(0.9);
+    let a = analyse(&cubic).unwrap();
+    let sr = 0.5;
+    let xi_f = solve_graded(&cubic, &a, 0.5, sr).unwrap().f.xi;
+    let graded = Inflow::Graded { psi_a: 0.5 };
+    let delta = 1.0 / 1024.0;
+    let n = segflux_track::solve(&cubic, sr, &graded, delta, xi_f)
+        .unwrap()
+        .interactions;
+    g.throughput(criterion::Throughput::Elements(n as u64));
+    g.bench_function("graded gamma=0.9 to xi_F, delta=1/1024", |b| {
+        b.iter(|| {
+            segflux_track::solve(&cubic, black_box(sr), &graded, black_box(delta), xi_f).unwrap()
+        })
+    });
+    let two = load_flux("two-inflection", &[]).unwrap();
+    let layers = Inflow::Layers(vec![
+        Layer { top: 0.3, phi: 0.8 },
+        Layer { top: 0.6, phi: 0.1 },
+        Layer { top: 1.0, phi: 0.5 },
+    ]);
+    let xi_end = 3.0;
+    let n = segflux_track::solve(&two, 1.0, &layers, delta, xi_end)
+        .unwrap()
+        .interactions;
+    g.throughput(criterion::Throughput::Elements(n as u64));
+    g.bench_function("two-inflection, three layers, to xi=3, delta=1/1024", |b| {
+        b.iter(|| {
+            segflux_track::solve(&two, black_box(1.0), &layers, black_box(delta), xi_end).unwrap()
+        })
+    });
+    g.finish();
+}
+
 criterion_group!(
     benches,
     flux_evaluation,
@@ -232,6 +272,7 @@ criterion_group!(
     homogeneous,
     graded,
     field,
-    sweep
+    sweep,
+    track
 );
 criterion_main!(benches);
