@@ -238,6 +238,10 @@ impl Tracker {
     /// Solve the Riemann problem (l below, r above) at (xi, psi) as event `ev`; `inherit`
     /// is the shock group continued through this event, if any. Returns the new front ids
     /// (a contiguous range), not yet linked.
+    ///
+    /// `single` says the answer is known to be the one front l | r (see `run`), which skips
+    /// the hull.
+    #[allow(clippy::too_many_arguments)]
     fn emit(
         &mut self,
         l: u32,
@@ -246,10 +250,19 @@ impl Tracker {
         psi: f64,
         ev: u32,
         inherit: Option<u32>,
+        single: bool,
     ) -> (u32, u32) {
         let mut out = std::mem::take(&mut self.scratch);
         out.clear();
-        self.fd.riemann(l, r, &mut out, &mut self.hull);
+        if single {
+            out.push(RiemannFront {
+                below: l,
+                above: r,
+                speed: self.fd.speed(l, r),
+            });
+        } else {
+            self.fd.riemann(l, r, &mut out, &mut self.hull);
+        }
         let first = self.fronts.len() as u32;
         // The widest shock continues the incoming lineage.
         let widest = out
@@ -380,7 +393,7 @@ impl Tracker {
         let mut last_front = NONE;
         for &(psi, l, r) in &jumps {
             let ev = self.events.len() as u32;
-            let (a, b) = self.emit(l, r, 0.0, psi, ev, None);
+            let (a, b) = self.emit(l, r, 0.0, psi, ev, None, false);
             self.events.push(Event {
                 xi: 0.0,
                 psi,
@@ -457,7 +470,15 @@ impl Tracker {
                 }
                 id = self.next[id as usize];
             }
-            let (first, last) = self.emit(l, r, xi, psi, ev, widest.map(|(_, g)| g));
+            // Two fronts l | m and m | r with m strictly between l and r: each is one edge of
+            // its own hull, so the nodes between l and m lie on the hull side of the chord
+            // l-m, and those between m and r on that of m-r. They collide only if the first
+            // is faster, which puts node m on the hull side of the chord l-r as well, so
+            // every node between l and r is: the answer is the single front l | r (O(1)
+            // instead of a hull over |r - l| nodes).
+            let m = self.above[lo as usize];
+            let single = self.next[lo as usize] == hi && (l < m && m < r || l > m && m > r);
+            let (first, last) = self.emit(l, r, xi, psi, ev, widest.map(|(_, g)| g), single);
             self.events.push(Event {
                 xi,
                 psi,

@@ -304,3 +304,37 @@ fn agrees_with_finite_volumes_for_two_inflections_and_three_layers() {
     assert!(d[0] > 1.5 * d[1] && d[1] > 1.5 * d[2], "{d:?}");
     assert!(d[2] < 5e-3, "{d:?}");
 }
+
+#[test]
+fn two_colliding_fronts_with_monotone_states_merge_into_one() {
+    // The O(1) shortcut of the tracker: fronts l | m and m | r (m strictly between) with
+    // speed(l, m) > speed(m, r) always give the single front l | r; checked here against the
+    // full hull for every such triple of nodes of two non-convex fluxes.
+    for f in [flux("two-inflection", &[]), flux("cubic", &["gamma=0.9"])] {
+        let n = 40;
+        let fd = FluxDelta::new(&f, 1.0, n);
+        let (mut out, mut hull) = (Vec::new(), Vec::new());
+        let mut checked = 0;
+        for l in 0..=n {
+            for r in 0..=n {
+                for m in l.min(r) + 1..l.max(r) {
+                    // Each incoming front must itself be a single edge of its own problem.
+                    out.clear();
+                    fd.riemann(l, m, &mut out, &mut hull);
+                    let single_lm = out.len() == 1;
+                    out.clear();
+                    fd.riemann(m, r, &mut out, &mut hull);
+                    let single_mr = out.len() == 1;
+                    if !(single_lm && single_mr && fd.speed(l, m) > fd.speed(m, r)) {
+                        continue;
+                    }
+                    out.clear();
+                    fd.riemann(l, r, &mut out, &mut hull);
+                    assert_eq!(out.len(), 1, "{l} {m} {r}: {out:?}");
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 1000, "{checked}");
+    }
+}
