@@ -106,6 +106,12 @@ pub struct FieldArgs {
     /// The CSV file to write.
     #[arg(long)]
     out: String,
+    /// Engine: the exact construction, or front tracking (needs --delta).
+    #[arg(long, value_enum, default_value = "exact")]
+    engine: crate::track_cmd::FieldEngine,
+    /// Node spacing of F_delta for `--engine track`, in (0, 0.1].
+    #[arg(long, allow_hyphen_values = true)]
+    delta: Option<f64>,
 }
 
 /// `segflux homogeneous`.
@@ -639,15 +645,34 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
     }
     // A grid point costs one CSV line of three or four shortest round-trip numbers.
     generic::input::check_memory("--nx * --nz", args.nx as u128 * args.nz as u128, 80)?;
-    let sol = setup.solve(&args.problem, args.sr)?;
+    let track = args.engine == crate::track_cmd::FieldEngine::Track;
+    // The exact solution answers, or gives the default extent for tracking.
+    let sol = if track && args.xi_max.is_some() {
+        None
+    } else {
+        Some(setup.solve(&args.problem, args.sr)?)
+    };
     let velocity = args
         .velocity
         .as_deref()
         .map(generic::VelocityProfile::parse)
         .transpose()?;
-    let xi_max = match args.xi_max {
-        Some(x) => generic::error::check_positive("--xi-max", x)?,
-        None => sol.xi_extent(),
+    let xi_max = match (args.xi_max, &sol) {
+        (Some(x), _) => generic::error::check_positive("--xi-max", x)?,
+        (None, Some(sol)) => sol.xi_extent(),
+        (None, None) => unreachable!("solved above when --xi-max is absent"),
+    };
+    let tracked = if track {
+        let inflow = match (args.problem.phi0, args.problem.psi_a) {
+            (Some(phi0), _) => (segflux_fv::Inflow::Homogeneous { phi0 }, "--phi0"),
+            (_, Some(psi_a)) => (segflux_fv::Inflow::Graded { psi_a }, "--psi-a"),
+            _ => unreachable!("clap requires one of --phi0, --psi-a"),
+        };
+        Some(crate::track_cmd::track_for_field(
+            flux, args.sr, &inflow.0, inflow.1, args.delta, xi_max,
+        )?)
+    } else {
+        None
     };
     // The depth coordinate of the grid: z with a velocity profile, psi otherwise.
     let depth: Vec<(f64, f64)> = (0..args.nz)
@@ -672,9 +697,18 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
     };
     for i in 0..args.nx {
         let xi = xi_max * i as f64 / (args.nx - 1) as f64;
-        let prof = sol.profile_at(flux, xi)?;
-        for &(t, psi) in &depth {
-            let phi = sol.phi_in_profile(flux, &prof, psi)?;
+        let column: Vec<f64> = match (&tracked, &sol) {
+            (Some(t), _) => crate::track_cmd::column(t, xi, &depth)?,
+            (None, Some(sol)) => {
+                let prof = sol.profile_at(flux, xi)?;
+                depth
+                    .iter()
+                    .map(|&(_, psi)| sol.phi_in_profile(flux, &prof, psi))
+                    .collect::<Result<_, _>>()?
+            }
+            (None, None) => unreachable!("the exact solution is solved without tracking"),
+        };
+        for (&(t, psi), phi) in depth.iter().zip(column) {
             if velocity.is_some() {
                 out += &format!("{xi},{t},{psi},{phi}\n");
             } else {

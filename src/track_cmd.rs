@@ -23,6 +23,52 @@ use crate::output::num;
 /// Stations at which the mass is measured for `mass_drift`.
 const MASS_STATIONS: usize = 17;
 
+/// Which engine `segflux field` uses.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum FieldEngine {
+    /// The exact constructions of sections 5 and 6.
+    Exact,
+    /// Front tracking (segflux-track), with `--delta`.
+    Track,
+}
+
+/// Front tracking for `segflux field --engine track`.
+pub fn track_for_field(
+    flux: &dyn Flux,
+    sr: f64,
+    inflow: &Inflow,
+    flag: &str,
+    delta: Option<f64>,
+    xi_end: f64,
+) -> Result<segflux_track::TrackSolution, Box<dyn std::error::Error>> {
+    let delta =
+        delta.ok_or("--engine track needs --delta D (node spacing of F_delta, in (0, 0.1])")?;
+    Ok(solve_with(flux, sr, inflow, flag, delta, xi_end)?)
+}
+
+/// The tracked concentration at xi at each depth point (z or psi, psi).
+pub fn column(
+    sol: &segflux_track::TrackSolution,
+    xi: f64,
+    depth: &[(f64, f64)],
+) -> Result<Vec<f64>, Box<dyn std::error::Error>> {
+    let prof = sol.profile_at(xi.min(sol.xi_end))?;
+    let mut j = 0;
+    Ok(depth
+        .iter()
+        .map(|&(_, psi)| {
+            // Depth points ascend in psi; on a front, the value above it.
+            while j > 0 && psi < prof[j].psi_lo {
+                j -= 1;
+            }
+            while j + 1 < prof.len() && psi >= prof[j].psi_hi {
+                j += 1;
+            }
+            prof[j].phi
+        })
+        .collect())
+}
+
 /// `segflux track ...`.
 #[derive(Args)]
 #[command(group(ArgGroup::new("inflow_kind").required(true).args(["phi0", "psi_a", "inflow"])))]

@@ -128,3 +128,54 @@ fn track_bad_input_names_the_flag() {
     let e = run(&["--inflow", &p, "--delta", "0.05"]);
     assert!(e.contains("top = 1.5 must lie in (0.5, 1]"), "{e}");
 }
+
+#[test]
+fn field_engine_track_matches_the_exact_field() {
+    let read = |path: &str| -> Vec<f64> {
+        std::fs::read_to_string(path)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+            .collect()
+    };
+    let exact = write_temp("exact.csv", "");
+    let track = write_temp("track.csv", "");
+    let common = [
+        "field",
+        "--flux",
+        "cubic",
+        "--set",
+        "gamma=0.9",
+        "--psi-a",
+        "0.5",
+        "--sr",
+        "0.5",
+        "--nx",
+        "40",
+        "--nz",
+        "50",
+    ];
+    for (out, extra) in [
+        (&exact, &[][..]),
+        (&track, &["--engine", "track", "--delta", "0.001953125"][..]),
+    ] {
+        let mut a: Vec<&str> = common.to_vec();
+        a.extend_from_slice(&["--out", out]);
+        a.extend_from_slice(extra);
+        let o = crate::segflux(&a);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let (e, t) = (read(&exact), read(&track));
+    assert_eq!(e.len(), t.len());
+    // Mean absolute difference over the grid: O(delta) away from the waves, O(1) at grid
+    // points between a wave and its tracked front; at delta = 1/512 it measured 1.5e-4
+    // (largest 9.7e-4) on 2026-12-16; 1e-3 leaves room for a grid point next to a wave.
+    let mean = e.iter().zip(&t).map(|(a, b)| (a - b).abs()).sum::<f64>() / e.len() as f64;
+    assert!(mean < 1e-3, "{mean}");
+    let e = segflux_err(&[
+        "field", "--flux", "cubic", "--psi-a", "0.5", "--sr", "0.5", "--out", &track, "--engine",
+        "track",
+    ]);
+    assert!(e.contains("--engine track needs --delta"), "{e}");
+}
