@@ -34,6 +34,8 @@ pub enum Command {
     Simulate(crate::simulate_cmd::SimulateArgs),
     /// The exact Riemann problem of (4.3) for any flux: the waves from A below to B above.
     Riemann(crate::riemann_cmd::RiemannArgs),
+    /// Wave-front tracking for any flux and any inflow (exact for the piecewise-linear F_delta).
+    Track(crate::track_cmd::TrackArgs),
 }
 
 /// Which inflow problem: exactly one of `--phi0` (section 5) or `--psi-a` (section 6).
@@ -106,6 +108,12 @@ pub struct FieldArgs {
     /// The CSV file to write.
     #[arg(long)]
     out: String,
+    /// Engine: the exact construction, or front tracking (needs --delta).
+    #[arg(long, value_enum, default_value = "exact")]
+    engine: crate::track_cmd::FieldEngine,
+    /// Node spacing of F_delta for `--engine track`, in (0, 0.1].
+    #[arg(long, allow_hyphen_values = true)]
+    delta: Option<f64>,
 }
 
 /// `segflux homogeneous`.
@@ -203,6 +211,7 @@ pub fn run(cmd: Command) -> Result<String, Box<dyn std::error::Error>> {
         Command::Plot(a) => crate::plot_cmd::plot(&a)?,
         Command::Simulate(a) => crate::simulate_cmd::simulate(&a)?,
         Command::Riemann(a) => crate::riemann_cmd::riemann(&a)?,
+        Command::Track(a) => crate::track_cmd::track(&a)?,
     })
 }
 
@@ -544,15 +553,22 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
     }
     // A grid point costs one CSV line of three or four shortest round-trip numbers.
     generic::input::check_memory("--nx * --nz", args.nx as u128 * args.nz as u128, 80)?;
-    let sol = setup.solve(&args.problem, args.sr)?;
+    let track = args.engine == crate::track_cmd::FieldEngine::Track;
+    // The exact solution answers, or gives the default extent for tracking.
+    let sol = if track && args.xi_max.is_some() {
+        None
+    } else {
+        Some(setup.solve(&args.problem, args.sr)?)
+    };
     let velocity = args
         .velocity
         .as_deref()
         .map(generic::VelocityProfile::parse)
         .transpose()?;
-    let xi_max = match args.xi_max {
-        Some(x) => generic::error::check_positive("--xi-max", x)?,
-        None => sol.xi_extent(),
+    let xi_max = match (args.xi_max, &sol) {
+        (Some(x), _) => generic::error::check_positive("--xi-max", x)?,
+        (None, Some(sol)) => sol.xi_extent(),
+        (None, None) => unreachable!("solved above when --xi-max is absent"),
     };
     let grid = match &velocity {
         Some(v) => Grid::physical(xi_max, args.nx, args.nz, v)?,
@@ -566,11 +582,32 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
     } else {
         None
     };
-    let values = sol.field_with_progress(&grid, |_| {
+    let tick = |_| {
         if let Some(b) = &bar {
             b.inc(1);
         }
-    })?;
+    };
+    let values = if track {
+        let inflow = match (args.problem.phi0, args.problem.psi_a) {
+            (Some(phi0), _) => (segflux_fv::Inflow::Homogeneous { phi0 }, "--phi0"),
+            (_, Some(psi_a)) => (segflux_fv::Inflow::Graded { psi_a }, "--psi-a"),
+            _ => unreachable!("clap requires one of --phi0, --psi-a"),
+        };
+        let tracked = crate::track_cmd::track_for_field(
+            setup.model.flux(),
+            args.sr,
+            &inflow.0,
+            inflow.1,
+            args.delta,
+            xi_max,
+        )?;
+        crate::track_cmd::field(&tracked, &grid, tick)?
+    } else {
+        let sol = sol
+            .as_ref()
+            .expect("the exact solution is solved without tracking");
+        sol.field_with_progress(&grid, tick)?
+    };
     if let Some(b) = bar {
         b.finish_and_clear();
     }

@@ -7,6 +7,7 @@ mod harden;
 mod paper;
 mod pinched;
 mod riemann;
+mod track;
 mod verify;
 
 use std::process::{Command, Output};
