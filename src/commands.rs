@@ -30,6 +30,8 @@ pub enum Command {
     Plot(crate::plot_cmd::PlotArgs),
     /// March the segregation equation with the finite-volume solver.
     Simulate(crate::simulate_cmd::SimulateArgs),
+    /// Fit flux parameters, S_r, D_r and the inflow to measured profiles or observables.
+    Fit(crate::fit_cmd::FitArgs),
 }
 
 /// Which inflow problem: exactly one of `--phi0` (section 5) or `--psi-a` (section 6).
@@ -198,6 +200,7 @@ pub fn run(cmd: Command) -> Result<String, Box<dyn std::error::Error>> {
         Command::Figure(a) => crate::plot_cmd::figure(&a)?,
         Command::Plot(a) => crate::plot_cmd::plot(&a)?,
         Command::Simulate(a) => crate::simulate_cmd::simulate(&a)?,
+        Command::Fit(a) => crate::fit_cmd::fit(&a)?,
     })
 }
 

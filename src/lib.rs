@@ -3,5 +3,6 @@
 //! crates are re-exported here.
 
 pub use segflux_cubic as cubic;
+pub use segflux_fit as fit;
 pub use segflux_generic as generic;
 pub use segflux_verify as verify;

@@ -2,6 +2,8 @@
 //! The contract (names, flags, JSON keys) is in DESIGN.md; errors go to stderr with exit 1.
 
 mod commands;
+mod fit_cmd;
+mod fit_plot;
 mod output;
 mod plot_cmd;
 mod simulate_cmd;

@@ -34,11 +34,13 @@ use crate::error::Result;
 pub const POINT_HALF_WIDTH: f64 = 0.005;
 
 /// Panels of the composite Gauss rule on a fan piece.
-const PANELS: usize = 6;
-/// Gauss-Legendre points per panel. Six panels of 20 points integrate the fan laws
-/// (analytic on each piece once the envelope substitution is made) to ~1e-13, inside the
-/// 1e-10 the averages are promised to.
-const GAUSS_POINTS: usize = 20;
+const PANELS: usize = 4;
+/// Gauss-Legendre points per panel. Four panels of 8 points over a whole piece integrate
+/// the fan laws (analytic on each piece once the envelope substitution is made) to ~1e-15
+/// on the cases of `bins_tile_the_mass` (measured), well inside the 1e-10 the averages
+/// are promised to; more points only cost time (every point of a non-centred fan is a
+/// root find).
+const GAUSS_POINTS: usize = 8;
 
 /// Gauss-Legendre nodes and weights on [-1, 1] (Newton on the Legendre recurrence).
 fn gauss() -> &'static [(f64, f64)] {
@@ -69,11 +71,18 @@ fn gauss() -> &'static [(f64, f64)] {
     })
 }
 
-/// Integral of `g(s)` over [a, b] by the composite rule.
-fn composite(a: f64, b: f64, mut g: impl FnMut(f64) -> Result<f64>) -> Result<f64> {
-    let h = (b - a) / PANELS as f64;
+/// Integral of `g(s)` over [a, b] by the composite rule, with panels no longer than
+/// `whole / PANELS` (`whole` the length of the piece's full range of s): a bin covering a
+/// small part of a piece costs proportionally less, at the same accuracy.
+fn composite(a: f64, b: f64, whole: f64, mut g: impl FnMut(f64) -> Result<f64>) -> Result<f64> {
+    let panels = if whole > 0.0 {
+        ((PANELS as f64 * (b - a) / whole).ceil() as usize).clamp(1, PANELS)
+    } else {
+        1
+    };
+    let h = (b - a) / panels as f64;
     let mut sum = 0.0;
-    for k in 0..PANELS {
+    for k in 0..panels {
         let lo = a + h * k as f64;
         for &(x, w) in gauss() {
             sum += 0.5 * h * w * g(lo + 0.5 * h * (1.0 + x))?;
@@ -115,7 +124,8 @@ pub fn integral_psi<S: Field, F: Flux + ?Sized>(
             }
             Law::NonCentredFan { .. } => {
                 let top = q.psi_hi;
-                composite((top - hi).sqrt(), (top - lo).sqrt(), |s| {
+                let whole = (top - q.psi_lo).sqrt();
+                composite((top - hi).sqrt(), (top - lo).sqrt(), whole, |s| {
                     Ok(2.0 * s * sol.eval_law(flux, &q.law, xi, top - s * s)?)
                 })?
             }
@@ -154,11 +164,16 @@ pub fn average_z<S: Field, F: Flux + ?Sized>(
         }
         m += match q.law {
             Law::Constant { phi } => phi * (hi - lo),
-            _ => composite((zhi - hi).sqrt(), (zhi - lo).sqrt(), |s| {
-                let z = zhi - s * s;
-                let psi = v.psi(z).clamp(q.psi_lo, q.psi_hi);
-                Ok(2.0 * s * sol.eval_law(flux, &q.law, xi, psi)?)
-            })?,
+            _ => composite(
+                (zhi - hi).sqrt(),
+                (zhi - lo).sqrt(),
+                (zhi - zlo).sqrt(),
+                |s| {
+                    let z = zhi - s * s;
+                    let psi = v.psi(z).clamp(q.psi_lo, q.psi_hi);
+                    Ok(2.0 * s * sol.eval_law(flux, &q.law, xi, psi)?)
+                },
+            )?,
         };
     }
     Ok(m / (b - a))
@@ -195,6 +210,8 @@ mod tests {
     /// solution conserves: a check of every piece law, including the non-centred fan.
     #[test]
     fn bins_tile_the_mass() {
+        let mut worst: f64 = 0.0;
+        let mut ncf = 0;
         for (gamma, psi_a) in [(0.35, 0.5), (0.65, 0.5), (0.9, 0.5), (0.9, 0.3)] {
             let flux = load_flux("cubic", &[format!("gamma={gamma}")]).unwrap();
             let a = analyse(&flux).unwrap();
@@ -203,12 +220,18 @@ mod tests {
             for k in 1..12 {
                 let xi = xi_f * k as f64 / 10.0;
                 let p = sol.profile_at(&flux, xi).unwrap();
+                ncf += p
+                    .pieces
+                    .iter()
+                    .filter(|q| matches!(q.law, Law::NonCentredFan { .. }))
+                    .count();
                 let edges: Vec<f64> = (0..=37).map(|i| (i as f64 / 37.0).powf(1.3)).collect();
                 let sum: f64 = edges
                     .windows(2)
                     .map(|w| integral_psi(&sol, &flux, &p, w[0], w[1]).unwrap())
                     .sum();
                 let mass = sol.mass_at(&flux, xi).unwrap();
+                worst = worst.max((sum - mass).abs());
                 assert!(
                     (sum - mass).abs() < AVERAGE_TOL,
                     "gamma {gamma} xi {xi}: {sum} vs {mass}"
@@ -216,6 +239,11 @@ mod tests {
                 assert!((sum - (1.0 - psi_a)).abs() < AVERAGE_TOL, "{sum}");
             }
         }
+        eprintln!("largest |sum of bins - mass_at|: {worst:.2e}; {ncf} non-centred fan pieces");
+        assert!(
+            ncf > 0,
+            "the cases must include the non-centred fan of section 6.2"
+        );
     }
 
     /// A z-average through the plug profile (z = psi) equals the psi-average, and a

@@ -15,10 +15,11 @@
 //! **Starts.** The regime changes of the exact solutions (figure 11) make the objective
 //! piecewise smooth, so one local descent can stop in the wrong piece. The fit evaluates a
 //! set of starts spread over the bounds (the given values, and for up to two free
-//! parameters the 3^n grid at 15 %, 50 % and 85 % of each range, or for a log coordinate
-//! the value times 1/4, 1 and 4; for more, a Halton set of 12 points), runs
-//! Levenberg-Marquardt ([`crate::lm`]) from the [`LM_STARTS`] best, and keeps the lowest
-//! minimum.
+//! parameters the 5^n grid at 10 %, 30 %, ..., 90 % of each range, or for a log coordinate
+//! from 1/4 to 4 times the given value; for more, a Halton set of 12 points), with a
+//! smoothed objective ([`COARSE_WIDEN`]); runs Levenberg-Marquardt ([`crate::lm`]) from the
+//! [`LM_STARTS`] best, first on the smoothed and then on the data's own objective, and
+//! keeps the lowest minimum.
 //!
 //! **Uncertainty.** With J the Jacobian of the weighted residuals at the optimum (in the
 //! parameters themselves), the covariance is (J^T J)^-1 = V S^-2 V^T from the SVD of J,
@@ -31,7 +32,8 @@
 //!
 //! **Model choice.** AIC = chi^2 + 2k and BIC = chi^2 + k ln n for known sigma (minus twice
 //! the Gaussian log-likelihood up to a constant common to all models fitted to the same
-//! data); with sigma estimated, n ln(chi^2/n) + 2k and n ln(chi^2/n) + k ln n.
+//! data); with sigma estimated, n ln(chi^2/n) + 2k and n ln(chi^2/n) + k ln n (undefined,
+//! None, when n <= k).
 
 use std::collections::BTreeMap;
 
@@ -44,6 +46,13 @@ use crate::model::{Problem, PROBLEM_PARAMETERS};
 
 /// Levenberg-Marquardt runs from the best starts.
 pub const LM_STARTS: usize = 4;
+/// The first stage of the fit compares each datum with the model averaged over its window
+/// widened by this much on each side. Point data (and narrow bins) make the objective
+/// rugged: each time a shock crosses a datum the cost changes steeply over a tiny
+/// parameter range, which traps a local descent. A window of +-0.05 (a twentieth of the
+/// depth) smooths those steps into one broad basin around the true structure; the second
+/// stage then descends from the first stage's minima with the data's own windows.
+pub const COARSE_WIDEN: f64 = 0.05;
 /// Iterations of one Levenberg-Marquardt run.
 const LM_MAX_ITER: usize = 100;
 /// Iterations of each re-minimisation along a profile (warm-started from its neighbour).
@@ -332,7 +341,14 @@ impl<'a> Fit<'a> {
     }
 
     fn residuals(&self, values: &BTreeMap<String, f64>) -> Option<Vec<f64>> {
-        let pred = self.problem.predict(values, self.data).ok()?;
+        self.residuals_widened(values, 0.0)
+    }
+
+    fn residuals_widened(&self, values: &BTreeMap<String, f64>, widen: f64) -> Option<Vec<f64>> {
+        let pred = self
+            .problem
+            .predict_widened(values, self.data, widen)
+            .ok()?;
         let r: Vec<f64> = pred
             .values
             .iter()
@@ -365,8 +381,8 @@ impl<'a> Fit<'a> {
         let axis = |i: usize, t: f64| -> f64 {
             let p = &self.free[i];
             match p.scale {
-                // 1/4, 1, 4 times the given value.
-                Scale::Log => u0[i] + (t - 0.5) * 2.0 * 4f64.ln() / 0.7,
+                // From 1/4 to 4 times the given value.
+                Scale::Log => u0[i] + (t - 0.5) * 2.0 * 4f64.ln() / 0.8,
                 Scale::Affine { .. } => {
                     let (lo, hi) = p.u_bounds();
                     if lo.is_finite() && hi.is_finite() {
@@ -379,14 +395,14 @@ impl<'a> Fit<'a> {
         };
         let mut out = vec![u0.clone()];
         if n <= 2 {
-            let levels = [0.15, 0.5, 0.85];
-            let total = 3usize.pow(n as u32);
+            let levels = [0.1, 0.3, 0.5, 0.7, 0.9];
+            let total = levels.len().pow(n as u32);
             for m in 0..total {
                 let mut idx = m;
                 let pt: Vec<f64> = (0..n)
                     .map(|i| {
-                        let l = levels[idx % 3];
-                        idx /= 3;
+                        let l = levels[idx % levels.len()];
+                        idx /= levels.len();
                         axis(i, l)
                     })
                     .collect();
@@ -426,8 +442,18 @@ impl<'a> Fit<'a> {
         fixed: Option<(usize, f64)>,
         max_iter: usize,
     ) -> Result<crate::lm::Minimum> {
+        self.descend_widened(u0, fixed, max_iter, 0.0)
+    }
+
+    fn descend_widened(
+        &self,
+        u0: &[f64],
+        fixed: Option<(usize, f64)>,
+        max_iter: usize,
+        widen: f64,
+    ) -> Result<crate::lm::Minimum> {
         let (lo, hi) = self.bounds(fixed.map(|f| f.0));
-        let mut f = |u: &[f64]| self.residuals(&self.values_at(u, fixed));
+        let mut f = |u: &[f64]| self.residuals_widened(&self.values_at(u, fixed), widen);
         minimise(&mut f, u0, &lo, &hi, max_iter)
     }
 
@@ -441,7 +467,7 @@ impl<'a> Fit<'a> {
         let mut scored: Vec<(f64, Vec<f64>)> = starts
             .iter()
             .filter_map(|u| {
-                self.residuals(&self.values_at(u, None))
+                self.residuals_widened(&self.values_at(u, None), COARSE_WIDEN)
                     .map(|r| (r.iter().map(|x| x * x).sum(), u.clone()))
             })
             .collect();
@@ -459,8 +485,17 @@ impl<'a> Fit<'a> {
         scored.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut minima = Vec::new();
         for (_, u) in scored.iter().take(LM_STARTS) {
-            if let Ok(m) = self.descend(u, None, LM_MAX_ITER) {
-                minima.push(m);
+            // Coarse stage, then the data's own windows from there (and from the start
+            // itself, in case the widened windows moved the minimum away).
+            let coarse = self.descend_widened(u, None, LM_MAX_ITER, COARSE_WIDEN);
+            let mut from = vec![u.clone()];
+            if let Ok(c) = coarse {
+                from.insert(0, c.u);
+            }
+            for v in from {
+                if let Ok(m) = self.descend(&v, None, LM_MAX_ITER) {
+                    minima.push(m);
+                }
             }
         }
         minima.sort_by(|a, b| a.cost.total_cmp(&b.cost));
@@ -765,7 +800,9 @@ pub fn information(chi2: f64, n: usize, k: usize, sigma_known: bool) -> (Option<
     let nf = n as f64;
     let base = if sigma_known {
         Some(chi2)
-    } else if chi2 > 0.0 {
+    } else if chi2 > 0.0 && n > k {
+        // With sigma estimated, a fit with no residual degrees of freedom has no
+        // likelihood to compare (chi^2 is zero up to rounding).
         Some(nf * (chi2 / nf).ln())
     } else {
         None

@@ -230,11 +230,14 @@ impl Problem {
         })
     }
 
-    fn window(&self, s: Sample) -> (f64, f64) {
-        match s {
+    /// The depth interval a datum is compared over, widened by `widen` on each side (the
+    /// fit's coarse stage) and clipped to [0, 1].
+    fn window(&self, s: Sample, widen: f64) -> (f64, f64) {
+        let (a, b) = match s {
             Sample::Point(c) => point_window(c, self.point_half_width),
             Sample::Bin { lo, hi } => (lo, hi),
-        }
+        };
+        ((a - widen).max(0.0), (b + widen).min(1.0))
     }
 
     fn check_data(&self, data: &Data) -> Result<()> {
@@ -252,11 +255,22 @@ impl Problem {
 
     /// The model's value for every datum.
     pub fn predict(&self, values: &BTreeMap<String, f64>, data: &Data) -> Result<Prediction> {
+        self.predict_widened(values, data, 0.0)
+    }
+
+    /// The model's value for every datum, averaged over each datum's window widened by
+    /// `widen` on both sides (a smoother objective for the fit's first stage).
+    pub fn predict_widened(
+        &self,
+        values: &BTreeMap<String, f64>,
+        data: &Data,
+        widen: f64,
+    ) -> Result<Prediction> {
         self.check_data(data)?;
         let flux = self.flux(values)?;
         match self.model {
-            ModelKind::Exact => self.predict_exact(&flux, values, data),
-            ModelKind::Fv { cells } => self.predict_fv(&flux, values, data, cells),
+            ModelKind::Exact => self.predict_exact(&flux, values, data, widen),
+            ModelKind::Fv { cells } => self.predict_fv(&flux, values, data, cells, widen),
         }
     }
 
@@ -265,6 +279,7 @@ impl Problem {
         flux: &ExprFlux,
         values: &BTreeMap<String, f64>,
         data: &Data,
+        widen: f64,
     ) -> Result<Prediction> {
         let sol = self.exact(flux, values)?;
         let regime = Some(sol.regime().to_string());
@@ -313,7 +328,7 @@ impl Problem {
                         cache = Some(sol.profile(flux, r.xi)?);
                     }
                     let prof = cache.as_ref().expect("set above");
-                    let (a, b) = self.window(r.sample);
+                    let (a, b) = self.window(r.sample, widen);
                     out.push(sol.average(flux, prof, v, a, b)?);
                 }
                 out
@@ -331,6 +346,7 @@ impl Problem {
         values: &BTreeMap<String, f64>,
         data: &Data,
         cells: usize,
+        widen: f64,
     ) -> Result<Prediction> {
         let Data::Profiles(p) = data else {
             return Err(Error::Setup(
@@ -387,7 +403,7 @@ impl Problem {
             .iter()
             .map(|r| {
                 let k = stations.partition_point(|&s| s < r.xi);
-                let (a, b) = self.window(r.sample);
+                let (a, b) = self.window(r.sample, widen);
                 average_cells(edges, &profiles[k], a, b)
             })
             .collect();

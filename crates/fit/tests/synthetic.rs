@@ -1,0 +1,213 @@
+//! The fit on synthetic data with known parameters: exact recovery from noise-free data,
+//! coverage of the reported intervals over seeded noise, identifiability warnings, and
+//! model choice between the cubic and the quartic.
+
+use segflux_fit::testing::{synthetic, values, Layout};
+use segflux_fit::{Data, Fit, FitResult, InflowKind, ModelKind, Problem};
+use segflux_generic::FluxFamily;
+
+/// Noise-free data must give back the parameters to this (the 1e-8).
+const RECOVERY_TOL: f64 = 1e-8;
+/// Seeds of the coverage test.
+const SEEDS: u64 = 50;
+/// Intervals must contain the truth for at least this many of the 50 seeds (90 %). For
+/// 95 % intervals the count is Binomial(50, 0.95): P(< 45) = 3.8 %, and the seeds are
+/// fixed, so the test is deterministic.
+const MIN_COVERED: usize = 45;
+
+fn problem(family: &str, model: ModelKind) -> Problem {
+    Problem::new(
+        FluxFamily::load(family).unwrap(),
+        InflowKind::Graded,
+        None,
+        model,
+    )
+}
+
+fn run(p: &Problem, data: &Data, start: &[(&str, f64)], free: &[&str]) -> FitResult {
+    let free: Vec<String> = free.iter().map(|s| s.to_string()).collect();
+    Fit::new(p, data, values(start), &free)
+        .unwrap()
+        .run()
+        .unwrap()
+}
+
+/// The fit without profile-likelihood intervals (model choice needs only the minimum).
+fn run_minimum(p: &Problem, data: &Data, start: &[(&str, f64)], free: &[&str]) -> FitResult {
+    let free: Vec<String> = free.iter().map(|s| s.to_string()).collect();
+    let mut f = Fit::new(p, data, values(start), &free).unwrap();
+    f.intervals = false;
+    f.run().unwrap()
+}
+
+/// Stations at fractions of xi_F of the exact solution, where the profiles still change.
+fn stations(p: &Problem, truth: &[(&str, f64)], fractions: &[f64]) -> Vec<f64> {
+    let v = values(truth);
+    let flux = p.flux(&v).unwrap();
+    let xi_f = match p.exact(&flux, &v).unwrap() {
+        segflux_fit::model::Exact::Graded(s) => s.f.xi,
+        segflux_fit::model::Exact::Homogeneous(s) => s.xi_f,
+    };
+    fractions.iter().map(|f| f * xi_f).collect()
+}
+
+#[test]
+fn noise_free_data_recover_the_parameters() {
+    // Convex (figure 10a), non-convex (10b) and non-convex with semi-shock (10c) structures.
+    for (gamma, psi_a) in [(0.35, 0.5), (0.65, 0.5), (0.9, 0.5)] {
+        let p = problem("cubic", ModelKind::Exact);
+        let truth = [("gamma", gamma), ("sr", 0.5), ("dr", 0.0), ("psi_a", psi_a)];
+        let layout = Layout {
+            stations: stations(&p, &truth, &[0.25, 0.5, 0.75]),
+            bins: 20,
+            points: false,
+            sigma: 0.02,
+        };
+        let data = synthetic(&p, &values(&truth), &layout, 0.0, 0).unwrap();
+        let r = run_minimum(
+            &p,
+            &data,
+            &[("gamma", 0.5), ("sr", 1.0), ("dr", 0.0), ("psi_a", 0.4)],
+            &["gamma", "sr", "psi_a"],
+        );
+        for (e, want) in r.parameters.iter().zip([gamma, 0.5, psi_a]) {
+            assert!(
+                (e.value - want).abs() < RECOVERY_TOL,
+                "gamma {gamma}: {} = {} (want {want}), chi2 {}",
+                e.name,
+                e.value,
+                r.chi2
+            );
+        }
+    }
+}
+
+/// Coverage of the 95 % profile-likelihood intervals: 50 seeds of noise on data from the
+/// exact solution (3 stations x 12 bins, sigma = 0.03); gamma and S_r free.
+#[test]
+fn intervals_cover_the_truth() {
+    let p = problem("cubic", ModelKind::Exact);
+    let truth = [("gamma", 0.35), ("sr", 0.5), ("dr", 0.0), ("psi_a", 0.5)];
+    let layout = Layout {
+        stations: stations(&p, &truth, &[0.3, 0.6, 0.9]),
+        bins: 12,
+        points: false,
+        sigma: 0.03,
+    };
+    let mut covered = [0usize; 2];
+    for seed in 0..SEEDS {
+        let data = synthetic(&p, &values(&truth), &layout, 1.0, seed).unwrap();
+        let r = run(&p, &data, &truth, &["gamma", "sr"]);
+        for (k, want) in [0.35, 0.5].into_iter().enumerate() {
+            let (lo, hi) = r.parameters[k].interval.expect("an interval");
+            if lo <= want && want <= hi {
+                covered[k] += 1;
+            }
+        }
+    }
+    eprintln!(
+        "coverage over {SEEDS} seeds: gamma {}, sr {}",
+        covered[0], covered[1]
+    );
+    assert!(
+        covered.iter().all(|&c| c >= MIN_COVERED),
+        "coverage {covered:?} of {SEEDS}"
+    );
+    // Intervals that always contain the truth would be too wide to be honest.
+    assert!(
+        covered.iter().all(|&c| c < SEEDS as usize),
+        "coverage {covered:?}: too wide"
+    );
+}
+
+/// Data past full segregation (xi > xi_F) are the same for every gamma and S_r.
+#[test]
+fn unidentifiable_parameters_warn() {
+    let p = problem("cubic", ModelKind::Exact);
+    let truth = [("gamma", 0.35), ("sr", 0.5), ("dr", 0.0), ("psi_a", 0.5)];
+    let layout = Layout {
+        stations: stations(&p, &truth, &[1.5, 2.0]),
+        bins: 10,
+        points: false,
+        sigma: 0.02,
+    };
+    let data = synthetic(&p, &values(&truth), &layout, 1.0, 7).unwrap();
+    let r = run(&p, &data, &truth, &["gamma"]);
+    assert!(
+        r.warnings
+            .iter()
+            .any(|w| w.contains("do not constrain `gamma`")),
+        "{:?}",
+        r.warnings
+    );
+    // The ratio C.xi/B.xi does not depend on S_r, (6.28).
+    let obs =
+        segflux_fit::data::parse_observables("ratio", "name,value,sigma\nC.xi/B.xi,3.1,0.1\n")
+            .unwrap();
+    let data = Data::Observables(obs);
+    let r = run(
+        &p,
+        &data,
+        &[("gamma", 0.4), ("sr", 1.0), ("dr", 0.0), ("psi_a", 0.374)],
+        &["gamma", "sr"],
+    );
+    assert!(
+        r.warnings.iter().any(|w| w.contains("`sr`")),
+        "{:?}",
+        r.warnings
+    );
+}
+
+/// Noisy data generated from one family are fitted better (lower AIC) by that family.
+#[test]
+fn cubic_and_quartic_are_distinguished() {
+    for (gen, other) in [("cubic", "quartic"), ("quartic", "cubic")] {
+        let pg = problem(gen, ModelKind::Exact);
+        let po = problem(other, ModelKind::Exact);
+        let truth = [("gamma", 0.8), ("sr", 0.5), ("dr", 0.0), ("psi_a", 0.5)];
+        let layout = Layout {
+            stations: stations(&pg, &truth, &[0.3, 0.6, 0.9]),
+            bins: 20,
+            points: true,
+            sigma: 0.01,
+        };
+        let data = synthetic(&pg, &values(&truth), &layout, 1.0, 3).unwrap();
+        let start = [("gamma", 0.5), ("sr", 1.0), ("dr", 0.0), ("psi_a", 0.5)];
+        let rg = run_minimum(&pg, &data, &start, &["gamma", "sr"]);
+        let ro = run_minimum(&po, &data, &start, &["gamma", "sr"]);
+        eprintln!(
+            "data from {gen}: AIC {gen} {:?}, {other} {:?}",
+            rg.aic, ro.aic
+        );
+        assert!(
+            rg.aic.unwrap() + 10.0 < ro.aic.unwrap(),
+            "data from {gen}: AIC {gen} {:?} vs {other} {:?}",
+            rg.aic,
+            ro.aic
+        );
+    }
+}
+
+/// Section 6.3: gamma from xi_C / xi_B by (6.28) in closed form, against the fit.
+#[test]
+fn section_6_3_closed_form() {
+    let p = problem("cubic", ModelKind::Exact);
+    let obs =
+        segflux_fit::data::parse_observables("6.3", "name,value\nB.xi,0.17\nC.xi,0.53\n").unwrap();
+    let data = Data::Observables(obs);
+    for psi_a in [0.374, 0.3475] {
+        // (6.28): xi_C/xi_B = (1 - psi_A)/psi_A / (1 - gamma).
+        let gamma = 1.0 - (1.0 - psi_a) / psi_a / (0.53 / 0.17);
+        let r = run(
+            &p,
+            &data,
+            &[("gamma", 0.2), ("sr", 1.0), ("dr", 0.0), ("psi_a", psi_a)],
+            &["gamma", "sr"],
+        );
+        assert!(
+            (r.parameters[0].value - gamma).abs() < 1e-9,
+            "{} vs {gamma}",
+            r.parameters[0].value
+        );
+    }
+}

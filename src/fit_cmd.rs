@@ -1,0 +1,435 @@
+//! `segflux fit`: flux parameters, S_r, D_r and the inflow from measurements (segflux-fit).
+//!
+//! ```text
+//! segflux fit --flux F [--set k=v]... --free NAME[,NAME]... (--profiles CSV | --observables CSV)
+//!             (--phi0 X | --psi-a X | --z-a Z --velocity V) [--sr S] [--dr D]
+//!             [--model exact|fv|track] [--compare F1,F2,...] [--plot FILE.svg] [--json]
+//! ```
+//! JSON keys: `parameters` {name: {`value`, `stderr`, `interval`: [lo, hi]}}, `chi2`, `dof`,
+//! `regime`, `warnings`, `aic`, `bic`; with `--compare`, `ranking` (list of {`flux`, `aic`,
+//! `bic`, `parameters`}), best first by AIC. Also `reduced_chi2`, `correlation`
+//! ({`names`, `matrix`}), `n_data`, `sigma` (`given` or `estimated`), `model`, `flux`,
+//! `values` (every parameter at the optimum, free and fixed).
+
+use std::collections::BTreeMap;
+
+use clap::{ArgGroup, Args, ValueEnum};
+use serde_json::{json, Map, Value};
+
+use segflux_fit::{
+    data::{read_observables, read_profiles, Sample},
+    Data, Fit, FitResult, InflowKind, ModelKind, Problem,
+};
+use segflux_generic::{FluxFamily, VelocityProfile};
+
+use crate::output::{num, opt};
+
+/// Starting S_r when `sr` is free and `--sr` is not given: the paper's examples use 0.5-1.
+const DEFAULT_SR_START: f64 = 1.0;
+/// Starting D_r when `dr` is free and `--dr` is not given: a Péclet number S_r/D_r of 100,
+/// in the range measured in experiments (section 2.3 quotes Pe > 10).
+const DEFAULT_DR_START: f64 = 0.01;
+
+/// Forward model names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ModelArg {
+    /// The exact non-diffuse solution (sections 5-6).
+    Exact,
+    /// The finite-volume solver with diffusion D_r.
+    Fv,
+    /// Front tracking.
+    Track,
+}
+
+/// `segflux fit ...`.
+#[derive(Args)]
+#[command(group(ArgGroup::new("data").required(true).args(["profiles", "observables"])))]
+#[command(group(ArgGroup::new("inflow").required(true).args(["phi0", "psi_a", "z_a"])))]
+pub struct FitArgs {
+    /// A built-in family or a RON file.
+    #[arg(long)]
+    pub flux: String,
+    /// Set a family parameter, NAME=VALUE (repeatable); free ones start from it.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// The free parameters: family parameters, sr, dr, psi_a, phi0 (comma-separated).
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub free: Vec<String>,
+    /// Concentration profiles: CSV xi,psi,phi or x,z,phi (psi_lo,psi_hi / z_lo,z_hi for
+    /// bins), optional sigma.
+    #[arg(long, value_name = "CSV")]
+    pub profiles: Option<String>,
+    /// Observables: CSV name,value[,sigma] (B.xi, C.xi, xi_f, phi_f, C.xi/B.xi, ...).
+    #[arg(long, value_name = "CSV")]
+    pub observables: Option<String>,
+    /// Homogeneous inflow phi0 in (0, 1), (5.1) (the start if phi0 is free).
+    #[arg(long, allow_hyphen_values = true)]
+    pub phi0: Option<f64>,
+    /// Normally graded inflow with the jump at psi_A in (0, 1), (6.1).
+    #[arg(long = "psi-a", allow_hyphen_values = true)]
+    pub psi_a: Option<f64>,
+    /// Normally graded inflow with the jump at depth z_A, mapped to psi_A through
+    /// --velocity by (4.2).
+    #[arg(long = "z-a", allow_hyphen_values = true, requires = "velocity")]
+    pub z_a: Option<f64>,
+    /// Velocity profile (bagnold, plug, exponential:BETA, linear:SLIP, or a RON file): maps
+    /// z to psi for --z-a and physical (x, z) data; the FV model marches on cells uniform in z.
+    #[arg(long)]
+    pub velocity: Option<String>,
+    /// Segregation number S_r > 0 (fixed, or the start if sr is free).
+    #[arg(long, allow_hyphen_values = true)]
+    pub sr: Option<f64>,
+    /// Diffusive-remixing number D_r >= 0 (fixed, or the start if dr is free).
+    #[arg(long, allow_hyphen_values = true)]
+    pub dr: Option<f64>,
+    /// Forward model (default: exact, or fv when D_r is free or given > 0).
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
+    /// Cells across the depth of the FV model.
+    #[arg(long, default_value_t = segflux_fit::model::FV_DEFAULT_CELLS)]
+    pub cells: usize,
+    /// Also fit these families to the same data and rank all by AIC and BIC.
+    #[arg(long, value_delimiter = ',')]
+    pub compare: Vec<String>,
+    /// Draw the data against the fitted model as SVG.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<std::path::PathBuf>,
+    /// Half-width of the window over which a point datum is compared with the model.
+    #[arg(long = "point-window", default_value_t = segflux_fit::average::POINT_HALF_WIDTH)]
+    pub point_window: f64,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+type BoxError = Box<dyn std::error::Error>;
+
+struct Setup {
+    problem: Problem,
+    values: BTreeMap<String, f64>,
+    free: Vec<String>,
+}
+
+fn model_kind(args: &FitArgs) -> Result<ModelKind, BoxError> {
+    let diffuse = args.free.iter().any(|f| f == "dr") || args.dr.is_some_and(|d| d > 0.0);
+    let fv = ModelKind::Fv { cells: args.cells };
+    match args.model {
+        None => Ok(if diffuse { fv } else { ModelKind::Exact }),
+        Some(ModelArg::Exact) if args.dr.is_some_and(|d| d > 0.0) => Err(format!(
+            "--model exact is the non-diffuse solution (D_r = 0), but --dr {} was given: use \
+             --model fv",
+            args.dr.unwrap_or(0.0)
+        )
+        .into()),
+        Some(ModelArg::Exact) => Ok(ModelKind::Exact),
+        Some(ModelArg::Fv) => Ok(fv),
+        Some(ModelArg::Track) => Err("--model track needs the front-tracking solver, which \
+                                      this build does not include: use --model exact or fv"
+            .into()),
+    }
+}
+
+/// The problem and starting values for one family (`only_declared`: drop settings and free
+/// names the family does not declare, for --compare).
+fn setup(
+    args: &FitArgs,
+    flux: &str,
+    velocity: &Option<VelocityProfile>,
+    only_declared: bool,
+) -> Result<Setup, BoxError> {
+    let family = FluxFamily::load(flux)?;
+    let declared = |n: &str| family.spec().parameters.contains_key(n);
+    let settings: Vec<String> = args
+        .set
+        .iter()
+        .filter(|s| !only_declared || s.split_once('=').is_some_and(|(n, _)| declared(n.trim())))
+        .cloned()
+        .collect();
+    let settings = family.parse_settings(&settings)?;
+    let mut values = family.resolve(&settings)?;
+    let free: Vec<String> = args
+        .free
+        .iter()
+        .map(|s| s.trim().to_string())
+        .filter(|n| {
+            !only_declared || declared(n) || ["sr", "dr", "psi_a", "phi0"].contains(&n.as_str())
+        })
+        .collect();
+    let is_free = |n: &str| free.iter().any(|f| f == n);
+    let sr = match args.sr {
+        Some(s) => s,
+        None if is_free("sr") => DEFAULT_SR_START,
+        None => return Err("--sr is required unless sr is free".into()),
+    };
+    values.insert("sr".into(), sr);
+    let dr = match args.dr {
+        Some(d) => d,
+        None if is_free("dr") => DEFAULT_DR_START,
+        None => 0.0,
+    };
+    values.insert("dr".into(), dr);
+    let inflow = match (args.phi0, args.psi_a, args.z_a) {
+        (Some(phi0), _, _) => {
+            values.insert("phi0".into(), phi0);
+            InflowKind::Homogeneous
+        }
+        (_, Some(psi_a), _) => {
+            values.insert("psi_a".into(), psi_a);
+            InflowKind::Graded
+        }
+        (_, _, Some(z_a)) => {
+            let v = velocity
+                .as_ref()
+                .ok_or("--z-a needs --velocity to map z_A to psi_A by (4.2)")?;
+            if !(z_a > 0.0 && z_a < 1.0) {
+                return Err(format!("--z-a {z_a}: z_A must lie in (0, 1)").into());
+            }
+            values.insert("psi_a".into(), v.psi(z_a));
+            InflowKind::Graded
+        }
+        _ => return Err("one of --phi0, --psi-a, --z-a is required".into()),
+    };
+    let mut problem = Problem::new(family, inflow, velocity.clone(), model_kind(args)?);
+    if !(args.point_window >= 0.0 && args.point_window < 0.5) {
+        return Err(format!(
+            "--point-window {}: the half-width must lie in [0, 0.5)",
+            args.point_window
+        )
+        .into());
+    }
+    problem.point_half_width = args.point_window;
+    Ok(Setup {
+        problem,
+        values,
+        free,
+    })
+}
+
+fn read_data(args: &FitArgs) -> Result<Data, BoxError> {
+    Ok(match (&args.profiles, &args.observables) {
+        (Some(p), _) => Data::Profiles(read_profiles(p)?),
+        (_, Some(o)) => Data::Observables(read_observables(o)?),
+        _ => return Err("one of --profiles, --observables is required".into()),
+    })
+}
+
+fn parameters_json(r: &FitResult) -> Value {
+    let mut m = Map::new();
+    for e in &r.parameters {
+        m.insert(
+            e.name.clone(),
+            json!({
+                "value": num(e.value),
+                "stderr": opt(e.stderr),
+                "interval": e.interval.map_or(Value::Null, |(a, b)| json!([num(a), num(b)])),
+            }),
+        );
+    }
+    Value::Object(m)
+}
+
+/// Run `segflux fit`.
+pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
+    let velocity = args
+        .velocity
+        .as_deref()
+        .map(VelocityProfile::parse)
+        .transpose()?;
+    let data = read_data(args)?;
+    let s = setup(args, &args.flux, &velocity, false)?;
+    let f = Fit::new(&s.problem, &data, s.values.clone(), &s.free)?;
+    let result = f.run()?;
+    let mut warnings = result.warnings.clone();
+    // --compare: the same data, each family with the free names it declares.
+    let mut ranking: Vec<(String, FitResult)> = vec![(args.flux.clone(), result.clone())];
+    for other in &args.compare {
+        let other = other.trim();
+        if other.is_empty() || ranking.iter().any(|(n, _)| n == other) {
+            continue;
+        }
+        let run = setup(args, other, &velocity, true).and_then(|o| {
+            let mut f = Fit::new(&o.problem, &data, o.values.clone(), &o.free)?;
+            f.intervals = false;
+            Ok(f.run()?)
+        });
+        match run {
+            Ok(r) => ranking.push((other.to_string(), r)),
+            Err(e) => warnings.push(format!("--compare {other}: {e}")),
+        }
+    }
+    let key = |r: &FitResult| {
+        (
+            r.aic.unwrap_or(f64::INFINITY),
+            r.bic.unwrap_or(f64::INFINITY),
+        )
+    };
+    ranking.sort_by(|a, b| {
+        let (ka, kb) = (key(&a.1), key(&b.1));
+        ka.0.total_cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
+    });
+    if let Some(path) = &args.plot {
+        let svg = crate::fit_plot::svg(&s.problem, &data, &result)?;
+        std::fs::write(path, svg).map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
+    }
+    let names: Vec<String> = result.parameters.iter().map(|e| e.name.clone()).collect();
+    if args.json {
+        let mut out = json!({
+            "flux": args.flux,
+            "model": s.problem.model.name(),
+            "parameters": parameters_json(&result),
+            "chi2": num(result.chi2),
+            "dof": result.dof,
+            "reduced_chi2": opt(result.reduced_chi2()),
+            "regime": result.regime,
+            "warnings": warnings,
+            "aic": opt(result.aic),
+            "bic": opt(result.bic),
+            "n_data": result.n,
+            "sigma": if result.sigma_known { "given" } else { "estimated" },
+            "correlation": result.correlation.as_ref().map_or(Value::Null, |c| json!({
+                "names": names,
+                "matrix": c.iter().map(|row| row.iter().map(|x| num(*x)).collect::<Vec<_>>()).collect::<Vec<_>>(),
+            })),
+            "values": result.values.iter().map(|(k, v)| (k.clone(), num(*v))).collect::<Map<_, _>>(),
+        });
+        if !args.compare.is_empty() {
+            out["ranking"] = Value::Array(
+                ranking
+                    .iter()
+                    .map(|(n, r)| {
+                        json!({
+                            "flux": n,
+                            "aic": opt(r.aic),
+                            "bic": opt(r.bic),
+                            "chi2": num(r.chi2),
+                            "parameters": parameters_json(r),
+                        })
+                    })
+                    .collect(),
+            );
+        }
+        return Ok(format!("{}\n", serde_json::to_string_pretty(&out)?));
+    }
+    let mut t = String::new();
+    let what = match &data {
+        Data::Profiles(p) => format!("{} profile values from {}", p.rows.len(), p.file),
+        Data::Observables(o) => format!("{} observables from {}", o.rows.len(), o.file),
+    };
+    t.push_str(&format!(
+        "fit of {} ({} model) to {what}\n",
+        args.flux,
+        s.problem.model.name()
+    ));
+    let w = names.iter().map(|n| n.len()).max().unwrap_or(0);
+    for e in &result.parameters {
+        let se = e.stderr.map_or("-".to_string(), |s| format!("{s:.4e}"));
+        let iv = e.interval.map_or("-".to_string(), |(a, b)| {
+            format!("[{}, {}]", fmt_end(a), fmt_end(b))
+        });
+        t.push_str(&format!(
+            "  {:w$} = {:<12.6}  stderr {se:<11}  95 % interval {iv}\n",
+            e.name, e.value
+        ));
+    }
+    let fixed: Vec<String> = result
+        .values
+        .iter()
+        .filter(|(k, _)| !names.contains(k))
+        .map(|(k, v)| format!("{k} = {v}"))
+        .collect();
+    t.push_str(&format!("fixed: {}\n", fixed.join(", ")));
+    t.push_str(&format!(
+        "chi2 = {:.6}, dof = {}, reduced chi2 = {}  (sigma {})\n",
+        result.chi2,
+        result.dof,
+        result
+            .reduced_chi2()
+            .map_or("-".into(), |x| format!("{x:.4}")),
+        if result.sigma_known {
+            "given"
+        } else {
+            "estimated from the residuals"
+        }
+    ));
+    t.push_str(&format!(
+        "AIC = {}, BIC = {}\n",
+        result.aic.map_or("-".into(), |x| format!("{x:.4}")),
+        result.bic.map_or("-".into(), |x| format!("{x:.4}"))
+    ));
+    t.push_str(&format!(
+        "regime: {}\n",
+        result.regime.as_deref().unwrap_or("-")
+    ));
+    if let Some(c) = &result.correlation {
+        if c.len() > 1 {
+            t.push_str("correlation:\n");
+            for (i, row) in c.iter().enumerate() {
+                let cells: Vec<String> = row.iter().map(|x| format!("{x:+.3}")).collect();
+                t.push_str(&format!("  {:w$}  {}\n", names[i], cells.join("  ")));
+            }
+        }
+    }
+    if !args.compare.is_empty() {
+        t.push_str("ranking (best first by AIC):\n");
+        for (i, (n, r)) in ranking.iter().enumerate() {
+            let ps: Vec<String> = r
+                .parameters
+                .iter()
+                .map(|e| format!("{} = {:.6}", e.name, e.value))
+                .collect();
+            t.push_str(&format!(
+                "  {}. {n}: AIC = {}, BIC = {}, chi2 = {:.4}; {}\n",
+                i + 1,
+                r.aic.map_or("-".into(), |x| format!("{x:.4}")),
+                r.bic.map_or("-".into(), |x| format!("{x:.4}")),
+                r.chi2,
+                ps.join(", ")
+            ));
+        }
+    }
+    for wn in &warnings {
+        t.push_str(&format!("warning: {wn}\n"));
+    }
+    Ok(t)
+}
+
+fn fmt_end(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:.6}")
+    } else {
+        "infinity".into()
+    }
+}
+
+/// Points of each model curve in the plot.
+pub const PLOT_SAMPLES: usize = 101;
+
+/// Data for the plotted model curves: `PLOT_SAMPLES` points per station of `data`.
+pub fn curve_data(data: &Data) -> Option<(Vec<f64>, Data)> {
+    let Data::Profiles(p) = data else {
+        return None;
+    };
+    let mut xis: Vec<f64> = p.rows.iter().map(|r| r.xi).collect();
+    xis.sort_by(f64::total_cmp);
+    xis.dedup();
+    let rows = xis
+        .iter()
+        .flat_map(|&xi| {
+            (0..PLOT_SAMPLES).map(move |i| segflux_fit::Measurement {
+                xi,
+                sample: Sample::Point(i as f64 / (PLOT_SAMPLES - 1) as f64),
+                phi: 0.0,
+                sigma: None,
+                line: 0,
+            })
+        })
+        .collect();
+    Some((
+        xis,
+        Data::Profiles(segflux_fit::Profiles {
+            file: p.file.clone(),
+            physical: p.physical,
+            rows,
+        }),
+    ))
+}
