@@ -277,6 +277,8 @@ impl<'a> Fit<'a> {
             if params.iter().any(|p: &FreeParameter| &p.name == name) {
                 return Err(Error::Setup(format!("`{name}` is listed twice in --free")));
             }
+            // The name first (a clear message for a misspelt parameter), then its start.
+            free_parameter(problem, name, 1.0)?;
             let v = values
                 .get(name)
                 .copied()

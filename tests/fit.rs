@@ -1,0 +1,179 @@
+//! `segflux fit` end to end: the paper's section 6.3, data files, bad input.
+
+use crate::{segflux, segflux_err, segflux_json};
+
+/// Section 6.3 with psi_A = 0.374: (6.28) by hand gives gamma = 1 - ((1 - psi_A)/psi_A) /
+/// (xi_C/xi_B) = 0.4631; the paper prints 0.46 (6.32).
+#[test]
+fn section_6_3_as_printed() {
+    let v = segflux_json(&[
+        "fit",
+        "--flux",
+        "cubic",
+        "--free",
+        "gamma,sr",
+        "--observables",
+        "data/section63_observables.csv",
+        "--psi-a",
+        "0.374",
+        "--json",
+    ]);
+    let gamma = v["parameters"]["gamma"]["value"].as_f64().unwrap();
+    let by_hand = 1.0 - (1.0 - 0.374) / 0.374 / (0.53 / 0.17);
+    assert!((gamma - by_hand).abs() < 1e-9, "{gamma} vs {by_hand}");
+    assert!((gamma - 0.463).abs() < 5e-4, "{gamma}");
+    assert_eq!(v["dof"], 0);
+    assert_eq!(v["regime"], "convex");
+    // No sigma and no residual: no errors, and a warning that says so.
+    assert!(v["parameters"]["gamma"]["stderr"].is_null());
+    assert!(
+        v["warnings"][0].as_str().unwrap().contains("dof = 0"),
+        "{}",
+        v["warnings"]
+    );
+}
+
+/// With the interface given physically, psi_A = (e^(3.3 x 0.7) - 1)/(e^3.3 - 1) = 0.3475
+/// (README note 2) and (6.28) gives gamma = 0.398.
+#[test]
+fn section_6_3_from_z_a() {
+    let v = segflux_json(&[
+        "fit",
+        "--flux",
+        "cubic",
+        "--free",
+        "gamma,sr",
+        "--observables",
+        "data/section63_observables_sigma.csv",
+        "--z-a",
+        "0.7",
+        "--velocity",
+        "exponential:3.3",
+        "--json",
+    ]);
+    let psi_a = ((3.3f64 * 0.7).exp() - 1.0) / (3.3f64.exp() - 1.0);
+    assert!((v["values"]["psi_a"].as_f64().unwrap() - psi_a).abs() < 1e-12);
+    let gamma = v["parameters"]["gamma"]["value"].as_f64().unwrap();
+    let by_hand = 1.0 - (1.0 - psi_a) / psi_a / (0.53 / 0.17);
+    assert!((gamma - by_hand).abs() < 1e-9, "{gamma} vs {by_hand}");
+    let iv = v["parameters"]["gamma"]["interval"].as_array().unwrap();
+    let (lo, hi) = (iv[0].as_f64().unwrap(), iv[1].as_f64().unwrap());
+    assert!(lo < gamma && gamma < hi, "{lo} {gamma} {hi}");
+    assert!(v["parameters"]["gamma"]["stderr"].as_f64().unwrap() > 0.0);
+}
+
+/// The synthetic cubic file (gamma = 0.8, S_r = 0.5): recovered within its intervals,
+/// ranked above the quartic and the quadratic, and a plot written.
+#[test]
+fn profiles_compare_and_plot() {
+    let dir = std::env::temp_dir().join(format!("segflux-fit-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("fit.svg");
+    let v = segflux_json(&[
+        "fit",
+        "--flux",
+        "cubic",
+        "--free",
+        "gamma,sr",
+        "--profiles",
+        "data/cubic_profiles.csv",
+        "--psi-a",
+        "0.5",
+        "--sr",
+        "1",
+        "--compare",
+        "quartic,quadratic",
+        "--plot",
+        svg.to_str().unwrap(),
+        "--json",
+    ]);
+    for (name, truth) in [("gamma", 0.8), ("sr", 0.5)] {
+        let iv = v["parameters"][name]["interval"].as_array().unwrap();
+        let (lo, hi) = (iv[0].as_f64().unwrap(), iv[1].as_f64().unwrap());
+        assert!(
+            lo <= truth && truth <= hi,
+            "{name}: [{lo}, {hi}] misses {truth}"
+        );
+    }
+    let ranking = v["ranking"].as_array().unwrap();
+    let order: Vec<&str> = ranking
+        .iter()
+        .map(|r| r["flux"].as_str().unwrap())
+        .collect();
+    assert_eq!(order, ["cubic", "quartic", "quadratic"]);
+    assert!(ranking[0]["aic"].as_f64() < ranking[1]["aic"].as_f64());
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        text.starts_with("<svg") && text.matches("<polyline").count() == 5,
+        "5 stations"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+fn write(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("segflux-fit-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn bad_input_is_a_clear_error() {
+    let base = [
+        "fit", "--flux", "cubic", "--free", "gamma", "--psi-a", "0.5", "--sr", "0.5",
+    ];
+    let run = |file: &std::path::Path, kind: &str| {
+        let mut a: Vec<&str> = base.to_vec();
+        a.extend([kind, file.to_str().unwrap()]);
+        segflux_err(&a)
+    };
+    let f = write("phi.csv", "xi,psi,phi\n0.5,0.2,0.1\n0.5,0.3,1.2\n");
+    let e = run(&f, "--profiles");
+    assert!(
+        e.contains("phi.csv:3:3") && e.contains("outside [0, 1]"),
+        "{e}"
+    );
+    let f = write("nan.csv", "xi,psi,phi\n0.5,0.2,nan\n");
+    assert!(run(&f, "--profiles").contains("nan.csv:2:3"));
+    let f = write("col.csv", "xi,phi\n0.5,0.2\n");
+    assert!(run(&f, "--profiles").contains("missing column `psi`"));
+    let f = write("obs.csv", "name,value\nB.xi,0.17\nG.xi,0.5\n");
+    let e = run(&f, "--observables");
+    assert!(
+        e.contains("obs.csv:3:1") && e.contains("unknown observable `G.xi`"),
+        "{e}"
+    );
+    let f = write("depth.csv", "xi,psi,phi\n0.5,1.2,0.1\n");
+    assert!(run(&f, "--profiles").contains("depth.csv:2:2"));
+    // Physical data need a velocity profile.
+    let f = write("phys.csv", "x,z,phi\n0.5,0.2,0.1\n");
+    assert!(run(&f, "--profiles").contains("--velocity"));
+    // Free names, models.
+    let ok = write("ok.csv", "xi,psi,phi\n0.5,0.2,0.1\n1,0.5,0.3\n");
+    let mut a: Vec<&str> = vec![
+        "fit", "--flux", "cubic", "--free", "delta", "--psi-a", "0.5",
+    ];
+    a.extend(["--sr", "0.5", "--profiles", ok.to_str().unwrap()]);
+    assert!(segflux_err(&a).contains("`delta` is not a parameter"));
+    let mut a: Vec<&str> = base.to_vec();
+    a.extend(["--profiles", ok.to_str().unwrap(), "--model", "track"]);
+    assert!(segflux_err(&a).contains("track"));
+    let mut a: Vec<&str> = vec!["fit", "--flux", "cubic", "--free", "dr", "--psi-a", "0.5"];
+    a.extend([
+        "--sr",
+        "0.5",
+        "--profiles",
+        ok.to_str().unwrap(),
+        "--model",
+        "exact",
+    ]);
+    assert!(segflux_err(&a).contains("non-diffuse"));
+    let mut a: Vec<&str> = vec!["fit", "--flux", "cubic", "--free", "phi0", "--psi-a", "0.5"];
+    a.extend(["--sr", "0.5", "--profiles", ok.to_str().unwrap()]);
+    assert!(segflux_err(&a).contains("`phi0` cannot be free"));
+    let out = segflux(&[
+        "fit", "--flux", "cubic", "--free", "gamma", "--psi-a", "0.5",
+    ]);
+    assert!(!out.status.success());
+}
