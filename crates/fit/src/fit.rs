@@ -18,8 +18,8 @@
 //! parameters the 5^n grid at 10 %, 30 %, ..., 90 % of each range, or for a log coordinate
 //! from 1/4 to 4 times the given value; for more, a Halton set of 12 points), with a
 //! smoothed objective ([`COARSE_WIDEN`]); runs Levenberg-Marquardt ([`crate::lm`]) from the
-//! [`LM_STARTS`] best, first on the smoothed and then on the data's own objective, and
-//! keeps the lowest minimum.
+//! [`LM_STARTS`] best on the smoothed objective, then from each distinct minimum of that on
+//! the data's own objective, and keeps the lowest minimum.
 //!
 //! **Uncertainty.** With J the Jacobian of the weighted residuals at the optimum (in the
 //! parameters themselves), the covariance is (J^T J)^-1 = V S^-2 V^T from the SVD of J,
@@ -74,6 +74,9 @@ const SINGULAR_RATIO: f64 = 1e-6;
 /// Interval ends are found to this fraction of the standard error (in internal
 /// coordinates): far below the interval's own statistical uncertainty.
 const INTERVAL_TOL: f64 = 1e-4;
+/// Coarse minima closer than this in every internal coordinate are the same (1e-7 of an
+/// order-one range: far below any reported uncertainty, above the descent's tolerance).
+const SAME_MINIMUM: f64 = 1e-7;
 /// Two minima are distinct when some parameter differs by more than this many standard
 /// errors.
 const DISTINCT_MINIMA: f64 = 3.0;
@@ -486,18 +489,25 @@ impl<'a> Fit<'a> {
         }
         scored.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut minima = Vec::new();
+        let mut coarse_seen = Vec::new();
         for (_, u) in scored.iter().take(LM_STARTS) {
             // Coarse stage, then the data's own windows from there (and from the start
             // itself, in case the widened windows moved the minimum away).
-            let coarse = self.descend_widened(u, None, LM_MAX_ITER, COARSE_WIDEN);
-            let mut from = vec![u.clone()];
-            if let Ok(c) = coarse {
-                from.insert(0, c.u);
+            let from = match self.descend_widened(u, None, LM_MAX_ITER, COARSE_WIDEN) {
+                Ok(c) => c.u,
+                Err(_) => u.clone(),
+            };
+            // Starts that led to the same coarse minimum need one fine descent.
+            if coarse_seen.iter().any(|v: &Vec<f64>| {
+                v.iter()
+                    .zip(&from)
+                    .all(|(a, b)| (a - b).abs() < SAME_MINIMUM)
+            }) {
+                continue;
             }
-            for v in from {
-                if let Ok(m) = self.descend(&v, None, LM_MAX_ITER) {
-                    minima.push(m);
-                }
+            coarse_seen.push(from.clone());
+            if let Ok(m) = self.descend(&from, None, LM_MAX_ITER) {
+                minima.push(m);
             }
         }
         minima.sort_by(|a, b| a.cost.total_cmp(&b.cost));

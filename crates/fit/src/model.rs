@@ -68,8 +68,12 @@ pub const FV_DEFAULT_CELLS: usize = 200;
 /// jumps from a changing step count); 0.5 leaves room for the largest characteristic speed
 /// to grow by 1.8x before [`FV_CFL_MAX`] is reached.
 const FV_CFL_START: f64 = 0.5;
-/// Above this CFL number the fixed step count is increased (a rare jump in the model).
+/// Above this CFL number the fixed step is split into substeps (a jump in the model, only
+/// at parameters far from the first evaluation's).
 const FV_CFL_MAX: f64 = 0.9;
+/// At most this many substeps per fixed step: beyond, the evaluation fails (the optimiser
+/// treats it as an infinite cost), which bounds the cost of a wild trial step in S_r.
+const FV_MAX_SPLIT: usize = 8;
 
 /// The parameters that are not family parameters.
 pub const PROBLEM_PARAMETERS: [&str; 4] = ["sr", "dr", "psi_a", "phi0"];
@@ -378,11 +382,22 @@ impl Problem {
             .last()
             .ok_or_else(|| Error::Setup("no data".into()))?;
         let mut steps = self.fv_steps.get();
-        if steps == 0 || xi_end / steps as f64 > FV_CFL_MAX * limit {
+        if steps == 0 {
             steps = ((xi_end / (FV_CFL_START * limit)).ceil() as usize).max(1);
             self.fv_steps.set(steps);
         }
-        let cfl = (xi_end / steps as f64) / limit;
+        // Where the fixed step would exceed FV_CFL_MAX (a much larger S_r than at the
+        // first evaluation), each step is split into equal substeps: the model changes
+        // only there, never elsewhere.
+        let dxi = xi_end / steps as f64;
+        let split = (dxi / (FV_CFL_MAX * limit)).ceil().max(1.0);
+        if split > FV_MAX_SPLIT as f64 {
+            return Err(Error::Failed(format!(
+                "S_r = {sr}: the FV step fixed at the first evaluation would need {split} \
+                 substeps (at most {FV_MAX_SPLIT})"
+            )));
+        }
+        let cfl = dxi / split / limit;
         let cfg = Config::new(sr)
             .order(Order::Second)
             .diffusivity(Diffusivity::constant(dr)?)

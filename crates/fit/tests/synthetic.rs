@@ -211,3 +211,99 @@ fn section_6_3_closed_form() {
         );
     }
 }
+
+/// The FV model with diffusion: noise-free data from the same model (same grid, same fixed
+/// step sequence) give back S_r and D_r.
+#[test]
+fn fv_noise_free_recovers_sr_and_dr() {
+    let p = problem("cubic", ModelKind::Fv { cells: 100 });
+    let truth = [("gamma", 0.8), ("sr", 0.5), ("dr", 0.02), ("psi_a", 0.5)];
+    let layout = Layout {
+        stations: vec![0.5, 1.0, 1.5],
+        bins: 20,
+        points: false,
+        sigma: 0.02,
+    };
+    let data = synthetic(&p, &values(&truth), &layout, 0.0, 0).unwrap();
+    let r = run_minimum(
+        &p,
+        &data,
+        &[("gamma", 0.8), ("sr", 0.8), ("dr", 0.05), ("psi_a", 0.5)],
+        &["sr", "dr"],
+    );
+    for (e, want) in r.parameters.iter().zip([0.5, 0.02]) {
+        assert!(
+            (e.value - want).abs() < RECOVERY_TOL,
+            "{} = {} (want {want}), chi2 {}",
+            e.name,
+            e.value,
+            r.chi2
+        );
+    }
+}
+
+/// FV against exact: noise-free data from the exact non-diffuse solution, fitted with the
+/// FV model at D_r = 0 (100 cells), recover gamma and S_r to within the scheme's
+/// discretisation error.
+#[test]
+fn fv_model_fits_exact_data() {
+    let pe = problem("cubic", ModelKind::Exact);
+    let truth = [("gamma", 0.65), ("sr", 0.5), ("dr", 0.0), ("psi_a", 0.5)];
+    let layout = Layout {
+        stations: stations(&pe, &truth, &[0.3, 0.6, 0.9]),
+        bins: 10,
+        points: false,
+        sigma: 0.02,
+    };
+    let data = synthetic(&pe, &values(&truth), &layout, 0.0, 0).unwrap();
+    let pf = problem("cubic", ModelKind::Fv { cells: 100 });
+    let r = run_minimum(&pf, &data, &truth, &["gamma", "sr"]);
+    eprintln!("FV (100 cells) fit to exact data: {:?}", r.parameters);
+    // Second-order FV on 100 cells smears each shock over ~2-3 cells (~0.02-0.03 in psi),
+    // which shifts the bin averages next to it and the fitted parameters by about 1 %.
+    const FV_EXACT_TOL: f64 = 0.02;
+    for (e, want) in r.parameters.iter().zip([0.65, 0.5]) {
+        assert!(
+            (e.value - want).abs() < FV_EXACT_TOL * want,
+            "{} = {} (want {want})",
+            e.name,
+            e.value
+        );
+    }
+}
+
+/// Coverage of the intervals with the FV model and diffusion (S_r, D_r free), over 20
+/// seeds. Slow (minutes): run with `cargo test -p segflux-fit --test synthetic -- --ignored`.
+#[test]
+#[ignore]
+fn fv_intervals_cover_the_truth() {
+    const FV_SEEDS: u64 = 20;
+    let p = problem("cubic", ModelKind::Fv { cells: 100 });
+    let truth = [("gamma", 0.8), ("sr", 0.5), ("dr", 0.02), ("psi_a", 0.5)];
+    let layout = Layout {
+        stations: vec![0.5, 1.0, 1.5],
+        bins: 12,
+        points: false,
+        sigma: 0.03,
+    };
+    let mut covered = [0usize; 2];
+    for seed in 0..FV_SEEDS {
+        let data = synthetic(&p, &values(&truth), &layout, 1.0, seed).unwrap();
+        let r = run(&p, &data, &truth, &["sr", "dr"]);
+        for (k, want) in [0.5, 0.02].into_iter().enumerate() {
+            let (lo, hi) = r.parameters[k].interval.expect("an interval");
+            if lo <= want && want <= hi {
+                covered[k] += 1;
+            }
+        }
+    }
+    eprintln!(
+        "FV coverage over {FV_SEEDS} seeds: sr {}, dr {}",
+        covered[0], covered[1]
+    );
+    // 95 % intervals over 20 seeds: Binomial(20, 0.95) < 17 has probability 1.6 %.
+    assert!(
+        covered.iter().all(|&c| c >= 17),
+        "coverage {covered:?} of {FV_SEEDS}"
+    );
+}
