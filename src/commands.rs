@@ -32,6 +32,8 @@ pub enum Command {
     Simulate(crate::simulate_cmd::SimulateArgs),
     /// Fit flux parameters, S_r, D_r and the inflow to measured profiles or observables.
     Fit(crate::fit_cmd::FitArgs),
+    /// The exact Riemann problem of (4.3) for any flux: the waves from A below to B above.
+    Riemann(crate::riemann_cmd::RiemannArgs),
 }
 
 /// Which inflow problem: exactly one of `--phi0` (section 5) or `--psi-a` (section 6).
@@ -201,6 +203,7 @@ pub fn run(cmd: Command) -> Result<String, Box<dyn std::error::Error>> {
         Command::Plot(a) => crate::plot_cmd::plot(&a)?,
         Command::Simulate(a) => crate::simulate_cmd::simulate(&a)?,
         Command::Fit(a) => crate::fit_cmd::fit(&a)?,
+        Command::Riemann(a) => crate::riemann_cmd::riemann(&a)?,
     })
 }
 
@@ -283,24 +286,15 @@ fn cubic_gamma(family: &FluxFamily, member: &generic::ExprFlux) -> Result<f64, E
             .eq(builtin.spec().parameters.keys());
     match member.parameters().get("gamma") {
         Some(&g) if same => Ok(g),
-        _ => Err(Error::Unsupported {
+        _ => Err(Error::NoClosedForm {
             flux: member.name(),
-            condition: "`--path closed-form` exists for the cubic family (3.4) only \
-                        (`--flux cubic`); use `--path generic` for this flux"
-                .into(),
         }),
     }
 }
 
 /// The cubic crate's errors, in the generic crate's type for the CLI.
 fn to_generic(e: segflux_cubic::Error) -> Error {
-    match e {
-        segflux_cubic::Error::Generic(g) => g,
-        other => Error::Unsupported {
-            flux: "cubic".into(),
-            condition: other.to_string(),
-        },
-    }
+    e.into()
 }
 
 fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
@@ -554,8 +548,16 @@ fn profile(args: &ProfileArgs) -> Result<String, Error> {
         .as_deref()
         .map(generic::VelocityProfile::parse)
         .transpose()?;
+    if args.points < 2 {
+        return Err(Error::BadSetting {
+            text: format!("--points {}", args.points),
+            reason: "at least 2 sample points are needed (both ends of the depth)".into(),
+        });
+    }
+    // A sample costs its tuple and its JSON or text line: about 200 bytes.
+    generic::input::check_memory("--points", args.points as u128, 200)?;
     let prof = sol.profile_at(flux, args.xi)?;
-    let n = args.points.max(2);
+    let n = args.points;
     let mut samples = Vec::with_capacity(n);
     for i in 0..n {
         let t = i as f64 / (n - 1) as f64;
@@ -635,6 +637,8 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
     if args.nx < 2 || args.nz < 2 {
         return Err("--nx and --nz must be at least 2".into());
     }
+    // A grid point costs one CSV line of three or four shortest round-trip numbers.
+    generic::input::check_memory("--nx * --nz", args.nx as u128 * args.nz as u128, 80)?;
     let sol = setup.solve(&args.problem, args.sr)?;
     let velocity = args
         .velocity

@@ -6,6 +6,7 @@ mod fit_cmd;
 mod fit_plot;
 mod output;
 mod plot_cmd;
+mod riemann_cmd;
 mod simulate_cmd;
 
 use clap::Parser;

@@ -4,7 +4,9 @@
 mod cli;
 mod fit;
 mod fluxes;
+mod harden;
 mod paper;
+mod riemann;
 mod verify;
 
 use std::process::{Command, Output};
