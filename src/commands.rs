@@ -32,6 +32,8 @@ pub enum Command {
     Plot(crate::plot_cmd::PlotArgs),
     /// March the segregation equation with the finite-volume solver.
     Simulate(crate::simulate_cmd::SimulateArgs),
+    /// Fit flux parameters, S_r, D_r and the inflow to measured profiles or observables.
+    Fit(crate::fit_cmd::FitArgs),
     /// The exact Riemann problem of (4.3) for any flux: the waves from A below to B above.
     Riemann(crate::riemann_cmd::RiemannArgs),
     /// Wave-front tracking for any flux and any inflow (exact for the piecewise-linear F_delta).
@@ -210,6 +212,7 @@ pub fn run(cmd: Command) -> Result<String, Box<dyn std::error::Error>> {
         Command::Figure(a) => crate::plot_cmd::figure(&a)?,
         Command::Plot(a) => crate::plot_cmd::plot(&a)?,
         Command::Simulate(a) => crate::simulate_cmd::simulate(&a)?,
+        Command::Fit(a) => crate::fit_cmd::fit(&a)?,
         Command::Riemann(a) => crate::riemann_cmd::riemann(&a)?,
         Command::Track(a) => crate::track_cmd::track(&a)?,
     })
