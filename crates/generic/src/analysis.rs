@@ -75,8 +75,24 @@ pub fn validate<F: Flux + ?Sized>(flux: &F) -> Result<()> {
     Ok(())
 }
 
-/// The global maximum of F on [0, 1]: `(phi_max, F(phi_max))`.
+/// The largest |F| at the validation points (the size of F for relative tolerances).
+pub fn sampled_size<F: Flux + ?Sized>(flux: &F) -> f64 {
+    (1..VALIDATION_POINTS)
+        .map(|i| flux.f(i as f64 / VALIDATION_POINTS as f64).abs())
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max)
+}
+
+/// The global maximum of F on [0, 1]: `(phi_max, F(phi_max))`. For a flux with interval
+/// enclosures, the proven maximum (branch and bound, [`crate::rigorous::maximum`]);
+/// otherwise the best of the sign changes of F' found by the sampled search.
 pub fn maximum<F: Flux + ?Sized>(flux: &F) -> Result<(f64, f64)> {
+    if let Some(c) = flux.certificate() {
+        return Ok((c.phi_max, flux.f(c.phi_max)));
+    }
+    if let Some((x, _)) = crate::rigorous::maximum(flux) {
+        return Ok((x, flux.f(x)));
+    }
     let crit = sign_changes("F'", 0.0, 1.0, &|x| flux.df(x))?;
     crit.into_iter()
         .map(|x| (x, flux.f(x)))
@@ -120,9 +136,25 @@ impl FluxAnalysis {
 
 /// Analyse a flux: validate it, then find phi_max, the inflection points, phi_C and phi_D.
 pub fn analyse<F: Flux + ?Sized>(flux: &F) -> Result<FluxAnalysis> {
-    validate(flux)?;
+    let inflections = match flux.certificate() {
+        // Proven at construction: validation, maximum and inflections.
+        Some(c) => c.inflections.clone(),
+        None => {
+            validate(flux)?;
+            if flux
+                .enclose(crate::interval::Interval::point(0.5))
+                .is_some()
+            {
+                crate::rigorous::prove_valid(flux, sampled_size(flux))?;
+            }
+            crate::rigorous::inflections(flux).map(|(v, _)| v)
+        }
+    };
     let (phi_max, f_max) = maximum(flux)?;
-    let inflections = sign_changes("F''", 0.0, 1.0, &|x| flux.d2f(x))?;
+    let inflections = match inflections {
+        Some(v) => v,
+        None => sign_changes("F''", 0.0, 1.0, &|x| flux.d2f(x))?,
+    };
     let convex = inflections.is_empty();
     let mut a = FluxAnalysis {
         scale: flux.applied_scale() * 0.25 / f_max,

@@ -203,6 +203,18 @@ pub enum Error {
         /// Offset of the first invalid byte.
         byte_offset: usize,
     },
+    /// Interval arithmetic could not prove (2.13) on a box of phi.
+    #[error("flux `{flux}`: cannot prove the flux valid on phi in [{lo}, {hi}]: {reason}")]
+    NotProven {
+        /// Flux name.
+        flux: String,
+        /// Lower end of the box.
+        lo: f64,
+        /// Upper end of the box.
+        hi: f64,
+        /// What could not be proven.
+        reason: crate::rigorous::Unproven,
+    },
     /// A requested grid or sample count would need more memory than allowed.
     #[error("{what} = {count} needs about {bytes} bytes, more than the limit of {limit} bytes; use fewer points")]
     TooLarge {

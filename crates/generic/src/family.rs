@@ -264,6 +264,12 @@ impl FluxFamily {
         let values = self.resolve(settings)?;
         let subs: Vec<(&str, f64)> = values.iter().map(|(k, v)| (k.as_str(), *v)).collect();
         let f = self.formula.substitute(&subs);
+        // Scale-robust numerics: a formula whose values are far from 1 (a factor 1e-320 or
+        // 1e200, exp(547 + phi)) is multiplied by a power of two first, exactly, so that
+        // every later step works with values of order one.
+        let prescale = prescale_exponent(&f);
+        let pre = |e: Expr| prescaled(e, prescale);
+        let f = pre(f);
         let compile = |outs: &[Expr]| {
             Tape::compile(outs, VARIABLE).map_err(|e| Error::BadFamily {
                 family: self.spec.name.clone(),
@@ -278,7 +284,7 @@ impl FluxFamily {
         };
         let symbolic = match &self.derivatives {
             [Some(d1), Some(d2), Some(d3)] => {
-                let [d1, d2, d3] = [d1, d2, d3].map(|e| e.substitute(&subs));
+                let [d1, d2, d3] = [d1, d2, d3].map(|e| pre(e.substitute(&subs)));
                 Some(Box::new(SymbolicTapes {
                     tape_df: compile(std::slice::from_ref(&d1))?,
                     tape_d2f: compile(std::slice::from_ref(&d2))?,
@@ -296,18 +302,77 @@ impl FluxFamily {
         let mut flux = ExprFlux {
             label,
             scale: 1.0,
+            prescale,
+            certificate: None,
             tape_f: compile(std::slice::from_ref(&f))?,
             symbolic,
             taylor,
             parameters: values,
         };
         crate::analysis::validate(&flux)?;
-        if self.spec.normalise {
-            let (_, fmax) = crate::analysis::maximum(&flux)?;
-            flux.scale = 0.25 / fmax;
+        let f_size = crate::analysis::sampled_size(&flux);
+        flux.certificate = crate::rigorous::certify(&flux, f_size)?;
+        let fmax = match &flux.certificate {
+            Some(c) => flux.f(c.phi_max),
+            None => crate::analysis::maximum(&flux)?.1,
+        };
+        flux.scale = if self.spec.normalise {
+            0.25 / fmax
+        } else if prescale.abs() <= 1022 {
+            // Undo the prescaling exactly.
+            pow2(-prescale)
+        } else {
+            f64::INFINITY // an unnormalised F below 1e-307 or above 1e307: reported below
+        };
+        if !(flux.scale.is_finite() && flux.scale > 0.0) {
+            return Err(Error::Unsupported {
+                flux: flux.label.clone(),
+                condition: format!(
+                    "the normalisation factor overflows (max F = {fmax:e} after scaling by 2^{prescale})"
+                ),
+            });
         }
         Ok(flux)
     }
+}
+
+/// |F| sampled below 2^-LIMIT or above 2^LIMIT triggers the prescaling: values there are
+/// far from both ends of the f64 range, so ordinary fluxes are never touched (their
+/// results stay bit for bit as before).
+const PRESCALE_LIMIT: i32 = 100;
+
+/// The power of two k such that 2^k F has a largest sampled |value| near 1/4; 0 when F is
+/// already within 2^+-PRESCALE_LIMIT of that, or has no finite non-zero sample.
+fn prescale_exponent(f: &Expr) -> i32 {
+    let n = 64;
+    let m = (1..n)
+        .map(|i| f.eval(&[(VARIABLE, i as f64 / n as f64)]).abs())
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, f64::max);
+    if m == 0.0 || !m.is_finite() {
+        return 0;
+    }
+    let k = -(m.log2().round() as i32) - 2;
+    if k.abs() <= PRESCALE_LIMIT {
+        0
+    } else {
+        k
+    }
+}
+
+/// 2^k for |k| <= 1022, exactly.
+fn pow2(k: i32) -> f64 {
+    f64::from_bits(((k.clamp(-1022, 1023) + 1023) as u64) << 52)
+}
+
+/// `2^k * e`: the factor is split in two halves (each a normal f64) and folded into the
+/// coefficient of every term, exactly.
+fn prescaled(e: Expr, k: i32) -> Expr {
+    if k == 0 {
+        return e;
+    }
+    let k1 = k / 2;
+    e.scale_terms(&[pow2(k1), pow2(k - k1)])
 }
 
 fn is_identifier(s: &str) -> bool {
@@ -320,7 +385,12 @@ fn is_identifier(s: &str) -> bool {
 #[derive(Debug, Clone)]
 pub struct ExprFlux {
     label: String,
+    /// The factor applied to the tapes' outputs (which compute 2^prescale F).
     scale: f64,
+    /// The tapes compute 2^prescale times the formula.
+    prescale: i32,
+    /// What the interval search proved at construction.
+    certificate: Option<crate::rigorous::Certificate>,
     tape_f: Tape,
     /// Tapes of the symbolic derivatives, when they are small enough to exist.
     symbolic: Option<Box<SymbolicTapes>>,
@@ -346,9 +416,16 @@ impl ExprFlux {
     pub fn parameters(&self) -> &BTreeMap<String, f64> {
         &self.parameters
     }
-    /// The normalisation factor applied (1 when the family does not normalise).
+    /// The normalisation factor applied to the formula (1 when the family does not
+    /// normalise); infinite or zero when it is beyond the f64 range (see
+    /// [`ExprFlux::log10_scale`]).
     pub fn scale(&self) -> f64 {
-        self.scale
+        self.scale * pow2(self.prescale / 2) * pow2(self.prescale - self.prescale / 2)
+    }
+    /// log10 of the normalisation factor, finite even where the factor itself is not
+    /// representable (a formula of size 1e-320 needs a factor near 1e320).
+    pub fn log10_scale(&self) -> f64 {
+        self.scale.log10() + self.prescale as f64 * std::f64::consts::LOG10_2
     }
     /// F compiled for Taylor propagation (unscaled: multiply by [`ExprFlux::scale`]).
     pub fn taylor_tape(&self) -> &TaylorTape {
@@ -428,7 +505,14 @@ impl Flux for ExprFlux {
         self.label.clone()
     }
     fn applied_scale(&self) -> f64 {
-        self.scale
+        self.scale()
+    }
+    fn enclose(&self, x: crate::interval::Interval) -> Option<[crate::interval::Interval; 4]> {
+        let s = crate::interval::Interval::point(self.scale);
+        Some(self.taylor.eval_jet(x).derivatives().map(|v| v * s))
+    }
+    fn certificate(&self) -> Option<&crate::rigorous::Certificate> {
+        self.certificate.as_ref()
     }
 }
 
@@ -437,4 +521,145 @@ pub fn load_flux(name_or_path: &str, settings: &[String]) -> Result<ExprFlux> {
     let family = FluxFamily::load(name_or_path)?;
     let parsed = family.parse_settings(settings)?;
     family.instantiate(&parsed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fam(formula: &str) -> FluxFamily {
+        FluxFamily::from_spec(FamilySpec {
+            name: "t".into(),
+            formula: formula.into(),
+            parameters: BTreeMap::new(),
+            normalise: true,
+            citation: None,
+            description: None,
+        })
+        .unwrap()
+    }
+
+    fn member(formula: &str) -> Result<ExprFlux> {
+        fam(formula).instantiate(&[])
+    }
+
+    /// The largest F on a dense grid, and where: an independent check of phi_max.
+    fn dense_max(f: &ExprFlux, n: usize) -> (f64, f64) {
+        (0..=n)
+            .map(|i| i as f64 / n as f64)
+            .map(|x| (x, f.f(x)))
+            .fold(
+                (0.0, f64::NEG_INFINITY),
+                |a, b| if b.1 > a.1 { b } else { a },
+            )
+    }
+
+    #[test]
+    fn poles_and_negative_bands_are_rejected() {
+        let e = member("phi*(1-phi)/((phi-0.3)^2)").unwrap_err();
+        match e {
+            Error::NotProven { lo, hi, reason, .. } => {
+                assert!(lo <= 0.3 && 0.3 <= hi && hi - lo < 1e-9, "{lo} {hi}");
+                assert_eq!(reason, crate::rigorous::Unproven::Unbounded);
+            }
+            e => panic!("{e}"),
+        }
+        let e = member("phi*(1-phi)*(1-2*exp(-((phi-0.3001)/1e-4)^2))").unwrap_err();
+        assert!(
+            matches!(e, Error::NotPositive { phi, value, .. } if (phi - 0.3001).abs() < 2e-4 && value < 0.0),
+            "{e}"
+        );
+        // Narrower still: a dip of width 1e-7 that no sampling grid would see.
+        let e = member("phi*(1-phi)*(1-2*exp(-((phi-0.3001)/1e-7)^2))").unwrap_err();
+        assert!(matches!(e, Error::NotPositive { .. }), "{e}");
+        // Touching zero inside: F = phi (1 - phi) (phi - 0.5)^2 is not positive at 0.5.
+        assert!(member("phi*(1-phi)*(phi-0.5)^2").is_err());
+    }
+
+    #[test]
+    fn narrow_features_are_found_once() {
+        for (formula, width) in [
+            ("phi*(1-phi)*(1+1/(1+1e12*(phi-0.3001)^2))", 1e-6),
+            ("phi*(1-phi)*(1+exp(-((phi-0.3001)/0.002)^2))", 2e-3),
+            ("phi*(1-phi)*(1+exp(-((phi-0.7001)/1e-6)^2))", 1e-6),
+        ] {
+            let f = member(formula).unwrap();
+            let a = crate::analyse(&f).unwrap();
+            // Dense search at a tenth of the feature's width, around the feature.
+            let (mut bx, mut bv) = dense_max(&f, 1000);
+            let c = if formula.contains("0.7001") {
+                0.7001
+            } else {
+                0.3001
+            };
+            for i in 0..=2000 {
+                let x = c + (i as f64 - 1000.0) * width / 100.0;
+                if f.f(x) > bv {
+                    (bx, bv) = (x, f.f(x));
+                }
+            }
+            assert!(
+                (a.phi_max - bx).abs() < width / 50.0,
+                "{formula}: {} vs {bx}",
+                a.phi_max
+            );
+            assert!(f.f(a.phi_max) >= bv * (1.0 - 1e-12), "{formula}");
+            // A bump on a concave background has two inflections on each side.
+            assert_eq!(a.inflections.len(), 4, "{formula}: {:?}", a.inflections);
+            for w in a.inflections.windows(2) {
+                assert!(w[1] - w[0] > width / 10.0, "{formula}: {:?}", a.inflections);
+            }
+            for &x in &a.inflections {
+                let h = width * 1e-3;
+                assert!(f.d2f(x - h) * f.d2f(x + h) < 0.0, "{formula}: {x}");
+            }
+        }
+    }
+
+    #[test]
+    fn any_positive_scale_of_f_gives_the_same_analysis() {
+        // phi (1 - phi) exp(phi): F' = 0 where 1 - phi - phi^2 = 0, phi = (sqrt 5 - 1)/2.
+        let golden = (5f64.sqrt() - 1.0) / 2.0;
+        for formula in [
+            "phi*(1-phi)*exp(phi)",
+            "phi*(1-phi)*exp(phi)*1e200",
+            "phi*(1-phi)*exp(phi)*1e-300",
+            "phi*(1-phi)*exp(phi)*1e-320",
+            "phi*(1-phi)*exp(547+phi)",
+            "phi*(1-phi)*exp(-700+phi)",
+        ] {
+            let f = member(formula).unwrap();
+            let a = crate::analyse(&f).unwrap();
+            assert!(
+                (a.phi_max - golden).abs() < 1e-14,
+                "{formula}: {}",
+                a.phi_max
+            );
+            assert!((a.f_max - 0.25).abs() < 1e-15, "{formula}");
+            assert!(a.inflections.is_empty(), "{formula}");
+            assert!(f.log10_scale().is_finite());
+        }
+        let f = member("phi*(1-phi)*exp(phi)*1e-320").unwrap();
+        // The raw maximum is 1e-320 golden (1 - golden) e^golden (1e-320 as parsed).
+        let want = (0.25 / golden / (1.0 - golden) / golden.exp()).log10() - 1e-320f64.log10();
+        assert!(
+            (f.log10_scale() - want).abs() < 1e-9,
+            "{} vs {want}",
+            f.log10_scale()
+        );
+    }
+
+    #[test]
+    fn maxima_in_the_first_scan_cell_are_found() {
+        // phi (1 - phi) e^(-300 phi): F' = 0 where (1 - 2 phi) - 300 phi (1 - phi) = 0.
+        let f = member("phi*(1-phi)*exp(-300*phi)").unwrap();
+        let a = crate::analyse(&f).unwrap();
+        let (qa, qb, qc) = (300.0f64, -302.0f64, 1.0f64);
+        let root = (-qb - (qb * qb - 4.0 * qa * qc).sqrt()) / (2.0 * qa);
+        assert!((a.phi_max - root).abs() < 1e-15, "{} vs {root}", a.phi_max);
+        // Mirrored: the maximum in the last cell.
+        let f = member("phi*(1-phi)*exp(-300*(1-phi))").unwrap();
+        let a = crate::analyse(&f).unwrap();
+        assert!((a.phi_max - (1.0 - root)).abs() < 1e-14, "{}", a.phi_max);
+    }
 }

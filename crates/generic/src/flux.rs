@@ -26,6 +26,15 @@ pub trait Flux {
     fn eval1(&self, phi: f64) -> [f64; 2] {
         [self.f(phi), self.df(phi)]
     }
+    /// Rigorous enclosures of `[F, F', F'', F''']` over every phi in `x`, where the
+    /// implementor can compute them (fluxes compiled from formulas); `None` otherwise.
+    fn enclose(&self, _x: crate::interval::Interval) -> Option<[crate::interval::Interval; 4]> {
+        None
+    }
+    /// What the interval search proved at construction, if it ran.
+    fn certificate(&self) -> Option<&crate::rigorous::Certificate> {
+        None
+    }
     /// A short name for messages.
     fn name(&self) -> String {
         "flux".to_string()
@@ -58,6 +67,15 @@ macro_rules! forward_flux {
             }
             fn eval1(&self, phi: f64) -> [f64; 2] {
                 (**self).eval1(phi)
+            }
+            fn enclose(
+                &self,
+                x: crate::interval::Interval,
+            ) -> Option<[crate::interval::Interval; 4]> {
+                (**self).enclose(x)
+            }
+            fn certificate(&self) -> Option<&crate::rigorous::Certificate> {
+                (**self).certificate()
             }
             fn name(&self) -> String {
                 (**self).name()

@@ -19,8 +19,10 @@ pub mod flux;
 pub mod graded;
 pub mod homogeneous;
 pub mod input;
+pub mod interval;
 pub mod numerics;
 pub mod ode;
+pub mod rigorous;
 pub mod solution;
 pub mod velocity;
 

@@ -321,3 +321,46 @@ fn simp_call(f: Func, a: Expr) -> Expr {
         _ => Expr::call(f, a),
     }
 }
+
+impl Expr {
+    /// Multiply by the product of `factors`, folded into the numeric coefficient of every
+    /// term of a top-level sum (or of the expression itself), one factor at a time: with
+    /// powers of two as factors the result is exact, even where the whole product of the
+    /// factors or an intermediate value would overflow or be subnormal (a coefficient
+    /// 1e-320 times 2^531 times 2^531).
+    pub fn scale_terms(&self, factors: &[f64]) -> Expr {
+        match &self.node {
+            Node::Neg(a) => Expr::neg_of(a.scale_terms(factors)),
+            Node::Bin(op @ (BinOp::Add | BinOp::Sub), a, b) => {
+                Expr::bin(*op, a.scale_terms(factors), b.scale_terms(factors))
+            }
+            _ => {
+                let (c, core) = split_coef(self.clone());
+                let scaled = factors.iter().fold(c, |acc, f| acc * f);
+                if !(scaled.is_normal() || c == 0.0) {
+                    // The coefficient cannot take the factors (1 * 2^1062 overflows): put
+                    // them into a sum among the factors, (1e-320 - 2e-320 phi) * exp(phi).
+                    if let Some(k) = core.as_ref().and_then(|k| scale_sum_factor(k, factors)) {
+                        return term_expr(Some(k), c);
+                    }
+                }
+                term_expr(core, scaled)
+            }
+        }
+    }
+}
+
+/// `e` (a product) with the first factor that is a sum scaled by [`Expr::scale_terms`].
+fn scale_sum_factor(e: &Expr, factors: &[f64]) -> Option<Expr> {
+    match &e.node {
+        Node::Bin(BinOp::Mul, a, b) => match scale_sum_factor(a, factors) {
+            Some(a) => Some(Expr::bin(BinOp::Mul, a, (**b).clone())),
+            None => scale_sum_factor(b, factors).map(|b| Expr::bin(BinOp::Mul, (**a).clone(), b)),
+        },
+        Node::Bin(BinOp::Div, a, b) => {
+            scale_sum_factor(a, factors).map(|a| Expr::bin(BinOp::Div, a, (**b).clone()))
+        }
+        _ if is_sum(e) => Some(e.scale_terms(factors)),
+        _ => None,
+    }
+}

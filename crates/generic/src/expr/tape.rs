@@ -409,8 +409,12 @@ impl TaylorTape {
                 names,
             });
         }
+        // No fusion of polynomial sums into Horner form here: over an interval, Horner's
+        // rule on expanded coefficients overestimates badly (1 + 1e12 (phi - 0.3)^2 expands
+        // into coefficients of 1e11 that cancel to 1), while the formula as written keeps
+        // the square of a difference, which interval arithmetic encloses tightly.
         Ok(TaylorTape {
-            prog: compile_regs(std::slice::from_ref(e), var),
+            prog: compile_regs_with(std::slice::from_ref(e), var, false),
         })
     }
 
@@ -536,6 +540,8 @@ fn factorize(e: &Expr, var: &str, pow: u32, fs: &mut Vec<(Vec<f64>, u32)>) -> Op
 
 struct Compiler<'a> {
     var: &'a str,
+    /// Fuse sums that are polynomials in the variable into one Horner operation.
+    fuse_polys: bool,
     ops: Vec<Op>,
     coeffs: Vec<f64>,
     seen: HashMap<(u8, u64, u64), u32>,
@@ -543,8 +549,13 @@ struct Compiler<'a> {
 }
 
 pub(super) fn compile_regs(outputs: &[Expr], var: &str) -> RegProg {
+    compile_regs_with(outputs, var, true)
+}
+
+fn compile_regs_with(outputs: &[Expr], var: &str, fuse_polys: bool) -> RegProg {
     let mut c = Compiler {
         var,
+        fuse_polys,
         ops: Vec::new(),
         coeffs: Vec::new(),
         seen: HashMap::new(),
@@ -583,7 +594,7 @@ impl Compiler<'_> {
                 self.emit(Op::Neg(a))
             }
             Node::Bin(op, a, b) => {
-                if matches!(op, BinOp::Add | BinOp::Sub) {
+                if self.fuse_polys && matches!(op, BinOp::Add | BinOp::Sub) {
                     if let Some(p) = to_poly(e, self.var) {
                         return self.horner(p);
                     }

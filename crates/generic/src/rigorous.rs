@@ -1,0 +1,280 @@
+//! Rigorous flux validation and feature search by interval arithmetic.
+//!
+//! For a flux that can enclose F, F', F'', F''' over an interval of phi
+//! ([`Flux::enclose`], implemented by fluxes compiled from formulas), adaptive bisection of
+//! [0, 1] proves the conditions (2.13) box by box, then finds the global maximum by branch
+//! and bound and every sign change of F'' (the inflection points), so that features much
+//! narrower than any sampling grid (widths of 1e-6 and below) are neither missed nor
+//! reported twice.
+//!
+//! Enclosures on a box X with midpoint m are the intersection of the natural interval
+//! extension with the second-order Taylor form F(m) + F'(m)(X - m) + F''(X)(X - m)^2 / 2
+//! (and likewise for F', F''), which converges quadratically as boxes shrink.
+//!
+//! Near the pure phases F vanishes, so positivity on a box [0, b] is proven from the first
+//! derivative that does not vanish at 0: F' > 0 on [0, b]; or F'(0) = 0 and F'' > 0; or
+//! F'(0) = F''(0) = 0 and F''' > 0 (mirrored at phi = 1), with "= 0" meaning within
+//! [`crate::analysis::END_ZERO_RTOL`] of the flux's size, as for F(0) and F(1).
+
+use crate::analysis::END_ZERO_RTOL;
+use crate::error::{Error, Result};
+use crate::flux::Flux;
+use crate::interval::Interval;
+
+/// Most boxes examined by each of the three searches (validation, maximum, inflections).
+/// A smooth flux needs a few hundred; each narrow feature adds about 2 log2(1/width) ~ 100
+/// boxes per decade of narrowness. At ~1 us a box this bounds each search to ~50 ms.
+pub const MAX_BOXES: usize = 50_000;
+/// Boxes narrower than this are not split: below it, rounding in the enclosures (relative
+/// ~1e-16 of values that vary by |F'| * width) stops the bisection from making progress.
+pub const MIN_BOX_WIDTH: f64 = 1e-13;
+
+/// What the interval search proved about a flux.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Certificate {
+    /// The global maximum's location.
+    pub phi_max: f64,
+    /// Every sign change of F'' in (0, 1), ascending, each once; `None` when the search
+    /// ran out of its budget (the sampled search is used instead).
+    pub inflections: Option<Vec<f64>>,
+    /// Boxes examined by the validation, the maximum search and the inflection search.
+    pub boxes: [usize; 3],
+}
+
+/// Which part of (2.13) could not be proven on a box.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unproven {
+    /// F, F' or F'' has no finite enclosure there: a pole, or a value not defined.
+    Unbounded,
+    /// F > 0 could not be shown (F touches zero, or rounding hides its sign).
+    Positivity,
+    /// The subdivision budget [`MAX_BOXES`] ran out.
+    Budget,
+}
+
+impl std::fmt::Display for Unproven {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Unproven::Unbounded => {
+                "F, F' or F'' has no finite bound there (a pole, or a value that is not defined)"
+            }
+            Unproven::Positivity => "F > 0 could not be proven there (F may touch zero)",
+            Unproven::Budget => "the subdivision budget ran out there",
+        })
+    }
+}
+
+/// Enclosures of F, F', F'', F''' on `[a, b]`, tightened by the Taylor forms at the midpoint.
+#[allow(clippy::float_cmp)] // a box of one point is exactly that
+fn tight<F: Flux + ?Sized>(flux: &F, a: f64, b: f64) -> Option<[Interval; 4]> {
+    let x = Interval::new(a, b);
+    let j = flux.enclose(x)?;
+    if a == b {
+        return Some(j);
+    }
+    let m = 0.5 * (a + b);
+    let p = flux.enclose(Interval::point(m))?;
+    let r = x - Interval::point(m);
+    let r2 = crate::expr::Scalar::powi(r, 2);
+    let half = Interval::point(0.5);
+    let meet = |nat: Interval, taylor: Interval| nat.intersect(taylor).unwrap_or(nat);
+    Some([
+        meet(j[0], p[0] + p[1] * r + half * j[2] * r2),
+        meet(j[1], p[1] + p[2] * r + half * j[3] * r2),
+        meet(j[2], p[2] + j[3] * r),
+        j[3],
+    ])
+}
+
+/// Prove (2.13) on [0, 1] by bisection: F, F', F'' bounded and F > 0 inside. `f_size` is
+/// the size of F (its largest sampled value), for the tolerance of "zero at the ends".
+/// Returns the number of boxes used; `Ok(None)` if the flux has no enclosures.
+#[allow(clippy::float_cmp)] // boxes touch the ends 0 and 1 exactly (bisection of [0, 1])
+pub fn prove_valid<F: Flux + ?Sized>(flux: &F, f_size: f64) -> Result<Option<usize>> {
+    if flux.enclose(Interval::new(0.0, 1.0)).is_none() {
+        return Ok(None);
+    }
+    let name = flux.name();
+    let tol = END_ZERO_RTOL * f_size;
+    let at0 = flux.enclose(Interval::point(0.0)).expect("checked");
+    let at1 = flux.enclose(Interval::point(1.0)).expect("checked");
+    let small = |v: Interval| v.lo >= -tol && v.hi <= tol;
+    let mut stack = vec![(0.0f64, 1.0f64)];
+    let mut boxes = 0;
+    while let Some((a, b)) = stack.pop() {
+        boxes += 1;
+        let m = 0.5 * (a + b);
+        if boxes > MAX_BOXES {
+            return Err(not_proven(&name, a, b, Unproven::Budget));
+        }
+        // Definite failures at the midpoint.
+        let [f, d1, d2] = flux.eval2(m);
+        for (what, v) in [("F", f), ("F'", d1), ("F''", d2)] {
+            if !v.is_finite() {
+                return Err(Error::NonFinite {
+                    flux: name,
+                    what: what.to_string(),
+                    phi: m,
+                    value: v,
+                });
+            }
+        }
+        if f <= 0.0 {
+            return Err(Error::NotPositive {
+                flux: name,
+                phi: m,
+                value: f,
+            });
+        }
+        let Some(e) = tight(flux, a, b) else {
+            return Ok(None);
+        };
+        let bounded = e[..3].iter().all(|v| v.is_bounded());
+        let positive = bounded
+            && if a == 0.0 {
+                e[1].lo > 0.0
+                    || (small(at0[1]) && e[2].lo > 0.0)
+                    || (small(at0[1]) && small(at0[2]) && e[3].lo > 0.0)
+            } else if b == 1.0 {
+                e[1].hi < 0.0
+                    || (small(at1[1]) && e[2].lo > 0.0)
+                    || (small(at1[1]) && small(at1[2]) && e[3].hi < 0.0)
+            } else {
+                e[0].lo > 0.0
+            };
+        if positive {
+            continue;
+        }
+        if b - a < MIN_BOX_WIDTH {
+            let why = if bounded {
+                Unproven::Positivity
+            } else {
+                Unproven::Unbounded
+            };
+            return Err(not_proven(&name, a, b, why));
+        }
+        stack.push((m, b));
+        stack.push((a, m));
+    }
+    Ok(Some(boxes))
+}
+
+fn not_proven(flux: &str, lo: f64, hi: f64, why: Unproven) -> Error {
+    Error::NotProven {
+        flux: flux.to_string(),
+        lo,
+        hi,
+        reason: why,
+    }
+}
+
+/// The global maximum of a validated flux by branch and bound: `(phi_max, boxes)`, or
+/// `None` if the flux has no enclosures or the budget ran out.
+pub fn maximum<F: Flux + ?Sized>(flux: &F) -> Option<(f64, usize)> {
+    flux.enclose(Interval::point(0.5))?;
+    let mut best_x = 0.5;
+    let mut best = flux.f(0.5);
+    let mut stack = vec![(0.0f64, 1.0f64)];
+    let mut boxes = 0;
+    let consider = |x: f64, best: &mut f64, best_x: &mut f64| {
+        let v = flux.f(x);
+        if v > *best {
+            *best = v;
+            *best_x = x;
+        }
+    };
+    while let Some((a, b)) = stack.pop() {
+        boxes += 1;
+        if boxes > MAX_BOXES {
+            return None;
+        }
+        let m = 0.5 * (a + b);
+        consider(m, &mut best, &mut best_x);
+        let e = tight(flux, a, b)?;
+        if e[0].hi < best {
+            continue; // cannot hold the maximum
+        }
+        if e[1].lo > 0.0 || e[1].hi < 0.0 {
+            continue; // monotone: its maximum is at an end, examined by a neighbour
+        }
+        if e[2].hi < 0.0 {
+            // Strictly concave: at most one critical point, the box's maximum.
+            let (ga, gb) = (flux.df(a), flux.df(b));
+            if ga >= 0.0 && gb <= 0.0 {
+                let x = crate::numerics::brent("F' (maximum)", a, b, |x| flux.df(x)).unwrap_or(m);
+                consider(x, &mut best, &mut best_x);
+            }
+            continue;
+        }
+        if b - a < MIN_BOX_WIDTH {
+            continue; // the midpoint was considered
+        }
+        stack.push((m, b));
+        stack.push((a, m));
+    }
+    Some((best_x, boxes))
+}
+
+/// Every sign change of F'' in (0, 1), ascending, each once, with the boxes used; `None`
+/// if the flux has no enclosures or the budget ran out.
+pub fn inflections<F: Flux + ?Sized>(flux: &F) -> Option<(Vec<f64>, usize)> {
+    flux.enclose(Interval::point(0.5))?;
+    let mut roots: Vec<f64> = Vec::new();
+    let mut stack = vec![(0.0f64, 1.0f64)];
+    let mut boxes = 0;
+    while let Some((a, b)) = stack.pop() {
+        boxes += 1;
+        if boxes > MAX_BOXES {
+            return None;
+        }
+        let e = tight(flux, a, b)?;
+        if e[2].lo > 0.0 || e[2].hi < 0.0 {
+            continue; // F'' of one sign
+        }
+        let (ga, gb) = (flux.d2f(a), flux.d2f(b));
+        let changes = (ga < 0.0 && gb > 0.0) || (ga > 0.0 && gb < 0.0);
+        if e[3].lo > 0.0 || e[3].hi < 0.0 {
+            // F'' monotone on the box: one root if the ends differ in sign.
+            if changes {
+                if let Ok(x) = crate::numerics::brent("F'' (inflection)", a, b, |x| flux.d2f(x)) {
+                    roots.push(x);
+                }
+            }
+            continue;
+        }
+        let m = 0.5 * (a + b);
+        if b - a < MIN_BOX_WIDTH {
+            if changes {
+                roots.push(m);
+            }
+            continue;
+        }
+        stack.push((m, b));
+        stack.push((a, m));
+    }
+    roots.retain(|&x| x > 0.0 && x < 1.0);
+    roots.sort_by(f64::total_cmp);
+    // A root on the border of two boxes is found from both: keep one.
+    roots.dedup_by(|x, y| (*x - *y).abs() <= 4.0 * MIN_BOX_WIDTH);
+    Some((roots, boxes))
+}
+
+/// Validate, find the maximum and the inflections: the certificate of a flux with
+/// enclosures, `Ok(None)` for one without.
+pub fn certify<F: Flux + ?Sized>(flux: &F, f_size: f64) -> Result<Option<Certificate>> {
+    let Some(b0) = prove_valid(flux, f_size)? else {
+        return Ok(None);
+    };
+    let Some((phi_max, b1)) = maximum(flux) else {
+        return Err(not_proven(&flux.name(), 0.0, 1.0, Unproven::Budget));
+    };
+    let (inflections, b2) = match inflections(flux) {
+        Some((v, b)) => (Some(v), b),
+        None => (None, MAX_BOXES),
+    };
+    Ok(Some(Certificate {
+        phi_max,
+        inflections,
+        boxes: [b0, b1, b2],
+    }))
+}

@@ -1,0 +1,44 @@
+//! The flux analysis on arbitrary formulas: no panic, and on success finite key points
+//! inside [0, 1] with F(phi_max) the largest value on a dense grid.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+use segflux_generic::family::{FamilySpec, FluxFamily};
+use segflux_generic::{analyse, Flux};
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(src) = std::str::from_utf8(data) else {
+        return;
+    };
+    let spec = FamilySpec {
+        name: "fuzz".into(),
+        formula: src.into(),
+        parameters: Default::default(),
+        normalise: true,
+        citation: None,
+        description: None,
+    };
+    let Ok(family) = FluxFamily::from_spec(spec) else {
+        return;
+    };
+    let Ok(flux) = family.instantiate(&[]) else {
+        return;
+    };
+    let Ok(a) = analyse(&flux) else {
+        return;
+    };
+    assert!(a.scale.is_finite() && a.scale > 0.0, "{src}: scale {}", a.scale);
+    assert!((0.0..=1.0).contains(&a.phi_max), "{src}: phi_max {}", a.phi_max);
+    for x in a.inflections.iter().chain(a.phi_c.iter()).chain(a.phi_d.iter()) {
+        assert!((0.0..=1.0).contains(x), "{src}: {x}");
+    }
+    let n = 4096;
+    let dense = (0..=n)
+        .map(|i| flux.f(i as f64 / n as f64))
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        flux.f(a.phi_max) >= dense * (1.0 - 1e-9),
+        "{src}: F(phi_max) = {} below the dense maximum {dense}",
+        flux.f(a.phi_max)
+    );
+});
