@@ -2,6 +2,7 @@
 //! and every file in `fluxes/`.
 
 mod cli;
+mod figure_cli;
 mod fluxes;
 mod paper;
 mod verify;

@@ -1,28 +1,38 @@
 //! segflux-plot: the figures of Gajjar & Gray (2014) and the same pictures for any flux,
-//! drawn from `Solution` and `Flux` data only (no physics here), as SVG and PNG.
+//! drawn from `Solution` and `Flux` data only (no physics here), as SVG, PDF and PNG.
 //!
-//! A figure is first built as a [`Scene`] (plain data: panels, items, legend, colour
-//! bar), then rendered by [`render`] with plotters: SVG always, PNG with the bundled
-//! DejaVu Sans font (no system font libraries). In the SVG every wave of a solution is a
-//! group `<g class="segflux-wave" data-wave="AF" data-kind="shock">`, so a figure's waves
-//! can be found and counted by tools.
+//! A figure is first built as a [`Scene`] (plain data: panels in points, items in data
+//! coordinates, legend, colour bar), then laid out once into a display list of paths
+//! ([`draw::lower`]) that three small writers replay ([`output`]): SVG with its physical
+//! size in mm and a viewBox in points, a one-page PDF (pdf-writer), and an anti-aliased PNG
+//! (tiny-skia) whose pHYs chunk records its resolution. Text is set in the bundled DejaVu
+//! Sans and outlined ([`text`]), so the three files show the same letters with no font
+//! lookup. In the SVG every wave of a solution is a group
+//! `<g class="segflux-wave" data-wave="AF" data-kind="shock">` and every label a group
+//! `<g class="label" data-text=".." data-size-pt="..">`, so tools can find and check them.
 //!
 //! Conventions of the paper's figures 7, 10 and 13: shocks solid thick, semi-shocks
-//! dash-dot thick, fan edges dashed thick, characteristics thin; the concentration phi
-//! is a filled contour in 20 bands with a colour bar.
+//! dash-dot thick, fan edges dashed thick, characteristics thin solid black; the
+//! concentration phi is a filled contour in 20 bands bounded by the exact waves ([`fill`]).
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]
 
+pub mod draw;
 pub mod figures;
+pub mod fill;
 pub mod maps;
+pub mod output;
+pub mod palette;
 pub mod panels;
 pub mod plots;
 pub mod render;
 pub mod scene;
+pub mod text;
 
+pub use draw::{Options, Style};
 pub use figures::{figure, figure_scene, FIGURES};
 pub use plots::{plot_flux, plot_graded, plot_homogeneous};
-pub use render::{render_svg, save};
+pub use render::{parse_style, parse_width, render, render_svg, save, Format, Output};
 pub use scene::Scene;
 
 /// Everything that can go wrong while drawing.
@@ -32,7 +42,7 @@ pub enum Error {
     /// The model could not be solved or evaluated.
     #[error(transparent)]
     Model(#[from] segflux_generic::Error),
-    /// plotters failed.
+    /// Encoding an image failed.
     #[error("drawing failed: {0}")]
     Draw(String),
     /// A file could not be written.
@@ -44,7 +54,7 @@ pub enum Error {
         message: String,
     },
     /// Not one of the paper's figures that this crate draws.
-    #[error("no figure {0}: the figures are 3, 4, 5, 6, 7, 8, 9, 10, 11 and 13")]
+    #[error("no figure {0}: the figures are 3 to 13 (12 is the non-centred fan of figure 10(c); 1 and 2 are sketches with no data)")]
     UnknownFigure(u32),
     /// A request that cannot be drawn (e.g. a parameter missing from a family).
     #[error("{0}")]

@@ -1,327 +1,122 @@
-//! Regime maps, figures 8 and 11: which structure each (parameter, phi0) or
-//! (parameter, psi_A) gives, read from the solvers' `regime`, with the boundaries located
-//! by bisection on the regime and the figures' parameter values marked.
+//! Regime maps, figures 8 and 11, drawn from the boundary curves: regions are polygons
+//! bounded by the curves, so nothing is cell-stepped at any zoom.
+//!
+//! Figure 8 (homogeneous inflow): phi0 = phi_D(gamma) and phi0 = phi_inf(gamma), from the
+//! flux analysis at each gamma (section 5.2). Figure 11 (graded inflow): for the cubic the
+//! closed forms (6.26) [`segflux_cubic::graded::graded_boundary`] and psi_A*(gamma)
+//! [`segflux_cubic::graded::graded_lower_limit`]; for other families the same boundaries
+//! located on the solvers' regimes by bisection in psi_A at each gamma. The curves start
+//! where the flux first has an inflection point in (0, 1) (gamma = 1/2 for the cubic),
+//! found by bisection, at psi_A or phi0 = 1.
 
-use segflux_generic::{analyse, solve_graded, solve_homogeneous, GradedRegime, HomogeneousRegime};
+use segflux_generic::{analyse, solve_graded, GradedRegime};
 
+use crate::draw::Options;
 use crate::figures::{FluxSet, FIG7_PHI0};
+use crate::plots::page_width;
 use crate::scene::{
-    Anchor, Axis, Dash, Item, Key, Palette, Panel, Rgba, Scene, Shape, Stroke, BLACK,
+    weight, Anchor, Axis, Dash, Item, Key, Panel, Rgba, Scene, Shape, Stroke, BLACK,
+    COLUMN_WIDTH_CM,
 };
 use crate::Result;
 
-/// Cells of the regime raster (each cell is one solve).
-const CELLS: (usize, usize) = (90, 90);
-/// Bisection steps locating a boundary between two cells.
-const BISECT: usize = 24;
+/// Samples of each boundary curve in the parameter (closed forms and flux analysis).
+const CURVE_SAMPLES: usize = 400;
+/// Samples of a boundary located by bisection on the solver (each sample costs
+/// [`BISECT`] solves; at a column width, 1/96 of the axis is a couple of points).
+const BISECT_SAMPLES: usize = 96;
+/// Bisection steps for a boundary located on the solver's regime (2^-32 of [0, 1]).
+const BISECT: usize = 32;
 
-/// Region colours (a), (b), (c).
-const COLORS: [Rgba; 3] = [
-    Rgba::rgb(205, 222, 240),
-    Rgba::rgb(251, 215, 170),
-    Rgba::rgb(203, 232, 192),
+/// Region colours (a), (b), (c), (d): distinct hues with distinct greys (luminance
+/// 0.86, 0.78, 0.69, 0.55), so the map reads in greyscale too.
+pub const COLORS: [Rgba; 4] = [
+    Rgba::rgb(222, 232, 245),
+    Rgba::rgb(250, 200, 150),
+    Rgba::rgb(160, 210, 150),
+    Rgba::rgb(150, 140, 190),
 ];
 
-/// Classify a point, or None where the solver refuses it.
-type Classify<'a> = dyn Fn(f64, f64) -> Option<usize> + 'a;
-
-fn bisect(g: &Classify<'_>, a: (f64, f64), b: (f64, f64), ra: usize) -> (f64, f64) {
-    let (mut a, mut b) = (a, b);
-    for _ in 0..BISECT {
-        let m = (0.5 * (a.0 + b.0), 0.5 * (a.1 + b.1));
-        if g(m.0, m.1) == Some(ra) {
-            a = m;
-        } else {
+/// Where the family first has an inflection point in (0, 1) over its range, if it does.
+fn onset(set: &FluxSet) -> Option<f64> {
+    let (lo, hi) = set.range;
+    let has = |v: f64| -> bool {
+        set.at(v)
+            .ok()
+            .and_then(|f| analyse(&f).ok())
+            .and_then(|a| a.phi_inf())
+            .is_some()
+    };
+    if !has(hi) {
+        return None;
+    }
+    if has(lo) {
+        return Some(lo);
+    }
+    let (mut a, mut b) = (lo, hi);
+    for _ in 0..50 {
+        let m = 0.5 * (a + b);
+        if has(m) {
             b = m;
+        } else {
+            a = m;
         }
     }
-    (0.5 * (a.0 + b.0), 0.5 * (a.1 + b.1))
+    Some(b)
 }
 
-/// Split sorted points into runs where consecutive points are closer than `gap` in the
-/// sort coordinate.
-fn runs(mut pts: Vec<(f64, f64)>, by_x: bool, gap: f64) -> Vec<Vec<(f64, f64)>> {
-    let key = |p: &(f64, f64)| if by_x { p.0 } else { p.1 };
-    pts.sort_by(|a, b| key(a).total_cmp(&key(b)));
-    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
-    for p in pts {
-        match out.last_mut() {
-            Some(r) if key(&p) - key(r.last().expect("non-empty")) < gap => r.push(p),
-            _ => out.push(vec![p]),
-        }
-    }
-    out.retain(|r| r.len() >= 2);
-    out
+/// `n` + 1 parameter samples from `a` to `b`, clustered at both ends (Chebyshev spacing).
+fn params_n(a: f64, b: f64, n: usize) -> Vec<f64> {
+    (0..=n)
+        .map(|i| {
+            let t = i as f64 / n as f64;
+            a + (b - a) * 0.5 * (1.0 - (std::f64::consts::PI * t).cos())
+        })
+        .collect()
 }
 
-/// A regime map panel of `classify` over `xr` x (0, 1).
-fn regime_panel(
-    rect: (i32, i32, i32, i32),
-    x: Axis,
-    y: Axis,
-    classify: &Classify<'_>,
-    names: [&str; 3],
-    avoid: &[(f64, f64)],
-) -> Panel {
-    let (xr, yr) = (x.range, y.range);
-    let (nx, ny) = CELLS;
-    let dx = (xr.1 - xr.0) / nx as f64;
-    let dy = (yr.1 - yr.0) / ny as f64;
-    let cx = |i: usize| xr.0 + (i as f64 + 0.5) * dx;
-    let cy = |j: usize| yr.0 + (j as f64 + 0.5) * dy;
-    let mut cat = vec![None; nx * ny];
-    for i in 0..nx {
-        for j in 0..ny {
-            cat[j * nx + i] = classify(cx(i), cy(j));
-        }
-    }
-    let values: Vec<f64> = cat
-        .iter()
-        .map(|c| c.map_or(f64::NAN, |k| k as f64))
-        .collect();
-    let mut panel = Panel::new(rect, "", x, y);
-    panel.items.push(Item::Raster {
-        nx,
-        ny,
-        values,
-        palette: Palette::Categories(COLORS.to_vec()),
-    });
-    // Boundaries: bisection across each change between neighbouring cells, up the
-    // columns (curves as functions of x) and along the rows (for steep ones).
-    let mut col_pts: Vec<((usize, usize), (f64, f64))> = Vec::new();
-    let mut row_pts: Vec<((usize, usize), (f64, f64))> = Vec::new();
-    for i in 0..nx {
-        for j in 0..ny - 1 {
-            if let (Some(a), Some(b)) = (cat[j * nx + i], cat[(j + 1) * nx + i]) {
-                if a != b {
-                    let p = bisect(classify, (cx(i), cy(j)), (cx(i), cy(j + 1)), a);
-                    col_pts.push(((a.min(b), a.max(b)), p));
-                }
-            }
-        }
-    }
-    for j in 0..ny {
-        for i in 0..nx - 1 {
-            if let (Some(a), Some(b)) = (cat[j * nx + i], cat[j * nx + i + 1]) {
-                if a != b {
-                    let p = bisect(classify, (cx(i), cy(j)), (cx(i + 1), cy(j)), a);
-                    // Keep only where the column scan does not already see this boundary.
-                    let seen = col_pts.iter().any(|(k, q)| {
-                        *k == (a.min(b), a.max(b))
-                            && (q.0 - p.0).abs() < 1.5 * dx
-                            && (q.1 - p.1).abs() < 1.5 * dy
-                    });
-                    if !seen {
-                        row_pts.push(((a.min(b), a.max(b)), p));
-                    }
-                }
-            }
-        }
-    }
-    let stroke = Stroke::new(BLACK, 2, Dash::Solid);
-    for key in [(0, 1), (0, 2), (1, 2)] {
-        let pts: Vec<(f64, f64)> = col_pts
-            .iter()
-            .filter(|(k, _)| *k == key)
-            .map(|x| x.1)
-            .collect();
-        for r in runs(pts, true, 2.5 * dx) {
-            panel.line(r, stroke);
-        }
-        let pts: Vec<(f64, f64)> = row_pts
-            .iter()
-            .filter(|(k, _)| *k == key)
-            .map(|x| x.1)
-            .collect();
-        for r in runs(pts, false, 2.5 * dy) {
-            panel.line(r, stroke);
-        }
-    }
-    // Region labels where the region is widest: the cell farthest from the region's
-    // edge and from the marked points (labels are wide, so x distances count less).
-    let to_cells = |p: &(f64, f64)| ((p.0 - xr.0) / dx - 0.5, (p.1 - yr.0) / dy - 0.5);
-    let avoid: Vec<(f64, f64)> = avoid.iter().map(to_cells).collect();
-    for (k, name) in names.iter().enumerate() {
-        let inside = |i: i64, j: i64| {
-            i >= 0
-                && j >= 0
-                && (i as usize) < nx
-                && (j as usize) < ny
-                && cat[j as usize * nx + i as usize] == Some(k)
-        };
-        let mut members = Vec::new();
-        let mut edge: Vec<(f64, f64)> = avoid.clone();
-        for i in 0..nx as i64 {
-            for j in 0..ny as i64 {
-                if !inside(i, j) {
-                    continue;
-                }
-                members.push((i as f64, j as f64));
-                if !(inside(i - 1, j) && inside(i + 1, j) && inside(i, j - 1) && inside(i, j + 1)) {
-                    edge.push((i as f64, j as f64));
-                }
-            }
-        }
-        if members.len() < 20 {
-            continue;
-        }
-        let dist = |m: &(f64, f64)| {
-            edge.iter()
-                .map(|e| ((m.0 - e.0) / 2.5).powi(2) + (m.1 - e.1).powi(2))
-                .fold(f64::INFINITY, f64::min)
-        };
-        let best = members
-            .iter()
-            .max_by(|a, b| dist(a).total_cmp(&dist(b)))
-            .expect("non-empty");
-        let at = (xr.0 + (best.0 + 0.5) * dx, yr.0 + (best.1 + 0.5) * dy);
-        panel.text(at, (0, 0), name, Anchor::Center);
-    }
-    panel
+fn params(a: f64, b: f64) -> Vec<f64> {
+    params_n(a, b, CURVE_SAMPLES)
 }
 
-fn homogeneous_index(r: HomogeneousRegime) -> usize {
-    match r {
-        HomogeneousRegime::ThreeShock => 0,
-        HomogeneousRegime::SemiShock => 1,
-        HomogeneousRegime::Fan => 2,
-    }
+/// The sample of a curve nearest to parameter `v`.
+fn nearest(c: &[(f64, f64)], v: f64) -> (f64, f64) {
+    c.iter()
+        .copied()
+        .min_by(|a, b| (a.0 - v).abs().total_cmp(&(b.0 - v).abs()))
+        .unwrap_or((v, 0.5))
 }
 
-fn graded_index(r: GradedRegime) -> usize {
-    match r {
-        GradedRegime::Convex => 0,
-        GradedRegime::NonConvex => 1,
-        GradedRegime::NonConvexSemiShock => 2,
-    }
-}
-
-fn legend(names: [&str; 3]) -> Vec<(Key, String)> {
-    let mut v: Vec<(Key, String)> = names
-        .iter()
-        .zip(COLORS)
-        .map(|(n, c)| (Key::Swatch(c), n.to_string()))
-        .collect();
-    v.push((
-        Key::Line(Stroke::new(BLACK, 2, Dash::Solid)),
-        "regime boundary".into(),
-    ));
+/// The polygon between a lower and an upper curve sampled at the same parameters.
+fn between(lower: &[(f64, f64)], upper: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut v: Vec<(f64, f64)> = lower.to_vec();
+    v.extend(upper.iter().rev());
     v
 }
 
-/// Figure 8: the (gamma, phi0) map of the homogeneous problem, with figure 7's values.
-pub fn figure_8(set: &FluxSet) -> Result<Scene> {
-    let sr = 0.5;
-    let (mut scene, rects) = Scene::grid(
-        &format!("Figure 8: homogeneous inflow regimes, {}", set_title(set)),
-        (1000, 820),
-        1,
-        1,
-        false,
-        2,
-    );
-    let classify = |v: f64, phi0: f64| -> Option<usize> {
-        let f = set.at(v).ok()?;
-        let an = analyse(&f).ok()?;
-        solve_homogeneous(&f, &an, phi0, sr)
-            .ok()
-            .map(|s| homogeneous_index(s.regime))
-    };
-    let names = [
-        "(a) three shocks",
-        "(b) semi-shock + fan",
-        "(c) rarefaction fan",
-    ];
-    let mut p = regime_panel(
-        rects[0],
-        Axis::new(set.range.0, set.range.1, &format!("asymmetry {}", sym(set))),
-        Axis::new(0.0, 1.0, "inflow concentration φ0"),
-        &classify,
-        names,
-        &[(0.9, 0.08), (0.9, 0.5), (0.9, 0.65), (0.9, 0.75)],
-    );
-    let v = 0.9;
-    for (k, phi0) in FIG7_PHI0.iter().enumerate() {
-        p.marker((v, *phi0), Shape::Cross, 7, BLACK);
-        p.text(
-            (v, *phi0),
-            (12, 0),
-            &format!("7({})", ["a", "b", "c"][k]),
-            Anchor::Left,
-        );
-    }
-    p.marker((v, 0.65), Shape::Ring, 6, BLACK);
-    p.text((v, 0.65), (-12, 0), "caption 7(c)", Anchor::Right);
-    scene.panels = vec![p];
-    scene.legend = legend(names);
-    scene
-        .legend
-        .push((Key::Marker(Shape::Cross, BLACK), "figure 7 as drawn".into()));
-    scene.legend.push((
-        Key::Marker(Shape::Ring, BLACK),
-        "figure 7(c) caption: φ0 = 0.65 (a semi-shock)".into(),
-    ));
-    Ok(scene)
+fn swatch_legend(names: &[&str]) -> Vec<(Key, String)> {
+    names
+        .iter()
+        .zip(COLORS)
+        .map(|(n, c)| (Key::Swatch(c, None), n.to_string()))
+        .collect()
 }
 
-/// Figure 11: the (gamma, psi_A) map of the normally graded problem, with figure 10's values.
-pub fn figure_11(set: &FluxSet) -> Result<Scene> {
-    let sr = 0.5;
-    let (mut scene, rects) = Scene::grid(
-        &format!(
-            "Figure 11: normally graded inflow regimes, {}",
-            set_title(set)
-        ),
-        (1000, 820),
-        1,
-        1,
-        false,
-        2,
-    );
-    let classify = |v: f64, psi_a: f64| -> Option<usize> {
-        let f = set.at(v).ok()?;
-        let an = analyse(&f).ok()?;
-        solve_graded(&f, &an, psi_a, sr)
-            .ok()
-            .map(|s| graded_index(s.regime))
-    };
-    let names = [
-        "(a) convex",
-        "(b) semi-shock AC, shock BF",
-        "(c) semi-shock DE, non-centred fan",
-    ];
-    let mut p = regime_panel(
-        rects[0],
-        Axis::new(set.range.0, set.range.1, &format!("asymmetry {}", sym(set))),
-        Axis::new(0.0, 1.0, "initial interface height ψ_A"),
-        &classify,
-        names,
-        &[(0.35, 0.5), (0.65, 0.5), (0.9, 0.5)],
-    );
-    for (k, v) in [0.35, 0.65, 0.9].iter().enumerate() {
-        p.marker((*v, 0.5), Shape::Cross, 7, BLACK);
-        p.text(
-            (*v, 0.5),
-            (0, -16),
-            &format!("10({})", ["a", "b", "c"][k]),
-            Anchor::Center,
-        );
-    }
-    scene.panels = vec![p];
-    scene.legend = legend(names);
-    scene
-        .legend
-        .push((Key::Marker(Shape::Cross, BLACK), "figures 10 and 13".into()));
-    scene.legend.push((
-        Key::Swatch(crate::scene::WHITE),
-        "white: the solver gives no solution".into(),
-    ));
-    Ok(scene)
+fn region(p: &mut Panel, poly: Vec<(f64, f64)>, k: usize) {
+    p.items.push(Item::Fill {
+        polys: vec![poly],
+        fill: COLORS[k],
+        hatch: None,
+    });
+}
+
+fn curve_stroke() -> Stroke {
+    Stroke::new(BLACK, weight::THICK, Dash::Solid)
 }
 
 fn sym(set: &FluxSet) -> String {
     if set.param == "gamma" {
-        "γ".into()
+        "$γ$".into()
     } else {
         set.param.clone()
     }
@@ -333,4 +128,250 @@ fn set_title(set: &FluxSet) -> String {
     } else {
         format!("{} flux", set.family)
     }
+}
+
+/// The boundary curves of figure 8: (phi_D, phi_inf) at each parameter from the onset.
+type Curves = (Vec<(f64, f64)>, Vec<(f64, f64)>);
+
+/// phi_D(v) and phi_inf(v) for v from the onset of non-convexity to the range's end.
+pub fn homogeneous_boundaries(set: &FluxSet) -> Result<Option<Curves>> {
+    let Some(v0) = onset(set) else {
+        return Ok(None);
+    };
+    let mut d = vec![(v0, 1.0)];
+    let mut inf = vec![(v0, 1.0)];
+    for v in params(v0, set.range.1).into_iter().skip(1) {
+        let a = analyse(&set.at(v)?)?;
+        let Some(pi) = a.phi_inf() else { continue };
+        inf.push((v, pi));
+        // Without phi_D the semi-shock range is empty: the two curves coincide.
+        d.push((v, a.phi_d.unwrap_or(pi)));
+    }
+    Ok(Some((d, inf)))
+}
+
+/// Figure 8: the (gamma, phi0) map of the homogeneous problem, with figure 7's values.
+pub fn figure_8(set: &FluxSet, opts: &Options) -> Result<Scene> {
+    let (mut scene, rects) = Scene::grid(
+        &format!("Figure 8: homogeneous inflow regimes, {}", set_title(set)),
+        page_width(opts, COLUMN_WIDTH_CM),
+        opts.style.font,
+        1,
+        1,
+        false,
+        0.9,
+    );
+    let (lo, hi) = set.range;
+    let mut p = Panel::new(
+        rects[0],
+        "",
+        Axis::new(lo, hi, &format!("asymmetry {}", sym(set))),
+        Axis::new(0.0, 1.0, "inflow concentration $φ_0$"),
+    );
+    region(&mut p, vec![(lo, 0.0), (hi, 0.0), (hi, 1.0), (lo, 1.0)], 0);
+    let names = [
+        "(a) three shocks",
+        "(b) semi-shock and fan",
+        "(c) rarefaction fan",
+    ];
+    let mut drawn = vec![names[0]];
+    if let Some((d, inf)) = homogeneous_boundaries(set)? {
+        let top: Vec<(f64, f64)> = inf.iter().map(|q| (q.0, 1.0)).collect();
+        region(&mut p, between(&d, &inf), 1);
+        region(&mut p, between(&inf, &top), 2);
+        p.line(d.clone(), curve_stroke());
+        p.line(inf.clone(), curve_stroke());
+        drawn.extend([names[1], names[2]]);
+        // Curve labels as the caption names them, on the side of region (a).
+        let v0 = d[0].0;
+        let at = |c: &[(f64, f64)], f: f64| nearest(c, v0 + f * (hi - v0));
+        p.text(at(&d, 0.3), (-0.5, 0.0), "$φ_0 = φ_D$", Anchor::Right);
+        p.text(at(&inf, 0.25), (0.3, -1.0), "$φ_0 = φ_{inf}$", Anchor::Left);
+        let (b0, b1) = (at(&d, 0.9), at(&inf, 0.9));
+        p.text(
+            (b0.0, 0.5 * (b0.1 + b1.1)),
+            (0.0, 0.0),
+            "(b)",
+            Anchor::Center,
+        );
+        let c0 = at(&inf, 0.8);
+        p.text(
+            (c0.0, 0.5 * (c0.1 + 1.0)),
+            (0.0, 0.0),
+            "(c)",
+            Anchor::Center,
+        );
+    }
+    p.text_fixed(
+        (lo + 0.3 * (hi - lo), 0.5),
+        (0.0, 0.0),
+        "(a)",
+        Anchor::Center,
+    );
+    let v = 0.9;
+    if v >= lo && v <= hi {
+        for (k, phi0) in FIG7_PHI0.iter().enumerate() {
+            p.marker((v, *phi0), Shape::Cross, 1.3, BLACK);
+            p.text(
+                (v, *phi0),
+                (-0.8, 0.0),
+                &format!("7({})", ["a", "b", "c"][k]),
+                Anchor::Right,
+            );
+        }
+        p.marker((v, 0.65), Shape::Ring, 1.3, BLACK);
+        p.text((v, 0.65), (-0.8, 0.0), "caption 7(c)", Anchor::Right);
+    }
+    scene.panels = vec![p];
+    scene.legend = swatch_legend(&drawn);
+    scene
+        .legend
+        .push((Key::Marker(Shape::Cross, BLACK), "figure 7 as drawn".into()));
+    scene.legend.push((
+        Key::Marker(Shape::Ring, BLACK),
+        "figure 7(c) caption: $φ_0 = 0.65$ (a semi-shock)".into(),
+    ));
+    Ok(scene)
+}
+
+/// The regime of the graded problem as an index: (a) 0, (b) 1, (c) 2, and 3 for what
+/// lies below psi_A* (a structure beyond the paper's, or no solution from this solver).
+fn graded_class(set: &FluxSet, v: f64, psi_a: f64, sr: f64) -> usize {
+    let r = set
+        .at(v)
+        .ok()
+        .and_then(|f| {
+            let a = analyse(&f).ok()?;
+            solve_graded(&f, &a, psi_a, sr).ok()
+        })
+        .map(|s| s.regime);
+    match r {
+        Some(GradedRegime::Convex) => 0,
+        Some(GradedRegime::NonConvex) => 1,
+        Some(GradedRegime::NonConvexSemiShock) => 2,
+        _ => 3,
+    }
+}
+
+/// psi_A where the graded regime changes from below `k_lo` to `k_lo + 1` at parameter v,
+/// by bisection on the solver (the regimes are ordered in psi_A: 3 below 2 below 1).
+fn bisect_psi(set: &FluxSet, v: f64, sr: f64, above: usize) -> f64 {
+    let (mut a, mut b) = (0.0, 1.0);
+    for _ in 0..BISECT {
+        let m = 0.5 * (a + b);
+        if graded_class(set, v, m, sr) <= above {
+            b = m;
+        } else {
+            a = m;
+        }
+    }
+    0.5 * (a + b)
+}
+
+/// The boundary curves of figure 11 from the onset of non-convexity: (6.26) between
+/// (b) and (c), and psi_A* below (c).
+pub fn graded_boundaries(set: &FluxSet, sr: f64) -> Option<Curves> {
+    let v0 = onset(set)?;
+    let cubic = set.family == "cubic" && set.param == "gamma" && set.fixed.is_empty();
+    let mut b = Vec::new();
+    let mut lower = Vec::new();
+    let n = if cubic { CURVE_SAMPLES } else { BISECT_SAMPLES };
+    for v in params_n(v0, set.range.1, n) {
+        if cubic {
+            b.push((v, segflux_cubic::graded::graded_boundary(v)));
+            lower.push((v, segflux_cubic::graded::graded_lower_limit(v)));
+        } else {
+            b.push((v, bisect_psi(set, v, sr, 1)));
+            lower.push((v, bisect_psi(set, v, sr, 2)));
+        }
+    }
+    if let (Some(f), Some(l)) = (b.first_mut(), lower.first_mut()) {
+        // At the onset the boundary starts at psi_A = 0 (no semi-shock range yet).
+        *f = (v0, f.1.min(1.0));
+        *l = (v0, l.1.min(f.1));
+    }
+    Some((b, lower))
+}
+
+/// Figure 11: the (gamma, psi_A) map of the normally graded problem, with figure 10's values.
+pub fn figure_11(set: &FluxSet, opts: &Options) -> Result<Scene> {
+    let sr = 0.5;
+    let (mut scene, rects) = Scene::grid(
+        &format!(
+            "Figure 11: normally graded inflow regimes, {}",
+            set_title(set)
+        ),
+        page_width(opts, COLUMN_WIDTH_CM),
+        opts.style.font,
+        1,
+        1,
+        false,
+        0.9,
+    );
+    let (lo, hi) = set.range;
+    let mut p = Panel::new(
+        rects[0],
+        "",
+        Axis::new(lo, hi, &format!("asymmetry {}", sym(set))),
+        Axis::new(0.0, 1.0, "initial interface height $ψ_A$"),
+    );
+    let names = [
+        "(a) convex: fan and shocks",
+        "(b) semi-shock AC, shock BF",
+        "(c) semi-shock DE, non-centred fan",
+        "(d) $ψ_A < ψ_A^*$: DE meets AC below C",
+    ];
+    region(&mut p, vec![(lo, 0.0), (hi, 0.0), (hi, 1.0), (lo, 1.0)], 0);
+    let mut drawn = vec![names[0]];
+    if let Some((b, lower)) = graded_boundaries(set, sr) {
+        let v0 = b[0].0;
+        let top: Vec<(f64, f64)> = b.iter().map(|q| (q.0, 1.0)).collect();
+        let base: Vec<(f64, f64)> = b.iter().map(|q| (q.0, 0.0)).collect();
+        region(&mut p, between(&b, &top), 1);
+        region(&mut p, between(&lower, &b), 2);
+        region(&mut p, between(&base, &lower), 3);
+        // The onset line between (a) and the rest.
+        p.line(vec![(v0, 0.0), (v0, 1.0)], curve_stroke());
+        p.line(b.clone(), curve_stroke());
+        p.line(lower.clone(), curve_stroke());
+        drawn.extend([names[1], names[2], names[3]]);
+        let at = |c: &[(f64, f64)], f: f64| nearest(c, v0 + f * (hi - v0));
+        p.text(at(&b, 0.45), (0.5, 0.0), "(6.26)", Anchor::Left);
+        p.text(at(&lower, 0.6), (0.0, -1.0), "$ψ_A^*$", Anchor::Center);
+        let q = at(&b, 0.3);
+        p.text((q.0, 0.5 * (q.1 + 1.0)), (0.0, 0.0), "(b)", Anchor::Center);
+        let (q, r) = (at(&b, 0.8), at(&lower, 0.8));
+        p.text(
+            (q.0, 0.4 * q.1 + 0.6 * r.1),
+            (0.0, 0.0),
+            "(c)",
+            Anchor::Center,
+        );
+        let r = at(&lower, 0.93);
+        p.text((r.0, 0.45 * r.1), (0.0, 0.0), "(d)", Anchor::Center);
+    }
+    p.text_fixed(
+        (lo + 0.25 * (hi - lo), 0.5),
+        (0.0, 0.0),
+        "(a)",
+        Anchor::Center,
+    );
+    for (k, v) in [0.35, 0.65, 0.9].iter().enumerate() {
+        if *v < lo || *v > hi {
+            continue;
+        }
+        p.marker((*v, 0.5), Shape::Cross, 1.3, BLACK);
+        p.text(
+            (*v, 0.5),
+            (0.0, -1.1),
+            &format!("10({})", ["a", "b", "c"][k]),
+            Anchor::Center,
+        );
+    }
+    scene.panels = vec![p];
+    scene.legend = swatch_legend(&drawn);
+    scene
+        .legend
+        .push((Key::Marker(Shape::Cross, BLACK), "figures 10 and 13".into()));
+    Ok(scene)
 }

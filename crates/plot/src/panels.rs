@@ -7,18 +7,16 @@ use segflux_generic::{
     VelocityProfile, Wave, WaveKind,
 };
 
-use crate::scene::{Anchor, Axis, Item, Key, Palette, Panel, Shape, Stroke, WaveTag, BLACK};
+use crate::scene::{Anchor, Axis, Item, Key, Panel, Rect, Shape, Stroke, WaveTag, BLACK};
 use crate::Result;
 
 /// Number of concentration bands of the filled contour.
 pub const LEVELS: usize = 20;
-/// Raster cells across and up a solution panel (about 3 pixels each at the default sizes).
-const RASTER: (usize, usize) = (170, 120);
 /// Every this many samples of a curved wave (65 samples, uniform in phi), a fan
-/// characteristic is drawn to it.
-const CHAR_STEP: usize = 4;
+/// characteristic is drawn to it (about 8 per fan: black lines, so not too many).
+const CHAR_STEP: usize = 8;
 /// Characteristics drawn from the inflow boundary, and from each of the base and surface.
-const BOUNDARY_CHARS: (usize, usize) = (14, 26);
+const BOUNDARY_CHARS: (usize, usize) = (8, 14);
 /// Points per straight segment when it is mapped to physical coordinates (it becomes a curve).
 const MAP_SAMPLES: usize = 48;
 
@@ -102,25 +100,6 @@ impl Sol<'_> {
             .fold(0.0, f64::max);
         (1.3 * far).max(1.0)
     }
-    fn profile_values<F: Flux + ?Sized>(&self, flux: &F, xi: f64, psis: &[f64]) -> Vec<f64> {
-        let eval = |xi: f64| -> segflux_generic::Result<Vec<f64>> {
-            match self {
-                Sol::Homogeneous(s) => {
-                    let p = s.profile_at(flux, xi)?;
-                    psis.iter()
-                        .map(|&y| s.phi_in_profile(flux, &p, y))
-                        .collect()
-                }
-                Sol::Graded(s) => {
-                    let p = s.profile_at(flux, xi)?;
-                    psis.iter()
-                        .map(|&y| s.phi_in_profile(flux, &p, y))
-                        .collect()
-                }
-            }
-        };
-        eval(xi).unwrap_or_else(|_| vec![f64::NAN; psis.len()])
-    }
     fn phi_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64, psi: f64) -> Option<f64> {
         match self {
             Sol::Homogeneous(s) => s.phi_at(flux, xi, psi).ok(),
@@ -138,21 +117,21 @@ pub fn kind_name(k: WaveKind) -> &'static str {
     }
 }
 
-/// The legend of a solution figure.
-pub fn solution_legend() -> Vec<(Key, String)> {
-    vec![
-        (Key::Line(Stroke::wave(WaveKind::Shock)), "shock".into()),
-        (
-            Key::Line(Stroke::wave(WaveKind::SemiShock)),
-            "semi-shock".into(),
-        ),
-        (
-            Key::Line(Stroke::wave(WaveKind::FanEdge)),
-            "edge of rarefaction fan".into(),
-        ),
-        (Key::Line(Stroke::characteristic()), "characteristic".into()),
-        (Key::Marker(Shape::Dot, BLACK), "key points A–F".into()),
-    ]
+/// The legend of solution panels: only the kinds of wave the solutions drawn contain.
+pub fn solution_legend(sols: &[Sol<'_>]) -> Vec<(Key, String)> {
+    let has = |k: WaveKind| sols.iter().any(|s| s.waves().iter().any(|w| w.kind == k));
+    let mut v = Vec::new();
+    for (k, name) in [
+        (WaveKind::Shock, "shock"),
+        (WaveKind::SemiShock, "semi-shock"),
+        (WaveKind::FanEdge, "edge of rarefaction fan"),
+    ] {
+        if has(k) {
+            v.push((Key::Line(Stroke::wave(k)), name.to_string()));
+        }
+    }
+    v.push((Key::Line(Stroke::characteristic()), "characteristic".into()));
+    v
 }
 
 /// Thin characteristics in mapped coordinates, as segments: the centred fan's from A to
@@ -301,48 +280,66 @@ fn to_physical(v: &VelocityProfile, pts: &[(f64, f64)]) -> Vec<(f64, f64)> {
     out
 }
 
-/// A panel of a solution: concentration contour, characteristics, waves, key points. With
-/// `velocity`, in physical (x, z) through psi(z) (4.2); otherwise in mapped (xi, psi).
+/// The stations where the structure of a solution changes (its key points).
+fn stops(sol: Sol<'_>) -> Vec<f64> {
+    let mut v: Vec<f64> = sol
+        .points()
+        .iter()
+        .map(|p| p.1.xi)
+        .filter(|x| x.is_finite())
+        .collect();
+    for w in sol.waves() {
+        for p in [w.path.first(), w.path.last()].into_iter().flatten() {
+            if p.xi.is_finite() {
+                v.push(p.xi);
+            }
+        }
+    }
+    v
+}
+
+/// A panel of a solution over [0, xi_max]: see [`solution_view`].
 pub fn solution_panel<F: Flux + ?Sized>(
     flux: &F,
     sol: Sol<'_>,
-    rect: (i32, i32, i32, i32),
+    rect: Rect,
     title: &str,
     xi_max: f64,
     velocity: Option<&VelocityProfile>,
 ) -> Result<Panel> {
+    solution_view(flux, sol, rect, title, (0.0, xi_max), (0.0, 1.0), velocity)
+}
+
+/// A panel of a solution: the concentration as bands bounded by the exact waves,
+/// characteristics, waves, key points; over `xr` x `yr` (an inset shows a part). With
+/// `velocity`, in physical (x, z) through psi(z) (4.2); otherwise in mapped (xi, psi).
+pub fn solution_view<F: Flux + ?Sized>(
+    flux: &F,
+    sol: Sol<'_>,
+    rect: Rect,
+    title: &str,
+    xr: (f64, f64),
+    yr: (f64, f64),
+    velocity: Option<&VelocityProfile>,
+) -> Result<Panel> {
     let (xl, yl) = if velocity.is_some() {
-        ("downstream distance x", "height z")
+        ("downstream distance $x$", "height $z$")
     } else {
-        ("downstream coordinate ξ", "streamfunction ψ")
+        ("downstream coordinate $ξ$", "streamfunction $ψ$")
     };
     let mut panel = Panel::new(
         rect,
         title,
-        Axis::new(0.0, xi_max, xl),
-        Axis::new(0.0, 1.0, yl),
+        Axis::new(xr.0, xr.1, xl),
+        Axis::new(yr.0, yr.1, yl),
     );
-    // The filled contour.
-    let (nx, ny) = RASTER;
-    let ys: Vec<f64> = (0..ny).map(|j| (j as f64 + 0.5) / ny as f64).collect();
-    let psis: Vec<f64> = match velocity {
-        Some(v) => ys.iter().map(|&z| v.psi(z).clamp(0.0, 1.0)).collect(),
-        None => ys.clone(),
+    let stops = stops(sol);
+    let fills = match sol {
+        Sol::Homogeneous(s) => crate::fill::bands(s, flux, xr, &stops, LEVELS, velocity),
+        Sol::Graded(s) => crate::fill::bands(s, flux, xr, &stops, LEVELS, velocity),
     };
-    let mut values = vec![f64::NAN; nx * ny];
-    for i in 0..nx {
-        let xi = (i as f64 + 0.5) / nx as f64 * xi_max;
-        let col = sol.profile_values(flux, xi, &psis);
-        for (j, v) in col.into_iter().enumerate() {
-            values[j * nx + i] = v;
-        }
-    }
-    panel.items.push(Item::Raster {
-        nx,
-        ny,
-        values,
-        palette: Palette::Concentration { levels: LEVELS },
-    });
+    panel.items.extend(fills);
+    let xi_max = xr.1;
     let map = |pts: &[(f64, f64)]| match velocity {
         Some(v) => to_physical(v, pts),
         None => pts.to_vec(),
@@ -374,16 +371,16 @@ pub fn solution_panel<F: Flux + ?Sized>(
         });
     }
     for (name, p) in sol.points() {
-        if !p.xi.is_finite() || p.xi > xi_max {
+        if !p.xi.is_finite() || p.xi > xr.1 || p.xi < xr.0 {
             continue;
         }
         let y = match velocity {
             Some(v) => v.z(p.psi.clamp(0.0, 1.0)).unwrap_or(p.psi),
             None => p.psi,
         };
-        panel.marker((p.xi, y), Shape::Dot, 4, BLACK);
-        let dy = if y > 0.5 { 14 } else { -14 };
-        panel.text((p.xi, y), (7, dy), name, Anchor::Left);
+        panel.marker((p.xi, y), Shape::Dot, 1.0, BLACK);
+        let dy = if y > 0.5 * (yr.0 + yr.1) { 0.9 } else { -0.9 };
+        panel.text((p.xi, y), (0.4, dy), &format!("${name}$"), Anchor::Left);
     }
     Ok(panel)
 }

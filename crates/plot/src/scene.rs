@@ -49,17 +49,18 @@ pub enum Dash {
 }
 
 impl Dash {
-    /// On/off lengths in pixels for a line of width `w` (empty: solid).
+    /// On/off lengths in points for a line of width `w` points (empty: solid). The
+    /// pattern grows with the square root of the width, so thick dashes stay readable.
     pub fn pattern(self, w: f64) -> Vec<f64> {
-        let s = w.max(1.0).sqrt();
+        let s = (w / 0.5).max(1.0).sqrt();
         match self {
             Dash::Solid => vec![],
-            Dash::Dashed => vec![11.0 * s, 6.0 * s],
-            Dash::DashDot => vec![11.0 * s, 4.0 * s, 2.0 * s, 4.0 * s],
-            Dash::Dotted => vec![2.0 * s, 4.0 * s],
+            Dash::Dashed => vec![3.6 * s, 1.8 * s],
+            Dash::DashDot => vec![3.6 * s, 1.3 * s, 0.6 * s, 1.3 * s],
+            Dash::Dotted => vec![0.6 * s, 1.2 * s],
         }
     }
-    /// The SVG `stroke-dasharray` equivalent, for documentation.
+    /// Its name.
     pub fn name(self) -> &'static str {
         match self {
             Dash::Solid => "solid",
@@ -70,21 +71,35 @@ impl Dash {
     }
 }
 
+/// Line weights, as multiples of the style's thinnest line (0.5 pt on paper).
+pub mod weight {
+    /// Characteristics, construction lines, frames.
+    pub const THIN: f64 = 1.0;
+    /// Chords and secondary curves.
+    pub const MEDIUM: f64 = 1.5;
+    /// Waves and main curves.
+    pub const THICK: f64 = 2.2;
+}
+
 /// How a line is stroked.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stroke {
     /// Colour.
     pub color: Rgba,
-    /// Width in pixels.
-    pub width: u32,
+    /// Width as a multiple of the style's thinnest line (see [`weight`]).
+    pub weight: f64,
     /// Dash pattern.
     pub dash: Dash,
 }
 
 impl Stroke {
     /// A stroke.
-    pub const fn new(color: Rgba, width: u32, dash: Dash) -> Self {
-        Stroke { color, width, dash }
+    pub const fn new(color: Rgba, weight: f64, dash: Dash) -> Self {
+        Stroke {
+            color,
+            weight,
+            dash,
+        }
     }
     /// The paper's convention for a wave: shocks solid thick, semi-shocks dash-dot thick,
     /// fan edges dashed thick.
@@ -94,11 +109,11 @@ impl Stroke {
             WaveKind::SemiShock => Dash::DashDot,
             WaveKind::FanEdge => Dash::Dashed,
         };
-        Stroke::new(BLACK, 3, dash)
+        Stroke::new(BLACK, weight::THICK, dash)
     }
-    /// A thin characteristic.
+    /// A thin characteristic: solid black, as the paper's captions say.
     pub const fn characteristic() -> Self {
-        Stroke::new(Rgba::rgb(20, 20, 20).alpha(0.55), 1, Dash::Solid)
+        Stroke::new(BLACK, weight::THIN, Dash::Solid)
     }
 }
 
@@ -134,32 +149,39 @@ pub enum Anchor {
     Right,
 }
 
-/// How the values of a raster are coloured.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Palette {
-    /// The concentration map: values in [0, 1] in `levels` equal bands (a filled contour).
-    Concentration {
-        /// Number of bands.
-        levels: usize,
-    },
-    /// Integer categories (regime maps): value k gets colour k.
-    Categories(Vec<Rgba>),
+/// Hatching of a filled region (for greyscale printing, as the paper hatches).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hatch {
+    /// Angle of the hatch lines in degrees, anticlockwise from the x axis (on the page).
+    pub angle: f64,
+    /// Distance between lines in points.
+    pub spacing: f64,
+    /// Line colour.
+    pub color: Rgba,
+}
+
+/// Where a text label goes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Place {
+    /// Exactly at the offset given.
+    Fixed,
+    /// The offset is a preference: the renderer moves the label to the nearest place
+    /// free of curves, markers and other labels, with a leader line if it moved far.
+    Auto,
 }
 
 /// Something drawn inside a panel, in the panel's data coordinates.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Item {
-    /// Values on a uniform `nx` x `ny` cell grid covering the whole axes range, row-major
-    /// from the bottom row; NaN cells are left empty.
-    Raster {
-        /// Columns.
-        nx: usize,
-        /// Rows.
-        ny: usize,
-        /// The values, `values[j * nx + i]` for column i, row j.
-        values: Vec<f64>,
-        /// The colouring.
-        palette: Palette,
+    /// Filled polygons of one colour, drawn as one path (no seams between them),
+    /// clipped to the axes; optionally hatched.
+    Fill {
+        /// The polygons.
+        polys: Vec<Vec<(f64, f64)>>,
+        /// Fill colour.
+        fill: Rgba,
+        /// Optional hatching on top of the fill.
+        hatch: Option<Hatch>,
     },
     /// A polyline (clipped to the axes; x may be +inf, meaning the right edge).
     Line {
@@ -170,12 +192,14 @@ pub enum Item {
         /// Set for waves of a solution.
         wave: Option<WaveTag>,
     },
-    /// A filled polygon.
-    Polygon {
-        /// Its corners.
-        points: Vec<(f64, f64)>,
-        /// Fill colour.
-        fill: Rgba,
+    /// An arrow from one point to another.
+    Arrow {
+        /// Tail.
+        from: (f64, f64),
+        /// Head.
+        to: (f64, f64),
+        /// Its stroke.
+        stroke: Stroke,
     },
     /// A point marker.
     Marker {
@@ -183,23 +207,25 @@ pub enum Item {
         at: (f64, f64),
         /// Shape.
         shape: Shape,
-        /// Radius in pixels.
-        size: u32,
+        /// Radius as a multiple of the style's marker size.
+        size: f64,
         /// Colour.
         color: Rgba,
     },
-    /// A text label, offset by `offset` pixels from `at`.
+    /// A text label (markup, see [`crate::text`]), offset by `offset` em from `at`.
     Text {
         /// Where (data coordinates).
         at: (f64, f64),
-        /// Offset in pixels (right, down).
-        offset: (i32, i32),
+        /// Offset in em (right, down).
+        offset: (f64, f64),
         /// The text.
         text: String,
-        /// Font size in pixels.
-        size: u32,
+        /// Size as a multiple of the style's font size (at least 1).
+        size: f64,
         /// Anchor.
         anchor: Anchor,
+        /// Fixed or placed clear of other marks.
+        place: Place,
     },
 }
 
@@ -208,7 +234,7 @@ pub enum Item {
 pub struct Axis {
     /// Lower and upper ends.
     pub range: (f64, f64),
-    /// Its label.
+    /// Its label (markup).
     pub label: String,
 }
 
@@ -233,12 +259,16 @@ pub struct TopAxis {
     pub label: String,
 }
 
+/// A rectangle on the page in points: left, top, width, height.
+pub type Rect = (f64, f64, f64, f64);
+
 /// One chart.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Panel {
-    /// Where, in figure pixels: left, top, width, height (including tick labels).
-    pub rect: (i32, i32, i32, i32),
-    /// Caption above the panel.
+    /// Where on the page, in points from the top left of the figure body: left, top,
+    /// width, height, including tick labels, axis labels and the panel title.
+    pub rect: Rect,
+    /// Title above the panel, in words (markup).
     pub title: String,
     /// Horizontal axis.
     pub x: Axis,
@@ -246,25 +276,22 @@ pub struct Panel {
     pub y: Axis,
     /// An optional top axis.
     pub top: Option<TopAxis>,
-    /// Draw light grid lines.
-    pub grid: bool,
-    /// Smaller fonts (insets).
-    pub small: bool,
+    /// An inset: drawn over another panel, on a white ground, with fewer ticks.
+    pub inset: bool,
     /// Items, drawn in order.
     pub items: Vec<Item>,
 }
 
 impl Panel {
     /// An empty panel.
-    pub fn new(rect: (i32, i32, i32, i32), title: &str, x: Axis, y: Axis) -> Self {
+    pub fn new(rect: Rect, title: &str, x: Axis, y: Axis) -> Self {
         Panel {
             rect,
             title: title.to_string(),
             x,
             y,
             top: None,
-            grid: false,
-            small: false,
+            inset: false,
             items: Vec::new(),
         }
     }
@@ -276,8 +303,8 @@ impl Panel {
             wave: None,
         });
     }
-    /// Add a marker.
-    pub fn marker(&mut self, at: (f64, f64), shape: Shape, size: u32, color: Rgba) {
+    /// Add a marker (size 1 is the style's marker).
+    pub fn marker(&mut self, at: (f64, f64), shape: Shape, size: f64, color: Rgba) {
         self.items.push(Item::Marker {
             at,
             shape,
@@ -285,15 +312,31 @@ impl Panel {
             color,
         });
     }
-    /// Add a text label.
-    pub fn text(&mut self, at: (f64, f64), offset: (i32, i32), text: &str, anchor: Anchor) {
+    /// Add a label placed clear of curves near its preferred offset (in em).
+    pub fn text(&mut self, at: (f64, f64), offset: (f64, f64), text: &str, anchor: Anchor) {
         self.items.push(Item::Text {
             at,
             offset,
             text: text.to_string(),
-            size: if self.small { 13 } else { 16 },
+            size: 1.0,
             anchor,
+            place: Place::Auto,
         });
+    }
+    /// Add a label exactly where asked.
+    pub fn text_fixed(&mut self, at: (f64, f64), offset: (f64, f64), text: &str, anchor: Anchor) {
+        self.items.push(Item::Text {
+            at,
+            offset,
+            text: text.to_string(),
+            size: 1.0,
+            anchor,
+            place: Place::Fixed,
+        });
+    }
+    /// Add an arrow.
+    pub fn arrow(&mut self, from: (f64, f64), to: (f64, f64), stroke: Stroke) {
+        self.items.push(Item::Arrow { from, to, stroke });
     }
     /// The number of wave lines in the panel.
     pub fn wave_count(&self) -> usize {
@@ -311,73 +354,83 @@ pub enum Key {
     Line(Stroke),
     /// A marker.
     Marker(Shape, Rgba),
-    /// A filled swatch.
-    Swatch(Rgba),
+    /// A filled swatch, optionally hatched.
+    Swatch(Rgba, Option<Hatch>),
 }
 
-/// A colour bar for a raster palette.
+/// A colour bar of the concentration map.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ColorBar {
-    /// The palette.
-    pub palette: Palette,
+    /// Number of bands.
+    pub levels: usize,
     /// Its label.
     pub label: String,
 }
 
-/// A whole figure.
+/// A whole figure. Sizes are in points (1/72 inch): the page is `width` wide; the body
+/// (the panels) is `height` high; the renderer adds the title strip (only with
+/// `--title`) above and the legend rows below.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
-    /// Width in pixels.
-    pub width: u32,
-    /// Height in pixels.
-    pub height: u32,
-    /// Title across the top.
+    /// Width in points.
+    pub width: f64,
+    /// Height of the body in points.
+    pub height: f64,
+    /// Title (drawn only on request).
     pub title: String,
     /// The charts.
     pub panels: Vec<Panel>,
-    /// Legend entries, laid out in a strip along the bottom.
+    /// Legend entries, laid out in rows along the bottom.
     pub legend: Vec<(Key, String)>,
     /// A colour bar along the right-hand side.
     pub colorbar: Option<ColorBar>,
 }
 
-/// Height of the title strip.
-pub const TITLE_H: i32 = 40;
-/// Height of the legend strip.
-pub const LEGEND_H: i32 = 44;
-/// Width of the colour-bar strip.
-pub const COLORBAR_W: i32 = 110;
+/// Width of the colour-bar strip as a multiple of the style's font size.
+pub const COLORBAR_EM: f64 = 4.2;
+
+/// Points per centimetre.
+pub const PT_PER_CM: f64 = 72.0 / 2.54;
+
+/// The page width a figure uses when none is asked for: the JFM text width (13 cm) for
+/// figures with panels side by side, and a single column (8.5 cm) for one-panel figures.
+pub const FULL_WIDTH_CM: f64 = 13.0;
+/// See [`FULL_WIDTH_CM`].
+pub const COLUMN_WIDTH_CM: f64 = 8.5;
 
 impl Scene {
-    /// A scene with `n` panels in one row (or `rows` rows), leaving room for the title,
-    /// the legend and (if `colorbar`) the colour bar.
+    /// A scene `width` points wide with `rows` x `cols` panels of height/width ratio
+    /// `aspect`, leaving room on the right for a colour bar if asked. `em` is the style's
+    /// font size (to size the colour-bar strip).
     pub fn grid(
         title: &str,
-        size: (u32, u32),
+        width: f64,
+        em: f64,
         rows: usize,
         cols: usize,
         colorbar: bool,
-        legend_rows: usize,
-    ) -> (Self, Vec<(i32, i32, i32, i32)>) {
-        let (w, h) = (size.0 as i32, size.1 as i32);
-        let right = if colorbar { COLORBAR_W } else { 10 };
-        let bottom = LEGEND_H * legend_rows as i32 + 6;
-        let pw = (w - right - 10) / cols as i32;
-        let ph = (h - TITLE_H - bottom) / rows as i32;
+        aspect: f64,
+    ) -> (Self, Vec<Rect>) {
+        let right = if colorbar { COLORBAR_EM * em } else { 0.0 };
+        let pw = (width - right) / cols as f64;
+        let ph = pw * aspect;
         let mut rects = Vec::new();
         for r in 0..rows {
             for c in 0..cols {
-                rects.push((10 + c as i32 * pw, TITLE_H + r as i32 * ph, pw, ph));
+                rects.push((c as f64 * pw, r as f64 * ph, pw, ph));
             }
         }
         (
             Scene {
-                width: size.0,
-                height: size.1,
+                width,
+                height: rows as f64 * ph,
                 title: title.to_string(),
                 panels: Vec::new(),
                 legend: Vec::new(),
-                colorbar: None,
+                colorbar: colorbar.then(|| ColorBar {
+                    levels: 20,
+                    label: "$φ$".into(),
+                }),
             },
             rects,
         )
