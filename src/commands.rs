@@ -30,6 +30,8 @@ pub enum Command {
     Plot(crate::plot_cmd::PlotArgs),
     /// March the segregation equation with the finite-volume solver.
     Simulate(crate::simulate_cmd::SimulateArgs),
+    /// The exact Riemann problem of (4.3) for any flux: the waves from A below to B above.
+    Riemann(crate::riemann_cmd::RiemannArgs),
 }
 
 /// Which inflow problem: exactly one of `--phi0` (section 5) or `--psi-a` (section 6).
@@ -198,6 +200,7 @@ pub fn run(cmd: Command) -> Result<String, Box<dyn std::error::Error>> {
         Command::Figure(a) => crate::plot_cmd::figure(&a)?,
         Command::Plot(a) => crate::plot_cmd::plot(&a)?,
         Command::Simulate(a) => crate::simulate_cmd::simulate(&a)?,
+        Command::Riemann(a) => crate::riemann_cmd::riemann(&a)?,
     })
 }
 
@@ -280,24 +283,15 @@ fn cubic_gamma(family: &FluxFamily, member: &generic::ExprFlux) -> Result<f64, E
             .eq(builtin.spec().parameters.keys());
     match member.parameters().get("gamma") {
         Some(&g) if same => Ok(g),
-        _ => Err(Error::Unsupported {
+        _ => Err(Error::NoClosedForm {
             flux: member.name(),
-            condition: "`--path closed-form` exists for the cubic family (3.4) only \
-                        (`--flux cubic`); use `--path generic` for this flux"
-                .into(),
         }),
     }
 }
 
 /// The cubic crate's errors, in the generic crate's type for the CLI.
 fn to_generic(e: segflux_cubic::Error) -> Error {
-    match e {
-        segflux_cubic::Error::Generic(g) => g,
-        other => Error::Unsupported {
-            flux: "cubic".into(),
-            condition: other.to_string(),
-        },
-    }
+    e.into()
 }
 
 fn analyse(args: &AnalyseArgs) -> Result<String, Error> {

@@ -5,6 +5,7 @@ mod cli;
 mod figure_cli;
 mod fluxes;
 mod paper;
+mod riemann;
 mod verify;
 
 use std::process::{Command, Output};
