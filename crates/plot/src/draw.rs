@@ -172,6 +172,8 @@ const OUT_COST: f64 = 60.0;
 /// Candidate label distances from the anchor, in em; the last ones get a leader line.
 const PLACE_RADII: [f64; 4] = [0.0, 0.6, 1.2, 2.2];
 const LEADER_RADIUS: f64 = 2.0;
+/// An arrow stops this many marker radii short of its end points.
+const ARROW_GAP_MARKERS: f64 = 1.8;
 
 fn rect_path(r: Rect) -> Vec<Seg> {
     let (l, t, w, h) = r;
@@ -687,6 +689,12 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
                 let (dx, dy) = (c.0 - a.0, c.1 - a.1);
                 let len = (dx * dx + dy * dy).sqrt().max(1e-9);
                 let (ux, uy) = (dx / len, dy / len);
+                // Stop short of markers at either end, so the head shows.
+                let gap = (ARROW_GAP_MARKERS * st.marker).min(0.3 * len);
+                let (a, c) = (
+                    (a.0 + gap * ux, a.1 + gap * uy),
+                    (c.0 - gap * ux, c.1 - gap * uy),
+                );
                 let head = (3.0 * lw).max(2.2 * st.line * 2.0);
                 let base = (c.0 - head * ux, c.1 - head * uy);
                 out.stroke(polyline(&[a, base]), line_of(stroke, &st));

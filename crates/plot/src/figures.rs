@@ -590,7 +590,7 @@ fn figure_6(set: &FluxSet, opts: &Options) -> Result<Scene> {
     let (l, t, w, h) = rects[2];
     let ylo = sliver.iter().map(|q| q.1).fold(0.0, f64::min);
     let mut ins = Panel::new(
-        (l + 0.22 * w, t + 0.17 * h, 0.5 * w, 0.42 * h),
+        (l + 0.3 * w, t + 0.16 * h, 0.38 * w, 0.4 * h),
         "",
         Axis::new(pp - 0.02, 1.0, ""),
         Axis::new(1.15 * ylo, 0.1 * ylo.abs(), ""),

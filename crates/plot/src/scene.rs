@@ -1,6 +1,6 @@
 //! A figure as plain data: panels with axes and the items drawn in them, a shared legend
-//! and colour bar. Figures are built as a [`Scene`] once and rendered to SVG and PNG by
-//! [`crate::render`]; tests can inspect the scene as well as the SVG.
+//! and colour bar. Figures are built as a [`Scene`] once, in points, and written as SVG, PDF
+//! and PNG by [`mod@crate::render`]; tests can inspect the scene as well as the files.
 
 use segflux_generic::WaveKind;
 
