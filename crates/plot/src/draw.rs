@@ -411,8 +411,17 @@ pub fn lower(scene: &Scene, opts: &Options) -> Doc {
         out.label(p, &scene.title, 1.1 * em, None);
     }
     let mut first_axes: Option<Rect> = None;
+    let mut boxes: Vec<Rect> = Vec::new();
     for p in &scene.panels {
-        let b = draw_panel(&mut out, p, title_h, opts);
+        let b = match p.within.and_then(|(k, f)| boxes.get(k).map(|b| (*b, f))) {
+            Some((pb, f)) => {
+                let mut q = p.clone();
+                q.rect = (pb.0 + f.0 * pb.2, pb.1 + f.1 * pb.3, f.2 * pb.2, f.3 * pb.3);
+                draw_panel(&mut out, &q, 0.0, opts)
+            }
+            None => draw_panel(&mut out, p, title_h, opts),
+        };
+        boxes.push(b);
         if first_axes.is_none() && !p.inset {
             first_axes = Some(b);
         }
@@ -555,8 +564,18 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
     } else {
         (n_x, n_y)
     };
-    let (xt, xd) = ticks(p.x.range.0, p.x.range.1, n_x);
-    let (yt, yd) = ticks(p.y.range.0, p.y.range.1, n_y);
+    // An inset without axis labels is a picture: no ticks either.
+    let bare = p.inset && p.x.label.is_empty() && p.y.label.is_empty();
+    let (xt, xd) = if bare {
+        (vec![], 0)
+    } else {
+        ticks(p.x.range.0, p.x.range.1, n_x)
+    };
+    let (yt, yd) = if bare {
+        (vec![], 0)
+    } else {
+        ticks(p.y.range.0, p.y.range.1, n_y)
+    };
     let ylabels: Vec<String> = yt.iter().map(|&v| tick_label(v, yd)).collect();
     let ytw = ylabels
         .iter()
@@ -580,12 +599,17 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
         top += tick + gap + 1.0 * em + gap + 1.2 * em;
     }
     let right = if p.inset { 0.3 * em } else { 1.0 * em };
-    let b = (
-        l + left,
-        t + top,
-        (w - left - right).max(1.0),
-        (h - top - bottom).max(1.0),
-    );
+    // An inset's rect is its axes box: its ticks and labels go outside, on its ground.
+    let b = if p.inset {
+        (l, t, w, h)
+    } else {
+        (
+            l + left,
+            t + top,
+            (w - left - right).max(1.0),
+            (h - top - bottom).max(1.0),
+        )
+    };
     let f = Frame {
         x: p.x.range,
         y: p.y.range,
@@ -598,9 +622,10 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
         round: false,
     };
     if p.inset {
-        // A white ground with a margin for the inset's own ticks and labels.
-        out.fill(rect_path((l, t, w, h)), WHITE);
+        // A white ground under the inset's axes; its tick labels get halos instead.
+        out.fill(rect_path(b), WHITE);
     }
+    let tick_halo = p.inset.then_some(0.25 * em);
     out.prims.push(Prim::Begin {
         class: "panel".into(),
         data: vec![("title".into(), text::plain(&p.title))],
@@ -774,7 +799,7 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
         tsegs.push(Seg::L(x, y + tick));
         let s = tick_label(v, xd);
         let pl = set_text(&s, em, (x, y + tick + gap + 0.5 * em), Anchor::Center);
-        out.label(pl, &s, em, None);
+        out.label(pl, &s, em, tick_halo);
         let _ = k;
     }
     for (k, &v) in yt.iter().enumerate() {
@@ -782,7 +807,7 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
         tsegs.push(Seg::M(x, y));
         tsegs.push(Seg::L(x - tick, y));
         let pl = set_text(&ylabels[k], em, (x - tick - gap, y), Anchor::Right);
-        out.label(pl, &ylabels[k], em, None);
+        out.label(pl, &ylabels[k], em, tick_halo);
     }
     if let Some(top) = &p.top {
         let (tt, td) = ticks(

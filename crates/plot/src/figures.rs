@@ -540,7 +540,7 @@ fn figure_6(set: &FluxSet, opts: &Options) -> Result<Scene> {
         INADMISSIBLE,
         Some(INADMISSIBLE_HATCH),
     );
-    let mut d = sketch(rects[4], "(d) semi-shock and adjacent fan");
+    let mut d = sketch(rects[4], "(d) semi-shock and fan");
     let mut has_semi = false;
     if let Some(pc) = an.phi_c {
         shade(
@@ -587,18 +587,34 @@ fn figure_6(set: &FluxSet, opts: &Options) -> Result<Scene> {
         e.text((pi, nf(pi)), (-0.6, 0.8), "$φ_{inf}$", Anchor::Right);
     }
     // The inset: the sliver between the chord and the curve, enlarged.
-    let (l, t, w, h) = rects[2];
-    let ylo = sliver.iter().map(|q| q.1).fold(0.0, f64::min);
+    // The inset: the middle of the sliver, where it is widest, enlarged; its y range is
+    // the curve's over that stretch with a margin of a fifth.
+    let (z0, z1) = (pp + 0.3 * (1.0 - pp), pp + 0.7 * (1.0 - pp));
+    let (ya, yb) = (nf(z0), nf(z1));
+    let pad = 0.2 * (yb - ya).abs();
     let mut ins = Panel::new(
-        (l + 0.3 * w, t + 0.16 * h, 0.38 * w, 0.4 * h),
+        rects[2],
         "",
-        Axis::new(pp - 0.02, 1.0, ""),
-        Axis::new(1.15 * ylo, 0.1 * ylo.abs(), ""),
+        Axis::new(z0, z1, ""),
+        Axis::new(ya.min(yb) - pad, ya.max(yb) + pad, ""),
     );
     ins.inset = true;
+    // In the lower right of (e)'s axes, below the curve; a picture without ticks.
+    ins.within = Some((2, (0.66, 0.64, 0.31, 0.32)));
     shade(&mut ins, sliver, INADMISSIBLE, Some(INADMISSIBLE_HATCH));
-    ins.line(neg_flux_on(&f, sr, pp - 0.02, 1.0), thick(Dash::Solid));
-    ins.arrow((1.0, 0.0), (pp, nf(pp)), arrow);
+    ins.line(neg_flux_on(&f, sr, pp, 1.0), thick(Dash::Solid));
+    ins.line(vec![(1.0, 0.0), (pp, nf(pp))], arrow);
+    // Where the inset is taken from.
+    e.line(
+        vec![
+            (z0, ya.min(yb) - pad),
+            (z1, ya.min(yb) - pad),
+            (z1, ya.max(yb) + pad),
+            (z0, ya.max(yb) + pad),
+            (z0, ya.min(yb) - pad),
+        ],
+        thin(),
+    );
     let mut ff = sketch(rects[5], "(f) rarefaction fan");
     parallel(&mut ff, c(pp), 1.0, None);
     parallel(&mut ff, c(1.0), -1.0, None);
@@ -750,14 +766,14 @@ fn figure_9(set: &FluxSet, opts: &Options) -> Result<Scene> {
         }
     }
     // The inset: xi_E, top left.
-    let (l, t, w, h) = rects[0];
     let mut inset = Panel::new(
-        (l + 0.17 * w, t + 0.03 * h, 0.46 * w, 0.44 * h),
+        rects[0],
         "",
         Axis::new(0.0, 1.0, "$φ_0$"),
         Axis::new(0.0, 1.08 * emax.max(1e-3), "$ξ_E$"),
     );
     inset.inset = true;
+    inset.within = Some((0, (0.2, 0.04, 0.42, 0.38)));
     for (_, xe, _, stroke, _) in &curves {
         if !xe.is_empty() {
             inset.line(xe.clone(), *stroke);

@@ -278,6 +278,9 @@ pub struct Panel {
     pub top: Option<TopAxis>,
     /// An inset: drawn over another panel, on a white ground, with fewer ticks.
     pub inset: bool,
+    /// For an inset: the index of the panel it sits in and its place there as fractions
+    /// (left, top, width, height) of that panel's axes box; `rect` is then ignored.
+    pub within: Option<(usize, Rect)>,
     /// Items, drawn in order.
     pub items: Vec<Item>,
 }
@@ -292,6 +295,7 @@ impl Panel {
             y,
             top: None,
             inset: false,
+            within: None,
             items: Vec::new(),
         }
     }
