@@ -171,7 +171,8 @@ const HARD_COST: f64 = 40.0;
 const OUT_COST: f64 = 60.0;
 /// Candidate label distances from the anchor, in em; the last ones get a leader line.
 const PLACE_RADII: [f64; 4] = [0.0, 0.6, 1.2, 2.2];
-const LEADER_RADIUS: f64 = 2.0;
+/// A label whose box is farther than this (em) from its point gets a leader line.
+const LEADER_GAP: f64 = 1.1;
 /// An arrow stops this many marker radii short of its end points.
 const ARROW_GAP_MARKERS: f64 = 1.8;
 
@@ -466,6 +467,20 @@ fn draw_key(out: &mut Out, key: &Key, (x, y): (f64, f64), st: &Style) {
     let em = st.font;
     match key {
         Key::Line(s) => out.stroke(polyline(&[(x, y), (x + 2.2 * em, y)]), line_of(s, st)),
+        Key::Arrow(s) => {
+            let head = 0.6 * em;
+            let end = x + 2.2 * em;
+            out.stroke(polyline(&[(x, y), (end - head, y)]), line_of(s, st));
+            out.fill(
+                vec![
+                    Seg::M(end, y),
+                    Seg::L(end - head, y - 0.27 * head),
+                    Seg::L(end - head, y + 0.27 * head),
+                    Seg::Z,
+                ],
+                s.color,
+            );
+        }
         Key::Marker(shape, c) => draw_marker(out, (x + 1.1 * em, y), *shape, 1.0, *c, st),
         Key::Swatch(c, h) => {
             let r = (x, y - 0.45 * em, 2.2 * em, 0.9 * em);
@@ -972,13 +987,10 @@ fn auto_place(
         .iter()
         .map(|g| g.map(|(x, y)| (x + dx, y + dy)))
         .collect();
-    let cx = 0.5 * (bb.0 + bb.2);
-    let cy = 0.5 * (bb.1 + bb.3);
-    let dist = ((cx - q.0).powi(2) + (cy - q.1).powi(2)).sqrt() / size;
-    let leader = (dist > LEADER_RADIUS + 0.5 * w.max(h) / size).then(|| {
-        // To the nearest point of the label's box.
-        (q.0.clamp(bb.0, bb.2), q.1.clamp(bb.1, bb.3))
-    });
+    // A leader line when the label's box ended up far from its point.
+    let near = (q.0.clamp(bb.0, bb.2), q.1.clamp(bb.1, bb.3));
+    let gap = ((near.0 - q.0).powi(2) + (near.1 - q.1).powi(2)).sqrt() / size;
+    let leader = (gap > LEADER_GAP).then_some(near);
     (Placed { segs, bbox: bb }, leader)
 }
 

@@ -624,7 +624,7 @@ fn figure_6(set: &FluxSet, opts: &Options) -> Result<Scene> {
     scene.panels = vec![a, cc, e, b, d, ff, ins];
     scene.legend = vec![
         (Key::Line(thick(Dash::Solid)), "flux $-S_r F(φ)$".into()),
-        (Key::Line(arrow), "chord from $φ^-$ to $φ^+$".into()),
+        (Key::Arrow(arrow), "chord from $φ^-$ to $φ^+$".into()),
         (
             Key::Swatch(ADMISSIBLE, Some(ADMISSIBLE_HATCH)),
             "left of the chord: admissible".into(),

@@ -336,7 +336,14 @@ pub fn figure_11(set: &FluxSet, opts: &Options) -> Result<Scene> {
         p.line(lower.clone(), curve_stroke());
         drawn.extend([names[1], names[2], names[3]]);
         let at = |c: &[(f64, f64)], f: f64| nearest(c, v0 + f * (hi - v0));
-        p.text(at(&b, 0.45), (0.5, 0.0), "(6.26)", Anchor::Left);
+        // (6.26) is the cubic's closed form of phi_F = phi_D; other families get the
+        // condition itself.
+        let name = if set.family == "cubic" {
+            "(6.26)"
+        } else {
+            "$φ_F = φ_D$"
+        };
+        p.text(at(&b, 0.45), (0.5, 0.0), name, Anchor::Left);
         p.text(at(&lower, 0.6), (0.0, -1.0), "$ψ_A^*$", Anchor::Center);
         let q = at(&b, 0.3);
         p.text((q.0, 0.5 * (q.1 + 1.0)), (0.0, 0.0), "(b)", Anchor::Center);

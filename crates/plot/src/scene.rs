@@ -356,6 +356,8 @@ impl Panel {
 pub enum Key {
     /// A line sample.
     Line(Stroke),
+    /// An arrow sample.
+    Arrow(Stroke),
     /// A marker.
     Marker(Shape, Rgba),
     /// A filled swatch, optionally hatched.
