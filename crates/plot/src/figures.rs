@@ -455,7 +455,7 @@ fn figure_5(set: &FluxSet, opts: &Options) -> Result<Scene> {
     cc.marker((1.0, 0.0), Shape::Dot, 1.0, BLACK);
     cc.text((0.0, 0.0), (0.6, 1.0), "$c(0)$", Anchor::Left);
     cc.text((1.0, 0.0), (-0.6, 1.0), "$c(1)$", Anchor::Right);
-    let mut d = sketch(rects[4], "(d) $φ^+ = 1$ above $φ^- = 0$: fan");
+    let mut d = sketch(rects[4], "(d) fan: $φ^+ = 1$ over $0$");
     parallel(&mut d, c(1.0), 1.0, None);
     parallel(&mut d, c(0.0), -1.0, None);
     fan(&mut d, &f, sr, 0.0, 1.0);
@@ -470,7 +470,7 @@ fn figure_5(set: &FluxSet, opts: &Options) -> Result<Scene> {
     e.marker((1.0, 0.0), Shape::Dot, 1.0, BLACK);
     e.text((0.4, nf(0.4)), (0.0, 1.3), "$φ^+ = 2/5$", Anchor::Center);
     e.text((1.0, 0.0), (-0.5, 1.0), "$φ^- = 1$", Anchor::Right);
-    let mut ff = sketch(rects[5], "(f) $φ^+ = 2/5$ above $φ^- = 1$: shock");
+    let mut ff = sketch(rects[5], "(f) shock: $φ^+ = 2/5$ over $1$");
     parallel(&mut ff, c(0.4), 1.0, Some(s));
     parallel(&mut ff, c(1.0), -1.0, Some(s));
     sketch_wave(&mut ff, "shock", WaveKind::Shock, s);
