@@ -4,6 +4,7 @@
 mod cli;
 mod figure_cli;
 mod fluxes;
+mod harden;
 mod paper;
 mod riemann;
 mod verify;
