@@ -11,10 +11,12 @@ use segflux_plot::palette::{class, class_color};
 use segflux_plot::scene::{Item, Panel};
 use segflux_plot::{render, render_svg, Format, Options, Output, Scene, FIGURES};
 
-/// The paper style's smallest text, in points (the journal minimum).
+/// The paper style's smallest text, in points (the journal minimum). Scripts are set at
+/// 70 % of their text (TeX's script size); the label groups record the text size.
 const MIN_TEXT_PT: f64 = 8.0;
-/// Scripts are set at 70 % of their text (TeX's script size); the label groups record
-/// the text size, which must meet the minimum.
+/// The paper style's thinnest line, in points (the journal minimum).
+const MIN_LINE_PT: f64 = 0.5;
+/// PNGs are rendered at a low resolution here: the tests check structure, not looks.
 const TEST_DPI: f64 = 40.0;
 /// Millimetres per point.
 const MM_PER_PT: f64 = 25.4 / 72.0;
@@ -58,6 +60,10 @@ fn check_svg(svg: &str, what: &str) -> (f64, f64) {
     );
     let (mut nums, mut ints) = (0usize, 0usize);
     for n in doc.descendants().filter(|n| n.has_tag_name("path")) {
+        if let Some(w) = n.attribute("stroke-width") {
+            let w: f64 = w.parse().expect("width");
+            assert!(w >= MIN_LINE_PT - 1e-9, "{what}: a {w} pt line");
+        }
         let d = n.attribute("d").unwrap_or("");
         let vals: Vec<f64> = d
             .split(|c: char| c.is_ascii_alphabetic() || c == ' ')
