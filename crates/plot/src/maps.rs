@@ -9,7 +9,8 @@
 //! where the flux first has an inflection point in (0, 1) (gamma = 1/2 for the cubic),
 //! found by bisection, at psi_A or phi0 = 1.
 
-use segflux_generic::{analyse, solve_graded, GradedRegime};
+use segflux_generic::graded::graded_regime;
+use segflux_generic::{analyse, solve_graded, ExprFlux, FluxAnalysis, GradedRegime};
 
 use crate::draw::Options;
 use crate::figures::{FluxSet, FIG7_PHI0};
@@ -23,10 +24,12 @@ use crate::Result;
 /// Samples of each boundary curve in the parameter (closed forms and flux analysis).
 const CURVE_SAMPLES: usize = 400;
 /// Samples of a boundary located by bisection on the solver (each sample costs
-/// [`BISECT`] solves; at a column width, 1/96 of the axis is a couple of points).
-const BISECT_SAMPLES: usize = 96;
-/// Bisection steps for a boundary located on the solver's regime (2^-32 of [0, 1]).
-const BISECT: usize = 32;
+/// [`BISECT`] solves; at a column width, 1/64 of the axis is about 3 points, and the
+/// samples cluster where the curves turn, at the ends).
+const BISECT_SAMPLES: usize = 64;
+/// Bisection steps for a boundary located on the solver's regime: 2^-24 of its bracket,
+/// far below a line width.
+const BISECT: usize = 24;
 
 /// Region colours (a), (b), (c), (d): distinct hues with distinct greys (luminance
 /// 0.86, 0.78, 0.69, 0.55), so the map reads in greyscale too.
@@ -236,36 +239,44 @@ pub fn figure_8(set: &FluxSet, opts: &Options) -> Result<Scene> {
 
 /// The regime of the graded problem as an index: (a) 0, (b) 1, (c) 2, and 3 for what
 /// lies below psi_A* (a structure beyond the paper's, or no solution from this solver).
-fn graded_class(set: &FluxSet, v: f64, psi_a: f64, sr: f64) -> usize {
-    let r = set
-        .at(v)
-        .ok()
-        .and_then(|f| {
-            let a = analyse(&f).ok()?;
-            solve_graded(&f, &a, psi_a, sr).ok()
-        })
-        .map(|s| s.regime);
-    match r {
-        Some(GradedRegime::Convex) => 0,
-        Some(GradedRegime::NonConvex) => 1,
-        Some(GradedRegime::NonConvexSemiShock) => 2,
+fn graded_class(f: &ExprFlux, an: &FluxAnalysis, psi_a: f64, sr: f64) -> usize {
+    match solve_graded(f, an, psi_a, sr).map(|s| s.regime) {
+        Ok(GradedRegime::Convex) => 0,
+        Ok(GradedRegime::NonConvex) => 1,
+        Ok(GradedRegime::NonConvexSemiShock) => 2,
         _ => 3,
     }
 }
 
-/// psi_A where the graded regime changes from below `k_lo` to `k_lo + 1` at parameter v,
-/// by bisection on the solver (the regimes are ordered in psi_A: 3 below 2 below 1).
-fn bisect_psi(set: &FluxSet, v: f64, sr: f64, above: usize) -> f64 {
-    let (mut a, mut b) = (0.0, 1.0);
+/// Bisection in psi_A on [0, hi] for where `below(psi_A)` stops holding (it holds below
+/// the boundary and not above).
+fn bisect_psi(hi: f64, below: impl Fn(f64) -> bool) -> f64 {
+    let (mut a, mut b) = (0.0, hi);
     for _ in 0..BISECT {
         let m = 0.5 * (a + b);
-        if graded_class(set, v, m, sr) <= above {
-            b = m;
-        } else {
+        if below(m) {
             a = m;
+        } else {
+            b = m;
         }
     }
     0.5 * (a + b)
+}
+
+/// (6.26) and psi_A* at one parameter value, located on the solvers: (6.26) where the
+/// regime test (6.9) at phi_D changes sign (`graded_regime`, no solve needed), psi_A*
+/// where the full solve stops giving structure (c).
+fn bisected_boundaries(set: &FluxSet, v: f64, sr: f64) -> Option<(f64, f64)> {
+    let f = set.at(v).ok()?;
+    let an = analyse(&f).ok()?;
+    let b = bisect_psi(1.0, |psi| {
+        !matches!(
+            graded_regime(&f, &an, psi),
+            Ok((GradedRegime::NonConvex, _)) | Ok((GradedRegime::Convex, _))
+        )
+    });
+    let lower = bisect_psi(b, |psi| graded_class(&f, &an, psi, sr) == 3);
+    Some((b, lower.min(b)))
 }
 
 /// The boundary curves of figure 11 from the onset of non-convexity: (6.26) between
@@ -280,9 +291,9 @@ pub fn graded_boundaries(set: &FluxSet, sr: f64) -> Option<Curves> {
         if cubic {
             b.push((v, segflux_cubic::graded::graded_boundary(v)));
             lower.push((v, segflux_cubic::graded::graded_lower_limit(v)));
-        } else {
-            b.push((v, bisect_psi(set, v, sr, 1)));
-            lower.push((v, bisect_psi(set, v, sr, 2)));
+        } else if let Some((x, y)) = bisected_boundaries(set, v, sr) {
+            b.push((v, x));
+            lower.push((v, y));
         }
     }
     if let (Some(f), Some(l)) = (b.first_mut(), lower.first_mut()) {

@@ -182,15 +182,13 @@ fn check_png(png_bytes: &[u8], size: (f64, f64), dpi: f64, what: &str) {
 }
 
 fn all_formats(scene: &Scene, what: &str) -> String {
-    let out = Output {
-        dpi: TEST_DPI,
-        ..Output::default()
-    };
-    let svg = String::from_utf8(render(scene, Format::Svg, &out).unwrap()).unwrap();
+    // Laid out once, written three times, as `save` does.
+    let doc = segflux_plot::draw::lower(scene, &Options::default());
+    let svg = segflux_plot::output::svg(&doc);
     let size = check_svg(&svg, what);
-    check_pdf(&render(scene, Format::Pdf, &out).unwrap(), size, what);
+    check_pdf(&segflux_plot::output::pdf(&doc), size, what);
     check_png(
-        &render(scene, Format::Png, &out).unwrap(),
+        &segflux_plot::output::png(&doc, TEST_DPI).unwrap(),
         size,
         TEST_DPI,
         what,
