@@ -2,6 +2,7 @@
 //! and every file in `fluxes/`.
 
 mod cli;
+mod figure_cli;
 mod fit;
 mod fluxes;
 mod harden;
