@@ -2,11 +2,15 @@
 //! and every file in `fluxes/`.
 
 mod cli;
+mod figure_cli;
+mod fit;
 mod fluxes;
 mod harden;
 mod paper;
+mod pinched;
 mod riemann;
 mod schema;
+mod track;
 mod verify;
 
 use std::process::{Command, Output};

@@ -68,8 +68,12 @@ pub const FV_DEFAULT_CELLS: usize = 200;
 /// jumps from a changing step count); 0.5 leaves room for the largest characteristic speed
 /// to grow by 1.8x before [`FV_CFL_MAX`] is reached.
 const FV_CFL_START: f64 = 0.5;
-/// Above this CFL number the fixed step count is increased (a rare jump in the model).
+/// Above this CFL number the fixed step is split into substeps (a jump in the model, only
+/// at parameters far from the first evaluation's).
 const FV_CFL_MAX: f64 = 0.9;
+/// At most this many substeps per fixed step: beyond, the evaluation fails (the optimiser
+/// treats it as an infinite cost), which bounds the cost of a wild trial step in S_r.
+const FV_MAX_SPLIT: usize = 8;
 
 /// The parameters that are not family parameters.
 pub const PROBLEM_PARAMETERS: [&str; 4] = ["sr", "dr", "psi_a", "phi0"];
@@ -230,11 +234,14 @@ impl Problem {
         })
     }
 
-    fn window(&self, s: Sample) -> (f64, f64) {
-        match s {
+    /// The depth interval a datum is compared over, widened by `widen` on each side (the
+    /// fit's coarse stage) and clipped to [0, 1].
+    fn window(&self, s: Sample, widen: f64) -> (f64, f64) {
+        let (a, b) = match s {
             Sample::Point(c) => point_window(c, self.point_half_width),
             Sample::Bin { lo, hi } => (lo, hi),
-        }
+        };
+        ((a - widen).max(0.0), (b + widen).min(1.0))
     }
 
     fn check_data(&self, data: &Data) -> Result<()> {
@@ -252,11 +259,22 @@ impl Problem {
 
     /// The model's value for every datum.
     pub fn predict(&self, values: &BTreeMap<String, f64>, data: &Data) -> Result<Prediction> {
+        self.predict_widened(values, data, 0.0)
+    }
+
+    /// The model's value for every datum, averaged over each datum's window widened by
+    /// `widen` on both sides (a smoother objective for the fit's first stage).
+    pub fn predict_widened(
+        &self,
+        values: &BTreeMap<String, f64>,
+        data: &Data,
+        widen: f64,
+    ) -> Result<Prediction> {
         self.check_data(data)?;
         let flux = self.flux(values)?;
         match self.model {
-            ModelKind::Exact => self.predict_exact(&flux, values, data),
-            ModelKind::Fv { cells } => self.predict_fv(&flux, values, data, cells),
+            ModelKind::Exact => self.predict_exact(&flux, values, data, widen),
+            ModelKind::Fv { cells } => self.predict_fv(&flux, values, data, cells, widen),
         }
     }
 
@@ -265,6 +283,7 @@ impl Problem {
         flux: &ExprFlux,
         values: &BTreeMap<String, f64>,
         data: &Data,
+        widen: f64,
     ) -> Result<Prediction> {
         let sol = self.exact(flux, values)?;
         let regime = Some(sol.regime().to_string());
@@ -313,7 +332,7 @@ impl Problem {
                         cache = Some(sol.profile(flux, r.xi)?);
                     }
                     let prof = cache.as_ref().expect("set above");
-                    let (a, b) = self.window(r.sample);
+                    let (a, b) = self.window(r.sample, widen);
                     out.push(sol.average(flux, prof, v, a, b)?);
                 }
                 out
@@ -331,6 +350,7 @@ impl Problem {
         values: &BTreeMap<String, f64>,
         data: &Data,
         cells: usize,
+        widen: f64,
     ) -> Result<Prediction> {
         let Data::Profiles(p) = data else {
             return Err(Error::Setup(
@@ -362,11 +382,22 @@ impl Problem {
             .last()
             .ok_or_else(|| Error::Setup("no data".into()))?;
         let mut steps = self.fv_steps.get();
-        if steps == 0 || xi_end / steps as f64 > FV_CFL_MAX * limit {
+        if steps == 0 {
             steps = ((xi_end / (FV_CFL_START * limit)).ceil() as usize).max(1);
             self.fv_steps.set(steps);
         }
-        let cfl = (xi_end / steps as f64) / limit;
+        // Where the fixed step would exceed FV_CFL_MAX (a much larger S_r than at the
+        // first evaluation), each step is split into equal substeps: the model changes
+        // only there, never elsewhere.
+        let dxi = xi_end / steps as f64;
+        let split = (dxi / (FV_CFL_MAX * limit)).ceil().max(1.0);
+        if split > FV_MAX_SPLIT as f64 {
+            return Err(Error::Failed(format!(
+                "S_r = {sr}: the FV step fixed at the first evaluation would need {split} \
+                 substeps (at most {FV_MAX_SPLIT})"
+            )));
+        }
+        let cfl = dxi / split / limit;
         let cfg = Config::new(sr)
             .order(Order::Second)
             .diffusivity(Diffusivity::constant(dr)?)
@@ -387,7 +418,7 @@ impl Problem {
             .iter()
             .map(|r| {
                 let k = stations.partition_point(|&s| s < r.xi);
-                let (a, b) = self.window(r.sample);
+                let (a, b) = self.window(r.sample, widen);
                 average_cells(edges, &profiles[k], a, b)
             })
             .collect();

@@ -314,6 +314,31 @@ pub enum Error {
         /// Offset of the first invalid byte.
         byte_offset: usize,
     },
+    /// Interval arithmetic could not prove (2.13) on a box of phi.
+    #[error("flux `{flux}`: cannot prove the flux valid on phi in [{lo}, {hi}]: {reason}")]
+    NotProven {
+        /// Flux name.
+        flux: String,
+        /// Lower end of the box.
+        lo: f64,
+        /// Upper end of the box.
+        hi: f64,
+        /// What could not be proven.
+        reason: crate::rigorous::Unproven,
+    },
+    /// The factor that normalises max F to 1/4 (or undoes the prescaling of an
+    /// unnormalised family) is not a finite positive f64.
+    #[error(
+        "flux `{flux}`: the normalisation factor overflows (max F = {max_f:e} after scaling by 2^{prescale})"
+    )]
+    ScaleOverflow {
+        /// Flux name.
+        flux: String,
+        /// The maximum of the prescaled F.
+        max_f: f64,
+        /// The power of two the formula was prescaled by.
+        prescale: i32,
+    },
     /// A requested grid or sample count would need more memory than allowed.
     #[error("{what} = {count} needs about {bytes} bytes, more than the limit of {limit} bytes; use fewer points")]
     TooLarge {
@@ -336,6 +361,10 @@ pub enum Structure {
     /// semi-shock AC (the phi_C characteristic) before C, so the centred fan is cut off
     /// below the surface and neither structure (b) nor (c) of section 6.2 applies.
     DeMeetsAcBelowC,
+    /// Normally graded inflow below psi_A*: the shock GH above the non-centred fan does not
+    /// reach the surface before the phi = 1 characteristic DF (not seen for any flux of the
+    /// class; kept so the pinched construction never returns a wrong structure).
+    GhMissesSurface,
 }
 
 impl std::fmt::Display for Structure {
@@ -346,6 +375,11 @@ impl std::fmt::Display for Structure {
                 "the semi-shock DE (6.18) reaches the semi-shock AC before C \
                  (xi_DE(phi_C) < xi_C), a structure that section 6.2 and figure 11 of the \
                  paper do not construct"
+            ),
+            Structure::GhMissesSurface => write!(
+                f,
+                "the shock GH of the pinched structure does not reach the surface before the \
+                 phi = 1 characteristic DF"
             ),
         }
     }
