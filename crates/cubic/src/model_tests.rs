@@ -1,6 +1,5 @@
 //! The model API with the closed-form engine, checked against the generic engine.
 
-use segflux_generic::error::Structure;
 use segflux_generic::{load_flux, Error, FluxFamily, Graded, Homogeneous, Model};
 
 use crate::Cubic;
