@@ -8,9 +8,11 @@ use crate::error::{Error, Result};
 pub const ROOT_X_RTOL: f64 = 4.0 * f64::EPSILON;
 /// Absolute x tolerance, for roots at or next to zero.
 pub const ROOT_X_ATOL: f64 = 1e-300;
-/// Iteration cap of the bracketed solvers: bisection alone halves [0, 1] to 1e-16 in about
-/// 55 steps, so 200 leaves ample room for the interpolation steps that fail.
-pub const ROOT_MAX_ITER: usize = 200;
+/// Iteration cap of the bracketed solvers: bisection halves [0, 1] down to ROOT_X_ATOL =
+/// 1e-300 in 997 steps (a root at exactly 0 approached from one side, as phi_D -> 0 for a
+/// double zero of F at 1), and Brent's and the safeguarded Newton's fallbacks bisect, so
+/// 1100 is reached only when the iteration stalls; it is then an error.
+pub const ROOT_MAX_ITER: usize = 1100;
 
 /// A root and the work it took.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,11 +36,16 @@ pub fn brent<F: FnMut(f64) -> f64>(what: &str, a: f64, b: f64, f: F) -> Result<f
 /// One evaluation per iteration. (The `roots` crate's `find_root_brent` evaluates f at the
 /// bracket ends again in every iteration, doubling the cost in our hot paths; it is used
 /// where that does not matter, by `polish_root`.)
-pub fn brent_root<F: FnMut(f64) -> f64>(
+pub fn brent_root<F: FnMut(f64) -> f64>(what: &str, a: f64, b: f64, f: F) -> Result<Root> {
+    brent_capped(what, a, b, f, ROOT_MAX_ITER)
+}
+
+fn brent_capped<F: FnMut(f64) -> f64>(
     what: &str,
     mut a: f64,
     mut b: f64,
     mut f: F,
+    max_iter: usize,
 ) -> Result<Root> {
     let mut fa = f(a);
     let mut fb = f(b);
@@ -62,7 +69,7 @@ pub fn brent_root<F: FnMut(f64) -> f64>(
     let mut fc = fa;
     let mut d = b - a;
     let mut e = d;
-    for it in 0..ROOT_MAX_ITER {
+    for it in 0..max_iter {
         if fb.signum() == fc.signum() {
             c = a;
             fc = fa;
@@ -127,7 +134,7 @@ pub fn brent_root<F: FnMut(f64) -> f64>(
     }
     Err(Error::IterationCap {
         what: what.to_string(),
-        iterations: ROOT_MAX_ITER,
+        iterations: max_iter,
         lo: b.min(c),
         hi: b.max(c),
     })
@@ -152,7 +159,17 @@ pub fn newton_root<G: FnMut(f64) -> (f64, f64)>(
     what: &str,
     lo: f64,
     hi: f64,
+    g: G,
+) -> Result<Root> {
+    newton_capped(what, lo, hi, g, ROOT_MAX_ITER)
+}
+
+fn newton_capped<G: FnMut(f64) -> (f64, f64)>(
+    what: &str,
+    lo: f64,
+    hi: f64,
     mut g: G,
+    max_iter: usize,
 ) -> Result<Root> {
     let (glo, _) = g(lo);
     let (ghi, _) = g(hi);
@@ -178,7 +195,7 @@ pub fn newton_root<G: FnMut(f64) -> (f64, f64)>(
     let mut dx_old = (hi - lo).abs();
     let mut dx = dx_old;
     let (mut gx, mut dgx) = g(x);
-    for it in 0..ROOT_MAX_ITER {
+    for it in 0..max_iter {
         if gx == 0.0 {
             return done(x, it);
         }
@@ -221,7 +238,7 @@ pub fn newton_root<G: FnMut(f64) -> (f64, f64)>(
     }
     Err(Error::IterationCap {
         what: what.to_string(),
-        iterations: ROOT_MAX_ITER,
+        iterations: max_iter,
         lo: neg.min(pos),
         hi: neg.max(pos),
     })
@@ -510,24 +527,26 @@ mod tests {
     const NEWTON_CUBIC_ITERATIONS: usize = 6;
 
     /// A sign change that is not a root (a step at 0): the bracket shrinks towards 0 by
-    /// bisection, and reaching the absolute tolerance 1e-300 takes ~1000 halvings, far past
-    /// the cap. That must be an error, not a silent `Ok`.
+    /// bisection, and reaching the absolute tolerance 1e-300 takes ~1000 halvings. Under a
+    /// cap of 50 that must be an error, not a silent `Ok`; under the real cap it converges.
     #[test]
     fn iteration_cap_is_an_error() {
         let step = |x: f64| if x < 0.0 { -1.0 } else { 1.0 };
-        match brent_root("step", -1.0, 3.0, step) {
+        match brent_capped("step", -1.0, 3.0, step, 50) {
             Err(Error::IterationCap {
                 iterations, lo, hi, ..
             }) => {
-                assert_eq!(iterations, ROOT_MAX_ITER);
-                assert!(lo <= 0.0 && hi >= 0.0 && hi - lo < 1e-50, "[{lo}, {hi}]");
+                assert_eq!(iterations, 50);
+                assert!(lo <= 0.0 && hi >= 0.0 && hi - lo < 1e-10, "[{lo}, {hi}]");
             }
             other => panic!("{other:?}"),
         }
-        match newton_root("step", -1.0, 3.0, |x| (step(x), 0.0)) {
-            Err(Error::IterationCap { iterations, .. }) => assert_eq!(iterations, ROOT_MAX_ITER),
+        match newton_capped("step", -1.0, 3.0, |x| (step(x), 0.0), 50) {
+            Err(Error::IterationCap { iterations, .. }) => assert_eq!(iterations, 50),
             other => panic!("{other:?}"),
         }
+        let r = brent_root("step", -1.0, 3.0, step).unwrap();
+        assert!(r.x.abs() <= 1e-299 && r.iterations < ROOT_MAX_ITER, "{r:?}");
         // NaN inside the bracket is reported with where it was met.
         match brent_root("nan", 0.0, 1.0, |x| {
             if x > 0.2 && x < 0.8 {

@@ -1,0 +1,500 @@
+//! segflux._native: the Rust side of the Python package. The Python layer
+//! (`segflux/__init__.py`) adds broadcasting, the analysis dataclass and the documented
+//! entry points; everything here works on plain values and 1-D contiguous float64 arrays.
+
+use std::sync::Arc;
+
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use pyo3::create_exception;
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use segflux_generic::{
+    Error, Exact, ExprFlux, FluxFamily, Graded, Homogeneous, Model, Problem, Solution,
+};
+
+create_exception!(
+    _native,
+    SegfluxError,
+    PyException,
+    "Every error raised by segflux."
+);
+create_exception!(
+    _native,
+    FluxError,
+    SegfluxError,
+    "A flux that violates (2.13) or lies outside the class the constructions cover."
+);
+create_exception!(
+    _native,
+    NotCoveredError,
+    SegfluxError,
+    "Parameters whose solution structure the construction does not build (attribute psi_a_min)."
+);
+create_exception!(
+    _native,
+    ParameterError,
+    SegfluxError,
+    "An argument outside its range (a concentration outside [0, 1], S_r <= 0, NaN, ...)."
+);
+create_exception!(
+    _native,
+    FamilyError,
+    SegfluxError,
+    "A flux family that cannot be read: RON syntax, formula syntax, unknown names, I/O."
+);
+create_exception!(
+    _native,
+    NumericalError,
+    SegfluxError,
+    "A root finder or ODE integration that failed, with what and where."
+);
+create_exception!(
+    _native,
+    SimulationError,
+    SegfluxError,
+    "The finite-volume solver refused its input or did not finish."
+);
+
+/// The typed error as the exception of the same kind (the message is the Rust one).
+fn to_py(e: Error) -> PyErr {
+    let msg = e.to_string();
+    match e {
+        Error::NotCovered { psi_a_min, .. } => {
+            let err = NotCoveredError::new_err(msg);
+            Python::attach(|py| {
+                let _ = err.value(py).setattr("psi_a_min", psi_a_min);
+            });
+            err
+        }
+        Error::NotZeroAtEnd { .. }
+        | Error::NotPositive { .. }
+        | Error::NonFinite { .. }
+        | Error::SingularAtEnd { .. }
+        | Error::NoInteriorMaximum { .. }
+        | Error::OutsideClass { .. }
+        | Error::NoImagePoint { .. }
+        | Error::NoPhiD { .. }
+        | Error::NoClosedForm { .. } => FluxError::new_err(msg),
+        Error::OutOfUnitInterval { .. }
+        | Error::NotInOpenUnit { .. }
+        | Error::NotPositiveFinite { .. }
+        | Error::ParameterOutOfRange { .. }
+        | Error::UnknownParameter { .. }
+        | Error::BadSetting { .. }
+        | Error::TooLarge { .. } => ParameterError::new_err(msg),
+        Error::Ron { .. }
+        | Error::Formula { .. }
+        | Error::Io { .. }
+        | Error::UnknownFlux { .. }
+        | Error::BadFamily { .. }
+        | Error::NotARegularFile { .. }
+        | Error::FileTooLarge { .. }
+        | Error::NotUtf8 { .. } => FamilyError::new_err(msg),
+        Error::NoBracket { .. }
+        | Error::NonFiniteValue { .. }
+        | Error::IterationCap { .. }
+        | Error::Eigenvalues { .. }
+        | Error::Ode { .. } => NumericalError::new_err(msg),
+        _ => SegfluxError::new_err(msg),
+    }
+}
+
+fn fv_to_py(e: segflux_fv::Error) -> PyErr {
+    match e {
+        segflux_fv::Error::Generic(g) => to_py(g),
+        other => SimulationError::new_err(other.to_string()),
+    }
+}
+
+type Shared = Arc<Model<ExprFlux>>;
+
+/// A flux family member with its analysis (a segflux Model).
+#[pyclass(frozen, module = "segflux._native")]
+struct NativeFlux {
+    model: Shared,
+    /// Kept for `simulate` (the solver takes the flux alone).
+    flux: ExprFlux,
+}
+
+fn settings(params: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, f64)>> {
+    let mut out = Vec::new();
+    if let Some(d) = params {
+        for (k, v) in d.iter() {
+            out.push((k.extract::<String>()?, v.extract::<f64>()?));
+        }
+    }
+    Ok(out)
+}
+
+fn build(family: &FluxFamily, params: Option<&Bound<'_, PyDict>>) -> PyResult<NativeFlux> {
+    let member = family.instantiate(&settings(params)?).map_err(to_py)?;
+    let model = Model::new(member.clone()).map_err(to_py)?;
+    Ok(NativeFlux {
+        model: Arc::new(model),
+        flux: member,
+    })
+}
+
+#[pymethods]
+impl NativeFlux {
+    /// A built-in family (`quadratic`, `cubic`, ...) or a RON file.
+    #[staticmethod]
+    #[pyo3(signature = (name, params=None))]
+    fn load(name: &str, params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        build(&FluxFamily::load(name).map_err(to_py)?, params)
+    }
+
+    /// A family from a formula in `phi`; every key of `params` is a parameter.
+    #[staticmethod]
+    #[pyo3(signature = (formula, params=None, normalise=true, name="formula"))]
+    fn from_formula(
+        formula: &str,
+        params: Option<&Bound<'_, PyDict>>,
+        normalise: bool,
+        name: &str,
+    ) -> PyResult<Self> {
+        let mut spec = segflux_generic::family::FamilySpec {
+            name: name.to_string(),
+            formula: formula.to_string(),
+            parameters: Default::default(),
+            normalise,
+            citation: None,
+            description: None,
+        };
+        for (k, v) in settings(params)? {
+            spec.parameters.insert(
+                k,
+                segflux_generic::family::ParameterSpec {
+                    default: v,
+                    min: None,
+                    max: None,
+                    description: None,
+                },
+            );
+        }
+        build(&FluxFamily::from_spec(spec).map_err(to_py)?, None)
+    }
+
+    /// `cubic(gamma=0.9)`.
+    #[getter]
+    fn name(&self) -> String {
+        segflux_generic::Flux::name(&self.flux)
+    }
+
+    /// The family name.
+    #[getter]
+    fn family(&self) -> String {
+        self.flux.family().to_string()
+    }
+
+    /// The parameter values.
+    #[getter]
+    fn parameters(&self) -> Vec<(String, f64)> {
+        self.flux
+            .parameters()
+            .iter()
+            .map(|(k, v)| (k.clone(), *v))
+            .collect()
+    }
+
+    /// The analysis as a dict (the Python layer makes it a dataclass).
+    fn analysis<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let a = self.model.analysis();
+        let d = PyDict::new(py);
+        d.set_item("scale", a.scale)?;
+        d.set_item("phi_max", a.phi_max)?;
+        d.set_item("f_max", a.f_max)?;
+        d.set_item("convex", a.convex)?;
+        d.set_item("inflections", a.inflections.clone())?;
+        d.set_item("phi_inf", a.phi_inf())?;
+        d.set_item("phi_c", a.phi_c)?;
+        d.set_item("phi_d", a.phi_d)?;
+        Ok(d)
+    }
+
+    /// F, F', F'' at phi (vectorised by the Python layer).
+    fn eval<'py>(
+        &self,
+        py: Python<'py>,
+        phi: PyReadonlyArray1<'py, f64>,
+        derivative: u8,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        use segflux_generic::Flux;
+        let phi = phi.as_slice()?;
+        let f = &self.flux;
+        let out: Vec<f64> = phi
+            .iter()
+            .map(|&p| match derivative {
+                0 => f.f(p),
+                1 => f.df(p),
+                _ => f.d2f(p),
+            })
+            .collect();
+        Ok(out.into_pyarray(py))
+    }
+
+    /// The image point (3.6) of phi, or None.
+    fn image_point(&self, phi: f64) -> PyResult<Option<f64>> {
+        self.model.image_point(phi).map_err(to_py)
+    }
+
+    /// The homogeneous inflow problem, section 5.
+    fn homogeneous(&self, phi0: f64, sr: f64) -> PyResult<NativeSolution> {
+        let p = Homogeneous::new(phi0, sr).map_err(to_py)?;
+        self.solve(p.into())
+    }
+
+    /// The normally graded inflow problem, section 6.
+    fn graded(&self, psi_a: f64, sr: f64) -> PyResult<NativeSolution> {
+        let p = Graded::new(psi_a, sr).map_err(to_py)?;
+        self.solve(p.into())
+    }
+
+    /// The finite-volume march: returns (psi centres, phi at xi_end, stats dict).
+    #[pyo3(signature = (sr, cells, xi_end, phi0=None, psi_a=None, dr=0.0, order=2))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        sr: f64,
+        cells: usize,
+        xi_end: f64,
+        phi0: Option<f64>,
+        psi_a: Option<f64>,
+        dr: f64,
+        order: u8,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyDict>,
+    )> {
+        use segflux_fv::{Config, Diffusivity, Grid, Inflow, Order};
+        let inflow = match (phi0, psi_a) {
+            (Some(phi0), None) => Inflow::Homogeneous { phi0 },
+            (None, Some(psi_a)) => Inflow::Graded { psi_a },
+            _ => {
+                return Err(ParameterError::new_err(
+                    "give exactly one of phi0 (homogeneous) or psi_a (graded inflow)",
+                ))
+            }
+        };
+        inflow.validate("inflow").map_err(fv_to_py)?;
+        let order = match order {
+            1 => Order::First,
+            2 => Order::Second,
+            _ => return Err(ParameterError::new_err("order must be 1 or 2")),
+        };
+        let d = if dr == 0.0 {
+            Diffusivity::None
+        } else {
+            Diffusivity::constant(dr).map_err(fv_to_py)?
+        };
+        let cfg = Config::new(sr).order(order).diffusivity(d);
+        let grid = Grid::uniform(cells).map_err(fv_to_py)?;
+        let flux = &self.flux;
+        let run = py
+            .detach(|| segflux_fv::simulate(flux, grid, &inflow, cfg, xi_end, &[], &mut |_| {}))
+            .map_err(fv_to_py)?;
+        let stats = PyDict::new(py);
+        let s = &run.stats;
+        stats.set_item("steps", s.steps)?;
+        stats.set_item("mass", s.mass)?;
+        stats.set_item("mass_inflow", s.mass_inflow)?;
+        stats.set_item("mass_drift", s.mass_drift)?;
+        stats.set_item("march_phi_min", s.phi_min)?;
+        stats.set_item("march_phi_max", s.phi_max)?;
+        let psi = run.grid.psi_centres().to_vec().into_pyarray(py);
+        let phi = run.last().phi.clone().into_pyarray(py);
+        Ok((psi, phi, stats))
+    }
+}
+
+impl NativeFlux {
+    fn solve(&self, p: Problem) -> PyResult<NativeSolution> {
+        let s = self.model.solve_shared(p).map_err(to_py)?;
+        Ok(NativeSolution { s })
+    }
+}
+
+/// Below this many points `phi` evaluates on the calling thread: spawning costs ~10 us a
+/// thread, about 50 evaluations.
+const PARALLEL_MIN_POINTS: usize = 4096;
+
+/// An exact solution with its model.
+#[pyclass(frozen, module = "segflux._native")]
+struct NativeSolution {
+    s: Solution<'static, ExprFlux>,
+}
+
+#[pymethods]
+impl NativeSolution {
+    /// The JSON regime name.
+    #[getter]
+    fn regime(&self) -> &'static str {
+        self.s.regime().as_str()
+    }
+
+    /// `homogeneous` or `graded`.
+    #[getter]
+    fn problem(&self) -> &'static str {
+        match self.s.exact() {
+            Exact::Homogeneous(_) => "homogeneous",
+            Exact::Graded(_) => "graded",
+        }
+    }
+
+    /// The key points as [(name, xi, psi)].
+    fn points(&self) -> Vec<(&'static str, f64, f64)> {
+        self.s
+            .points()
+            .into_iter()
+            .map(|(n, p)| (n, p.xi, p.psi))
+            .collect()
+    }
+
+    /// Scalar quantities of the solution (phi0, psi_a, sr, xi_f, phi_f, phi_e, image, ...).
+    fn quantities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        match self.s.exact() {
+            Exact::Homogeneous(h) => {
+                d.set_item("phi0", h.phi0)?;
+                d.set_item("sr", h.sr)?;
+                d.set_item("xi_f", h.xi_f)?;
+                d.set_item("image", h.phi0_image)?;
+                d.set_item("phi_fan", h.phi_fan)?;
+            }
+            Exact::Graded(g) => {
+                d.set_item("psi_a", g.psi_a)?;
+                d.set_item("sr", g.sr)?;
+                d.set_item("phi_f", g.phi_f)?;
+                d.set_item("phi_e", g.phi_e)?;
+            }
+            _ => {}
+        }
+        Ok(d)
+    }
+
+    /// The waves as [(name, kind, xi array, psi array)].
+    fn waves<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> Vec<(
+        String,
+        &'static str,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+    )> {
+        use segflux_generic::WaveKind;
+        self.s
+            .waves()
+            .iter()
+            .map(|w| {
+                let kind = match w.kind {
+                    WaveKind::Shock => "shock",
+                    WaveKind::SemiShock => "semi-shock",
+                    _ => "fan-edge",
+                };
+                let xi: Vec<f64> = w.path.iter().map(|p| p.xi).collect();
+                let psi: Vec<f64> = w.path.iter().map(|p| p.psi).collect();
+                (
+                    w.name.clone(),
+                    kind,
+                    xi.into_pyarray(py),
+                    psi.into_pyarray(py),
+                )
+            })
+            .collect()
+    }
+
+    /// phi at the points (xi[k], psi[k]) of two 1-D arrays of one length, evaluated without
+    /// the GIL, in parallel for large inputs.
+    fn phi<'py>(
+        &self,
+        py: Python<'py>,
+        xi: PyReadonlyArray1<'py, f64>,
+        psi: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (xi, psi) = (xi.as_slice()?, psi.as_slice()?);
+        if xi.len() != psi.len() {
+            return Err(ParameterError::new_err("xi and psi differ in length"));
+        }
+        let s = &self.s;
+        let out = py.detach(|| evaluate(s, xi, psi)).map_err(to_py)?;
+        Ok(out.into_pyarray(py))
+    }
+
+    /// The profile at xi sampled at n depths uniform in psi: (psi, phi).
+    fn profile<'py>(
+        &self,
+        py: Python<'py>,
+        xi: f64,
+        n: usize,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+        if n < 2 {
+            return Err(ParameterError::new_err("n must be at least 2"));
+        }
+        let prof = self.s.profile_at(xi).map_err(to_py)?;
+        let psi: Vec<f64> = (0..n).map(|j| j as f64 / (n - 1) as f64).collect();
+        let phi = psi
+            .iter()
+            .map(|&p| self.s.phi_in_profile(&prof, p))
+            .collect::<Result<Vec<f64>, Error>>()
+            .map_err(to_py)?;
+        Ok((psi.into_pyarray(py), phi.into_pyarray(py)))
+    }
+
+    /// The mass in mapped coordinates at xi (the integral of phi over psi).
+    fn mass(&self, xi: f64) -> PyResult<f64> {
+        self.s.mass_at(xi).map_err(to_py)
+    }
+
+    /// A downstream extent that shows the whole structure.
+    fn xi_extent(&self) -> f64 {
+        self.s.xi_extent()
+    }
+}
+
+fn evaluate(s: &Solution<'static, ExprFlux>, xi: &[f64], psi: &[f64]) -> Result<Vec<f64>, Error> {
+    let serial = |xi: &[f64], psi: &[f64]| -> Result<Vec<f64>, Error> {
+        xi.iter().zip(psi).map(|(&x, &p)| s.phi_at(x, p)).collect()
+    };
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if xi.len() < PARALLEL_MIN_POINTS || threads < 2 {
+        return serial(xi, psi);
+    }
+    let chunk = xi.len().div_ceil(threads);
+    let parts: Vec<Result<Vec<f64>, Error>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = xi
+            .chunks(chunk)
+            .zip(psi.chunks(chunk))
+            .map(|(a, b)| scope.spawn(move || serial(a, b)))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("evaluation does not panic"))
+            .collect()
+    });
+    let mut out = Vec::with_capacity(xi.len());
+    for p in parts {
+        out.extend(p?);
+    }
+    Ok(out)
+}
+
+/// The extension module.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add_class::<NativeFlux>()?;
+    m.add_class::<NativeSolution>()?;
+    m.add("SegfluxError", py.get_type::<SegfluxError>())?;
+    m.add("FluxError", py.get_type::<FluxError>())?;
+    m.add("NotCoveredError", py.get_type::<NotCoveredError>())?;
+    m.add("ParameterError", py.get_type::<ParameterError>())?;
+    m.add("FamilyError", py.get_type::<FamilyError>())?;
+    m.add("NumericalError", py.get_type::<NumericalError>())?;
+    m.add("SimulationError", py.get_type::<SimulationError>())?;
+    Ok(())
+}

@@ -1,0 +1,82 @@
+"""Every command's --json output validates against schema/COMMAND.schema.json (JSON Schema
+2020-12, with the maintained `jsonschema` package), and the schemas reject what they must."""
+
+import copy
+import json
+import os
+import pathlib
+import shutil
+import subprocess
+
+import pytest
+
+jsonschema = pytest.importorskip("jsonschema")
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+BIN = os.environ.get("SEGFLUX_BIN") or shutil.which("segflux")
+pytestmark = pytest.mark.skipif(not BIN, reason="SEGFLUX_BIN not set and segflux not on PATH")
+
+CUBIC = ["--flux", "cubic", "--set", "gamma=0.9"]
+CASES = [
+    ("analyse", ["analyse", *CUBIC]),
+    ("analyse", ["analyse", *CUBIC, "--path", "closed-form"]),
+    ("analyse", ["analyse", "--flux", "logarithmic"]),
+    ("image", ["image", *CUBIC, "--phi", "0.3"]),
+    ("image", ["image", *CUBIC, "--phi", "0.05"]),
+    ("homogeneous", ["homogeneous", *CUBIC, "--phi0", "0.5", "--sr", "0.5", "--waves", "--at", "1,0.5"]),
+    ("homogeneous", ["homogeneous", *CUBIC, "--set", "gamma=1", "--phi0", "0.9", "--sr", "0.5", "--waves"]),
+    ("homogeneous", ["homogeneous", *CUBIC, "--phi0", "0.05", "--sr", "0.5", "--path", "closed-form"]),
+    ("graded", ["graded", *CUBIC, "--psi-a", "0.2", "--sr", "0.5", "--waves", "--at", "2,0.3"]),
+    ("graded", ["graded", "--flux", "quartic", "--psi-a", "0.9", "--sr", "0.5"]),
+    ("profile", ["profile", *CUBIC, "--psi-a", "0.2", "--sr", "0.5", "--xi", "1", "--points", "5"]),
+    ("profile", ["profile", *CUBIC, "--phi0", "0.5", "--sr", "0.5", "--xi", "1", "--velocity", "bagnold"]),
+    ("riemann", ["riemann", *CUBIC, "--left", "0.2", "--right", "0.8", "--sr", "0.5", "--at", "1,0.1"]),
+    ("simulate", ["simulate", *CUBIC, "--psi-a", "0.5", "--sr", "0.5", "--cells", "40", "--xi-end", "1"]),
+    ("simulate", ["simulate", *CUBIC, "--phi0", "0.5", "--sr", "0.5", "--dr", "0.05", "--cells", "40",
+                  "--xi-end", "1", "--velocity", "bagnold", "--limiter", "mc"]),
+    ("verify", ["verify", "--grid", "ci"]),
+]
+
+
+def schema(command):
+    return json.loads((ROOT / "schema" / f"{command}.schema.json").read_text())
+
+
+def run(args):
+    out = subprocess.run([BIN, *args, "--json"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout)
+
+
+def validator(command):
+    s = schema(command)
+    jsonschema.Draft202012Validator.check_schema(s)
+    return jsonschema.Draft202012Validator(s)
+
+
+@pytest.mark.parametrize("command,args", CASES, ids=[" ".join(a[:1] + a[-4:]) for _, a in CASES])
+def test_output_validates(command, args):
+    errors = sorted(validator(command).iter_errors(run(args)), key=str)
+    assert not errors, "\n".join(f"{list(e.absolute_path)}: {e.message}" for e in errors)
+
+
+def test_every_schema_is_exercised():
+    files = sorted(p.name[: -len(".schema.json")] for p in (ROOT / "schema").glob("*.schema.json"))
+    assert files == sorted({c for c, _ in CASES})
+
+
+def test_schemas_reject_what_they_must():
+    v = run(["graded", *CUBIC, "--psi-a", "0.5", "--sr", "0.5"])
+    val = validator("graded")
+    assert val.is_valid(v)
+    for mutate in [
+        lambda d: d.pop("phi_f"),
+        lambda d: d.__setitem__("structure", d.pop("regime")),
+        lambda d: d.__setitem__("regime", "concave"),
+        lambda d: d["points"]["B"].__setitem__("xi", "NaN"),
+        lambda d: d["points"].pop("C"),
+        lambda d: d.__setitem__("flux", "cubic(gamma=0.9)"),
+    ]:
+        w = copy.deepcopy(v)
+        mutate(w)
+        assert not val.is_valid(w), w
