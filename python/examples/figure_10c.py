@@ -30,11 +30,11 @@ for w in sol.waves():
     ax.plot(w.xi[ok], w.psi[ok], "r-" if w.kind != "fan-edge" else "r--", lw=1)
 for name, (x, p) in sol.points.items():
     if np.isfinite(x):
-        ax.plot(x, p, "ko", ms=3)
-        ax.annotate(name, (x, p), textcoords="offset points", xytext=(4, 4))
+        ax.plot(x, p, "o", color="tab:red", ms=3)
+        ax.annotate(name, (x, p), textcoords="offset points", xytext=(4, 4), color="tab:red")
 ax.set_xlabel(r"$\xi$")
 ax.set_ylabel(r"$\psi$")
-ax.set_title(r"figure 10(c): cubic $\gamma = 0.9$, $\psi_A = 0.2$, $S_r = 0.5$")
+ax.set_title(r"figure 10(c). cubic $\gamma = 0.9$, $\psi_A = 0.2$, $S_r = 0.5$")
 fig.colorbar(im, ax=ax, label=r"$\phi$")
 fig.tight_layout()
 fig.savefig(sys.argv[1] if len(sys.argv) > 1 else "figure_10c.png", dpi=150)
