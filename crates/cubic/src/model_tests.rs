@@ -1,7 +1,6 @@
 //! The model API with the closed-form engine, checked against the generic engine.
 
-use segflux_generic::error::Structure;
-use segflux_generic::{load_flux, Error, FluxFamily, Graded, Homogeneous, Model};
+use segflux_generic::{load_flux, FluxFamily, Graded, GradedRegime, Homogeneous, Model};
 
 use crate::Cubic;
 
@@ -74,39 +73,43 @@ fn closed_form_and_generic_models_agree() {
     }
 }
 
-/// The generic engine's psi_A* (bisection on whether the construction covers psi_A) against
-/// the closed form `graded_lower_limit` (a root of the cubic's own equations).
+/// Both engines change structure at the closed-form psi_A* (`graded_lower_limit`, a root of
+/// the cubic's own equations): structure (c) just above it, the pinched structure just below.
 #[test]
-fn generic_lower_limit_matches_the_closed_form() {
-    // gamma = 1 (F at infinity) is left out: there the generic EF integration fails just
-    // above the limit, so the generic engine reports the limit as unknown.
+fn both_engines_switch_to_the_pinched_structure_at_the_closed_form_limit() {
     for g in [0.6, 0.8, 0.95, 0.99] {
-        let m = Model::new(load_flux("cubic", &[format!("gamma={g}")]).unwrap()).unwrap();
+        let generic = Model::new(load_flux("cubic", &[format!("gamma={g}")]).unwrap()).unwrap();
+        let closed = Model::new(Cubic::new(g).unwrap()).unwrap();
         let exact = crate::graded_lower_limit(g);
-        let e = m.solve(Graded::new(0.5 * exact, 1.0).unwrap()).unwrap_err();
-        match e {
-            Error::NotCovered {
-                structure: Structure::DeMeetsAcBelowC,
-                psi_a_min: Some(lim),
-                ..
-            } => assert!(
-                (lim - exact).abs() <= GENERIC_LIMIT_TOL,
-                "{g}: {lim} vs {exact}"
-            ),
-            other => panic!("{other}"),
-        }
-        // The closed-form engine says the same, with its own limit.
-        let c = Model::new(Cubic::new(g).unwrap()).unwrap();
-        match c.solve(Graded::new(0.5 * exact, 1.0).unwrap()).unwrap_err() {
-            Error::NotCovered {
-                psi_a_min: Some(lim),
-                ..
-            } => assert_eq!(lim.to_bits(), exact.to_bits()),
-            other => panic!("{other}"),
+        for (psi_a, want) in [
+            (exact + GENERIC_LIMIT_TOL, GradedRegime::NonConvexSemiShock),
+            (exact - GENERIC_LIMIT_TOL, GradedRegime::NonConvexPinched),
+        ] {
+            for m in [&generic as &dyn SolveGraded, &closed] {
+                assert_eq!(m.regime(psi_a), want, "gamma = {g}, psi_A = {psi_a}");
+            }
         }
     }
 }
 
-/// The generic engine decides coverage from an ODE solution (tolerance ~1e-10 in xi) at the
-/// phi_C characteristic, so its psi_A* is as accurate as that crossing.
+/// The generic engine decides the structure from an ODE solution (tolerance ~1e-10 in xi)
+/// at the phi_C characteristic, so its psi_A* is as accurate as that crossing.
 const GENERIC_LIMIT_TOL: f64 = 1e-7;
+
+/// The graded regime of either engine's model at S_r = 1.
+trait SolveGraded {
+    fn regime(&self, psi_a: f64) -> GradedRegime;
+}
+
+impl<F: segflux_generic::Engine> SolveGraded for Model<F> {
+    fn regime(&self, psi_a: f64) -> GradedRegime {
+        match self
+            .solve(Graded::new(psi_a, 1.0).unwrap())
+            .unwrap()
+            .regime()
+        {
+            segflux_generic::Regime::Graded(r) => r,
+            other => panic!("{other:?}"),
+        }
+    }
+}

@@ -668,17 +668,9 @@ mod tests {
             Err(Error::OutsideClass { inflections, .. }) => assert!(inflections.len() >= 2),
             other => panic!("{:?}", other.map(|s| s.regime())),
         }
+        // Below psi_A* (0.068 at gamma = 0.95) the pinched structure, not an error.
         let m = model("cubic", &["gamma=0.95"]);
-        match m.solve(Graded::new(0.01, 0.5).unwrap()) {
-            Err(Error::NotCovered {
-                structure: Structure::DeMeetsAcBelowC,
-                psi_a_min: Some(lim),
-                ..
-            }) => {
-                assert!(lim > 0.01 && lim < 1.0);
-                assert!(m.solve(Graded::new(lim * 1.001, 0.5).unwrap()).is_ok());
-            }
-            other => panic!("{:?}", other.map(|s| s.regime())),
-        }
+        let sol = m.solve(Graded::new(0.01, 0.5).unwrap()).unwrap();
+        assert_eq!(sol.regime(), Regime::Graded(GradedRegime::NonConvexPinched));
     }
 }

@@ -203,7 +203,7 @@ pub fn newton_root<G: FnMut(f64) -> (f64, f64)>(
             x - dx
         } else {
             dx = 0.5 * (pos - neg);
-            neg + dx
+            float_midpoint(neg, pos)
         };
         let tol = ROOT_X_RTOL * x_new.abs() + ROOT_X_ATOL;
         if (x_new - x).abs() <= tol {
@@ -225,6 +225,28 @@ pub fn newton_root<G: FnMut(f64) -> (f64, f64)>(
         lo: neg.min(pos),
         hi: neg.max(pos),
     })
+}
+
+/// The bisection point of a bracket: the midpoint of the two ends' bit patterns when they
+/// have the same sign (zero included), else the arithmetic midpoint. For same-sign ends the
+/// f64 bit patterns are ordered like the values, so halving the bit distance reaches any
+/// root in at most 64 steps, however many orders of magnitude the bracket spans: a root of
+/// 1e-131 in [0, 0.007] (phi_D of phi (1 - phi) e^(-300 phi)) takes 60 steps, where
+/// arithmetic halving needs about 430. Within one binade it is the arithmetic midpoint.
+fn float_midpoint(a: f64, b: f64) -> f64 {
+    // Adding +0.0 turns -0.0 into +0.0, whose bit pattern is the smallest.
+    let (lo, hi) = if a <= b {
+        (a + 0.0, b + 0.0)
+    } else {
+        (b + 0.0, a + 0.0)
+    };
+    if lo >= 0.0 {
+        f64::from_bits(lo.to_bits() + (hi.to_bits() - lo.to_bits()) / 2)
+    } else if hi <= 0.0 {
+        -float_midpoint(-hi, -lo)
+    } else {
+        0.5 * (lo + hi)
+    }
 }
 
 /// Convergence test for the `roots` crate: found only at an exact zero, converged when the
@@ -514,10 +536,10 @@ mod tests {
             }
             other => panic!("{other:?}"),
         }
-        match newton_root("step", -1.0, 3.0, |x| (step(x), 0.0)) {
-            Err(Error::IterationCap { iterations, .. }) => assert_eq!(iterations, ROOT_MAX_ITER),
-            other => panic!("{other:?}"),
-        }
+        // Safeguarded Newton bisects on the bit patterns, so it pins the jump at 0 to the
+        // absolute tolerance in about 64 steps instead of running into the cap.
+        let r = newton_root("step", -1.0, 3.0, |x| (step(x), 0.0)).unwrap();
+        assert!(r.x.abs() <= ROOT_X_ATOL && r.iterations <= 70, "{r:?}");
         // NaN inside the bracket is reported with where it was met.
         match brent_root("nan", 0.0, 1.0, |x| {
             if x > 0.2 && x < 0.8 {
