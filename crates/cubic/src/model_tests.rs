@@ -1,6 +1,6 @@
 //! The model API with the closed-form engine, checked against the generic engine.
 
-use segflux_generic::{load_flux, Error, FluxFamily, Graded, Homogeneous, Model};
+use segflux_generic::{load_flux, FluxFamily, Graded, GradedRegime, Homogeneous, Model};
 
 use crate::Cubic;
 
@@ -73,37 +73,43 @@ fn closed_form_and_generic_models_agree() {
     }
 }
 
-/// Below the old psi_A* of `graded_lower_limit` both engines now build the pinched
-/// structure: the same regime and key points through the model API.
+/// Both engines change structure at the closed-form psi_A* (`graded_lower_limit`, a root of
+/// the cubic's own equations): structure (c) just above it, the pinched structure just below.
 #[test]
-fn both_engines_agree_below_the_lower_limit() {
-    for g in [0.6, 0.8, 0.95] {
-        let m = Model::new(load_flux("cubic", &[format!("gamma={g}")]).unwrap()).unwrap();
-        let c = Model::new(Cubic::new(g).unwrap()).unwrap();
-        let p = Graded::new(0.5 * crate::graded_lower_limit(g), 1.0).unwrap();
-        match (m.solve(p), c.solve(p)) {
-            (Ok(a), Ok(b)) => {
-                assert_eq!(a.regime(), b.regime(), "{g}");
-                for ((na, pa), (nb, pb)) in a.points().iter().zip(b.points()) {
-                    assert_eq!(*na, nb);
-                    assert!((pa.psi - pb.psi).abs() <= 1e-7, "{g} {na}");
-                }
+fn both_engines_switch_to_the_pinched_structure_at_the_closed_form_limit() {
+    for g in [0.6, 0.8, 0.95, 0.99] {
+        let generic = Model::new(load_flux("cubic", &[format!("gamma={g}")]).unwrap()).unwrap();
+        let closed = Model::new(Cubic::new(g).unwrap()).unwrap();
+        let exact = crate::graded_lower_limit(g);
+        for (psi_a, want) in [
+            (exact + GENERIC_LIMIT_TOL, GradedRegime::NonConvexSemiShock),
+            (exact - GENERIC_LIMIT_TOL, GradedRegime::NonConvexPinched),
+        ] {
+            for m in [&generic as &dyn SolveGraded, &closed] {
+                assert_eq!(m.regime(psi_a), want, "gamma = {g}, psi_A = {psi_a}");
             }
-            (
-                Err(Error::NotCovered {
-                    psi_a_min: Some(x), ..
-                }),
-                Err(Error::NotCovered {
-                    psi_a_min: Some(y), ..
-                }),
-            ) => {
-                assert!((x - y).abs() <= GENERIC_LIMIT_TOL, "{g}: {x} vs {y}");
-            }
-            (a, b) => panic!("{g}: {:?} vs {:?}", a.err(), b.err()),
         }
     }
 }
 
-/// The generic engine decides coverage from an ODE solution (tolerance ~1e-10 in xi) at the
-/// phi_C characteristic, so its psi_A* is as accurate as that crossing.
+/// The generic engine decides the structure from an ODE solution (tolerance ~1e-10 in xi)
+/// at the phi_C characteristic, so its psi_A* is as accurate as that crossing.
 const GENERIC_LIMIT_TOL: f64 = 1e-7;
+
+/// The graded regime of either engine's model at S_r = 1.
+trait SolveGraded {
+    fn regime(&self, psi_a: f64) -> GradedRegime;
+}
+
+impl<F: segflux_generic::Engine> SolveGraded for Model<F> {
+    fn regime(&self, psi_a: f64) -> GradedRegime {
+        match self
+            .solve(Graded::new(psi_a, 1.0).unwrap())
+            .unwrap()
+            .regime()
+        {
+            segflux_generic::Regime::Graded(r) => r,
+            other => panic!("{other:?}"),
+        }
+    }
+}

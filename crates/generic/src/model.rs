@@ -668,13 +668,9 @@ mod tests {
             Err(Error::OutsideClass { inflections, .. }) => assert!(inflections.len() >= 2),
             other => panic!("{:?}", other.map(|s| s.regime())),
         }
-        // Below the psi_A* of section 6.2 the construction now builds the pinched
-        // structure; where it cannot, the error is NotCovered (never a wrong answer).
+        // Below psi_A* (0.068 at gamma = 0.95) the pinched structure, not an error.
         let m = model("cubic", &["gamma=0.95"]);
-        match m.solve(Graded::new(0.01, 0.5).unwrap()) {
-            Ok(s) => assert!((s.mass_at(s.xi_extent()).unwrap() - 0.99).abs() < 1e-9),
-            Err(Error::NotCovered { .. }) => {}
-            Err(e) => panic!("{e}"),
-        }
+        let sol = m.solve(Graded::new(0.01, 0.5).unwrap()).unwrap();
+        assert_eq!(sol.regime(), Regime::Graded(GradedRegime::NonConvexPinched));
     }
 }
