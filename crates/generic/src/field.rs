@@ -214,8 +214,16 @@ fn eval_centred<F: Flux + ?Sized>(flux: &F, sr: f64, law: &Law, xi: f64, psi: f6
     }
 }
 
-/// Invert a monotone curve xi(p) on [lo, hi] at `xi`.
+/// Invert a monotone curve xi(p) on [lo, hi] at `xi`. Where the curve reaches infinity at
+/// an end (F at infinity: F'(1) = 0), the finite reciprocal 1/xi(p) - 1/xi is inverted.
 fn invert<G: Fn(f64) -> f64>(what: &str, lo: f64, hi: f64, xi: f64, g: G) -> Result<f64> {
+    if (g(lo).is_infinite() || g(hi).is_infinite()) && xi > 0.0 {
+        return invert_finite(what, lo, hi, 1.0 / xi, &|p| 1.0 / g(p));
+    }
+    invert_finite(what, lo, hi, xi, &g)
+}
+
+fn invert_finite(what: &str, lo: f64, hi: f64, xi: f64, g: &dyn Fn(f64) -> f64) -> Result<f64> {
     let (a, b) = (g(lo) - xi, g(hi) - xi);
     if a == 0.0 {
         return Ok(lo);
@@ -584,6 +592,7 @@ mod tests {
             ("cubic", "gamma=0.75", 0.01),
             ("cubic", "gamma=1", 0.05),
             ("quartic", "gamma=0.8", 0.02),
+            ("quartic", "gamma=1", 0.2), // a triple zero at 1: F'(1) = F''(1) = 0
         ] {
             let flux = load_flux(name, &[set.to_string()]).unwrap();
             let a = analyse(&flux).unwrap();
@@ -593,6 +602,13 @@ mod tests {
                 GradedRegime::NonConvexPinched,
                 "{name} {set} {psi_a}"
             );
+            // See the sweep (TRIPLE_ZERO_MASS_TOL): the image point's square-root start at D
+            // limits the Chebyshev curves to ~1e-8 in xi.
+            let tol = if set == "gamma=1" && name == "quartic" {
+                2e-7
+            } else {
+                MASS_TOL
+            };
             let h = sol.h().unwrap();
             assert_relative_eq!(sol.c.xi, h.xi);
             let end = if sol.f.xi.is_finite() {
@@ -612,7 +628,7 @@ mod tests {
             for xi in xs {
                 let m = sol.mass_at(&flux, xi).unwrap();
                 assert!(
-                    (m - (1.0 - psi_a)).abs() < MASS_TOL,
+                    (m - (1.0 - psi_a)).abs() < tol,
                     "{name} {set} psi_a {psi_a} xi {xi}: mass {m}"
                 );
             }

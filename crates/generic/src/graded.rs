@@ -131,13 +131,24 @@ pub fn graded_regime<F: Flux + ?Sized>(
 }
 
 /// d(phi°)/d(phi) from implicit differentiation of (3.6):
-/// (F'(phi) - F'(phi°)) / (F''(phi°) (phi - phi°)). Takes F'(p) already evaluated, and
-/// returns `[F, F', F'']` at q with the slope.
+/// F''(phi°) d(phi°)/d(phi) = (F'(phi) - F'(phi°)) / (phi - phi°). Takes F'(p) already
+/// evaluated, and returns `[F, F', F'']` at q, the slope, and the product F''(q) dq/dp
+/// (finite even where F''(q) = 0 and the slope is not: q = 1 for a triple zero of F at 1).
 #[inline]
-fn image_slope<F: Flux + ?Sized>(flux: &F, p: f64, dp: f64, q: f64) -> ([f64; 3], f64) {
+fn image_slope<F: Flux + ?Sized>(flux: &F, p: f64, dp: f64, q: f64) -> ([f64; 3], f64, f64) {
     let fq = flux.eval2(q);
-    (fq, (dp - fq[1]) / (fq[2] * (p - q)))
+    let curv = (dp - fq[1]) / (p - q);
+    (fq, curv / fq[2], curv)
 }
+
+/// Where F''(1) = 0 (a triple zero of F at 1, e.g. the quartic with gamma = 1) the image
+/// point leaves phi_D° = 1 like the square root of phi - phi_D, and DE is started this
+/// fraction of [phi_D, phi_C] above D from the image point found by root finding and the
+/// first-order Taylor step of (6.15) (its error, O(offset^2), is far below the 1e-13
+/// tolerance). One decade below [`EF_END_OFFSET`], where EF stops.
+pub const DE_START_OFFSET: f64 = 1e-10;
+/// |F''(1)| below this fraction of |F'(0)| counts as zero (see [`DE_START_OFFSET`]).
+pub const FLAT_AT_ONE_RTOL: f64 = 1e-12;
 
 /// Solve the normally graded inflow problem of section 6 for any flux of the paper's class.
 ///
@@ -245,7 +256,7 @@ pub fn solve_graded<F: Flux + ?Sized>(
     // DE forward from D: state [xi_DE, phi°], (6.15) and d(phi°)/d(phi).
     let de_rhs = |p: f64, y: &[f64; 2]| {
         let [_, d1p, d2p] = flux.eval2(p);
-        let (fq, dq) = image_slope(flux, p, d1p, y[1]);
+        let (fq, dq, _) = image_slope(flux, p, d1p, y[1]);
         [y[0] * d2p / (fq[1] - d1p), dq]
     };
     // E: DE and CE on the same fan characteristic, xi_DE(phi) = xi_CE(phi) (6.6), written
@@ -255,8 +266,22 @@ pub fn solve_graded<F: Flux + ?Sized>(
         let [f, d] = flux.eval1(p);
         xi_de * (f - p * d) - (1.0 - psi_a) / sr
     };
-    let start_image = 1.0;
-    let fwd = integrate_until(de_rhs, phi_d, [xi_d, start_image], phi_c, &opts, |p, y| {
+    let flat_at_one = flux.d2f(1.0).abs() <= FLAT_AT_ONE_RTOL * flux.df(0.0).abs();
+    let (p_start, start) = if flat_at_one {
+        let p0 = phi_d + DE_START_OFFSET * (phi_c - phi_d);
+        let q0 = crate::analysis::image_point_with(flux, &a.inflections, p0)?.ok_or(
+            Error::NoImagePoint {
+                flux: flux.name(),
+                phi: p0,
+            },
+        )?;
+        let [_, d1p, d2p] = flux.eval2(phi_d);
+        let slope = xi_d * d2p / (flux.df(q0) - d1p);
+        (p0, [xi_d + slope * (p0 - phi_d), q0])
+    } else {
+        (phi_d, [xi_d, 1.0])
+    };
+    let fwd = integrate_until(de_rhs, p_start, start, phi_c, &opts, |p, y| {
         gap_at(p, y[0]) >= 0.0
     })
     .map_err(|source| Error::Ode {
@@ -291,9 +316,9 @@ pub fn solve_graded<F: Flux + ?Sized>(
     let ef_rhs = |p: f64, y: &[f64; 3]| {
         let q = y[1];
         let dp = flux.eval2(p);
-        let (fq, dq) = image_slope(flux, p, dp[1], q);
+        let (fq, dq, curv) = image_slope(flux, p, dp[1], q);
         let dxi_de = y[0] * dp[2] / (fq[1] - dp[1]);
-        let a = q * fq[2] * dq / (fq[0] - q * fq[1]);
+        let a = q * curv / (fq[0] - q * fq[1]);
         [dxi_de, dq, -a * y[2] * (1.0 - y[0] * y[2])]
     };
     let d1 = slope_at_one(flux);
@@ -487,10 +512,10 @@ fn shock_gh<F: Flux + ?Sized>(
     let rhs = |p: f64, y: &[f64; 3]| {
         let q = y[1];
         let dp = flux.eval2(p);
-        let (fq, dq) = image_slope(flux, p, dp[1], q);
+        let (fq, dq, curv) = image_slope(flux, p, dp[1], q);
         let dxi_de = y[0] * dp[2] / (fq[1] - dp[1]);
         let k = fq[0] + (1.0 - q) * fq[1];
-        let b = -(1.0 - q) * fq[2] * dq / k;
+        let b = -(1.0 - q) * curv / k;
         [dxi_de, dq, -b * y[2] * (1.0 - y[0] * y[2])]
     };
     let psi_gh = |p: f64, y: &[f64; 3]| {

@@ -26,6 +26,8 @@ pub mod velocity;
 
 #[cfg(test)]
 mod invariants;
+#[cfg(test)]
+mod sweep;
 
 pub use analysis::{analyse, image_point, oleinik, validate, Admissibility, FluxAnalysis};
 pub use error::{Error, Result};
