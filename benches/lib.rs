@@ -131,22 +131,23 @@ fn homogeneous(c: &mut Criterion) {
 
 fn graded(c: &mut Criterion) {
     let mut g = c.benchmark_group("solve_graded");
-    for (regime, gamma) in [
-        ("convex", 0.35),
-        ("non-convex", 0.65),
-        ("non-convex-semi-shock", 0.9),
+    for (regime, gamma, psi_a) in [
+        ("convex", 0.35, 0.5),
+        ("non-convex", 0.65, 0.5),
+        ("non-convex-semi-shock", 0.9, 0.5),
+        ("non-convex-pinched", 0.9, 0.03),
     ] {
         let ron = ron(gamma);
         let cubic = Cubic::new(gamma).unwrap();
         let a = analyse(&ron).unwrap();
         g.bench_function(BenchmarkId::new("generic_ron", regime), |b| {
-            b.iter(|| solve_graded(&ron, &a, black_box(0.5), 0.5).unwrap())
+            b.iter(|| solve_graded(&ron, &a, black_box(psi_a), 0.5).unwrap())
         });
         g.bench_function(BenchmarkId::new("generic_cubic_type", regime), |b| {
-            b.iter(|| solve_graded(&cubic, &a, black_box(0.5), 0.5).unwrap())
+            b.iter(|| solve_graded(&cubic, &a, black_box(psi_a), 0.5).unwrap())
         });
         g.bench_function(BenchmarkId::new("closed_form", regime), |b| {
-            b.iter(|| segflux_cubic::solve_graded(gamma, black_box(0.5), 0.5).unwrap())
+            b.iter(|| segflux_cubic::solve_graded(gamma, black_box(psi_a), 0.5).unwrap())
         });
     }
     g.finish();
