@@ -529,3 +529,52 @@ fn bad_input_is_a_typed_error() {
     let bad = load_flux("cubic", &["gamma=1.5".to_string()]);
     assert!(bad.is_err());
 }
+
+/// The pinched graded structure below psi_A* (not in the paper): second-order FV converges
+/// to the exact field at stations between G and H (lens below small particles) and between
+/// H and F (lens below the large particles), and the exact field conserves mass there.
+#[test]
+fn converges_to_the_pinched_graded_structure() {
+    /// The L1 order required by the issue for this structure; the full study (400-3200
+    /// cells, five fluxes) measured 0.77-1.08 (README, notes on the paper).
+    const MIN_ORDER_PINCHED: f64 = 0.7;
+    /// Refinement levels (the study's first three).
+    const PINCHED_CELLS: [usize; 3] = [400, 800, 1600];
+    let flux = cubic(0.9);
+    let a = analyse(&flux).unwrap();
+    let psi_a = 0.03;
+    let sol = solve_graded(&flux, &a, psi_a, SR).unwrap();
+    let (g, h) = (sol.g().unwrap(), sol.h().unwrap());
+    let st = [0.5 * (g.xi + h.xi), 0.5 * (h.xi + sol.f.xi)];
+    let inflow = Inflow::Graded { psi_a };
+    let mut errs = vec![[0.0; 2]; PINCHED_CELLS.len()];
+    for (k, &n) in PINCHED_CELLS.iter().enumerate() {
+        let cfg = Config::new(SR)
+            .order(Order::Second)
+            .limiter(Limiter::VanLeer);
+        let run = simulate(
+            &flux,
+            Grid::uniform(n).unwrap(),
+            &inflow,
+            cfg,
+            st[1],
+            &st,
+            &mut |_| {},
+        )
+        .unwrap();
+        check_run(&run, &format!("pinched N {n}"));
+        for j in 0..2 {
+            errs[k][j] = l1_error(&sol, &flux, &run.grid, st[j], &run.stations[j].phi).unwrap();
+        }
+    }
+    for j in 0..2 {
+        let e: Vec<f64> = errs.iter().map(|e| e[j]).collect();
+        assert!(e.windows(2).all(|w| w[1] < w[0]), "station {j}: {e:?}");
+        let xs: Vec<f64> = PINCHED_CELLS.iter().map(|&n| (n as f64).log2()).collect();
+        let slope = -(e[2].log2() - e[0].log2()) / (xs[2] - xs[0]);
+        assert!(
+            slope >= MIN_ORDER_PINCHED,
+            "station {j}: {e:?}, order {slope}"
+        );
+    }
+}
