@@ -290,6 +290,67 @@ pub enum Error {
         /// What is wrong with it.
         defect: Defect,
     },
+    /// An input path names a device, FIFO, directory or other non-regular file.
+    #[error("`{path}` is not a regular file (devices, FIFOs and directories are not read)")]
+    NotARegularFile {
+        /// The path.
+        path: String,
+    },
+    /// An input file is larger than the cap.
+    #[error("`{path}` has {bytes} bytes, more than the limit of {limit} bytes for an input file")]
+    FileTooLarge {
+        /// The path.
+        path: String,
+        /// Its size (at least; reading stops one byte past the limit).
+        bytes: u64,
+        /// The cap, [`crate::input::MAX_INPUT_FILE_BYTES`].
+        limit: u64,
+    },
+    /// An input file is not UTF-8 text.
+    #[error("`{path}` is not UTF-8 text (invalid byte at offset {byte_offset})")]
+    NotUtf8 {
+        /// The path.
+        path: String,
+        /// Offset of the first invalid byte.
+        byte_offset: usize,
+    },
+    /// Interval arithmetic could not prove (2.13) on a box of phi.
+    #[error("flux `{flux}`: cannot prove the flux valid on phi in [{lo}, {hi}]: {reason}")]
+    NotProven {
+        /// Flux name.
+        flux: String,
+        /// Lower end of the box.
+        lo: f64,
+        /// Upper end of the box.
+        hi: f64,
+        /// What could not be proven.
+        reason: crate::rigorous::Unproven,
+    },
+    /// The factor that normalises max F to 1/4 (or undoes the prescaling of an
+    /// unnormalised family) is not a finite positive f64.
+    #[error(
+        "flux `{flux}`: the normalisation factor overflows (max F = {max_f:e} after scaling by 2^{prescale})"
+    )]
+    ScaleOverflow {
+        /// Flux name.
+        flux: String,
+        /// The maximum of the prescaled F.
+        max_f: f64,
+        /// The power of two the formula was prescaled by.
+        prescale: i32,
+    },
+    /// A requested grid or sample count would need more memory than allowed.
+    #[error("{what} = {count} needs about {bytes} bytes, more than the limit of {limit} bytes; use fewer points")]
+    TooLarge {
+        /// Which count (e.g. `--nx * --nz`).
+        what: String,
+        /// The count asked for.
+        count: u128,
+        /// The estimated memory.
+        bytes: u128,
+        /// The cap.
+        limit: u128,
+    },
 }
 
 /// A solution structure that a construction does not build (see [`Error::NotCovered`]).

@@ -12,6 +12,7 @@
 
 use std::collections::HashMap;
 
+use super::jet::{Jet, Scalar};
 use super::poly::{horner, to_poly};
 use super::{pow_num, small_int, BinOp, Expr, Func, Node};
 
@@ -388,6 +389,87 @@ impl RegProg {
     }
 }
 
+/// One formula compiled for forward-mode Taylor propagation: [`TaylorTape::eval`] gives F,
+/// F', F'', F''' at a point for a fixed multiple (about ten) of the cost of F alone, so
+/// its cost is linear in the size of the formula whatever the size of its symbolic
+/// derivatives. The same program evaluates over intervals ([`TaylorTape::eval_jet`]).
+#[derive(Clone, Debug)]
+pub struct TaylorTape {
+    prog: RegProg,
+}
+
+impl TaylorTape {
+    /// Compile `e`, a function of `var` alone.
+    pub fn compile(e: &Expr, var: &str) -> Result<TaylorTape, TapeError> {
+        let mut names: Vec<String> = e.identifiers().into_iter().filter(|n| n != var).collect();
+        if !names.is_empty() {
+            names.sort();
+            return Err(TapeError::Unbound {
+                var: var.to_string(),
+                names,
+            });
+        }
+        // No fusion of polynomial sums into Horner form here: over an interval, Horner's
+        // rule on expanded coefficients overestimates badly (1 + 1e12 (phi - 0.3)^2 expands
+        // into coefficients of 1e11 that cancel to 1), while the formula as written keeps
+        // the square of a difference, which interval arithmetic encloses tightly.
+        Ok(TaylorTape {
+            prog: compile_regs_with(std::slice::from_ref(e), var, false),
+        })
+    }
+
+    /// Number of operations of the program.
+    pub fn len(&self) -> usize {
+        self.prog.ops.len()
+    }
+
+    /// Whether the program is empty (never: a formula has at least one operation).
+    pub fn is_empty(&self) -> bool {
+        self.prog.ops.is_empty()
+    }
+
+    /// `[F, F', F'', F''']` at `x`.
+    pub fn eval(&self, x: f64) -> [f64; 4] {
+        self.eval_jet(x).derivatives()
+    }
+
+    /// The jet of the output at the point (or interval) `x`.
+    pub fn eval_jet<S: Scalar>(&self, x: S) -> Jet<S> {
+        let xj = Jet::variable(x);
+        let ops = &self.prog.ops;
+        let mut regs: Vec<Jet<S>> = Vec::with_capacity(ops.len());
+        for op in ops {
+            let r = |k: u32| regs[k as usize];
+            let v = match *op {
+                Op::Const(c) => Jet::constant(S::cst(c)),
+                Op::Var => xj,
+                Op::Add(a, b) => r(a).plus(r(b)),
+                Op::Sub(a, b) => r(a).minus(r(b)),
+                Op::Mul(a, b) => r(a).times(r(b)),
+                Op::Div(a, b) => r(a).over(r(b)),
+                Op::Neg(a) => r(a).negate(),
+                Op::Sqr(a) => r(a).times(r(a)),
+                Op::Powi(a, n) => r(a).powi(n),
+                Op::Powf(a, b) => match ops[b as usize] {
+                    Op::Const(c) => r(a).powf_const(c),
+                    _ => r(a).powf(r(b)),
+                },
+                Op::Ln(a) => r(a).ln(),
+                Op::Exp(a) => r(a).exp(),
+                Op::Sqrt(a) => r(a).sqrt(),
+                Op::Sin(a) => r(a).sin(),
+                Op::Cos(a) => r(a).cos(),
+                Op::Tanh(a) => r(a).tanh(),
+                Op::Abs(a) => r(a).abs(),
+                Op::Sign(a) => r(a).sign(),
+                Op::Horner(s, l) => xj.horner(&self.prog.coeffs[s as usize..(s + l) as usize]),
+            };
+            regs.push(v);
+        }
+        regs[self.prog.outs[0] as usize]
+    }
+}
+
 // ---------------------------------------------------------------------------------------
 // Polynomial back end
 
@@ -458,6 +540,8 @@ fn factorize(e: &Expr, var: &str, pow: u32, fs: &mut Vec<(Vec<f64>, u32)>) -> Op
 
 struct Compiler<'a> {
     var: &'a str,
+    /// Fuse sums that are polynomials in the variable into one Horner operation.
+    fuse_polys: bool,
     ops: Vec<Op>,
     coeffs: Vec<f64>,
     seen: HashMap<(u8, u64, u64), u32>,
@@ -465,8 +549,13 @@ struct Compiler<'a> {
 }
 
 pub(super) fn compile_regs(outputs: &[Expr], var: &str) -> RegProg {
+    compile_regs_with(outputs, var, true)
+}
+
+fn compile_regs_with(outputs: &[Expr], var: &str, fuse_polys: bool) -> RegProg {
     let mut c = Compiler {
         var,
+        fuse_polys,
         ops: Vec::new(),
         coeffs: Vec::new(),
         seen: HashMap::new(),
@@ -505,7 +594,7 @@ impl Compiler<'_> {
                 self.emit(Op::Neg(a))
             }
             Node::Bin(op, a, b) => {
-                if matches!(op, BinOp::Add | BinOp::Sub) {
+                if self.fuse_polys && matches!(op, BinOp::Add | BinOp::Sub) {
                     if let Some(p) = to_poly(e, self.var) {
                         return self.horner(p);
                     }
