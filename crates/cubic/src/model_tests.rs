@@ -1,7 +1,7 @@
 //! The model API with the closed-form engine, checked against the generic engine.
 
-use segflux_generic::error::Structure;
-use segflux_generic::{load_flux, Error, FluxFamily, Graded, Homogeneous, Model};
+use segflux_generic::model::Regime;
+use segflux_generic::{load_flux, FluxFamily, Graded, Homogeneous, Model};
 
 use crate::Cubic;
 
@@ -74,39 +74,36 @@ fn closed_form_and_generic_models_agree() {
     }
 }
 
-/// The generic engine's psi_A* (bisection on whether the construction covers psi_A) against
-/// the closed form `graded_lower_limit` (a root of the cubic's own equations).
+/// Below the closed form `graded_lower_limit` both engines give the pinched structure, with
+/// the same key points (G, H included).
 #[test]
-fn generic_lower_limit_matches_the_closed_form() {
-    // gamma = 1 (F at infinity) is left out: there the generic EF integration fails just
-    // above the limit, so the generic engine reports the limit as unknown.
-    for g in [0.6, 0.8, 0.95, 0.99] {
+fn below_the_lower_limit_both_engines_give_the_pinched_structure() {
+    for g in [0.6, 0.8, 0.95, 0.99, 1.0] {
         let m = Model::new(load_flux("cubic", &[format!("gamma={g}")]).unwrap()).unwrap();
-        let exact = crate::graded_lower_limit(g);
-        let e = m.solve(Graded::new(0.5 * exact, 1.0).unwrap()).unwrap_err();
-        match e {
-            Error::NotCovered {
-                structure: Structure::DeMeetsAcBelowC,
-                psi_a_min: Some(lim),
-                ..
-            } => assert!(
-                (lim - exact).abs() <= GENERIC_LIMIT_TOL,
-                "{g}: {lim} vs {exact}"
-            ),
-            other => panic!("{other}"),
-        }
-        // The closed-form engine says the same, with its own limit.
         let c = Model::new(Cubic::new(g).unwrap()).unwrap();
-        match c.solve(Graded::new(0.5 * exact, 1.0).unwrap()).unwrap_err() {
-            Error::NotCovered {
-                psi_a_min: Some(lim),
-                ..
-            } => assert_eq!(lim.to_bits(), exact.to_bits()),
-            other => panic!("{other}"),
+        let p = Graded::new(0.5 * crate::graded_lower_limit(g), 1.0).unwrap();
+        let (a, b) = (m.solve(p).unwrap(), c.solve(p).unwrap());
+        assert_eq!(a.regime(), b.regime(), "{g}");
+        assert_eq!(
+            a.regime(),
+            Regime::Graded(segflux_generic::GradedRegime::NonConvexPinched)
+        );
+        for ((na, pa), (nb, pb)) in a.points().iter().zip(b.points()) {
+            assert_eq!(*na, nb);
+            if pb.xi.is_finite() {
+                assert!(
+                    (pa.xi - pb.xi).abs() <= GENERIC_TOL * pb.xi.max(1.0),
+                    "{g} {na}"
+                );
+            } else {
+                assert!(pa.xi.is_infinite(), "{g} {na}");
+            }
+            assert!((pa.psi - pb.psi).abs() <= GENERIC_TOL, "{g} {na}");
         }
     }
 }
 
-/// The generic engine decides coverage from an ODE solution (tolerance ~1e-10 in xi) at the
-/// phi_C characteristic, so its psi_A* is as accurate as that crossing.
-const GENERIC_LIMIT_TOL: f64 = 1e-7;
+/// The generic engine (DOP853 at rtol 1e-13, then roots) against the closed forms: the
+/// tolerance of segflux-verify's integrated quantities, widened for the conditioning near
+/// gamma = 1/2 and 1.
+const GENERIC_TOL: f64 = 1e-8;

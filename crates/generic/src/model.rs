@@ -390,7 +390,8 @@ impl<F: Engine> Solution<'_, F> {
         }
     }
     /// The key points that exist, by name, in alphabetical order: A, B, F always and E
-    /// where it exists (section 5); A, B, C, F always and D, E where they exist (section 6).
+    /// where it exists (section 5); A, B, C, F always and D, E, G, H where they exist
+    /// (section 6; G and H in the pinched structure below psi_A*).
     pub fn points(&self) -> Vec<(&'static str, Point)> {
         let all: Vec<(&'static str, Option<Point>)> = match &self.exact {
             Exact::Homogeneous(s) => vec![
@@ -406,6 +407,8 @@ impl<F: Engine> Solution<'_, F> {
                 ("D", s.d),
                 ("E", s.e),
                 ("F", Some(s.f)),
+                ("G", s.g()),
+                ("H", s.h()),
             ],
         };
         all.into_iter()
@@ -668,17 +671,11 @@ mod tests {
             Err(Error::OutsideClass { inflections, .. }) => assert!(inflections.len() >= 2),
             other => panic!("{:?}", other.map(|s| s.regime())),
         }
+        // Below psi_A* the pinched structure, with its points G and H.
         let m = model("cubic", &["gamma=0.95"]);
-        match m.solve(Graded::new(0.01, 0.5).unwrap()) {
-            Err(Error::NotCovered {
-                structure: Structure::DeMeetsAcBelowC,
-                psi_a_min: Some(lim),
-                ..
-            }) => {
-                assert!(lim > 0.01 && lim < 1.0);
-                assert!(m.solve(Graded::new(lim * 1.001, 0.5).unwrap()).is_ok());
-            }
-            other => panic!("{:?}", other.map(|s| s.regime())),
-        }
+        let s = m.solve(Graded::new(0.01, 0.5).unwrap()).unwrap();
+        assert_eq!(s.regime(), Regime::Graded(GradedRegime::NonConvexPinched));
+        let names: Vec<&str> = s.points().iter().map(|p| p.0).collect();
+        assert_eq!(names, ["A", "B", "C", "D", "F", "G", "H"]);
     }
 }

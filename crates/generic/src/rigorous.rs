@@ -232,10 +232,20 @@ pub fn inflections<F: Flux + ?Sized>(flux: &F) -> Option<(Vec<f64>, usize)> {
             continue; // F'' of one sign
         }
         let (ga, gb) = (flux.d2f(a), flux.d2f(b));
-        let changes = (ga < 0.0 && gb > 0.0) || (ga > 0.0 && gb < 0.0);
+        // A zero exactly at the left end (the dyadic splits hit phi = 1/2 exactly, the
+        // inflection of phi (1 - phi)^3) counts for this box when F'' changes sign there.
+        let left = if ga == 0.0 && a > 0.0 {
+            flux.d2f((a - MIN_BOX_WIDTH).max(0.0))
+        } else {
+            ga
+        };
+        let changes = (left < 0.0 && gb > 0.0) || (left > 0.0 && gb < 0.0);
+        if changes && ga == 0.0 {
+            roots.push(a); // found again from the sub-boxes at a: removed by the dedup
+        }
         if e[3].lo > 0.0 || e[3].hi < 0.0 {
             // F'' monotone on the box: one root if the ends differ in sign.
-            if changes {
+            if changes && ga != 0.0 {
                 if let Ok(x) = crate::numerics::brent("F'' (inflection)", a, b, |x| flux.d2f(x)) {
                     roots.push(x);
                 }
