@@ -1,6 +1,7 @@
 //! The model API with the closed-form engine, checked against the generic engine.
 
-use segflux_generic::{load_flux, FluxFamily, Graded, GradedRegime, Homogeneous, Model};
+use segflux_generic::model::Regime;
+use segflux_generic::{load_flux, FluxFamily, Graded, Homogeneous, Model};
 
 use crate::Cubic;
 
@@ -73,6 +74,40 @@ fn closed_form_and_generic_models_agree() {
     }
 }
 
+/// Below the closed form `graded_lower_limit` both engines give the pinched structure, with
+/// the same key points (G, H included).
+#[test]
+fn below_the_lower_limit_both_engines_give_the_pinched_structure() {
+    for g in [0.6, 0.8, 0.95, 0.99, 1.0] {
+        let m = Model::new(load_flux("cubic", &[format!("gamma={g}")]).unwrap()).unwrap();
+        let c = Model::new(Cubic::new(g).unwrap()).unwrap();
+        let p = Graded::new(0.5 * crate::graded_lower_limit(g), 1.0).unwrap();
+        let (a, b) = (m.solve(p).unwrap(), c.solve(p).unwrap());
+        assert_eq!(a.regime(), b.regime(), "{g}");
+        assert_eq!(
+            a.regime(),
+            Regime::Graded(segflux_generic::GradedRegime::NonConvexPinched)
+        );
+        for ((na, pa), (nb, pb)) in a.points().iter().zip(b.points()) {
+            assert_eq!(*na, nb);
+            if pb.xi.is_finite() {
+                assert!(
+                    (pa.xi - pb.xi).abs() <= GENERIC_TOL * pb.xi.max(1.0),
+                    "{g} {na}"
+                );
+            } else {
+                assert!(pa.xi.is_infinite(), "{g} {na}");
+            }
+            assert!((pa.psi - pb.psi).abs() <= GENERIC_TOL, "{g} {na}");
+        }
+    }
+}
+
+/// The generic engine (DOP853 at rtol 1e-13, then roots) against the closed forms: the
+/// tolerance of segflux-verify's integrated quantities, widened for the conditioning near
+/// gamma = 1/2 and 1.
+const GENERIC_TOL: f64 = 1e-8;
+
 /// Both engines change structure at the closed-form psi_A* (`graded_lower_limit`, a root of
 /// the cubic's own equations): structure (c) just above it, the pinched structure just below.
 #[test]
@@ -82,8 +117,14 @@ fn both_engines_switch_to_the_pinched_structure_at_the_closed_form_limit() {
         let closed = Model::new(Cubic::new(g).unwrap()).unwrap();
         let exact = crate::graded_lower_limit(g);
         for (psi_a, want) in [
-            (exact + GENERIC_LIMIT_TOL, GradedRegime::NonConvexSemiShock),
-            (exact - GENERIC_LIMIT_TOL, GradedRegime::NonConvexPinched),
+            (
+                exact + GENERIC_LIMIT_TOL,
+                segflux_generic::GradedRegime::NonConvexSemiShock,
+            ),
+            (
+                exact - GENERIC_LIMIT_TOL,
+                segflux_generic::GradedRegime::NonConvexPinched,
+            ),
         ] {
             for m in [&generic as &dyn SolveGraded, &closed] {
                 assert_eq!(m.regime(psi_a), want, "gamma = {g}, psi_A = {psi_a}");
@@ -98,11 +139,11 @@ const GENERIC_LIMIT_TOL: f64 = 1e-7;
 
 /// The graded regime of either engine's model at S_r = 1.
 trait SolveGraded {
-    fn regime(&self, psi_a: f64) -> GradedRegime;
+    fn regime(&self, psi_a: f64) -> segflux_generic::GradedRegime;
 }
 
 impl<F: segflux_generic::Engine> SolveGraded for Model<F> {
-    fn regime(&self, psi_a: f64) -> GradedRegime {
+    fn regime(&self, psi_a: f64) -> segflux_generic::GradedRegime {
         match self
             .solve(Graded::new(psi_a, 1.0).unwrap())
             .unwrap()
