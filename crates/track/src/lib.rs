@@ -82,8 +82,8 @@ pub mod solve;
 
 pub use error::{Error, Result};
 pub use solve::{
-    node_intervals, solve_with, Event, Front, FrontKind, Group, GroupKind, ProfilePiece,
-    TrackSolution, DELTA_MAX, MAX_COUNT, MERGE_TOL,
+    node_intervals, solve_capped, solve_with, Event, Front, FrontKind, Group, GroupKind,
+    ProfilePiece, TrackSolution, DELTA_MAX, MAX_COUNT, MERGE_TOL,
 };
 
 /// Front tracking of (4.3) for `inflow` up to `xi_end`, with F_delta on nodes of spacing at

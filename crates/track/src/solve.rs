@@ -175,6 +175,20 @@ pub fn solve_with<F: Flux + ?Sized>(
     delta: f64,
     xi_end: f64,
 ) -> Result<TrackSolution> {
+    solve_capped(flux, sr, inflow, flag, delta, xi_end, MAX_COUNT)
+}
+
+/// [`solve_with`] with a cap on fronts and interactions below [`MAX_COUNT`] (a caller with
+/// a time or memory budget); the cap is clamped to at most [`MAX_COUNT`].
+pub fn solve_capped<F: Flux + ?Sized>(
+    flux: &F,
+    sr: f64,
+    inflow: &Inflow,
+    flag: &str,
+    delta: f64,
+    xi_end: f64,
+    cap: usize,
+) -> Result<TrackSolution> {
     let n = node_intervals(delta)?;
     if !(sr.is_finite() && sr > 0.0) {
         return Err(Error::BadSr { value: sr });
@@ -187,7 +201,9 @@ pub fn solve_with<F: Flux + ?Sized>(
     let mass_inflow = layers.iter().map(|(a, b, v)| (b - a) * v).sum();
     let initial = project(&layers, n);
     let fd = FluxDelta::new(flux, sr, n);
-    Tracker::new(fd, xi_end).run(initial, mass_inflow)
+    let mut t = Tracker::new(fd, xi_end);
+    t.cap = cap.min(MAX_COUNT);
+    t.run(initial, mass_inflow)
 }
 
 /// Scratch and state of one run.
@@ -208,6 +224,8 @@ struct Tracker {
     hull: Vec<u32>,
     /// Number of initial Riemann problems (the events before the first interaction).
     initial_events: usize,
+    /// Cap on fronts and on interactions.
+    cap: usize,
 }
 
 impl Tracker {
@@ -227,6 +245,7 @@ impl Tracker {
             scratch: Vec::new(),
             hull: Vec::new(),
             initial_events: 0,
+            cap: MAX_COUNT,
         }
     }
 
@@ -355,20 +374,20 @@ impl Tracker {
     }
 
     fn check_caps(&self, xi: f64) -> Result<()> {
-        if self.fronts.len() > MAX_COUNT {
+        if self.fronts.len() > self.cap {
             return Err(Error::TooMany {
                 what: "fronts",
                 count: self.fronts.len(),
-                limit: MAX_COUNT,
+                limit: self.cap,
                 xi,
             });
         }
         let interactions = self.events.len() - self.initial_events;
-        if interactions > MAX_COUNT {
+        if interactions > self.cap {
             return Err(Error::TooMany {
                 what: "interactions",
                 count: interactions,
-                limit: MAX_COUNT,
+                limit: self.cap,
                 xi,
             });
         }

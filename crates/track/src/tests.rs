@@ -338,3 +338,33 @@ fn two_colliding_fronts_with_monotone_states_merge_into_one() {
         assert!(checked > 1000, "{checked}");
     }
 }
+
+#[test]
+fn the_front_and_interaction_cap_is_an_error_with_the_count() {
+    // The same check guards MAX_COUNT = 10^7; a small cap reaches it in a test.
+    let f = flux("cubic", &["gamma=0.9"]);
+    let g = Inflow::Graded { psi_a: 0.5 };
+    let full = solve(&f, 0.5, &g, 1.0 / 256.0, 10.0).unwrap();
+    assert!(full.interactions > 100 && full.fronts.len() > 300);
+    let e = crate::solve_capped(&f, 0.5, &g, "--psi-a", 1.0 / 256.0, 10.0, 300).unwrap_err();
+    match e {
+        Error::TooMany {
+            what,
+            count,
+            limit,
+            xi,
+        } => {
+            assert_eq!((what, limit), ("fronts", 300));
+            assert!(count > 300 && xi > 0.0 && xi < 10.0);
+        }
+        other => panic!("{other}"),
+    }
+    let e = crate::solve_capped(&f, 0.5, &g, "--psi-a", 1.0 / 256.0, 10.0, 300).unwrap_err();
+    assert!(
+        e.to_string().contains("fronts reached the cap of 300"),
+        "{e}"
+    );
+    // (The interaction count is guarded the same way; in the runs measured here fronts
+    // always outnumber interactions, e.g. 1321 fronts for 642 interactions, so the front cap
+    // is the one reached first.)
+}
