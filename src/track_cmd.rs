@@ -33,8 +33,8 @@ pub enum FieldEngine {
 }
 
 /// Front tracking for `segflux field --engine track`.
-pub fn track_for_field(
-    flux: &dyn Flux,
+pub fn track_for_field<F: Flux + ?Sized>(
+    flux: &F,
     sr: f64,
     inflow: &Inflow,
     flag: &str,
@@ -46,27 +46,33 @@ pub fn track_for_field(
     Ok(solve_with(flux, sr, inflow, flag, delta, xi_end)?)
 }
 
-/// The tracked concentration at xi at each depth point (z or psi, psi).
-pub fn column(
+/// The tracked field on a grid (the same layout as the exact engine's).
+pub fn field_values(
     sol: &segflux_track::TrackSolution,
-    xi: f64,
-    depth: &[(f64, f64)],
-) -> Result<Vec<f64>, Box<dyn std::error::Error>> {
-    let prof = sol.profile_at(xi.min(sol.xi_end))?;
-    let mut j = 0;
-    Ok(depth
-        .iter()
-        .map(|&(_, psi)| {
-            // Depth points ascend in psi; on a front, the value above it.
-            while j > 0 && psi < prof[j].psi_lo {
+    grid: &segflux_generic::Grid,
+) -> Result<segflux_generic::FieldValues, Box<dyn std::error::Error>> {
+    let psi = grid.psi();
+    let mut phi = Vec::with_capacity(grid.xi().len() * psi.len());
+    for &xi in grid.xi() {
+        let prof = sol.profile_at(xi.min(sol.xi_end))?;
+        let mut j = 0;
+        for &p in psi {
+            // On a front, the value above it.
+            while j > 0 && p < prof[j].psi_lo {
                 j -= 1;
             }
-            while j + 1 < prof.len() && psi >= prof[j].psi_hi {
+            while j + 1 < prof.len() && p >= prof[j].psi_hi {
                 j += 1;
             }
-            prof[j].phi
-        })
-        .collect())
+            phi.push(prof[j].phi);
+        }
+    }
+    Ok(segflux_generic::FieldValues {
+        xi: grid.xi().to_vec(),
+        psi: psi.to_vec(),
+        z: grid.z().map(|z| z.to_vec()),
+        phi,
+    })
 }
 
 /// `segflux track ...`.

@@ -336,6 +336,10 @@ pub enum Structure {
     /// semi-shock AC (the phi_C characteristic) before C, so the centred fan is cut off
     /// below the surface and neither structure (b) nor (c) of section 6.2 applies.
     DeMeetsAcBelowC,
+    /// Normally graded inflow below psi_A*: the shock GH above the non-centred fan does not
+    /// reach the surface before the phi = 1 characteristic DF (not seen for any flux of the
+    /// class; kept so the pinched construction never returns a wrong structure).
+    GhMissesSurface,
 }
 
 impl std::fmt::Display for Structure {
@@ -346,6 +350,11 @@ impl std::fmt::Display for Structure {
                 "the semi-shock DE (6.18) reaches the semi-shock AC before C \
                  (xi_DE(phi_C) < xi_C), a structure that section 6.2 and figure 11 of the \
                  paper do not construct"
+            ),
+            Structure::GhMissesSurface => write!(
+                f,
+                "the shock GH of the pinched structure does not reach the surface before the \
+                 phi = 1 characteristic DF"
             ),
         }
     }

@@ -303,6 +303,7 @@ impl FluxFamily {
             tape_f: compile(std::slice::from_ref(&f))?,
             symbolic,
             taylor,
+            polynomial: crate::expr::polynomial_coefficients(&f, VARIABLE),
             parameters: values,
         };
         crate::analysis::validate(&flux)?;
@@ -332,6 +333,8 @@ pub struct ExprFlux {
     /// `None`, and the interval enclosures of the validation in any case.
     taylor: TaylorTape,
     parameters: BTreeMap<String, f64>,
+    /// The formula's polynomial coefficients, when it is a polynomial in phi.
+    polynomial: Option<Vec<f64>>,
 }
 
 /// Compiled symbolic derivatives: faster than Taylor propagation for small formulas
@@ -346,6 +349,12 @@ struct SymbolicTapes {
 }
 
 impl ExprFlux {
+    /// The ascending coefficients of the formula (before the normalisation scale) when it
+    /// is a polynomial in phi, found by exact symbolic expansion; `None` otherwise. This is
+    /// the family's structure that engines with closed forms recognise their flux by.
+    pub fn polynomial(&self) -> Option<&[f64]> {
+        self.polynomial.as_deref()
+    }
     /// The parameter values this member was built with.
     pub fn parameters(&self) -> &BTreeMap<String, f64> {
         &self.parameters
