@@ -368,3 +368,29 @@ fn the_front_and_interaction_cap_is_an_error_with_the_count() {
     // always outnumber interactions, e.g. 1321 fronts for 642 interactions, so the front cap
     // is the one reached first.)
 }
+
+#[test]
+fn graded_corner_below_psi_a_star_converges_to_the_pinched_exact_solution() {
+    // Graded inflow with psi_A below psi_A* (the pinched structure of segflux-generic, not
+    // one of the paper's figure 10 structures): tracking needs no special case; its L1 error
+    // against the exact construction falls at first order.
+    let f = flux("cubic", &["gamma=0.95"]);
+    let a = analyse(&f).unwrap();
+    let (psi_a, sr) = (0.01, 0.5);
+    let g = solve_graded(&f, &a, psi_a, sr).unwrap();
+    assert_eq!(g.regime.as_str(), "non-convex-pinched");
+    let xi_ref = if g.f.xi.is_finite() { g.f.xi } else { g.c.xi };
+    let mut errs = Vec::new();
+    for delta in [1.0 / 128.0, 1.0 / 512.0] {
+        let s = solve(&f, sr, &Inflow::Graded { psi_a }, delta, xi_ref).unwrap();
+        let e: Vec<f64> = [0.25, 0.5, 0.75]
+            .iter()
+            .map(|t| l1(&s, &g, &f, t * xi_ref, 50_000))
+            .collect();
+        errs.push(e);
+    }
+    eprintln!("pinched corner L1 at 0.25, 0.5, 0.75 xi_ref, delta = 1/128 and 1/512: {errs:?}");
+    for k in 0..3 {
+        assert!(errs[0][k] > 2.5 * errs[1][k], "{errs:?}");
+    }
+}
