@@ -32,6 +32,8 @@ pub enum Command {
     Plot(crate::plot_cmd::PlotArgs),
     /// March the segregation equation with the finite-volume solver.
     Simulate(crate::simulate_cmd::SimulateArgs),
+    /// Fit flux parameters, S_r, D_r and the inflow to measured profiles or observables.
+    Fit(crate::fit_cmd::FitArgs),
     /// The exact Riemann problem of (4.3) for any flux: the waves from A below to B above.
     Riemann(crate::riemann_cmd::RiemannArgs),
     /// Wave-front tracking for any flux and any inflow (exact for the piecewise-linear F_delta).
@@ -210,6 +212,7 @@ pub fn run(cmd: Command) -> Result<String, Box<dyn std::error::Error>> {
         Command::Figure(a) => crate::plot_cmd::figure(&a)?,
         Command::Plot(a) => crate::plot_cmd::plot(&a)?,
         Command::Simulate(a) => crate::simulate_cmd::simulate(&a)?,
+        Command::Fit(a) => crate::fit_cmd::fit(&a)?,
         Command::Riemann(a) => crate::riemann_cmd::riemann(&a)?,
         Command::Track(a) => crate::track_cmd::track(&a)?,
     })
@@ -574,44 +577,43 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
         Some(v) => Grid::physical(xi_max, args.nx, args.nz, v)?,
         None => Grid::uniform(xi_max, args.nx, args.nz)?,
     };
-    let values = match (&sol, track) {
-        (_, true) => {
-            let inflow = match (args.problem.phi0, args.problem.psi_a) {
-                (Some(phi0), _) => (segflux_fv::Inflow::Homogeneous { phi0 }, "--phi0"),
-                (_, Some(psi_a)) => (segflux_fv::Inflow::Graded { psi_a }, "--psi-a"),
-                _ => unreachable!("clap requires one of --phi0, --psi-a"),
-            };
-            let t = crate::track_cmd::track_for_field(
-                setup.model.flux(),
-                args.sr,
-                &inflow.0,
-                inflow.1,
-                args.delta,
-                xi_max,
-            )?;
-            crate::track_cmd::field_values(&t, &grid)?
-        }
-        (Some(sol), false) => {
-            let total = (args.nx * args.nz) as u64;
-            let bar = if total > 200_000 && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-                let b = indicatif::ProgressBar::new(args.nx as u64);
-                b.set_message("columns");
-                Some(b)
-            } else {
-                None
-            };
-            let values = sol.field_with_progress(&grid, |_| {
-                if let Some(b) = &bar {
-                    b.inc(1);
-                }
-            })?;
-            if let Some(b) = bar {
-                b.finish_and_clear();
-            }
-            values
-        }
-        (None, false) => unreachable!("the exact engine always solves"),
+    let total = (args.nx * args.nz) as u64;
+    let bar = if total > 200_000 && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        let b = indicatif::ProgressBar::new(args.nx as u64);
+        b.set_message("columns");
+        Some(b)
+    } else {
+        None
     };
+    let tick = |_| {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+    };
+    let values = if track {
+        let inflow = match (args.problem.phi0, args.problem.psi_a) {
+            (Some(phi0), _) => (segflux_fv::Inflow::Homogeneous { phi0 }, "--phi0"),
+            (_, Some(psi_a)) => (segflux_fv::Inflow::Graded { psi_a }, "--psi-a"),
+            _ => unreachable!("clap requires one of --phi0, --psi-a"),
+        };
+        let tracked = crate::track_cmd::track_for_field(
+            setup.model.flux(),
+            args.sr,
+            &inflow.0,
+            inflow.1,
+            args.delta,
+            xi_max,
+        )?;
+        crate::track_cmd::field(&tracked, &grid, tick)?
+    } else {
+        let sol = sol
+            .as_ref()
+            .expect("the exact solution is solved without tracking");
+        sol.field_with_progress(&grid, tick)?
+    };
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
     let mut out = String::with_capacity(args.nx * args.nz * 32);
     out += if velocity.is_some() {
         "x,z,psi,phi\n"

@@ -33,8 +33,8 @@ pub enum FieldEngine {
 }
 
 /// Front tracking for `segflux field --engine track`.
-pub fn track_for_field<F: Flux + ?Sized>(
-    flux: &F,
+pub fn track_for_field(
+    flux: &dyn Flux,
     sr: f64,
     inflow: &Inflow,
     flag: &str,
@@ -46,18 +46,20 @@ pub fn track_for_field<F: Flux + ?Sized>(
     Ok(solve_with(flux, sr, inflow, flag, delta, xi_end)?)
 }
 
-/// The tracked field on a grid (the same layout as the exact engine's).
-pub fn field_values(
+/// The tracked concentration on a grid (the same layout as the exact engine's
+/// `Solution::field`), calling `done(i)` after station `i`.
+pub fn field(
     sol: &segflux_track::TrackSolution,
     grid: &segflux_generic::Grid,
+    mut done: impl FnMut(usize),
 ) -> Result<segflux_generic::FieldValues, Box<dyn std::error::Error>> {
     let psi = grid.psi();
     let mut phi = Vec::with_capacity(grid.xi().len() * psi.len());
-    for &xi in grid.xi() {
+    for (i, &xi) in grid.xi().iter().enumerate() {
         let prof = sol.profile_at(xi.min(sol.xi_end))?;
         let mut j = 0;
         for &p in psi {
-            // On a front, the value above it.
+            // Depth points ascend in psi; on a front, the value above it.
             while j > 0 && p < prof[j].psi_lo {
                 j -= 1;
             }
@@ -66,11 +68,12 @@ pub fn field_values(
             }
             phi.push(prof[j].phi);
         }
+        done(i);
     }
     Ok(segflux_generic::FieldValues {
         xi: grid.xi().to_vec(),
         psi: psi.to_vec(),
-        z: grid.z().map(|z| z.to_vec()),
+        z: grid.z().map(<[f64]>::to_vec),
         phi,
     })
 }

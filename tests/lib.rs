@@ -2,6 +2,8 @@
 //! and every file in `fluxes/`.
 
 mod cli;
+mod figure_cli;
+mod fit;
 mod fluxes;
 mod harden;
 mod paper;

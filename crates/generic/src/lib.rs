@@ -53,10 +53,12 @@ pub mod flux;
 pub mod graded;
 pub mod homogeneous;
 pub mod input;
+pub mod interval;
 pub mod model;
 pub mod numerics;
 pub mod ode;
 pub mod riemann;
+pub mod rigorous;
 pub mod solution;
 pub mod velocity;
 
