@@ -21,6 +21,12 @@
 pub struct FluxDelta {
     n: u32,
     g: Vec<f64>,
+    /// `next_vertex[0][k]`: the first node >= k that can be a vertex of a lower convex hull
+    /// (second difference g_(j-1) - 2 g_j + g_(j+1) >= 0, or an end node); `[1]` the same
+    /// for upper concave hulls (<= 0). A node with the wrong sign lies strictly on the far
+    /// side of the chord of its neighbours, so no hull over an interval containing both
+    /// neighbours has it as a vertex: the hull scan skips it.
+    next_vertex: [Vec<u32>; 2],
 }
 
 /// One front of a Riemann solution: state indices and speed.
@@ -42,7 +48,22 @@ impl FluxDelta {
         let mut g: Vec<f64> = (0..=n).map(|k| -sr * flux.f(k as f64 / n as f64)).collect();
         g[0] = 0.0;
         g[n as usize] = 0.0;
-        FluxDelta { n, g }
+        let m = n as usize;
+        let mut next_vertex = [vec![n; m + 1], vec![n; m + 1]];
+        for (side, sign) in [(0usize, 1.0), (1usize, -1.0)] {
+            let nv = &mut next_vertex[side];
+            for k in (0..=m).rev() {
+                let eligible = k == 0 || k == m || sign * (g[k - 1] - 2.0 * g[k] + g[k + 1]) >= 0.0;
+                nv[k] = if eligible {
+                    k as u32
+                } else if k < m {
+                    nv[k + 1]
+                } else {
+                    n
+                };
+            }
+        }
+        FluxDelta { n, g, next_vertex }
     }
 
     /// Number of node intervals N.
@@ -84,7 +105,9 @@ impl FluxDelta {
         let sigma = if left < right { 1.0 } else { -1.0 };
         let (lo, hi) = (left.min(right), left.max(right));
         hull.clear();
-        for k in lo..=hi {
+        let next = &self.next_vertex[if sigma > 0.0 { 0 } else { 1 }];
+        let mut k = lo;
+        loop {
             let yk = sigma * self.g(k);
             while hull.len() >= 2 {
                 let a = hull[hull.len() - 2];
@@ -99,6 +122,11 @@ impl FluxDelta {
                 }
             }
             hull.push(k);
+            if k == hi {
+                break;
+            }
+            // The next candidate vertex: interior nodes of the wrong convexity are skipped.
+            k = next[(k + 1) as usize].min(hi);
         }
         if sigma > 0.0 {
             for w in hull.windows(2) {
@@ -115,6 +143,62 @@ impl FluxDelta {
                     above: w[0],
                     speed: self.speed(w[0], w[1]),
                 });
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The plain monotone chain over every node (no skipping), as the reference.
+    fn plain(fd: &FluxDelta, left: u32, right: u32) -> Vec<(u32, u32)> {
+        let sigma = if left < right { 1.0 } else { -1.0 };
+        let (lo, hi) = (left.min(right), left.max(right));
+        let mut hull: Vec<u32> = Vec::new();
+        for k in lo..=hi {
+            let yk = sigma * fd.g(k);
+            while hull.len() >= 2 {
+                let (a, b) = (hull[hull.len() - 2], hull[hull.len() - 1]);
+                let (ya, yb) = (sigma * fd.g(a), sigma * fd.g(b));
+                if (b - a) as f64 * (yk - ya) - (yb - ya) * (k - a) as f64 <= 0.0 {
+                    hull.pop();
+                } else {
+                    break;
+                }
+            }
+            hull.push(k);
+        }
+        let mut e: Vec<(u32, u32)> = hull.windows(2).map(|w| (w[0], w[1])).collect();
+        if sigma < 0.0 {
+            e = e.into_iter().rev().map(|(a, b)| (b, a)).collect();
+        }
+        e
+    }
+
+    #[test]
+    fn skipping_nodes_gives_the_plain_hull() {
+        let flux = segflux_generic::load_flux("two-inflection", &[]).unwrap();
+        let wavy = segflux_generic::FnFlux {
+            f: |p: f64| p * (1.0 - p) * (1.0 + 0.3 * (2.0 * std::f64::consts::PI * p).sin()),
+            df: |_| 0.0,
+            d2f: |_| 0.0,
+            name: "wavy".into(),
+        };
+        for fd in [
+            FluxDelta::new(&flux, 1.0, 60),
+            FluxDelta::new(&wavy, 0.7, 60),
+        ] {
+            let (mut out, mut hull) = (Vec::new(), Vec::new());
+            for l in 0..=60 {
+                for r in 0..=60 {
+                    out.clear();
+                    fd.riemann(l, r, &mut out, &mut hull);
+                    let got: Vec<(u32, u32)> = out.iter().map(|f| (f.below, f.above)).collect();
+                    let want = if l == r { vec![] } else { plain(&fd, l, r) };
+                    assert_eq!(got, want, "{l} -> {r}");
+                }
             }
         }
     }
