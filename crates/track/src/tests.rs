@@ -338,3 +338,59 @@ fn two_colliding_fronts_with_monotone_states_merge_into_one() {
         assert!(checked > 1000, "{checked}");
     }
 }
+
+#[test]
+fn the_front_and_interaction_cap_is_an_error_with_the_count() {
+    // The same check guards MAX_COUNT = 10^7; a small cap reaches it in a test.
+    let f = flux("cubic", &["gamma=0.9"]);
+    let g = Inflow::Graded { psi_a: 0.5 };
+    let full = solve(&f, 0.5, &g, 1.0 / 256.0, 10.0).unwrap();
+    assert!(full.interactions > 100 && full.fronts.len() > 300);
+    let e = crate::solve_capped(&f, 0.5, &g, "--psi-a", 1.0 / 256.0, 10.0, 300).unwrap_err();
+    match e {
+        Error::TooMany {
+            what,
+            count,
+            limit,
+            xi,
+        } => {
+            assert_eq!((what, limit), ("fronts", 300));
+            assert!(count > 300 && xi > 0.0 && xi < 10.0);
+        }
+        other => panic!("{other}"),
+    }
+    let e = crate::solve_capped(&f, 0.5, &g, "--psi-a", 1.0 / 256.0, 10.0, 300).unwrap_err();
+    assert!(
+        e.to_string().contains("fronts reached the cap of 300"),
+        "{e}"
+    );
+    // (The interaction count is guarded the same way; in the runs measured here fronts
+    // always outnumber interactions, e.g. 1321 fronts for 642 interactions, so the front cap
+    // is the one reached first.)
+}
+
+#[test]
+fn graded_corner_below_psi_a_star_converges_to_the_pinched_exact_solution() {
+    // Graded inflow with psi_A below psi_A* (the pinched structure of segflux-generic, not
+    // one of the paper's figure 10 structures): tracking needs no special case; its L1 error
+    // against the exact construction falls at first order.
+    let f = flux("cubic", &["gamma=0.95"]);
+    let a = analyse(&f).unwrap();
+    let (psi_a, sr) = (0.01, 0.5);
+    let g = solve_graded(&f, &a, psi_a, sr).unwrap();
+    assert_eq!(g.regime.as_str(), "non-convex-pinched");
+    let xi_ref = if g.f.xi.is_finite() { g.f.xi } else { g.c.xi };
+    let mut errs = Vec::new();
+    for delta in [1.0 / 128.0, 1.0 / 512.0] {
+        let s = solve(&f, sr, &Inflow::Graded { psi_a }, delta, xi_ref).unwrap();
+        let e: Vec<f64> = [0.25, 0.5, 0.75]
+            .iter()
+            .map(|t| l1(&s, &g, &f, t * xi_ref, 50_000))
+            .collect();
+        errs.push(e);
+    }
+    eprintln!("pinched corner L1 at 0.25, 0.5, 0.75 xi_ref, delta = 1/128 and 1/512: {errs:?}");
+    for k in 0..3 {
+        assert!(errs[0][k] > 2.5 * errs[1][k], "{errs:?}");
+    }
+}
