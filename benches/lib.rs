@@ -224,6 +224,72 @@ fn sweep(c: &mut Criterion) {
     g.finish();
 }
 
+/// `segflux fit`'s workload: a 2-parameter fit (gamma, S_r) of the cubic to 5 profiles of
+/// 50 points with the exact model; and (S_r, D_r) with the FV model and diffusion at 400
+/// cells (3 profiles of 20 bins). Data: the models themselves at gamma = 0.65, S_r = 0.5,
+/// psi_A = 0.5 (D_r = 0.02 for FV), with seeded noise of sigma = 0.02.
+fn fit(c: &mut Criterion) {
+    use segflux_fit::testing::{synthetic, values, Layout};
+    use segflux_fit::{Fit, InflowKind, ModelKind, Problem};
+    let family = || segflux_generic::FluxFamily::load("cubic").expect("built-in cubic");
+    let mut g = c.benchmark_group("fit");
+    let exact = Problem::new(family(), InflowKind::Graded, None, ModelKind::Exact);
+    let truth = values(&[("gamma", 0.65), ("sr", 0.5), ("dr", 0.0), ("psi_a", 0.5)]);
+    let layout = Layout {
+        stations: vec![0.5, 1.0, 1.5, 2.0, 2.5],
+        bins: 50,
+        points: true,
+        sigma: 0.02,
+    };
+    let data = synthetic(&exact, &truth, &layout, 1.0, 1).expect("synthetic data");
+    let start = values(&[("gamma", 0.5), ("sr", 1.0), ("dr", 0.0), ("psi_a", 0.5)]);
+    let free = ["gamma".to_string(), "sr".to_string()];
+    g.bench_function("exact_cubic_2_parameters_5x50_points", |b| {
+        b.iter(|| {
+            let mut f = Fit::new(&exact, black_box(&data), start.clone(), &free).expect("fit");
+            f.intervals = false;
+            f.run().expect("fit runs").chi2
+        })
+    });
+    g.bench_function("exact_cubic_2_parameters_5x50_points_with_intervals", |b| {
+        b.iter(|| {
+            let f = Fit::new(&exact, black_box(&data), start.clone(), &free).expect("fit");
+            f.run().expect("fit runs").chi2
+        })
+    });
+    g.sample_size(10);
+    let truth = values(&[("gamma", 0.65), ("sr", 0.5), ("dr", 0.02), ("psi_a", 0.5)]);
+    let layout = Layout {
+        stations: vec![0.5, 1.0, 1.5],
+        bins: 20,
+        points: false,
+        sigma: 0.02,
+    };
+    let fv = Problem::new(
+        family(),
+        InflowKind::Graded,
+        None,
+        ModelKind::Fv { cells: 400 },
+    );
+    let data = synthetic(&fv, &truth, &layout, 1.0, 1).expect("synthetic data");
+    let start = values(&[("gamma", 0.65), ("sr", 0.8), ("dr", 0.05), ("psi_a", 0.5)]);
+    let free = ["sr".to_string(), "dr".to_string()];
+    g.bench_function("fv_400_cells_sr_dr_3x20_bins", |b| {
+        b.iter(|| {
+            let problem = Problem::new(
+                family(),
+                InflowKind::Graded,
+                None,
+                ModelKind::Fv { cells: 400 },
+            );
+            let mut f = Fit::new(&problem, black_box(&data), start.clone(), &free).expect("fit");
+            f.intervals = false;
+            f.run().expect("fit runs").chi2
+        })
+    });
+    g.finish();
+}
+
 criterion_group!(
     benches,
     flux_evaluation,
@@ -232,6 +298,7 @@ criterion_group!(
     homogeneous,
     graded,
     field,
-    sweep
+    sweep,
+    fit
 );
 criterion_main!(benches);

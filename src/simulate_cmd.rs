@@ -36,6 +36,15 @@ pub enum LimiterArg {
     Mc,
 }
 
+/// Where the cells of a run with a velocity profile lie.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum GridArg {
+    /// Uniform in psi (mapped coordinates).
+    Mapped,
+    /// Uniform in z (physical coordinates).
+    Physical,
+}
+
 /// `segflux simulate ...`.
 #[derive(Args)]
 #[command(group(ArgGroup::new("inflow_kind").required(true).args(["phi0", "psi_a", "inflow"])))]
@@ -87,6 +96,11 @@ pub struct SimulateArgs {
     /// velocity profile (bagnold, plug, exponential:BETA, linear:SLIP, or a RON file).
     #[arg(long)]
     pub velocity: Option<String>,
+    /// With --velocity: `mapped` marches cells uniform in psi (4.2), placed in z by the
+    /// inverse map (fast: the step is that of plug flow); `physical` cells uniform in z
+    /// (the base cell is thin in psi where u(0) = 0, and sets a much smaller step).
+    #[arg(long, value_enum, default_value_t = GridArg::Mapped)]
+    pub grid: GridArg,
     /// Largest number of steps the run may take.
     #[arg(long = "max-steps", default_value_t = segflux_fv::solver::DEFAULT_MAX_STEPS)]
     pub max_steps: usize,
@@ -133,7 +147,14 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
     let grid = match &args.velocity {
         Some(v) => {
             let profile = segflux_generic::VelocityProfile::parse(v)?;
-            Grid::physical(args.cells, |z| profile.psi(z))?
+            match args.grid {
+                GridArg::Mapped => {
+                    // z(psi) fails only for psi outside [0, 1]; the edges are inside.
+                    let z = |psi: f64| profile.z(psi).unwrap_or(f64::NAN);
+                    Grid::mapped(args.cells, z)?
+                }
+                GridArg::Physical => Grid::physical(args.cells, |z| profile.psi(z))?,
+            }
         }
         None => Grid::uniform(args.cells)?,
     };

@@ -65,6 +65,43 @@ impl Grid {
         Self::from_edges(psi, z)
     }
 
+    /// `cells` equal cells in psi (mapped coordinates, (4.2)), placed in the depth through
+    /// the inverse stream function `z_of_psi` (z(psi) for the velocity profile u(z)).
+    ///
+    /// This is the grid to march a velocity profile on. The segregation part of (4.3) does
+    /// not see u at all in (xi, psi), so it is marched exactly as for plug flow, with the
+    /// CFL step of uniform psi cells; u enters only through the diffusive flux
+    /// D dphi/dz = D u dphi/dpsi, evaluated with the z distance between the cells'
+    /// centres, z(psi_i+1) - z(psi_i). Cells uniform in z ([`Grid::physical`]) instead make
+    /// the base cell ~h^2 thin in psi where u(0) = 0 (Bagnold flow), and that one cell sets
+    /// a CFL step ~cells/3 times smaller.
+    pub fn mapped(cells: usize, z_of_psi: impl Fn(f64) -> f64) -> Result<Self> {
+        check_cells(cells)?;
+        let psi: Vec<f64> = (0..=cells).map(|i| i as f64 / cells as f64).collect();
+        let mut z: Vec<f64> = psi.iter().map(|&p| z_of_psi(p)).collect();
+        // The ends are the base and the surface whatever the inverse's rounding.
+        z[0] = 0.0;
+        z[cells] = 1.0;
+        let mut g = Self::from_edges(psi, z)?;
+        // A cell average in psi is the value at the cell's psi centre to second order,
+        // which sits at z(psi centre) in the depth (not midway between the z edges: the
+        // map is far from linear where u is small).
+        let zc: Vec<f64> = g.psi_centres.iter().map(|&p| z_of_psi(p)).collect();
+        if let Some(bad) = zc
+            .iter()
+            .enumerate()
+            .position(|(i, &c)| !(c > g.z_edges[i] && c < g.z_edges[i + 1]))
+        {
+            return Err(Error::InvalidParameter {
+                name: format!("z of cell centre {bad}"),
+                value: zc[bad],
+                requirement: "the inverse stream function must increase strictly".into(),
+            });
+        }
+        g.z_centres = zc;
+        Ok(g)
+    }
+
     /// Cells with the given edges in psi and z (both ascending from 0 to 1).
     pub fn from_edges(psi_edges: Vec<f64>, z_edges: Vec<f64>) -> Result<Self> {
         let n = psi_edges.len().saturating_sub(1);
@@ -182,5 +219,11 @@ mod tests {
         // A stream function that is flat over a cell gives an empty cell: an error.
         assert!(Grid::physical(10, |z: f64| (z - 0.5).max(0.0)).is_err());
         assert!((gauss_average(0.0, 2.0, |x| x * x) - 4.0 / 3.0).abs() < 1e-14);
+        // Mapped: uniform in psi, z = sqrt(psi) for psi = z^2; centres at z(psi centre).
+        let m = Grid::mapped(10, f64::sqrt).unwrap();
+        assert!((m.widths()[0] - 0.1).abs() < 1e-15);
+        assert!((m.z_edges()[1] - 0.1f64.sqrt()).abs() < 1e-15);
+        assert!((m.z_centres()[0] - 0.05f64.sqrt()).abs() < 1e-15);
+        assert!(Grid::mapped(10, |p: f64| p.min(0.5)).is_err());
     }
 }

@@ -445,6 +445,126 @@ fn physical_grid_with_bagnold_flow() {
     );
 }
 
+/// The inverse of [`bagnold_psi`] by bisection (independent of the library's inverse).
+fn bagnold_z(psi: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if bagnold_psi(mid) < psi {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The far-field reference of the diffusive Bagnold run on a grid's cells: the balance
+/// S_r F = -D_r dphi/dz averaged over each cell with the weight u (the cells' psi width).
+fn bagnold_reference(grid: &Grid, balance: &segflux_fv::Balance) -> Vec<f64> {
+    let z = grid.z_edges();
+    (0..grid.cells())
+        .map(|i| {
+            let (lo, hi) = (z[i], z[i + 1]);
+            let m = 256;
+            let (mut num, mut den) = (0.0, 0.0);
+            for k in 0..m {
+                let zz = lo + (hi - lo) * (k as f64 + 0.5) / m as f64;
+                num += bagnold_u(zz) * balance.phi(zz);
+                den += bagnold_u(zz);
+            }
+            num / den
+        })
+        .collect()
+}
+
+#[test]
+fn mapped_grid_with_bagnold_flow() {
+    // Cells uniform in psi, placed in z by the inverse map: D_r = 0 is then exactly the
+    // plug-flow march in (xi, psi) (4.3), with its CFL step; the error against the exact
+    // solution is no larger than on the physical grid of the same cell count, at a
+    // fraction of the steps.
+    let flux = cubic(0.65);
+    let a = analyse(&flux).unwrap();
+    let sol = solve_graded(&flux, &a, 0.5, SR).unwrap();
+    let xi = 0.5 * sol.f.xi;
+    let run_on = |grid: Grid| {
+        simulate(
+            &flux,
+            grid,
+            &Inflow::Graded { psi_a: 0.5 },
+            Config::new(SR).order(Order::Second),
+            xi,
+            &[],
+            &mut |_| {},
+        )
+        .unwrap()
+    };
+    for n in [40, 80] {
+        let mapped = run_on(Grid::mapped(n, bagnold_z).unwrap());
+        let physical = run_on(Grid::physical(n, bagnold_psi).unwrap());
+        check_run(&mapped, "bagnold mapped");
+        let e_m = l1_error(&sol, &flux, &mapped.grid, xi, &mapped.last().phi).unwrap();
+        let e_p = l1_error(&sol, &flux, &physical.grid, xi, &physical.last().phi).unwrap();
+        assert!(e_m <= e_p, "N {n}: mapped {e_m:e} vs physical {e_p:e}");
+        assert!(
+            mapped.stats.steps * 5 < physical.stats.steps,
+            "N {n}: steps {} vs {}",
+            mapped.stats.steps,
+            physical.stats.steps
+        );
+    }
+    // D_r > 0: the diffusive flux carried through the map, D dphi/dz with z distances
+    // between z(psi centres); the far field converges to the balance S_r F = -D_r dphi/dz
+    // (an ODE in z solved independently), at least as accurately as on the physical grid.
+    let d = Diffusivity::Constant(0.1);
+    let balance = fully_developed_with(&flux, 1.0, &d, 0.5, &bagnold_u).unwrap();
+    let mut errs = Vec::new();
+    for &n in &[40, 80] {
+        let mut e = [0.0; 2];
+        for (k, grid) in [
+            Grid::mapped(n, bagnold_z).unwrap(),
+            Grid::physical(n, bagnold_psi).unwrap(),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let run = simulate(
+                &flux,
+                grid,
+                &Inflow::Graded { psi_a: 0.5 },
+                Config::new(1.0).diffusivity(d.clone()),
+                14.0,
+                &[10.0],
+                &mut |_| {},
+            )
+            .unwrap();
+            check_run(&run, "bagnold diffusive");
+            let change = run.grid.l1_distance(&run.stations[0].phi, &run.last().phi);
+            assert!(change < STEADY_TOL, "N {n}: still changing by {change:e}");
+            let reference = bagnold_reference(&run.grid, &balance);
+            e[k] = run.grid.l1_distance(&run.last().phi, &reference);
+        }
+        eprintln!(
+            "N {n}: far-field L1 error mapped {:e}, physical {:e}",
+            e[0], e[1]
+        );
+        // The same first-order accuracy: within a factor 1.5 of the physical grid's.
+        assert!(
+            e[0] < 1.5 * e[1],
+            "N {n}: mapped {:e} vs physical {:e}",
+            e[0],
+            e[1]
+        );
+        errs.push(e[0]);
+    }
+    let p = (errs[0] / errs[1]).log2();
+    assert!(
+        p >= MIN_ORDER_BALANCE_FIRST,
+        "mapped far field: errors {errs:?}, order {p}"
+    );
+}
+
 #[test]
 fn exact_cell_averages_conserve_mass() {
     let flux = cubic(0.9);
