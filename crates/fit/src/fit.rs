@@ -55,6 +55,8 @@ pub const LM_STARTS: usize = 4;
 pub const COARSE_WIDEN: f64 = 0.05;
 /// Iterations of one Levenberg-Marquardt run.
 const LM_MAX_ITER: usize = 100;
+/// Iterations of a coarse-stage run: it only has to land in the right basin.
+const COARSE_MAX_ITER: usize = 20;
 /// Iterations of each re-minimisation along a profile (warm-started from its neighbour).
 const PROFILE_MAX_ITER: usize = 40;
 /// Profile-likelihood intervals for at most this many free parameters.
@@ -493,7 +495,7 @@ impl<'a> Fit<'a> {
         for (_, u) in scored.iter().take(LM_STARTS) {
             // Coarse stage, then the data's own windows from there (and from the start
             // itself, in case the widened windows moved the minimum away).
-            let from = match self.descend_widened(u, None, LM_MAX_ITER, COARSE_WIDEN) {
+            let from = match self.descend_widened(u, None, COARSE_MAX_ITER, COARSE_WIDEN) {
                 Ok(c) => c.u,
                 Err(_) => u.clone(),
             };

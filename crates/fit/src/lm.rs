@@ -10,9 +10,10 @@
 //! factors after a failure). Bounds: a coordinate at a bound whose step points outward is
 //! held and the step re-solved without it; the rest of the step is projected into the box.
 //!
-//! Jacobians are central differences in the internal coordinates with step
-//! [`JACOBIAN_STEP`] (second-order one-sided differences at a bound). Why differences and
-//! this step: the forward models are root finds, ODE integrations and finite-volume marches
+//! Jacobians are differences in the internal coordinates: forward differences with step
+//! [`FORWARD_STEP`] inside the iteration, and central differences with step
+//! [`JACOBIAN_STEP`] (second-order one-sided differences at a bound) for the statistics
+//! at the optimum ([`jacobian`]). Why differences and this step: the forward models are root finds, ODE integrations and finite-volume marches
 //! whose outputs are accurate to ~1e-12 but have no derivative code; the central
 //! difference's truncation error is ~h^2 |r'''| and its rounding error ~1e-12 / h, balanced
 //! near h ~ 1e-4 at ~1e-8 relative error, far below the statistical errors the Jacobian is
@@ -50,7 +51,7 @@ pub struct Minimum {
     pub r: Vec<f64>,
     /// |r|^2.
     pub cost: f64,
-    /// The Jacobian there (m rows, n columns), internal coordinates.
+    /// The forward-difference Jacobian there (m rows, n columns), internal coordinates.
     pub jacobian: Mat<f64>,
     /// Iterations taken.
     pub iterations: usize,
@@ -60,7 +61,54 @@ fn norm2(r: &[f64]) -> f64 {
     r.iter().map(|x| x * x).sum()
 }
 
-/// The difference Jacobian at `u` (residuals `r` there).
+/// Step of the forward-difference Jacobian used inside the iteration: ~sqrt of the
+/// models' ~1e-12 accuracy balances truncation (~h) against rounding (~1e-12 / h) at
+/// ~1e-6 relative error, enough for the iteration (whose fixed point does not depend on
+/// the Jacobian), at half the cost of central differences.
+pub const FORWARD_STEP: f64 = 1e-6;
+
+/// The forward-difference Jacobian at `u` (residuals `r` there), backward at an upper
+/// bound.
+pub fn jacobian_forward(
+    f: &mut Residuals,
+    u: &[f64],
+    r: &[f64],
+    lo: &[f64],
+    hi: &[f64],
+) -> Option<Mat<f64>> {
+    let (m, n) = (r.len(), u.len());
+    let mut j = Mat::<f64>::zeros(m, n);
+    let mut x = u.to_vec();
+    for c in 0..n {
+        let mut h = FORWARD_STEP * u[c].abs().max(1.0);
+        if u[c] + h > hi[c] {
+            h = -h;
+        }
+        if u[c] + h < lo[c] {
+            continue;
+        }
+        x[c] = u[c] + h;
+        let out = f(&x);
+        x[c] = u[c];
+        let out = match out {
+            Some(o) => o,
+            None => {
+                // The other side.
+                x[c] = u[c] - h;
+                let o = f(&x);
+                x[c] = u[c];
+                h = -h;
+                o?
+            }
+        };
+        for i in 0..m {
+            j[(i, c)] = (out[i] - r[i]) / h;
+        }
+    }
+    Some(j)
+}
+
+/// The central-difference Jacobian at `u` (residuals `r` there).
 pub fn jacobian(
     f: &mut Residuals,
     u: &[f64],
@@ -177,7 +225,7 @@ pub fn minimise(
     let mut u: Vec<f64> = (0..n).map(|i| u0[i].clamp(lo[i], hi[i])).collect();
     let mut r = f(&u).ok_or_else(|| Error::Failed("the model fails at the start".into()))?;
     let mut cost = norm2(&r);
-    let mut j = jacobian(f, &u, &r, lo, hi)
+    let mut j = jacobian_forward(f, &u, &r, lo, hi)
         .ok_or_else(|| Error::Failed("the model fails next to the start".into()))?;
     let mut lambda = -1.0;
     let mut nu = 2.0;
@@ -230,7 +278,7 @@ pub fn minimise(
                     u = un;
                     r = r_new.clone();
                     cost = c_new;
-                    j = match jacobian(f, &u, &r, lo, hi) {
+                    j = match jacobian_forward(f, &u, &r, lo, hi) {
                         Some(j) => j,
                         None => break 'outer,
                     };

@@ -6,7 +6,7 @@
 //! - [`ModelKind::Fv`]: the finite-volume solver of segflux-fv with diffusion D_r, marched
 //!   to the data's stations.
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::collections::BTreeMap;
 
 use segflux_fv::{Config, Diffusivity, Godunov, Grid, Inflow, Order, Solver};
@@ -93,6 +93,8 @@ pub struct Problem {
     pub point_half_width: f64,
     /// FV: the fixed number of steps to the last station (0 until the first evaluation).
     fv_steps: Cell<usize>,
+    /// The last family member instantiated, with its settings.
+    last_flux: RefCell<Option<(Vec<(String, f64)>, ExprFlux)>>,
 }
 
 /// A model evaluation: the value for each datum, and the regime of the exact solution.
@@ -201,10 +203,13 @@ impl Problem {
             model,
             point_half_width: crate::average::POINT_HALF_WIDTH,
             fv_steps: Cell::new(0),
+            last_flux: RefCell::new(None),
         }
     }
 
-    /// The family member with the family parameters in `values`.
+    /// The family member with the family parameters in `values` (the last one is kept:
+    /// a fit changes S_r or the inflow far more often than the flux, and instantiating a
+    /// member compiles its tapes and normalises it numerically).
     pub fn flux(&self, values: &BTreeMap<String, f64>) -> Result<ExprFlux> {
         let settings: Vec<(String, f64)> = self
             .family
@@ -213,7 +218,18 @@ impl Problem {
             .keys()
             .filter_map(|k| values.get(k).map(|v| (k.clone(), *v)))
             .collect();
-        Ok(self.family.instantiate(&settings)?)
+        if let Some((s, f)) = self.last_flux.borrow().as_ref() {
+            if s.len() == settings.len()
+                && s.iter()
+                    .zip(&settings)
+                    .all(|(a, b)| a.0 == b.0 && a.1.to_bits() == b.1.to_bits())
+            {
+                return Ok(f.clone());
+            }
+        }
+        let f = self.family.instantiate(&settings)?;
+        *self.last_flux.borrow_mut() = Some((settings, f.clone()));
+        Ok(f)
     }
 
     fn get(values: &BTreeMap<String, f64>, name: &str) -> Result<f64> {
