@@ -94,8 +94,11 @@ pub struct Problem {
     /// FV: the fixed number of steps to the last station (0 until the first evaluation).
     fv_steps: Cell<usize>,
     /// The last family member instantiated, with its settings.
-    last_flux: RefCell<Option<(Vec<(String, f64)>, ExprFlux)>>,
+    last_flux: RefCell<Option<Member>>,
 }
+
+/// A family member with the settings it was instantiated with.
+type Member = (Vec<(String, f64)>, ExprFlux);
 
 /// A model evaluation: the value for each datum, and the regime of the exact solution.
 #[derive(Debug, Clone)]
