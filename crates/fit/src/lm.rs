@@ -28,9 +28,11 @@ use crate::error::{Error, Result};
 /// Step of the difference Jacobian in internal (order-one) coordinates; see the module
 /// documentation for the error balance that gives 1e-4.
 pub const JACOBIAN_STEP: f64 = 1e-4;
-/// Stop when a step changes the cost by less than this fraction: 1e-15 is a few rounding
-/// units of a sum of squares, so nothing more can be gained.
-const COST_TOL: f64 = 1e-15;
+/// Stop when a step changes the cost by less than this fraction: 1e-12 moves the
+/// parameters by ~1e-6 of their standard errors near a minimum (the cost is quadratic
+/// there), far below anything reported; zero-residual problems stop on the step size or on
+/// a zero cost instead.
+const COST_TOL: f64 = 1e-12;
 /// Stop when the step is shorter than this in internal coordinates (1e-12 of order-one
 /// parameters is far inside any reported uncertainty, and well above rounding).
 const STEP_TOL: f64 = 1e-12;
