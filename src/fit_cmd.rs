@@ -123,8 +123,8 @@ fn model_kind(args: &FitArgs) -> Result<ModelKind, BoxError> {
         .into()),
         Some(ModelArg::Exact) => Ok(ModelKind::Exact),
         Some(ModelArg::Fv) => Ok(fv),
-        Some(ModelArg::Track) => Err("--model track needs the front-tracking solver, which \
-                                      this build does not include: use --model exact or fv"
+        Some(ModelArg::Track) => Err("--model track: front tracking is not yet a forward \
+                                      model of `segflux fit`; use --model exact or fv"
             .into()),
     }
 }
