@@ -316,7 +316,8 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
             "flux": family.name(),
             "path": if setup.cubic.is_some() { "closed-form" } else { "generic" },
             "parameters": params,
-            "scale": num(a.scale),
+            "scale": if a.scale.is_finite() { num(a.scale) } else { Value::Null },
+            "log10_scale": num(member.log10_scale() + (0.25 / a.f_max).log10()),
             "phi_max": num(a.phi_max),
             "f_max": num(a.f_max),
             "convex": a.convex,
@@ -336,8 +337,16 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
     s += &format!("F(phi)      = A * ({f})\n");
     s += &format!("F'(phi)     = A * ({d1})\n");
     s += &format!("F''(phi)    = A * ({d2})\n");
-    s += &format!("scale A     {:.12}   (max F = 1/4)\n", a.scale);
-    s += &format!("phi_max     {:.12}\n", a.phi_max);
+    let scale = if a.scale.is_finite() {
+        crate::output::text(a.scale)
+    } else {
+        format!(
+            "10^{:.6} (beyond the f64 range)",
+            member.log10_scale() + (0.25 / a.f_max).log10()
+        )
+    };
+    s += &format!("scale A     {scale}   (max F = 1/4)\n");
+    s += &format!("phi_max     {}\n", crate::output::text(a.phi_max));
     s += &format!("convex      {}   (-S_r F'' > 0 on (0, 1))\n", a.convex);
     let infl: Vec<String> = a.inflections.iter().map(|x| format!("{x:.12}")).collect();
     s += &format!("inflections [{}]\n", infl.join(", "));
@@ -552,8 +561,9 @@ fn profile(args: &ProfileArgs) -> Result<String, Error> {
         .map(generic::VelocityProfile::parse)
         .transpose()?;
     if args.points < 2 {
-        return Err(Error::BadSetting {
-            text: format!("--points {}", args.points),
+        return Err(Error::BadArgument {
+            flag: "--points".into(),
+            text: args.points.to_string(),
             reason: "at least 2 sample points are needed (both ends of the depth)".into(),
         });
     }
@@ -702,8 +712,9 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
 fn parse_at(at: &[String]) -> Result<Vec<(f64, f64)>, Error> {
     at.iter()
         .map(|s| {
-            let bad = |reason: &str| Error::BadSetting {
-                text: format!("--at {s}"),
+            let bad = |reason: &str| Error::BadArgument {
+                flag: "--at".into(),
+                text: s.clone(),
                 reason: reason.into(),
             };
             let (x, y) = s.split_once(',').ok_or_else(|| bad("expected XI,PSI"))?;

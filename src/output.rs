@@ -19,3 +19,9 @@ pub fn num(x: f64) -> Value {
 pub fn opt(x: Option<f64>) -> Value {
     x.map_or(Value::Null, num)
 }
+
+/// A number for text output: shortest round-trip digits, in scientific form when very
+/// small or very large (no `0.000000000000` for 1e-31, no 300-digit decimals).
+pub fn text(x: f64) -> String {
+    segflux_generic::error::Num(x).to_string()
+}

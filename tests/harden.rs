@@ -163,3 +163,187 @@ fn byte_order_mark_is_accepted() {
     let v = segflux_json(&["analyse", "--flux", &p, "--json"]);
     assert_eq!(v["phi_max"], 0.5);
 }
+
+/// Class 5: invalid fluxes are rejected with the place named; `simulate` never runs them.
+#[test]
+fn invalid_fluxes_are_rejected() {
+    let pole = family("pole", "phi*(1-phi)/((phi-0.3)^2)");
+    let e = segflux_err(&["analyse", "--flux", &pole]);
+    assert!(
+        e.contains("cannot prove the flux valid on phi in [0.29999"),
+        "{e}"
+    );
+    assert!(e.contains("a pole"), "{e}");
+    let e = segflux_err(&[
+        "simulate", "--flux", &pole, "--sr", "1", "--phi0", "0.5", "--cells", "20", "--xi-end",
+        "0.1",
+    ]);
+    assert!(e.contains("a pole"), "{e}");
+    let dip = family("dip", "phi*(1-phi)*(1-2*exp(-((phi-0.3001)/1e-4)^2))");
+    let e = segflux_err(&["homogeneous", "--flux", &dip, "--phi0", "0.5", "--sr", "1"]);
+    assert!(
+        e.contains("<= 0; a segregation flux must be positive"),
+        "{e}"
+    );
+}
+
+/// Class 5 for velocity profiles: a pole or a negative dip between the sample points.
+#[test]
+fn invalid_velocity_profiles_are_rejected() {
+    let base = [
+        "profile", "--flux", "cubic", "--phi0", "0.5", "--sr", "1", "--xi", "0.1",
+    ];
+    let run = |formula: &str, name: &str| {
+        let p = write_temp(
+            &format!("{name}.ron"),
+            &format!("(name: \"{name}\", formula: \"{formula}\")"),
+        );
+        let mut a = base.to_vec();
+        a.extend(["--velocity", &p]);
+        crate::segflux(&a)
+    };
+    let out = run("1/((z-0.3)^2)", "upole");
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && e.contains("velocity profile `upole`"),
+        "{e}"
+    );
+    assert!(e.contains("no finite bound"), "{e}");
+    let out = run("1-1.5*exp(-((z-0.3001)/1e-4)^2)", "udip");
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && e.contains("positive inside"),
+        "{e}"
+    );
+    // Valid ones, including u = 0 at a wall and an infinite slope there.
+    for (f, n) in [
+        ("5/3*(1-(1-z)^1.5)", "ubagnold"),
+        ("z^0.25", "upower"),
+        ("sqrt(z)*(1-z)", "uzero"),
+    ] {
+        let out = run(f, n);
+        assert!(
+            out.status.success(),
+            "{f}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
+
+/// Class 7: valid fluxes that used to be rejected, with answers checked in closed form.
+#[test]
+fn valid_fluxes_at_any_scale_are_accepted() {
+    let golden = (5f64.sqrt() - 1.0) / 2.0;
+    for (name, formula) in [
+        ("big", "phi*(1-phi)*exp(phi)*1e200"),
+        ("tiny", "phi*(1-phi)*exp(phi)*1e-320"),
+        ("shifted", "phi*(1-phi)*exp(547+phi)"),
+    ] {
+        let v = segflux_json(&["analyse", "--flux", &family(name, formula), "--json"]);
+        let x = v["phi_max"].as_f64().unwrap();
+        assert!((x - golden).abs() < 1e-14, "{name}: {x}");
+        assert!(v["log10_scale"].as_f64().unwrap().is_finite(), "{name}");
+    }
+    // The scale of the tiny one is beyond f64: null, with its logarithm.
+    let v = segflux_json(&[
+        "analyse",
+        "--flux",
+        &family("tiny", "phi*(1-phi)*exp(phi)*1e-320"),
+        "--json",
+    ]);
+    assert!(v["scale"].is_null(), "{}", v["scale"]);
+    let l = v["log10_scale"].as_f64().unwrap();
+    // 0.25 / max F with max F = 1e-320 golden (1 - golden) e^golden (1e-320 as parsed).
+    let want = (0.25 / (golden * (1.0 - golden) * golden.exp())).log10() - 1e-320f64.log10();
+    assert!((l - want).abs() < 1e-9, "{l} vs {want}");
+    let v = segflux_json(&[
+        "analyse",
+        "--flux",
+        &family("steep", "phi*(1-phi)*exp(-300*phi)"),
+        "--json",
+    ]);
+    let root = (302.0 - (302.0f64 * 302.0 - 1200.0).sqrt()) / 600.0;
+    assert!(
+        (v["phi_max"].as_f64().unwrap() - root).abs() < 1e-15,
+        "{}",
+        v["phi_max"]
+    );
+}
+
+/// Class 6: a feature of width 1e-6 is the maximum, with all four inflections.
+#[test]
+fn narrow_features_are_analysed() {
+    let f = family("bump", "phi*(1-phi)*(1+1/(1+1e12*(phi-0.3001)^2))");
+    let v = segflux_json(&["analyse", "--flux", &f, "--json"]);
+    assert!(
+        (v["phi_max"].as_f64().unwrap() - 0.3001).abs() < 1e-8,
+        "{}",
+        v["phi_max"]
+    );
+    assert_eq!(
+        v["inflections"].as_array().unwrap().len(),
+        4,
+        "{}",
+        v["inflections"]
+    );
+}
+
+/// Class 9: messages name the flag that was wrong.
+#[test]
+fn messages_name_the_flag() {
+    let e = segflux_err(&[
+        "homogeneous",
+        "--flux",
+        "cubic",
+        "--phi0",
+        "0.5",
+        "--sr",
+        "1",
+        "--at",
+        "2",
+    ]);
+    assert!(e.contains("cannot read `--at 2`: expected XI,PSI"), "{e}");
+    let e = segflux_err(&[
+        "profile",
+        "--flux",
+        "cubic",
+        "--phi0",
+        "0.5",
+        "--sr",
+        "1",
+        "--xi",
+        "0.1",
+        "--velocity",
+        "exponential:0",
+    ]);
+    assert!(e.contains("cannot read `--velocity exponential:0`"), "{e}");
+}
+
+/// Class 8: an extreme exponential profile stays finite.
+#[test]
+fn extreme_exponential_profiles_are_finite() {
+    for beta in ["1e300", "-1e300", "800", "-800"] {
+        let v = segflux_json(&[
+            "profile",
+            "--flux",
+            "cubic",
+            "--phi0",
+            "0.5",
+            "--sr",
+            "1",
+            "--xi",
+            "0.1",
+            "--velocity",
+            &format!("exponential:{beta}"),
+            "--points",
+            "5",
+            "--json",
+        ]);
+        for s in v["samples"].as_array().unwrap() {
+            for k in ["z", "psi", "phi"] {
+                let x = s[k].as_f64().unwrap_or(f64::NAN);
+                assert!((0.0..=1.0).contains(&x), "beta {beta}: {k} = {}", s[k]);
+            }
+        }
+    }
+}

@@ -204,7 +204,7 @@ pub enum Error {
         byte_offset: usize,
     },
     /// Interval arithmetic could not prove (2.13) on a box of phi.
-    #[error("flux `{flux}`: cannot prove the flux valid on phi in [{lo}, {hi}]: {reason}")]
+    #[error("flux `{flux}`: cannot prove the flux valid on phi in [{}, {}]: {reason}", Num(*lo), Num(*hi))]
     NotProven {
         /// Flux name.
         flux: String,
@@ -214,6 +214,28 @@ pub enum Error {
         hi: f64,
         /// What could not be proven.
         reason: crate::rigorous::Unproven,
+    },
+    /// Interval arithmetic could not prove a velocity profile finite and positive.
+    #[error("velocity profile `{profile}`: cannot prove u finite and positive on z in [{}, {}]: {}", Num(*lo), Num(*hi), reason.for_profile())]
+    ProfileNotProven {
+        /// Profile name.
+        profile: String,
+        /// Lower end of the box.
+        lo: f64,
+        /// Upper end of the box.
+        hi: f64,
+        /// What could not be proven.
+        reason: crate::rigorous::Unproven,
+    },
+    /// A command-line argument other than `--set` could not be read.
+    #[error("cannot read `{flag} {text}`: {reason}")]
+    BadArgument {
+        /// The flag, e.g. `--velocity`.
+        flag: String,
+        /// The value as given.
+        text: String,
+        /// Why it was rejected.
+        reason: String,
     },
     /// A requested grid or sample count would need more memory than allowed.
     #[error("{what} = {count} needs about {bytes} bytes, more than the limit of {limit} bytes; use fewer points")]
@@ -227,6 +249,22 @@ pub enum Error {
         /// The cap.
         limit: u128,
     },
+}
+
+/// A number in messages: shortest round-trip digits, in scientific form when very small or
+/// very large (never 300 digits of a positional decimal).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Num(pub f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a == 0.0 || !a.is_finite() || (1e-4..1e15).contains(&a) {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
 }
 
 /// Result alias of this crate.

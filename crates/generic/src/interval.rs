@@ -42,6 +42,28 @@ fn up(x: f64) -> f64 {
     x.next_up()
 }
 
+/// Round a sum down: a sum that is exactly 0 is exact (x + y = 0 only for y = -x, and
+/// gradual underflow makes every other sum of floats non-zero), anything else one ulp.
+#[inline]
+#[allow(clippy::float_cmp)] // exact zero
+fn sum_dn(x: f64) -> f64 {
+    if x == 0.0 {
+        0.0
+    } else {
+        x.next_down()
+    }
+}
+
+#[inline]
+#[allow(clippy::float_cmp)] // exact zero
+fn sum_up(x: f64) -> f64 {
+    if x == 0.0 {
+        0.0
+    } else {
+        x.next_up()
+    }
+}
+
 fn dn_k(mut x: f64, k: u32) -> f64 {
     for _ in 0..k {
         x = x.next_down();
@@ -122,12 +144,25 @@ impl Interval {
         Interval::new(dn_k(lo, k), up_k(hi, k))
     }
 
-    fn from_products(p: [f64; 4]) -> Interval {
-        // 0 * inf = 0 here: a bound 0 times an unbounded factor contributes 0.
-        let p = p.map(|v| if v.is_nan() { 0.0 } else { v });
-        let lo = p.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        Interval::new(dn(lo), up(hi))
+    /// Hull of four endpoint products (or quotients) `(value, exact)`, each rounded outward
+    /// unless exact (a zero from a zero operand is exact, any other zero may be an
+    /// underflow).
+    #[allow(clippy::float_cmp)] // exact zeros
+    fn from_products(p: [(f64, bool); 4]) -> Interval {
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for (v, exact) in p {
+            // 0 * inf = 0 here: a bound 0 times an unbounded factor contributes 0.
+            let (v, exact) = if v.is_nan() { (0.0, true) } else { (v, exact) };
+            let (l, h) = if exact && v == 0.0 {
+                (v, v)
+            } else {
+                (dn(v), up(v))
+            };
+            lo = lo.min(l);
+            hi = hi.max(h);
+        }
+        Interval::new(lo, hi)
     }
 
     /// Monotone increasing function `f` of the platform library, widened.
@@ -140,7 +175,7 @@ impl Add for Interval {
     type Output = Interval;
     #[inline]
     fn add(self, o: Interval) -> Interval {
-        Interval::new(dn(self.lo + o.lo), up(self.hi + o.hi))
+        Interval::new(sum_dn(self.lo + o.lo), sum_up(self.hi + o.hi))
     }
 }
 
@@ -148,7 +183,7 @@ impl Sub for Interval {
     type Output = Interval;
     #[inline]
     fn sub(self, o: Interval) -> Interval {
-        Interval::new(dn(self.lo - o.hi), up(self.hi - o.lo))
+        Interval::new(sum_dn(self.lo - o.hi), sum_up(self.hi - o.lo))
     }
 }
 
@@ -166,12 +201,14 @@ impl Neg for Interval {
 impl Mul for Interval {
     type Output = Interval;
     #[inline]
+    #[allow(clippy::float_cmp)] // exact zeros
     fn mul(self, o: Interval) -> Interval {
+        let m = |a: f64, b: f64| (a * b, a == 0.0 || b == 0.0);
         Interval::from_products([
-            self.lo * o.lo,
-            self.lo * o.hi,
-            self.hi * o.lo,
-            self.hi * o.hi,
+            m(self.lo, o.lo),
+            m(self.lo, o.hi),
+            m(self.hi, o.lo),
+            m(self.hi, o.hi),
         ])
     }
 }
@@ -179,15 +216,17 @@ impl Mul for Interval {
 impl Div for Interval {
     type Output = Interval;
     #[inline]
+    #[allow(clippy::float_cmp)] // exact zeros
     fn div(self, o: Interval) -> Interval {
         if o.contains(0.0) {
             return Interval::ENTIRE;
         }
+        let q = |a: f64, b: f64| (a / b, a == 0.0);
         Interval::from_products([
-            self.lo / o.lo,
-            self.lo / o.hi,
-            self.hi / o.lo,
-            self.hi / o.hi,
+            q(self.lo, o.lo),
+            q(self.lo, o.hi),
+            q(self.hi, o.lo),
+            q(self.hi, o.hi),
         ])
     }
 }

@@ -52,6 +52,19 @@ pub enum Unproven {
     Budget,
 }
 
+impl Unproven {
+    /// The reason in the words of a velocity profile.
+    pub fn for_profile(&self) -> &'static str {
+        match self {
+            Unproven::Unbounded => {
+                "u has no finite bound there (a pole, or a value that is not defined)"
+            }
+            Unproven::Positivity => "u > 0 could not be proven there (u may touch zero)",
+            Unproven::Budget => "the subdivision budget ran out there",
+        }
+    }
+}
+
 impl std::fmt::Display for Unproven {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(match self {
@@ -277,4 +290,59 @@ pub fn certify<F: Flux + ?Sized>(flux: &F, f_size: f64) -> Result<Option<Certifi
         inflections,
         boxes: [b0, b1, b2],
     }))
+}
+
+/// Prove a velocity profile finite on [0, 1] and positive inside, by bisection on the
+/// interval enclosures of u from its Taylor tape: interior boxes need an enclosure above 0;
+/// the boxes at the ends are split down to [`MIN_BOX_WIDTH`], where u >= 0 within
+/// [`END_ZERO_RTOL`] of `u_size` suffices (no slip, u = 0 at a wall, is allowed, and its
+/// enclosure may straddle 0 by rounding). Returns the number of boxes used.
+#[allow(clippy::float_cmp)] // boxes touch the ends 0 and 1 exactly (bisection of [0, 1])
+pub fn prove_profile(name: &str, tape: &crate::expr::TaylorTape, u_size: f64) -> Result<usize> {
+    let tol = END_ZERO_RTOL * u_size;
+    let bad = |message: String| Error::BadFamily {
+        family: name.to_string(),
+        message,
+    };
+    let mut stack = vec![(0.0f64, 1.0f64)];
+    let mut boxes = 0;
+    while let Some((a, b)) = stack.pop() {
+        boxes += 1;
+        if boxes > MAX_BOXES {
+            return Err(Error::ProfileNotProven {
+                profile: name.to_string(),
+                lo: a,
+                hi: b,
+                reason: Unproven::Budget,
+            });
+        }
+        let m = 0.5 * (a + b);
+        let um = tape.eval_jet(m).c[0];
+        if !um.is_finite() || um <= 0.0 {
+            return Err(bad(format!(
+                "u({m}) = {um}: a velocity profile must be finite on [0, 1] and positive inside"
+            )));
+        }
+        let u = tape.eval_jet(Interval::new(a, b)).c[0];
+        let at_end = a == 0.0 || b == 1.0;
+        if u.is_bounded() && (u.lo > 0.0 || (at_end && b - a < MIN_BOX_WIDTH && u.lo >= -tol)) {
+            continue;
+        }
+        if b - a < MIN_BOX_WIDTH {
+            let why = if u.is_bounded() {
+                Unproven::Positivity
+            } else {
+                Unproven::Unbounded
+            };
+            return Err(Error::ProfileNotProven {
+                profile: name.to_string(),
+                lo: a,
+                hi: b,
+                reason: why,
+            });
+        }
+        stack.push((m, b));
+        stack.push((a, m));
+    }
+    Ok(boxes)
 }

@@ -57,6 +57,10 @@ pub struct ProfileSpec {
 /// endpoint behaviours such as Bagnold's (1 - z)^(3/2) or sqrt(z) into smooth integrands,
 /// and 64 panels then integrate them to ~1e-15.
 const USER_PANELS: usize = 64;
+/// Above this growth rate the exponential profile is evaluated in the shifted forms
+/// (factors e^(beta (z - 1)) and 1 - e^-beta), which cannot overflow; below it e^beta < 1e13
+/// and the direct forms are as accurate.
+const EXP_SHIFT_BETA: f64 = 30.0;
 /// Points at which a user profile is checked for u >= 0 and finiteness.
 const USER_CHECK_POINTS: usize = 256;
 
@@ -70,7 +74,7 @@ impl UserProfile {
             message: e.message.clone(),
             caret: format!("{}^", " ".repeat(e.column.saturating_sub(1))),
         })?;
-        let tape = Tape::compile(&[e.simplify()], "z").map_err(|e| Error::BadFamily {
+        let tape = Tape::compile(&[e.clone().simplify()], "z").map_err(|e| Error::BadFamily {
             family: name.to_string(),
             message: format!("cannot compile: {e}"),
         })?;
@@ -92,6 +96,17 @@ impl UserProfile {
                 });
             }
         }
+        // The samples above catch most bad profiles at once; the interval proof catches a
+        // pole or a negative dip between them.
+        let e = e.simplify();
+        let taylor = crate::expr::TaylorTape::compile(&e, "z").map_err(|e| Error::BadFamily {
+            family: name.to_string(),
+            message: format!("cannot compile: {e}"),
+        })?;
+        let u_size = (0..=USER_CHECK_POINTS)
+            .map(|i| p.raw(i as f64 / USER_CHECK_POINTS as f64))
+            .fold(0.0, f64::max);
+        crate::rigorous::prove_profile(name, &taylor, u_size)?;
         let norm = p.raw_integral(1.0);
         if !(norm > 0.0 && norm.is_finite()) {
             return Err(Error::BadFamily {
@@ -146,7 +161,8 @@ impl VelocityProfile {
     /// Parse a CLI name: `bagnold`, `plug`, `exponential:BETA`, `linear:SLIP`, or a RON file
     /// with a user profile.
     pub fn parse(text: &str) -> Result<Self> {
-        let bad = |m: String| Error::BadSetting {
+        let bad = |m: String| Error::BadArgument {
+            flag: "--velocity".to_string(),
             text: text.to_string(),
             reason: m,
         };
@@ -190,14 +206,16 @@ impl VelocityProfile {
     pub fn validate(&self) -> Result<()> {
         match *self {
             VelocityProfile::Exponential { beta } if beta == 0.0 || !beta.is_finite() => {
-                Err(Error::BadSetting {
+                Err(Error::BadArgument {
+                    flag: "--velocity".to_string(),
                     text: format!("exponential:{beta}"),
                     reason: "beta must be finite and non-zero (beta -> 0 is the plug profile)"
                         .into(),
                 })
             }
             VelocityProfile::LinearShear { slip } if !(0.0..=1.0).contains(&slip) => {
-                Err(Error::BadSetting {
+                Err(Error::BadArgument {
+                    flag: "--velocity".to_string(),
                     text: format!("linear:{slip}"),
                     reason: "the basal slip s must lie in [0, 1] so that u >= 0".into(),
                 })
@@ -221,6 +239,10 @@ impl VelocityProfile {
     pub fn u(&self, z: f64) -> f64 {
         match self {
             VelocityProfile::Bagnold => 5.0 / 3.0 * (1.0 - (1.0 - z).powf(1.5)),
+            &VelocityProfile::Exponential { beta } if beta > EXP_SHIFT_BETA => {
+                // e^(beta z) / (e^beta - 1) = e^(beta (z - 1)) / (1 - e^-beta): no overflow.
+                beta * (beta * (z - 1.0)).exp() / -(-beta).exp_m1()
+            }
             VelocityProfile::Exponential { beta } => beta * (beta * z).exp() / beta.exp_m1(),
             VelocityProfile::LinearShear { slip } => slip + 2.0 * (1.0 - slip) * z,
             VelocityProfile::Plug => 1.0,
@@ -232,6 +254,9 @@ impl VelocityProfile {
     pub fn psi(&self, z: f64) -> f64 {
         match self {
             VelocityProfile::Bagnold => 5.0 / 3.0 * z - 2.0 / 3.0 * (1.0 - (1.0 - z).powf(2.5)),
+            &VelocityProfile::Exponential { beta } if beta > EXP_SHIFT_BETA => {
+                (beta * (z - 1.0)).exp() * -(-beta * z).exp_m1() / -(-beta).exp_m1()
+            }
             VelocityProfile::Exponential { beta } => (beta * z).exp_m1() / beta.exp_m1(),
             VelocityProfile::LinearShear { slip } => slip * z + (1.0 - slip) * z * z,
             VelocityProfile::Plug => z,
@@ -245,7 +270,15 @@ impl VelocityProfile {
         crate::error::check_unit("psi", psi)?;
         match self {
             VelocityProfile::Plug => Ok(psi),
-            VelocityProfile::Exponential { beta } => Ok((psi * beta.exp_m1()).ln_1p() / beta),
+            &VelocityProfile::Exponential { beta } if beta > EXP_SHIFT_BETA => {
+                // ln(1 + psi (e^beta - 1)) = beta + ln(psi (1 - e^-beta) + e^-beta).
+                let z = 1.0 + (psi * -(-beta).exp_m1() + (-beta).exp()).ln() / beta;
+                Ok(z.clamp(0.0, 1.0))
+            }
+            // Clamped: for beta << 0, psi = 1 gives ln(0) / beta = +inf, i.e. z = 1.
+            VelocityProfile::Exponential { beta } => {
+                Ok(((psi * beta.exp_m1()).ln_1p() / beta).clamp(0.0, 1.0))
+            }
             _ if psi <= 0.0 => Ok(0.0),
             _ if psi >= 1.0 => Ok(1.0),
             _ => newton_bracketed("z(psi), inverse of (4.2)", 0.0, 1.0, |z| {
