@@ -2,9 +2,13 @@
 //! and every file in `fluxes/`.
 
 mod cli;
+mod fit;
 mod fluxes;
 mod harden;
 mod paper;
+mod pinched;
+mod riemann;
+mod track;
 mod verify;
 
 use std::process::{Command, Output};

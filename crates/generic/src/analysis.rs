@@ -44,14 +44,11 @@ pub fn validate<F: Flux + ?Sized>(flux: &F) -> Result<()> {
     for end in [0.0, 1.0] {
         let f = flux.f(end);
         if !f.is_finite() {
-            return Err(Error::Unsupported {
+            return Err(Error::SingularAtEnd {
                 flux: name,
-                condition: format!(
-                    "F({end}) = {f}: the formula cannot be evaluated at the pure phase \
-                     phi = {end}, where (2.13) needs F = 0 and the wall characteristics (4.7) \
-                     need a finite F'({end}); write it so that it evaluates there, or \
-                     regularise it (e.g. phi ln((1 + eps)/(phi + eps)) for phi ln(1/phi))"
-                ),
+                what: "F".into(),
+                end,
+                value: f,
             });
         }
         if f.abs() > END_ZERO_RTOL * fmax {
@@ -63,12 +60,11 @@ pub fn validate<F: Flux + ?Sized>(flux: &F) -> Result<()> {
         }
         let d = flux.df(end);
         if !d.is_finite() {
-            return Err(Error::Unsupported {
+            return Err(Error::SingularAtEnd {
                 flux: name,
-                condition: format!(
-                    "F'({end}) = {d} is not finite: the characteristics at the wall phi = {end} \
-                     would have infinite slope (4.7); regularise the flux there"
-                ),
+                what: "F'".into(),
+                end,
+                value: d,
             });
         }
     }
@@ -97,10 +93,7 @@ pub fn maximum<F: Flux + ?Sized>(flux: &F) -> Result<(f64, f64)> {
     crit.into_iter()
         .map(|x| (x, flux.f(x)))
         .max_by(|a, b| a.1.total_cmp(&b.1))
-        .ok_or_else(|| Error::Unsupported {
-            flux: flux.name(),
-            condition: "F' has no sign change in (0, 1), so F has no interior maximum".into(),
-        })
+        .ok_or_else(|| Error::NoInteriorMaximum { flux: flux.name() })
 }
 
 /// The analysis of a flux: the key concentrations of section 3.
@@ -341,6 +334,13 @@ fn image_preimage_of_one<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis) -> Result
     if d1 >= 0.0 {
         return Ok(Some(0.0));
     }
+    // A wall slope F'(1) tiny against F'(0) (phi (1 - phi) e^(-300 phi): 1e-130 of it) puts
+    // phi_D next to 0, where k(phi) = F'(0) phi + F'(1) + O(phi^2): take that root, exact to
+    // relative O(phi_D) ~ 1e-12 at most, rather than bisect through 400 binades to it.
+    let d0 = flux.df(0.0);
+    if d0 > 0.0 && -d1 <= PHI_D_LINEAR * d0 {
+        return Ok(Some(-d1 / d0));
+    }
     let hi = a.inflections[0];
     if 1.0 - hi < NEAR_INFLECTION {
         // phi_D, phi_inf and 1 nearly coincide (the cubic near gamma = 1/2): k is then
@@ -372,6 +372,10 @@ fn image_preimage_of_one<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis) -> Result
     }
     newton_bracketed("phi_D (3.9)", 0.0, hi, k).map(Some)
 }
+
+/// phi_D below this is taken from the linearisation of (3.9) at phi = 0 (see
+/// `image_preimage_of_one`): its relative error is O(phi_D), below 1e-12.
+const PHI_D_LINEAR: f64 = 1e-12;
 
 /// Outcome of the Oleinik admissibility test of a jump.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

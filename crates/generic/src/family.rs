@@ -74,6 +74,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "logarithmic",
         include_str!("../../../fluxes/logarithmic.ron"),
     ),
+    (
+        "two-inflection",
+        include_str!("../../../fluxes/two-inflection.ron"),
+    ),
 ];
 
 /// A parsed family: the formula and its exact symbolic derivatives.
@@ -307,6 +311,7 @@ impl FluxFamily {
             tape_f: compile(std::slice::from_ref(&f))?,
             symbolic,
             taylor,
+            polynomial: crate::expr::polynomial_coefficients(&f, VARIABLE),
             parameters: values,
         };
         crate::analysis::validate(&flux)?;
@@ -325,11 +330,10 @@ impl FluxFamily {
             f64::INFINITY // an unnormalised F below 1e-307 or above 1e307: reported below
         };
         if !(flux.scale.is_finite() && flux.scale > 0.0) {
-            return Err(Error::Unsupported {
+            return Err(Error::ScaleOverflow {
                 flux: flux.label.clone(),
-                condition: format!(
-                    "the normalisation factor overflows (max F = {fmax:e} after scaling by 2^{prescale})"
-                ),
+                max_f: fmax,
+                prescale,
             });
         }
         Ok(flux)
@@ -398,6 +402,8 @@ pub struct ExprFlux {
     /// `None`, and the interval enclosures of the validation in any case.
     taylor: TaylorTape,
     parameters: BTreeMap<String, f64>,
+    /// The formula's polynomial coefficients, when it is a polynomial in phi.
+    polynomial: Option<Vec<f64>>,
 }
 
 /// Compiled symbolic derivatives: faster than Taylor propagation for small formulas
@@ -412,6 +418,12 @@ struct SymbolicTapes {
 }
 
 impl ExprFlux {
+    /// The ascending coefficients of the formula (before the normalisation scale) when it
+    /// is a polynomial in phi, found by exact symbolic expansion; `None` otherwise. This is
+    /// the family's structure that engines with closed forms recognise their flux by.
+    pub fn polynomial(&self) -> Option<&[f64]> {
+        self.polynomial.as_deref()
+    }
     /// The parameter values this member was built with.
     pub fn parameters(&self) -> &BTreeMap<String, f64> {
         &self.parameters

@@ -41,6 +41,12 @@ pub use jet::{Jet, Scalar};
 pub use parse::{parse, ParseError, MAX_DEPTH, MAX_FORMULA_CHARS, MAX_NESTING};
 pub use tape::{Tape, TapeError, TaylorTape};
 
+/// The ascending coefficients of `e` as a polynomial in `var`, or `None` if it is not one
+/// (exact symbolic expansion, see `poly.rs`).
+pub(crate) fn polynomial_coefficients(e: &Expr, var: &str) -> Option<Vec<f64>> {
+    poly::to_poly(e, var)
+}
+
 /// An expression tree over `f64`: numbers, identifiers, arithmetic, powers and the
 /// built-in functions. Build one with [`parse`] (or the constructors and operator impls).
 #[derive(Clone, Debug, PartialEq)]

@@ -1,0 +1,181 @@
+//! `segflux track` end to end.
+
+use crate::{segflux_err, segflux_json};
+
+fn write_temp(name: &str, text: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("segflux-track-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+#[test]
+fn track_json_has_the_contract_keys_and_conserves_mass() {
+    let csv = write_temp("fronts.csv", "");
+    let v = segflux_json(&[
+        "track",
+        "--flux",
+        "cubic",
+        "--set",
+        "gamma=0.9",
+        "--sr",
+        "0.5",
+        "--psi-a",
+        "0.5",
+        "--delta",
+        "0.015625",
+        "--xi-end",
+        "3",
+        "--json",
+        "--at",
+        "0,0.2",
+        "--at",
+        "0,0.8",
+        "--at",
+        "3,0.999",
+        "--fronts",
+        &csv,
+    ]);
+    for key in [
+        "fronts",
+        "interactions",
+        "mass_drift",
+        "at",
+        "groups",
+        "nodes",
+    ] {
+        assert!(v.get(key).is_some(), "key {key}");
+    }
+    assert_eq!(v["nodes"], 65);
+    assert!(v["mass_drift"].as_f64().unwrap() < 1e-12);
+    assert!(v["interactions"].as_u64().unwrap() > 0);
+    let at = v["at"].as_array().unwrap();
+    assert_eq!(at[0]["phi"], 0.0);
+    assert_eq!(at[1]["phi"], 1.0);
+    // The fronts CSV: a header and one row per front.
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert!(lines
+        .next()
+        .unwrap()
+        .starts_with("id,xi0,psi0,xi1,psi1,speed,below,above,kind"));
+    assert_eq!(lines.count() as u64, v["fronts"].as_u64().unwrap());
+}
+
+#[test]
+fn track_reads_the_simulate_inflow_files() {
+    let p = write_temp(
+        "layers.ron",
+        "Layers([(top: 0.3, phi: 1.0), (top: 0.7, phi: 0.2), (top: 1.0, phi: 0.0)])",
+    );
+    let v = segflux_json(&[
+        "track",
+        "--flux",
+        "two-inflection",
+        "--sr",
+        "1",
+        "--inflow",
+        &p,
+        "--delta",
+        "0.01",
+        "--xi-end",
+        "2",
+        "--json",
+    ]);
+    assert!(v["mass_drift"].as_f64().unwrap() < 1e-12);
+    let p = write_temp("formula.ron", "Formula(\"0.5 + 0.4 * cos(pi * psi)\")");
+    let v = segflux_json(&[
+        "track", "--flux", "cubic", "--sr", "1", "--inflow", &p, "--delta", "0.01", "--xi-end",
+        "2", "--json",
+    ]);
+    assert!(v["mass_drift"].as_f64().unwrap() < 1e-12);
+}
+
+#[test]
+fn track_bad_input_names_the_flag() {
+    let base = ["track", "--flux", "cubic", "--sr", "0.5", "--xi-end", "1"];
+    let run = |extra: &[&str]| {
+        let mut a: Vec<&str> = base.to_vec();
+        a.extend_from_slice(extra);
+        segflux_err(&a)
+    };
+    let e = run(&["--psi-a", "0.5", "--delta", "0.2"]);
+    assert!(e.contains("--delta = 0.2 must lie in (0, 0.1]"), "{e}");
+    let e = run(&["--psi-a", "0.5", "--delta", "0"]);
+    assert!(e.contains("--delta = 0 must lie in (0, 0.1]"), "{e}");
+    let e = run(&["--phi0", "1.5", "--delta", "0.05"]);
+    assert!(e.contains("--phi0: phi0 = 1.5 must lie in [0, 1]"), "{e}");
+    let p = write_temp(
+        "order.ron",
+        "Layers([(top: 0.7, phi: 1.0), (top: 0.3, phi: 0.2), (top: 1.0, phi: 0.0)])",
+    );
+    let e = run(&["--inflow", &p, "--delta", "0.05"]);
+    assert!(
+        e.contains(&format!("--inflow {p}: layer 1: top = 0.3")),
+        "{e}"
+    );
+    let p = write_temp(
+        "conc.ron",
+        "Layers([(top: 0.5, phi: 1.0), (top: 1.0, phi: -0.2)])",
+    );
+    let e = run(&["--inflow", &p, "--delta", "0.05"]);
+    assert!(e.contains("layer 1: phi = -0.2 must lie in [0, 1]"), "{e}");
+    let p = write_temp(
+        "outside.ron",
+        "Layers([(top: 0.5, phi: 1.0), (top: 1.5, phi: 0.2)])",
+    );
+    let e = run(&["--inflow", &p, "--delta", "0.05"]);
+    assert!(e.contains("top = 1.5 must lie in (0.5, 1]"), "{e}");
+}
+
+#[test]
+fn field_engine_track_matches_the_exact_field() {
+    let read = |path: &str| -> Vec<f64> {
+        std::fs::read_to_string(path)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+            .collect()
+    };
+    let exact = write_temp("exact.csv", "");
+    let track = write_temp("track.csv", "");
+    let common = [
+        "field",
+        "--flux",
+        "cubic",
+        "--set",
+        "gamma=0.9",
+        "--psi-a",
+        "0.5",
+        "--sr",
+        "0.5",
+        "--nx",
+        "40",
+        "--nz",
+        "50",
+    ];
+    for (out, extra) in [
+        (&exact, &[][..]),
+        (&track, &["--engine", "track", "--delta", "0.001953125"][..]),
+    ] {
+        let mut a: Vec<&str> = common.to_vec();
+        a.extend_from_slice(&["--out", out]);
+        a.extend_from_slice(extra);
+        let o = crate::segflux(&a);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let (e, t) = (read(&exact), read(&track));
+    assert_eq!(e.len(), t.len());
+    // Mean absolute difference over the grid: O(delta) away from the waves, O(1) at grid
+    // points between a wave and its tracked front; at delta = 1/512 it measured 1.5e-4
+    // (largest 9.7e-4) on 2026-12-16; 1e-3 leaves room for a grid point next to a wave.
+    let mean = e.iter().zip(&t).map(|(a, b)| (a - b).abs()).sum::<f64>() / e.len() as f64;
+    assert!(mean < 1e-3, "{mean}");
+    let e = segflux_err(&[
+        "field", "--flux", "cubic", "--psi-a", "0.5", "--sr", "0.5", "--out", &track, "--engine",
+        "track",
+    ]);
+    assert!(e.contains("--engine track needs --delta"), "{e}");
+}
