@@ -64,6 +64,8 @@ pub mod velocity;
 
 #[cfg(test)]
 mod invariants;
+#[cfg(test)]
+mod robustness;
 
 pub use analysis::{analyse, image_point, oleinik, validate, Admissibility, FluxAnalysis};
 pub use error::{Error, Result};
