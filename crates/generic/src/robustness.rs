@@ -154,7 +154,7 @@ fn check_formula(formula: &str) -> bool {
 
 #[test]
 fn grammar_fuzzed_formulas_give_typed_errors_or_sound_analyses() {
-    let mut r = Rng(0x5e9f_1u64 << 20 | 0x15);
+    let mut r = Rng(0x0005_e9f1_0000_0015);
     let mut accepted = 0;
     let cases = 2000;
     for _ in 0..cases {
