@@ -225,8 +225,23 @@ pub fn maximum<F: Flux + ?Sized>(flux: &F) -> Option<(f64, usize)> {
         stack.push((m, b));
         stack.push((a, m));
     }
+    // Root finding on F' locates the peak to a few ulps; on a feature of width 1e-10 one
+    // ulp of phi is 1e-12 of F. Step ulp by ulp while F grows.
+    for step in [f64::next_up, f64::next_down] {
+        for _ in 0..MAX_ULP_STEPS {
+            let x = step(best_x);
+            if !(0.0..=1.0).contains(&x) || flux.f(x) <= best {
+                break;
+            }
+            best_x = x;
+            best = flux.f(x);
+        }
+    }
     Some((best_x, boxes))
 }
+
+/// Ulp steps of the final hill climb of [`maximum`] in each direction.
+const MAX_ULP_STEPS: usize = 64;
 
 /// Every sign change of F'' in (0, 1), ascending, each once, with the boxes used; `None`
 /// if the flux has no enclosures or the budget ran out.

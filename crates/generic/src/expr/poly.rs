@@ -113,3 +113,31 @@ pub(super) fn horner(c: &[f64], x: f64) -> f64 {
     }
     acc
 }
+
+/// Largest tolerated ratio of sum |c_k| to the smallest |p| on a fine grid of (0, 1): the
+/// relative rounding error of Horner's rule on the expanded coefficients is about eps times
+/// it. Expanding 1 + 1e12 (phi - 0.3)^2 gives coefficients of 1e11 that cancel to 1 at
+/// phi = 0.3 (ratio 1e12, errors of 1e-4); such sums stay as written. 1e6 keeps the error
+/// of an expanded factor below 1e-10 relative.
+pub(super) const EXPANSION_COND_MAX: f64 = 1e6;
+/// Grid of the conditioning check: fine enough to see a cancellation region of width 1e-3.
+const COND_GRID: usize = 1024;
+
+/// Whether evaluating `p` by Horner's rule on its expanded coefficients is accurate on
+/// [0, 1] (see [`EXPANSION_COND_MAX`]); a polynomial with a zero on the grid is accepted
+/// (its error near the root is the root's own conditioning, the same written either way).
+#[allow(clippy::float_cmp)] // signs and exact zeros
+pub(super) fn well_conditioned(p: &[f64]) -> bool {
+    let s: f64 = p.iter().map(|c| c.abs()).sum();
+    let mut m = f64::INFINITY;
+    let mut sign = 0.0;
+    for i in 1..COND_GRID {
+        let v = horner(p, i as f64 / COND_GRID as f64);
+        if v == 0.0 || (sign != 0.0 && v.signum() != sign) {
+            return true;
+        }
+        sign = v.signum();
+        m = m.min(v.abs());
+    }
+    s <= EXPANSION_COND_MAX * m
+}

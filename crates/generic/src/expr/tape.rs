@@ -13,7 +13,7 @@
 use std::collections::HashMap;
 
 use super::jet::{Jet, Scalar};
-use super::poly::{horner, to_poly};
+use super::poly::{horner, to_poly, well_conditioned};
 use super::{pow_num, small_int, BinOp, Expr, Func, Node};
 
 /// Why a [`Tape`] could not be compiled.
@@ -524,7 +524,7 @@ fn factorize(e: &Expr, var: &str, pow: u32, fs: &mut Vec<(Vec<f64>, u32)>) -> Op
             Some(factorize(a, var, pow, fs)? / pow_num(d, pow as f64))
         }
         _ => {
-            let p = to_poly(e, var)?;
+            let p = to_poly(e, var).filter(|p| p.len() <= 2 || well_conditioned(p))?;
             if p.len() == 1 {
                 Some(pow_num(p[0], pow as f64))
             } else {
@@ -595,7 +595,7 @@ impl Compiler<'_> {
             }
             Node::Bin(op, a, b) => {
                 if self.fuse_polys && matches!(op, BinOp::Add | BinOp::Sub) {
-                    if let Some(p) = to_poly(e, self.var) {
+                    if let Some(p) = to_poly(e, self.var).filter(|p| well_conditioned(p)) {
                         return self.horner(p);
                     }
                 }
