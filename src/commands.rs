@@ -107,7 +107,7 @@ pub struct FieldArgs {
     /// Velocity profile for physical coordinates (as for `profile`).
     #[arg(long)]
     velocity: Option<String>,
-    /// The CSV file to write.
+    /// The CSV file to write (`-`: standard output; a directory: `field.csv` inside it).
     #[arg(long)]
     out: String,
     /// Engine: the exact construction, or front tracking (needs --delta).
@@ -640,10 +640,24 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
             }
         }
     }
-    std::fs::write(&args.out, out).map_err(|e| format!("cannot write `{}`: {e}", args.out))?;
+    // `--out -` is stdout; `--out DIR/` (or an existing directory) writes DIR/field.csv.
+    if args.out == "-" {
+        return Ok(out);
+    }
+    let path = {
+        let p = std::path::Path::new(&args.out);
+        if args.out.ends_with('/') || p.is_dir() {
+            p.join("field.csv")
+        } else {
+            p.to_path_buf()
+        }
+    };
+    std::fs::write(&path, out).map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
     Ok(format!(
         "wrote {} x {} grid to {}\n",
-        args.nx, args.nz, args.out
+        args.nx,
+        args.nz,
+        path.display()
     ))
 }
 

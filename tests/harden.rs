@@ -347,3 +347,53 @@ fn extreme_exponential_profiles_are_finite() {
         }
     }
 }
+
+/// Class 10: values given to profiles that take none are refused.
+#[test]
+fn profiles_without_values_refuse_one() {
+    for v in ["bagnold:2", "plug:1"] {
+        let e = segflux_err(&[
+            "profile",
+            "--flux",
+            "cubic",
+            "--phi0",
+            "0.5",
+            "--sr",
+            "1",
+            "--xi",
+            "0.1",
+            "--velocity",
+            v,
+        ]);
+        assert!(e.contains("takes no value"), "{v}: {e}");
+    }
+}
+
+/// Class 11: `--out -` writes to stdout, `--out DIR/` inside DIR.
+#[test]
+fn field_out_is_stdout_or_inside_a_directory() {
+    let out = segflux(&[
+        "field", "--flux", "cubic", "--phi0", "0.5", "--sr", "1", "--nx", "3", "--nz", "2",
+        "--out", "-",
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.starts_with("xi,psi,phi\n") && text.lines().count() == 7,
+        "{text}"
+    );
+    let dir = std::env::temp_dir().join(format!("segflux-outdir-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let arg = format!("{}/", dir.display());
+    let out = segflux(&[
+        "field", "--flux", "cubic", "--phi0", "0.5", "--sr", "1", "--nx", "3", "--nz", "2",
+        "--out", &arg,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.join("field.csv").is_file());
+    assert!(!std::path::Path::new(&format!("{}.csv", dir.display())).exists());
+}

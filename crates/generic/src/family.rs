@@ -47,8 +47,9 @@ pub struct FamilySpec {
     pub name: String,
     /// F(phi) as a formula in `phi` and the parameters.
     pub formula: String,
-    /// Declared parameters, by name.
-    #[serde(default)]
+    /// Declared parameters, by name (each once: a repeated name is an error, not "the last
+    /// one wins").
+    #[serde(default, deserialize_with = "unique_parameters")]
     pub parameters: BTreeMap<String, ParameterSpec>,
     /// Scale F so that its maximum over [0, 1] is 1/4, as the paper does for (3.4).
     #[serde(default = "default_true")]
@@ -63,6 +64,35 @@ pub struct FamilySpec {
 
 fn default_true() -> bool {
     true
+}
+
+/// A map of parameters that refuses a repeated name.
+fn unique_parameters<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<BTreeMap<String, ParameterSpec>, D::Error> {
+    struct Unique;
+    impl<'de> serde::de::Visitor<'de> for Unique {
+        type Value = BTreeMap<String, ParameterSpec>;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a map of parameter names to (default: ..) specifications")
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(
+            self,
+            mut map: A,
+        ) -> std::result::Result<Self::Value, A::Error> {
+            let mut out = BTreeMap::new();
+            while let Some((k, v)) = map.next_entry::<String, ParameterSpec>()? {
+                if out.contains_key(&k) {
+                    return Err(serde::de::Error::custom(format!(
+                        "parameter `{k}` is declared twice"
+                    )));
+                }
+                out.insert(k, v);
+            }
+            Ok(out)
+        }
+    }
+    d.deserialize_map(Unique)
 }
 
 /// The built-in families, embedded so that `--flux cubic` works from any directory.
@@ -117,6 +147,16 @@ impl FluxFamily {
             };
             if name == VARIABLE || !is_identifier(name) {
                 return Err(bad(format!("`{name}` cannot be a parameter name")));
+            }
+            if name == "pi" || name == "e" {
+                return Err(bad(format!(
+                    "`{name}` cannot be a parameter name: it is the constant {name} in formulas"
+                )));
+            }
+            if expr::is_function_name(name) {
+                return Err(bad(format!(
+                    "`{name}` cannot be a parameter name: it is a function in formulas"
+                )));
             }
             let (lo, hi) = (
                 p.min.unwrap_or(f64::NEG_INFINITY),
@@ -564,6 +604,25 @@ mod tests {
                 (0.0, f64::NEG_INFINITY),
                 |a, b| if b.1 > a.1 { b } else { a },
             )
+    }
+
+    #[test]
+    fn duplicate_and_shadowing_parameters_are_rejected() {
+        let dup = r#"(name: "d", formula: "phi*(1-phi)*(1-g*phi)",
+            parameters: {"g": (default: 0.1), "g": (default: 0.9)})"#;
+        let e = FluxFamily::from_ron(dup, "dup.ron").unwrap_err();
+        assert!(
+            e.to_string().contains("parameter `g` is declared twice"),
+            "{e}"
+        );
+        assert!(matches!(e, Error::Ron { line: 2, .. }), "{e:?}");
+        for name in ["pi", "e", "exp"] {
+            let text = format!(
+                r#"(name: "s", formula: "phi*(1-phi)", parameters: {{"{name}": (default: 1.0)}})"#
+            );
+            let e = FluxFamily::from_ron(&text, "s.ron").unwrap_err();
+            assert!(e.to_string().contains("cannot be a parameter name"), "{e}");
+        }
     }
 
     #[test]

@@ -178,9 +178,13 @@ impl VelocityProfile {
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| bad(format!("`{a}` is not a finite number")))
         };
+        let none = |a: Option<&str>, p: VelocityProfile| match a {
+            Some(a) => Err(bad(format!("`{name}` takes no value (got `:{a}`)"))),
+            None => Ok(p),
+        };
         let p = match name {
-            "bagnold" => VelocityProfile::Bagnold,
-            "plug" => VelocityProfile::Plug,
+            "bagnold" => none(arg, VelocityProfile::Bagnold)?,
+            "plug" => none(arg, VelocityProfile::Plug)?,
             "exponential" => VelocityProfile::Exponential { beta: num(arg)? },
             "linear" => VelocityProfile::LinearShear { slip: num(arg)? },
             _ if std::path::Path::new(text).exists() => {

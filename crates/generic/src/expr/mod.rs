@@ -41,6 +41,11 @@ pub use jet::{Jet, Scalar};
 pub use parse::{parse, ParseError, MAX_DEPTH, MAX_FORMULA_CHARS, MAX_NESTING};
 pub use tape::{Tape, TapeError, TaylorTape};
 
+/// Whether `name` is a built-in function of the formula language (`pow` included).
+pub fn is_function_name(name: &str) -> bool {
+    name == "pow" || Func::ALL.iter().any(|(n, _)| *n == name)
+}
+
 /// The ascending coefficients of `e` as a polynomial in `var`, or `None` if it is not one
 /// (exact symbolic expansion, see `poly.rs`).
 pub(crate) fn polynomial_coefficients(e: &Expr, var: &str) -> Option<Vec<f64>> {
