@@ -397,3 +397,45 @@ fn field_out_is_stdout_or_inside_a_directory() {
     assert!(dir.join("field.csv").is_file());
     assert!(!std::path::Path::new(&format!("{}.csv", dir.display())).exists());
 }
+
+/// Class 8: extreme S_r and subnormal concentrations are refused with the flag named, never
+/// printed as an "infinity" that means something else.
+#[test]
+fn extreme_values_are_clear_errors() {
+    for sr in ["5e-324", "1e-308", "1e300"] {
+        let e = segflux_err(&[
+            "homogeneous",
+            "--flux",
+            "cubic",
+            "--phi0",
+            "0.5",
+            "--sr",
+            sr,
+        ]);
+        assert!(
+            e.contains("cannot read `--sr") && e.contains("S_r must lie in"),
+            "{sr}: {e}"
+        );
+    }
+    let e = segflux_err(&[
+        "homogeneous",
+        "--flux",
+        "cubic",
+        "--phi0",
+        "5e-324",
+        "--sr",
+        "1",
+    ]);
+    assert!(e.contains("`--phi0") && e.contains("subnormal"), "{e}");
+    let v = segflux_json(&[
+        "homogeneous",
+        "--flux",
+        "cubic",
+        "--phi0",
+        "1e-300",
+        "--sr",
+        "1",
+        "--json",
+    ]);
+    assert!(v.is_object());
+}
