@@ -107,7 +107,7 @@ pub struct FieldArgs {
     /// Velocity profile for physical coordinates (as for `profile`).
     #[arg(long)]
     velocity: Option<String>,
-    /// The CSV file to write.
+    /// The CSV file to write (`-`: standard output; a directory: `field.csv` inside it).
     #[arg(long)]
     out: String,
     /// Engine: the exact construction, or front tracking (needs --delta).
@@ -257,6 +257,7 @@ impl Setup {
         problem: &ProblemArgs,
         sr: f64,
     ) -> Result<Solution<'_, Box<dyn generic::Engine>>, Error> {
+        check_extremes(problem, sr)?;
         match (problem.phi0, problem.psi_a) {
             (Some(phi0), _) => self.model.solve(Homogeneous::new(phi0, sr)?),
             (_, Some(psi_a)) => self.model.solve(Graded::new(psi_a, sr)?),
@@ -267,17 +268,52 @@ impl Setup {
 
 type Sol<'m> = Solution<'m, Box<dyn generic::Engine>>;
 
+/// Accepted range of S_r: the solution's distances scale as 1/S_r and are multiplied by
+/// F' and by each other in the constructions, so S_r far outside it overflows or underflows
+/// f64 (S_r = 1e-308 gave an overflow that read as "at infinity").
+const SR_RANGE: (f64, f64) = (1e-100, 1e100);
+
+/// Refuse inputs whose results would overflow, or that carry no precision (subnormal
+/// concentrations such as 5e-324), with the flag named.
+fn check_extremes(problem: &ProblemArgs, sr: f64) -> Result<(), Error> {
+    if sr.is_finite() && sr > 0.0 && !(SR_RANGE.0..=SR_RANGE.1).contains(&sr) {
+        return Err(Error::BadArgument {
+            flag: "--sr".into(),
+            text: sr.to_string(),
+            reason: format!(
+                "S_r must lie in [{:e}, {:e}]: the solution's distances scale as 1/S_r and would overflow or underflow",
+                SR_RANGE.0, SR_RANGE.1
+            ),
+        });
+    }
+    for (flag, v) in [("--phi0", problem.phi0), ("--psi-a", problem.psi_a)] {
+        if let Some(v) = v {
+            if v > 0.0 && v < f64::MIN_POSITIVE {
+                return Err(Error::BadArgument {
+                    flag: flag.into(),
+                    text: v.to_string(),
+                    reason: "a subnormal value carries too few digits to solve with; use at least 2.2250738585072014e-308".into(),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
     let setup = Setup::load(&args.flux)?;
     let a = setup.model.analysis().clone();
     let family = &setup.family;
     let [f, d1, d2, _] = family.formulas();
+    // log10 of the normalisation factor, finite where the factor itself overflows f64.
+    let member = family.instantiate(&family.parse_settings(&args.flux.set)?)?;
     if args.flux.json {
         let mut v = setup.json();
         extend(
             &mut v,
             json!({
-                "scale": num(a.scale),
+                "scale": if a.scale.is_finite() { num(a.scale) } else { Value::Null },
+                "log10_scale": num(member.log10_scale() + (0.25 / a.f_max).log10()),
                 "phi_max": num(a.phi_max),
                 "f_max": num(a.f_max),
                 "convex": a.convex,
@@ -298,8 +334,16 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
     s += &format!("F(phi)      = A * ({f})\n");
     s += &format!("F'(phi)     = A * ({d1})\n");
     s += &format!("F''(phi)    = A * ({d2})\n");
-    s += &format!("scale A     {:.12}   (max F = 1/4)\n", a.scale);
-    s += &format!("phi_max     {:.12}\n", a.phi_max);
+    let scale = if a.scale.is_finite() {
+        crate::output::text(a.scale)
+    } else {
+        format!(
+            "10^{:.6} (beyond the f64 range)",
+            member.log10_scale() + (0.25 / a.f_max).log10()
+        )
+    };
+    s += &format!("scale A     {scale}   (max F = 1/4)\n");
+    s += &format!("phi_max     {}\n", crate::output::text(a.phi_max));
     s += &format!("convex      {}   (-S_r F'' > 0 on (0, 1))\n", a.convex);
     let infl: Vec<String> = a.inflections.iter().map(|x| format!("{x:.12}")).collect();
     s += &format!("inflections [{}]\n", infl.join(", "));
@@ -325,6 +369,11 @@ fn image(args: &ImageArgs) -> Result<String, Error> {
 fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
     let setup = Setup::load(&args.flux)?;
     let at = parse_at(&args.at)?;
+    let problem = ProblemArgs {
+        phi0: Some(args.phi0),
+        psi_a: None,
+    };
+    check_extremes(&problem, args.sr)?;
     let solution = setup.model.solve(Homogeneous::new(args.phi0, args.sr)?)?;
     let Exact::Homogeneous(sol) = solution.exact() else {
         unreachable!("a homogeneous problem has a homogeneous solution")
@@ -373,6 +422,11 @@ fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
 fn graded(args: &GradedArgs) -> Result<String, Error> {
     let setup = Setup::load(&args.flux)?;
     let at = parse_at(&args.at)?;
+    let problem = ProblemArgs {
+        phi0: None,
+        psi_a: Some(args.psi_a),
+    };
+    check_extremes(&problem, args.sr)?;
     let solution = setup.model.solve(Graded::new(args.psi_a, args.sr)?)?;
     let Exact::Graded(sol) = solution.exact() else {
         unreachable!("a graded problem has a graded solution")
@@ -477,8 +531,9 @@ fn profile(args: &ProfileArgs) -> Result<String, Error> {
         .map(generic::VelocityProfile::parse)
         .transpose()?;
     if args.points < 2 {
-        return Err(Error::BadSetting {
-            text: format!("--points {}", args.points),
+        return Err(Error::BadArgument {
+            flag: "--points".into(),
+            text: args.points.to_string(),
             reason: "at least 2 sample points are needed (both ends of the depth)".into(),
         });
     }
@@ -643,10 +698,24 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
             }
         }
     }
-    std::fs::write(&args.out, out).map_err(|e| format!("cannot write `{}`: {e}", args.out))?;
+    // `--out -` is stdout; `--out DIR/` (or an existing directory) writes DIR/field.csv.
+    if args.out == "-" {
+        return Ok(out);
+    }
+    let path = {
+        let p = std::path::Path::new(&args.out);
+        if args.out.ends_with('/') || p.is_dir() {
+            p.join("field.csv")
+        } else {
+            p.to_path_buf()
+        }
+    };
+    std::fs::write(&path, out).map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
     Ok(format!(
         "wrote {} x {} grid to {}\n",
-        args.nx, args.nz, args.out
+        args.nx,
+        args.nz,
+        path.display()
     ))
 }
 
@@ -661,8 +730,9 @@ fn extend(v: &mut Value, more: Value) {
 fn parse_at(at: &[String]) -> Result<Vec<(f64, f64)>, Error> {
     at.iter()
         .map(|s| {
-            let bad = |reason: &str| Error::BadSetting {
-                text: format!("--at {s}"),
+            let bad = |reason: &str| Error::BadArgument {
+                flag: "--at".into(),
+                text: s.clone(),
                 reason: reason.into(),
             };
             let (x, y) = s.split_once(',').ok_or_else(|| bad("expected XI,PSI"))?;

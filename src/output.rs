@@ -29,3 +29,9 @@ pub fn flux_json(flux: &segflux_generic::ExprFlux) -> Value {
         .collect();
     serde_json::json!({ "family": flux.family(), "parameters": params })
 }
+
+/// A number for text output: shortest round-trip digits, in scientific form when very
+/// small or very large (no `0.000000000000` for 1e-31, no 300-digit decimals).
+pub fn text(x: f64) -> String {
+    segflux_generic::error::Num(x).to_string()
+}

@@ -334,6 +334,13 @@ fn image_preimage_of_one<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis) -> Result
     if d1 >= 0.0 {
         return Ok(Some(0.0));
     }
+    // A wall slope F'(1) tiny against F'(0) (phi (1 - phi) e^(-300 phi): 1e-130 of it) puts
+    // phi_D next to 0, where k(phi) = F'(0) phi + F'(1) + O(phi^2): take that root, exact to
+    // relative O(phi_D) ~ 1e-12 at most, rather than bisect through 400 binades to it.
+    let d0 = flux.df(0.0);
+    if d0 > 0.0 && -d1 <= PHI_D_LINEAR * d0 {
+        return Ok(Some(-d1 / d0));
+    }
     let hi = a.inflections[0];
     if 1.0 - hi < NEAR_INFLECTION {
         // phi_D, phi_inf and 1 nearly coincide (the cubic near gamma = 1/2): k is then
@@ -365,6 +372,10 @@ fn image_preimage_of_one<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis) -> Result
     }
     newton_bracketed("phi_D (3.9)", 0.0, hi, k).map(Some)
 }
+
+/// phi_D below this is taken from the linearisation of (3.9) at phi = 0 (see
+/// `image_preimage_of_one`): its relative error is O(phi_D), below 1e-12.
+const PHI_D_LINEAR: f64 = 1e-12;
 
 /// Outcome of the Oleinik admissibility test of a jump.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -65,6 +65,8 @@ pub mod velocity;
 #[cfg(test)]
 mod invariants;
 #[cfg(test)]
+mod robustness;
+#[cfg(test)]
 mod sweep;
 
 pub use analysis::{analyse, image_point, oleinik, validate, Admissibility, FluxAnalysis};
