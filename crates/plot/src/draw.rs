@@ -169,6 +169,9 @@ const TICK_EM: f64 = 0.35;
 const LINE_COST: f64 = 1.0;
 const HARD_COST: f64 = 40.0;
 const OUT_COST: f64 = 60.0;
+/// A label nearer to another marked point than to its own costs this (more than any
+/// crowding of lines: a label must not name the wrong point).
+const AMBIGUOUS_COST: f64 = 200.0;
 /// Candidate label distances from the anchor, in em; the last ones get a leader line.
 const PLACE_RADII: [f64; 4] = [0.0, 0.6, 1.2, 2.2];
 /// A label whose box is farther than this (em) from its point gets a leader line.
@@ -671,6 +674,7 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
     out.prims.push(Prim::Clip(rect_path(b)));
     let mut obstacles: Vec<(f64, f64)> = Vec::new();
     let mut hard: Vec<(f64, f64, f64, f64)> = Vec::new();
+    let mut marks: Vec<(f64, f64)> = Vec::new();
     for item in &p.items {
         match item {
             Item::Fill {
@@ -764,6 +768,7 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
         {
             if f.inside(*at) {
                 let q = f.map(*at);
+                marks.push(q);
                 draw_marker(out, q, *shape, *size, *color, &st);
                 let r = size * st.marker + 0.3 * st.line;
                 hard.push((q.0 - r, q.1 - r, q.0 + r, q.1 + r));
@@ -794,7 +799,7 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
                 ),
                 Place::Auto => {
                     let (pl, leader) =
-                        auto_place(s, size, q, *offset, *anchor, &obstacles, &hard, b);
+                        auto_place(s, size, q, *offset, *anchor, &obstacles, &hard, &marks, b);
                     if let Some(end) = leader {
                         out.stroke(polyline(&[q, end]), thin.clone());
                     }
@@ -934,8 +939,15 @@ fn auto_place(
     anchor: Anchor,
     obstacles: &[(f64, f64)],
     hard: &[(f64, f64, f64, f64)],
+    marks: &[(f64, f64)],
     b: Rect,
 ) -> (Placed, Option<(f64, f64)>) {
+    // Distance from a point to a box.
+    let to_box = |p: (f64, f64), bb: (f64, f64, f64, f64)| {
+        let dx = (bb.0 - p.0).max(p.0 - bb.2).max(0.0);
+        let dy = (bb.1 - p.1).max(p.1 - bb.3).max(0.0);
+        (dx * dx + dy * dy).sqrt()
+    };
     let pref = (q.0 + offset.0 * size, q.1 + offset.1 * size);
     let base = set_text(s, size, pref, anchor);
     let (w, h) = (base.bbox.2 - base.bbox.0, base.bbox.3 - base.bbox.1);
@@ -955,6 +967,14 @@ fn auto_place(
         }
         if bb.0 < b.0 || bb.2 > b.0 + b.2 || bb.1 < b.1 || bb.3 > b.1 + b.3 {
             c += OUT_COST;
+        }
+        // A label nearer another marked point than its own would name the wrong point.
+        let own = to_box(q, bb);
+        for m in marks {
+            let other = (m.0 - q.0).abs() + (m.1 - q.1).abs() > 1e-6;
+            if other && to_box(*m, bb) < own {
+                c += AMBIGUOUS_COST;
+            }
         }
         c
     };
