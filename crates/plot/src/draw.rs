@@ -167,7 +167,7 @@ const TICK_EM: f64 = 0.35;
 /// A label overlapping a line sample costs this; overlapping another label or marker
 /// costs [`HARD_COST`]; leaving the axes costs [`OUT_COST`].
 const LINE_COST: f64 = 1.0;
-const HARD_COST: f64 = 40.0;
+const HARD_COST: f64 = 300.0;
 const OUT_COST: f64 = 60.0;
 /// A label nearer to another marked point than to its own costs this (more than any
 /// crowding of lines: a label must not name the wrong point).
@@ -774,6 +774,17 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
                 hard.push((q.0 - r, q.1 - r, q.0 + r, q.1 + r));
             }
         }
+    }
+    // The tick labels to come are obstacles too.
+    for &v in &xt {
+        let (x, y) = f.map((v, p.y.range.0));
+        let hw = 0.5 * text::width(&tick_label(v, xd), em);
+        hard.push((x - hw, y + tick, x + hw, y + tick + gap + 1.1 * em));
+    }
+    for (k, &v) in yt.iter().enumerate() {
+        let (x, y) = f.map((p.x.range.0, v));
+        let w = text::width(&ylabels[k], em);
+        hard.push((x - tick - gap - w, y - 0.5 * em, x, y + 0.5 * em));
     }
     for item in &p.items {
         if let Item::Text {
