@@ -3,7 +3,9 @@
 use clap::{Args, Subcommand, ValueEnum};
 use serde_json::{json, Value};
 
-use segflux_generic::{self as generic, Error, Flux, FluxFamily};
+use segflux_generic::{
+    self as generic, Error, Exact, Flux, FluxFamily, Graded, Grid, Homogeneous, Model, Solution,
+};
 
 use crate::output::{num, opt};
 
@@ -30,8 +32,12 @@ pub enum Command {
     Plot(crate::plot_cmd::PlotArgs),
     /// March the segregation equation with the finite-volume solver.
     Simulate(crate::simulate_cmd::SimulateArgs),
+    /// Fit flux parameters, S_r, D_r and the inflow to measured profiles or observables.
+    Fit(crate::fit_cmd::FitArgs),
     /// The exact Riemann problem of (4.3) for any flux: the waves from A below to B above.
     Riemann(crate::riemann_cmd::RiemannArgs),
+    /// Wave-front tracking for any flux and any inflow (exact for the piecewise-linear F_delta).
+    Track(crate::track_cmd::TrackArgs),
 }
 
 /// Which inflow problem: exactly one of `--phi0` (section 5) or `--psi-a` (section 6).
@@ -104,6 +110,12 @@ pub struct FieldArgs {
     /// The CSV file to write.
     #[arg(long)]
     out: String,
+    /// Engine: the exact construction, or front tracking (needs --delta).
+    #[arg(long, value_enum, default_value = "exact")]
+    engine: crate::track_cmd::FieldEngine,
+    /// Node spacing of F_delta for `--engine track`, in (0, 0.1].
+    #[arg(long, allow_hyphen_values = true)]
+    delta: Option<f64>,
 }
 
 /// `segflux homogeneous`.
@@ -200,18 +212,16 @@ pub fn run(cmd: Command) -> Result<String, Box<dyn std::error::Error>> {
         Command::Figure(a) => crate::plot_cmd::figure(&a)?,
         Command::Plot(a) => crate::plot_cmd::plot(&a)?,
         Command::Simulate(a) => crate::simulate_cmd::simulate(&a)?,
+        Command::Fit(a) => crate::fit_cmd::fit(&a)?,
         Command::Riemann(a) => crate::riemann_cmd::riemann(&a)?,
+        Command::Track(a) => crate::track_cmd::track(&a)?,
     })
 }
 
-/// A loaded flux and the engine that answers for it.
+/// A loaded flux and the model (flux, engine and analysis) that answers for it.
 struct Setup {
     family: FluxFamily,
-    /// The flux the answers are evaluated with: the RON family member (generic), or the
-    /// hand-coded `Cubic` (closed form).
-    flux: Box<dyn Flux>,
-    /// `Some(gamma)` on the closed-form path.
-    cubic: Option<f64>,
+    model: Model<Box<dyn generic::Engine>>,
     name: String,
 }
 
@@ -221,82 +231,36 @@ impl Setup {
         let settings = family.parse_settings(&args.set)?;
         let member = family.instantiate(&settings)?;
         let name = member.name();
-        match args.path {
-            Engine::Generic => Ok(Setup {
-                family,
-                flux: Box::new(member),
-                cubic: None,
-                name,
-            }),
-            Engine::ClosedForm => {
-                let gamma = cubic_gamma(&family, &member)?;
-                let cubic = segflux_cubic::Cubic::new(gamma).map_err(to_generic)?;
-                Ok(Setup {
-                    family,
-                    flux: Box::new(cubic),
-                    cubic: Some(gamma),
-                    name,
-                })
-            }
-        }
+        // The closed forms are for the cubic family (3.4), recognised by its structure.
+        let engine: Box<dyn generic::Engine> = match args.path {
+            Engine::Generic => Box::new(member),
+            Engine::ClosedForm => Box::new(segflux_cubic::Cubic::try_from(&member)?),
+        };
+        Ok(Setup {
+            family,
+            model: Model::new(engine)?,
+            name,
+        })
     }
 
-    fn analysis(&self) -> Result<generic::FluxAnalysis, Error> {
-        match self.cubic {
-            Some(g) => segflux_cubic::analyse(g).map_err(to_generic),
-            None => generic::analyse(&self.flux),
-        }
-    }
-
-    fn solve(&self, problem: &ProblemArgs, sr: f64) -> Result<Solved, Error> {
+    fn solve(
+        &self,
+        problem: &ProblemArgs,
+        sr: f64,
+    ) -> Result<Solution<'_, Box<dyn generic::Engine>>, Error> {
         match (problem.phi0, problem.psi_a) {
-            (Some(phi0), _) => self.solve_homogeneous(phi0, sr).map(Solved::Homogeneous),
-            (_, Some(psi_a)) => self.solve_graded(psi_a, sr).map(Solved::Graded),
+            (Some(phi0), _) => self.model.solve(Homogeneous::new(phi0, sr)?),
+            (_, Some(psi_a)) => self.model.solve(Graded::new(psi_a, sr)?),
             _ => unreachable!("clap requires one of --phi0, --psi-a"),
         }
     }
-
-    fn solve_homogeneous(&self, phi0: f64, sr: f64) -> Result<generic::HomogeneousSolution, Error> {
-        match self.cubic {
-            Some(g) => segflux_cubic::solve_homogeneous(g, phi0, sr).map_err(to_generic),
-            None => generic::solve_homogeneous(&self.flux, &self.analysis()?, phi0, sr),
-        }
-    }
-
-    fn solve_graded(&self, psi_a: f64, sr: f64) -> Result<generic::GradedSolution, Error> {
-        match self.cubic {
-            Some(g) => segflux_cubic::graded::solve_graded(g, psi_a, sr).map_err(to_generic),
-            None => generic::solve_graded(&self.flux, &self.analysis()?, psi_a, sr),
-        }
-    }
 }
 
-/// The closed forms are for the built-in cubic family (3.4): the same formula, normalised.
-fn cubic_gamma(family: &FluxFamily, member: &generic::ExprFlux) -> Result<f64, Error> {
-    let builtin = FluxFamily::load("cubic")?;
-    let same = family.spec().formula.replace(' ', "") == builtin.spec().formula.replace(' ', "")
-        && family.spec().normalise
-        && family
-            .spec()
-            .parameters
-            .keys()
-            .eq(builtin.spec().parameters.keys());
-    match member.parameters().get("gamma") {
-        Some(&g) if same => Ok(g),
-        _ => Err(Error::NoClosedForm {
-            flux: member.name(),
-        }),
-    }
-}
-
-/// The cubic crate's errors, in the generic crate's type for the CLI.
-fn to_generic(e: segflux_cubic::Error) -> Error {
-    e.into()
-}
+type Sol<'m> = Solution<'m, Box<dyn generic::Engine>>;
 
 fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
     let setup = Setup::load(&args.flux)?;
-    let a = setup.analysis()?;
+    let a = setup.model.analysis().clone();
     let family = &setup.family;
     let [f, d1, d2, _] = family.formulas();
     let member = family.instantiate(&family.parse_settings(&args.flux.set)?)?;
@@ -308,7 +272,7 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
     if args.flux.json {
         let v = json!({
             "flux": family.name(),
-            "path": if setup.cubic.is_some() { "closed-form" } else { "generic" },
+            "path": setup.model.flux().engine_name(),
             "parameters": params,
             "scale": num(a.scale),
             "phi_max": num(a.phi_max),
@@ -342,10 +306,7 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
 
 fn image(args: &ImageArgs) -> Result<String, Error> {
     let setup = Setup::load(&args.flux)?;
-    let img = match setup.cubic {
-        Some(g) => segflux_cubic::image_point(g, args.phi).map_err(to_generic)?,
-        None => generic::image_point(&setup.flux, &setup.analysis()?, args.phi)?,
-    };
+    let img = setup.model.image_point(args.phi)?;
     if args.flux.json {
         return Ok(format!(
             "{}\n",
@@ -361,7 +322,10 @@ fn image(args: &ImageArgs) -> Result<String, Error> {
 fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
     let setup = Setup::load(&args.flux)?;
     let at = parse_at(&args.at)?;
-    let sol = setup.solve_homogeneous(args.phi0, args.sr)?;
+    let solution = setup.model.solve(Homogeneous::new(args.phi0, args.sr)?)?;
+    let Exact::Homogeneous(sol) = solution.exact() else {
+        unreachable!("a homogeneous problem has a homogeneous solution")
+    };
     let pts = [
         ("A", Some(sol.a)),
         ("B", Some(sol.b)),
@@ -382,7 +346,7 @@ fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
             v["waves"] = waves_json(&sol.waves);
         }
         if !at.is_empty() {
-            v["at"] = at_json(&Solved::Homogeneous(sol), &setup.flux, &at)?;
+            v["at"] = at_json(&solution, &at)?;
         }
         return Ok(format!("{v}\n"));
     }
@@ -395,14 +359,17 @@ fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
     );
     s += &points_text(&pts);
     s += &format!("xi_F = {}   (5.14)\n", fmt_len(sol.xi_f));
-    s += &at_text(&Solved::Homogeneous(sol), &setup.flux, &at)?;
+    s += &at_text(&solution, &at)?;
     Ok(s)
 }
 
 fn graded(args: &GradedArgs) -> Result<String, Error> {
     let setup = Setup::load(&args.flux)?;
     let at = parse_at(&args.at)?;
-    let sol = setup.solve_graded(args.psi_a, args.sr)?;
+    let solution = setup.model.solve(Graded::new(args.psi_a, args.sr)?)?;
+    let Exact::Graded(sol) = solution.exact() else {
+        unreachable!("a graded problem has a graded solution")
+    };
     let pts = [
         ("A", Some(sol.a)),
         ("B", Some(sol.b)),
@@ -410,6 +377,8 @@ fn graded(args: &GradedArgs) -> Result<String, Error> {
         ("D", sol.d),
         ("E", sol.e),
         ("F", Some(sol.f)),
+        ("G", sol.g()),
+        ("H", sol.h()),
     ];
     if args.flux.json {
         let mut v = json!({
@@ -425,7 +394,7 @@ fn graded(args: &GradedArgs) -> Result<String, Error> {
             v["waves"] = waves_json(&sol.waves);
         }
         if !at.is_empty() {
-            v["at"] = at_json(&Solved::Graded(sol), &setup.flux, &at)?;
+            v["at"] = at_json(&solution, &at)?;
         }
         return Ok(format!("{v}\n"));
     }
@@ -443,14 +412,14 @@ fn graded(args: &GradedArgs) -> Result<String, Error> {
     if let Some(p) = sol.phi_e {
         s += &format!("phi_E = {p}\n");
     }
-    s += &at_text(&Solved::Graded(sol), &setup.flux, &at)?;
+    s += &at_text(&solution, &at)?;
     Ok(s)
 }
 
-fn at_text(sol: &Solved, flux: &impl Flux, at: &[(f64, f64)]) -> Result<String, Error> {
+fn at_text(sol: &Sol, at: &[(f64, f64)]) -> Result<String, Error> {
     let mut s = String::new();
     for &(xi, psi) in at {
-        s += &format!("phi({xi}, {psi}) = {}\n", sol.phi_at(flux, xi, psi)?);
+        s += &format!("phi({xi}, {psi}) = {}\n", sol.phi_at(xi, psi)?);
     }
     Ok(s)
 }
@@ -489,56 +458,8 @@ fn fmt_len(x: f64) -> String {
     }
 }
 
-/// An exact solution of either problem.
-enum Solved {
-    Homogeneous(generic::HomogeneousSolution),
-    Graded(generic::GradedSolution),
-}
-
-impl Solved {
-    fn phi_at(&self, flux: &impl Flux, xi: f64, psi: f64) -> Result<f64, Error> {
-        use generic::Field;
-        match self {
-            Solved::Homogeneous(s) => s.phi_at(flux, xi, psi),
-            Solved::Graded(s) => s.phi_at(flux, xi, psi),
-        }
-    }
-    fn profile_at(&self, flux: &impl Flux, xi: f64) -> Result<generic::Profile, Error> {
-        use generic::Field;
-        match self {
-            Solved::Homogeneous(s) => s.profile_at(flux, xi),
-            Solved::Graded(s) => s.profile_at(flux, xi),
-        }
-    }
-    fn phi_in_profile(
-        &self,
-        flux: &impl Flux,
-        p: &generic::Profile,
-        psi: f64,
-    ) -> Result<f64, Error> {
-        use generic::Field;
-        match self {
-            Solved::Homogeneous(s) => s.phi_in_profile(flux, p, psi),
-            Solved::Graded(s) => s.phi_in_profile(flux, p, psi),
-        }
-    }
-    /// A sensible downstream extent for a grid: past F, or past E when F is at infinity.
-    fn xi_extent(&self) -> f64 {
-        let (f, e) = match self {
-            Solved::Homogeneous(s) => (s.f.xi, s.e.map(|p| p.xi)),
-            Solved::Graded(s) => (s.f.xi, s.e.map(|p| p.xi).or(Some(s.c.xi.max(s.b.xi)))),
-        };
-        if f.is_finite() {
-            1.25 * f
-        } else {
-            3.0 * e.filter(|x| x.is_finite() && *x > 0.0).unwrap_or(1.0)
-        }
-    }
-}
-
 fn profile(args: &ProfileArgs) -> Result<String, Error> {
     let setup = Setup::load(&args.flux)?;
-    let flux = &setup.flux;
     let sol = setup.solve(&args.problem, args.sr)?;
     let velocity = args
         .velocity
@@ -553,7 +474,7 @@ fn profile(args: &ProfileArgs) -> Result<String, Error> {
     }
     // A sample costs its tuple and its JSON or text line: about 200 bytes.
     generic::input::check_memory("--points", args.points as u128, 200)?;
-    let prof = sol.profile_at(flux, args.xi)?;
+    let prof = sol.profile_at(args.xi)?;
     let n = args.points;
     let mut samples = Vec::with_capacity(n);
     for i in 0..n {
@@ -563,7 +484,7 @@ fn profile(args: &ProfileArgs) -> Result<String, Error> {
             Some(v) => (Some(t), v.psi(t)),
             None => (None, t),
         };
-        let phi = sol.phi_in_profile(flux, &prof, psi.clamp(0.0, 1.0))?;
+        let phi = sol.phi_in_profile(&prof, psi.clamp(0.0, 1.0))?;
         samples.push((z, psi, phi));
     }
     let pieces: Vec<Value> = prof
@@ -630,29 +551,32 @@ fn profile(args: &ProfileArgs) -> Result<String, Error> {
 
 fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
     let setup = Setup::load(&args.flux)?;
-    let flux = &setup.flux;
     if args.nx < 2 || args.nz < 2 {
         return Err("--nx and --nz must be at least 2".into());
     }
     // A grid point costs one CSV line of three or four shortest round-trip numbers.
     generic::input::check_memory("--nx * --nz", args.nx as u128 * args.nz as u128, 80)?;
-    let sol = setup.solve(&args.problem, args.sr)?;
+    let track = args.engine == crate::track_cmd::FieldEngine::Track;
+    // The exact solution answers, or gives the default extent for tracking.
+    let sol = if track && args.xi_max.is_some() {
+        None
+    } else {
+        Some(setup.solve(&args.problem, args.sr)?)
+    };
     let velocity = args
         .velocity
         .as_deref()
         .map(generic::VelocityProfile::parse)
         .transpose()?;
-    let xi_max = match args.xi_max {
-        Some(x) => generic::error::check_positive("--xi-max", x)?,
-        None => sol.xi_extent(),
+    let xi_max = match (args.xi_max, &sol) {
+        (Some(x), _) => generic::error::check_positive("--xi-max", x)?,
+        (None, Some(sol)) => sol.xi_extent(),
+        (None, None) => unreachable!("solved above when --xi-max is absent"),
     };
-    // The depth coordinate of the grid: z with a velocity profile, psi otherwise.
-    let depth: Vec<(f64, f64)> = (0..args.nz)
-        .map(|j| {
-            let t = j as f64 / (args.nz - 1) as f64;
-            (t, velocity.as_ref().map_or(t, |v| v.psi(t).clamp(0.0, 1.0)))
-        })
-        .collect();
+    let grid = match &velocity {
+        Some(v) => Grid::physical(xi_max, args.nx, args.nz, v)?,
+        None => Grid::uniform(xi_max, args.nx, args.nz)?,
+    };
     let total = (args.nx * args.nz) as u64;
     let bar = if total > 200_000 && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
         let b = indicatif::ProgressBar::new(args.nx as u64);
@@ -661,29 +585,50 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
     } else {
         None
     };
+    let tick = |_| {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+    };
+    let values = if track {
+        let inflow = match (args.problem.phi0, args.problem.psi_a) {
+            (Some(phi0), _) => (segflux_fv::Inflow::Homogeneous { phi0 }, "--phi0"),
+            (_, Some(psi_a)) => (segflux_fv::Inflow::Graded { psi_a }, "--psi-a"),
+            _ => unreachable!("clap requires one of --phi0, --psi-a"),
+        };
+        let tracked = crate::track_cmd::track_for_field(
+            setup.model.flux(),
+            args.sr,
+            &inflow.0,
+            inflow.1,
+            args.delta,
+            xi_max,
+        )?;
+        crate::track_cmd::field(&tracked, &grid, tick)?
+    } else {
+        let sol = sol
+            .as_ref()
+            .expect("the exact solution is solved without tracking");
+        sol.field_with_progress(&grid, tick)?
+    };
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
     let mut out = String::with_capacity(args.nx * args.nz * 32);
     out += if velocity.is_some() {
         "x,z,psi,phi\n"
     } else {
         "xi,psi,phi\n"
     };
-    for i in 0..args.nx {
-        let xi = xi_max * i as f64 / (args.nx - 1) as f64;
-        let prof = sol.profile_at(flux, xi)?;
-        for &(t, psi) in &depth {
-            let phi = sol.phi_in_profile(flux, &prof, psi)?;
-            if velocity.is_some() {
-                out += &format!("{xi},{t},{psi},{phi}\n");
-            } else {
-                out += &format!("{xi},{psi},{phi}\n");
+    let nz = values.psi.len();
+    for (i, xi) in values.xi.iter().enumerate() {
+        for (j, psi) in values.psi.iter().enumerate() {
+            let phi = values.phi[i * nz + j];
+            match &values.z {
+                Some(z) => out += &format!("{xi},{},{psi},{phi}\n", z[j]),
+                None => out += &format!("{xi},{psi},{phi}\n"),
             }
         }
-        if let Some(b) = &bar {
-            b.inc(1);
-        }
-    }
-    if let Some(b) = bar {
-        b.finish_and_clear();
     }
     std::fs::write(&args.out, out).map_err(|e| format!("cannot write `{}`: {e}", args.out))?;
     Ok(format!(
@@ -712,10 +657,10 @@ fn parse_at(at: &[String]) -> Result<Vec<(f64, f64)>, Error> {
         .collect()
 }
 
-fn at_json(sol: &Solved, flux: &impl Flux, at: &[(f64, f64)]) -> Result<Value, Error> {
+fn at_json(sol: &Sol, at: &[(f64, f64)]) -> Result<Value, Error> {
     let mut v = Vec::with_capacity(at.len());
     for &(xi, psi) in at {
-        v.push(json!({ "xi": num(xi), "psi": num(psi), "phi": num(sol.phi_at(flux, xi, psi)?) }));
+        v.push(json!({ "xi": num(xi), "psi": num(psi), "phi": num(sol.phi_at(xi, psi)?) }));
     }
     Ok(Value::Array(v))
 }

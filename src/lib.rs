@@ -3,5 +3,11 @@
 //! crates are re-exported here.
 
 pub use segflux_cubic as cubic;
+pub use segflux_fit as fit;
 pub use segflux_generic as generic;
 pub use segflux_verify as verify;
+
+/// The README's Rust examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -119,16 +119,11 @@ fn check_homogeneous(flux: &ExprFlux, a: &FluxAnalysis, phi0: f64, sr: f64) {
     }
 }
 
-/// Returns false when the construction does not cover this case (a typed error).
+/// Checks every invariant of the graded solution (true when it ran).
 fn check_graded(flux: &ExprFlux, a: &FluxAnalysis, psi_a: f64, sr: f64) -> bool {
-    let sol = match solve_graded(flux, a, psi_a, sr) {
-        Ok(s) => s,
-        Err(Error::NotCovered {
-            structure: crate::error::Structure::DeMeetsAcBelowC,
-            ..
-        }) => return false,
-        Err(e) => panic!("{e}"),
-    };
+    // Every psi_A is covered (the pinched structure below psi_A*).
+    let sol = solve_graded(flux, a, psi_a, sr)
+        .unwrap_or_else(|e| panic!("{} psi_A {psi_a} S_r {sr}: {e}", flux.name()));
     let chord = |p: f64, q: f64| crate::shock_speed(flux, sr, p, q);
     let psi_on = |p: f64, xi: f64| psi_a - sr * flux.df(p) * xi;
     assert!(
@@ -138,8 +133,11 @@ fn check_graded(flux: &ExprFlux, a: &FluxAnalysis, psi_a: f64, sr: f64) -> bool 
         1.0 - psi_a
     );
     // BF/BD (6.8) and CF/CE (6.6): RH against the small- and large-particle layers.
+    let pinched = sol.regime == GradedRegime::NonConvexPinched;
     let (lo_end, hi_end) = match sol.regime {
         GradedRegime::NonConvexSemiShock => (sol.phi_d.unwrap(), sol.phi_e.unwrap()),
+        // No CF/CE: the q samples below all sit at phi_top, where CF would start.
+        GradedRegime::NonConvexPinched => (sol.phi_d.unwrap(), sol.phi_top),
         _ => (sol.phi_f.unwrap(), sol.phi_f.unwrap()),
     };
     for i in 1..20 {
@@ -151,6 +149,9 @@ fn check_graded(flux: &ExprFlux, a: &FluxAnalysis, psi_a: f64, sr: f64) -> bool 
         let slope = (psi_on(p + FD_STEP, x1) - psi_on(p - FD_STEP, x0)) / (x1 - x0);
         assert!(close(slope, chord(p, 1.0), SLOPE_TOL), "BF RH at {p}");
         assert!(oleinik(flux, 1.0, p).admissible, "BF admissible at {p}");
+        if pinched {
+            continue;
+        }
         let q = hi_end + (sol.phi_top - hi_end) * i as f64 / 20.0;
         let (x0, x1) = (
             xi_cf(flux, psi_a, sr, q - FD_STEP),
@@ -192,28 +193,55 @@ fn check_graded(flux: &ExprFlux, a: &FluxAnalysis, psi_a: f64, sr: f64) -> bool 
                 adm.admissible && adm.semi_shock,
                 "DE semi-shock at {p}: {adm:?}"
             );
-            // EF: RH between the non-centred fan value q and 0, (6.20).
+            // EF (or HF): RH between the non-centred fan value q and 0, (6.20); in the
+            // pinched structure GH above phi_H: RH between q and 1.
+            let (curve, above) = match (sol.gh(), sol.phi_h()) {
+                (Some(gh), Some(ph)) if p > ph => (gh, 1.0),
+                _ => (ef, 0.0),
+            };
+            if p - FD_STEP <= curve.lo || p + FD_STEP >= curve.hi {
+                continue;
+            }
             let ef_pt = |p: f64| {
                 let q = image_point(flux, a, p).unwrap().unwrap();
                 let x_de = de.eval(p);
-                let x = 1.0 / ef.eval(p);
+                let x = 1.0 / curve.eval(p);
                 (x, psi_on(p, x_de) - sr * flux.df(q) * (x - x_de))
             };
             let ((xa, ya), (xb, yb)) = (ef_pt(p - FD_STEP), ef_pt(p + FD_STEP));
             assert!(
-                close((yb - ya) / (xb - xa), chord(q, 0.0), SLOPE_TOL),
-                "EF RH at {p}: {} vs {} (de {:?} ef {} {})",
+                close((yb - ya) / (xb - xa), chord(q, above), SLOPE_TOL),
+                "lens shock (above {above}) RH at {p}: {} vs {} (de {:?} curve {} {})",
                 (yb - ya) / (xb - xa),
-                chord(q, 0.0),
+                chord(q, above),
                 (de.lo, de.hi),
-                ef.eval(p),
-                ef.eval(de.lo)
+                curve.eval(p),
+                curve.eval(curve.lo)
             );
-            assert!(oleinik(flux, q, 0.0).admissible, "EF admissible at {p}");
+            let adm = if above > 0.5 {
+                oleinik(flux, q, above)
+            } else {
+                oleinik(flux, q, 0.0)
+            };
+            assert!(adm.admissible, "lens shock admissible at {p}: {adm:?}");
         }
     }
+    if let (Some(g), Some(h)) = (sol.g(), sol.h()) {
+        // G on AC (the phi_C characteristic), H on the surface, C = H.
+        assert!(
+            close(g.psi, psi_on(sol.phi_top, g.xi), SLOPE_TOL),
+            "G on AC"
+        );
+        assert!(close(h.psi, 1.0, 1e-12) && close(sol.c.xi, h.xi, 1e-15));
+        assert!(sol.d.unwrap().xi < g.xi && g.xi < h.xi && h.xi < sol.f.xi);
+    }
+    let xi_end = if sol.f.xi.is_finite() {
+        1.2 * sol.f.xi
+    } else {
+        3.0 * sol.c.xi
+    };
     for i in 0..=12 {
-        let xi = 1.2 * sol.f.xi * i as f64 / 12.0;
+        let xi = xi_end * i as f64 / 12.0;
         let m = sol.mass_at(flux, xi).unwrap();
         assert!(
             (m - (1.0 - psi_a)).abs() < MASS_TOL,
@@ -254,6 +282,15 @@ proptest! {
         }
     }
 
+    /// Thin basal layers, where the non-convex members of every family are pinched.
+    #[test]
+    fn graded_invariants_below_psi_a_star(kind in 0u8..3, p in 0.0f64..1.0, psi_a in 0.001f64..0.1, sr in 0.1f64..5.0) {
+        let flux = family_flux(kind, p);
+        if let Some(a) = analysed(&flux) {
+            prop_assert!(check_graded(&flux, &a, psi_a, sr));
+        }
+    }
+
     #[test]
     fn xi_scales_as_one_over_sr(p in 0.0f64..1.0, phi0 in 0.05f64..0.95, sr in 0.1f64..5.0) {
         let flux = family_flux(0, p);
@@ -285,13 +322,17 @@ fn every_regime_is_reached_by_the_property_tests_parameters() {
             HomogeneousRegime::Fan
         ]
     );
-    let g: Vec<_> = [0.98, 0.2]
+    let g: Vec<_> = [0.98, 0.2, 0.01]
         .iter()
         .map(|&p| solve_graded(&f, &a, p, 1.0).unwrap().regime)
         .collect();
     assert_eq!(
         g,
-        [GradedRegime::NonConvex, GradedRegime::NonConvexSemiShock]
+        [
+            GradedRegime::NonConvex,
+            GradedRegime::NonConvexSemiShock,
+            GradedRegime::NonConvexPinched
+        ]
     );
 }
 
