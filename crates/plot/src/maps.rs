@@ -330,7 +330,7 @@ pub fn figure_11(set: &FluxSet, opts: &Options) -> Result<Scene> {
         "(a) convex: fan and shocks",
         "(b) semi-shock AC, shock BF",
         "(c) semi-shock DE, non-centred fan",
-        "(d) $ψ_A < ψ_A^*$: DE meets AC below C",
+        "(d) $ψ_A < ψ_A^*$: DE meets AC at G, a lens of mixture",
     ];
     region(&mut p, vec![(lo, 0.0), (hi, 0.0), (hi, 1.0), (lo, 1.0)], 0);
     let mut drawn = vec![names[0]];

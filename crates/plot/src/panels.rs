@@ -74,6 +74,13 @@ impl Sol<'_> {
                     v.push(("E", e));
                 }
                 v.push(("F", s.f));
+                if let Some(p) = &s.pinched {
+                    v.push(("G", p.g));
+                    // H coincides with C (the lens reaches the surface there).
+                    if (p.h.xi - s.c.xi).abs() > 1e-9 * s.c.xi.abs().max(1.0) {
+                        v.push(("H", p.h));
+                    }
+                }
             }
         }
         v

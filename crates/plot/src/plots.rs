@@ -36,6 +36,7 @@ pub fn regime_words(name: &str) -> String {
         "convex" => "convex flux".into(),
         "non-convex" => "semi-shock AC, shock BF".into(),
         "non-convex-semi-shock" => "semi-shock DE, non-centred fan".into(),
+        "non-convex-pinched" => "DE meets AC at G: a lens of mixture".into(),
         other => other.replace('-', " "),
     }
 }
