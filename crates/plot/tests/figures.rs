@@ -468,3 +468,20 @@ fn unknown_figure_is_an_error() {
     assert!(figure_scene(14, &FluxSet::cubic(), &Options::default()).is_err());
     assert!(figure_scene(2, &FluxSet::cubic(), &Options::default()).is_err());
 }
+
+#[test]
+fn pinched_structure_is_drawn_with_its_waves_and_points() {
+    // Below psi_A* (0.0534 for the cubic at gamma = 0.9): the structure of figure 11(d).
+    let f = load_flux("cubic", &["gamma=0.9".to_string()]).unwrap();
+    let a = analyse(&f).unwrap();
+    let sol = solve_graded(&f, &a, 0.03, 0.5).unwrap();
+    assert_eq!(sol.regime.as_str(), "non-convex-pinched");
+    let o = Options::default();
+    let bagnold = segflux_generic::VelocityProfile::Bagnold;
+    for v in [None, Some(&bagnold)] {
+        let s = segflux_plot::plots::graded_scene(&f, 0.03, 0.5, v, &o).unwrap();
+        let svg = all_formats(&s, "pinched");
+        assert_eq!(svg_waves(&svg).len(), sol.waves.len());
+        assert!(svg.contains("data-text=\"G\""), "G is labelled");
+    }
+}
