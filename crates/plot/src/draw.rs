@@ -775,7 +775,13 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
             }
         }
     }
-    // The tick labels to come are obstacles too.
+    // The panel title and the tick labels to come are obstacles too.
+    for (k, line) in title_lines.iter().enumerate() {
+        let y = t + 0.5 * em + 0.6 * em + 1.25 * em * k as f64;
+        let hw = 0.5 * text::width(line, em);
+        let cx = l + 0.5 * w;
+        hard.push((cx - hw, y - 0.8 * em, cx + hw, y + 0.5 * em));
+    }
     for &v in &xt {
         let (x, y) = f.map((v, p.y.range.0));
         let hw = 0.5 * text::width(&tick_label(v, xd), em);
