@@ -354,13 +354,19 @@ pub fn figure_11(set: &FluxSet, opts: &Options) -> Result<Scene> {
         } else {
             "$φ_F = φ_D$"
         };
-        p.text(at(&b, 0.45), (0.5, 0.0), name, Anchor::Left);
+        p.text(at(&b, 0.35), (0.6, 0.0), name, Anchor::Left);
         p.text(at(&lower, 0.6), (0.0, -1.0), "$ψ_A^*$", Anchor::Center);
-        let q = at(&b, 0.3);
-        p.text((q.0, 0.5 * (q.1 + 1.0)), (0.0, 0.0), "(b)", Anchor::Center);
+        // Region letters clear of the crosses at psi_A = 1/2.
+        let q = at(&b, 0.2);
+        p.text(
+            (q.0, q.1 + 0.75 * (1.0 - q.1)),
+            (0.0, 0.0),
+            "(b)",
+            Anchor::Center,
+        );
         let (q, r) = (at(&b, 0.8), at(&lower, 0.8));
         p.text(
-            (q.0, 0.4 * q.1 + 0.6 * r.1),
+            (q.0, r.1 + 0.25 * (q.1 - r.1)),
             (0.0, 0.0),
             "(c)",
             Anchor::Center,
