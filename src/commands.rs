@@ -26,7 +26,7 @@ pub enum Command {
     Field(FieldArgs),
     /// Verify the generic engine against every cubic closed form; non-zero exit on failure.
     Verify(VerifyArgs),
-    /// Reproduce figure N of the paper (SVG and PNG).
+    /// Reproduce figure N of the paper (SVG, PDF and PNG).
     Figure(crate::plot_cmd::FigureArgs),
     /// Draw the solutions or the flux of any flux family.
     Plot(crate::plot_cmd::PlotArgs),

@@ -148,7 +148,7 @@ pub fn track(args: &TrackArgs) -> Result<String, Box<dyn std::error::Error>> {
     let alive = sol.fronts.iter().filter(|f| f.ended_by.is_none()).count();
     if args.json {
         let mut v = json!({
-            "flux": flux.name(),
+            "flux": crate::output::flux_json(&flux),
             "sr": num(args.sr),
             "delta": num(args.delta),
             "nodes": sol.flux_delta.intervals() + 1,
