@@ -225,6 +225,8 @@ struct Setup {
     name: String,
     /// `{"family": .., "parameters": {..}}` for the JSON.
     identity: Value,
+    /// log10 of the member's normalisation factor, finite where the factor overflows f64.
+    log10_scale: f64,
 }
 
 impl Setup {
@@ -234,6 +236,7 @@ impl Setup {
         let member = family.instantiate(&settings)?;
         let name = member.name();
         let identity = flux_json(&member);
+        let log10_scale = member.log10_scale();
         // The closed forms are for the cubic family (3.4), recognised by its structure.
         let engine: Box<dyn generic::Engine> = match args.path {
             Engine::Generic => Box::new(member),
@@ -244,6 +247,7 @@ impl Setup {
             model: Model::new(engine)?,
             name,
             identity,
+            log10_scale,
         })
     }
 
@@ -305,15 +309,13 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
     let a = setup.model.analysis().clone();
     let family = &setup.family;
     let [f, d1, d2, _] = family.formulas();
-    // log10 of the normalisation factor, finite where the factor itself overflows f64.
-    let member = family.instantiate(&family.parse_settings(&args.flux.set)?)?;
     if args.flux.json {
         let mut v = setup.json();
         extend(
             &mut v,
             json!({
                 "scale": if a.scale.is_finite() { num(a.scale) } else { Value::Null },
-                "log10_scale": num(member.log10_scale() + (0.25 / a.f_max).log10()),
+                "log10_scale": num(setup.log10_scale + (0.25 / a.f_max).log10()),
                 "phi_max": num(a.phi_max),
                 "f_max": num(a.f_max),
                 "convex": a.convex,
@@ -339,7 +341,7 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
     } else {
         format!(
             "10^{:.6} (beyond the f64 range)",
-            member.log10_scale() + (0.25 / a.f_max).log10()
+            setup.log10_scale + (0.25 / a.f_max).log10()
         )
     };
     s += &format!("scale A     {scale}   (max F = 1/4)\n");
