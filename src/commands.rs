@@ -321,6 +321,7 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
                 "convex": a.convex,
                 "inflections": a.inflections.iter().map(|x| num(*x)).collect::<Vec<_>>(),
                 "phi_inf": opt(a.phi_inf()),
+                "inflection_side": a.inflection_side().map(|x| x.as_str()),
                 "phi_c": opt(a.phi_c),
                 "phi_d": opt(a.phi_d),
                 "formula": f,
@@ -349,6 +350,17 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
     s += &format!("convex      {}   (-S_r F'' > 0 on (0, 1))\n", a.convex);
     let infl: Vec<String> = a.inflections.iter().map(|x| format!("{x:.12}")).collect();
     s += &format!("inflections [{}]\n", infl.join(", "));
+    if let Some(side) = a.inflection_side() {
+        s += &format!(
+            "side        {}   ({})\n",
+            side.as_str(),
+            match side {
+                generic::InflectionSide::AboveMax => "the paper's class (3.5)",
+                generic::InflectionSide::BelowMax =>
+                    "the mirrored class: solved as F(1 - phi) reflected, psi -> 1 - psi",
+            }
+        );
+    }
     s += &format!("phi_c = 1°  {}   (3.3)\n", show(a.phi_c));
     s += &format!("phi_d       {}   (3.9)\n", show(a.phi_d));
     Ok(s)
@@ -398,6 +410,7 @@ fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
                 "xi_f": num(sol.xi_f),
                 "image": opt(sol.phi0_image),
                 "phi_fan": opt(sol.phi_fan),
+                "mirrored": sol.mirrored.is_some(),
             }),
         );
         if args.waves {
@@ -415,6 +428,7 @@ fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
         sol.sr,
         sol.regime.as_str()
     );
+    s += &mirror_text(sol.mirrored.is_some(), "phi0");
     s += &points_text(&pts);
     s += &format!("xi_F = {}   (5.14)\n", fmt_len(sol.xi_f));
     s += &at_text(&solution, &at)?;
@@ -454,6 +468,7 @@ fn graded(args: &GradedArgs) -> Result<String, Error> {
                 "points": points_json(&pts),
                 "phi_f": opt(sol.phi_f),
                 "phi_e": opt(sol.phi_e),
+                "mirrored": sol.mirrored.is_some(),
             }),
         );
         if args.waves {
@@ -471,6 +486,7 @@ fn graded(args: &GradedArgs) -> Result<String, Error> {
         sol.sr,
         sol.regime.as_str()
     );
+    s += &mirror_text(sol.mirrored.is_some(), "psi_A");
     s += &points_text(&pts);
     if let Some(p) = sol.phi_f {
         s += &format!("phi_F = {p}   (6.9)\n");
@@ -480,6 +496,17 @@ fn graded(args: &GradedArgs) -> Result<String, Error> {
     }
     s += &at_text(&solution, &at)?;
     Ok(s)
+}
+
+/// The line that says a solution is the reflection of the problem of F(1 - phi).
+fn mirror_text(mirrored: bool, parameter: &str) -> String {
+    if mirrored {
+        format!(
+            "mirrored: the solution for F(1 - phi) with 1 - {parameter}, reflected (psi -> 1 - psi, phi -> 1 - phi); points keep their names\n"
+        )
+    } else {
+        String::new()
+    }
 }
 
 fn at_text(sol: &Sol, at: &[(f64, f64)]) -> Result<String, Error> {

@@ -152,6 +152,7 @@ pub fn solve_homogeneous(gamma: f64, phi0: f64, sr: f64) -> Result<HomogeneousSo
         f,
         xi_f: f.xi,
         waves,
+        mirrored: None,
     })
 }
 

@@ -116,7 +116,38 @@ pub struct FluxAnalysis {
     pub phi_d: Option<f64>,
 }
 
+/// Where the single inflection point of a singly non-convex flux lies against its maximum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum InflectionSide {
+    /// In (phi_max, 1): the paper's class (3.5).
+    AboveMax,
+    /// In (0, phi_max): the mirrored class, solved through phi -> 1 - phi, psi -> 1 - psi
+    /// ([`crate::mirror`]).
+    BelowMax,
+}
+
+impl InflectionSide {
+    /// The name in the JSON (`inflection_side` of `segflux analyse`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::AboveMax => "above-max",
+            Self::BelowMax => "below-max",
+        }
+    }
+}
+
 impl FluxAnalysis {
+    /// Which side of phi_max the single inflection point lies on; `None` for a convex flux
+    /// or one with several inflection points.
+    pub fn inflection_side(&self) -> Option<InflectionSide> {
+        match self.inflections.as_slice() {
+            [x] if *x > self.phi_max => Some(InflectionSide::AboveMax),
+            [x] if *x < self.phi_max => Some(InflectionSide::BelowMax),
+            _ => None,
+        }
+    }
+
     /// The single inflection point phi_inf in (phi_max, 1) of the paper's class of singly
     /// non-convex fluxes, (3.5); `None` for a convex flux or one outside that class.
     pub fn phi_inf(&self) -> Option<f64> {
@@ -329,7 +360,10 @@ fn image_near_inflection<F: Flux + ?Sized>(
 /// again: F(phi) = F'(1)(phi - 1). Searched below the first inflection point, where
 /// k(phi) = F(phi) - F'(1)(phi - 1) is concave with k(0) = F'(1) <= 0; if F'(1) = 0 (a double
 /// zero at 1, as for the cubic with gamma = 1) phi_D = 0.
-fn image_preimage_of_one<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis) -> Result<Option<f64>> {
+pub(crate) fn image_preimage_of_one<F: Flux + ?Sized>(
+    flux: &F,
+    a: &FluxAnalysis,
+) -> Result<Option<f64>> {
     let d1 = flux.df(1.0);
     if d1 >= 0.0 {
         return Ok(Some(0.0));

@@ -170,13 +170,17 @@ pub enum Error {
         /// Flux name.
         flux: String,
     },
-    /// The flux lies outside the class the constructions of sections 5-6 are derived for:
-    /// convex, or a single inflection point in (phi_max, 1) where F'' turns from negative
-    /// to positive (3.5).
+    /// The flux lies outside the class the exact constructions of sections 5-6 are derived
+    /// for: convex, or a single inflection point in (phi_max, 1) where F'' turns from
+    /// negative to positive (3.5), or its mirror image, a single inflection in (0, phi_max)
+    /// ([`crate::mirror`]). The finite-volume march (`segflux simulate`) and front tracking
+    /// (`segflux track`) solve any flux.
     #[error(
-        "flux `{flux}`: the constructions of sections 5-6 need a convex flux or a single \
-         inflection point in (phi_max, 1) = ({phi_max:.6}, 1) where F'' turns from negative \
-         to positive; this flux has inflection points at {inflections:?}"
+        "flux `{flux}`: the exact constructions of sections 5-6 need a convex flux or a single \
+         inflection point, in (phi_max, 1) = ({phi_max:.6}, 1) where F'' turns from negative \
+         to positive, or in (0, phi_max) (the mirrored class); this flux has inflection points \
+         at {inflections:?}. `segflux simulate` (finite volumes) and `segflux track` (front \
+         tracking) solve any flux"
     )]
     OutsideClass {
         /// Flux name.
@@ -220,6 +224,19 @@ pub enum Error {
         /// The smallest psi_A the construction covers (independent of S_r: xi scales as
         /// 1/S_r), where it has been computed.
         psi_a_min: Option<f64>,
+    },
+    /// A flux of the mirrored class is solved through the problem of F~(phi) = F(1 - phi)
+    /// with 1 - phi0 or 1 - psi_A, which rounds to 0 or 1 here.
+    #[error(
+        "{name} = {value:e}: a flux of the mirrored class is solved through its reflection, \
+         which needs 1 - {name} strictly inside (0, 1), and 1 - {name} rounds to a pure phase \
+         in f64; use {name} >= 1.2e-16"
+    )]
+    MirrorRoundsAway {
+        /// The parameter (`phi0` or `psi_A`).
+        name: String,
+        /// Its value.
+        value: f64,
     },
     /// The closed-form engine (`--path closed-form`) was asked for a flux
     /// that is not the cubic family (3.4).

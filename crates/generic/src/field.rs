@@ -91,53 +91,92 @@ pub trait Field {
     /// The integral of phi over psi in [0, 1] at `xi` (Gauss-Legendre on each piece): the
     /// mass in mapped coordinates, equal to its inflow value at every xi.
     fn mass_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<f64> {
-        let p = self.profile_at(flux, xi)?;
-        let mut m = 0.0;
-        for q in &p.pieces {
-            let w = q.psi_hi - q.psi_lo;
-            if w <= 0.0 {
+        profile_mass(self, flux, xi)
+    }
+}
+
+/// [`Field::mass_at`] from the profile: each piece integrated by its law.
+pub(crate) fn profile_mass<S: Field + ?Sized, F: Flux + ?Sized>(
+    s: &S,
+    flux: &F,
+    xi: f64,
+) -> Result<f64> {
+    let p = s.profile_at(flux, xi)?;
+    let mut m = 0.0;
+    for q in &p.pieces {
+        let w = q.psi_hi - q.psi_lo;
+        if w <= 0.0 {
+            continue;
+        }
+        match q.law {
+            Law::Constant { phi } => {
+                m += phi * w;
                 continue;
             }
-            match q.law {
-                Law::Constant { phi } => {
-                    m += phi * w;
-                    continue;
-                }
-                Law::CentredFan { centre, .. } => {
-                    // Exactly: psi = psi_c - S_r F'(phi)(xi - xi_c) on the fan, so
-                    // integral phi dpsi = -S_r (xi - xi_c) [phi F' - F] between the end values.
-                    let dx = p.xi - centre.xi;
-                    let ends = [q.psi_lo, q.psi_hi].map(|y| self.eval_law(flux, &q.law, p.xi, y));
-                    let [a, b] = [ends[0].clone()?, ends[1].clone()?];
-                    let g = |v: f64| {
-                        let [f, d1] = flux.eval1(v);
-                        v * d1 - f
-                    };
-                    m += -self.sr() * dx * (g(b) - g(a));
-                    continue;
-                }
-                Law::NonCentredFan { .. } => {}
+            Law::CentredFan { centre, .. } => {
+                // Exactly: psi = psi_c - S_r F'(phi)(xi - xi_c) on the fan, so
+                // integral phi dpsi = -S_r (xi - xi_c) [phi F' - F] between the end values.
+                let dx = p.xi - centre.xi;
+                let ends = [q.psi_lo, q.psi_hi].map(|y| s.eval_law(flux, &q.law, p.xi, y));
+                let [a, b] = [ends[0].clone()?, ends[1].clone()?];
+                let g = |v: f64| {
+                    let [f, d1] = flux.eval1(v);
+                    v * d1 - f
+                };
+                m += -s.sr() * dx * (g(b) - g(a));
+                continue;
             }
-            // Composite rule: the fan laws are analytic on the piece but can have a branch
-            // point (F'' = 0 at phi_inf) close to it, which slows a single Gauss rule.
-            // The non-centred fan meets DE, the envelope of its characteristics, where
-            // phi ~ sqrt(psi_DE - psi): psi = psi_hi - w t^2 removes that singularity.
-            let envelope = true;
-            let h = 1.0 / MASS_PANELS as f64;
-            for k in 0..MASS_PANELS {
-                let lo = h * k as f64;
-                for (x, wt) in GAUSS_20 {
-                    let t = lo + 0.5 * h * (1.0 + x);
-                    let (psi, jac) = if envelope {
-                        (q.psi_hi - w * t * t, 2.0 * w * t)
-                    } else {
-                        (q.psi_lo + w * t, w)
-                    };
-                    m += 0.5 * h * wt * jac * self.eval_law(flux, &q.law, p.xi, psi)?;
-                }
+            Law::NonCentredFan { .. } => {}
+        }
+        // Composite rule: the fan laws are analytic on the piece but can have a branch
+        // point (F'' = 0 at phi_inf) close to it, which slows a single Gauss rule.
+        // The non-centred fan meets DE, the envelope of its characteristics, where
+        // phi ~ sqrt(psi_DE - psi): psi = psi_hi - w t^2 removes that singularity.
+        let envelope = true;
+        let h = 1.0 / MASS_PANELS as f64;
+        for k in 0..MASS_PANELS {
+            let lo = h * k as f64;
+            for (x, wt) in GAUSS_20 {
+                let t = lo + 0.5 * h * (1.0 + x);
+                let (psi, jac) = if envelope {
+                    (q.psi_hi - w * t * t, 2.0 * w * t)
+                } else {
+                    (q.psi_lo + w * t, w)
+                };
+                m += 0.5 * h * wt * jac * s.eval_law(flux, &q.law, p.xi, psi)?;
             }
         }
-        Ok(m)
+    }
+    Ok(m)
+}
+
+/// The constructions of sections 5-6 themselves, without the dispatch to [`crate::mirror`]
+/// (which calls them with the reflected flux; a separate trait keeps that call from
+/// instantiating the dispatch again for Mirror<Mirror<..>>).
+pub(crate) trait Direct {
+    fn sr(&self) -> f64;
+    fn profile_direct<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<Profile>;
+    fn eval_law_direct<F: Flux + ?Sized>(
+        &self,
+        flux: &F,
+        law: &Law,
+        xi: f64,
+        psi: f64,
+    ) -> Result<f64>;
+}
+
+/// A solution of the standard class seen through [`Direct`] only.
+pub(crate) struct Unmirrored<'a, S>(pub &'a S);
+
+impl<S: Direct> Field for Unmirrored<'_, S> {
+    fn sr(&self) -> f64 {
+        self.0.sr()
+    }
+    fn profile_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<Profile> {
+        self.0.profile_direct(flux, xi)
+    }
+    fn eval_law<F: Flux + ?Sized>(&self, flux: &F, law: &Law, xi: f64, psi: f64) -> Result<f64> {
+        self.0.eval_law_direct(flux, law, xi, psi)
     }
 }
 
@@ -238,7 +277,31 @@ impl Field for HomogeneousSolution {
     fn sr(&self) -> f64 {
         self.sr
     }
+    fn mass_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<f64> {
+        match &self.mirrored {
+            Some(m) => crate::mirror::mass_at(&Unmirrored(m.as_ref()), flux, xi),
+            None => profile_mass(&Unmirrored(self), flux, xi),
+        }
+    }
     fn profile_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<Profile> {
+        match &self.mirrored {
+            Some(m) => crate::mirror::profile_at(&Unmirrored(m.as_ref()), flux, xi),
+            None => self.profile_direct(flux, xi),
+        }
+    }
+    fn eval_law<F: Flux + ?Sized>(&self, flux: &F, law: &Law, xi: f64, psi: f64) -> Result<f64> {
+        match &self.mirrored {
+            Some(m) => crate::mirror::eval_law(&Unmirrored(m.as_ref()), flux, law, xi, psi),
+            None => self.eval_law_direct(flux, law, xi, psi),
+        }
+    }
+}
+
+impl Direct for HomogeneousSolution {
+    fn sr(&self) -> f64 {
+        self.sr
+    }
+    fn profile_direct<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<Profile> {
         let xi = check_xi(xi)?;
         let (phi0, sr) = (self.phi0, self.sr);
         if xi >= self.xi_f {
@@ -309,7 +372,13 @@ impl Field for HomogeneousSolution {
         }
     }
 
-    fn eval_law<F: Flux + ?Sized>(&self, flux: &F, law: &Law, xi: f64, psi: f64) -> Result<f64> {
+    fn eval_law_direct<F: Flux + ?Sized>(
+        &self,
+        flux: &F,
+        law: &Law,
+        xi: f64,
+        psi: f64,
+    ) -> Result<f64> {
         match law {
             Law::NonCentredFan { .. } => Err(Error::MalformedSolution {
                 defect: Defect::UnexpectedNonCentredFan,
@@ -351,7 +420,31 @@ impl Field for GradedSolution {
     fn sr(&self) -> f64 {
         self.sr
     }
+    fn mass_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<f64> {
+        match &self.mirrored {
+            Some(m) => crate::mirror::mass_at(&Unmirrored(m.as_ref()), flux, xi),
+            None => profile_mass(&Unmirrored(self), flux, xi),
+        }
+    }
     fn profile_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<Profile> {
+        match &self.mirrored {
+            Some(m) => crate::mirror::profile_at(&Unmirrored(m.as_ref()), flux, xi),
+            None => self.profile_direct(flux, xi),
+        }
+    }
+    fn eval_law<F: Flux + ?Sized>(&self, flux: &F, law: &Law, xi: f64, psi: f64) -> Result<f64> {
+        match &self.mirrored {
+            Some(m) => crate::mirror::eval_law(&Unmirrored(m.as_ref()), flux, law, xi, psi),
+            None => self.eval_law_direct(flux, law, xi, psi),
+        }
+    }
+}
+
+impl Direct for GradedSolution {
+    fn sr(&self) -> f64 {
+        self.sr
+    }
+    fn profile_direct<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<Profile> {
         let xi = check_xi(xi)?;
         let (psi_a, sr) = (self.psi_a, self.sr);
         let top_final = 1.0 - psi_a;
@@ -468,7 +561,13 @@ impl Field for GradedSolution {
         Ok(assemble(xi, pieces))
     }
 
-    fn eval_law<F: Flux + ?Sized>(&self, flux: &F, law: &Law, xi: f64, psi: f64) -> Result<f64> {
+    fn eval_law_direct<F: Flux + ?Sized>(
+        &self,
+        flux: &F,
+        law: &Law,
+        xi: f64,
+        psi: f64,
+    ) -> Result<f64> {
         match *law {
             Law::NonCentredFan { p_lo, p_hi } => {
                 let de = self.de.as_ref().ok_or(Error::MalformedSolution {

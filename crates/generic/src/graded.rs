@@ -110,6 +110,9 @@ pub fn graded_regime<F: Flux + ?Sized>(
     a: &FluxAnalysis,
     psi_a: f64,
 ) -> Result<(GradedRegime, Option<f64>)> {
+    if crate::mirror::is_mirrored(a) {
+        return crate::mirror::graded_regime(flux, a, psi_a);
+    }
     let phi_inf = construction_class(flux, a)?;
     match phi_inf {
         None => {
@@ -175,6 +178,10 @@ pub fn solve_graded<F: Flux + ?Sized>(
 ) -> Result<GradedSolution> {
     check_open_unit("psi_A", psi_a)?;
     crate::error::check_positive("S_r", sr)?;
+    if crate::mirror::is_mirrored(a) {
+        // One inflection in (0, phi_max): the reflection of the problem of F(1 - phi).
+        return crate::mirror::solve_graded(flux, a, psi_a, sr);
+    }
     let (regime, phi_f) = graded_regime(flux, a, psi_a)?;
     let phi_inf = construction_class(flux, a)?;
     let pa = Point::new(0.0, psi_a);

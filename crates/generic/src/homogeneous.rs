@@ -80,6 +80,9 @@ pub fn solve_homogeneous<F: Flux + ?Sized>(
 ) -> Result<HomogeneousSolution> {
     check_open_unit("phi0", phi0)?;
     crate::error::check_positive("S_r", sr)?;
+    if crate::mirror::is_mirrored(a) {
+        return crate::mirror::solve_homogeneous(flux, a, phi0, sr);
+    }
     let phi_inf = construction_class(flux, a)?;
     let regime = homogeneous_regime(a, phi_inf, phi0);
     let f0 = flux.f(phi0);
@@ -109,6 +112,7 @@ pub fn solve_homogeneous<F: Flux + ?Sized>(
                 f: pf,
                 xi_f,
                 waves,
+                mirrored: None,
             })
         }
         HomogeneousRegime::SemiShock | HomogeneousRegime::Fan => {
@@ -167,6 +171,7 @@ pub fn solve_homogeneous<F: Flux + ?Sized>(
                 f: pf,
                 xi_f,
                 waves,
+                mirrored: None,
             })
         }
     }

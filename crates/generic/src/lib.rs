@@ -54,6 +54,7 @@ pub mod graded;
 pub mod homogeneous;
 pub mod input;
 pub mod interval;
+pub mod mirror;
 pub mod model;
 pub mod numerics;
 pub mod ode;
@@ -69,7 +70,9 @@ mod robustness;
 #[cfg(test)]
 mod sweep;
 
-pub use analysis::{analyse, image_point, oleinik, validate, Admissibility, FluxAnalysis};
+pub use analysis::{
+    analyse, image_point, oleinik, validate, Admissibility, FluxAnalysis, InflectionSide,
+};
 pub use error::{Error, Result};
 pub use family::{load_flux, ExprFlux, FluxFamily};
 pub use field::{Field, Law, Piece, Profile};

@@ -142,6 +142,8 @@ pub enum WaveName {
     BD,
     BE,
     BF,
+    /// The shock from C to D of a mirrored graded solution (the reflection of BD).
+    CD,
     CE,
     CF,
     DE,
@@ -165,6 +167,7 @@ impl WaveName {
             Self::BD => "BD",
             Self::BE => "BE",
             Self::BF => "BF",
+            Self::CD => "CD",
             Self::CE => "CE",
             Self::CF => "CF",
             Self::DE => "DE",
@@ -396,6 +399,11 @@ pub struct HomogeneousSolution {
     pub xi_f: f64,
     /// The waves, for output and plots.
     pub waves: Vec<Wave>,
+    /// For a flux of the mirrored class (one inflection in (0, phi_max)): the solution of
+    /// F~(phi) = F(1 - phi) with inflow 1 - phi0 that this one is the reflection of
+    /// (phi = 1 - phi~(xi, 1 - psi)), which evaluates the field. See [`crate::mirror`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mirrored: Option<Box<HomogeneousSolution>>,
 }
 
 /// The exact solution of the normally graded inflow problem, section 6: phi = 1 above
@@ -425,7 +433,8 @@ pub struct GradedSolution {
     /// B = (xi_B, 0), (6.3).
     pub b: Point,
     /// C = (xi_C, 1), where the first large particle reaches the surface: (6.4) or (6.13);
-    /// H in the pinched structure.
+    /// H in the pinched structure. (For the mirrored class B and C are the reflections of
+    /// C~ and B~ of the reflected problem, with the same meanings; see [`crate::mirror`].)
     pub c: Point,
     /// D, the end of shock BD, (6.14) (regime c).
     pub d: Option<Point>,
@@ -447,6 +456,13 @@ pub struct GradedSolution {
     pub ef: Option<ChebCurve>,
     /// The waves, for output and plots.
     pub waves: Vec<Wave>,
+    /// For a flux of the mirrored class (one inflection in (0, phi_max)): the solution of
+    /// F~(phi) = F(1 - phi) with the discontinuity at 1 - psi_A that this one is the
+    /// reflection of (phi = 1 - phi~(xi, 1 - psi)), which evaluates the field; the curves
+    /// `de`, `ef` and the pinched GH are then its curves, in its parameters. See
+    /// [`crate::mirror`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mirrored: Option<Box<GradedSolution>>,
 }
 
 impl GradedSolution {
@@ -483,6 +499,7 @@ impl GradedSolution {
             de: None,
             ef: None,
             waves: Vec::new(),
+            mirrored: None,
         }
     }
 

@@ -47,6 +47,8 @@ impl Sol<'_> {
     /// The centre of the centred fan (A).
     fn centre(&self) -> Point {
         match self {
+            // The fan of a mirrored homogeneous solution is centred at B (0, 1).
+            Sol::Homogeneous(s) if s.mirrored.is_some() => s.b,
             Sol::Homogeneous(s) => s.a,
             Sol::Graded(s) => s.a,
         }
