@@ -208,7 +208,10 @@ pub fn solve_graded<F: Flux + ?Sized>(
         kind: WaveKind::Shock,
         path: params
             .iter()
-            .map(|&p| Point::new(xi_of(p), psi_fan(flux, psi_a, sr, p, xi_of(p))))
+            .map(|&p| {
+                let x = xi_of(p);
+                Point::new(x, psi_fan(flux, psi_a, sr, p, x))
+            })
             .collect(),
         phi: Some(params),
     };
@@ -356,8 +359,14 @@ pub fn solve_graded<F: Flux + ?Sized>(
         Point::new(x, psi_de - sr * flux.df(q) * (x - x_de))
     };
     let ef_point = |p: f64| -> Point {
-        let [x_de, q, _] = bwd.eval(p.max(p_end));
-        tangent_point(p, x_de, q, w_ef(p))
+        let [x_de, q, w] = bwd.eval(p.max(p_end));
+        // The same value as w_ef(p), without a second dense evaluation where it is one.
+        let w = if p.clamp(phi_d, phi_ef_start) < p_end {
+            w_ef(p)
+        } else {
+            w
+        };
+        tangent_point(p, x_de, q, w)
     };
     // F on the phi = 1 characteristic tangent to DE at D.
     let pf = if d1 == 0.0 {

@@ -301,9 +301,13 @@ impl ChebPiece {
 impl ChebCurve {
     /// The Chebyshev points of degree `n` on [lo, hi], in storage order.
     pub fn nodes(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+        let cached = (n == CURVE_DEGREE).then(curve_nodes);
         (0..=n)
             .map(|k| {
-                let t = (std::f64::consts::PI * k as f64 / n as f64).cos();
+                let t = match cached {
+                    Some(nodes) => nodes[k],
+                    None => (std::f64::consts::PI * k as f64 / n as f64).cos(),
+                };
                 0.5 * (lo + hi) + 0.5 * (hi - lo) * t
             })
             .collect()

@@ -39,6 +39,9 @@ const FAC_MAX: f64 = 6.0;
 const CONTROLLER_EXPONENT: f64 = 1.0 / 8.0;
 /// Order used by the initial step-size heuristic (Hairer's `iord`).
 const HINIT_ORDER: i32 = 8;
+/// Accepted steps the dense-output store has room for before it grows: the DE, EF and GH
+/// curves take 15-45 steps at rtol 1e-13.
+const STORE_CAPACITY: usize = 48;
 
 /// Options of [`integrate`].
 #[derive(Debug, Clone, Copy)]
@@ -259,14 +262,25 @@ impl<F> Rhs<F> {
 }
 
 /// `y + h Σ_{j < i} A[i][j] k_j`: the argument of stage `i`.
+///
+/// A quarter of the entries of `A` below the diagonal are zero (Hairer's `a_{i2}` for
+/// `i >= 3`, and others): their terms are skipped, which leaves every sum bit for bit as
+/// it was (the same nonzero terms in the same order) and takes a third of the work out of
+/// the integrator's inner loop.
+#[inline]
 fn stage_state<const N: usize>(y: &[f64; N], h: f64, i: usize, k: &[[f64; N]; STAGES]) -> [f64; N] {
-    let mut out = *y;
-    for (n, o) in out.iter_mut().enumerate() {
-        let mut acc = 0.0;
-        for (a, kj) in A[i][..i].iter().zip(&k[..i]) {
-            acc += a * kj[n];
+    let mut acc = [0.0; N];
+    for (&a, kj) in A[i][..i].iter().zip(&k[..i]) {
+        if a == 0.0 {
+            continue;
         }
-        *o += h * acc;
+        for (s, &v) in acc.iter_mut().zip(kj) {
+            *s += a * v;
+        }
+    }
+    let mut out = *y;
+    for (o, s) in out.iter_mut().zip(acc) {
+        *o += h * s;
     }
     out
 }
@@ -391,9 +405,13 @@ where
     }
     validate(opts)?;
 
+    // Room for the few dozen steps the curves of this crate take, so the store is not
+    // reallocated while it grows (longer integrations grow it as usual).
+    let mut times = Vec::with_capacity(STORE_CAPACITY + 1);
+    times.push(t0);
     let mut sol = OdeSolution {
-        times: vec![t0],
-        coeffs: Vec::new(),
+        times,
+        coeffs: Vec::with_capacity(STORE_CAPACITY),
         y_end: y0,
         stats: OdeStats::default(),
     };
@@ -447,6 +465,10 @@ where
             let mut incr = 0.0; // Σ b_j k_j
             let mut e5 = 0.0;
             for j in 0..STEP_STAGES {
+                // b_j and er_j are both zero for Hairer's stages 2-5.
+                if B[j] == 0.0 && ER5[j] == 0.0 {
+                    continue;
+                }
                 incr += B[j] * k[j][n];
                 e5 += ER5[j] * k[j][n];
             }
@@ -482,8 +504,12 @@ where
                 r[3][n] = ydiff - h * k[FSAL][n] - bspl;
                 for (m, dm) in D.iter().enumerate() {
                     let mut acc = 0.0;
-                    for (d, kj) in dm.iter().zip(&k) {
-                        acc += d * kj[n];
+                    // Stages 1..=4 have no weight in the dense output (zeros skipped as
+                    // in `stage_state`).
+                    for (&d, kj) in dm.iter().zip(&k) {
+                        if d != 0.0 {
+                            acc += d * kj[n];
+                        }
                     }
                     r[4 + m][n] = h * acc;
                 }
