@@ -55,7 +55,7 @@ use crate::error::{Error, Result, Structure};
 use crate::flux::Flux;
 use crate::homogeneous::{check_open_unit, construction_class, slope_at_one, straight};
 use crate::numerics::{brent, newton_bracketed};
-use crate::ode::{integrate, integrate_until, OdeOptions};
+use crate::ode::{integrate, integrate_until, OdeOptions, OdeStats};
 use crate::solution::{
     wave_params, ChebCurve, GradedRegime, GradedSolution, PinchedParts, Point, Wave, WaveKind,
     WaveName, CURVE_DEGREE,
@@ -173,6 +173,28 @@ pub fn solve_graded<F: Flux + ?Sized>(
     psi_a: f64,
     sr: f64,
 ) -> Result<GradedSolution> {
+    solve_graded_counted(flux, a, psi_a, sr).map(|(sol, _)| sol)
+}
+
+/// The work of one [`solve_graded`]: the counters of each integration it ran (all zero in
+/// regimes (a) and (b), which integrate nothing).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub(crate) struct GradedWork {
+    /// DE forward from D, (6.15).
+    pub de: OdeStats,
+    /// EF (regime c) or HF (pinched) backward, (6.22).
+    pub ef: OdeStats,
+    /// GH backward from G (pinched only).
+    pub gh: Option<OdeStats>,
+}
+
+/// [`solve_graded`] with its [`GradedWork`].
+pub(crate) fn solve_graded_counted<F: Flux + ?Sized>(
+    flux: &F,
+    a: &FluxAnalysis,
+    psi_a: f64,
+    sr: f64,
+) -> Result<(GradedSolution, GradedWork)> {
     check_open_unit("psi_A", psi_a)?;
     crate::error::check_positive("S_r", sr)?;
     let (regime, phi_f) = graded_regime(flux, a, psi_a)?;
@@ -244,7 +266,7 @@ pub fn solve_graded<F: Flux + ?Sized>(
             }),
             straight(WaveName::FG.as_str(), WaveKind::Shock, pf, far(1.0 - psi_a)),
         ];
-        return Ok(sol);
+        return Ok((sol, GradedWork::default()));
     }
     // Regime (c), or the pinched structure below it.
     let phi_d = a.phi_d.expect("regime c has phi_D");
@@ -431,6 +453,11 @@ pub fn solve_graded<F: Flux + ?Sized>(
             .collect(),
         phi: Some(de_params),
     });
+    let work = GradedWork {
+        de: fwd.stats(),
+        ef: bwd.stats(),
+        gh: gh_part.as_ref().map(|(_, gh)| gh.sol.stats()),
+    };
     if let Some((pg, gh)) = gh_part {
         let gh_params = wave_params(phi_c, gh.phi_h);
         waves.push(Wave {
@@ -484,7 +511,7 @@ pub fn solve_graded<F: Flux + ?Sized>(
     sol.de = Some(de);
     sol.ef = Some(ef);
     sol.waves = waves;
-    Ok(sol)
+    Ok((sol, work))
 }
 
 /// The shock GH of the pinched structure, integrated from G.
@@ -580,5 +607,107 @@ fn cf_or_c<F: Flux + ?Sized>(
         xi_c
     } else {
         xi_cf(flux, psi_a, sr, p)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{analyse, load_flux};
+
+    /// Accepted-step bands (inclusive) of each integration of one case.
+    struct Bands {
+        name: &'static str,
+        psi_a: f64,
+        de: (usize, usize),
+        ef: (usize, usize),
+        gh: (usize, usize),
+    }
+
+    /// Accepted steps of each integration, with the RON cubic at gamma = 0.9 and S_r = 0.5
+    /// (measured: regime (c) at psi_A = 0.5 DE 17, EF 18; pinched at psi_A = 0.03 DE 42,
+    /// GH 30, HF 16; no more than one rejection anywhere), as bands of about +-15 %: a
+    /// regression of the step-size control, of the initial step or of the event that stops
+    /// DE at E moves a count out of its band.
+    const STEP_BANDS: [Bands; 2] = [
+        Bands {
+            name: "regime (c)",
+            psi_a: 0.5,
+            de: (15, 20),
+            ef: (15, 21),
+            gh: (0, 0),
+        },
+        Bands {
+            name: "pinched",
+            psi_a: 0.03,
+            de: (36, 48),
+            ef: (14, 19),
+            gh: (26, 35),
+        },
+    ];
+    /// Right-hand sides per integration: 1 initial + 1 for the initial-step heuristic + 15
+    /// per accepted step (12 stages, 3 dense-output stages, the FSAL stage starting the
+    /// next) + 11 per rejected attempt.
+    fn rhs_count(s: OdeStats) -> usize {
+        2 + 15 * s.steps + 11 * s.rejected
+    }
+
+    #[test]
+    fn work_is_pinned_on_reference_cases() {
+        let flux = load_flux("cubic", &["gamma=0.9".to_string()]).unwrap();
+        let a = analyse(&flux).unwrap();
+        for Bands {
+            name,
+            psi_a,
+            de,
+            ef,
+            gh,
+        } in STEP_BANDS
+        {
+            let (sol, work) = solve_graded_counted(&flux, &a, psi_a, 0.5).unwrap();
+            println!("{name}: {work:?}");
+            let in_band = |s: OdeStats, (lo, hi): (usize, usize)| (lo..=hi).contains(&s.steps);
+            assert!(
+                in_band(work.de, de),
+                "{name}: DE {:?} outside {de:?}",
+                work.de
+            );
+            assert!(
+                in_band(work.ef, ef),
+                "{name}: EF/HF {:?} outside {ef:?}",
+                work.ef
+            );
+            let gh_stats = work.gh.unwrap_or_default();
+            assert!(
+                in_band(gh_stats, gh),
+                "{name}: GH {gh_stats:?} outside {gh:?}"
+            );
+            assert_eq!(
+                work.gh.is_some(),
+                sol.regime == GradedRegime::NonConvexPinched
+            );
+            for s in [work.de, work.ef, gh_stats] {
+                assert!(s.rejected <= 2, "{name}: {s:?}");
+                if s.steps > 0 {
+                    assert_eq!(s.evaluations, rhs_count(s), "{name}: {s:?}");
+                }
+            }
+        }
+        // Regime (c) stops DE at the first step past E: fewer than half the steps of the
+        // pinched case, whose DE runs to phi_C.
+        let (_, c) = solve_graded_counted(&flux, &a, 0.5, 0.5).unwrap();
+        let (_, p) = solve_graded_counted(&flux, &a, 0.03, 0.5).unwrap();
+        assert!(2 * c.de.steps < p.de.steps, "{c:?} vs {p:?}");
+    }
+
+    #[test]
+    fn regimes_a_and_b_integrate_nothing() {
+        for (gamma, psi_a) in [(0.35, 0.5), (0.65, 0.5)] {
+            let flux = load_flux("cubic", &[format!("gamma={gamma}")]).unwrap();
+            let a = analyse(&flux).unwrap();
+            let (sol, work) = solve_graded_counted(&flux, &a, psi_a, 0.5).unwrap();
+            assert!(!sol.regime.has_non_centred_fan());
+            assert_eq!(work, GradedWork::default());
+        }
     }
 }
