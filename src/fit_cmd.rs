@@ -8,8 +8,9 @@
 //! JSON keys: `parameters` {name: {`value`, `stderr`, `interval`: [lo, hi]}}, `chi2`, `dof`,
 //! `regime`, `warnings`, `aic`, `bic`; with `--compare`, `ranking` (list of {`flux`, `aic`,
 //! `bic`, `parameters`}), best first by AIC. Also `reduced_chi2`, `correlation`
-//! ({`names`, `matrix`}), `n_data`, `sigma` (`given` or `estimated`), `model`, `flux`,
-//! `values` (every parameter at the optimum, free and fixed).
+//! ({`names`, `matrix`}), `n_data`, `sigma` (`given` or `estimated`), `model`, `values`
+//! (every parameter at the optimum, free and fixed), and `flux`, the fitted member as
+//! `{"family", "parameters"}` like every other command (also in each `ranking` entry).
 
 use std::collections::BTreeMap;
 
@@ -22,7 +23,7 @@ use segflux_fit::{
 };
 use segflux_generic::{FluxFamily, VelocityProfile};
 
-use crate::output::{num, opt};
+use crate::output::{flux_json, num, opt};
 
 /// Starting S_r when `sr` is free and `--sr` is not given: the paper's examples use 0.5-1.
 const DEFAULT_SR_START: f64 = 1.0;
@@ -241,19 +242,23 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
     let result = f.run()?;
     let mut warnings = result.warnings.clone();
     // --compare: the same data, each family with the free names it declares.
-    let mut ranking: Vec<(String, FitResult)> = vec![(args.flux.clone(), result.clone())];
+    let identity = flux_json(&s.problem.flux(&result.values)?);
+    let mut ranking: Vec<(String, FitResult, Value)> =
+        vec![(args.flux.clone(), result.clone(), identity.clone())];
     for other in &args.compare {
         let other = other.trim();
-        if other.is_empty() || ranking.iter().any(|(n, _)| n == other) {
+        if other.is_empty() || ranking.iter().any(|(n, _, _)| n == other) {
             continue;
         }
         let run = setup(args, other, &velocity, true).and_then(|o| {
             let mut f = Fit::new(&o.problem, &data, o.values.clone(), &o.free)?;
             f.intervals = false;
-            Ok(f.run()?)
+            let r = f.run()?;
+            let id = flux_json(&o.problem.flux(&r.values)?);
+            Ok((r, id))
         });
         match run {
-            Ok(r) => ranking.push((other.to_string(), r)),
+            Ok((r, id)) => ranking.push((other.to_string(), r, id)),
             Err(e) => warnings.push(format!("--compare {other}: {e}")),
         }
     }
@@ -274,7 +279,7 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
     let names: Vec<String> = result.parameters.iter().map(|e| e.name.clone()).collect();
     if args.json {
         let mut out = json!({
-            "flux": args.flux,
+            "flux": identity,
             "model": s.problem.model.name(),
             "parameters": parameters_json(&result),
             "chi2": num(result.chi2),
@@ -296,9 +301,9 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
             out["ranking"] = Value::Array(
                 ranking
                     .iter()
-                    .map(|(n, r)| {
+                    .map(|(_, r, id)| {
                         json!({
-                            "flux": n,
+                            "flux": id,
                             "aic": opt(r.aic),
                             "bic": opt(r.bic),
                             "chi2": num(r.chi2),
@@ -371,7 +376,7 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
     }
     if !args.compare.is_empty() {
         t.push_str("ranking (best first by AIC):\n");
-        for (i, (n, r)) in ranking.iter().enumerate() {
+        for (i, (n, r, _)) in ranking.iter().enumerate() {
             let ps: Vec<String> = r
                 .parameters
                 .iter()

@@ -98,9 +98,15 @@ fn profiles_compare_and_plot() {
     let ranking = v["ranking"].as_array().unwrap();
     let order: Vec<&str> = ranking
         .iter()
-        .map(|r| r["flux"].as_str().unwrap())
+        .map(|r| r["flux"]["family"].as_str().unwrap())
         .collect();
     assert_eq!(order, ["cubic", "quartic", "quadratic"]);
+    // The flux identity holds the fitted member: the best gamma, in the top level and in
+    // the ranking.
+    let gamma = v["parameters"]["gamma"]["value"].as_f64().unwrap();
+    assert_eq!(v["flux"]["family"], "cubic");
+    assert_eq!(v["flux"]["parameters"]["gamma"].as_f64(), Some(gamma));
+    assert_eq!(ranking[0]["flux"], v["flux"]);
     assert!(ranking[0]["aic"].as_f64() < ranking[1]["aic"].as_f64());
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(

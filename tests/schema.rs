@@ -183,6 +183,38 @@ fn every_json_output_validates_against_its_schema() {
             ),
         ),
         (
+            "fit",
+            with(
+                "fit",
+                &[
+                    "--free",
+                    "gamma,sr",
+                    "--observables",
+                    "data/section63_observables.csv",
+                    "--psi-a",
+                    "0.374",
+                ],
+            ),
+        ),
+        (
+            "fit",
+            with(
+                "fit",
+                &[
+                    "--free",
+                    "sr",
+                    "--profiles",
+                    "data/cubic_binned.csv",
+                    "--psi-a",
+                    "0.5",
+                    "--sr",
+                    "1",
+                    "--compare",
+                    "quartic",
+                ],
+            ),
+        ),
+        (
             "verify",
             vec![
                 "verify".into(),
@@ -255,6 +287,18 @@ fn schemas_reject_what_they_must() {
         ("homogeneous", &["regime", "points", "xi_f"][..]),
         ("graded", &["regime", "points", "phi_f", "phi_e"][..]),
         ("simulate", &["mass_drift", "l1_error"][..]),
+        (
+            "fit",
+            &[
+                "parameters",
+                "chi2",
+                "dof",
+                "regime",
+                "warnings",
+                "aic",
+                "bic",
+            ][..],
+        ),
     ] {
         let s = schema(command);
         let req: Vec<&str> = s["required"]

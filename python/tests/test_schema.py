@@ -34,6 +34,10 @@ CASES = [
     ("simulate", ["simulate", *CUBIC, "--psi-a", "0.5", "--sr", "0.5", "--cells", "40", "--xi-end", "1"]),
     ("simulate", ["simulate", *CUBIC, "--phi0", "0.5", "--sr", "0.5", "--dr", "0.05", "--cells", "40",
                   "--xi-end", "1", "--velocity", "bagnold", "--limiter", "mc"]),
+    ("fit", ["fit", *CUBIC, "--free", "gamma,sr", "--observables", str(ROOT / "data/section63_observables.csv"),
+             "--psi-a", "0.374"]),
+    ("fit", ["fit", *CUBIC, "--free", "sr", "--profiles", str(ROOT / "data/cubic_binned.csv"), "--psi-a", "0.5",
+             "--sr", "1", "--compare", "quartic"]),
     ("verify", ["verify", "--grid", "ci"]),
 ]
 
