@@ -245,8 +245,13 @@ fn fit(c: &mut Criterion) {
     let data = synthetic(&exact, &truth, &layout, 1.0, 1).expect("synthetic data");
     let start = values(&[("gamma", 0.5), ("sr", 1.0), ("dr", 0.0), ("psi_a", 0.5)]);
     let free = ["gamma".to_string(), "sr".to_string()];
+    // A new problem per iteration: its cache of family members starts empty, as in one
+    // `segflux fit` run.
+    let cubic = family();
+    let fresh = || Problem::new(cubic.clone(), InflowKind::Graded, None, ModelKind::Exact);
     g.bench_function("exact_cubic_2_parameters_5x50_points", |b| {
         b.iter(|| {
+            let exact = fresh();
             let mut f = Fit::new(&exact, black_box(&data), start.clone(), &free).expect("fit");
             f.intervals = false;
             f.run().expect("fit runs").chi2
@@ -254,6 +259,7 @@ fn fit(c: &mut Criterion) {
     });
     g.bench_function("exact_cubic_2_parameters_5x50_points_with_intervals", |b| {
         b.iter(|| {
+            let exact = fresh();
             let f = Fit::new(&exact, black_box(&data), start.clone(), &free).expect("fit");
             f.run().expect("fit runs").chi2
         })

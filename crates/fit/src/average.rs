@@ -105,31 +105,11 @@ pub fn integral_psi<S: Field, F: Flux + ?Sized>(
     b: f64,
 ) -> Result<f64> {
     let mut m = 0.0;
-    let xi = profile.xi;
     for q in &profile.pieces {
         let (lo, hi) = (q.psi_lo.max(a), q.psi_hi.min(b));
-        if hi <= lo {
-            continue;
+        if hi > lo {
+            m += piece_integral(sol, flux, profile.xi, q, lo, hi)?;
         }
-        m += match q.law {
-            Law::Constant { phi } => phi * (hi - lo),
-            Law::CentredFan { centre, .. } => {
-                let g = |v: f64| {
-                    let [f, d1] = flux.eval1(v);
-                    v * d1 - f
-                };
-                let pa = sol.eval_law(flux, &q.law, xi, lo)?;
-                let pb = sol.eval_law(flux, &q.law, xi, hi)?;
-                -sol.sr() * (xi - centre.xi) * (g(pb) - g(pa))
-            }
-            Law::NonCentredFan { .. } => {
-                let top = q.psi_hi;
-                let whole = (top - q.psi_lo).sqrt();
-                composite((top - hi).sqrt(), (top - lo).sqrt(), whole, |s| {
-                    Ok(2.0 * s * sol.eval_law(flux, &q.law, xi, top - s * s)?)
-                })?
-            }
-        };
     }
     Ok(m)
 }
@@ -177,6 +157,267 @@ pub fn average_z<S: Field, F: Flux + ?Sized>(
         };
     }
     Ok(m / (b - a))
+}
+
+/// Degrees of the Chebyshev interpolants tried on a non-centred-fan piece, each twice the
+/// last so that the nodes nest (every node of one is a node of the next).
+const FAN_DEGREES: [usize; 4] = [16, 32, 64, 128];
+/// An interpolant of degree N is accepted when the one of degree N/2 already agrees with
+/// the fan law at the N/2 new nodes to within this. The interpolants converge
+/// geometrically (phi is analytic in s on the piece), so degree N errs by about the square
+/// of that estimate: 1e-11 keeps the interpolated averages well inside the 1e-10 they are
+/// promised to (and `fan_interpolants_match_the_direct_rule` measures it).
+const FAN_ACCEPT: f64 = 1e-11;
+
+/// phi on one non-centred-fan piece at one station as a Chebyshev interpolant in
+/// s = sqrt(psi_hi - psi) on [0, sqrt(psi_hi - psi_lo)] (the substitution that makes phi
+/// analytic at the envelope DE), barycentric on Chebyshev-Lobatto nodes. Every node costs
+/// one root find of the fan law (6.19); the interpolant replaces the root finds of every
+/// quadrature node of every datum on the piece by one evaluation of a polynomial.
+#[derive(Debug, Clone)]
+struct FanInterpolant {
+    top: f64,
+    s_max: f64,
+    /// phi at x_j = cos(j pi / N), j = 0..=N (s = s_max (1 + x) / 2).
+    values: Vec<f64>,
+}
+
+impl FanInterpolant {
+    fn node(j: usize, n: usize) -> f64 {
+        (std::f64::consts::PI * j as f64 / n as f64).cos()
+    }
+
+    /// The interpolant of `g(s)` on [0, s_max], or None when no degree up to the largest
+    /// of [`FAN_DEGREES`] passes the acceptance test.
+    fn build(
+        top: f64,
+        s_max: f64,
+        mut g: impl FnMut(f64) -> Result<f64>,
+    ) -> Result<Option<FanInterpolant>> {
+        let s_of = |x: f64| (0.5 * s_max * (1.0 + x)).clamp(0.0, s_max);
+        let n0 = FAN_DEGREES[0];
+        let mut values = (0..=n0)
+            .map(|j| g(s_of(Self::node(j, n0))))
+            .collect::<Result<Vec<f64>>>()?;
+        for &n in &FAN_DEGREES[1..] {
+            let coarse = FanInterpolant { top, s_max, values };
+            let mut next = vec![0.0; n + 1];
+            let mut err: f64 = 0.0;
+            for (j, v) in next.iter_mut().enumerate() {
+                if j % 2 == 0 {
+                    *v = coarse.values[j / 2];
+                } else {
+                    let x = Self::node(j, n);
+                    *v = g(s_of(x))?;
+                    err = err.max((coarse.at_x(x) - *v).abs());
+                }
+            }
+            values = next;
+            if err < FAN_ACCEPT {
+                return Ok(Some(FanInterpolant { top, s_max, values }));
+            }
+        }
+        Ok(None)
+    }
+
+    /// The interpolant at x in [-1, 1] (barycentric formula of the second kind).
+    fn at_x(&self, x: f64) -> f64 {
+        let n = self.values.len() - 1;
+        let (mut num, mut den) = (0.0, 0.0);
+        for (j, &v) in self.values.iter().enumerate() {
+            let d = x - Self::node(j, n);
+            if d == 0.0 {
+                return v;
+            }
+            let mut w = if j % 2 == 0 { 1.0 } else { -1.0 };
+            if j == 0 || j == n {
+                w *= 0.5;
+            }
+            let t = w / d;
+            num += t * v;
+            den += t;
+        }
+        num / den
+    }
+
+    /// phi at s.
+    fn at_s(&self, s: f64) -> f64 {
+        if self.s_max <= 0.0 {
+            return self.values[0];
+        }
+        self.at_x((2.0 * s / self.s_max - 1.0).clamp(-1.0, 1.0))
+    }
+
+    /// phi at psi in the piece.
+    fn at_psi(&self, psi: f64) -> f64 {
+        self.at_s((self.top - psi).max(0.0).sqrt())
+    }
+}
+
+/// A profile at one station with what repeated averages over it can share: the
+/// interpolants of its non-centred-fan pieces, built when a datum first touches them.
+/// A fit averages the profile of each station over tens of windows; [`integral_psi`]
+/// solves the fan law anew at every quadrature node of every window.
+#[derive(Debug)]
+pub struct Station {
+    profile: Profile,
+    /// One per piece: not yet built, or the interpolant (None: fall back to the direct
+    /// rule, the interpolants did not converge).
+    fans: Vec<Option<Option<FanInterpolant>>>,
+}
+
+impl Station {
+    /// The station of `profile`.
+    pub fn new(profile: Profile) -> Self {
+        let fans = vec![None; profile.pieces.len()];
+        Station { profile, fans }
+    }
+
+    /// The profile.
+    pub fn profile(&self) -> &Profile {
+        &self.profile
+    }
+
+    /// The interpolant of non-centred-fan piece `k` (None if it did not converge).
+    fn fan<S: Field, F: Flux + ?Sized>(
+        &mut self,
+        sol: &S,
+        flux: &F,
+        k: usize,
+    ) -> Result<Option<&FanInterpolant>> {
+        if self.fans[k].is_none() {
+            let q = &self.profile.pieces[k];
+            let (top, xi) = (q.psi_hi, self.profile.xi);
+            let s_max = (top - q.psi_lo).max(0.0).sqrt();
+            let lo = q.psi_lo;
+            let built = FanInterpolant::build(top, s_max, |s| {
+                Ok(sol.eval_law(flux, &q.law, xi, (top - s * s).clamp(lo, top))?)
+            })?;
+            self.fans[k] = Some(built);
+        }
+        Ok(self.fans[k].as_ref().and_then(|f| f.as_ref()))
+    }
+
+    /// The integral of phi over psi in [a, b]: as [`integral_psi`], with the fan law
+    /// interpolated.
+    pub fn integral_psi<S: Field, F: Flux + ?Sized>(
+        &mut self,
+        sol: &S,
+        flux: &F,
+        a: f64,
+        b: f64,
+    ) -> Result<f64> {
+        let xi = self.profile.xi;
+        let mut m = 0.0;
+        for k in 0..self.profile.pieces.len() {
+            let q = self.profile.pieces[k].clone();
+            let (lo, hi) = (q.psi_lo.max(a), q.psi_hi.min(b));
+            if hi <= lo {
+                continue;
+            }
+            m += match q.law {
+                Law::NonCentredFan { .. } => {
+                    let top = q.psi_hi;
+                    let whole = (top - q.psi_lo).sqrt();
+                    let (sa, sb) = ((top - hi).sqrt(), (top - lo).sqrt());
+                    match self.fan(sol, flux, k)? {
+                        Some(fan) => composite(sa, sb, whole, |s| Ok(2.0 * s * fan.at_s(s)))?,
+                        None => composite(sa, sb, whole, |s| {
+                            Ok(2.0 * s * sol.eval_law(flux, &q.law, xi, top - s * s)?)
+                        })?,
+                    }
+                }
+                _ => piece_integral(sol, flux, xi, &q, lo, hi)?,
+            };
+        }
+        Ok(m)
+    }
+
+    /// The average of phi over psi in [a, b] (a < b).
+    pub fn average_psi<S: Field, F: Flux + ?Sized>(
+        &mut self,
+        sol: &S,
+        flux: &F,
+        a: f64,
+        b: f64,
+    ) -> Result<f64> {
+        Ok(self.integral_psi(sol, flux, a, b)? / (b - a))
+    }
+
+    /// The average of phi over z in [a, b] (a < b) through `v`: as [`average_z`], with the
+    /// fan law interpolated.
+    pub fn average_z<S: Field, F: Flux + ?Sized>(
+        &mut self,
+        sol: &S,
+        flux: &F,
+        v: &VelocityProfile,
+        a: f64,
+        b: f64,
+    ) -> Result<f64> {
+        let xi = self.profile.xi;
+        let mut m = 0.0;
+        for k in 0..self.profile.pieces.len() {
+            let q = self.profile.pieces[k].clone();
+            let (zlo, zhi) = (v.z(q.psi_lo)?, v.z(q.psi_hi)?);
+            let (lo, hi) = (zlo.max(a), zhi.min(b));
+            if hi <= lo {
+                continue;
+            }
+            let fan = match q.law {
+                Law::NonCentredFan { .. } => self.fan(sol, flux, k)?.cloned(),
+                _ => None,
+            };
+            m += match q.law {
+                Law::Constant { phi } => phi * (hi - lo),
+                _ => composite(
+                    (zhi - hi).sqrt(),
+                    (zhi - lo).sqrt(),
+                    (zhi - zlo).sqrt(),
+                    |s| {
+                        let z = zhi - s * s;
+                        let psi = v.psi(z).clamp(q.psi_lo, q.psi_hi);
+                        let phi = match &fan {
+                            Some(f) => f.at_psi(psi),
+                            None => sol.eval_law(flux, &q.law, xi, psi)?,
+                        };
+                        Ok(2.0 * s * phi)
+                    },
+                )?,
+            };
+        }
+        Ok(m / (b - a))
+    }
+}
+
+/// The integral of phi over [lo, hi] inside piece `q` at `xi` (constants and centred fans
+/// in closed form, non-centred fans by the composite rule).
+fn piece_integral<S: Field, F: Flux + ?Sized>(
+    sol: &S,
+    flux: &F,
+    xi: f64,
+    q: &segflux_generic::Piece,
+    lo: f64,
+    hi: f64,
+) -> Result<f64> {
+    Ok(match q.law {
+        Law::Constant { phi } => phi * (hi - lo),
+        Law::CentredFan { centre, .. } => {
+            let g = |v: f64| {
+                let [f, d1] = flux.eval1(v);
+                v * d1 - f
+            };
+            let pa = sol.eval_law(flux, &q.law, xi, lo)?;
+            let pb = sol.eval_law(flux, &q.law, xi, hi)?;
+            -sol.sr() * (xi - centre.xi) * (g(pb) - g(pa))
+        }
+        Law::NonCentredFan { .. } => {
+            let top = q.psi_hi;
+            let whole = (top - q.psi_lo).sqrt();
+            composite((top - hi).sqrt(), (top - lo).sqrt(), whole, |s| {
+                Ok(2.0 * s * sol.eval_law(flux, &q.law, xi, top - s * s)?)
+            })?
+        }
+    })
 }
 
 /// The average over [a, b] of a piecewise-constant profile: `values[i]` on
@@ -271,6 +512,55 @@ mod tests {
             / n as f64;
         // The midpoint sum errs by O(1/n) at the discontinuities: 2 jumps / n.
         assert!((zb - mid).abs() < 2.0 / n as f64, "{zb} vs {mid}");
+    }
+
+    /// The interpolated fan law ([`Station`]) against the direct rule (a root find of
+    /// (6.19) at every quadrature node): point windows, bins and z-averages, on profiles
+    /// that cross the non-centred fan; and the bins of a station tile `mass_at`.
+    #[test]
+    fn fan_interpolants_match_the_direct_rule() {
+        let mut worst: f64 = 0.0;
+        let mut fans = 0;
+        let mut degrees = Vec::new();
+        let bag = VelocityProfile::Bagnold;
+        for (gamma, psi_a) in [(0.65, 0.5), (0.9, 0.5), (0.9, 0.3)] {
+            let flux = load_flux("cubic", &[format!("gamma={gamma}")]).unwrap();
+            let a = analyse(&flux).unwrap();
+            let sol = solve_graded(&flux, &a, psi_a, 0.5).unwrap();
+            for k in 1..10 {
+                let xi = sol.f.xi * k as f64 / 10.0;
+                let p = sol.profile_at(&flux, xi).unwrap();
+                let mut st = Station::new(p.clone());
+                let mut windows: Vec<(f64, f64)> = (0..50)
+                    .map(|i| point_window((i as f64 + 0.5) / 50.0, POINT_HALF_WIDTH))
+                    .collect();
+                windows.extend((0..20).map(|i| (i as f64 / 20.0, (i + 1) as f64 / 20.0)));
+                for (lo, hi) in windows {
+                    let d = average_psi(&sol, &flux, &p, lo, hi).unwrap();
+                    let i = st.average_psi(&sol, &flux, lo, hi).unwrap();
+                    worst = worst.max((d - i).abs());
+                    let dz = average_z(&sol, &flux, &p, &bag, lo, hi).unwrap();
+                    let iz = st.average_z(&sol, &flux, &bag, lo, hi).unwrap();
+                    worst = worst.max((dz - iz).abs());
+                }
+                let tiles: f64 = (0..37)
+                    .map(|i| st.integral_psi(&sol, &flux, i as f64 / 37.0, (i + 1) as f64 / 37.0))
+                    .sum::<Result<f64>>()
+                    .unwrap();
+                let mass = sol.mass_at(&flux, xi).unwrap();
+                assert!((tiles - mass).abs() < AVERAGE_TOL, "{tiles} vs {mass}");
+                for f in st.fans.iter().flatten().flatten() {
+                    fans += 1;
+                    degrees.push(f.values.len() - 1);
+                }
+            }
+        }
+        eprintln!(
+            "largest |interpolated - direct| average: {worst:.2e}; {fans} fan interpolants of \
+             degrees {degrees:?}"
+        );
+        assert!(fans > 0, "the cases must cross the non-centred fan");
+        assert!(worst < AVERAGE_TOL, "{worst:e}");
     }
 
     #[test]

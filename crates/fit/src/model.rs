@@ -8,14 +8,15 @@
 
 use std::cell::{Cell, RefCell};
 use std::collections::BTreeMap;
+use std::rc::Rc;
 
 use segflux_fv::{Config, Diffusivity, Godunov, Grid, Inflow, Order, Solver};
 use segflux_generic::{
-    analyse, solve_graded, solve_homogeneous, ExprFlux, Field, FluxFamily, GradedSolution,
-    HomogeneousSolution, Profile, VelocityProfile,
+    analyse, solve_graded, solve_homogeneous, ExprFlux, Field, FluxAnalysis, FluxFamily,
+    GradedSolution, HomogeneousSolution, Profile, VelocityProfile,
 };
 
-use crate::average::{average_cells, average_psi, average_z, point_window};
+use crate::average::{average_cells, point_window, Station};
 use crate::data::{Data, Observable, Quantity, Sample};
 use crate::error::{Error, Result};
 
@@ -93,12 +94,29 @@ pub struct Problem {
     pub point_half_width: f64,
     /// FV: the fixed number of steps to the last station (0 until the first evaluation).
     fv_steps: Cell<usize>,
-    /// The last family member instantiated, with its settings.
-    last_flux: RefCell<Option<Member>>,
+    /// The family members instantiated last, most recent first ([`MEMBER_CACHE`]).
+    members: RefCell<Vec<Rc<Member>>>,
 }
 
-/// A family member with the settings it was instantiated with.
-type Member = (Vec<(String, f64)>, ExprFlux);
+/// Family members kept by a [`Problem`]. A member (its tapes compiled, its positivity
+/// proven by interval arithmetic, its maximum normalised) and its analysis depend only on
+/// the family parameters, and a fit asks for the same few parameter vectors again and
+/// again: a difference Jacobian perturbs one parameter at a time, so every column but the
+/// family parameter's own comes back to the base point, and the starts share their family
+/// values along each line of the grid. Eight members hold the base point, its perturbed
+/// neighbours for up to three family parameters, and a trial step.
+pub const MEMBER_CACHE: usize = 8;
+
+/// A family member with the settings it was instantiated with, and its analysis (an
+/// error kept as text: a member outside the class stays outside).
+#[derive(Debug)]
+pub struct Member {
+    settings: Vec<(String, f64)>,
+    /// The flux.
+    pub flux: ExprFlux,
+    /// Its analysis (section 3), or why it has none.
+    pub analysis: std::result::Result<FluxAnalysis, segflux_generic::Error>,
+}
 
 /// A model evaluation: the value for each datum, and the regime of the exact solution.
 #[derive(Debug, Clone)]
@@ -167,16 +185,16 @@ impl Exact {
     fn average(
         &self,
         flux: &ExprFlux,
-        p: &Profile,
+        st: &mut Station,
         v: Option<&VelocityProfile>,
         a: f64,
         b: f64,
     ) -> Result<f64> {
         Ok(match (self, v) {
-            (Exact::Homogeneous(s), None) => average_psi(s, flux, p, a, b)?,
-            (Exact::Graded(s), None) => average_psi(s, flux, p, a, b)?,
-            (Exact::Homogeneous(s), Some(v)) => average_z(s, flux, p, v, a, b)?,
-            (Exact::Graded(s), Some(v)) => average_z(s, flux, p, v, a, b)?,
+            (Exact::Homogeneous(s), None) => st.average_psi(s, flux, a, b)?,
+            (Exact::Graded(s), None) => st.average_psi(s, flux, a, b)?,
+            (Exact::Homogeneous(s), Some(v)) => st.average_z(s, flux, v, a, b)?,
+            (Exact::Graded(s), Some(v)) => st.average_z(s, flux, v, a, b)?,
         })
     }
 }
@@ -206,14 +224,18 @@ impl Problem {
             model,
             point_half_width: crate::average::POINT_HALF_WIDTH,
             fv_steps: Cell::new(0),
-            last_flux: RefCell::new(None),
+            members: RefCell::new(Vec::new()),
         }
     }
 
-    /// The family member with the family parameters in `values` (the last one is kept:
-    /// a fit changes S_r or the inflow far more often than the flux, and instantiating a
-    /// member compiles its tapes and normalises it numerically).
+    /// The family member with the family parameters in `values`.
     pub fn flux(&self, values: &BTreeMap<String, f64>) -> Result<ExprFlux> {
+        Ok(self.member(values)?.flux.clone())
+    }
+
+    /// The family member with the family parameters in `values`, with its analysis, from
+    /// the cache of the last [`MEMBER_CACHE`] members (compared bit for bit).
+    pub fn member(&self, values: &BTreeMap<String, f64>) -> Result<Rc<Member>> {
         let settings: Vec<(String, f64)> = self
             .family
             .spec()
@@ -221,18 +243,29 @@ impl Problem {
             .keys()
             .filter_map(|k| values.get(k).map(|v| (k.clone(), *v)))
             .collect();
-        if let Some((s, f)) = self.last_flux.borrow().as_ref() {
-            if s.len() == settings.len()
-                && s.iter()
+        let same = |m: &Member| {
+            m.settings.len() == settings.len()
+                && m.settings
+                    .iter()
                     .zip(&settings)
                     .all(|(a, b)| a.0 == b.0 && a.1.to_bits() == b.1.to_bits())
-            {
-                return Ok(f.clone());
-            }
+        };
+        let mut cache = self.members.borrow_mut();
+        if let Some(i) = cache.iter().position(|m| same(m)) {
+            let m = cache.remove(i);
+            cache.insert(0, m.clone());
+            return Ok(m);
         }
-        let f = self.family.instantiate(&settings)?;
-        *self.last_flux.borrow_mut() = Some((settings, f.clone()));
-        Ok(f)
+        let flux = self.family.instantiate(&settings)?;
+        let analysis = analyse(&flux);
+        let m = Rc::new(Member {
+            settings,
+            flux,
+            analysis,
+        });
+        cache.insert(0, m.clone());
+        cache.truncate(MEMBER_CACHE);
+        Ok(m)
     }
 
     fn get(values: &BTreeMap<String, f64>, name: &str) -> Result<f64> {
@@ -244,12 +277,21 @@ impl Problem {
 
     /// The exact solution at these parameter values.
     pub fn exact(&self, flux: &ExprFlux, values: &BTreeMap<String, f64>) -> Result<Exact> {
-        let a = analyse(flux)?;
+        self.exact_with(flux, &analyse(flux)?, values)
+    }
+
+    /// The exact solution at these parameter values, with the flux's analysis.
+    fn exact_with(
+        &self,
+        flux: &ExprFlux,
+        a: &FluxAnalysis,
+        values: &BTreeMap<String, f64>,
+    ) -> Result<Exact> {
         let sr = Self::get(values, "sr")?;
         let x = Self::get(values, self.inflow.parameter())?;
         Ok(match self.inflow {
-            InflowKind::Homogeneous => Exact::Homogeneous(solve_homogeneous(flux, &a, x, sr)?),
-            InflowKind::Graded => Exact::Graded(solve_graded(flux, &a, x, sr)?),
+            InflowKind::Homogeneous => Exact::Homogeneous(solve_homogeneous(flux, a, x, sr)?),
+            InflowKind::Graded => Exact::Graded(solve_graded(flux, a, x, sr)?),
         })
     }
 
@@ -290,21 +332,25 @@ impl Problem {
         widen: f64,
     ) -> Result<Prediction> {
         self.check_data(data)?;
-        let flux = self.flux(values)?;
+        let m = self.member(values)?;
+        let analysis = m.analysis.as_ref().map_err(Clone::clone)?;
         match self.model {
-            ModelKind::Exact => self.predict_exact(&flux, values, data, widen),
-            ModelKind::Fv { cells } => self.predict_fv(&flux, values, data, cells, widen),
+            ModelKind::Exact => self.predict_exact(&m.flux, analysis, values, data, widen),
+            ModelKind::Fv { cells } => {
+                self.predict_fv(&m.flux, analysis, values, data, cells, widen)
+            }
         }
     }
 
     fn predict_exact(
         &self,
         flux: &ExprFlux,
+        analysis: &FluxAnalysis,
         values: &BTreeMap<String, f64>,
         data: &Data,
         widen: f64,
     ) -> Result<Prediction> {
-        let sol = self.exact(flux, values)?;
+        let sol = self.exact_with(flux, analysis, values)?;
         let regime = Some(sol.regime().to_string());
         let out = match data {
             Data::Observables(o) => o
@@ -341,18 +387,18 @@ impl Problem {
                 } else {
                     None
                 };
-                let mut cache: Option<Profile> = None;
+                let mut station: Option<Station> = None;
                 let mut out = Vec::with_capacity(p.rows.len());
                 for r in &p.rows {
-                    let same = cache
+                    let same = station
                         .as_ref()
-                        .is_some_and(|c| c.xi.to_bits() == r.xi.to_bits());
+                        .is_some_and(|c| c.profile().xi.to_bits() == r.xi.to_bits());
                     if !same {
-                        cache = Some(sol.profile(flux, r.xi)?);
+                        station = Some(Station::new(sol.profile(flux, r.xi)?));
                     }
-                    let prof = cache.as_ref().expect("set above");
+                    let st = station.as_mut().expect("set above");
                     let (a, b) = self.window(r.sample, widen);
-                    out.push(sol.average(flux, prof, v, a, b)?);
+                    out.push(sol.average(flux, st, v, a, b)?);
                 }
                 out
             }
@@ -366,6 +412,7 @@ impl Problem {
     fn predict_fv(
         &self,
         flux: &ExprFlux,
+        analysis: &FluxAnalysis,
         values: &BTreeMap<String, f64>,
         data: &Data,
         cells: usize,
@@ -390,8 +437,7 @@ impl Problem {
             Some(v) => Grid::physical(cells, |z| v.psi(z))?,
             None => Grid::uniform(cells)?,
         };
-        let analysis = analyse(flux)?;
-        let god = Godunov::new(flux, &analysis, sr)?;
+        let god = Godunov::new(flux, analysis, sr)?;
         // Second order: the stable step is half the first-order limit.
         let limit = 0.5 * grid.min_width() / god.max_speed();
         let mut stations: Vec<f64> = p.rows.iter().map(|r| r.xi).collect();
@@ -443,7 +489,7 @@ impl Problem {
             .collect();
         // The regime of the non-diffuse solution at the same parameters, for orientation.
         let regime = self
-            .exact(flux, values)
+            .exact_with(flux, analysis, values)
             .ok()
             .map(|e| e.regime().to_string());
         Ok(Prediction {
