@@ -264,13 +264,66 @@ pub struct Station {
     /// One per piece: not yet built, or the interpolant (None: fall back to the direct
     /// rule, the interpolants did not converge).
     fans: Vec<Option<Option<FanInterpolant>>>,
+    /// The last centred-fan values (psi, phi): the closed-form integral needs phi at the
+    /// ends of each window, adjacent bins share their ends, and the S_r derivative asks
+    /// for the same ends again ([`Station::phi_at`]).
+    memo: Vec<(f64, f64)>,
 }
+
+/// Centred-fan values a [`Station`] remembers: the two ends of the last window and the
+/// two of the one before.
+const MEMO: usize = 4;
 
 impl Station {
     /// The station of `profile`.
     pub fn new(profile: Profile) -> Self {
         let fans = vec![None; profile.pieces.len()];
-        Station { profile, fans }
+        Station {
+            profile,
+            fans,
+            memo: Vec::with_capacity(MEMO),
+        }
+    }
+
+    /// phi on centred-fan piece `q` at psi, remembered.
+    fn centred<S: Field, F: Flux + ?Sized>(
+        &mut self,
+        sol: &S,
+        flux: &F,
+        q: &segflux_generic::Piece,
+        psi: f64,
+    ) -> Result<f64> {
+        if let Some(&(_, v)) = self.memo.iter().find(|m| m.0.to_bits() == psi.to_bits()) {
+            return Ok(v);
+        }
+        let v = sol.eval_law(flux, &q.law, self.profile.xi, psi)?;
+        if self.memo.len() == MEMO {
+            self.memo.remove(0);
+        }
+        self.memo.push((psi, v));
+        Ok(v)
+    }
+
+    /// phi at depth psi (on a jump between pieces, the value of the piece below).
+    pub fn phi_at<S: Field, F: Flux + ?Sized>(
+        &mut self,
+        sol: &S,
+        flux: &F,
+        psi: f64,
+    ) -> Result<f64> {
+        let pieces = &self.profile.pieces;
+        let k = pieces
+            .partition_point(|q| q.psi_hi < psi)
+            .min(pieces.len().saturating_sub(1));
+        let q = pieces[k].clone();
+        match q.law {
+            Law::Constant { phi } => Ok(phi),
+            Law::CentredFan { .. } => self.centred(sol, flux, &q, psi.clamp(q.psi_lo, q.psi_hi)),
+            Law::NonCentredFan { .. } => match self.fan(sol, flux, k)? {
+                Some(f) => Ok(f.at_psi(psi)),
+                None => Ok(sol.eval_law(flux, &q.law, self.profile.xi, psi)?),
+            },
+        }
     }
 
     /// The profile.
@@ -327,7 +380,12 @@ impl Station {
                         })?,
                     }
                 }
-                _ => piece_integral(sol, flux, xi, &q, lo, hi)?,
+                Law::CentredFan { centre, .. } => {
+                    let pa = self.centred(sol, flux, &q, lo)?;
+                    let pb = self.centred(sol, flux, &q, hi)?;
+                    centred_integral(sol, flux, xi, centre.xi, pa, pb)
+                }
+                Law::Constant { phi } => phi * (hi - lo),
             };
         }
         Ok(m)
@@ -389,6 +447,25 @@ impl Station {
     }
 }
 
+/// The integral of phi over psi across a centred fan at `xi` centred at `xi_c`, between
+/// the concentrations `pa` (at the lower end) and `pb`: on the fan
+/// psi = psi_c - S_r F'(phi)(xi - xi_c), (6.2), so the integral of phi dpsi is
+/// -S_r (xi - xi_c) [phi F'(phi) - F(phi)] from pa to pb.
+fn centred_integral<S: Field, F: Flux + ?Sized>(
+    sol: &S,
+    flux: &F,
+    xi: f64,
+    xi_c: f64,
+    pa: f64,
+    pb: f64,
+) -> f64 {
+    let g = |v: f64| {
+        let [f, d1] = flux.eval1(v);
+        v * d1 - f
+    };
+    -sol.sr() * (xi - xi_c) * (g(pb) - g(pa))
+}
+
 /// The integral of phi over [lo, hi] inside piece `q` at `xi` (constants and centred fans
 /// in closed form, non-centred fans by the composite rule).
 fn piece_integral<S: Field, F: Flux + ?Sized>(
@@ -402,13 +479,9 @@ fn piece_integral<S: Field, F: Flux + ?Sized>(
     Ok(match q.law {
         Law::Constant { phi } => phi * (hi - lo),
         Law::CentredFan { centre, .. } => {
-            let g = |v: f64| {
-                let [f, d1] = flux.eval1(v);
-                v * d1 - f
-            };
             let pa = sol.eval_law(flux, &q.law, xi, lo)?;
             let pb = sol.eval_law(flux, &q.law, xi, hi)?;
-            -sol.sr() * (xi - centre.xi) * (g(pb) - g(pa))
+            centred_integral(sol, flux, xi, centre.xi, pa, pb)
         }
         Law::NonCentredFan { .. } => {
             let top = q.psi_hi;

@@ -41,7 +41,7 @@ use faer::Mat;
 
 use crate::data::Data;
 use crate::error::{Error, Result};
-use crate::lm::{jacobian, minimise, svd};
+use crate::lm::{jacobian_model, minimise_model, svd, Evaluation, Stop};
 use crate::model::{Problem, PROBLEM_PARAMETERS};
 
 /// Levenberg-Marquardt runs from the best starts.
@@ -57,6 +57,12 @@ pub const COARSE_WIDEN: f64 = 0.05;
 const LM_MAX_ITER: usize = 100;
 /// Iterations of a coarse-stage run: it only has to land in the right basin.
 const COARSE_MAX_ITER: usize = 20;
+/// A coarse-stage run stops when a step lowers the smoothed cost by less than this
+/// fraction. The smoothed optimum is not the answer (the fine stage descends from it with
+/// the data's own windows), so it need not be found to the fine stage's 1e-12: 1e-3 of the
+/// cost is a step of about 3 % of a standard error near a quadratic minimum, far inside the
+/// basin the fine stage needs.
+const COARSE_COST_TOL: f64 = 1e-3;
 /// Iterations of each re-minimisation along a profile (warm-started from its neighbour).
 const PROFILE_MAX_ITER: usize = 40;
 /// Profile-likelihood intervals for at most this many free parameters.
@@ -76,9 +82,14 @@ const SINGULAR_RATIO: f64 = 1e-6;
 /// Interval ends are found to this fraction of the standard error (in internal
 /// coordinates): far below the interval's own statistical uncertainty.
 const INTERVAL_TOL: f64 = 1e-4;
-/// Coarse minima closer than this in every internal coordinate are the same (1e-7 of an
-/// order-one range: far below any reported uncertainty, above the descent's tolerance).
-const SAME_MINIMUM: f64 = 1e-7;
+/// Coarse minima closer than this in every internal coordinate are the same, and need one
+/// fine descent. The coarse runs stop at [`COARSE_COST_TOL`], a few per cent of a standard
+/// error short of the smoothed optimum, so runs into one basin end up to that far apart;
+/// 1e-3 of an order-one range is more than that for any parameter the data determine to
+/// better than a few per cent of its range, and far less than the distance between the
+/// regimes' distinct minima. (Runs that end further apart in one basin only cost a second
+/// fine descent to the same minimum.)
+const SAME_MINIMUM: f64 = 1e-3;
 /// Two minima are distinct when some parameter differs by more than this many standard
 /// errors.
 const DISTINCT_MINIMA: f64 = 3.0;
@@ -352,6 +363,17 @@ impl<'a> Fit<'a> {
     }
 
     fn residuals_widened(&self, values: &BTreeMap<String, f64>, widen: f64) -> Option<Vec<f64>> {
+        self.evaluate(values, None, widen).map(|e| e.r)
+    }
+
+    /// The weighted residuals at `values`, with the closed-form Jacobian columns the
+    /// model has (in the internal coordinates of the free parameters other than `fixed`).
+    fn evaluate(
+        &self,
+        values: &BTreeMap<String, f64>,
+        fixed: Option<usize>,
+        widen: f64,
+    ) -> Option<Evaluation> {
         let pred = self
             .problem
             .predict_widened(values, self.data, widen)
@@ -363,7 +385,26 @@ impl<'a> Fit<'a> {
             .zip(&self.sigma)
             .map(|((m, d), s)| (m - d) / s)
             .collect();
-        r.iter().all(|x| x.is_finite()).then_some(r)
+        if !r.iter().all(|x| x.is_finite()) {
+            return None;
+        }
+        let columns = self
+            .free
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| Some(*i) != fixed)
+            .map(|(_, p)| match (&pred.d_sr, p.name.as_str()) {
+                (Some(d), "sr") => {
+                    // u = ln S_r: dr/du = S_r dm/dS_r / sigma.
+                    let sr = values["sr"];
+                    let col: Vec<f64> =
+                        d.iter().zip(&self.sigma).map(|(d, s)| sr * d / s).collect();
+                    col.iter().all(|x| x.is_finite()).then_some(col)
+                }
+                _ => None,
+            })
+            .collect();
+        Some(Evaluation { r, columns })
     }
 
     fn bounds(&self, skip: Option<usize>) -> (Vec<f64>, Vec<f64>) {
@@ -459,9 +500,19 @@ impl<'a> Fit<'a> {
         max_iter: usize,
         widen: f64,
     ) -> Result<crate::lm::Minimum> {
+        self.descend_until(u0, fixed, Stop::iterations(max_iter), widen)
+    }
+
+    fn descend_until(
+        &self,
+        u0: &[f64],
+        fixed: Option<(usize, f64)>,
+        stop: Stop,
+        widen: f64,
+    ) -> Result<crate::lm::Minimum> {
         let (lo, hi) = self.bounds(fixed.map(|f| f.0));
-        let mut f = |u: &[f64]| self.residuals_widened(&self.values_at(u, fixed), widen);
-        minimise(&mut f, u0, &lo, &hi, max_iter)
+        let mut f = |u: &[f64]| self.evaluate(&self.values_at(u, fixed), fixed.map(|f| f.0), widen);
+        minimise_model(&mut f, u0, &lo, &hi, stop)
     }
 
     /// Run the fit.
@@ -495,7 +546,11 @@ impl<'a> Fit<'a> {
         for (_, u) in scored.iter().take(LM_STARTS) {
             // Coarse stage, then the data's own windows from there (and from the start
             // itself, in case the widened windows moved the minimum away).
-            let from = match self.descend_widened(u, None, COARSE_MAX_ITER, COARSE_WIDEN) {
+            let stop = Stop {
+                max_iter: COARSE_MAX_ITER,
+                cost_tol: COARSE_COST_TOL,
+            };
+            let from = match self.descend_until(u, None, stop, COARSE_WIDEN) {
                 Ok(c) => c.u,
                 Err(_) => u.clone(),
             };
@@ -538,8 +593,13 @@ impl<'a> Fit<'a> {
         // The Jacobian in the parameters themselves: J_p = J_u / (dp/du).
         let jp = if k > 0 {
             let (lo, hi) = self.bounds(None);
-            let mut f = |u: &[f64]| self.residuals(&self.values_at(u, None));
-            let ju = jacobian(&mut f, &best.u, &best.r, &lo, &hi).unwrap_or(best.jacobian.clone());
+            let mut f = |u: &[f64]| self.evaluate(&self.values_at(u, None), None, 0.0);
+            let at = Evaluation {
+                r: best.r.clone(),
+                columns: best.columns.clone(),
+            };
+            let ju =
+                jacobian_model(&mut f, &best.u, &at, &lo, &hi).unwrap_or(best.jacobian.clone());
             Mat::<f64>::from_fn(ju.nrows(), k, |i, c| {
                 ju[(i, c)] / self.free[c].dp_du(best.u[c])
             })

@@ -10,7 +10,10 @@
 //! factors after a failure). Bounds: a coordinate at a bound whose step points outward is
 //! held and the step re-solved without it; the rest of the step is projected into the box.
 //!
-//! Jacobians are differences in the internal coordinates: forward differences with step
+//! Jacobians: a model may give some columns in closed form ([`Evaluation::columns`]; the
+//! exact model does for S_r, see [`crate::model::Problem::predict_widened`]), at the cost of
+//! a few flux evaluations per datum instead of one more model evaluation per column. The
+//! other columns are differences in the internal coordinates: forward differences with step
 //! [`FORWARD_STEP`] inside the iteration, and central differences with step
 //! [`JACOBIAN_STEP`] (second-order one-sided differences at a bound) for the statistics
 //! at the optimum ([`jacobian`]). Why differences and this step: the forward models are root finds, ODE integrations and finite-volume marches
@@ -44,6 +47,44 @@ const LAMBDA_MAX_FACTOR: f64 = 1e16;
 /// that as an infinite cost).
 pub type Residuals<'a> = dyn FnMut(&[f64]) -> Option<Vec<f64>> + 'a;
 
+/// One evaluation of a model: the residuals, and those columns of the Jacobian dr/du that
+/// the model knows in closed form (one entry per coordinate; `None`: take a difference).
+#[derive(Debug, Clone)]
+pub struct Evaluation {
+    /// The residuals.
+    pub r: Vec<f64>,
+    /// The known columns of the Jacobian (empty: none known).
+    pub columns: Vec<Option<Vec<f64>>>,
+}
+
+impl Evaluation {
+    fn column(&self, c: usize) -> Option<&Vec<f64>> {
+        self.columns.get(c).and_then(|x| x.as_ref())
+    }
+}
+
+/// A model with closed-form Jacobian columns where it has them.
+pub type Model<'a> = dyn FnMut(&[f64]) -> Option<Evaluation> + 'a;
+
+/// When to stop a minimisation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stop {
+    /// At most this many iterations.
+    pub max_iter: usize,
+    /// Stop when an accepted step lowers the cost by less than this fraction.
+    pub cost_tol: f64,
+}
+
+impl Stop {
+    /// `max_iter` iterations and the default cost tolerance.
+    pub fn iterations(max_iter: usize) -> Self {
+        Stop {
+            max_iter,
+            cost_tol: COST_TOL,
+        }
+    }
+}
+
 /// The result of a minimisation.
 #[derive(Debug, Clone)]
 pub struct Minimum {
@@ -55,6 +96,8 @@ pub struct Minimum {
     pub cost: f64,
     /// The forward-difference Jacobian there (m rows, n columns), internal coordinates.
     pub jacobian: Mat<f64>,
+    /// The closed-form Jacobian columns the model gave there ([`Evaluation::columns`]).
+    pub columns: Vec<Option<Vec<f64>>>,
     /// Iterations taken.
     pub iterations: usize,
 }
@@ -78,10 +121,40 @@ pub fn jacobian_forward(
     lo: &[f64],
     hi: &[f64],
 ) -> Option<Mat<f64>> {
+    let mut g = |x: &[f64]| {
+        f(x).map(|r| Evaluation {
+            r,
+            columns: Vec::new(),
+        })
+    };
+    let e = Evaluation {
+        r: r.to_vec(),
+        columns: Vec::new(),
+    };
+    jacobian_forward_model(&mut g, u, &e, lo, hi)
+}
+
+/// The Jacobian at `u` (evaluation `e` there): the model's closed-form columns, forward
+/// differences for the others (backward at an upper bound).
+pub fn jacobian_forward_model(
+    f: &mut Model,
+    u: &[f64],
+    e: &Evaluation,
+    lo: &[f64],
+    hi: &[f64],
+) -> Option<Mat<f64>> {
+    let r = &e.r;
     let (m, n) = (r.len(), u.len());
     let mut j = Mat::<f64>::zeros(m, n);
     let mut x = u.to_vec();
+    let mut f = |x: &[f64]| f(x).map(|e| e.r);
     for c in 0..n {
+        if let Some(col) = e.column(c) {
+            for (i, v) in col.iter().enumerate() {
+                j[(i, c)] = *v;
+            }
+            continue;
+        }
         let mut h = FORWARD_STEP * u[c].abs().max(1.0);
         if u[c] + h > hi[c] {
             h = -h;
@@ -118,10 +191,40 @@ pub fn jacobian(
     lo: &[f64],
     hi: &[f64],
 ) -> Option<Mat<f64>> {
+    let mut g = |x: &[f64]| {
+        f(x).map(|r| Evaluation {
+            r,
+            columns: Vec::new(),
+        })
+    };
+    let e = Evaluation {
+        r: r.to_vec(),
+        columns: Vec::new(),
+    };
+    jacobian_model(&mut g, u, &e, lo, hi)
+}
+
+/// The Jacobian at `u` (evaluation `e` there) for the statistics: the model's closed-form
+/// columns, central differences for the others.
+pub fn jacobian_model(
+    f: &mut Model,
+    u: &[f64],
+    e: &Evaluation,
+    lo: &[f64],
+    hi: &[f64],
+) -> Option<Mat<f64>> {
+    let r = &e.r;
     let (m, n) = (r.len(), u.len());
     let mut j = Mat::<f64>::zeros(m, n);
     let mut x = u.to_vec();
+    let mut f = |x: &[f64]| f(x).map(|e| e.r);
     for c in 0..n {
+        if let Some(col) = e.column(c) {
+            for (i, v) in col.iter().enumerate() {
+                j[(i, c)] = *v;
+            }
+            continue;
+        }
         let h = JACOBIAN_STEP * u[c].abs().max(1.0);
         let up = u[c] + h <= hi[c];
         let down = u[c] - h >= lo[c];
@@ -223,11 +326,31 @@ pub fn minimise(
     hi: &[f64],
     max_iter: usize,
 ) -> Result<Minimum> {
+    let mut g = |x: &[f64]| {
+        f(x).map(|r| Evaluation {
+            r,
+            columns: Vec::new(),
+        })
+    };
+    minimise_model(&mut g, u0, lo, hi, Stop::iterations(max_iter))
+}
+
+/// Minimise |r(u)|^2 of a model over lo <= u <= hi from `u0` (which must evaluate), with
+/// the model's closed-form Jacobian columns where it has them.
+pub fn minimise_model(
+    f: &mut Model,
+    u0: &[f64],
+    lo: &[f64],
+    hi: &[f64],
+    stop: Stop,
+) -> Result<Minimum> {
+    let max_iter = stop.max_iter;
     let n = u0.len();
     let mut u: Vec<f64> = (0..n).map(|i| u0[i].clamp(lo[i], hi[i])).collect();
-    let mut r = f(&u).ok_or_else(|| Error::Failed("the model fails at the start".into()))?;
+    let mut e = f(&u).ok_or_else(|| Error::Failed("the model fails at the start".into()))?;
+    let mut r = e.r.clone();
     let mut cost = norm2(&r);
-    let mut j = jacobian_forward(f, &u, &r, lo, hi)
+    let mut j = jacobian_forward_model(f, &u, &e, lo, hi)
         .ok_or_else(|| Error::Failed("the model fails next to the start".into()))?;
     let mut lambda = -1.0;
     let mut nu = 2.0;
@@ -266,9 +389,9 @@ pub fn minimise(
                 .collect();
             let predicted = cost - norm2(&lin);
             let trial = f(&un);
-            let better = trial.as_ref().map(|t| (norm2(t), t));
+            let better = trial.as_ref().map(|t| (norm2(&t.r), t));
             match better {
-                Some((c_new, r_new)) if c_new < cost => {
+                Some((c_new, e_new)) if c_new < cost => {
                     let rho = if predicted > 0.0 {
                         (cost - c_new) / predicted
                     } else {
@@ -278,13 +401,14 @@ pub fn minimise(
                     nu = 2.0;
                     let relative = (cost - c_new) / cost;
                     u = un;
-                    r = r_new.clone();
+                    e = e_new.clone();
+                    r = e.r.clone();
                     cost = c_new;
-                    j = match jacobian_forward(f, &u, &r, lo, hi) {
+                    j = match jacobian_forward_model(f, &u, &e, lo, hi) {
                         Some(j) => j,
                         None => break 'outer,
                     };
-                    if relative < COST_TOL {
+                    if relative < stop.cost_tol {
                         break 'outer;
                     }
                     break;
@@ -304,6 +428,7 @@ pub fn minimise(
         r,
         cost,
         jacobian: j,
+        columns: e.columns,
         iterations,
     })
 }

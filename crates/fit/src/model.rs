@@ -12,7 +12,7 @@ use std::rc::Rc;
 
 use segflux_fv::{Config, Diffusivity, Godunov, Grid, Inflow, Order, Solver};
 use segflux_generic::{
-    analyse, solve_graded, solve_homogeneous, ExprFlux, Field, FluxAnalysis, FluxFamily,
+    analyse, solve_graded, solve_homogeneous, ExprFlux, Field, Flux, FluxAnalysis, FluxFamily,
     GradedSolution, HomogeneousSolution, Profile, VelocityProfile,
 };
 
@@ -125,6 +125,9 @@ pub struct Prediction {
     pub values: Vec<f64>,
     /// The regime name of the exact solution (as in the solvers' JSON).
     pub regime: Option<String>,
+    /// d(value)/dS_r for each datum, where it is known in closed form (the exact model on
+    /// profiles in mapped coordinates, see [`Problem::predict_widened`]).
+    pub d_sr: Option<Vec<f64>>,
 }
 
 /// An exact solution of either problem.
@@ -179,6 +182,13 @@ impl Exact {
         Ok(match self {
             Exact::Homogeneous(s) => s.profile_at(flux, xi)?,
             Exact::Graded(s) => s.profile_at(flux, xi)?,
+        })
+    }
+
+    fn phi_at(&self, flux: &ExprFlux, st: &mut Station, psi: f64) -> Result<f64> {
+        Ok(match self {
+            Exact::Homogeneous(s) => st.phi_at(s, flux, psi)?,
+            Exact::Graded(s) => st.phi_at(s, flux, psi)?,
         })
     }
 
@@ -325,6 +335,18 @@ impl Problem {
 
     /// The model's value for every datum, averaged over each datum's window widened by
     /// `widen` on both sides (a smoother objective for the fit's first stage).
+    ///
+    /// For the exact model on profiles in mapped coordinates the prediction also carries
+    /// the derivative of each value with respect to S_r, in closed form. The non-diffuse
+    /// equation (2.18) in mapped coordinates, d phi/d xi - d(S_r F(phi))/d psi = 0 (its
+    /// characteristics psi = psi_c - S_r F'(phi)(xi - xi_c), (6.2), run downward for
+    /// F' > 0), depends on S_r and xi only through S_r xi, so
+    /// phi(xi, psi; S_r) = Phi(S_r xi, psi) and
+    /// d phi/d S_r = (xi / S_r) d phi/d xi = xi dF(phi)/d psi. Integrated over a window
+    /// [a, b] (the integral form of the conservation law, which holds across shocks):
+    /// d/dS_r of the average is xi [F(phi(b)) - F(phi(a))] / (b - a), with phi at the two
+    /// ends only, which the average has already found. It is exact wherever no shock sits
+    /// on a window end, which is where the average is differentiable at all.
     pub fn predict_widened(
         &self,
         values: &BTreeMap<String, f64>,
@@ -352,6 +374,7 @@ impl Problem {
     ) -> Result<Prediction> {
         let sol = self.exact_with(flux, analysis, values)?;
         let regime = Some(sol.regime().to_string());
+        let mut sr_derivative = None;
         let out = match data {
             Data::Observables(o) => o
                 .rows
@@ -389,6 +412,7 @@ impl Problem {
                 };
                 let mut station: Option<Station> = None;
                 let mut out = Vec::with_capacity(p.rows.len());
+                let mut d_sr = Vec::with_capacity(if v.is_none() { p.rows.len() } else { 0 });
                 for r in &p.rows {
                     let same = station
                         .as_ref()
@@ -399,6 +423,14 @@ impl Problem {
                     let st = station.as_mut().expect("set above");
                     let (a, b) = self.window(r.sample, widen);
                     out.push(sol.average(flux, st, v, a, b)?);
+                    if v.is_none() {
+                        let fa = flux.f(sol.phi_at(flux, st, a)?);
+                        let fb = flux.f(sol.phi_at(flux, st, b)?);
+                        d_sr.push(r.xi * (fb - fa) / (b - a));
+                    }
+                }
+                if v.is_none() {
+                    sr_derivative = Some(d_sr);
                 }
                 out
             }
@@ -406,6 +438,7 @@ impl Problem {
         Ok(Prediction {
             values: out,
             regime,
+            d_sr: sr_derivative,
         })
     }
 
@@ -495,6 +528,70 @@ impl Problem {
         Ok(Prediction {
             values: out,
             regime,
+            d_sr: None,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::{values, Layout};
+
+    /// Central differences with step [`STEP`] err by ~STEP^2 |m'''| (~1e-10 here) plus
+    /// ~1e-12/STEP of rounding (~1e-7); 1e-6 leaves room for both and would still catch a
+    /// wrong sign, a missing factor xi or S_r, or a wrong window end.
+    const DIFFERENCE_TOL: f64 = 1e-6;
+    const STEP: f64 = 1e-5;
+
+    /// The closed-form d(average)/dS_r against central differences of the model itself,
+    /// for point windows and bins, in every graded regime and the homogeneous problem.
+    #[test]
+    fn sr_derivative_matches_differences() {
+        let mut checked = 0;
+        for (inflow, gamma, x) in [
+            (InflowKind::Graded, 0.35, 0.5),
+            (InflowKind::Graded, 0.65, 0.5),
+            (InflowKind::Graded, 0.9, 0.3),
+            (InflowKind::Homogeneous, 0.9, 0.5),
+        ] {
+            let problem = Problem::new(
+                FluxFamily::load("cubic").unwrap(),
+                inflow,
+                None,
+                ModelKind::Exact,
+            );
+            for points in [true, false] {
+                let layout = Layout {
+                    stations: vec![0.3, 0.8, 1.6],
+                    bins: 23,
+                    points,
+                    sigma: 0.02,
+                };
+                let data = layout.skeleton();
+                let sr = 0.5;
+                let at = |s: f64| {
+                    let v = values(&[
+                        ("gamma", gamma),
+                        ("sr", s),
+                        ("dr", 0.0),
+                        (inflow.parameter(), x),
+                    ]);
+                    problem.predict(&v, &data).unwrap()
+                };
+                let d = at(sr).d_sr.expect("closed form for mapped profiles");
+                let (up, down) = (at(sr + STEP).values, at(sr - STEP).values);
+                for i in 0..d.len() {
+                    let fd = (up[i] - down[i]) / (2.0 * STEP);
+                    assert!(
+                        (d[i] - fd).abs() < DIFFERENCE_TOL * (1.0 + fd.abs()),
+                        "{inflow:?} gamma {gamma} datum {i}: {} vs {fd}",
+                        d[i]
+                    );
+                    checked += usize::from(fd.abs() > 1e-3);
+                }
+            }
+        }
+        assert!(checked > 50, "only {checked} data see S_r");
     }
 }
