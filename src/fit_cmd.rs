@@ -3,7 +3,8 @@
 //! ```text
 //! segflux fit --flux F [--set k=v]... --free NAME[,NAME]... (--profiles CSV | --observables CSV)
 //!             (--phi0 X | --psi-a X | --z-a Z --velocity V) [--sr S] [--dr D]
-//!             [--model exact|fv|track] [--compare F1,F2,...] [--plot FILE.svg] [--json]
+//!             [--model exact|fv|track] [--delta D] [--compare F1,F2,...] [--plot FILE.svg]
+//!             [--json]
 //! ```
 //! JSON keys: `parameters` {name: {`value`, `stderr`, `interval`: [lo, hi]}}, `chi2`, `dof`,
 //! `regime`, `warnings`, `aic`, `bic`; with `--compare`, `ranking` (list of {`flux`, `aic`,
@@ -86,6 +87,9 @@ pub struct FitArgs {
     /// Forward model (default: exact, or fv when D_r is free or given > 0).
     #[arg(long, value_enum)]
     pub model: Option<ModelArg>,
+    /// Node spacing of F_delta for --model track, in (0, 0.1] (default 1/1024).
+    #[arg(long, allow_hyphen_values = true)]
+    pub delta: Option<f64>,
     /// Cells across the depth of the FV model.
     #[arg(long, default_value_t = segflux_fit::model::FV_DEFAULT_CELLS)]
     pub cells: usize,
@@ -114,6 +118,9 @@ struct Setup {
 fn model_kind(args: &FitArgs) -> Result<ModelKind, BoxError> {
     let diffuse = args.free.iter().any(|f| f == "dr") || args.dr.is_some_and(|d| d > 0.0);
     let fv = ModelKind::Fv { cells: args.cells };
+    if args.delta.is_some() && args.model != Some(ModelArg::Track) {
+        return Err("--delta is the node spacing of front tracking: it needs --model track".into());
+    }
     match args.model {
         None => Ok(if diffuse { fv } else { ModelKind::Exact }),
         Some(ModelArg::Exact) if args.dr.is_some_and(|d| d > 0.0) => Err(format!(
@@ -124,9 +131,18 @@ fn model_kind(args: &FitArgs) -> Result<ModelKind, BoxError> {
         .into()),
         Some(ModelArg::Exact) => Ok(ModelKind::Exact),
         Some(ModelArg::Fv) => Ok(fv),
-        Some(ModelArg::Track) => Err("--model track: front tracking is not yet a forward \
-                                      model of `segflux fit`; use --model exact or fv"
-            .into()),
+        Some(ModelArg::Track) if args.dr.is_some_and(|d| d > 0.0) => Err(format!(
+            "--model track is non-diffuse (D_r = 0), but --dr {} was given: use --model fv",
+            args.dr.unwrap_or(0.0)
+        )
+        .into()),
+        Some(ModelArg::Track) => {
+            let delta = args
+                .delta
+                .unwrap_or(segflux_fit::model::TRACK_DEFAULT_DELTA);
+            segflux_track::node_intervals(delta)?;
+            Ok(ModelKind::Track { delta })
+        }
     }
 }
 

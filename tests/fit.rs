@@ -116,6 +116,45 @@ fn profiles_compare_and_plot() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// `--model track` on the synthetic binned cubic file (exact solution, gamma = 0.8,
+/// S_r = 0.5, sigma = 0.02): the same answer as the exact model to well within the
+/// standard errors (the tracking error at the default delta = 1/1024 is far below the
+/// noise), and the JSON names the model.
+#[test]
+fn track_model_agrees_with_exact() {
+    let fit = |model: &str| {
+        segflux_json(&[
+            "fit",
+            "--flux",
+            "cubic",
+            "--free",
+            "gamma,sr",
+            "--profiles",
+            "data/cubic_binned.csv",
+            "--psi-a",
+            "0.5",
+            "--sr",
+            "1",
+            "--model",
+            model,
+            "--json",
+        ])
+    };
+    let (e, t) = (fit("exact"), fit("track"));
+    assert_eq!(t["model"], "track");
+    for name in ["gamma", "sr"] {
+        let (ve, vt) = (
+            e["parameters"][name]["value"].as_f64().unwrap(),
+            t["parameters"][name]["value"].as_f64().unwrap(),
+        );
+        let se = e["parameters"][name]["stderr"].as_f64().unwrap();
+        assert!(
+            (ve - vt).abs() < 0.1 * se,
+            "{name}: exact {ve}, track {vt}, stderr {se}"
+        );
+    }
+}
+
 fn write(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("segflux-fit-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -164,7 +203,17 @@ fn bad_input_is_a_clear_error() {
     assert!(segflux_err(&a).contains("`delta` is not a parameter"));
     let mut a: Vec<&str> = base.to_vec();
     a.extend(["--profiles", ok.to_str().unwrap(), "--model", "track"]);
-    assert!(segflux_err(&a).contains("track"));
+    let bad_delta = [a.clone(), vec!["--delta", "0.5"]].concat();
+    assert!(segflux_err(&bad_delta).contains("--delta = 0.5 must lie in (0, 0.1]"));
+    let diffuse = [a.clone(), vec!["--dr", "0.1"]].concat();
+    assert!(segflux_err(&diffuse).contains("non-diffuse"));
+    let mut a: Vec<&str> = base.to_vec();
+    a.extend(["--profiles", ok.to_str().unwrap(), "--delta", "0.01"]);
+    assert!(segflux_err(&a).contains("--delta is the node spacing of front tracking"));
+    let obs = write("obs_ok.csv", "name,value\nB.xi,0.17\n");
+    let mut a: Vec<&str> = base.to_vec();
+    a.extend(["--observables", obs.to_str().unwrap(), "--model", "track"]);
+    assert!(segflux_err(&a).contains("profiles only"));
     let mut a: Vec<&str> = vec!["fit", "--flux", "cubic", "--free", "dr", "--psi-a", "0.5"];
     a.extend([
         "--sr",

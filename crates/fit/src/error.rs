@@ -30,6 +30,9 @@ pub enum Error {
     /// A problem in the finite-volume model.
     #[error(transparent)]
     Fv(#[from] segflux_fv::Error),
+    /// A problem in the front-tracking model.
+    #[error(transparent)]
+    Track(#[from] segflux_track::Error),
     /// The fit was set up inconsistently (free names, models, data kinds).
     #[error("{0}")]
     Setup(String),

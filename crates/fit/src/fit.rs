@@ -312,12 +312,12 @@ impl<'a> Fit<'a> {
             }
             params.push(p);
         }
-        if free.iter().any(|f| f == "dr") && problem.model == crate::model::ModelKind::Exact {
-            return Err(Error::Setup(
-                "`dr` cannot be free with the exact model, which is non-diffuse (D_r = 0): \
-                 use --model fv"
-                    .into(),
-            ));
+        if free.iter().any(|f| f == "dr") && problem.model.non_diffuse() {
+            return Err(Error::Setup(format!(
+                "`dr` cannot be free with the {} model, which is non-diffuse (D_r = 0): \
+                 use --model fv",
+                problem.model.name()
+            )));
         }
         for k in PROBLEM_PARAMETERS {
             if k != "phi0" && k != "psi_a" && !values.contains_key(k) {

@@ -4,7 +4,11 @@
 //! - [`ModelKind::Exact`]: the exact non-diffuse solution (section 5 or 6) of the generic
 //!   engine, `solve_homogeneous` / `solve_graded`, for any flux family;
 //! - [`ModelKind::Fv`]: the finite-volume solver of segflux-fv with diffusion D_r, marched
-//!   to the data's stations.
+//!   to the data's stations;
+//! - [`ModelKind::Track`]: front tracking (segflux-track), the exact entropy solution for
+//!   the piecewise-linear interpolant F_delta of the flux on nodes of spacing delta; its
+//!   profiles are piecewise constant, so their window averages are exact, and it converges
+//!   to the exact non-diffuse solution in L1 at rate O(delta).
 
 use std::cell::{Cell, RefCell};
 use std::collections::BTreeMap;
@@ -49,6 +53,26 @@ pub enum ModelKind {
         /// Cells across the depth.
         cells: usize,
     },
+    /// Front tracking (non-diffuse).
+    Track {
+        /// Node spacing of the piecewise-linear flux F_delta, in (0, 0.1].
+        delta: f64,
+    },
+}
+
+/// Node spacing of the front-tracking model unless told otherwise: 1/1024. Tracking
+/// converges in L1 at rate O(delta) (Lucier 1986); at 1/1024 the window averages of the
+/// graded problem lie within ~1e-3 of the exact solution's (measured in
+/// `track_model_recovers_exact_data`), below the noise of any measured profile, and one
+/// solve to xi_F costs under a millisecond (the `track` bench), so a fit of a few hundred
+/// solves stays interactive.
+pub const TRACK_DEFAULT_DELTA: f64 = 1.0 / 1024.0;
+
+impl ModelKind {
+    /// Whether the model is non-diffuse (D_r = 0).
+    pub fn non_diffuse(self) -> bool {
+        matches!(self, ModelKind::Exact | ModelKind::Track { .. })
+    }
 }
 
 impl ModelKind {
@@ -57,6 +81,7 @@ impl ModelKind {
         match self {
             ModelKind::Exact => "exact",
             ModelKind::Fv { .. } => "fv",
+            ModelKind::Track { .. } => "track",
         }
     }
 }
@@ -361,6 +386,9 @@ impl Problem {
             ModelKind::Fv { cells } => {
                 self.predict_fv(&m.flux, analysis, values, data, cells, widen)
             }
+            ModelKind::Track { delta } => {
+                self.predict_track(&m.flux, analysis, values, data, delta, widen)
+            }
         }
     }
 
@@ -529,6 +557,86 @@ impl Problem {
             values: out,
             regime,
             d_sr: None,
+        })
+    }
+
+    fn predict_track(
+        &self,
+        flux: &ExprFlux,
+        analysis: &FluxAnalysis,
+        values: &BTreeMap<String, f64>,
+        data: &Data,
+        delta: f64,
+        widen: f64,
+    ) -> Result<Prediction> {
+        let Data::Profiles(p) = data else {
+            return Err(Error::Setup(
+                "the track model fits profiles only: the key points of observables are \
+                 properties of the exact solution (use --model exact)"
+                    .into(),
+            ));
+        };
+        let sr = Self::get(values, "sr")?;
+        let x = Self::get(values, self.inflow.parameter())?;
+        let inflow = match self.inflow {
+            InflowKind::Homogeneous => Inflow::Homogeneous { phi0: x },
+            InflowKind::Graded => Inflow::Graded { psi_a: x },
+        };
+        inflow.validate(self.inflow.parameter())?;
+        let xi_end = p
+            .rows
+            .iter()
+            .map(|r| r.xi)
+            .fold(f64::NEG_INFINITY, f64::max);
+        if !xi_end.is_finite() {
+            return Err(Error::Setup("no data".into()));
+        }
+        let sol = segflux_track::solve(flux, sr, &inflow, delta, xi_end)?;
+        let v = if p.physical {
+            self.velocity.as_ref()
+        } else {
+            None
+        };
+        let mut out = Vec::with_capacity(p.rows.len());
+        let mut d_sr = Vec::with_capacity(p.rows.len());
+        let mut station: Option<(f64, Vec<f64>, Vec<f64>)> = None;
+        for r in &p.rows {
+            if station
+                .as_ref()
+                .is_none_or(|s| s.0.to_bits() != r.xi.to_bits())
+            {
+                // Edges and values of the piecewise-constant profile, edges in the data's
+                // depth coordinate (z through the velocity profile: still piecewise
+                // constant).
+                let pieces = sol.profile_at(r.xi)?;
+                let mut edges = Vec::with_capacity(pieces.len() + 1);
+                edges.push(0.0);
+                for q in &pieces {
+                    edges.push(match v {
+                        Some(v) => v.z(q.psi_hi)?,
+                        None => q.psi_hi,
+                    });
+                }
+                let phis = pieces.iter().map(|q| q.phi).collect();
+                station = Some((r.xi, edges, phis));
+            }
+            let (_, edges, phis) = station.as_ref().expect("set above");
+            let (a, b) = self.window(r.sample, widen);
+            out.push(average_cells(edges, phis, a, b));
+            // The S_r derivative of the average, as for the exact model (the tracked
+            // solution for F_delta depends on S_r xi only, and its states are nodes, where
+            // F_delta = F): xi [F(phi(b)) - F(phi(a))] / (b - a).
+            let at = |y: f64| phis[edges.partition_point(|&e| e < y).clamp(1, phis.len()) - 1];
+            d_sr.push(r.xi * (flux.f(at(b)) - flux.f(at(a))) / (b - a));
+        }
+        let regime = self
+            .exact_with(flux, analysis, values)
+            .ok()
+            .map(|e| e.regime().to_string());
+        Ok(Prediction {
+            values: out,
+            regime,
+            d_sr: v.is_none().then_some(d_sr),
         })
     }
 }

@@ -307,3 +307,63 @@ fn fv_intervals_cover_the_truth() {
         "coverage {covered:?} of {FV_SEEDS}"
     );
 }
+
+/// Front tracking as the forward model: noise-free data from the exact solution (sections
+/// 6.1-6.2, bins), fitted with the tracked solution for F_delta. The tracked model differs
+/// from the exact one only by the tracking error, O(delta) in L1, so the fitted parameters
+/// must converge to the truth as delta shrinks, and at the default delta lie within the
+/// standard errors the data's sigma implies (the tracking error is below what the data
+/// resolve). Measured: see the eprintln.
+#[test]
+fn track_model_recovers_exact_data() {
+    for (gamma, psi_a) in [(0.65, 0.5), (0.9, 0.5)] {
+        let pe = problem("cubic", ModelKind::Exact);
+        let truth = [("gamma", gamma), ("sr", 0.5), ("dr", 0.0), ("psi_a", psi_a)];
+        let layout = Layout {
+            stations: stations(&pe, &truth, &[0.2, 0.4, 0.6, 0.8]),
+            bins: 25,
+            points: false,
+            sigma: 0.02,
+        };
+        let data = synthetic(&pe, &values(&truth), &layout, 0.0, 0).unwrap();
+        let start = [("gamma", 0.5), ("sr", 1.0), ("dr", 0.0), ("psi_a", psi_a)];
+        let mut errors = Vec::new();
+        for delta in [1.0 / 64.0, segflux_fit::model::TRACK_DEFAULT_DELTA] {
+            let pt = problem("cubic", ModelKind::Track { delta });
+            let r = run_minimum(&pt, &data, &start, &["gamma", "sr"]);
+            let err: Vec<f64> = r
+                .parameters
+                .iter()
+                .zip([gamma, 0.5])
+                .map(|(e, t)| (e.value - t).abs())
+                .collect();
+            eprintln!(
+                "gamma {gamma}: track delta = 1/{:.0}: |gamma - truth| = {:.2e}, |S_r - truth| \
+                 = {:.2e} (stderr {:.2e}, {:.2e}), chi2 {:.3e}, regime {:?}",
+                1.0 / delta,
+                err[0],
+                err[1],
+                r.parameters[0].stderr.unwrap(),
+                r.parameters[1].stderr.unwrap(),
+                r.chi2,
+                r.regime
+            );
+            errors.push((err, r));
+        }
+        let (coarse, fine) = (&errors[0], &errors[1]);
+        for k in 0..2 {
+            assert!(
+                fine.0[k] < coarse.0[k].max(1e-6),
+                "gamma {gamma}: parameter {k} did not converge with delta: {:?} vs {:?}",
+                fine.0,
+                coarse.0
+            );
+            let se = fine.1.parameters[k].stderr.unwrap();
+            assert!(
+                fine.0[k] < se,
+                "gamma {gamma}: the tracking error moves parameter {k} by {} > stderr {se}",
+                fine.0[k]
+            );
+        }
+    }
+}
