@@ -19,7 +19,8 @@
 //! from 1/4 to 4 times the given value; for more, a Halton set of 12 points), with a
 //! smoothed objective ([`COARSE_WIDEN`]); runs Levenberg-Marquardt ([`crate::lm`]) from the
 //! [`LM_STARTS`] best on the smoothed objective, then from each distinct minimum of that on
-//! the data's own objective, and keeps the lowest minimum.
+//! the data's own objective, and keeps the lowest minimum. With the FV model the first
+//! stage (starts and smoothed descents) marches on a coarse grid ([`FV_COARSE_CELLS`]).
 //!
 //! **Uncertainty.** With J the Jacobian of the weighted residuals at the optimum (in the
 //! parameters themselves), the covariance is (J^T J)^-1 = V S^-2 V^T from the SVD of J,
@@ -42,7 +43,7 @@ use faer::Mat;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::lm::{jacobian_model, minimise_model, svd, Evaluation, Stop};
-use crate::model::{Problem, PROBLEM_PARAMETERS};
+use crate::model::{ModelKind, Problem, PROBLEM_PARAMETERS};
 
 /// Levenberg-Marquardt runs from the best starts.
 pub const LM_STARTS: usize = 4;
@@ -55,6 +56,13 @@ pub const LM_STARTS: usize = 4;
 pub const COARSE_WIDEN: f64 = 0.05;
 /// Iterations of one Levenberg-Marquardt run.
 const LM_MAX_ITER: usize = 100;
+/// The FV model's first stage (the starts and the coarse descents) marches on this many
+/// cells when the fit's own grid is finer. A march costs cells x steps, and the stable
+/// step is proportional to the cell width, so 50 cells cost 1/64 of 400. The first stage
+/// only has to find the basin: the second-order scheme's error at 50 cells (a numerical
+/// diffusion of order 1e-3 on these profiles, below the D_r of any measured avalanche) moves
+/// the coarse optimum a little, and the fine stage descends from there on the fit's grid.
+pub const FV_COARSE_CELLS: usize = 50;
 /// Iterations of a coarse-stage run: it only has to land in the right basin.
 const COARSE_MAX_ITER: usize = 20;
 /// A coarse-stage run stops when a step lowers the smoothed cost by less than this
@@ -272,6 +280,9 @@ pub struct Fit<'a> {
     obs: Vec<f64>,
     sigma: Vec<f64>,
     sigma_known: bool,
+    /// The first stage's problem where it differs from `problem` (the FV model on a
+    /// coarser grid, [`FV_COARSE_CELLS`]).
+    coarse: Option<Problem>,
     /// Compute profile-likelihood intervals.
     pub intervals: bool,
 }
@@ -337,6 +348,14 @@ impl<'a> Fit<'a> {
             obs,
             sigma,
             sigma_known,
+            coarse: match problem.model {
+                ModelKind::Fv { cells } if cells > FV_COARSE_CELLS => {
+                    Some(problem.with_model(ModelKind::Fv {
+                        cells: FV_COARSE_CELLS,
+                    }))
+                }
+                _ => None,
+            },
             intervals: true,
         })
     }
@@ -374,10 +393,12 @@ impl<'a> Fit<'a> {
         fixed: Option<usize>,
         widen: f64,
     ) -> Option<Evaluation> {
-        let pred = self
-            .problem
-            .predict_widened(values, self.data, widen)
-            .ok()?;
+        // The first stage (widened windows) on the coarse problem where there is one.
+        let problem = match (&self.coarse, widen > 0.0) {
+            (Some(c), true) => c,
+            _ => self.problem,
+        };
+        let pred = problem.predict_widened(values, self.data, widen).ok()?;
         let r: Vec<f64> = pred
             .values
             .iter()

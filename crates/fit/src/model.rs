@@ -263,6 +263,18 @@ impl Problem {
         }
     }
 
+    /// The same problem with another forward model (an empty cache, its own FV step).
+    pub fn with_model(&self, model: ModelKind) -> Problem {
+        let mut p = Problem::new(
+            self.family.clone(),
+            self.inflow,
+            self.velocity.clone(),
+            model,
+        );
+        p.point_half_width = self.point_half_width;
+        p
+    }
+
     /// The family member with the family parameters in `values`.
     pub fn flux(&self, values: &BTreeMap<String, f64>) -> Result<ExprFlux> {
         Ok(self.member(values)?.flux.clone())
