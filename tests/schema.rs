@@ -152,6 +152,25 @@ fn every_json_output_validates_against_its_schema() {
             ),
         ),
         (
+            "track",
+            with(
+                "track",
+                &[
+                    "--psi-a", "0.5", "--sr", "0.5", "--delta", "0.02", "--xi-end", "3", "--at",
+                    "1,0.5",
+                ],
+            ),
+        ),
+        (
+            "track",
+            with(
+                "track",
+                &[
+                    "--phi0", "0.4", "--sr", "0.5", "--delta", "0.05", "--xi-end", "1",
+                ],
+            ),
+        ),
+        (
             "simulate",
             with(
                 "simulate",
@@ -255,6 +274,16 @@ fn schemas_reject_what_they_must() {
         ("homogeneous", &["regime", "points", "xi_f"][..]),
         ("graded", &["regime", "points", "phi_f", "phi_e"][..]),
         ("simulate", &["mass_drift", "l1_error"][..]),
+        (
+            "track",
+            &[
+                "fronts",
+                "interactions",
+                "mass_drift",
+                "fronts_at_end",
+                "groups",
+            ][..],
+        ),
     ] {
         let s = schema(command);
         let req: Vec<&str> = s["required"]

@@ -31,6 +31,10 @@ CASES = [
     ("profile", ["profile", *CUBIC, "--psi-a", "0.2", "--sr", "0.5", "--xi", "1", "--points", "5"]),
     ("profile", ["profile", *CUBIC, "--phi0", "0.5", "--sr", "0.5", "--xi", "1", "--velocity", "bagnold"]),
     ("riemann", ["riemann", *CUBIC, "--left", "0.2", "--right", "0.8", "--sr", "0.5", "--at", "1,0.1"]),
+    ("track", ["track", *CUBIC, "--psi-a", "0.5", "--sr", "0.5", "--delta", "0.02", "--xi-end", "3",
+               "--at", "1,0.5", "--at", "3,0"]),
+    ("track", ["track", "--flux", "two-inflection", "--phi0", "0.4", "--sr", "0.5", "--delta", "0.05",
+               "--xi-end", "1"]),
     ("simulate", ["simulate", *CUBIC, "--psi-a", "0.5", "--sr", "0.5", "--cells", "40", "--xi-end", "1"]),
     ("simulate", ["simulate", *CUBIC, "--phi0", "0.5", "--sr", "0.5", "--dr", "0.05", "--cells", "40",
                   "--xi-end", "1", "--velocity", "bagnold", "--limiter", "mc"]),
@@ -76,6 +80,23 @@ def test_schemas_reject_what_they_must():
         lambda d: d["points"]["B"].__setitem__("xi", "NaN"),
         lambda d: d["points"].pop("C"),
         lambda d: d.__setitem__("flux", "cubic(gamma=0.9)"),
+    ]:
+        w = copy.deepcopy(v)
+        mutate(w)
+        assert not val.is_valid(w), w
+
+
+def test_track_schema_rejects_what_it_must():
+    v = run(["track", *CUBIC, "--psi-a", "0.5", "--sr", "0.5", "--delta", "0.05", "--xi-end", "2"])
+    val = validator("track")
+    assert val.is_valid(v)
+    for mutate in [
+        lambda d: d.pop("fronts_at_end"),
+        lambda d: d["groups"].pop("shock"),
+        lambda d: d["groups"].__setitem__("fan", 1),
+        lambda d: d.__setitem__("fronts", -1),
+        lambda d: d.__setitem__("interactions", 1.5),
+        lambda d: d.__setitem__("delta", 0.5),
     ]:
         w = copy.deepcopy(v)
         mutate(w)
