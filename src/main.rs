@@ -9,6 +9,7 @@ mod plot_cmd;
 mod riemann_cmd;
 mod simulate_cmd;
 mod track_cmd;
+mod track_plot;
 
 use clap::Parser;
 

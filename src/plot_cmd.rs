@@ -111,6 +111,16 @@ pub struct PlotArgs {
     /// Output file (its extension is replaced by each format's).
     #[arg(long)]
     pub out: String,
+    /// Engine: the exact construction, or front tracking (needs --delta; graded and
+    /// homogeneous only).
+    #[arg(long, value_enum, default_value = "exact")]
+    pub engine: crate::track_cmd::FieldEngine,
+    /// Node spacing of F_delta for `--engine track`, in (0, 0.1].
+    #[arg(long, allow_hyphen_values = true)]
+    pub delta: Option<f64>,
+    /// Downstream end of the picture (default: the exact solution's extent).
+    #[arg(long = "xi-max", allow_hyphen_values = true)]
+    pub xi_max: Option<f64>,
     /// How to draw it.
     #[command(flatten)]
     pub draw: DrawArgs,
@@ -144,6 +154,12 @@ pub fn plot(args: &PlotArgs) -> Result<String, Box<dyn std::error::Error>> {
         Some("svg") | Some("png") | Some("pdf") => out.with_extension(""),
         _ => out.to_path_buf(),
     };
+    if args.engine == crate::track_cmd::FieldEngine::Track {
+        return plot_tracked(args, &flux, velocity.as_ref(), &stem, &draw);
+    }
+    if args.delta.is_some() || args.xi_max.is_some() {
+        return Err("--delta and --xi-max belong to `--engine track`".into());
+    }
     let paths = match args.what {
         PlotKind::Homogeneous => {
             let phi0 = args
@@ -160,4 +176,82 @@ pub fn plot(args: &PlotArgs) -> Result<String, Box<dyn std::error::Error>> {
         PlotKind::Flux => segflux_plot::plot_flux(&flux, &stem, &draw)?,
     };
     Ok(written(&paths))
+}
+
+/// `plot graded|homogeneous --engine track`: the field from front tracking
+/// (src/track_plot.rs).
+fn plot_tracked(
+    args: &PlotArgs,
+    flux: &segflux_generic::ExprFlux,
+    velocity: Option<&VelocityProfile>,
+    stem: &Path,
+    draw: &segflux_plot::Output,
+) -> Result<String, Box<dyn std::error::Error>> {
+    use segflux_generic::{Exact, Flux, Graded, Homogeneous, Model, Problem};
+    use segflux_plot::panels::Sol;
+    let (inflow, flag, problem, what): (_, _, Problem, String) = match args.what {
+        PlotKind::Homogeneous => {
+            let phi0 = args
+                .phi0
+                .ok_or("`plot homogeneous` needs --phi0 X (the inflow concentration)")?;
+            (
+                segflux_fv::Inflow::Homogeneous { phi0 },
+                "--phi0",
+                Homogeneous::new(phi0, args.sr)?.into(),
+                format!("Homogeneous inflow, {}, $φ_0 = {phi0}$", flux.name()),
+            )
+        }
+        PlotKind::Graded => {
+            let psi_a = args
+                .psi_a
+                .ok_or("`plot graded` needs --psi-a X (the height of the initial interface)")?;
+            (
+                segflux_fv::Inflow::Graded { psi_a },
+                "--psi-a",
+                Graded::new(psi_a, args.sr)?.into(),
+                format!("Normally graded inflow, {}, $ψ_A = {psi_a}$", flux.name()),
+            )
+        }
+        PlotKind::Flux => return Err("`plot flux` has no --engine track: it draws F itself".into()),
+    };
+    let xi_max = match args.xi_max {
+        Some(x) => segflux_generic::error::check_positive("--xi-max", x)?,
+        // The extent `plot` gives the exact solution, so the two pictures compare.
+        None => {
+            let extent = |model: &Model<segflux_generic::ExprFlux>| {
+                model.solve(problem).map(|s| match s.exact() {
+                    Exact::Homogeneous(h) => Sol::Homogeneous(h).default_xi_max(),
+                    Exact::Graded(g) => Sol::Graded(g).default_xi_max(),
+                })
+            };
+            Model::new(flux.clone())
+                .and_then(|m| extent(&m))
+                .map_err(|e| {
+                    format!(
+                        "{e}\n--engine track takes its default --xi-max from the exact \
+                         solution, which does not answer here: give --xi-max X"
+                    )
+                })?
+        }
+    };
+    let sol = crate::track_cmd::track_for_field(flux, args.sr, &inflow, flag, args.delta, xi_max)?;
+    // delta as 1/N when it is one (1/1024 reads better than 0.0009765625).
+    let delta = args.delta.map_or(String::new(), |d| {
+        let n = (1.0 / d).round();
+        if n > 1.0 && (1.0 / n - d).abs() <= 4.0 * f64::EPSILON * d {
+            format!("1/{n}")
+        } else {
+            format!("{d}")
+        }
+    });
+    let title = format!(
+        "{what}, $S_r = {}$, front tracking $δ = {delta}${}",
+        args.sr,
+        velocity.map_or(String::new(), |v| format!(
+            ", physical space ({} velocity)",
+            v.name()
+        ))
+    );
+    let scene = crate::track_plot::scene(&sol, &title, xi_max, velocity, &draw.opts);
+    Ok(written(&segflux_plot::save(&scene, stem, draw)?))
 }

@@ -179,3 +179,147 @@ fn field_engine_track_matches_the_exact_field() {
     ]);
     assert!(e.contains("--engine track needs --delta"), "{e}");
 }
+
+/// The fill colours inside the panel of a plot's SVG (the colour bar and legend, which show
+/// every band, are outside it).
+fn panel_fills(svg: &str) -> std::collections::BTreeSet<String> {
+    let start = svg.find("<g class=\"panel\"").expect("a panel");
+    let end = start
+        + svg[start..]
+            .find("</g>")
+            .expect("the panel's clip group ends");
+    svg[start..end]
+        .split("fill=\"#")
+        .skip(1)
+        .map(|s| s[..6].to_string())
+        .collect()
+}
+
+#[test]
+fn plot_engine_track_draws_the_tracked_field() {
+    let dir = std::env::temp_dir().join(format!("segflux-track-plot-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let stem = |n: &str| dir.join(n).to_str().unwrap().to_string();
+    let common = [
+        "plot",
+        "graded",
+        "--flux",
+        "cubic",
+        "--set",
+        "gamma=0.9",
+        "--psi-a",
+        "0.5",
+        "--sr",
+        "0.5",
+        "--dpi",
+        "40",
+    ];
+    let run = |extra: &[&str]| {
+        let mut a: Vec<&str> = common.to_vec();
+        a.extend_from_slice(extra);
+        let o = crate::segflux(&a);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let (track, exact) = (stem("track"), stem("exact"));
+    let said = run(&[
+        "--engine",
+        "track",
+        "--delta",
+        "0.00390625",
+        "--out",
+        &track,
+        "--format",
+        "svg,png",
+    ]);
+    assert!(
+        said.contains("track.svg") && said.contains("track.png"),
+        "{said}"
+    );
+    run(&["--out", &exact, "--format", "svg"]);
+    let png = std::fs::read(dir.join("track.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let svg = std::fs::read_to_string(dir.join("track.svg")).unwrap();
+    assert!(
+        svg.contains("front tracking"),
+        "the panel says what drew it"
+    );
+    // Thick black shock fronts inside the panel.
+    let start = svg.find("<g class=\"panel\"").unwrap();
+    assert!(svg[start..].contains("fill=\"none\" stroke=\"#000000\""));
+    // The tracked field has the same colour bands as the exact construction's (a
+    // different engine: ODEs for the curved waves): the pure phases and 15 bands (the
+    // jump across the semi-shock DE skips the others).
+    let (t, e) = (
+        panel_fills(&svg),
+        panel_fills(&std::fs::read_to_string(dir.join("exact.svg")).unwrap()),
+    );
+    assert!(t.contains("ffffff") && t.contains("235faa"), "{t:?}");
+    assert!(t.len() >= 15, "{t:?}");
+    assert_eq!(t, e, "track {t:?}\nexact {e:?}");
+    // Bad input names the flag.
+    let e = segflux_err(&[&common[..], &["--engine", "track", "--out", &track]].concat());
+    assert!(e.contains("--engine track needs --delta"), "{e}");
+    let e = segflux_err(&[&common[..], &["--delta", "0.01", "--out", &track]].concat());
+    assert!(e.contains("--engine track"), "{e}");
+    let e = segflux_err(
+        &[
+            &common[..],
+            &["--engine", "track", "--delta", "0.5", "--out", &track],
+        ]
+        .concat(),
+    );
+    assert!(e.contains("--delta = 0.5"), "{e}");
+    let e = segflux_err(
+        &[
+            &common[..],
+            &[
+                "--engine", "track", "--delta", "0.01", "--xi-max", "-1", "--out", &track,
+            ],
+        ]
+        .concat(),
+    );
+    assert!(e.contains("--xi-max"), "{e}");
+    let e = segflux_err(&[
+        "plot", "flux", "--flux", "cubic", "--engine", "track", "--delta", "0.01", "--out", &track,
+    ]);
+    assert!(e.contains("plot flux"), "{e}");
+    // A flux outside the exact constructions' class: tracking draws it, given --xi-max.
+    let e = segflux_err(&[
+        "plot",
+        "homogeneous",
+        "--flux",
+        "two-inflection",
+        "--phi0",
+        "0.5",
+        "--engine",
+        "track",
+        "--delta",
+        "0.01",
+        "--out",
+        &track,
+    ]);
+    assert!(e.contains("give --xi-max"), "{e}");
+    let o = crate::segflux(&[
+        "plot",
+        "homogeneous",
+        "--flux",
+        "two-inflection",
+        "--phi0",
+        "0.5",
+        "--engine",
+        "track",
+        "--delta",
+        "0.01",
+        "--xi-max",
+        "6",
+        "--velocity",
+        "bagnold",
+        "--out",
+        &track,
+        "--format",
+        "svg",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    std::fs::remove_dir_all(&dir).ok();
+}
