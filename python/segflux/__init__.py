@@ -10,43 +10,91 @@ The same concepts as the Rust library and the command line::
     sol.regime                # the JSON regime names
     sol.points                # {"A": (xi, psi), ...}
     sol.phi(xi, psi)          # numpy arrays, broadcast; same values as the CLI's --at
+    rp = flux.riemann(left=0.2, right=0.8, sr=0.5)   # rp.waves, rp.phi(xi, psi)
+    tr = flux.track(sr=0.5, delta=1/256, xi_end=3, psi_a=0.5)
+    tr.interactions, tr.mass_drift, tr.fronts, tr.phi(xi, psi)
+    r = segflux.fit("cubic", free=["gamma", "sr"], observables="obs.csv", psi_a=0.374)
+    r.parameters["gamma"].value, .stderr, .interval
 
 Every error raised by the package is a subclass of :class:`SegfluxError`.
 """
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
-from typing import Dict, List, Optional, Tuple
+from typing import Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
 from . import _native
 from ._native import (
+    DataError,
     FamilyError,
+    FitError,
     FluxError,
     NotCoveredError,
     NumericalError,
     ParameterError,
     SegfluxError,
     SimulationError,
+    TrackingError,
 )
 
 __all__ = [
     "Analysis",
+    "DataError",
+    "Estimate",
     "FamilyError",
+    "FitError",
+    "FitResult",
     "Flux",
     "FluxError",
+    "Fronts",
     "NotCoveredError",
     "NumericalError",
     "ParameterError",
+    "Riemann",
+    "RiemannWave",
     "SegfluxError",
     "SimulationError",
     "Simulation",
     "Solution",
+    "Track",
+    "TrackingError",
     "Wave",
+    "fit",
     "simulate",
+    "track",
 ]
+
+
+def _pairs(xi, psi, native_phi) -> np.ndarray:
+    """native_phi over xi and psi broadcast against each other, in their shape."""
+    x = _floats(xi, "xi")
+    p = _floats(psi, "psi")
+    try:
+        x, p = np.broadcast_arrays(x, p)
+    except ValueError as e:
+        raise ParameterError(f"xi and psi do not broadcast: {e}") from None
+    shape = x.shape
+    out = native_phi(np.ascontiguousarray(x.ravel()), np.ascontiguousarray(p.ravel()))
+    return out.reshape(shape)
+
+
+def _scalar(x, name: str) -> float:
+    """x as a finite float, or a ParameterError naming it."""
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} = {x!r} is not a number") from None
+    if not np.isfinite(v):
+        raise ParameterError(f"{name} = {v} must be finite")
+    return v
+
+
+def _opt(x, name: str) -> Optional[float]:
+    return None if x is None else _scalar(x, name)
 
 
 def _floats(x, name: str) -> np.ndarray:
@@ -165,6 +213,54 @@ class Flux:
         """The exact solution for normally graded inflow with the jump at psi_a (section 6)."""
         return Solution(self._native.graded(float(psi_a), float(sr)))
 
+    def riemann(self, left: float, right: float, sr: float) -> "Riemann":
+        """The exact (Oleinik-admissible) solution of the Riemann problem of (4.3) on the
+        whole psi-line: ``left`` below psi = 0, ``right`` above, for this smooth flux with any
+        number of inflections (the CLI's ``segflux riemann``)."""
+        return Riemann(
+            self._native.riemann(
+                _scalar(left, "left"), _scalar(right, "right"), _scalar(sr, "sr")
+            )
+        )
+
+    def track(
+        self,
+        sr: float,
+        delta: float,
+        xi_end: float,
+        phi0: Optional[float] = None,
+        psi_a: Optional[float] = None,
+        layers: Optional[Sequence[Tuple[float, float]]] = None,
+        formula: Optional[str] = None,
+        inflow: Optional[Union[str, "os.PathLike[str]"]] = None,
+        cap: int = 10_000_000,
+    ) -> "Track":
+        """Wave-front tracking (the CLI's ``segflux track``): the exact entropy solution for
+        the piecewise-linear interpolant F_delta of this flux on nodes of spacing at most
+        ``delta`` in (0, 0.1], from xi = 0 to ``xi_end``. Exactly one inflow: ``phi0``
+        (homogeneous), ``psi_a`` (graded), ``layers`` [(top, phi), ...] from the base up
+        (the last top is 1), ``formula`` (in ``psi``) or ``inflow`` (a RON file, the format
+        of ``simulate --inflow``). A run that needs more than ``cap`` fronts or interactions
+        (at most 10**7) raises :class:`TrackingError` with the count reached."""
+        if layers is not None:
+            try:
+                layers = [(_scalar(t, "layer top"), _scalar(v, "layer phi")) for t, v in layers]
+            except (TypeError, ValueError):
+                raise ParameterError("layers must be a sequence of (top, phi) pairs") from None
+        return Track(
+            self._native.track(
+                _scalar(sr, "sr"),
+                _scalar(delta, "delta"),
+                _scalar(xi_end, "xi_end"),
+                _opt(phi0, "phi0"),
+                _opt(psi_a, "psi_a"),
+                layers,
+                None if formula is None else str(formula),
+                None if inflow is None else os.fspath(inflow),
+                int(cap),
+            )
+        )
+
 
 class Solution:
     """An exact solution together with its flux: evaluate it anywhere."""
@@ -202,17 +298,7 @@ class Solution:
         """The exact concentration phi(xi, psi); xi and psi broadcast against each other
         (any shapes, strides, dtypes convertible to float64). Evaluated without the GIL, in
         parallel for large inputs. A scalar pair gives a 0-d array."""
-        x = _floats(xi, "xi")
-        p = _floats(psi, "psi")
-        try:
-            x, p = np.broadcast_arrays(x, p)
-        except ValueError as e:
-            raise ParameterError(f"xi and psi do not broadcast: {e}") from None
-        shape = x.shape
-        out = self._native.phi(
-            np.ascontiguousarray(x.ravel()), np.ascontiguousarray(p.ravel())
-        )
-        return out.reshape(shape)
+        return _pairs(xi, psi, self._native.phi)
 
     def profile(self, xi: float, n: int = 101) -> Tuple[np.ndarray, np.ndarray]:
         """The profile at station xi at n depths uniform in psi: (psi, phi)."""
@@ -265,3 +351,342 @@ def simulate(
         float(sr), int(cells), float(xi_end), phi0, psi_a, float(dr), int(order)
     )
     return Simulation(psi=psi, phi=phi, **stats)
+
+
+@dataclass(frozen=True)
+class RiemannWave:
+    """One wave of a Riemann solution (the JSON keys of ``segflux riemann``)."""
+
+    kind: str
+    """``shock``, ``semi-shock`` or ``fan``."""
+    below: float
+    """The state on its lower-psi side."""
+    above: float
+    """The state on its upper-psi side."""
+    speed_lo: float
+    """Slowest speed d(psi)/d(xi) (the jump's speed for a shock)."""
+    speed_hi: float
+    """Fastest speed (equal to speed_lo for a jump)."""
+    speed: Optional[float]
+    """The jump's speed (None for a fan)."""
+    tangent: Optional[str]
+    """For a semi-shock, the side(s) where the chord is tangent: ``below``, ``above`` or
+    ``both``; None otherwise."""
+
+
+class Riemann:
+    """The entropy solution of one Riemann problem, self-similar in psi / xi."""
+
+    __slots__ = ("_native",)
+
+    def __init__(self, native: "_native.NativeRiemann"):
+        self._native = native
+
+    @property
+    def left(self) -> float:
+        """The state below psi = 0."""
+        return self._native.states()[0]
+
+    @property
+    def right(self) -> float:
+        """The state above psi = 0."""
+        return self._native.states()[1]
+
+    @property
+    def sr(self) -> float:
+        return self._native.states()[2]
+
+    @property
+    def waves(self) -> List[RiemannWave]:
+        """The waves in increasing order of speed; empty when left == right."""
+        return [RiemannWave(**w) for w in self._native.waves()]
+
+    def phi(self, xi, psi) -> np.ndarray:
+        """phi(xi, psi) for xi >= 0 and any psi (the whole line); xi and psi broadcast.
+        At xi = 0 the initial jump; on a jump either side's value may be returned."""
+        return _pairs(xi, psi, self._native.phi)
+
+    def __repr__(self) -> str:
+        kinds = ", ".join(w.kind for w in self.waves)
+        return f"segflux.Riemann({self.left} | {self.right}: {kinds or 'no wave'})"
+
+
+@dataclass(frozen=True)
+class Fronts:
+    """Every front of a tracked solution as columns (the ``--fronts`` CSV), in order of
+    creation. ``len(fronts)`` is the JSON's ``fronts``."""
+
+    xi0: np.ndarray
+    psi0: np.ndarray
+    xi1: np.ndarray
+    """Where it ends (an interaction), capped at xi_end."""
+    psi1: np.ndarray
+    speed: np.ndarray
+    """d(psi)/d(xi) = -S_r [F_delta] / [phi], (4.9)."""
+    below: np.ndarray
+    above: np.ndarray
+    kind: List[str]
+    """``step`` (one node interval: a fan's staircase) or ``shock``."""
+    group: np.ndarray
+    """Index into :attr:`Track.groups`."""
+    created_by: np.ndarray
+    """Index of the event that created it (see :attr:`Track.events`)."""
+    ended_by: np.ndarray
+    """Index of the interaction that ended it, -1 if it reaches xi_end."""
+
+    def __len__(self) -> int:
+        return len(self.xi0)
+
+
+class Track:
+    """A front-tracked solution: the exact entropy solution for F_delta and the projected
+    inflow, with its full history of fronts, events and groups."""
+
+    __slots__ = ("_native", "_summary")
+
+    def __init__(self, native: "_native.NativeTrack"):
+        self._native = native
+        self._summary = native.summary()
+
+    @property
+    def sr(self) -> float:
+        return self._summary["sr"]
+
+    @property
+    def delta(self) -> float:
+        return self._summary["delta"]
+
+    @property
+    def nodes(self) -> int:
+        """The number of nodes of F_delta."""
+        return self._summary["nodes"]
+
+    @property
+    def xi_end(self) -> float:
+        return self._summary["xi_end"]
+
+    @property
+    def interactions(self) -> int:
+        """The number of collisions resolved."""
+        return self._summary["interactions"]
+
+    @property
+    def mass_drift(self) -> float:
+        """The largest relative change of the mass from mass_inflow over 17 stations from 0
+        to xi_end (the CLI's ``mass_drift``)."""
+        return self._summary["mass_drift"]
+
+    @property
+    def mass_inflow(self) -> float:
+        return self._summary["mass_inflow"]
+
+    @property
+    def fronts_at_end(self) -> int:
+        return self._summary["fronts_at_end"]
+
+    @property
+    def group_counts(self) -> Dict[str, int]:
+        """The JSON's ``groups``: {centred_fan, non_centred_fan, shock} counts."""
+        return dict(self._summary["groups"])
+
+    @property
+    def groups(self) -> List[Tuple[str, int]]:
+        """Every group as (kind, number of fronts): ``centred-fan``, ``non-centred-fan`` or
+        ``shock``, indexed by :attr:`Fronts.group`."""
+        return list(self._native.groups())
+
+    @property
+    def fronts(self) -> Fronts:
+        """Every front (``len`` is the JSON's ``fronts``)."""
+        return Fronts(**self._native.fronts())
+
+    @property
+    def events(self) -> Dict[str, np.ndarray]:
+        """Every event (initial Riemann problems first, then interactions in xi order) as
+        columns ``xi``, ``psi``, ``fronts_in``, ``fronts_out``, ``first_out``."""
+        return dict(self._native.events())
+
+    def phi(self, xi, psi) -> np.ndarray:
+        """The tracked phi(xi, psi) for 0 <= xi <= xi_end, 0 <= psi <= 1 (on a front, the
+        value above it); xi and psi broadcast; same values as the CLI's ``--at``."""
+        return _pairs(xi, psi, self._native.phi)
+
+    def profile(self, xi: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The piecewise-constant profile at xi: (psi_lo, psi_hi, phi), from the base up."""
+        return self._native.profile(_scalar(xi, "xi"))
+
+    def cell_averages(self, xi: float, edges) -> np.ndarray:
+        """Exact averages of the profile at xi over cells with these ascending edges in
+        [0, 1] (compare with a finite-volume solution)."""
+        e = np.ascontiguousarray(_floats(edges, "edges").ravel())
+        return self._native.cell_averages(_scalar(xi, "xi"), e)
+
+    def mass(self, xi: float) -> float:
+        """The integral of phi over psi in [0, 1] at xi."""
+        return self._native.mass(_scalar(xi, "xi"))
+
+    def fronts_csv(self) -> str:
+        """The CSV that ``segflux track --fronts FILE`` writes."""
+        return self._native.fronts_csv()
+
+    def __repr__(self) -> str:
+        return (
+            f"segflux.Track(delta={self.delta}, xi_end={self.xi_end}: "
+            f"{len(self.fronts)} fronts, {self.interactions} interactions)"
+        )
+
+
+def track(flux: Flux, sr: float, delta: float, xi_end: float, **inflow) -> Track:
+    """Front tracking of ``flux``: the same as ``flux.track(sr, delta, xi_end, ...)``."""
+    return flux.track(sr, delta, xi_end, **inflow)
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """A fitted parameter."""
+
+    value: float
+    stderr: Optional[float]
+    """The standard error from the Jacobian at the optimum (None when not estimable)."""
+    interval: Optional[Tuple[float, float]]
+    """The 95 % profile-likelihood interval (None when not computed or not estimable)."""
+
+
+@dataclass(frozen=True)
+class FitResult:
+    """The result of :func:`fit` (the JSON keys of ``segflux fit``)."""
+
+    flux: str
+    model: str
+    """``exact`` or ``fv``."""
+    parameters: Dict[str, Estimate]
+    """The free parameters, in the order given."""
+    values: Dict[str, float]
+    """Every parameter at the optimum, free and fixed."""
+    correlation: Optional[np.ndarray]
+    chi2: float
+    dof: int
+    reduced_chi2: Optional[float]
+    regime: Optional[str]
+    warnings: List[str]
+    aic: Optional[float]
+    bic: Optional[float]
+    n_data: int
+    sigma: str
+    """``given`` (in the data) or ``estimated`` (from the residuals)."""
+    fitted: np.ndarray
+    """The model at the data, in data order."""
+
+    @property
+    def best(self) -> Dict[str, float]:
+        """The best values of the free parameters."""
+        return {k: e.value for k, e in self.parameters.items()}
+
+
+def _csv(columns: Mapping[str, object], kind: str) -> str:
+    """A table of equal-length columns as CSV text (numbers written to round-trip)."""
+    names = list(columns)
+    cols = []
+    for n in names:
+        a = _floats(columns[n], f"{kind}[{n!r}]").ravel()
+        cols.append(a)
+    if len({len(c) for c in cols}) > 1:
+        raise ParameterError(f"the columns of {kind} differ in length")
+    rows = [",".join(names)]
+    rows += [",".join(repr(float(c[i])) for c in cols) for i in range(len(cols[0]) if cols else 0)]
+    return "\n".join(rows) + "\n"
+
+
+def fit(
+    flux: Union[str, Flux],
+    free: Sequence[str],
+    *,
+    profiles=None,
+    observables=None,
+    phi0: Optional[float] = None,
+    psi_a: Optional[float] = None,
+    z_a: Optional[float] = None,
+    velocity: Optional[str] = None,
+    sr: Optional[float] = None,
+    dr: Optional[float] = None,
+    model: Optional[str] = None,
+    cells: int = 200,
+    point_window: float = 0.005,
+    intervals: bool = True,
+    **parameters: float,
+) -> FitResult:
+    """Fit the ``free`` parameters (family parameters, ``sr``, ``dr``, ``psi_a``, ``phi0``)
+    to measurements, as ``segflux fit`` does.
+
+    ``flux`` is a family name or RON file (its defaults, overridden by keyword parameters,
+    are the starting values) or a :class:`Flux` (its family, starting from its values).
+    The data: ``profiles``, a CSV file (columns ``xi,psi,phi[,sigma]``, ``psi_lo,psi_hi`` for
+    bins, or ``x,z,...`` with ``velocity``) or a mapping of those column names to arrays;
+    or ``observables``, a CSV file (``name,value[,sigma]``) or a mapping name -> value or
+    name -> (value, sigma), with names such as ``B.xi``, ``C.xi``, ``xi_f``, ``C.xi/B.xi``.
+    The inflow: exactly one of ``phi0``, ``psi_a`` or ``z_a`` (with ``velocity``). ``model``
+    ``exact`` (default) or ``fv`` (default when D_r is free or > 0; ``cells`` across the
+    depth)."""
+    settings = {}
+    native = flux
+    if isinstance(flux, Flux):
+        settings.update(flux.parameters)
+        native = flux._native
+        name = flux.family_name
+    else:
+        name = os.fspath(flux)
+        native = name
+    settings.update({k: _scalar(v, k) for k, v in parameters.items()})
+    if isinstance(free, str):
+        free = [f.strip() for f in free.split(",")]
+    free = [str(f) for f in free]
+    kw = {}
+    for key, data in (("profiles", profiles), ("observables", observables)):
+        if data is None:
+            continue
+        if isinstance(data, (str, os.PathLike)):
+            kw[key] = os.fspath(data)
+        elif isinstance(data, Mapping) and key == "profiles":
+            kw["profiles_text"] = ("profiles (arrays; line = row + 2)", _csv(data, key))
+        elif isinstance(data, Mapping):
+            rows = ["name,value,sigma"] if any(
+                isinstance(v, (tuple, list)) for v in data.values()
+            ) else ["name,value"]
+            for n, v in data.items():
+                if isinstance(v, (tuple, list)):
+                    if len(v) != 2:
+                        raise ParameterError(f"observables[{n!r}] must be value or (value, sigma)")
+                    rows.append(f"{n},{_scalar(v[0], n)!r},{_scalar(v[1], n)!r}")
+                elif len(rows[0].split(",")) == 3:
+                    raise ParameterError("give sigma for every observable or for none")
+                else:
+                    rows.append(f"{n},{_scalar(v, n)!r}")
+            kw["observables_text"] = ("observables (mapping; line = entry + 2)", "\n".join(rows) + "\n")
+        else:
+            raise ParameterError(f"{key} must be a file name or a mapping of columns")
+    d = _native.fit_family(
+        native,
+        settings,
+        free,
+        phi0=_opt(phi0, "phi0"),
+        psi_a=_opt(psi_a, "psi_a"),
+        z_a=_opt(z_a, "z_a"),
+        velocity=velocity,
+        sr=_opt(sr, "sr"),
+        dr=_opt(dr, "dr"),
+        model=model,
+        cells=int(cells),
+        point_window=_scalar(point_window, "point_window"),
+        intervals=bool(intervals),
+        **kw,
+    )
+    params = {
+        n: Estimate(v, se, None if iv is None else tuple(iv)) for n, v, se, iv in d.pop("parameters")
+    }
+    corr = d.pop("correlation")
+    return FitResult(
+        flux=name,
+        parameters=params,
+        correlation=None if corr is None else np.asarray(corr, dtype=np.float64),
+        **d,
+    )

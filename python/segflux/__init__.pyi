@@ -1,5 +1,6 @@
 from dataclasses import dataclass
-from typing import Dict, List, Optional, Tuple
+import os
+from typing import Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -14,6 +15,16 @@ class ParameterError(SegfluxError): ...
 class FamilyError(SegfluxError): ...
 class NumericalError(SegfluxError): ...
 class SimulationError(SegfluxError): ...
+class TrackingError(SegfluxError):
+    what: str
+    count: int
+    limit: int
+    xi: float
+class DataError(SegfluxError):
+    file: str
+    line: int
+    column: int
+class FitError(SegfluxError): ...
 
 @dataclass(frozen=True)
 class Analysis:
@@ -53,6 +64,19 @@ class Flux:
     def image_point(self, phi: float) -> Optional[float]: ...
     def homogeneous(self, phi0: float, sr: float) -> Solution: ...
     def graded(self, psi_a: float, sr: float) -> Solution: ...
+    def riemann(self, left: float, right: float, sr: float) -> Riemann: ...
+    def track(
+        self,
+        sr: float,
+        delta: float,
+        xi_end: float,
+        phi0: Optional[float] = None,
+        psi_a: Optional[float] = None,
+        layers: Optional[Sequence[Tuple[float, float]]] = None,
+        formula: Optional[str] = None,
+        inflow: Optional[Union[str, os.PathLike[str]]] = None,
+        cap: int = 10_000_000,
+    ) -> Track: ...
 
 class Solution:
     @property
@@ -92,3 +116,132 @@ def simulate(
     dr: float = 0.0,
     order: int = 2,
 ) -> Simulation: ...
+
+@dataclass(frozen=True)
+class RiemannWave:
+    kind: str
+    below: float
+    above: float
+    speed_lo: float
+    speed_hi: float
+    speed: Optional[float]
+    tangent: Optional[str]
+
+class Riemann:
+    @property
+    def left(self) -> float: ...
+    @property
+    def right(self) -> float: ...
+    @property
+    def sr(self) -> float: ...
+    @property
+    def waves(self) -> List[RiemannWave]: ...
+    def phi(self, xi: ArrayLike, psi: ArrayLike) -> npt.NDArray[np.float64]: ...
+
+@dataclass(frozen=True)
+class Fronts:
+    xi0: npt.NDArray[np.float64]
+    psi0: npt.NDArray[np.float64]
+    xi1: npt.NDArray[np.float64]
+    psi1: npt.NDArray[np.float64]
+    speed: npt.NDArray[np.float64]
+    below: npt.NDArray[np.float64]
+    above: npt.NDArray[np.float64]
+    kind: List[str]
+    group: npt.NDArray[np.int64]
+    created_by: npt.NDArray[np.int64]
+    ended_by: npt.NDArray[np.int64]
+    def __len__(self) -> int: ...
+
+class Track:
+    @property
+    def sr(self) -> float: ...
+    @property
+    def delta(self) -> float: ...
+    @property
+    def nodes(self) -> int: ...
+    @property
+    def xi_end(self) -> float: ...
+    @property
+    def interactions(self) -> int: ...
+    @property
+    def mass_drift(self) -> float: ...
+    @property
+    def mass_inflow(self) -> float: ...
+    @property
+    def fronts_at_end(self) -> int: ...
+    @property
+    def group_counts(self) -> Dict[str, int]: ...
+    @property
+    def groups(self) -> List[Tuple[str, int]]: ...
+    @property
+    def fronts(self) -> Fronts: ...
+    @property
+    def events(self) -> Dict[str, npt.NDArray[np.generic]]: ...
+    def phi(self, xi: ArrayLike, psi: ArrayLike) -> npt.NDArray[np.float64]: ...
+    def profile(
+        self, xi: float
+    ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    def cell_averages(self, xi: float, edges: ArrayLike) -> npt.NDArray[np.float64]: ...
+    def mass(self, xi: float) -> float: ...
+    def fronts_csv(self) -> str: ...
+
+def track(
+    flux: Flux,
+    sr: float,
+    delta: float,
+    xi_end: float,
+    phi0: Optional[float] = None,
+    psi_a: Optional[float] = None,
+    layers: Optional[Sequence[Tuple[float, float]]] = None,
+    formula: Optional[str] = None,
+    inflow: Optional[Union[str, os.PathLike[str]]] = None,
+    cap: int = 10_000_000,
+) -> Track: ...
+
+@dataclass(frozen=True)
+class Estimate:
+    value: float
+    stderr: Optional[float]
+    interval: Optional[Tuple[float, float]]
+
+@dataclass(frozen=True)
+class FitResult:
+    flux: str
+    model: str
+    parameters: Dict[str, Estimate]
+    values: Dict[str, float]
+    correlation: Optional[npt.NDArray[np.float64]]
+    chi2: float
+    dof: int
+    reduced_chi2: Optional[float]
+    regime: Optional[str]
+    warnings: List[str]
+    aic: Optional[float]
+    bic: Optional[float]
+    n_data: int
+    sigma: str
+    fitted: npt.NDArray[np.float64]
+    @property
+    def best(self) -> Dict[str, float]: ...
+
+def fit(
+    flux: Union[str, Flux],
+    free: Union[str, Sequence[str]],
+    *,
+    profiles: Union[None, str, os.PathLike[str], Mapping[str, ArrayLike]] = None,
+    observables: Union[
+        None, str, os.PathLike[str], Mapping[str, Union[float, Tuple[float, float]]]
+    ] = None,
+    phi0: Optional[float] = None,
+    psi_a: Optional[float] = None,
+    z_a: Optional[float] = None,
+    velocity: Optional[str] = None,
+    sr: Optional[float] = None,
+    dr: Optional[float] = None,
+    model: Optional[str] = None,
+    cells: int = 200,
+    point_window: float = 0.005,
+    intervals: bool = True,
+    **parameters: float,
+) -> FitResult: ...

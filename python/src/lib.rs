@@ -14,6 +14,10 @@ use segflux_generic::{
     Error, Exact, ExprFlux, FluxFamily, Graded, Homogeneous, Model, Problem, Solution,
 };
 
+mod fit;
+mod riemann;
+mod track;
+
 create_exception!(
     _native,
     SegfluxError,
@@ -57,8 +61,27 @@ create_exception!(
     "The finite-volume solver refused its input or did not finish."
 );
 
+create_exception!(
+    _native,
+    TrackingError,
+    SegfluxError,
+    "Front tracking stopped at its cap on fronts or interactions (attributes what, count, limit, xi)."
+);
+create_exception!(
+    _native,
+    DataError,
+    SegfluxError,
+    "A measurement file or table that cannot be read (attributes file, line, column where known)."
+);
+create_exception!(
+    _native,
+    FitError,
+    SegfluxError,
+    "A fit whose forward model failed everywhere it looked, or whose optimiser found nothing."
+);
+
 /// The typed error as the exception of the same kind (the message is the Rust one).
-fn to_py(e: Error) -> PyErr {
+pub(crate) fn to_py(e: Error) -> PyErr {
     let msg = e.to_string();
     match e {
         Error::NotCovered { psi_a_min, .. } => {
@@ -101,7 +124,7 @@ fn to_py(e: Error) -> PyErr {
     }
 }
 
-fn fv_to_py(e: segflux_fv::Error) -> PyErr {
+pub(crate) fn fv_to_py(e: segflux_fv::Error) -> PyErr {
     match e {
         segflux_fv::Error::Generic(g) => to_py(g),
         other => SimulationError::new_err(other.to_string()),
@@ -116,6 +139,8 @@ struct NativeFlux {
     model: Shared,
     /// Kept for `simulate` (the solver takes the flux alone).
     flux: ExprFlux,
+    /// The family it is a member of (for `fit`).
+    family: FluxFamily,
 }
 
 fn settings(params: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, f64)>> {
@@ -134,6 +159,7 @@ fn build(family: &FluxFamily, params: Option<&Bound<'_, PyDict>>) -> PyResult<Na
     Ok(NativeFlux {
         model: Arc::new(model),
         flux: member,
+        family: family.clone(),
     })
 }
 
@@ -309,6 +335,105 @@ impl NativeFlux {
         let phi = run.last().phi.clone().into_pyarray(py);
         Ok((psi, phi, stats))
     }
+
+    /// The Riemann problem `left` (psi < 0) | `right` (psi > 0) on the whole psi-line.
+    fn riemann(
+        &self,
+        py: Python<'_>,
+        left: f64,
+        right: f64,
+        sr: f64,
+    ) -> PyResult<riemann::NativeRiemann> {
+        let flux = &self.flux;
+        let sol = py
+            .detach(|| segflux_generic::riemann::solve_riemann(flux, left, right, sr))
+            .map_err(riemann::riemann_to_py)?;
+        Ok(riemann::NativeRiemann {
+            sol,
+            flux: self.flux.clone(),
+        })
+    }
+
+    /// Front tracking from exactly one inflow up to xi_end with F_delta of spacing delta.
+    #[pyo3(signature = (sr, delta, xi_end, phi0=None, psi_a=None, layers=None, formula=None, inflow=None, cap=segflux_track::MAX_COUNT))]
+    #[allow(clippy::too_many_arguments)]
+    fn track(
+        &self,
+        py: Python<'_>,
+        sr: f64,
+        delta: f64,
+        xi_end: f64,
+        phi0: Option<f64>,
+        psi_a: Option<f64>,
+        layers: Option<Vec<(f64, f64)>>,
+        formula: Option<String>,
+        inflow: Option<String>,
+        cap: usize,
+    ) -> PyResult<track::NativeTrack> {
+        let (inflow, flag) = track::inflow(phi0, psi_a, layers, formula, inflow)?;
+        let flux = &self.flux;
+        let sol = py
+            .detach(|| segflux_track::solve_capped(flux, sr, &inflow, &flag, delta, xi_end, cap))
+            .map_err(track::track_to_py)?;
+        Ok(track::NativeTrack { sol, sr, delta })
+    }
+}
+
+/// Fit the free parameters of a family to measurements: a dict of the result.
+#[pyfunction]
+#[pyo3(signature = (flux, settings, free, profiles=None, profiles_text=None, observables=None,
+    observables_text=None, phi0=None, psi_a=None, z_a=None, velocity=None, sr=None, dr=None,
+    model=None, cells=segflux_fit::model::FV_DEFAULT_CELLS,
+    point_window=segflux_fit::average::POINT_HALF_WIDTH, intervals=true))]
+#[allow(clippy::too_many_arguments)]
+fn fit_family<'py>(
+    py: Python<'py>,
+    flux: &Bound<'py, PyAny>,
+    settings: Option<&Bound<'py, PyDict>>,
+    free: Vec<String>,
+    profiles: Option<String>,
+    profiles_text: Option<(String, String)>,
+    observables: Option<String>,
+    observables_text: Option<(String, String)>,
+    phi0: Option<f64>,
+    psi_a: Option<f64>,
+    z_a: Option<f64>,
+    velocity: Option<String>,
+    sr: Option<f64>,
+    dr: Option<f64>,
+    model: Option<String>,
+    cells: usize,
+    point_window: f64,
+    intervals: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let family = match flux.cast::<NativeFlux>() {
+        Ok(f) => f.get().family.clone(),
+        Err(_) => FluxFamily::load(&flux.extract::<String>()?).map_err(to_py)?,
+    };
+    let source = |file: Option<String>, text: Option<(String, String)>| match (file, text) {
+        (Some(f), _) => Some(fit::Source::File(f)),
+        (_, Some((name, text))) => Some(fit::Source::Text { name, text }),
+        _ => None,
+    };
+    let req = fit::Request {
+        family,
+        settings: self::settings(settings)?,
+        free,
+        profiles: source(profiles, profiles_text),
+        observables: source(observables, observables_text),
+        phi0,
+        psi_a,
+        z_a,
+        velocity,
+        sr,
+        dr,
+        model,
+        cells,
+        point_window,
+        intervals,
+    };
+    let (model, r) = py.detach(|| req.run())?;
+    fit::result_dict(py, &model, &r)
 }
 
 impl NativeFlux {
@@ -371,7 +496,6 @@ impl NativeSolution {
                 d.set_item("phi_f", g.phi_f)?;
                 d.set_item("phi_e", g.phi_e)?;
             }
-            _ => {}
         }
         Ok(d)
     }
@@ -489,6 +613,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add_class::<NativeFlux>()?;
     m.add_class::<NativeSolution>()?;
+    m.add_class::<riemann::NativeRiemann>()?;
+    m.add_class::<track::NativeTrack>()?;
+    m.add_function(wrap_pyfunction!(fit_family, m)?)?;
     m.add("SegfluxError", py.get_type::<SegfluxError>())?;
     m.add("FluxError", py.get_type::<FluxError>())?;
     m.add("NotCoveredError", py.get_type::<NotCoveredError>())?;
@@ -496,5 +623,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("FamilyError", py.get_type::<FamilyError>())?;
     m.add("NumericalError", py.get_type::<NumericalError>())?;
     m.add("SimulationError", py.get_type::<SimulationError>())?;
+    m.add("TrackingError", py.get_type::<TrackingError>())?;
+    m.add("DataError", py.get_type::<DataError>())?;
+    m.add("FitError", py.get_type::<FitError>())?;
     Ok(())
 }

@@ -1,0 +1,301 @@
+//! `Flux.track(...)` / `segflux.track(...)`: wave-front tracking (segflux-track), as
+//! `segflux track` runs it.
+
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use segflux_fv::{Inflow, Layer};
+use segflux_track::{FrontKind, GroupKind, ProfilePiece, TrackSolution};
+
+use crate::{to_py, ParameterError, TrackingError};
+
+/// Stations for `mass_drift`, as `segflux track` measures it (`MASS_STATIONS` there).
+pub(crate) const MASS_STATIONS: usize = 17;
+
+/// The tracking error as the exception of the same kind; `TooMany` carries its counts.
+pub(crate) fn track_to_py(e: segflux_track::Error) -> PyErr {
+    use segflux_track::Error as E;
+    let msg = e.to_string();
+    match e {
+        E::Flux(g) => to_py(g),
+        E::TooMany {
+            what,
+            count,
+            limit,
+            xi,
+        } => {
+            let err = TrackingError::new_err(msg);
+            Python::attach(|py| {
+                let v = err.value(py);
+                let _ = v.setattr("what", what);
+                let _ = v.setattr("count", count);
+                let _ = v.setattr("limit", limit);
+                let _ = v.setattr("xi", xi);
+            });
+            err
+        }
+        _ => ParameterError::new_err(msg),
+    }
+}
+
+/// The inflow from exactly one of the keyword forms, and the name used in messages.
+pub(crate) fn inflow(
+    phi0: Option<f64>,
+    psi_a: Option<f64>,
+    layers: Option<Vec<(f64, f64)>>,
+    formula: Option<String>,
+    path: Option<String>,
+) -> PyResult<(Inflow, String)> {
+    let given = [
+        phi0.is_some(),
+        psi_a.is_some(),
+        layers.is_some(),
+        formula.is_some(),
+        path.is_some(),
+    ];
+    if given.iter().filter(|&&g| g).count() != 1 {
+        return Err(ParameterError::new_err(
+            "give exactly one inflow: phi0 (homogeneous), psi_a (graded), layers \
+             [(top, phi), ...], formula (in psi) or inflow (a RON file)",
+        ));
+    }
+    Ok(match (phi0, psi_a, layers, formula, path) {
+        (Some(phi0), ..) => (Inflow::Homogeneous { phi0 }, "phi0".into()),
+        (_, Some(psi_a), ..) => (Inflow::Graded { psi_a }, "psi_a".into()),
+        (_, _, Some(l), ..) => (
+            Inflow::Layers(l.into_iter().map(|(top, phi)| Layer { top, phi }).collect()),
+            "layers".into(),
+        ),
+        (_, _, _, Some(f), _) => (Inflow::Formula(f), "formula".into()),
+        (.., Some(p)) => (
+            segflux_track::inflow::read_inflow(&p).map_err(track_to_py)?,
+            format!("inflow {p}"),
+        ),
+        _ => unreachable!("exactly one inflow is given"),
+    })
+}
+
+/// A tracked solution (the full front history) up to its xi_end.
+#[pyclass(frozen, module = "segflux._native")]
+pub(crate) struct NativeTrack {
+    pub(crate) sol: TrackSolution,
+    pub(crate) sr: f64,
+    pub(crate) delta: f64,
+}
+
+/// phi in a profile at psi: on a front, the value above it (`TrackSolution::phi_at`).
+fn phi_in(prof: &[ProfilePiece], psi: f64) -> f64 {
+    let k = prof.partition_point(|q| q.psi_hi <= psi);
+    prof.get(k).or(prof.last()).map_or(0.0, |q| q.phi)
+}
+
+fn evaluate(sol: &TrackSolution, xi: &[f64], psi: &[f64]) -> segflux_track::Result<Vec<f64>> {
+    // Points grouped by station: one profile per distinct xi (a grid has few).
+    let mut order: Vec<usize> = (0..xi.len()).collect();
+    order.sort_by(|&a, &b| xi[a].total_cmp(&xi[b]));
+    let mut out = vec![0.0; xi.len()];
+    let mut k = 0;
+    while k < order.len() {
+        let x = xi[order[k]];
+        let mut end = k;
+        while end < order.len() && xi[order[end]].to_bits() == x.to_bits() {
+            end += 1;
+        }
+        for &i in &order[k..end] {
+            // The point checks (domain) of phi_at, without a profile per point.
+            if !(0.0..=1.0).contains(&psi[i]) {
+                sol.phi_at(x, psi[i])?;
+            }
+        }
+        let prof = sol.profile_at(x)?;
+        for &i in &order[k..end] {
+            out[i] = phi_in(&prof, psi[i]);
+        }
+        k = end;
+    }
+    Ok(out)
+}
+
+#[pymethods]
+impl NativeTrack {
+    /// Scalars of the run: the JSON keys of `segflux track` (without `flux` and `at`).
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = &self.sol;
+        let d = PyDict::new(py);
+        let stations: Vec<f64> = (0..MASS_STATIONS)
+            .map(|i| s.xi_end * i as f64 / (MASS_STATIONS - 1) as f64)
+            .collect();
+        d.set_item("sr", self.sr)?;
+        d.set_item("delta", self.delta)?;
+        d.set_item("nodes", s.flux_delta.intervals() + 1)?;
+        d.set_item("xi_end", s.xi_end)?;
+        d.set_item("interactions", s.interactions)?;
+        d.set_item("mass_drift", s.mass_drift(&stations).map_err(track_to_py)?)?;
+        d.set_item("mass_inflow", s.mass_inflow)?;
+        d.set_item(
+            "fronts_at_end",
+            s.fronts.iter().filter(|f| f.ended_by.is_none()).count(),
+        )?;
+        let count = |k: GroupKind| s.groups.iter().filter(|g| g.kind == k).count();
+        let g = PyDict::new(py);
+        g.set_item("centred_fan", count(GroupKind::CentredFan))?;
+        g.set_item("non_centred_fan", count(GroupKind::NonCentredFan))?;
+        g.set_item("shock", count(GroupKind::Shock))?;
+        d.set_item("groups", g)?;
+        Ok(d)
+    }
+
+    /// Every front as columns (the `--fronts` CSV): a dict of 1-D arrays; `xi1` is capped at
+    /// xi_end, `ended_by` is -1 for a front that reaches xi_end.
+    fn fronts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = &self.sol;
+        let col = |f: &dyn Fn(&segflux_track::Front) -> f64| -> Vec<f64> {
+            s.fronts.iter().map(f).collect()
+        };
+        let d = PyDict::new(py);
+        d.set_item("xi0", col(&|f| f.xi0).into_pyarray(py))?;
+        d.set_item("psi0", col(&|f| f.psi0).into_pyarray(py))?;
+        d.set_item("xi1", col(&|f| f.xi1.min(s.xi_end)).into_pyarray(py))?;
+        d.set_item(
+            "psi1",
+            col(&|f| f.psi_at(f.xi1.min(s.xi_end))).into_pyarray(py),
+        )?;
+        d.set_item("speed", col(&|f| f.speed).into_pyarray(py))?;
+        d.set_item("below", col(&|f| f.below).into_pyarray(py))?;
+        d.set_item("above", col(&|f| f.above).into_pyarray(py))?;
+        let ints = |f: &dyn Fn(&segflux_track::Front) -> i64| -> Vec<i64> {
+            s.fronts.iter().map(f).collect()
+        };
+        d.set_item("group", ints(&|f| i64::from(f.group)).into_pyarray(py))?;
+        d.set_item(
+            "created_by",
+            ints(&|f| i64::from(f.created_by)).into_pyarray(py),
+        )?;
+        d.set_item(
+            "ended_by",
+            ints(&|f| f.ended_by.map_or(-1, i64::from)).into_pyarray(py),
+        )?;
+        d.set_item(
+            "kind",
+            s.fronts
+                .iter()
+                .map(|f| match f.kind {
+                    FrontKind::Step => "step",
+                    FrontKind::Shock => "shock",
+                })
+                .collect::<Vec<_>>(),
+        )?;
+        Ok(d)
+    }
+
+    /// The groups as [(kind, number of fronts)], indexed by a front's `group`.
+    fn groups(&self) -> Vec<(&'static str, u32)> {
+        self.sol
+            .groups
+            .iter()
+            .map(|g| {
+                let k = match g.kind {
+                    GroupKind::CentredFan => "centred-fan",
+                    GroupKind::NonCentredFan => "non-centred-fan",
+                    GroupKind::Shock => "shock",
+                };
+                (k, g.fronts)
+            })
+            .collect()
+    }
+
+    /// The events as columns: xi, psi, fronts_in, fronts_out, first_out.
+    fn events<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let e = &self.sol.events;
+        let d = PyDict::new(py);
+        d.set_item(
+            "xi",
+            e.iter().map(|v| v.xi).collect::<Vec<_>>().into_pyarray(py),
+        )?;
+        d.set_item(
+            "psi",
+            e.iter().map(|v| v.psi).collect::<Vec<_>>().into_pyarray(py),
+        )?;
+        let ints = |f: &dyn Fn(&segflux_track::Event) -> u32| -> Vec<i64> {
+            e.iter().map(|v| i64::from(f(v))).collect()
+        };
+        d.set_item("fronts_in", ints(&|v| v.fronts_in).into_pyarray(py))?;
+        d.set_item("fronts_out", ints(&|v| v.fronts_out).into_pyarray(py))?;
+        d.set_item("first_out", ints(&|v| v.first_out).into_pyarray(py))?;
+        Ok(d)
+    }
+
+    /// phi at the points (xi[k], psi[k]) of two 1-D arrays of one length (on a front, the
+    /// value above it), without the GIL.
+    fn phi<'py>(
+        &self,
+        py: Python<'py>,
+        xi: PyReadonlyArray1<'py, f64>,
+        psi: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (xi, psi) = (xi.as_slice()?, psi.as_slice()?);
+        if xi.len() != psi.len() {
+            return Err(ParameterError::new_err("xi and psi differ in length"));
+        }
+        let sol = &self.sol;
+        let out = py.detach(|| evaluate(sol, xi, psi)).map_err(track_to_py)?;
+        Ok(out.into_pyarray(py))
+    }
+
+    /// The profile at xi: (psi_lo, psi_hi, phi) of its constant pieces, from the base up.
+    #[allow(clippy::type_complexity)]
+    fn profile<'py>(
+        &self,
+        py: Python<'py>,
+        xi: f64,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+    )> {
+        let p = self.sol.profile_at(xi).map_err(track_to_py)?;
+        Ok((
+            p.iter()
+                .map(|q| q.psi_lo)
+                .collect::<Vec<_>>()
+                .into_pyarray(py),
+            p.iter()
+                .map(|q| q.psi_hi)
+                .collect::<Vec<_>>()
+                .into_pyarray(py),
+            p.iter().map(|q| q.phi).collect::<Vec<_>>().into_pyarray(py),
+        ))
+    }
+
+    /// Exact averages of the profile at xi over cells with the given ascending edges.
+    fn cell_averages<'py>(
+        &self,
+        py: Python<'py>,
+        xi: f64,
+        edges: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let edges = edges.as_slice()?;
+        if edges.len() < 2
+            || edges.windows(2).any(|w| w[1] < w[0])
+            || edges[0] < 0.0
+            || edges[edges.len() - 1] > 1.0
+        {
+            return Err(ParameterError::new_err(
+                "edges must be at least two ascending values in [0, 1]",
+            ));
+        }
+        let out = self.sol.cell_averages(xi, edges).map_err(track_to_py)?;
+        Ok(out.into_pyarray(py))
+    }
+
+    /// The mass (the integral of phi over psi in [0, 1]) at xi.
+    fn mass(&self, xi: f64) -> PyResult<f64> {
+        self.sol.mass_at(xi).map_err(track_to_py)
+    }
+
+    /// The fronts as the CSV that `segflux track --fronts FILE` writes.
+    fn fronts_csv(&self) -> String {
+        self.sol.fronts_csv()
+    }
+}
