@@ -27,6 +27,10 @@ pub struct FluxDelta {
     /// side of the chord of its neighbours, so no hull over an interval containing both
     /// neighbours has it as a vertex: the hull scan skips it.
     next_vertex: [Vec<u32>; 2],
+    /// `run_end[side][k]` for a node k eligible on that side: the last node of the run of
+    /// consecutive eligible nodes from k. Inside a run every interior second difference has
+    /// the hull's sign, so the run's nodes are in convex position (a convex chain).
+    run_end: [Vec<u32>; 2],
 }
 
 /// One front of a Riemann solution: state indices and speed.
@@ -50,8 +54,10 @@ impl FluxDelta {
         g[n as usize] = 0.0;
         let m = n as usize;
         let mut next_vertex = [vec![n; m + 1], vec![n; m + 1]];
+        let mut run_end = [vec![n; m + 1], vec![n; m + 1]];
         for (side, sign) in [(0usize, 1.0), (1usize, -1.0)] {
             let nv = &mut next_vertex[side];
+            let re = &mut run_end[side];
             for k in (0..=m).rev() {
                 let eligible = k == 0 || k == m || sign * (g[k - 1] - 2.0 * g[k] + g[k + 1]) >= 0.0;
                 nv[k] = if eligible {
@@ -61,9 +67,19 @@ impl FluxDelta {
                 } else {
                     n
                 };
+                re[k] = if eligible && k < m && nv[k + 1] == k as u32 + 1 {
+                    re[k + 1]
+                } else {
+                    k as u32
+                };
             }
         }
-        FluxDelta { n, g, next_vertex }
+        FluxDelta {
+            n,
+            g,
+            next_vertex,
+            run_end,
+        }
     }
 
     /// Number of node intervals N.
@@ -105,28 +121,72 @@ impl FluxDelta {
         let sigma = if left < right { 1.0 } else { -1.0 };
         let (lo, hi) = (left.min(right), left.max(right));
         hull.clear();
-        let next = &self.next_vertex[if sigma > 0.0 { 0 } else { 1 }];
-        let mut k = lo;
-        loop {
-            let yk = sigma * self.g(k);
-            while hull.len() >= 2 {
-                let a = hull[hull.len() - 2];
-                let b = hull[hull.len() - 1];
-                let (ya, yb) = (sigma * self.g(a), sigma * self.g(b));
-                // Keep b only for a strict counter-clockwise turn a -> b -> k.
-                let cross = (b - a) as f64 * (yk - ya) - (yb - ya) * (k - a) as f64;
-                if cross <= 0.0 {
-                    hull.pop();
-                } else {
-                    break;
-                }
+        let side = if sigma > 0.0 { 0 } else { 1 };
+        let (next, run_end) = (&self.next_vertex[side], &self.run_end[side]);
+        let y = |k: u32| sigma * self.g(k);
+        // > 0 for a strict counter-clockwise turn a -> b -> c (a < b < c).
+        let cross = |a: u32, b: u32, c: u32| {
+            let ya = y(a);
+            (b - a) as f64 * (y(c) - ya) - (y(b) - ya) * (c - a) as f64
+        };
+        // The monotone chain's step: keep the top only for a strict turn.
+        let push = |hull: &mut Vec<u32>, k: u32| {
+            while hull.len() >= 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], k) <= 0.0 {
+                hull.pop();
             }
             hull.push(k);
-            if k == hi {
+        };
+        // The vertex of the chain `hull` (the strict lower hull so far) where the lower
+        // tangent from r, right of all of it, touches: the last vertex the chain step would
+        // keep, found by bisection (the chain is convex, so the turns p_(i-1) -> p_i -> r are
+        // counter-clockwise for a prefix of i).
+        let tangent = |hull: &[u32], r: u32| -> u32 {
+            let (mut a, mut b) = (0, hull.len() - 1);
+            while a < b {
+                let m = (a + b).div_ceil(2);
+                if cross(hull[m - 1], hull[m], r) > 0.0 {
+                    a = m;
+                } else {
+                    b = m - 1;
+                }
+            }
+            hull[a]
+        };
+        // The candidates (the ends and the eligible nodes) come in runs of consecutive
+        // eligible nodes, each a convex chain. Of a run merged into the hull so far, the
+        // nodes on the new hull are a suffix (if r_j is on it, the edge r_j r_(j+1)
+        // supports both the run and the earlier nodes, so r_(j+1) is too): its first node
+        // is found by bisection, r_j being on the hull iff the tangent from the earlier
+        // nodes to r_j turns counter-clockwise (or straight) into r_j r_(j+1). The nodes
+        // before it would be pushed and popped by the plain scan; here they are never
+        // touched, so a Riemann problem costs O(log^2 N) per run plus its output.
+        let mut k = lo;
+        loop {
+            let e = if next[k as usize] == k {
+                run_end[k as usize].min(hi)
+            } else {
+                k // an end of the interval that is not eligible itself
+            };
+            let mut first = k;
+            if !hull.is_empty() {
+                let mut last = e; // the run's last node is on the hull
+                while first < last {
+                    let j = first + (last - first) / 2;
+                    if cross(tangent(hull, j), j, j + 1) >= 0.0 {
+                        last = j;
+                    } else {
+                        first = j + 1;
+                    }
+                }
+            }
+            for j in first..=e {
+                push(hull, j);
+            }
+            if e >= hi {
                 break;
             }
-            // The next candidate vertex: interior nodes of the wrong convexity are skipped.
-            k = next[(k + 1) as usize].min(hi);
+            // The next candidate: interior nodes of the wrong convexity are skipped.
+            k = next[(e + 1) as usize].min(hi);
         }
         if sigma > 0.0 {
             for w in hull.windows(2) {
@@ -186,13 +246,28 @@ mod tests {
             d2f: |_| 0.0,
             name: "wavy".into(),
         };
+        // Node values with no smoothness at all (a hash of phi): runs of every length and
+        // convexity, so the run bisection meets every case of the plain scan.
+        let rough = segflux_generic::FnFlux {
+            f: |p: f64| {
+                let h = ((p * 12345.678).sin() * 43758.5453).rem_euclid(1.0);
+                p * (1.0 - p) * (0.2 + h)
+            },
+            df: |_| 0.0,
+            d2f: |_| 0.0,
+            name: "rough".into(),
+        };
+        let cubic = segflux_generic::load_flux("cubic", &["gamma=0.9".to_string()]).unwrap();
         for fd in [
             FluxDelta::new(&flux, 1.0, 60),
             FluxDelta::new(&wavy, 0.7, 60),
+            FluxDelta::new(&rough, 1.0, 90),
+            FluxDelta::new(&cubic, 0.5, 300),
         ] {
             let (mut out, mut hull) = (Vec::new(), Vec::new());
-            for l in 0..=60 {
-                for r in 0..=60 {
+            let n = fd.intervals();
+            for l in 0..=n {
+                for r in 0..=n {
                     out.clear();
                     fd.riemann(l, r, &mut out, &mut hull);
                     let got: Vec<(u32, u32)> = out.iter().map(|f| (f.below, f.above)).collect();
