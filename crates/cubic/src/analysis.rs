@@ -144,7 +144,7 @@ pub fn phi_d(gamma: f64) -> Option<f64> {
 /// phi lie in [0, 1].
 pub fn image_point(gamma: f64, phi: f64) -> Result<Option<f64>> {
     check_gamma(gamma)?;
-    segflux_generic::error::check_unit("phi", phi)?;
+    segflux_generic::seam::check_unit("phi", phi)?;
     if gamma <= 0.5 {
         return Ok(None);
     }

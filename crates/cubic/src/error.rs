@@ -91,7 +91,7 @@ impl From<Error> for segflux_generic::Error {
                 psi_a_min,
             } => G::NotCovered {
                 flux: segflux_generic::Flux::name(&crate::Cubic { gamma }),
-                structure: segflux_generic::error::Structure::DeMeetsAcBelowC,
+                structure: segflux_generic::seam::Structure::DeMeetsAcBelowC,
                 psi_a,
                 psi_a_min: Some(psi_a_min),
             },
@@ -127,7 +127,7 @@ pub(crate) fn check_open_unit(name: &str, value: f64) -> Result<f64> {
 
 /// Check that S_r is positive and finite.
 pub(crate) fn check_sr(sr: f64) -> Result<f64> {
-    Ok(segflux_generic::error::check_positive("sr", sr)?)
+    Ok(segflux_generic::seam::check_positive("sr", sr)?)
 }
 
 #[cfg(test)]

@@ -11,9 +11,9 @@
 //! - phi_F (6.9): psi_A G-(phi) = (1 - psi_A) G+(phi), a cubic in phi ([`phi_f`]);
 //! - D (6.14), the semi-shock DE (6.18), E (DE meets CE), the shock EF (6.24)-(6.25).
 
-use segflux_generic::numerics::{brent, newton_bracketed};
-use segflux_generic::solution::{wave_params, CURVE_DEGREE};
-use segflux_generic::solution::{PinchedParts, WaveName};
+use segflux_generic::seam::{brent, newton_bracketed};
+use segflux_generic::seam::{wave_params, CURVE_DEGREE};
+use segflux_generic::seam::{PinchedParts, WaveName};
 use segflux_generic::{ChebCurve, GradedRegime, GradedSolution, Point, Wave, WaveKind};
 
 use crate::analysis::{df_unit, g_minus, g_plus, image_unchecked, phi_c, phi_d, phi_inf, scale};
@@ -365,7 +365,7 @@ impl Graded {
             Point::new(x, self.lens_psi(p, x))
         };
         let pf = hf_point(pd_phi);
-        let params = |a: f64, b: f64| segflux_generic::solution::wave_params(a, b);
+        let params = |a: f64, b: f64| segflux_generic::seam::wave_params(a, b);
         let curve = |name: WaveName, kind, ps: Vec<f64>, point: &dyn Fn(f64) -> Point| Wave {
             name: name.as_str().into(),
             kind,

@@ -9,7 +9,7 @@
 //! - shock EF (5.12): xi = phi0/(S_r G(phi)), psi = -S_r F'(phi) xi, phi in [phi_fan, 1];
 //! - F (5.13) = (phi0/(S_r A_g (1 - g)), phi0), at infinity when gamma = 1.
 
-use segflux_generic::solution::wave_params;
+use segflux_generic::seam::wave_params;
 use segflux_generic::{HomogeneousRegime, HomogeneousSolution, Point, Wave, WaveKind};
 
 use crate::analysis::{df_unit, g_minus, image_unchecked, phi_d, phi_inf, scale};

@@ -4,7 +4,7 @@
 //!
 //! Arguments outside [0, 1] are clamped to it (documented per function); NaN stays NaN.
 
-use segflux_generic::numerics::newton_bracketed;
+use segflux_generic::seam::newton_bracketed;
 
 /// Below this depth [`bagnold_psi`] sums its Taylor series: the closed form
 /// 5/3 z - 2/3 (1 - (1 - z)^(5/2)) cancels its O(z) terms and keeps only eps/z of relative

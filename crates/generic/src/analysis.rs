@@ -72,7 +72,7 @@ pub fn validate<F: Flux + ?Sized>(flux: &F) -> Result<()> {
 }
 
 /// The largest |F| at the validation points (the size of F for relative tolerances).
-pub fn sampled_size<F: Flux + ?Sized>(flux: &F) -> f64 {
+pub(crate) fn sampled_size<F: Flux + ?Sized>(flux: &F) -> f64 {
     (1..VALIDATION_POINTS)
         .map(|i| flux.f(i as f64 / VALIDATION_POINTS as f64).abs())
         .filter(|v| v.is_finite())
@@ -187,7 +187,7 @@ pub fn image_point<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis, phi: f64) -> Re
 }
 
 /// [`image_point`] given only the inflection points of the flux.
-pub fn image_point_with<F: Flux + ?Sized>(
+pub(crate) fn image_point_with<F: Flux + ?Sized>(
     flux: &F,
     inflections: &[f64],
     phi: f64,
@@ -261,7 +261,7 @@ pub fn image_point_with<F: Flux + ?Sized>(
 pub const IMAGE_END_RTOL: f64 = 1e-13;
 
 /// Within this distance of an inflection point the image point is found from the
-/// integral form K of (3.6) (see [`image_point_with`]): G is O(d^3) there and its rounding
+/// integral form K of (3.6) (see [`image_point`]): G is O(d^3) there and its rounding
 /// of ~1e-16 would bound the image's accuracy by ~(1e-16)^(1/3) relative.
 pub const NEAR_INFLECTION: f64 = 1e-2;
 

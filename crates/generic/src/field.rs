@@ -321,12 +321,12 @@ impl Field for HomogeneousSolution {
 
 impl GradedSolution {
     /// psi on the semi-shock DE at DE parameter p (on the fan characteristic p, (6.18b)).
-    pub fn psi_de<F: Flux + ?Sized>(&self, flux: &F, xi_de: f64, p: f64) -> f64 {
+    pub(crate) fn psi_de<F: Flux + ?Sized>(&self, flux: &F, xi_de: f64, p: f64) -> f64 {
         self.psi_a - self.sr * flux.df(p) * xi_de
     }
 
     /// The image point p° of a DE parameter (3.6).
-    pub fn image_of<F: Flux + ?Sized>(&self, flux: &F, p: f64) -> Result<f64> {
+    pub(crate) fn image_of<F: Flux + ?Sized>(&self, flux: &F, p: f64) -> Result<f64> {
         image_point_with(flux, &self.inflections, p)?.ok_or_else(|| Error::NoImagePoint {
             flux: flux.name(),
             phi: p,

@@ -88,7 +88,7 @@ pub fn xi_bf<F: Flux + ?Sized>(flux: &F, psi_a: f64, sr: f64, phi: f64) -> f64 {
 }
 
 /// psi on the centred-fan characteristic phi from A at xi, (6.2).
-pub fn psi_fan(flux: &(impl Flux + ?Sized), psi_a: f64, sr: f64, phi: f64, xi: f64) -> f64 {
+pub(crate) fn psi_fan(flux: &(impl Flux + ?Sized), psi_a: f64, sr: f64, phi: f64, xi: f64) -> f64 {
     psi_a - sr * flux.df(phi) * xi
 }
 

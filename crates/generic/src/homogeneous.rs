@@ -13,7 +13,10 @@ pub const DOUBLE_ZERO_RTOL: f64 = 1e-13;
 
 /// Check the flux is in the class the section 5-6 constructions are derived for, and return
 /// its single inflection point phi_inf (None for a convex flux).
-pub fn construction_class<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis) -> Result<Option<f64>> {
+pub(crate) fn construction_class<F: Flux + ?Sized>(
+    flux: &F,
+    a: &FluxAnalysis,
+) -> Result<Option<f64>> {
     match a.inflections.as_slice() {
         [] => Ok(None),
         [x] if *x > a.phi_max && flux.d2f(0.5 * (x + 1.0)) > 0.0 => Ok(Some(*x)),
@@ -26,7 +29,7 @@ pub fn construction_class<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis) -> Resul
 }
 
 /// F'(1), with a double zero of F at 1 returned as exactly 0.
-pub fn slope_at_one<F: Flux + ?Sized>(flux: &F) -> f64 {
+pub(crate) fn slope_at_one<F: Flux + ?Sized>(flux: &F) -> f64 {
     let d1 = flux.df(1.0);
     let scale = flux.df(0.0).abs().max(d1.abs());
     if d1.abs() <= DOUBLE_ZERO_RTOL * scale {

@@ -40,7 +40,8 @@
 //! [`Field`] trait) are the engine's building blocks, and the seam the closed-form crate
 //! (segflux-cubic, which implements [`Engine`] for its `Cubic`) and the verification crate
 //! compare through: they take the flux and its analysis separately, so the caller must pass
-//! the analysis of the same flux. [`Model`] makes that impossible to get wrong.
+//! the analysis of the same flux. [`Model`] makes that impossible to get wrong. What those
+//! crates need beyond the crate root is gathered, and documented, in [`seam`].
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]
 
@@ -59,6 +60,7 @@ pub mod numerics;
 pub mod ode;
 pub mod riemann;
 pub mod rigorous;
+pub mod seam;
 pub mod solution;
 pub mod velocity;
 
