@@ -51,6 +51,7 @@ __all__ = [
     "Flux",
     "FluxError",
     "Fronts",
+    "Groups",
     "NotCoveredError",
     "NumericalError",
     "ParameterError",
@@ -438,6 +439,23 @@ class Fronts:
         return len(self.xi0)
 
 
+@dataclass(frozen=True)
+class Groups:
+    """The groups of a tracked solution, indexed by :attr:`Fronts.group`."""
+
+    kind: List[str]
+    """``centred-fan`` (the steps out of one Riemann problem), ``non-centred-fan`` (steps
+    emitted beside one shock lineage) or ``shock`` (one shock through its interactions)."""
+    fronts: np.ndarray
+    """The number of fronts in each group."""
+    counts: Dict[str, int]
+    """The JSON's ``groups``: how many groups of each kind (``centred_fan``,
+    ``non_centred_fan``, ``shock``)."""
+
+    def __len__(self) -> int:
+        return len(self.kind)
+
+
 class Track:
     """A front-tracked solution: the exact entropy solution for F_delta and the projected
     inflow, with its full history of fronts, events and groups."""
@@ -485,15 +503,15 @@ class Track:
         return self._summary["fronts_at_end"]
 
     @property
-    def group_counts(self) -> Dict[str, int]:
-        """The JSON's ``groups``: {centred_fan, non_centred_fan, shock} counts."""
-        return dict(self._summary["groups"])
-
-    @property
-    def groups(self) -> List[Tuple[str, int]]:
-        """Every group as (kind, number of fronts): ``centred-fan``, ``non-centred-fan`` or
-        ``shock``, indexed by :attr:`Fronts.group`."""
-        return list(self._native.groups())
+    def groups(self) -> "Groups":
+        """The groups of fronts that approximate one smooth wave each (``len`` is the
+        number of groups; ``.counts`` is the JSON's ``groups``)."""
+        g = self._native.groups()
+        return Groups(
+            kind=[k for k, _ in g],
+            fronts=np.array([n for _, n in g], dtype=np.int64),
+            counts=dict(self._summary["groups"]),
+        )
 
     @property
     def fronts(self) -> Fronts:

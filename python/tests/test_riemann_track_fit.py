@@ -126,7 +126,7 @@ def test_track_matches_the_cli(cubic, tmp_path):
     for k in ["interactions", "mass_drift", "mass_inflow", "fronts_at_end", "nodes", "xi_end",
               "delta", "sr"]:
         assert getattr(t, k) == v[k], k
-    assert t.group_counts == v["groups"]
+    assert t.groups.counts == v["groups"]
     got = t.phi([a for a, _ in at], [b for _, b in at])
     assert list(got) == [a["phi"] for a in v["at"]]
     assert t.fronts_csv() == csv.read_text()
@@ -153,7 +153,10 @@ def test_track_fronts_and_topology(cubic):
     ended = f.ended_by >= 0
     assert np.allclose(ev["xi"][f.ended_by[ended]], f.xi1[ended])
     assert int(np.sum(ev["fronts_out"])) == n
-    assert len(t.groups) == max(f.group) + 1
+    g = t.groups
+    assert len(g) == max(f.group) + 1 and int(np.sum(g.fronts)) == n
+    assert set(g.kind) <= {"centred-fan", "non-centred-fan", "shock"}
+    assert g.counts["shock"] == g.kind.count("shock")
     assert t.fronts_at_end == int(np.sum(~ended))
 
 
