@@ -152,6 +152,25 @@ fn every_json_output_validates_against_its_schema() {
             ),
         ),
         (
+            "track",
+            with(
+                "track",
+                &[
+                    "--psi-a", "0.5", "--sr", "0.5", "--delta", "0.02", "--xi-end", "3", "--at",
+                    "1,0.5",
+                ],
+            ),
+        ),
+        (
+            "track",
+            with(
+                "track",
+                &[
+                    "--phi0", "0.4", "--sr", "0.5", "--delta", "0.05", "--xi-end", "1",
+                ],
+            ),
+        ),
+        (
             "simulate",
             with(
                 "simulate",
@@ -297,6 +316,16 @@ fn schemas_reject_what_they_must() {
                 "warnings",
                 "aic",
                 "bic",
+            ][..],
+        ),
+        (
+            "track",
+            &[
+                "fronts",
+                "interactions",
+                "mass_drift",
+                "fronts_at_end",
+                "groups",
             ][..],
         ),
     ] {
