@@ -202,7 +202,8 @@ pub(crate) fn solve_graded_counted<F: Flux + ?Sized>(
     crate::error::check_positive("S_r", sr)?;
     if crate::mirror::is_mirrored(a) {
         // One inflection in (0, phi_max): the reflection of the problem of F(1 - phi).
-        return crate::mirror::solve_graded(flux, a, psi_a, sr);
+        // Its work is that of the reflected solve, which is not counted here.
+        return crate::mirror::solve_graded(flux, a, psi_a, sr).map(|s| (s, GradedWork::default()));
     }
     let (regime, phi_f) = graded_regime(flux, a, psi_a)?;
     let phi_inf = construction_class(flux, a)?;
