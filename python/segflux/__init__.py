@@ -574,9 +574,10 @@ class Estimate:
 class FitResult:
     """The result of :func:`fit` (the JSON keys of ``segflux fit``)."""
 
-    flux: str
+    flux: Dict[str, object]
+    """The fitted member as the JSON's ``flux``: ``{"family": .., "parameters": {..}}``."""
     model: str
-    """``exact`` or ``fv``."""
+    """``exact``, ``fv`` or ``track``."""
     parameters: Dict[str, Estimate]
     """The free parameters, in the order given."""
     values: Dict[str, float]
@@ -629,6 +630,7 @@ def fit(
     dr: Optional[float] = None,
     model: Optional[str] = None,
     cells: int = 200,
+    delta: Optional[float] = None,
     point_window: float = 0.005,
     intervals: bool = True,
     **parameters: float,
@@ -643,17 +645,15 @@ def fit(
     or ``observables``, a CSV file (``name,value[,sigma]``) or a mapping name -> value or
     name -> (value, sigma), with names such as ``B.xi``, ``C.xi``, ``xi_f``, ``C.xi/B.xi``.
     The inflow: exactly one of ``phi0``, ``psi_a`` or ``z_a`` (with ``velocity``). ``model``
-    ``exact`` (default) or ``fv`` (default when D_r is free or > 0; ``cells`` across the
-    depth)."""
+    ``exact`` (default), ``fv`` (default when D_r is free or > 0; ``cells`` across the
+    depth) or ``track`` (front tracking with node spacing ``delta``, default 1/1024)."""
     settings = {}
     native = flux
     if isinstance(flux, Flux):
         settings.update(flux.parameters)
         native = flux._native
-        name = flux.family_name
     else:
-        name = os.fspath(flux)
-        native = name
+        native = os.fspath(flux)
     settings.update({k: _scalar(v, k) for k, v in parameters.items()})
     if isinstance(free, str):
         free = [f.strip() for f in free.split(",")]
@@ -694,6 +694,7 @@ def fit(
         dr=_opt(dr, "dr"),
         model=model,
         cells=int(cells),
+        delta=_opt(delta, "delta"),
         point_window=_scalar(point_window, "point_window"),
         intervals=bool(intervals),
         **kw,
@@ -702,8 +703,8 @@ def fit(
         n: Estimate(v, se, None if iv is None else tuple(iv)) for n, v, se, iv in d.pop("parameters")
     }
     corr = d.pop("correlation")
+    d["flux"] = {"family": d["flux"]["family"], "parameters": dict(d["flux"]["parameters"])}
     return FitResult(
-        flux=name,
         parameters=params,
         correlation=None if corr is None else np.asarray(corr, dtype=np.float64),
         **d,

@@ -212,7 +212,7 @@ class Estimate:
 
 @dataclass(frozen=True)
 class FitResult:
-    flux: str
+    flux: Dict[str, object]
     model: str
     parameters: Dict[str, Estimate]
     values: Dict[str, float]
@@ -246,6 +246,7 @@ def fit(
     dr: Optional[float] = None,
     model: Optional[str] = None,
     cells: int = 200,
+    delta: Optional[float] = None,
     point_window: float = 0.005,
     intervals: bool = True,
     **parameters: float,

@@ -73,11 +73,15 @@ pub(crate) struct Request {
     pub dr: Option<f64>,
     pub model: Option<String>,
     pub cells: usize,
+    pub delta: Option<f64>,
     pub point_window: f64,
     pub intervals: bool,
 }
 
 type PyRes<T> = Result<T, PyErr>;
+
+/// A flux's identity as the JSON gives it: family and parameter values.
+pub(crate) type Identity = (String, BTreeMap<String, f64>);
 
 fn setup_err(m: String) -> PyErr {
     ParameterError::new_err(m)
@@ -108,6 +112,11 @@ impl Request {
         let is_free = |n: &str| self.free.iter().any(|f| f == n);
         let diffuse = is_free("dr") || self.dr.is_some_and(|d| d > 0.0);
         let fv = ModelKind::Fv { cells: self.cells };
+        if self.delta.is_some() && self.model.as_deref() != Some("track") {
+            return Err(setup_err(
+                "delta is the node spacing of front tracking: it needs model='track'".into(),
+            ));
+        }
         match self.model.as_deref() {
             None => Ok(if diffuse { fv } else { ModelKind::Exact }),
             Some("exact") if self.dr.is_some_and(|d| d > 0.0) => Err(setup_err(format!(
@@ -117,19 +126,26 @@ impl Request {
             ))),
             Some("exact") => Ok(ModelKind::Exact),
             Some("fv") => Ok(fv),
-            Some("track") => Err(setup_err(
-                "model='track': front tracking is not yet a forward model of the fit; use \
-                 'exact' or 'fv'"
-                    .into(),
-            )),
+            Some("track") if self.dr.is_some_and(|d| d > 0.0) => Err(setup_err(format!(
+                "model='track' is non-diffuse (D_r = 0), but dr = {} was given: use model='fv'",
+                self.dr.unwrap_or(0.0)
+            ))),
+            Some("track") => {
+                let delta = self
+                    .delta
+                    .unwrap_or(segflux_fit::model::TRACK_DEFAULT_DELTA);
+                segflux_track::node_intervals(delta).map_err(crate::track::track_to_py)?;
+                Ok(ModelKind::Track { delta })
+            }
             Some(other) => Err(setup_err(format!(
-                "model={other:?}: expected 'exact' or 'fv'"
+                "model={other:?}: expected 'exact', 'fv' or 'track'"
             ))),
         }
     }
 
-    /// Run the fit (the CLI's `setup` and `Fit::run`).
-    pub(crate) fn run(self) -> PyRes<(String, FitResult)> {
+    /// Run the fit (the CLI's `setup` and `Fit::run`): the model's name, the result and the
+    /// fitted member's identity (family, parameters).
+    pub(crate) fn run(self) -> PyRes<(String, FitResult, Identity)> {
         let velocity = self
             .velocity
             .as_deref()
@@ -193,7 +209,9 @@ impl Request {
         let mut f = Fit::new(&problem, &data, values, &self.free).map_err(fit_to_py)?;
         f.intervals = self.intervals;
         let r = f.run().map_err(fit_to_py)?;
-        Ok((problem.model.name().to_string(), r))
+        let member = problem.flux(&r.values).map_err(fit_to_py)?;
+        let identity = (member.family().to_string(), member.parameters().clone());
+        Ok((problem.model.name().to_string(), r, identity))
     }
 }
 
@@ -202,8 +220,13 @@ pub(crate) fn result_dict<'py>(
     py: Python<'py>,
     model: &str,
     r: &FitResult,
+    identity: &Identity,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
+    let flux = PyDict::new(py);
+    flux.set_item("family", &identity.0)?;
+    flux.set_item("parameters", identity.1.clone())?;
+    d.set_item("flux", flux)?;
     let params: Vec<(String, f64, Option<f64>, Option<(f64, f64)>)> = r
         .parameters
         .iter()

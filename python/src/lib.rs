@@ -383,7 +383,7 @@ impl NativeFlux {
 #[pyfunction]
 #[pyo3(signature = (flux, settings, free, profiles=None, profiles_text=None, observables=None,
     observables_text=None, phi0=None, psi_a=None, z_a=None, velocity=None, sr=None, dr=None,
-    model=None, cells=segflux_fit::model::FV_DEFAULT_CELLS,
+    model=None, cells=segflux_fit::model::FV_DEFAULT_CELLS, delta=None,
     point_window=segflux_fit::average::POINT_HALF_WIDTH, intervals=true))]
 #[allow(clippy::too_many_arguments)]
 fn fit_family<'py>(
@@ -403,6 +403,7 @@ fn fit_family<'py>(
     dr: Option<f64>,
     model: Option<String>,
     cells: usize,
+    delta: Option<f64>,
     point_window: f64,
     intervals: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
@@ -429,11 +430,12 @@ fn fit_family<'py>(
         dr,
         model,
         cells,
+        delta,
         point_window,
         intervals,
     };
-    let (model, r) = py.detach(|| req.run())?;
-    fit::result_dict(py, &model, &r)
+    let (model, r, identity) = py.detach(|| req.run())?;
+    fit::result_dict(py, &model, &r, &identity)
 }
 
 impl NativeFlux {

@@ -256,7 +256,23 @@ def test_fit_matches_the_cli():
         assert getattr(r, k) == v[k], k
     assert r.values == v["values"]
     assert r.warnings == v["warnings"]
+    assert r.flux == v["flux"]
     assert r.best["gamma"] == pytest.approx(0.397748, abs=1e-6)
+
+
+@needs_cli
+def test_fit_with_the_track_model_matches_the_cli():
+    path = ROOT / "data" / "cubic_profiles.csv"
+    r = segflux.fit("cubic", ["gamma", "sr"], profiles=path, psi_a=0.5, sr=1.0, model="track",
+                    delta=1 / 256, intervals=False)
+    v = cli("fit", "--flux", "cubic", "--free", "gamma,sr", "--profiles", str(path), "--psi-a",
+            "0.5", "--sr", "1", "--model", "track", "--delta", "0.00390625")
+    assert r.model == v["model"] == "track"
+    for n, e in r.parameters.items():
+        assert e.value == v["parameters"][n]["value"], n
+    assert r.chi2 == v["chi2"] and r.flux == v["flux"]
+    # The data are the exact solution at gamma = 0.8, S_r = 0.5 with noise sigma = 0.02.
+    assert abs(r.best["gamma"] - 0.8) < 4 * r.parameters["gamma"].stderr
 
 
 def test_fit_section_6_3_by_hand():
@@ -328,7 +344,13 @@ def test_fit_bad_input(tmp_path):
     with pytest.raises(segflux.ParameterError):
         segflux.fit("cubic", ["gamma", "sr"], observables=obs, psi_a=0.374, phi0=0.5)
     with pytest.raises(segflux.ParameterError):
-        segflux.fit("cubic", ["gamma", "sr"], observables=obs, psi_a=0.374, model="track")
+        segflux.fit("cubic", ["gamma", "sr"], observables=obs, psi_a=0.374, model="track", dr=0.1)
+    with pytest.raises(segflux.ParameterError):
+        segflux.fit("cubic", ["gamma", "sr"], observables=obs, psi_a=0.374, delta=0.01)
+    with pytest.raises(segflux.ParameterError):
+        segflux.fit("cubic", ["gamma", "sr"], observables=obs, psi_a=0.374, model="track", delta=0.5)
+    with pytest.raises(segflux.ParameterError):
+        segflux.fit("cubic", ["gamma", "sr"], observables=obs, psi_a=0.374, model="spline")
     with pytest.raises(segflux.FamilyError):
         segflux.fit("no-such-family", ["sr"], observables=obs, psi_a=0.374)
     with pytest.raises(segflux.DataError) as e:
