@@ -439,3 +439,57 @@ fn extreme_values_are_clear_errors() {
     ]);
     assert!(v.is_object());
 }
+
+/// Run segflux with its stdout a pipe whose reader has already gone: every write is EPIPE.
+fn segflux_closed_stdout(args: &[&str]) -> std::process::Output {
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    std::process::Command::new(env!("CARGO_BIN_EXE_segflux"))
+        .args(args)
+        .stdout(writer)
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .unwrap()
+}
+
+/// `segflux ... | head`: a reader that stops early ends the command quietly (exit 0, nothing on
+/// stderr), never with a panic; a stdout that cannot be written (a full device) is an error.
+#[test]
+fn closed_stdout_is_quiet() {
+    let cases: [&[&str]; 5] = [
+        &["analyse", "--flux", "cubic"],
+        &["analyse", "--flux", "cubic", "--json"],
+        &[
+            "simulate", "--flux", "cubic", "--phi0", "0.5", "--sr", "1", "--cells", "2000",
+            "--xi-end", "0.001", "--json",
+        ],
+        &[
+            "field", "--flux", "cubic", "--phi0", "0.5", "--sr", "1", "--nx", "300", "--nz", "300",
+            "--out", "-",
+        ],
+        &["verify", "--grid", "ci", "--json"],
+    ];
+    for args in cases {
+        let out = segflux_closed_stdout(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{args:?}: {:?} {err}", out.status);
+        assert!(err.is_empty(), "{args:?}: {err}");
+    }
+    if std::path::Path::new("/dev/full").exists() {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_segflux"))
+            .args(["analyse", "--flux", "cubic"])
+            .stdout(full)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(
+            err.contains("cannot write to standard output") && !err.contains("panicked"),
+            "{err}"
+        );
+    }
+}
