@@ -369,6 +369,12 @@ fn image(args: &ImageArgs) -> Result<String, Error> {
 }
 
 fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
+    if args.waves && !args.flux.json {
+        return Err(ignored(
+            "--waves",
+            "the wave geometry is printed only in the JSON; add --json",
+        ));
+    }
     let setup = Setup::load(&args.flux)?;
     let at = parse_at(&args.at)?;
     let problem = ProblemArgs {
@@ -422,6 +428,12 @@ fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
 }
 
 fn graded(args: &GradedArgs) -> Result<String, Error> {
+    if args.waves && !args.flux.json {
+        return Err(ignored(
+            "--waves",
+            "the wave geometry is printed only in the JSON; add --json",
+        ));
+    }
     let setup = Setup::load(&args.flux)?;
     let at = parse_at(&args.at)?;
     let problem = ProblemArgs {
@@ -620,6 +632,13 @@ fn profile(args: &ProfileArgs) -> Result<String, Error> {
 }
 
 fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
+    if args.flux.json {
+        return Err(ignored(
+            "--json",
+            "`field` writes CSV (to --out, or to standard output with --out -)",
+        )
+        .into());
+    }
     let setup = Setup::load(&args.flux)?;
     if args.nx < 2 || args.nz < 2 {
         return Err("--nx and --nz must be at least 2".into());
@@ -627,6 +646,9 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
     // A grid point costs one CSV line of three or four shortest round-trip numbers.
     generic::input::check_memory("--nx * --nz", args.nx as u128 * args.nz as u128, 80)?;
     let track = args.engine == crate::track_cmd::FieldEngine::Track;
+    if args.delta.is_some() && !track {
+        return Err(ignored("--delta", "F_delta is used only with --engine track").into());
+    }
     // The exact solution answers, or gives the default extent for tracking.
     let sol = if track && args.xi_max.is_some() {
         None
@@ -719,6 +741,14 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
         args.nz,
         path.display()
     ))
+}
+
+/// The error for a flag that would do nothing in this combination.
+pub(crate) fn ignored(flag: &str, reason: &str) -> Error {
+    Error::IgnoredFlag {
+        flag: flag.into(),
+        reason: reason.into(),
+    }
 }
 
 /// Add the keys of `more` (an object) to `v` (an object).

@@ -101,14 +101,16 @@ pub struct PlotArgs {
     /// Height psi_A of the initial discontinuity in (0, 1) (graded).
     #[arg(long = "psi-a", allow_hyphen_values = true)]
     pub psi_a: Option<f64>,
-    /// Segregation number S_r > 0.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 0.5)]
-    pub sr: f64,
+    /// Segregation number S_r > 0 [default: 0.5].
+    #[arg(long, allow_hyphen_values = true)]
+    pub sr: Option<f64>,
     /// Draw in physical (x, z) through a velocity profile: bagnold, plug,
     /// exponential:BETA, linear:SLIP or a RON file. Default: mapped (xi, psi).
     #[arg(long)]
     pub velocity: Option<String>,
-    /// Output file (its extension is replaced by each format's).
+    /// Output file (its extension is replaced by each format's); a directory (an existing
+    /// one, or a path ending in `/`): `homogeneous`, `graded` or `flux` inside it; `-`:
+    /// standard output (one SVG: `--format svg`).
     #[arg(long)]
     pub out: String,
     /// How to draw it.
@@ -130,34 +132,88 @@ pub fn figure(args: &FigureArgs) -> Result<String, Box<dyn std::error::Error>> {
     Ok(written(&paths))
 }
 
+/// S_r of `segflux plot` when `--sr` is not given.
+const DEFAULT_PLOT_SR: f64 = 0.5;
+
+/// Refuse the flags a kind of plot would ignore, naming them.
+fn check_plot_flags(args: &PlotArgs) -> Result<(), segflux_generic::Error> {
+    use crate::commands::ignored;
+    let (kind, unused): (&str, &[(&str, bool)]) = match args.what {
+        PlotKind::Homogeneous => ("homogeneous", &[("--psi-a", args.psi_a.is_some())]),
+        PlotKind::Graded => ("graded", &[("--phi0", args.phi0.is_some())]),
+        PlotKind::Flux => (
+            "flux",
+            &[
+                ("--phi0", args.phi0.is_some()),
+                ("--psi-a", args.psi_a.is_some()),
+                ("--sr", args.sr.is_some()),
+                ("--velocity", args.velocity.is_some()),
+            ],
+        ),
+    };
+    match unused.iter().find(|(_, given)| *given) {
+        Some((flag, _)) => Err(ignored(flag, &format!("`plot {kind}` does not use it"))),
+        None => Ok(()),
+    }
+}
+
 /// Draw a plot.
 pub fn plot(args: &PlotArgs) -> Result<String, Box<dyn std::error::Error>> {
+    check_plot_flags(args)?;
+    let draw = args.draw.output()?;
+    let to_stdout = args.out == "-";
+    if to_stdout && draw.formats != [segflux_plot::Format::Svg] {
+        return Err(segflux_generic::Error::BadArgument {
+            flag: "--out".into(),
+            text: "-".into(),
+            reason:
+                "standard output takes one text image: add `--format svg` (PDF and PNG need a file)"
+                    .into(),
+        }
+        .into());
+    }
     let flux = load_flux(&args.flux, &args.set)?;
     let velocity = args
         .velocity
         .as_deref()
         .map(VelocityProfile::parse)
         .transpose()?;
-    let draw = args.draw.output()?;
-    let out = Path::new(&args.out);
-    let stem = match out.extension().and_then(|e| e.to_str()) {
-        Some("svg") | Some("png") | Some("pdf") => out.with_extension(""),
-        _ => out.to_path_buf(),
-    };
-    let paths = match args.what {
+    let sr = args.sr.unwrap_or(DEFAULT_PLOT_SR);
+    let scene = match args.what {
         PlotKind::Homogeneous => {
             let phi0 = args
                 .phi0
                 .ok_or("`plot homogeneous` needs --phi0 X (the inflow concentration)")?;
-            segflux_plot::plot_homogeneous(&flux, phi0, args.sr, velocity.as_ref(), &stem, &draw)?
+            segflux_plot::plots::homogeneous_scene(&flux, phi0, sr, velocity.as_ref(), &draw.opts)?
         }
         PlotKind::Graded => {
             let psi_a = args
                 .psi_a
                 .ok_or("`plot graded` needs --psi-a X (the height of the initial interface)")?;
-            segflux_plot::plot_graded(&flux, psi_a, args.sr, velocity.as_ref(), &stem, &draw)?
+            segflux_plot::plots::graded_scene(&flux, psi_a, sr, velocity.as_ref(), &draw.opts)?
         }
-        PlotKind::Flux => segflux_plot::plot_flux(&flux, &stem, &draw)?,
+        PlotKind::Flux => segflux_plot::plots::flux_scene(&flux, &draw.opts)?,
     };
+    if to_stdout {
+        let bytes = segflux_plot::render(&scene, segflux_plot::Format::Svg, &draw)?;
+        return Ok(String::from_utf8(bytes)?);
+    }
+    let paths = segflux_plot::save(&scene, &plot_stem(&args.out, args.what), &draw)?;
     Ok(written(&paths))
+}
+
+/// The path of the files without their extension: `--out` with a known extension removed,
+/// or the kind's name inside `--out` when it is a directory (exists, or ends in `/`).
+fn plot_stem(out: &str, what: PlotKind) -> PathBuf {
+    let path = Path::new(out);
+    if out.ends_with('/') || out.ends_with(std::path::MAIN_SEPARATOR) || path.is_dir() {
+        let name = what
+            .to_possible_value()
+            .map_or_else(|| "plot".to_string(), |v| v.get_name().to_string());
+        return path.join(name);
+    }
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("svg") | Some("png") | Some("pdf") => path.with_extension(""),
+        _ => path.to_path_buf(),
+    }
 }

@@ -80,9 +80,9 @@ pub struct SimulateArgs {
     /// 1: Godunov; 2: MUSCL + SSP Runge-Kutta.
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(1..=2))]
     pub order: u8,
-    /// Slope limiter of the second-order scheme.
-    #[arg(long, value_enum, default_value_t = LimiterArg::VanLeer)]
-    pub limiter: LimiterArg,
+    /// Slope limiter of the second-order scheme [default: van-leer].
+    #[arg(long, value_enum)]
+    pub limiter: Option<LimiterArg>,
     /// Step as a fraction of the stability limit, in (0, 1].
     #[arg(long, default_value_t = segflux_fv::solver::DEFAULT_CFL, allow_hyphen_values = true)]
     pub cfl: f64,
@@ -99,9 +99,10 @@ pub struct SimulateArgs {
     pub velocity: Option<String>,
     /// With --velocity: `mapped` marches cells uniform in psi (4.2), placed in z by the
     /// inverse map (fast: the step is that of plug flow); `physical` cells uniform in z
-    /// (the base cell is thin in psi where u(0) = 0, and sets a much smaller step).
-    #[arg(long, value_enum, default_value_t = GridArg::Mapped)]
-    pub grid: GridArg,
+    /// (the base cell is thin in psi where u(0) = 0, and sets a much smaller step)
+    /// [default: mapped].
+    #[arg(long, value_enum)]
+    pub grid: Option<GridArg>,
     /// Largest number of steps the run may take.
     #[arg(long = "max-steps", default_value_t = segflux_fv::solver::DEFAULT_MAX_STEPS)]
     pub max_steps: usize,
@@ -112,6 +113,7 @@ pub struct SimulateArgs {
 
 /// Run a simulation.
 pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error>> {
+    check_flags(args)?;
     // The solver keeps about a dozen f64 arrays over the cells (state, stages, slopes,
     // fluxes, the tridiagonal diffusion system): ~128 bytes a cell.
     segflux_generic::input::check_memory("--cells", args.cells as u128, 128)?;
@@ -134,7 +136,8 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
     } else {
         Order::Second
     };
-    let limiter = match args.limiter {
+    let limiter_arg = args.limiter.unwrap_or(LimiterArg::VanLeer);
+    let limiter = match limiter_arg {
         LimiterArg::Minmod => Limiter::Minmod,
         LimiterArg::VanLeer => Limiter::VanLeer,
         LimiterArg::Mc => Limiter::MonotonisedCentral,
@@ -148,7 +151,7 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
     let grid = match &args.velocity {
         Some(v) => {
             let profile = segflux_generic::VelocityProfile::parse(v)?;
-            match args.grid {
+            match args.grid.unwrap_or(GridArg::Mapped) {
                 GridArg::Mapped => {
                     // z(psi) fails only for psi outside [0, 1]; the edges are inside.
                     let z = |psi: f64| profile.z(psi).unwrap_or(f64::NAN);
@@ -259,7 +262,7 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
             },
             "cells": args.cells,
             "order": args.order,
-            "limiter": args.limiter.to_possible_value().map(|v| v.get_name().to_string()),
+            "limiter": limiter_arg.to_possible_value().map(|v| v.get_name().to_string()),
             "cfl": num(args.cfl),
             "xi_end": num(args.xi_end),
             "steps": s.steps,
@@ -336,6 +339,40 @@ fn field_csv(run: &segflux_fv::Run, physical: bool) -> String {
         }
     }
     s
+}
+
+/// Refuse flags that would do nothing in this combination, naming them.
+fn check_flags(args: &SimulateArgs) -> Result<(), segflux_generic::Error> {
+    use crate::commands::ignored;
+    if args.order == 1 && args.limiter.is_some() {
+        return Err(ignored(
+            "--limiter",
+            "the first-order Godunov scheme (--order 1) reconstructs no slopes",
+        ));
+    }
+    if args.grid.is_some() && args.velocity.is_none() {
+        return Err(ignored(
+            "--grid",
+            "cells are placed in z only with --velocity",
+        ));
+    }
+    if !args.stations.is_empty() && args.csv.is_none() {
+        return Err(ignored(
+            "--stations",
+            "the profiles at the stations are written only with --csv FILE",
+        ));
+    }
+    if let Some(s) = args.stations.iter().find(|&&s| s > args.xi_end) {
+        return Err(segflux_generic::Error::BadArgument {
+            flag: "--stations".into(),
+            text: crate::output::text(*s),
+            reason: format!(
+                "the station lies beyond --xi-end {}, where the march stops",
+                crate::output::text(args.xi_end)
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// Cell updates a run will take, for deciding whether to draw a progress bar.

@@ -493,3 +493,197 @@ fn closed_stdout_is_quiet() {
         );
     }
 }
+
+/// Class 10: a flag that would do nothing is refused with its name, never silently ignored.
+#[test]
+fn flags_that_do_nothing_are_refused() {
+    let sim = [
+        "simulate", "--flux", "cubic", "--phi0", "0.5", "--sr", "1", "--cells", "20", "--xi-end",
+        "0.1",
+    ];
+    let with = |base: &[&str], more: &[&str]| -> Vec<String> {
+        base.iter().chain(more).map(|s| s.to_string()).collect()
+    };
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            with(
+                &[
+                    "homogeneous",
+                    "--flux",
+                    "cubic",
+                    "--phi0",
+                    "0.5",
+                    "--sr",
+                    "1",
+                ],
+                &["--waves"],
+            ),
+            "`--waves` has no effect",
+        ),
+        (
+            with(
+                &["graded", "--flux", "cubic", "--psi-a", "0.5", "--sr", "1"],
+                &["--waves"],
+            ),
+            "`--waves` has no effect",
+        ),
+        (
+            with(&sim, &["--order", "1", "--limiter", "mc"]),
+            "`--limiter` has no effect",
+        ),
+        (
+            with(&sim, &["--grid", "physical"]),
+            "`--grid` has no effect",
+        ),
+        (
+            with(&sim, &["--stations", "0.05"]),
+            "`--stations` has no effect",
+        ),
+        (
+            with(
+                &sim,
+                &["--stations", "0.05,0.2", "--csv", "/nonexistent/x.csv"],
+            ),
+            "cannot read `--stations 0.2`: the station lies beyond --xi-end 0.1",
+        ),
+        (
+            with(
+                &[
+                    "field", "--flux", "cubic", "--phi0", "0.5", "--sr", "1", "--out", "-",
+                ],
+                &["--json"],
+            ),
+            "`--json` has no effect",
+        ),
+        (
+            with(
+                &[
+                    "field", "--flux", "cubic", "--phi0", "0.5", "--sr", "1", "--out", "-",
+                ],
+                &["--delta", "0.01"],
+            ),
+            "`--delta` has no effect",
+        ),
+    ];
+    for (args, want) in &cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let e = segflux_err(&args);
+        assert!(e.contains(want), "{args:?}: {e}");
+    }
+    for flag in [
+        ["--phi0", "0.5"],
+        ["--psi-a", "0.5"],
+        ["--sr", "2"],
+        ["--velocity", "bagnold"],
+    ] {
+        let e = segflux_err(&[
+            "plot", "flux", "--flux", "cubic", "--out", "-", flag[0], flag[1],
+        ]);
+        assert!(
+            e.contains(&format!(
+                "`{}` has no effect here: `plot flux` does not use it",
+                flag[0]
+            )),
+            "{e}"
+        );
+    }
+    let e = segflux_err(&[
+        "plot", "graded", "--flux", "cubic", "--psi-a", "0.5", "--phi0", "0.5", "--out", "-",
+    ]);
+    assert!(e.contains("`--phi0` has no effect"), "{e}");
+    // The flags still work where they count.
+    let v = segflux_json(&[
+        "homogeneous",
+        "--flux",
+        "cubic",
+        "--phi0",
+        "0.5",
+        "--sr",
+        "1",
+        "--waves",
+        "--json",
+    ]);
+    assert!(v["waves"].is_array(), "{v}");
+    let v = segflux_json(&[&sim[..], &["--order", "1", "--json"]].concat());
+    assert_eq!(v["order"], 1);
+    let csv = std::env::temp_dir().join(format!("segflux-stations-{}.csv", std::process::id()));
+    let csv = csv.to_str().unwrap();
+    let out = segflux(&[&sim[..], &["--stations", "0.05,0.1", "--csv", csv]].concat());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(csv).unwrap();
+    // Two stations (0.1 is xi-end itself) of 20 cells and the header.
+    assert_eq!(text.lines().count(), 41, "{text}");
+    std::fs::remove_file(csv).ok();
+}
+
+/// Class 11: `plot --out DIR/` writes inside DIR under the kind's name, `--out -` writes one
+/// SVG to stdout, and a binary format to stdout is a clear error.
+#[test]
+fn plot_out_is_stdout_or_inside_a_directory() {
+    let out = segflux(&[
+        "plot", "flux", "--flux", "cubic", "--format", "svg", "--out", "-",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.starts_with("<?xml") || text.starts_with("<svg"),
+        "{}",
+        &text[..80.min(text.len())]
+    );
+    assert!(text.trim_end().ends_with("</svg>"));
+    assert!(!std::path::Path::new("-").exists() && !std::path::Path::new("-.svg").exists());
+    let e = segflux_err(&["plot", "flux", "--flux", "cubic", "--out", "-"]);
+    assert!(
+        e.contains("cannot read `--out -`") && e.contains("--format svg"),
+        "{e}"
+    );
+
+    let dir = std::env::temp_dir().join(format!("segflux-plotdir-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    let arg = format!("{}/", dir.display());
+    let out = segflux(&[
+        "plot",
+        "homogeneous",
+        "--flux",
+        "cubic",
+        "--phi0",
+        "0.5",
+        "--format",
+        "svg",
+        "--out",
+        &arg,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.join("homogeneous.svg").is_file());
+    assert!(!std::path::Path::new(&format!("{}.svg", dir.display())).exists());
+    // An existing directory without the slash is a directory too.
+    let out = segflux(&[
+        "plot",
+        "flux",
+        "--flux",
+        "cubic",
+        "--format",
+        "svg",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.join("flux.svg").is_file());
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -348,6 +348,15 @@ pub enum Error {
         /// Why it was rejected.
         reason: String,
     },
+    /// A command-line flag that would have no effect in this combination: refused rather
+    /// than silently ignored.
+    #[error("`{flag}` has no effect here: {reason}")]
+    IgnoredFlag {
+        /// The flag, e.g. `--waves`.
+        flag: String,
+        /// Why it does nothing, and what would make it count.
+        reason: String,
+    },
     /// The factor that normalises max F to 1/4 (or undoes the prescaling of an
     /// unnormalised family) is not a finite positive f64.
     #[error(
