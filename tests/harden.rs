@@ -687,3 +687,63 @@ fn plot_out_is_stdout_or_inside_a_directory() {
     assert!(dir.join("flux.svg").is_file());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Relative mass drift allowed over a run: each step rounds every cell once (~1e-16), and
+/// 180 steps of 100 cells stay near 1e-14; 1e-12 catches any real leak.
+const MASS_DRIFT_MAX: f64 = 1e-12;
+/// A fully mixed profile equals the inflow's mean to the rounding of the solves (~1e-15).
+const MIXED_TOL: f64 = 1e-12;
+
+/// Class 8: `simulate --dr 1e15` (and any D_r) keeps phi in [0, 1]; so strong a remixing
+/// mixes the profile fully, to the inflow's mean.
+#[test]
+fn any_remixing_keeps_phi_in_bounds() {
+    for dr in ["1e-3", "1", "1e3", "1e15"] {
+        let v = segflux_json(&[
+            "simulate", "--flux", "cubic", "--psi-a", "0.3", "--sr", "1", "--dr", dr, "--cells",
+            "100", "--xi-end", "0.5", "--json",
+        ]);
+        let (lo, hi) = (
+            v["march_phi_min"].as_f64().unwrap(),
+            v["march_phi_max"].as_f64().unwrap(),
+        );
+        assert!(
+            (0.0..=1.0).contains(&lo) && (0.0..=1.0).contains(&hi),
+            "{dr}: [{lo}, {hi}]"
+        );
+        assert!(
+            v["mass_drift"].as_f64().unwrap() < MASS_DRIFT_MAX,
+            "{dr}: {v}"
+        );
+        if dr == "1e15" {
+            for p in v["profile"]["phi"].as_array().unwrap() {
+                assert!((p.as_f64().unwrap() - 0.7).abs() < MIXED_TOL, "{p}");
+            }
+        }
+    }
+}
+
+/// Every capped loop names the count it reached: the subdivision budget of the proofs, the
+/// steps of a march, the fronts of a tracking.
+#[test]
+fn loop_caps_name_the_count() {
+    let osc = family("osc", "phi*(1-phi)*(2+sin(1e6*phi))");
+    let e = segflux_err(&["analyse", "--flux", &osc]);
+    assert!(e.contains("subdivision budget of 50000 boxes"), "{e}");
+    let e = segflux_err(&[
+        "simulate",
+        "--flux",
+        "cubic",
+        "--phi0",
+        "0.5",
+        "--sr",
+        "1",
+        "--cells",
+        "100",
+        "--xi-end",
+        "10",
+        "--max-steps",
+        "10",
+    ]);
+    assert!(e.contains("more than the limit of 10"), "{e}");
+}

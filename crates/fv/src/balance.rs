@@ -130,7 +130,14 @@ pub fn fully_developed_with<F: Flux + ?Sized>(
         hi += w;
         expansions += 1;
         if expansions > BRACKET_EXPANSIONS {
-            break;
+            if let Some(e) = first_err {
+                return Err(e);
+            }
+            return Err(Error::Balance {
+                reason: format!(
+                    "no height z* of phi_max in [{lo:e}, {hi:e}] gives the mass {mass} after {BRACKET_EXPANSIONS} widenings of the bracket"
+                ),
+            });
         }
     }
     let z_star = brent("height of phi_max in the balance profile", lo, hi, &mut h);

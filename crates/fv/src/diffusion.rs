@@ -133,6 +133,44 @@ pub fn thomas(lower: &[f64], diag: &[f64], upper: &[f64], rhs: &mut [f64], scrat
     }
 }
 
+/// Solve `w[i] x[i] + s[i-1] (x[i] - x[i-1]) + s[i] (x[i] - x[i+1]) = rhs[i]` (no-flux ends:
+/// `s[n-1]` is ignored, and there is no `s[-1]`) in place: the solution overwrites `rhs`;
+/// `scratch` must have length n. `w[i] > 0` and `s[i] >= 0`.
+///
+/// This is the backward-Euler diffusion matrix: symmetric, an M-matrix whose row sums are
+/// `w`. The Thomas algorithm in its usual form computes the pivots as
+/// `beta[i] = diag[i] - s[i-1]^2 / beta[i-1]`, a difference of two numbers of size `s`:
+/// when `s / w` is large (D_r = 1e15 gives 1e17) it loses all the digits of `w`, the pivots
+/// come out wrong or negative and the solution leaves [0, 1] by tens. Here the pivots are
+/// carried as `beta[i] = r[i] + s[i]` with the excess over the off-diagonal
+/// `r[i] = w[i] + s[i-1] r[i-1] / beta[i-1]`, a sum of positive terms (the idea of the
+/// Grassmann-Taksar-Heyman elimination): every quantity is computed from sums, products and
+/// quotients of non-negative numbers, so each is accurate to a few ulps relative, for any
+/// `s / w`, and `rhs >= 0` gives `x >= 0` exactly, in floating point.
+pub fn solve_diffusion(w: &[f64], s: &[f64], rhs: &mut [f64], scratch: &mut [f64]) {
+    let n = w.len();
+    debug_assert!(s.len() == n && rhs.len() == n && scratch.len() == n);
+    if n == 0 {
+        return;
+    }
+    let upper = |i: usize| if i + 1 < n { s[i] } else { 0.0 };
+    // Forward elimination: scratch[i] = s[i] / beta[i], rhs[i] the eliminated right side.
+    let mut r = w[0];
+    let mut beta = r + upper(0);
+    scratch[0] = upper(0) / beta;
+    rhs[0] /= beta;
+    for i in 1..n {
+        let t = s[i - 1];
+        r = w[i] + t * (r / beta);
+        beta = r + upper(i);
+        scratch[i] = upper(i) / beta;
+        rhs[i] = (rhs[i] + t * rhs[i - 1]) / beta;
+    }
+    for i in (0..n - 1).rev() {
+        rhs[i] += scratch[i] * rhs[i + 1];
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -160,6 +198,73 @@ mod tests {
         thomas(&lower, &diag, &upper, &mut b, &mut scratch);
         for (got, want) in b.iter().zip(&x) {
             assert!((got - want).abs() < 1e-14);
+        }
+    }
+
+    /// Componentwise residual bound of [`solve_diffusion`]: every step is a sum, product
+    /// or quotient of non-negative numbers, so the backward error is a few ulps per row
+    /// (measured below 1e-15); 1e-13 leaves a margin of 100 and fails for the plain Thomas
+    /// pivots, whose error at s / w = 1e17 is of order 1.
+    const DIFFUSION_BACKWARD_RTOL: f64 = 1e-13;
+
+    #[test]
+    fn diffusion_solve_is_accurate_and_positive_for_any_coupling() {
+        let n = 60;
+        let w: Vec<f64> = (0..n)
+            .map(|i| 0.01 + 0.005 * (i as f64).sin().abs())
+            .collect();
+        let rhs0: Vec<f64> = (0..n)
+            .map(|i| {
+                w[i] * if i < n / 3 {
+                    0.0
+                } else {
+                    0.5 + 0.5 * (i as f64).cos()
+                }
+            })
+            .collect();
+        for scale in [1e-6, 1.0, 1e3, 1e15, 1e17, 1e300] {
+            let s: Vec<f64> = (0..n)
+                .map(|i| scale * (1.0 + 0.5 * (i as f64).cos()))
+                .collect();
+            let mut x = rhs0.clone();
+            let mut scratch = vec![0.0; n];
+            solve_diffusion(&w, &s, &mut x, &mut scratch);
+            assert!(
+                x.iter().all(|v| v.is_finite() && *v >= 0.0),
+                "{scale}: {x:?}"
+            );
+            // Row i of A x against rhs, relative to the size of its terms.
+            for i in 0..n {
+                let (mut ax, mut size) = (w[i] * x[i], w[i] * x[i]);
+                if i > 0 {
+                    ax += s[i - 1] * (x[i] - x[i - 1]);
+                    size += s[i - 1] * (x[i] + x[i - 1]);
+                }
+                if i + 1 < n {
+                    ax += s[i] * (x[i] - x[i + 1]);
+                    size += s[i] * (x[i] + x[i + 1]);
+                }
+                let err = (ax - rhs0[i]).abs();
+                assert!(
+                    err <= DIFFUSION_BACKWARD_RTOL * (size + rhs0[i]),
+                    "{scale}: row {i} residual {err:e} of {size:e}"
+                );
+            }
+            // The mass is conserved (the columns of A sum to w) and, for a strong coupling,
+            // the solution is the mean everywhere (the discrete maximum principle).
+            let mass: f64 = rhs0.iter().sum();
+            let m: f64 = w.iter().zip(&x).map(|(w, x)| w * x).sum();
+            assert!(
+                (m - mass).abs() <= DIFFUSION_BACKWARD_RTOL * mass,
+                "{scale}: {m} {mass}"
+            );
+            if scale >= 1e15 {
+                let mean = mass / w.iter().sum::<f64>();
+                assert!(
+                    x.iter().all(|v| (v - mean).abs() <= 1e-12),
+                    "{scale}: {x:?}"
+                );
+            }
         }
     }
 

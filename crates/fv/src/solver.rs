@@ -14,7 +14,8 @@
 //!   neighbouring cell averages) and the two-stage SSP Runge-Kutta scheme of Shu & Osher
 //!   (Heun's method written as a convex combination of Euler steps).
 //! * Diffusion: each Euler stage is an IMEX step, explicit in G and backward Euler in J,
-//!   (w_i + dxi A) phi^{new} = w_i phi^{explicit}, one tridiagonal (Thomas) solve;
+//!   (w_i + dxi A) phi^{new} = w_i phi^{explicit}, one tridiagonal solve whose pivots are
+//!   sums of positive terms (so it keeps phi in [0, 1] for any D_r, even 1e15);
 //!   for D_r(phi) the coefficients are iterated (Picard) to convergence, starting from the
 //!   stage's input state. A state that balances G and J exactly is a fixed point of every
 //!   stage, so the fully developed profile of the discrete equations does not depend on the
@@ -31,7 +32,7 @@
 use segflux_generic::{analyse, Flux};
 use serde::{Deserialize, Serialize};
 
-use crate::diffusion::{thomas, Diffusivity};
+use crate::diffusion::{solve_diffusion, Diffusivity};
 use crate::error::{Error, Result};
 use crate::godunov::Godunov;
 use crate::grid::Grid;
@@ -204,9 +205,6 @@ struct Work {
     fcell: Vec<f64>,
     top: Vec<f64>,
     bottom: Vec<f64>,
-    lower: Vec<f64>,
-    diag: Vec<f64>,
-    upper: Vec<f64>,
     rhs: Vec<f64>,
     scratch: Vec<f64>,
     coef: Vec<f64>,
@@ -224,9 +222,6 @@ impl Work {
             fcell: v(),
             top: v(),
             bottom: v(),
-            lower: v(),
-            diag: v(),
-            upper: v(),
             rhs: v(),
             scratch: v(),
             coef: v(),
@@ -466,6 +461,15 @@ impl<'a, F: Flux + ?Sized> Solver<'a, F> {
 
     /// Backward-Euler diffusion of the explicit result `dst` in place, with coefficients
     /// from `src` first (then Picard-iterated for D_r(phi)).
+    ///
+    /// The system is solved by [`solve_diffusion`], whose pivots keep their digits for any
+    /// D_r, so the solution is non-negative exactly and at most 1 up to a few ulps (the
+    /// discrete maximum principle of an M-matrix with row sums w). It is then put in [0, 1]
+    /// and its mass made that of the explicit state by [`restore_mass`], which moves the
+    /// mixed cells by a common fraction of phi (1 - phi): bounded and conservative for any
+    /// D_r, however large (D_r = 1e15 left [0, 1] by tens with the plain Thomas solve and
+    /// the flux-difference re-evaluation of the solved state that came after it, which
+    /// multiplied the solve's rounding by dxi D_r / dz^2).
     fn diffuse(&mut self, src: &[f64], dst: &mut [f64], dxi: f64) -> Result<()> {
         let n = dst.len();
         let w = self.grid.widths();
@@ -474,39 +478,34 @@ impl<'a, F: Flux + ?Sized> Solver<'a, F> {
         let wk = &mut self.work;
         wk.explicit.copy_from_slice(dst);
         wk.coef.copy_from_slice(src);
+        let mass: f64 = w.iter().zip(&wk.explicit).map(|(w, p)| w * p).sum();
         let max_iter = if d.is_nonlinear() { PICARD_MAX_ITER } else { 1 };
         let mut change = f64::INFINITY;
         for iter in 1..=max_iter {
-            // a_{i+1/2} = D(phi at the interface) / dz; zero at the surface (no flux).
+            // s_{i+1/2} = dxi D(phi at the interface) / dz; zero at the surface (no flux).
             for i in 0..n - 1 {
                 let k = d.at(0.5 * (wk.coef[i] + wk.coef[i + 1]));
-                wk.acoef[i] = k / (zc[i + 1] - zc[i]);
+                wk.acoef[i] = dxi * k / (zc[i + 1] - zc[i]);
+                if !wk.acoef[i].is_finite() {
+                    return Err(Error::NonFinite {
+                        xi: self.xi,
+                        cell: i,
+                    });
+                }
             }
             wk.acoef[n - 1] = 0.0;
             for i in 0..n {
-                let a_up = wk.acoef[i];
-                let a_down = if i > 0 { wk.acoef[i - 1] } else { 0.0 };
-                wk.diag[i] = w[i] + dxi * (a_up + a_down);
-                wk.lower[i] = -dxi * a_down;
-                wk.upper[i] = -dxi * a_up;
-                wk.rhs[i] = w[i] * wk.explicit[i];
+                wk.rhs[i] = w[i] * wk.explicit[i].max(0.0);
             }
-            thomas(&wk.lower, &wk.diag, &wk.upper, &mut wk.rhs, &mut wk.scratch);
-            // Conservative re-evaluation: the update is written as a flux difference of
-            // the solved state, so the mass changes by rounding only, whatever the
-            // rounding of the solve.
+            solve_diffusion(w, &wk.acoef, &mut wk.rhs, &mut wk.scratch);
+            for p in wk.rhs.iter_mut() {
+                *p = p.min(1.0);
+            }
+            restore_mass(w, &mut wk.rhs, mass);
             change = 0.0;
-            let mut j_down = 0.0;
             for i in 0..n {
-                let j_up = if i + 1 < n {
-                    wk.acoef[i] * (wk.rhs[i + 1] - wk.rhs[i])
-                } else {
-                    0.0
-                };
-                let new = wk.explicit[i] + dxi * (j_up - j_down) / w[i];
-                change = f64::max(change, (new - dst[i]).abs());
-                dst[i] = new;
-                j_down = j_up;
+                change = f64::max(change, (wk.rhs[i] - dst[i]).abs());
+                dst[i] = wk.rhs[i];
             }
             if !d.is_nonlinear() {
                 return Ok(());
@@ -523,6 +522,27 @@ impl<'a, F: Flux + ?Sized> Solver<'a, F> {
             change,
             tolerance: PICARD_TOL,
         })
+    }
+}
+
+/// Give `phi` (in [0, 1]) the mass `target` (the sum of `w phi`) by phi += c phi (1 - phi),
+/// one c for every cell: for |c| <= 1 this keeps phi in [0, 1] (phi (1 + c (1 - phi)) >= 0
+/// and (1 - phi) (1 - c phi) >= 0) and leaves pure cells (0 or 1) exactly as they are. The
+/// defect is a few ulps of the mass (the rounding of the solve and of the cut at 1), so c
+/// is of that size too wherever the profile is mixed.
+fn restore_mass(w: &[f64], phi: &mut [f64], target: f64) {
+    let mut mass = 0.0;
+    let mut mixed = 0.0;
+    for (w, p) in w.iter().zip(phi.iter()) {
+        mass += w * p;
+        mixed += w * p * (1.0 - p);
+    }
+    let defect = target - mass;
+    if defect != 0.0 && mixed > 0.0 {
+        let c = (defect / mixed).clamp(-1.0, 1.0);
+        for p in phi.iter_mut() {
+            *p = (*p + c * *p * (1.0 - *p)).clamp(0.0, 1.0);
+        }
     }
 }
 

@@ -605,6 +605,63 @@ fn layered_inflow_conserves_mass_and_bounds() {
     }
 }
 
+/// With a very strong remixing the profile is fully mixed: phi equals its depth average
+/// (the mass, psi spanning [0, 1]) in every cell, to the rounding of the solve.
+const MIXED_TOL: f64 = 1e-12;
+
+/// The implicit diffusion step keeps phi in [0, 1] exactly, and the mass to rounding, for
+/// any D_r (D_r = 1e15 gave phi from -10.3 to 16.8); at 1e15 the profile is fully mixed.
+#[test]
+fn any_diffusivity_keeps_phi_in_bounds() {
+    let flux = cubic(0.9);
+    let inflows = [
+        Inflow::Homogeneous { phi0: 0.5 },
+        Inflow::Graded { psi_a: 0.3 },
+        Inflow::Layers(vec![
+            Layer { top: 0.2, phi: 1.0 },
+            Layer { top: 0.6, phi: 0.0 },
+            Layer { top: 1.0, phi: 0.8 },
+        ]),
+    ];
+    let grids = || {
+        [
+            Grid::uniform(80).unwrap(),
+            Grid::physical(80, bagnold_psi).unwrap(),
+        ]
+    };
+    let formula = Diffusivity::parse("1e15 * (1 + phi)").unwrap();
+    for d in [1e-3, 1.0, 1e3, 1e15]
+        .map(Diffusivity::Constant)
+        .into_iter()
+        .chain([formula])
+    {
+        for inflow in &inflows {
+            for grid in grids() {
+                for order in [Order::First, Order::Second] {
+                    let what = format!("D_r {} {inflow:?} {order:?}", d.describe());
+                    let cfg = Config::new(SR).order(order).diffusivity(d.clone());
+                    let run =
+                        simulate(&flux, grid.clone(), inflow, cfg, 0.3, &[], &mut |_| {}).unwrap();
+                    check_run(&run, &what);
+                    let s = &run.stats;
+                    assert!(s.phi_min >= 0.0 && s.phi_max <= 1.0, "{what}: {s:?}");
+                    let mass = inflow.mass().unwrap();
+                    assert!(s.mass_drift < MASS_STEP_RTOL, "{what}: {s:?}");
+                    if d.at(0.5) >= 1e15 {
+                        let worst = run
+                            .last()
+                            .phi
+                            .iter()
+                            .map(|p| (p - mass).abs())
+                            .fold(0.0, f64::max);
+                        assert!(worst < MIXED_TOL, "{what}: {worst:e} from {mass}");
+                    }
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn bad_input_is_a_typed_error() {
     let flux = cubic(0.9);

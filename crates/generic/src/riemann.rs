@@ -50,6 +50,10 @@ const ENVELOPE_SIDE_TOL: f64 = 1e-11;
 /// converges quadratically from the grid's estimate, within 5-10 steps in practice.
 const BITANGENT_MAX_ITER: usize = 60;
 
+/// Widenings of the bracket of a tangency, one grid interval each side at a time (the
+/// tangency lies within one interval of the grid's vertex; 8 is a safeguard).
+const TANGENT_WIDENINGS: usize = 8;
+
 /// What can go wrong in a Riemann problem.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -495,7 +499,7 @@ impl<F: Flux + ?Sized> Ctx<'_, '_, F> {
         // Bracket around the grid vertex, widened until G changes sign (the tangency lies
         // within one grid interval of the grid's vertex; the widening is a safeguard), never
         // reaching the fixed end.
-        for w in 1..=8usize {
+        for w in 1..=TANGENT_WIDENINGS {
             let (a, b) = if p < self.xs[j] {
                 let a = self.xs[j.saturating_sub(w).max(1)].max(p + (self.xs[j] - p) * 0.5);
                 (a, self.xs[(j + w).min(n - 1)])
@@ -521,7 +525,9 @@ impl<F: Flux + ?Sized> Ctx<'_, '_, F> {
         }
         Err(self.err(
             self.xs[j],
-            "no sign change of the tangency condition near the grid's vertex".into(),
+            format!(
+                "no sign change of the tangency condition within {TANGENT_WIDENINGS} grid intervals of the grid's vertex"
+            ),
         ))
     }
 
@@ -575,6 +581,7 @@ impl<F: Flux + ?Sized> Ctx<'_, '_, F> {
             let dqn = (a11 * e2 - a21 * e1) / det;
             // Damped: stay inside [lo, hi] with p < q.
             let mut t = 1.0;
+            let mut halvings = 0;
             loop {
                 let (pn, qn) = (p - t * dpn, q - t * dqn);
                 if pn >= self.lo && qn <= self.hi && qn - pn > 0.0 {
@@ -583,15 +590,22 @@ impl<F: Flux + ?Sized> Ctx<'_, '_, F> {
                     break;
                 }
                 t *= 0.5;
+                halvings += 1;
                 if t < 1e-6 {
-                    return Err(self.err(p, "Newton step leaves the interval".into()));
+                    return Err(self.err(
+                        p,
+                        format!("Newton step leaves the interval after {halvings} halvings"),
+                    ));
                 }
             }
         }
         let m = (h.h(q) - h.h(p)) / (q - p);
         let r = (h.dh(p) - m).abs().max((h.dh(q) - m).abs());
         if r > CONTACT_RESIDUAL_TOL * scale {
-            return Err(self.err(p, format!("bitangent residual {r:e}")));
+            return Err(self.err(
+                p,
+                format!("bitangent residual {r:e} after {BITANGENT_MAX_ITER} Newton iterations"),
+            ));
         }
         Ok((p, q))
     }

@@ -54,26 +54,33 @@ pub enum Unproven {
 
 impl Unproven {
     /// The reason in the words of a velocity profile.
-    pub fn for_profile(&self) -> &'static str {
+    pub fn for_profile(&self) -> String {
         match self {
             Unproven::Unbounded => {
-                "u has no finite bound there (a pole, or a value that is not defined)"
+                "u has no finite bound there (a pole, or a value that is not defined)".into()
             }
-            Unproven::Positivity => "u > 0 could not be proven there (u may touch zero)",
-            Unproven::Budget => "the subdivision budget ran out there",
+            Unproven::Positivity => "u > 0 could not be proven there (u may touch zero)".into(),
+            Unproven::Budget => budget_text(),
         }
     }
 }
 
+/// The words of [`Unproven::Budget`], with the count reached.
+fn budget_text() -> String {
+    format!("the subdivision budget of {MAX_BOXES} boxes ran out there")
+}
+
 impl std::fmt::Display for Unproven {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            Unproven::Unbounded => {
-                "F, F' or F'' has no finite bound there (a pole, or a value that is not defined)"
+        match self {
+            Unproven::Unbounded => f.write_str(
+                "F, F' or F'' has no finite bound there (a pole, or a value that is not defined)",
+            ),
+            Unproven::Positivity => {
+                f.write_str("F > 0 could not be proven there (F may touch zero)")
             }
-            Unproven::Positivity => "F > 0 could not be proven there (F may touch zero)",
-            Unproven::Budget => "the subdivision budget ran out there",
-        })
+            Unproven::Budget => f.write_str(&budget_text()),
+        }
     }
 }
 
