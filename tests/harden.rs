@@ -59,7 +59,7 @@ fn thousand_factor_products_analyse() {
     let v = segflux_json(&["analyse", "--flux", &family("equal", &equal), "--json"]);
     assert_eq!(
         v["derivative"],
-        "(1 - 2 * phi) * (1 + 0.001 * phi)^998 + 0.998 * phi * (1 - phi) * (1 + 0.001 * phi)^997"
+        "(1 + 0.001 * phi)^997 * (1 - 1.001 * phi - phi^2)"
     );
     // F = phi (1 - phi) (1 + h phi)^n, h = 1e-3, n = 998: F' = 0 where
     // (1 - 2 phi)(1 + h phi) + n h phi (1 - phi) = 0, i.e. a phi^2 + b phi + c = 0.

@@ -110,6 +110,49 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ),
 ];
 
+/// A collected derivative is printed only if at most this many times the size of the
+/// simplified one: expanding products of sums can multiply the terms.
+const PRINT_GROWTH_MAX: usize = 2;
+/// Grid of [0, 1] on which a collected derivative is checked against the simplified one.
+const PRINT_CHECK_POINTS: usize = 256;
+/// Largest difference between the collected and the simplified derivative on the grid,
+/// relative to the largest |value| there: the expanded coefficients carry a few ulps each
+/// (`collect::COEF_RTOL`), and an expansion that cancels worse than this (a narrow bump
+/// `1 + 1e12 (phi - 0.3)^2`) is not shown expanded.
+const PRINT_CHECK_RTOL: f64 = 1e-10;
+
+/// `d` collected for printing, or as it is when collecting does not pay or does not agree.
+fn printed(d: &Expr, defaults: &[(&str, f64)]) -> Expr {
+    match d.collected(VARIABLE) {
+        Some(c) if c.size() <= PRINT_GROWTH_MAX * d.size() && agrees(&c, d, defaults) => c,
+        _ => d.clone(),
+    }
+}
+
+/// Whether `c` equals `d` on the grid of [0, 1] (where `d` is finite) at `defaults`.
+fn agrees(c: &Expr, d: &Expr, defaults: &[(&str, f64)]) -> bool {
+    let mut vars: Vec<(&str, f64)> = defaults.to_vec();
+    vars.push((VARIABLE, 0.0));
+    let at = |e: &Expr, x: f64, vars: &mut Vec<(&str, f64)>| {
+        vars.last_mut().expect("phi was pushed").1 = x;
+        e.eval(vars)
+    };
+    let (mut diff, mut size) = (0.0f64, 0.0f64);
+    for i in 0..=PRINT_CHECK_POINTS {
+        let x = i as f64 / PRINT_CHECK_POINTS as f64;
+        let (a, b) = (at(d, x, &mut vars), at(c, x, &mut vars));
+        if !a.is_finite() {
+            continue;
+        }
+        if !b.is_finite() {
+            return false;
+        }
+        diff = diff.max((a - b).abs());
+        size = size.max(a.abs());
+    }
+    diff <= PRINT_CHECK_RTOL * size
+}
+
 /// A parsed family: the formula and its exact symbolic derivatives.
 #[derive(Debug, Clone)]
 pub struct FluxFamily {
@@ -224,9 +267,20 @@ impl FluxFamily {
     /// F, F', F'' and F''' as simplified formulas with the parameters still symbolic. A
     /// derivative larger than [`expr::MAX_DERIVATIVE_NODES`] nodes is not written out; its
     /// text says so.
+    ///
+    /// Each derivative is printed in its collected form ([`Expr::collected`]: expanded,
+    /// common factors out, grouped by powers of phi) when that is not much larger than the
+    /// simplified one and agrees with it at the parameters' defaults on a grid of [0, 1];
+    /// otherwise as simplified.
     pub fn formulas(&self) -> [String; 4] {
+        let defaults: Vec<(&str, f64)> = self
+            .spec
+            .parameters
+            .iter()
+            .map(|(k, p)| (k.as_str(), p.default))
+            .collect();
         let [d1, d2, d3] = self.derivatives.clone().map(|d| match d {
-            Some(e) => e.to_string(),
+            Some(e) => printed(&e, &defaults).to_string(),
             None => format!(
                 "(not shown: more than {} terms and factors; evaluated by Taylor propagation)",
                 expr::MAX_DERIVATIVE_NODES
@@ -600,6 +654,121 @@ mod tests {
 
     fn member(formula: &str) -> Result<ExprFlux> {
         fam(formula).instantiate(&[])
+    }
+
+    /// Printed derivatives against forward-mode Taylor propagation of F (which does not use
+    /// the symbolic derivatives): the expanded coefficients carry a few ulps each, so the
+    /// two agree to well below 1e-9 of the largest |F^(k)| on the grid.
+    const PRINTED_RTOL: f64 = 1e-9;
+
+    #[test]
+    fn printed_derivatives_are_collected_and_parse_back_to_the_tape_values() {
+        let cubic = FluxFamily::load("cubic").unwrap();
+        let [_, d1, d2, _] = cubic.formulas();
+        assert_eq!(d1, "1 - 2 * (1 + gamma) * phi + 3 * gamma * phi^2");
+        assert_eq!(d2, "6 * gamma * phi - 2 * (1 + gamma)");
+        let quartic = FluxFamily::load("quartic").unwrap();
+        assert_eq!(
+            quartic.formulas()[2],
+            "6 * gamma * (2 + gamma) * phi - 2 * (1 + 2 * gamma) - 12 * gamma^2 * phi^2"
+        );
+        let equal = String::from("phi*(1-phi)*") + &vec!["(1+0.001*phi)"; 998].join("*");
+        assert_eq!(
+            fam(&equal).formulas()[1],
+            "(1 + 0.001 * phi)^997 * (1 - 1.001 * phi - phi^2)"
+        );
+        assert_eq!(
+            fam("phi*(1-phi)*exp(-300*phi)").formulas()[1],
+            "exp(-300 * phi) * (1 - 302 * phi + 300 * phi^2)"
+        );
+        let spec = |formula: &str, params: &[(&str, f64)]| FamilySpec {
+            name: "t".into(),
+            formula: formula.into(),
+            parameters: params
+                .iter()
+                .map(|&(k, v)| {
+                    let p = ParameterSpec {
+                        default: v,
+                        min: None,
+                        max: None,
+                        description: None,
+                    };
+                    (k.to_string(), p)
+                })
+                .collect(),
+            normalise: true,
+            citation: None,
+            description: None,
+        };
+        type Settings<'a> = Vec<Vec<(&'a str, f64)>>;
+        let cases: Vec<(FluxFamily, Settings)> = vec![
+            (
+                cubic,
+                vec![
+                    vec![("gamma", 0.9)],
+                    vec![("gamma", 0.3)],
+                    vec![("gamma", 1.0)],
+                ],
+            ),
+            (quartic, vec![vec![("gamma", 0.8)], vec![("gamma", 0.2)]]),
+            (
+                FluxFamily::load("logarithmic").unwrap(),
+                vec![vec![("eps", 0.1)], vec![("eps", 2.0)]],
+            ),
+            (
+                FluxFamily::from_spec(spec("phi*(1-phi)*(1+k*phi)^3", &[("k", 0.5)])).unwrap(),
+                vec![vec![("k", 0.5)], vec![("k", -0.7)]],
+            ),
+            (
+                FluxFamily::from_spec(spec(
+                    "phi*(1-phi)*(1-gamma*phi)*(phi+c)",
+                    &[("gamma", 0.9), ("c", 0.1)],
+                ))
+                .unwrap(),
+                vec![
+                    vec![("gamma", 0.9), ("c", 0.1)],
+                    vec![("gamma", 0.4), ("c", 2.0)],
+                ],
+            ),
+            (fam(&equal), vec![vec![]]),
+            (fam("phi*(1-phi)*exp(-300*phi)"), vec![vec![]]),
+            (
+                fam("phi*(1-phi)*(1+1/(1+1e12*(phi-0.3001)^2))"),
+                vec![vec![]],
+            ),
+            (
+                fam("phi^2*(1-phi)/(phi+0.2)^2 + sqrt(phi)*(1-phi)*(2+phi)^2"),
+                vec![vec![]],
+            ),
+        ];
+        for (family, settings) in cases {
+            let mut known: Vec<&str> = vec![VARIABLE];
+            known.extend(family.spec().parameters.keys().map(String::as_str));
+            let texts = family.formulas();
+            let printed: Vec<Expr> = texts[1..3]
+                .iter()
+                .map(|t| expr::parse(t, &known).unwrap_or_else(|e| panic!("{t}: {e:?}")))
+                .collect();
+            for values in settings {
+                let f = family.formula.substitute(&values);
+                let taylor = TaylorTape::compile(&f, VARIABLE).unwrap();
+                let grid: Vec<f64> = (1..200).map(|i| i as f64 / 200.0).collect();
+                for (k, p) in printed.iter().enumerate() {
+                    let want: Vec<f64> = grid.iter().map(|&x| taylor.eval(x)[k + 1]).collect();
+                    let size = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                    for (&x, w) in grid.iter().zip(&want) {
+                        let mut vars = values.clone();
+                        vars.push((VARIABLE, x));
+                        let got = p.eval(&vars);
+                        assert!(
+                            (got - w).abs() <= PRINTED_RTOL * size,
+                            "{} at {values:?}, phi {x}: {got} vs {w}",
+                            texts[k + 1]
+                        );
+                    }
+                }
+            }
+        }
     }
 
     /// The largest F on a dense grid, and where: an independent check of phi_max.

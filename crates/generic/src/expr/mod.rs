@@ -24,6 +24,7 @@
 //! assert!((out[0] - 0.5 * 0.5 * 0.55).abs() < 1e-15);
 //! ```
 
+mod collect;
 mod diff;
 mod display;
 mod jet;

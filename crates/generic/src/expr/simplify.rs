@@ -87,7 +87,14 @@ impl Sum {
     }
 
     fn build(self) -> Expr {
-        let mut terms: Vec<_> = self.terms.into_iter().filter(|(_, c)| *c != 0.0).collect();
+        build_sum(self.terms)
+    }
+}
+
+/// `Σ c · core` (`None` core: the constant), zero terms dropped, led by a positive term.
+pub(super) fn build_sum(terms: Vec<(Option<Expr>, f64)>) -> Expr {
+    {
+        let mut terms: Vec<_> = terms.into_iter().filter(|(_, c)| *c != 0.0).collect();
         if terms.is_empty() {
             return Expr::num(0.0);
         }
@@ -285,7 +292,7 @@ fn chain(acc: Option<Expr>, f: Expr) -> Expr {
     }
 }
 
-fn power_expr(base: Expr, q: f64) -> Expr {
+pub(super) fn power_expr(base: Expr, q: f64) -> Expr {
     if num_eq(q, 1.0) {
         base
     } else {
