@@ -39,6 +39,10 @@ pub struct Certificate {
     pub inflections: Option<Vec<f64>>,
     /// Boxes examined by the validation, the maximum search and the inflection search.
     pub boxes: [usize; 3],
+    /// Whether every inflection was isolated in a box where F''' has one sign (so it is the
+    /// only root of F'' there, and simple); false when one was only located to a box of
+    /// width [`MIN_BOX_WIDTH`] (or the search ran out of budget).
+    pub inflections_unique: bool,
 }
 
 /// Which part of (2.13) could not be proven on a box.
@@ -188,6 +192,62 @@ fn not_proven(flux: &str, lo: f64, hi: f64, why: Unproven) -> Error {
     }
 }
 
+/// The parts of `[a, b]` that can hold a root of g, by the interval Newton operator
+/// N = m - g(m) / g'(X) (Moore 1966; Hansen's extended division when 0 is in g'(X)):
+/// by the mean value theorem every root x of g in X satisfies x = m - g(m) / g'(xi) for
+/// some xi in X, so it lies in X ∩ N. `gm` encloses g at the midpoint m, `dg` encloses
+/// g' on X. Returns at most two boxes; a piece wider than half of X is bisected, so the
+/// boxes shrink geometrically whatever the contraction. Also returns whether X is proven
+/// to hold exactly one root: 0 not in g'(X) and N inside the interior of X (then g is
+/// monotone on X and N ⊂ X gives existence).
+fn newton_pieces(a: f64, b: f64, m: f64, gm: Interval, dg: Interval) -> (Vec<(f64, f64)>, bool) {
+    let x = Interval::new(a, b);
+    let mut kept: Vec<Interval> = Vec::with_capacity(2);
+    let mut unique = false;
+    if !(gm.is_bounded() && dg.is_bounded()) {
+        kept.push(x);
+    } else if !dg.contains(0.0) {
+        let n = Interval::point(m) - gm / dg;
+        unique = n.lo > a && n.hi < b;
+        kept.extend(x.intersect(n));
+    } else if gm.contains(0.0) {
+        kept.push(x); // no information: 0 in both
+    } else {
+        // g(m) != 0 and 0 in g'(X): g(m) / g'(X) = (-inf, u] ∪ [l, inf) with u < 0 < l
+        // (a piece is absent when g'(X) ends at 0), so the roots lie in
+        // [a, m - l] ∪ [m - u, b]: the gap around m is free of roots.
+        let g = if gm.lo > 0.0 { gm.lo } else { gm.hi };
+        let (u, l) = if g > 0.0 {
+            (
+                (dg.lo < 0.0).then(|| (g / dg.lo).next_up()),
+                (dg.hi > 0.0).then(|| (g / dg.hi).next_down()),
+            )
+        } else {
+            (
+                (dg.hi > 0.0).then(|| (g / dg.hi).next_up()),
+                (dg.lo < 0.0).then(|| (g / dg.lo).next_down()),
+            )
+        };
+        if let Some(l) = l {
+            kept.extend(x.intersect(Interval::new(f64::NEG_INFINITY, (m - l).next_up())));
+        }
+        if let Some(u) = u {
+            kept.extend(x.intersect(Interval::new((m - u).next_down(), f64::INFINITY)));
+        }
+    }
+    let mut out = Vec::with_capacity(4);
+    for k in kept {
+        if k.width() > 0.5 * (b - a) {
+            let c = k.mid();
+            out.push((k.lo, c));
+            out.push((c, k.hi));
+        } else {
+            out.push((k.lo, k.hi));
+        }
+    }
+    (out, unique)
+}
+
 /// The global maximum of a validated flux by branch and bound: `(phi_max, boxes)`, or
 /// `None` if the flux has no enclosures or the budget ran out.
 pub fn maximum<F: Flux + ?Sized>(flux: &F) -> Option<(f64, usize)> {
@@ -226,11 +286,20 @@ pub fn maximum<F: Flux + ?Sized>(flux: &F) -> Option<(f64, usize)> {
             }
             continue;
         }
+        if e[2].lo > 0.0 {
+            // Strictly convex: a critical point here is a minimum, and the maximum of F on
+            // [0, 1] (F = 0 at the ends, > 0 inside) is an interior critical point.
+            continue;
+        }
         if b - a < MIN_BOX_WIDTH {
             continue; // the midpoint was considered
         }
-        stack.push((m, b));
-        stack.push((a, m));
+        // The global maximum is a root of F': keep the parts of the box that can hold one.
+        let at_m = tight(flux, m, m)?;
+        let (pieces, _) = newton_pieces(a, b, m, at_m[1], e[2]);
+        for (lo, hi) in pieces.into_iter().rev() {
+            stack.push((lo, hi));
+        }
     }
     // Root finding on F' locates the peak to a few ulps; on a feature of width 1e-10 one
     // ulp of phi is 1e-12 of F. Step ulp by ulp while F grows.
@@ -253,7 +322,14 @@ const MAX_ULP_STEPS: usize = 64;
 /// Every sign change of F'' in (0, 1), ascending, each once, with the boxes used; `None`
 /// if the flux has no enclosures or the budget ran out.
 pub fn inflections<F: Flux + ?Sized>(flux: &F) -> Option<(Vec<f64>, usize)> {
+    inflections_checked(flux).map(|(r, b, _)| (r, b))
+}
+
+/// [`inflections`], and whether each root was isolated alone in a box where F''' has one
+/// sign ([`Certificate::inflections_unique`]).
+pub fn inflections_checked<F: Flux + ?Sized>(flux: &F) -> Option<(Vec<f64>, usize, bool)> {
     flux.enclose(Interval::point(0.5))?;
+    let mut unique = true;
     let mut roots: Vec<f64> = Vec::new();
     let mut stack = vec![(0.0f64, 1.0f64)];
     let mut boxes = 0;
@@ -291,17 +367,22 @@ pub fn inflections<F: Flux + ?Sized>(flux: &F) -> Option<(Vec<f64>, usize)> {
         if b - a < MIN_BOX_WIDTH {
             if changes {
                 roots.push(m);
+                unique = false;
             }
             continue;
         }
-        stack.push((m, b));
-        stack.push((a, m));
+        // F'' is not monotone here: keep the parts of the box that can hold a root of F''.
+        let at_m = tight(flux, m, m)?;
+        let (pieces, _) = newton_pieces(a, b, m, at_m[2], e[3]);
+        for (lo, hi) in pieces.into_iter().rev() {
+            stack.push((lo, hi));
+        }
     }
     roots.retain(|&x| x > 0.0 && x < 1.0);
     roots.sort_by(f64::total_cmp);
     // A root on the border of two boxes is found from both: keep one.
     roots.dedup_by(|x, y| (*x - *y).abs() <= 4.0 * MIN_BOX_WIDTH);
-    Some((roots, boxes))
+    Some((roots, boxes, unique))
 }
 
 /// Validate, find the maximum and the inflections: the certificate of a flux with
@@ -313,14 +394,15 @@ pub fn certify<F: Flux + ?Sized>(flux: &F, f_size: f64) -> Result<Option<Certifi
     let Some((phi_max, b1)) = maximum(flux) else {
         return Err(not_proven(&flux.name(), 0.0, 1.0, Unproven::Budget));
     };
-    let (inflections, b2) = match inflections(flux) {
-        Some((v, b)) => (Some(v), b),
-        None => (None, MAX_BOXES),
+    let (inflections, b2, unique) = match inflections_checked(flux) {
+        Some((v, b, u)) => (Some(v), b, u),
+        None => (None, MAX_BOXES, false),
     };
     Ok(Some(Certificate {
         phi_max,
         inflections,
         boxes: [b0, b1, b2],
+        inflections_unique: unique,
     }))
 }
 
@@ -377,4 +459,96 @@ pub fn prove_profile(name: &str, tape: &crate::expr::TaylorTape, u_size: f64) ->
         stack.push((a, m));
     }
     Ok(boxes)
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::flux::Flux;
+
+    /// The narrow features of the robustness review (widths 1e-6 and 2e-3) and smooth
+    /// families: the formula, its number of inflections, and the boxes the maximum and the
+    /// inflection searches took by bisection alone (measured before the Newton pruning).
+    const CASES: [(&str, usize, [usize; 2]); 5] = [
+        ("phi*(1-phi)*(1+1/(1+1e12*(phi-0.3001)^2))", 4, [43, 187]),
+        ("phi*(1-phi)*(1+exp(-((phi-0.3)/0.002)^2))", 4, [21, 81]),
+        ("phi*(1-phi)*(1-0.9*phi)", 1, [3, 1]),
+        ("phi*(1-phi)*(1-0.8*phi)^2", 1, [5, 5]),
+        ("phi*(1-phi)*exp(-300*phi)", 1, [23, 211]),
+    ];
+
+    fn member(formula: &str) -> crate::ExprFlux {
+        let text = format!("(name: \"t\", formula: \"{formula}\")");
+        crate::FluxFamily::from_ron(&text, "t")
+            .unwrap()
+            .instantiate(&[])
+            .unwrap()
+    }
+
+    /// Sign changes of F'' on a uniform grid of `[lo, hi]` with `n` steps.
+    fn sign_changes(f: &crate::ExprFlux, lo: f64, hi: f64, n: usize) -> usize {
+        let mut prev = f.d2f(lo);
+        let mut count = 0;
+        for i in 1..=n {
+            let v = f.d2f(lo + (hi - lo) * i as f64 / n as f64);
+            if v != 0.0 {
+                if prev != 0.0 && v.signum() != prev.signum() {
+                    count += 1;
+                }
+                prev = v;
+            }
+        }
+        count
+    }
+
+    /// Interval Newton pruning: the narrow features are isolated with no more boxes than by
+    /// bisection alone (fewer where they are narrow), each inflection is proven the only
+    /// root in its box, and the answers agree with dense sampling (independent of the
+    /// interval code).
+    #[test]
+    fn newton_isolates_narrow_features_with_fewer_boxes() {
+        for (f, count, [max_before, infl_before]) in CASES {
+            let m = member(f);
+            let c = m.certificate().unwrap().clone();
+            let roots = c.inflections.clone().unwrap();
+            assert_eq!(roots.len(), count, "{f}: {roots:?}");
+            assert!(c.inflections_unique, "{f}");
+            assert!(
+                c.boxes[1] <= max_before && c.boxes[2] <= infl_before,
+                "{f}: {:?}",
+                c.boxes
+            );
+            // Each root is a sign change of F'', and a grid sees no others: a coarse grid
+            // of [0, 1] plus a fine one over the 1e-6 bump.
+            for &x in &roots {
+                let h = 1e-9 * x.max(1e-3);
+                assert!(m.d2f(x - h).signum() != m.d2f(x + h).signum(), "{f} at {x}");
+            }
+            let dense = if f.contains("1e12") {
+                sign_changes(&m, 0.0, 0.3, 30_000)
+                    + sign_changes(&m, 0.3, 0.3002, 20_000)
+                    + sign_changes(&m, 0.3002, 1.0, 70_000)
+            } else {
+                sign_changes(&m, 0.0, 1.0, 100_000)
+            };
+            assert_eq!(dense, count, "{f}");
+            // phi_max against the best of a dense grid refined around it.
+            let (mut best, mut at) = (0.0, 0.0);
+            for i in 1..100_000 {
+                let x = i as f64 / 100_000.0;
+                if m.f(x) > best {
+                    (best, at) = (m.f(x), x);
+                }
+            }
+            for i in 0..=20_000 {
+                let x = at - 1e-5 + 1e-9 * i as f64;
+                if m.f(x) > best {
+                    (best, at) = (m.f(x), x);
+                }
+            }
+            assert!(m.f(c.phi_max) >= best, "{f}: {} vs {at}", c.phi_max);
+        }
+        // The pruning pays where features are narrow.
+        let c = member(CASES[0].0).certificate().unwrap().clone();
+        assert!(c.boxes[2] < CASES[0].2[1], "{:?}", c.boxes);
+    }
 }
