@@ -59,7 +59,7 @@ fn thousand_factor_products_analyse() {
     let v = segflux_json(&["analyse", "--flux", &family("equal", &equal), "--json"]);
     assert_eq!(
         v["derivative"],
-        "(1 - 2 * phi) * (1 + 0.001 * phi)^998 + 0.998 * phi * (1 - phi) * (1 + 0.001 * phi)^997"
+        "(1 + 0.001 * phi)^997 * (1 - 1.001 * phi - phi^2)"
     );
     // F = phi (1 - phi) (1 + h phi)^n, h = 1e-3, n = 998: F' = 0 where
     // (1 - 2 phi)(1 + h phi) + n h phi (1 - phi) = 0, i.e. a phi^2 + b phi + c = 0.
@@ -438,4 +438,312 @@ fn extreme_values_are_clear_errors() {
         "--json",
     ]);
     assert!(v.is_object());
+}
+
+/// Run segflux with its stdout a pipe whose reader has already gone: every write is EPIPE.
+fn segflux_closed_stdout(args: &[&str]) -> std::process::Output {
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    std::process::Command::new(env!("CARGO_BIN_EXE_segflux"))
+        .args(args)
+        .stdout(writer)
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .unwrap()
+}
+
+/// `segflux ... | head`: a reader that stops early ends the command quietly (exit 0, nothing on
+/// stderr), never with a panic; a stdout that cannot be written (a full device) is an error.
+#[test]
+fn closed_stdout_is_quiet() {
+    let cases: [&[&str]; 5] = [
+        &["analyse", "--flux", "cubic"],
+        &["analyse", "--flux", "cubic", "--json"],
+        &[
+            "simulate", "--flux", "cubic", "--phi0", "0.5", "--sr", "1", "--cells", "2000",
+            "--xi-end", "0.001", "--json",
+        ],
+        &[
+            "field", "--flux", "cubic", "--phi0", "0.5", "--sr", "1", "--nx", "300", "--nz", "300",
+            "--out", "-",
+        ],
+        &["verify", "--grid", "ci", "--json"],
+    ];
+    for args in cases {
+        let out = segflux_closed_stdout(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{args:?}: {:?} {err}", out.status);
+        assert!(err.is_empty(), "{args:?}: {err}");
+    }
+    if std::path::Path::new("/dev/full").exists() {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_segflux"))
+            .args(["analyse", "--flux", "cubic"])
+            .stdout(full)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(
+            err.contains("cannot write to standard output") && !err.contains("panicked"),
+            "{err}"
+        );
+    }
+}
+
+/// Class 10: a flag that would do nothing is refused with its name, never silently ignored.
+#[test]
+fn flags_that_do_nothing_are_refused() {
+    let sim = [
+        "simulate", "--flux", "cubic", "--phi0", "0.5", "--sr", "1", "--cells", "20", "--xi-end",
+        "0.1",
+    ];
+    let with = |base: &[&str], more: &[&str]| -> Vec<String> {
+        base.iter().chain(more).map(|s| s.to_string()).collect()
+    };
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            with(
+                &[
+                    "homogeneous",
+                    "--flux",
+                    "cubic",
+                    "--phi0",
+                    "0.5",
+                    "--sr",
+                    "1",
+                ],
+                &["--waves"],
+            ),
+            "`--waves` has no effect",
+        ),
+        (
+            with(
+                &["graded", "--flux", "cubic", "--psi-a", "0.5", "--sr", "1"],
+                &["--waves"],
+            ),
+            "`--waves` has no effect",
+        ),
+        (
+            with(&sim, &["--order", "1", "--limiter", "mc"]),
+            "`--limiter` has no effect",
+        ),
+        (
+            with(&sim, &["--grid", "physical"]),
+            "`--grid` has no effect",
+        ),
+        (
+            with(&sim, &["--stations", "0.05"]),
+            "`--stations` has no effect",
+        ),
+        (
+            with(
+                &sim,
+                &["--stations", "0.05,0.2", "--csv", "/nonexistent/x.csv"],
+            ),
+            "cannot read `--stations 0.2`: the station lies beyond --xi-end 0.1",
+        ),
+        (
+            with(
+                &[
+                    "field", "--flux", "cubic", "--phi0", "0.5", "--sr", "1", "--out", "-",
+                ],
+                &["--json"],
+            ),
+            "`--json` has no effect",
+        ),
+        (
+            with(
+                &[
+                    "field", "--flux", "cubic", "--phi0", "0.5", "--sr", "1", "--out", "-",
+                ],
+                &["--delta", "0.01"],
+            ),
+            "`--delta` has no effect",
+        ),
+    ];
+    for (args, want) in &cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let e = segflux_err(&args);
+        assert!(e.contains(want), "{args:?}: {e}");
+    }
+    for flag in [
+        ["--phi0", "0.5"],
+        ["--psi-a", "0.5"],
+        ["--sr", "2"],
+        ["--velocity", "bagnold"],
+    ] {
+        let e = segflux_err(&[
+            "plot", "flux", "--flux", "cubic", "--out", "-", flag[0], flag[1],
+        ]);
+        assert!(
+            e.contains(&format!(
+                "`{}` has no effect here: `plot flux` does not use it",
+                flag[0]
+            )),
+            "{e}"
+        );
+    }
+    let e = segflux_err(&[
+        "plot", "graded", "--flux", "cubic", "--psi-a", "0.5", "--phi0", "0.5", "--out", "-",
+    ]);
+    assert!(e.contains("`--phi0` has no effect"), "{e}");
+    // The flags still work where they count.
+    let v = segflux_json(&[
+        "homogeneous",
+        "--flux",
+        "cubic",
+        "--phi0",
+        "0.5",
+        "--sr",
+        "1",
+        "--waves",
+        "--json",
+    ]);
+    assert!(v["waves"].is_array(), "{v}");
+    let v = segflux_json(&[&sim[..], &["--order", "1", "--json"]].concat());
+    assert_eq!(v["order"], 1);
+    let csv = std::env::temp_dir().join(format!("segflux-stations-{}.csv", std::process::id()));
+    let csv = csv.to_str().unwrap();
+    let out = segflux(&[&sim[..], &["--stations", "0.05,0.1", "--csv", csv]].concat());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(csv).unwrap();
+    // Two stations (0.1 is xi-end itself) of 20 cells and the header.
+    assert_eq!(text.lines().count(), 41, "{text}");
+    std::fs::remove_file(csv).ok();
+}
+
+/// Class 11: `plot --out DIR/` writes inside DIR under the kind's name, `--out -` writes one
+/// SVG to stdout, and a binary format to stdout is a clear error.
+#[test]
+fn plot_out_is_stdout_or_inside_a_directory() {
+    let out = segflux(&[
+        "plot", "flux", "--flux", "cubic", "--format", "svg", "--out", "-",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.starts_with("<?xml") || text.starts_with("<svg"),
+        "{}",
+        &text[..80.min(text.len())]
+    );
+    assert!(text.trim_end().ends_with("</svg>"));
+    assert!(!std::path::Path::new("-").exists() && !std::path::Path::new("-.svg").exists());
+    let e = segflux_err(&["plot", "flux", "--flux", "cubic", "--out", "-"]);
+    assert!(
+        e.contains("cannot read `--out -`") && e.contains("--format svg"),
+        "{e}"
+    );
+
+    let dir = std::env::temp_dir().join(format!("segflux-plotdir-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    let arg = format!("{}/", dir.display());
+    let out = segflux(&[
+        "plot",
+        "homogeneous",
+        "--flux",
+        "cubic",
+        "--phi0",
+        "0.5",
+        "--format",
+        "svg",
+        "--out",
+        &arg,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.join("homogeneous.svg").is_file());
+    assert!(!std::path::Path::new(&format!("{}.svg", dir.display())).exists());
+    // An existing directory without the slash is a directory too.
+    let out = segflux(&[
+        "plot",
+        "flux",
+        "--flux",
+        "cubic",
+        "--format",
+        "svg",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.join("flux.svg").is_file());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Relative mass drift allowed over a run: each step rounds every cell once (~1e-16), and
+/// 180 steps of 100 cells stay near 1e-14; 1e-12 catches any real leak.
+const MASS_DRIFT_MAX: f64 = 1e-12;
+/// A fully mixed profile equals the inflow's mean to the rounding of the solves (~1e-15).
+const MIXED_TOL: f64 = 1e-12;
+
+/// Class 8: `simulate --dr 1e15` (and any D_r) keeps phi in [0, 1]; so strong a remixing
+/// mixes the profile fully, to the inflow's mean.
+#[test]
+fn any_remixing_keeps_phi_in_bounds() {
+    for dr in ["1e-3", "1", "1e3", "1e15"] {
+        let v = segflux_json(&[
+            "simulate", "--flux", "cubic", "--psi-a", "0.3", "--sr", "1", "--dr", dr, "--cells",
+            "100", "--xi-end", "0.5", "--json",
+        ]);
+        let (lo, hi) = (
+            v["march_phi_min"].as_f64().unwrap(),
+            v["march_phi_max"].as_f64().unwrap(),
+        );
+        assert!(
+            (0.0..=1.0).contains(&lo) && (0.0..=1.0).contains(&hi),
+            "{dr}: [{lo}, {hi}]"
+        );
+        assert!(
+            v["mass_drift"].as_f64().unwrap() < MASS_DRIFT_MAX,
+            "{dr}: {v}"
+        );
+        if dr == "1e15" {
+            for p in v["profile"]["phi"].as_array().unwrap() {
+                assert!((p.as_f64().unwrap() - 0.7).abs() < MIXED_TOL, "{p}");
+            }
+        }
+    }
+}
+
+/// Every capped loop names the count it reached: the subdivision budget of the proofs, the
+/// steps of a march, the fronts of a tracking.
+#[test]
+fn loop_caps_name_the_count() {
+    let osc = family("osc", "phi*(1-phi)*(2+sin(1e6*phi))");
+    let e = segflux_err(&["analyse", "--flux", &osc]);
+    assert!(e.contains("subdivision budget of 50000 boxes"), "{e}");
+    let e = segflux_err(&[
+        "simulate",
+        "--flux",
+        "cubic",
+        "--phi0",
+        "0.5",
+        "--sr",
+        "1",
+        "--cells",
+        "100",
+        "--xi-end",
+        "10",
+        "--max-steps",
+        "10",
+    ]);
+    assert!(e.contains("more than the limit of 10"), "{e}");
 }
