@@ -801,6 +801,35 @@ mod tests {
         }
     }
 
+    /// A kink of abs or a jump of sign inside [0, 1] (or at an end, where the symbolic
+    /// one-sided derivative is wrong) makes F'' unbounded in every enclosure of the kink:
+    /// the proof of (2.13) fails there with the box that holds it. (The fuzzer's input
+    /// `sign(9*phi)*exp(-131*phi)` was analysed with a maximum below its supremum.)
+    #[test]
+    fn kinks_and_jumps_are_rejected_where_they_are() {
+        for (formula, at) in [
+            ("sign(9*phi)*exp(-131*phi)", 0.0),
+            ("phi*(1-phi)*(1+abs(phi-0.3))", 0.3),
+            ("phi*(1-phi)*(2+sign(phi-0.7))", 0.7),
+            ("abs(phi)*(1-phi)", 0.0),
+        ] {
+            match member(formula) {
+                Err(Error::NotProven { lo, hi, reason, .. }) => {
+                    assert!(
+                        lo <= at && at <= hi && hi - lo < 1e-6,
+                        "{formula}: {lo} {hi}"
+                    );
+                    assert_eq!(reason, crate::rigorous::Unproven::Unbounded, "{formula}");
+                }
+                r => panic!("{formula}: {r:?}"),
+            }
+        }
+        // abs and sign of quantities that keep their sign on [0, 1] are smooth there.
+        for formula in ["phi*(1-phi)*abs(2-phi)", "phi*(1-phi)*(2+sign(phi+0.5))"] {
+            member(formula).unwrap_or_else(|e| panic!("{formula}: {e}"));
+        }
+    }
+
     #[test]
     fn poles_and_negative_bands_are_rejected() {
         let e = member("phi*(1-phi)/((phi-0.3)^2)").unwrap_err();

@@ -326,6 +326,14 @@ impl Scalar for Interval {
         Interval::new(s(self.lo), s(self.hi))
     }
 
+    fn may_vanish(self) -> bool {
+        self.contains(0.0)
+    }
+
+    fn unbounded() -> Interval {
+        Interval::ENTIRE
+    }
+
     fn powi(self, n: i32) -> Interval {
         if n == 0 {
             return Interval::point(1.0);

@@ -78,7 +78,8 @@ impl std::fmt::Display for Unproven {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Unproven::Unbounded => f.write_str(
-                "F, F' or F'' has no finite bound there (a pole, or a value that is not defined)",
+                "F, F' or F'' has no finite bound there (a pole, a kink of abs or a jump of sign, \
+                 or a value that is not defined)",
             ),
             Unproven::Positivity => {
                 f.write_str("F > 0 could not be proven there (F may touch zero)")

@@ -43,6 +43,17 @@ pub trait Scalar:
     fn powi(self, n: i32) -> Self;
     /// Real power with a real exponent.
     fn powf(self, b: Self) -> Self;
+    /// Whether the set of values may contain 0, where `abs` has a kink and `sign` a jump.
+    /// A point value never does: at a single point the symbolic rules `(abs u)' = sign(u) u'`
+    /// and `sign' = 0` are what is evaluated. An interval containing 0 does.
+    fn may_vanish(self) -> bool {
+        false
+    }
+    /// The value that bounds nothing (for a derivative with a Dirac part, an enclosure has
+    /// no finite bound). Only enclosures ([`Scalar::may_vanish`] true) ask for it.
+    fn unbounded() -> Self {
+        Self::cst(f64::NAN)
+    }
 }
 
 impl Scalar for f64 {
@@ -270,20 +281,36 @@ impl<S: Scalar> Jet<S> {
         self.compose([t, d1, d2, d3])
     }
 
-    /// |self|: sign(a0) times the jet, as the symbolic rule `(abs u)' = sign(u) u'` (for an
-    /// interval containing 0 the sign is [-1, 1], which encloses both branches).
+    /// |self|: sign(a0) times the jet, as the symbolic rule `(abs u)' = sign(u) u'`. For an
+    /// enclosure over a set where u may vanish, the first derivative's enclosure (the sign
+    /// is [-1, 1]) holds both one-sided values, but F'' carries a Dirac part at the kink: the
+    /// second and third coefficients are unbounded, so no proof of (2.13) passes a kink.
     #[inline]
     pub fn abs(self) -> Self {
         let s = self.c[0].sign();
+        let (c2, c3) = if self.c[0].may_vanish() {
+            (S::unbounded(), S::unbounded())
+        } else {
+            (s * self.c[2], s * self.c[3])
+        };
         Jet {
-            c: [self.c[0].abs(), s * self.c[1], s * self.c[2], s * self.c[3]],
+            c: [self.c[0].abs(), s * self.c[1], c2, c3],
         }
     }
 
-    /// sign(self): piecewise constant, derivatives zero (as the symbolic `sign' = 0`).
+    /// sign(self): piecewise constant, derivatives zero (as the symbolic `sign' = 0`). For an
+    /// enclosure over a set where the argument may vanish, sign jumps there: every derivative
+    /// coefficient is unbounded, so no proof of (2.13) passes a jump.
     #[inline]
     pub fn sign(self) -> Self {
-        Jet::constant(self.c[0].sign())
+        let v = self.c[0].sign();
+        if self.c[0].may_vanish() {
+            Jet {
+                c: [v, S::unbounded(), S::unbounded(), S::unbounded()],
+            }
+        } else {
+            Jet::constant(v)
+        }
     }
 
     /// self^n for an integer n, by repeated multiplication (exact at a0 = 0, unlike the
