@@ -298,7 +298,7 @@ pub const NEAR_INFLECTION: f64 = 1e-2;
 
 /// 8-point Gauss-Legendre on [0, 1]: exact for polynomial F'' up to degree 14, and to
 /// rounding for an analytic F'' over the short intervals (< 2 NEAR_INFLECTION) it is used on.
-const GAUSS_8_UNIT: [(f64, f64); 8] = [
+pub(crate) const GAUSS_8_UNIT: [(f64, f64); 8] = [
     (0.019_855_071_751_231_856, 0.050_614_268_145_188_13),
     (0.101_666_761_293_186_63, 0.111_190_517_226_687_24),
     (0.237_233_795_041_835_5, 0.156_853_322_938_943_64),

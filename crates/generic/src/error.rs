@@ -416,9 +416,11 @@ pub enum Structure {
     /// semi-shock AC (the phi_C characteristic) before C, so the centred fan is cut off
     /// below the surface and neither structure (b) nor (c) of section 6.2 applies.
     DeMeetsAcBelowC,
-    /// Normally graded inflow below psi_A*: the shock GH above the non-centred fan does not
-    /// reach the surface before the phi = 1 characteristic DF (not seen for any flux of the
-    /// class; kept so the pinched construction never returns a wrong structure).
+    /// Normally graded inflow far below psi_A*: the shock GH above the non-centred fan
+    /// reaches the surface (it always does: the lens holds the psi_A of large particles and
+    /// rises) only on lens characteristics whose states are within double-precision reach
+    /// of phi = 1 (1e-12 of [phi_D, phi_C] in the DE parameter; 1e-6 in phi° for a triple
+    /// zero of F at 1, where xi_H ~ psi_A^-2), so H and HF are not computed.
     GhMissesSurface,
 }
 
@@ -433,8 +435,11 @@ impl std::fmt::Display for Structure {
             ),
             Structure::GhMissesSurface => write!(
                 f,
-                "the shock GH of the pinched structure does not reach the surface before the \
-                 phi = 1 characteristic DF"
+                "the shock GH of the pinched structure reaches the surface only on lens \
+                 characteristics next to phi_D, whose states lie closer to phi = 1 than double \
+                 precision resolves F there (the thinnest basal layers; for a triple zero of F \
+                 at 1, H lies at xi of order psi_A^-2); the structure is the pinched one, but \
+                 its H and HF are not computed"
             ),
         }
     }

@@ -131,18 +131,19 @@ pub(crate) fn profile_mass<S: Field + ?Sized, F: Flux + ?Sized>(
         // Composite rule: the fan laws are analytic on the piece but can have a branch
         // point (F'' = 0 at phi_inf) close to it, which slows a single Gauss rule.
         // The non-centred fan meets DE, the envelope of its characteristics, where
-        // phi ~ sqrt(psi_DE - psi): psi = psi_hi - w t^2 removes that singularity.
-        let envelope = true;
+        // phi ~ sqrt(psi_DE - psi); for a triple zero of F at 1 it also meets DF like
+        // 1 - phi ~ sqrt(psi - psi_DF) (c(phi°) - c(1) = O((1 - phi°)^2)). The map
+        // psi = psi_lo + w t^2 (3 - 2 t), with psi - psi_lo and psi_hi - psi quadratic in t
+        // at the ends, removes both square roots.
         let h = 1.0 / MASS_PANELS as f64;
         for k in 0..MASS_PANELS {
             let lo = h * k as f64;
             for (x, wt) in GAUSS_20 {
                 let t = lo + 0.5 * h * (1.0 + x);
-                let (psi, jac) = if envelope {
-                    (q.psi_hi - w * t * t, 2.0 * w * t)
-                } else {
-                    (q.psi_lo + w * t, w)
-                };
+                let (psi, jac) = (
+                    q.psi_lo + w * t * t * (3.0 - 2.0 * t),
+                    6.0 * w * t * (1.0 - t),
+                );
                 m += 0.5 * h * wt * jac * s.eval_law(flux, &q.law, p.xi, psi)?;
             }
         }
@@ -701,13 +702,8 @@ mod tests {
                 GradedRegime::NonConvexPinched,
                 "{name} {set} {psi_a}"
             );
-            // See the sweep (TRIPLE_ZERO_MASS_TOL): the image point's square-root start at D
-            // limits the Chebyshev curves to ~1e-8 in xi.
-            let tol = if set == "gamma=1" && name == "quartic" {
-                2e-7
-            } else {
-                MASS_TOL
-            };
+            // The triple zero too: its curves are interpolated in s = sqrt(phi - phi_D).
+            let tol = MASS_TOL;
             let h = sol.h().unwrap();
             assert_relative_eq!(sol.c.xi, h.xi);
             let end = if sol.f.xi.is_finite() {
@@ -817,5 +813,39 @@ mod tests {
         let (xi, psi) = (0.3, 0.5);
         let phi = sol.phi_at(&flux, xi, psi).unwrap();
         assert_relative_eq!(0.5 - 0.5 * flux.df(phi) * xi, psi, max_relative = 1e-13);
+    }
+
+    /// A triple zero of F at 1 (the quartic at gamma = 1) and a thin basal layer: the
+    /// pinched structure with H far downstream. Near phi_D, 1 - phi° ~ sqrt(phi - phi_D) and
+    /// (GH) gives xi_GH ~ (1 - phi°)^-3 and psi_GH ~ (1 - phi°)^-1 with a constant O(psi_A),
+    /// so 1 - phi°_H ~ psi_A and xi_H ~ psi_A^-2: the ratio of xi_H at psi_A = 1e-3 and
+    /// 1e-4 is 100 to O(psi_A). (segflux-fv at psi_A = 1e-2, 400 cells, shows the lens
+    /// reaching the surface between xi = 1200 and 1269; exact xi_H = 1269.07.)
+    #[test]
+    fn triple_zero_thin_layer_reaches_the_surface_far_downstream() {
+        let flux = load_flux("quartic", &["gamma=1".to_string()]).unwrap();
+        let a = analyse(&flux).unwrap();
+        let h = |psi_a: f64| {
+            let s = solve_graded(&flux, &a, psi_a, 0.5).unwrap();
+            assert_eq!(s.regime, GradedRegime::NonConvexPinched);
+            s
+        };
+        let (s3, s4) = (h(1e-3), h(1e-4));
+        let ratio = s4.h().unwrap().xi / s3.h().unwrap().xi;
+        assert!((ratio / 100.0 - 1.0).abs() < 1e-2, "{ratio}");
+        // Mass: see the sweep's TRIPLE_ZERO_THIN_MASS_TOL (1.5e-7 measured at 1e-4).
+        for t in [0.5, 1.0, 1.5, 3.0] {
+            let xi = t * s4.h().unwrap().xi;
+            let m = s4.mass_at(&flux, xi).unwrap();
+            assert!((m - (1.0 - 1e-4)).abs() < 2e-7, "xi {xi}: {m}");
+        }
+        // Closer to 1 than double precision resolves: a typed error, not a wrong structure.
+        assert!(matches!(
+            solve_graded(&flux, &a, 1e-7, 0.5),
+            Err(Error::NotCovered {
+                structure: crate::error::Structure::GhMissesSurface,
+                ..
+            })
+        ));
     }
 }

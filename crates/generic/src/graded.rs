@@ -31,11 +31,20 @@
 //!   psi_DE/S_r drops out), from xi_GH = xi_G at phi = phi_C. GH consumes the lens
 //!   characteristics from the top (phi decreasing from phi_C); it never reaches DF (the
 //!   phi° = 1 characteristic, slope c(1) < slope of GH), where K = 0 and (GH) is singular.
+//!   Near phi° = 1, K is O((1 - phi°)^2) (O((1 - phi°)^3) for a triple zero of F at 1) and
+//!   is taken from its integral form, K(u) = -(1 - u)^2 integral_0^1 t F''(1 - (1 - u) t) dt.
 //! - **H**, where GH reaches the surface psi = 1: the first large particle at the surface,
 //!   so C = H in this structure (`points.C` = `points.H`); phi_H is the DE parameter of the
 //!   lens characteristic through H. For F'(1) < 0 DF rises, GH above it rises faster, and H
 //!   is finite; for F'(1) = 0 (the cubic with gamma = 1) psi_GH still grows like
-//!   1/(phi - phi_D) near phi_D, so H is finite too.
+//!   1/(phi - phi_D) near phi_D, so H is finite too. For a triple zero (F'(1) = F''(1) = 0,
+//!   the quartic with gamma = 1) 1 - phi° ~ sqrt(phi - phi_D) and, with (GH) in the form
+//!   d/dphi° [K xi_GH] = (1 - phi°) F''(phi°) xi_DE, K ~ -2a(1 - phi°)^3 (F ~ a (1 - phi)^3):
+//!   xi_GH ~ C/(1 - phi°)^3 and psi_GH ~ 3 S_r C/(2 (1 - phi°)) with C = O(psi_A), so H is
+//!   finite with 1 - phi°_H ~ psi_A and xi_H ~ psi_A^-2 (1.25e7 at psi_A = 1e-4). There every
+//!   equation is integrated in s = sqrt(phi - phi_D) (see `Param`). When H lies on lens
+//!   states closer to 1 than double precision resolves F (the thinnest layers), the result
+//!   is the typed error [`Structure::GhMissesSurface`].
 //! - **HF**, the shock between the lens below and the layer of large particles (phi_+ = 0)
 //!   that grows at the surface from H: exactly the equation of EF, (6.22), started from H
 //!   instead of E, for phi from phi_H down to phi_D. Admissibility as for EF: F - u F' > 0 on
@@ -55,7 +64,7 @@ use crate::error::{Error, Result, Structure};
 use crate::flux::Flux;
 use crate::homogeneous::{check_open_unit, construction_class, slope_at_one, straight};
 use crate::numerics::{brent, newton_bracketed};
-use crate::ode::{integrate, integrate_until, OdeOptions};
+use crate::ode::{integrate_until, OdeOptions};
 use crate::solution::{
     wave_params, ChebCurve, GradedRegime, GradedSolution, PinchedParts, Point, Wave, WaveKind,
     WaveName, CURVE_DEGREE,
@@ -70,10 +79,23 @@ pub const CURVE_ATOL: f64 = 1e-15;
 /// short of phi_D, where its equation is singular; 1/xi_EF is linear over that last
 /// stretch, so the continuation to 0 is exact to O(offset^2) ~ 1e-18.
 pub const EF_END_OFFSET: f64 = 1e-9;
+/// For a triple zero of F at 1 the EF (HF) integration, in s = sqrt(phi - phi_D), stops at
+/// this fraction of s at E (or H), where the lens states are within about 1e-4 (1 - phi_E°)
+/// of 1 and F'' there has lost four digits; the rest is the two-term expansion of 1/xi_EF,
+/// c2 s^2 + c3 s^3, whose relative error O((s/s_E)^2) is below 1e-4 over that stretch,
+/// which lies beyond xi = 1e4 xi_E.
+pub const TRIPLE_EF_END_S: f64 = 1e-2;
+/// For a triple zero of F at 1, the EF (HF) and GH integrations also stop where the lens
+/// state comes within this of 1: F'' = O(1 - phi°) is then known to only ~1e-10 relative
+/// (phi° itself rounds to 1.1e-16), the noise floor the tolerance [`CURVE_RTOL`] can still
+/// be met through. EF continues by its expansion (see [`TRIPLE_EF_END_S`]), exact there to
+/// O(s^2) relative with s ~ 1e-6; GH not reaching the surface by then is
+/// [`Structure::GhMissesSurface`].
+pub const TRIPLE_MIN_GAP: f64 = 1e-6;
 /// The search for H along GH stops this fraction of [phi_D, phi_C] short of phi_D, where
 /// GH's equation is singular (phi° = 1): H is far from it in every case of the class with
 /// F'(1) < 0, and for F'(1) = 0 psi_GH grows like 1/(phi - phi_D) there.
-pub const GH_END_OFFSET: f64 = 1e-6;
+pub const GH_END_OFFSET: f64 = 1e-12;
 
 /// xi on the shock CF/CE (6.6) for fan characteristic phi: (1 - psi_A)/(S_r (F - phi F')).
 pub fn xi_cf<F: Flux + ?Sized>(flux: &F, psi_a: f64, sr: f64, phi: f64) -> f64 {
@@ -288,13 +310,19 @@ pub fn solve_graded<F: Flux + ?Sized>(
     } else {
         (phi_d, [xi_d, 1.0])
     };
-    let fwd = integrate_until(de_rhs, p_start, start, phi_c, &opts, |p, y| {
-        gap_at(p, y[0]) >= 0.0
-    })
-    .map_err(|source| Error::Ode {
-        what: "semi-shock DE (6.15)".into(),
-        source,
-    })?;
+    // For a triple zero the equations are integrated in s = sqrt(phi - phi_D) (see Param).
+    let par = Param {
+        phi_d,
+        sqrt: flat_at_one,
+    };
+    let fwd = par
+        .integrate_until(de_rhs, p_start, start, phi_c, &opts, |p, y| {
+            gap_at(p, y[0]) >= 0.0
+        })
+        .map_err(|source| Error::Ode {
+            what: "semi-shock DE (6.15)".into(),
+            source,
+        })?;
     let gap = |p: f64| gap_at(p, fwd.eval(p)[0]);
     let p_top = fwd.t_end();
     let pinched = gap(p_top) < 0.0;
@@ -303,7 +331,7 @@ pub fn solve_graded<F: Flux + ?Sized>(
     let (phi_end_de, phi_ef_start, ef_start, gh_part) = if pinched {
         let [xi_g, image_g] = fwd.y_end();
         let pg = Point::new(xi_g, psi_fan(flux, psi_a, sr, phi_c, xi_g));
-        let gh = shock_gh(flux, psi_a, sr, phi_d, phi_c, [xi_g, image_g], &opts)?;
+        let gh = shock_gh(flux, psi_a, sr, par, phi_c, [xi_g, image_g], &opts)?;
         let start = gh.h_state;
         (phi_c, gh.phi_h, start, Some((pg, gh)))
     } else {
@@ -331,7 +359,13 @@ pub fn solve_graded<F: Flux + ?Sized>(
     let d1 = slope_at_one(flux);
     // With F'(1) = 0 the equation is singular at phi_D (a ~ 1/(phi - phi_D), w ~ phi - phi_D):
     // stop just short of it; w is linear there and is continued to w(phi_D) = 0.
-    let p_end = if d1 == 0.0 {
+    // For a triple zero (integrated in s = sqrt(phi - phi_D)) the states next to phi_D are
+    // within O(s) of phi° = 1, where F'' = O(1 - phi°) is known to only ~1e-16/(1 - phi°)
+    // relative: stop at s = TRIPLE_EF_END_S s_start, and continue w = c2 s^2 + c3 s^3 (its
+    // expansion at s = 0, w ~ (1 - phi°)^2 ~ s^2) matched in value and slope there.
+    let p_end = if d1 == 0.0 && flat_at_one {
+        par.p(TRIPLE_EF_END_S * par.t(phi_ef_start))
+    } else if d1 == 0.0 {
         phi_d + EF_END_OFFSET * (phi_ef_start - phi_d)
     } else {
         phi_d
@@ -341,14 +375,32 @@ pub fn solve_graded<F: Flux + ?Sized>(
     } else {
         "shock EF (6.22)"
     };
-    let bwd =
-        integrate(ef_rhs, phi_ef_start, ef_start, p_end, &opts).map_err(|source| Error::Ode {
+    let bwd = par
+        .integrate_until(ef_rhs, phi_ef_start, ef_start, p_end, &opts, |_, y| {
+            flat_at_one && 1.0 - y[1] < TRIPLE_MIN_GAP
+        })
+        .map_err(|source| Error::Ode {
             what: ef_name.into(),
             source,
         })?;
+    let p_end = bwd.t_end();
+    let (c2, c3) = if flat_at_one && d1 == 0.0 {
+        let y = bwd.y_end();
+        let se = par.t(p_end);
+        let dw = ef_rhs(p_end, &y)[2] * 2.0 * se; // dw/ds
+        (
+            (3.0 * y[2] - se * dw) / (se * se),
+            (se * dw - 2.0 * y[2]) / (se * se * se),
+        )
+    } else {
+        (0.0, 0.0)
+    };
     let w_ef = |p: f64| -> f64 {
         let p = p.clamp(phi_d, phi_ef_start);
-        if p < p_end {
+        if p < p_end && flat_at_one {
+            let s = par.t(p);
+            (c2 + c3 * s) * s * s
+        } else if p < p_end {
             bwd.y_end()[2] * (p - phi_d) / (p_end - phi_d)
         } else {
             bwd.eval(p)[2]
@@ -373,12 +425,8 @@ pub fn solve_graded<F: Flux + ?Sized>(
         let xi_f = 1.0 / bwd.y_end()[2];
         Point::new(xi_f, pd.psi - sr * d1 * (xi_f - xi_d))
     };
-    let de = ChebCurve::from_fn(phi_d, phi_end_de, CURVE_DEGREE, |p| {
-        Ok::<f64, Error>(fwd.eval(p)[0])
-    })?;
-    let ef = ChebCurve::from_fn(phi_d, phi_ef_start, CURVE_DEGREE, |p| {
-        Ok::<f64, Error>(w_ef(p))
-    })?;
+    let de = par.curve(phi_d, phi_end_de, |p| Ok::<f64, Error>(fwd.eval(p)[0]))?;
+    let ef = par.curve(phi_d, phi_ef_start, |p| Ok::<f64, Error>(w_ef(p)))?;
     let end_of_de = match &gh_part {
         Some((pg, _)) => *pg,
         None => {
@@ -443,9 +491,7 @@ pub fn solve_graded<F: Flux + ?Sized>(
                 .collect(),
             phi: Some(gh_params),
         });
-        let curve_gh = ChebCurve::from_fn(gh.phi_h, phi_c, CURVE_DEGREE, |p| {
-            Ok::<f64, Error>(gh.sol.eval(p)[2])
-        })?;
+        let curve_gh = par.curve(gh.phi_h, phi_c, |p| Ok::<f64, Error>(gh.sol.eval(p)[2]))?;
         sol.pinched = Some(Box::new(PinchedParts {
             g: pg,
             h: c_point,
@@ -485,11 +531,92 @@ pub fn solve_graded<F: Flux + ?Sized>(
     Ok(sol)
 }
 
+/// The variable the DE, GH and EF/HF equations are integrated in: the DE parameter phi
+/// itself, or, for a triple zero of F at 1 (F'(1) = F''(1) = 0), s = sqrt(phi - phi_D).
+/// There the image point leaves phi_D° = 1 like sqrt(phi - phi_D) (F(phi°) = O((1 - phi°)^3)
+/// against F(phi) - F(phi_D) = O(phi - phi_D) in (3.6)), so every state is a smooth
+/// function of s but not of phi, and d(phi°)/d(phi) is unbounded at D: in phi the steps
+/// shrink without end towards phi_D and the Chebyshev curves resolve xi only to ~1e-8.
+/// With dphi = 2 s ds the right-hand sides are bounded and the curves smooth in s.
+#[derive(Debug, Clone, Copy)]
+struct Param {
+    phi_d: f64,
+    sqrt: bool,
+}
+
+impl Param {
+    fn t(self, p: f64) -> f64 {
+        if self.sqrt {
+            (p - self.phi_d).max(0.0).sqrt()
+        } else {
+            p
+        }
+    }
+    fn p(self, t: f64) -> f64 {
+        if self.sqrt {
+            self.phi_d + t * t
+        } else {
+            t
+        }
+    }
+    /// Integrate `rhs` (d/dphi) from phi = p0 to p1 in this variable; `stop` as for
+    /// [`integrate_until`], in phi.
+    fn integrate_until<const N: usize>(
+        self,
+        rhs: impl Fn(f64, &[f64; N]) -> [f64; N],
+        p0: f64,
+        y0: [f64; N],
+        p1: f64,
+        opts: &OdeOptions,
+        mut stop: impl FnMut(f64, &[f64; N]) -> bool,
+    ) -> std::result::Result<PSol<N>, crate::ode::OdeError> {
+        let sol = if self.sqrt {
+            integrate_until(
+                |t, y| rhs(self.p(t), y).map(|v| 2.0 * t * v),
+                self.t(p0),
+                y0,
+                self.t(p1),
+                opts,
+                |t, y| stop(self.p(t), y),
+            )?
+        } else {
+            integrate_until(rhs, p0, y0, p1, opts, stop)?
+        };
+        Ok(PSol { sol, par: self })
+    }
+    /// A curve of phi on [lo, hi], interpolated in this variable.
+    fn curve(self, lo: f64, hi: f64, g: impl FnMut(f64) -> Result<f64>) -> Result<ChebCurve> {
+        if self.sqrt {
+            ChebCurve::from_fn_sqrt(self.phi_d, lo, hi, CURVE_DEGREE, g)
+        } else {
+            ChebCurve::from_fn(lo, hi, CURVE_DEGREE, g)
+        }
+    }
+}
+
+/// An ODE solution integrated in the variable of a [`Param`], evaluated in phi.
+struct PSol<const N: usize> {
+    sol: crate::ode::OdeSolution<N>,
+    par: Param,
+}
+
+impl<const N: usize> PSol<N> {
+    fn eval(&self, p: f64) -> [f64; N] {
+        self.sol.eval(self.par.t(p))
+    }
+    fn t_end(&self) -> f64 {
+        self.par.p(self.sol.t_end())
+    }
+    fn y_end(&self) -> [f64; N] {
+        self.sol.y_end()
+    }
+}
+
 /// The shock GH of the pinched structure, integrated from G.
 struct ShockGh {
     /// [xi_DE, phi°, 1/xi_GH] against the DE parameter, from phi_C down to phi_H (or a
     /// little further).
-    sol: crate::ode::OdeSolution<3>,
+    sol: PSol<3>,
     /// The DE parameter of the characteristic through H.
     phi_h: f64,
     /// The state at H.
@@ -511,17 +638,18 @@ fn shock_gh<F: Flux + ?Sized>(
     flux: &F,
     psi_a: f64,
     sr: f64,
-    phi_d: f64,
+    par: Param,
     phi_c: f64,
     [xi_g, image_g]: [f64; 2],
     opts: &OdeOptions,
 ) -> Result<ShockGh> {
+    let phi_d = par.phi_d;
     let rhs = |p: f64, y: &[f64; 3]| {
         let q = y[1];
         let dp = flux.eval2(p);
         let (fq, dq, curv) = image_slope(flux, p, dp[1], q);
         let dxi_de = y[0] * dp[2] / (fq[1] - dp[1]);
-        let k = fq[0] + (1.0 - q) * fq[1];
+        let k = k_gh(flux, q, fq);
         let b = -(1.0 - q) * curv / k;
         [dxi_de, dq, -b * y[2] * (1.0 - y[0] * y[2])]
     };
@@ -532,18 +660,19 @@ fn shock_gh<F: Flux + ?Sized>(
     // phi° -> 1 at phi_D, where GH's equation is singular (xi_GH ~ (phi - phi_D)^-2): the
     // surface is reached before; stop the search that close to it.
     let p_end = phi_d + GH_END_OFFSET * (phi_c - phi_d);
-    let sol = integrate_until(
-        rhs,
-        phi_c,
-        [xi_g, image_g, 1.0 / xi_g],
-        p_end,
-        opts,
-        |p, y| psi_gh(p, y) >= 1.0,
-    )
-    .map_err(|source| Error::Ode {
-        what: "shock GH".into(),
-        source,
-    })?;
+    let sol = par
+        .integrate_until(
+            rhs,
+            phi_c,
+            [xi_g, image_g, 1.0 / xi_g],
+            p_end,
+            opts,
+            |p, y| psi_gh(p, y) >= 1.0 || (par.sqrt && 1.0 - y[1] < TRIPLE_MIN_GAP),
+        )
+        .map_err(|source| Error::Ode {
+            what: "shock GH".into(),
+            source,
+        })?;
     let t_stop = sol.t_end();
     if psi_gh(t_stop, &sol.y_end()) < 1.0 {
         return Err(Error::NotCovered {
@@ -563,6 +692,28 @@ fn shock_gh<F: Flux + ?Sized>(
         h_state,
     })
 }
+
+/// K(u) = F(u) + (1 - u) F'(u) of (GH), given `[F, F', F'']` at u. Near u = 1 both terms
+/// are O(1 - u) (or O((1 - u)^2) for F'(1) = 0) while K is O((1 - u)^2) (O((1 - u)^3)):
+/// the cancellation leaves K with a relative error ~ 1e-16/(1 - u), which near phi_D
+/// becomes noise the GH integration cannot meet its tolerance through. There K comes from
+/// its integral form K(u) = -(1 - u)^2 integral_0^1 t F''(1 - (1 - u) t) dt (K(1) = 0,
+/// K' = (1 - u) F''), by 8-point Gauss-Legendre, exact for F'' of degree 14.
+fn k_gh<F: Flux + ?Sized>(flux: &F, u: f64, fu: [f64; 3]) -> f64 {
+    let e = 1.0 - u;
+    if e >= K_GH_INTEGRAL_BELOW {
+        return fu[0] + e * fu[1];
+    }
+    let integral: f64 = crate::analysis::GAUSS_8_UNIT
+        .iter()
+        .map(|(t, w)| w * t * flux.d2f(1.0 - e * t))
+        .sum();
+    -e * e * integral
+}
+
+/// Below this distance of phi° from 1, K of (GH) comes from its integral form (see `k_gh`):
+/// there the direct form has lost two or more digits.
+const K_GH_INTEGRAL_BELOW: f64 = 1e-2;
 
 /// xi on CF/CE, (6.6), with C itself returned exactly at the top of the fan (where
 /// F - phi F' = -F'(phi_top) by (3.6), and xi_C may be infinite for a double zero at 1).

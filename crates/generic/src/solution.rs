@@ -234,8 +234,13 @@ pub struct ChebCurve {
     pub lo: f64,
     /// End of the parameter interval.
     pub hi: f64,
-    /// The pieces, ascending, covering [lo, hi].
+    /// The pieces, ascending, covering [lo, hi] (or, with `sqrt_origin`, the range of t).
     pub pieces: Vec<ChebPiece>,
+    /// If set, the pieces interpolate in t = sqrt(x - origin) rather than in x (see
+    /// [`ChebCurve::from_fn_sqrt`]).
+    /// (Boxed so that the curve, held twice by every graded solution, does not grow.)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sqrt_origin: Option<Box<f64>>,
 }
 
 /// One piece of a [`ChebCurve`].
@@ -358,12 +363,37 @@ impl ChebCurve {
             lo: a,
             hi: b,
             pieces,
+            sqrt_origin: None,
         })
+    }
+
+    /// Build from a function on [lo, hi] (lo >= origin) that is smooth in
+    /// t = sqrt(x - origin) but not in x, as the curves of the graded structure are next to
+    /// phi_D for a triple zero of F at 1 (the image point leaves 1 like sqrt(phi - phi_D)):
+    /// the pieces interpolate g(origin + t^2) in t.
+    pub fn from_fn_sqrt<E, G: FnMut(f64) -> Result<f64, E>>(
+        origin: f64,
+        lo: f64,
+        hi: f64,
+        n: usize,
+        mut g: G,
+    ) -> Result<Self, E> {
+        let (a, b) = (lo.min(hi), lo.max(hi));
+        let t = |x: f64| (x - origin).max(0.0).sqrt();
+        let mut c = Self::from_fn(t(a), t(b), n, |t| g(origin + t * t))?;
+        c.lo = a;
+        c.hi = b;
+        c.sqrt_origin = Some(Box::new(origin));
+        Ok(c)
     }
 
     /// Evaluate at `x` (clamped to [lo, hi]).
     pub fn eval(&self, x: f64) -> f64 {
         let x = x.clamp(self.lo, self.hi);
+        let x = match self.sqrt_origin.as_deref() {
+            Some(&o) => (x - o).max(0.0).sqrt(),
+            None => x,
+        };
         let i = self
             .pieces
             .partition_point(|p| p.hi < x)

@@ -18,13 +18,25 @@ const MASS_TOL: f64 = 1e-10;
 /// ill-conditioned, and the sweep only checks that it solves without NaN.)
 const CONDITIONING_FACTOR: f64 = 100.0;
 /// Fluxes with a triple zero at 1 (F'(1) = F''(1) = 0, the quartic at gamma = 1): the image
-/// point leaves 1 like sqrt(phi - phi_D) at D, a branch point at the end of the Chebyshev
-/// curves DE and EF that their adaptive pieces resolve only to ~1e-8 in xi; the mass error
-/// measured over the sweep is at most 1.1e-7.
-const TRIPLE_ZERO_MASS_TOL: f64 = 2e-7;
+/// point leaves 1 like sqrt(phi - phi_D) at D; the equations and curves are taken in
+/// s = sqrt(phi - phi_D), which brought the mass error from 1.1e-7 to at most 9.3e-10 over
+/// the sweep for psi_A >= 1e-3 (and 2.6e-10 for the homogeneous problem at phi0 = 0.999).
+/// The thinnest layers, psi_A = 1e-4 (solved since s was introduced; xi_H ~ 1e7 / S_r), reach
+/// 1.5e-7: their lens states lie within ~1e-4 of phi = 1, where F'' = O(1 - phi) carries
+/// ~1e-12 of relative rounding, and the shock HF is placed to ~1e-8 relative at xi ~ 1e8.
+const TRIPLE_ZERO_MASS_TOL: f64 = 2e-9;
+/// See [`TRIPLE_ZERO_MASS_TOL`]: psi_A below 1e-3 with a triple zero.
+const TRIPLE_ZERO_THIN_MASS_TOL: f64 = 2e-7;
 /// Above this allowance a case is too ill-conditioned for the mass check to mean anything
 /// (the quartic at gamma = 1 - 1e-6); it must still solve, with finite values.
 const MEANINGLESS_TOL: f64 = 1e-6;
+
+/// F'(1) = F''(1) = 0 (to rounding).
+fn triple_zero(flux: &crate::ExprFlux) -> bool {
+    use crate::Flux;
+    let (d0, d1, d2) = (flux.df(0.0).abs(), flux.df(1.0).abs(), flux.d2f(1.0).abs());
+    d1 <= 1e-14 * d0 && d2 <= 1e-12 * d0
+}
 
 /// The mass tolerance of a flux (see the constants above).
 fn mass_tol(flux: &crate::ExprFlux) -> f64 {
@@ -100,6 +112,11 @@ fn every_corner_of_the_built_in_families_solves_and_conserves_mass() {
                     match solve_graded(&flux, &a, x, sr) {
                         Ok(s) => {
                             regimes.insert(format!("graded {}", s.regime.as_str()));
+                            let tol = if triple_zero(&flux) && x < 1e-3 {
+                                TRIPLE_ZERO_THIN_MASS_TOL
+                            } else {
+                                tol
+                            };
                             let end = if s.f.xi.is_finite() {
                                 s.f.xi
                             } else {
@@ -127,8 +144,8 @@ fn every_corner_of_the_built_in_families_solves_and_conserves_mass() {
                             cases += 1;
                         }
                         Err(Error::OutsideClass { .. }) => {}
-                        // Known open sub-case: for a triple zero at 1 and the thinnest basal
-                        // layers GH stays below the surface (the lens never reaches it).
+                        // For a triple zero at 1 and the thinnest basal layers H lies on lens
+                        // states closer to 1 than double precision resolves (see the error).
                         Err(Error::NotCovered {
                             structure: crate::error::Structure::GhMissesSurface,
                             ..
