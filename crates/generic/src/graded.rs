@@ -377,7 +377,7 @@ pub fn solve_graded<F: Flux + ?Sized>(
     };
     let bwd = par
         .integrate_until(ef_rhs, phi_ef_start, ef_start, p_end, &opts, |_, y| {
-            flat_at_one && 1.0 - y[1] < TRIPLE_MIN_GAP
+            d1 == 0.0 && 1.0 - y[1] < TRIPLE_MIN_GAP
         })
         .map_err(|source| Error::Ode {
             what: ef_name.into(),
@@ -392,6 +392,12 @@ pub fn solve_graded<F: Flux + ?Sized>(
             (3.0 * y[2] - se * dw) / (se * se),
             (se * dw - 2.0 * y[2]) / (se * se * se),
         )
+    } else if d1 == 0.0 {
+        // A double zero: w = c1 x + c2 x^2, x = phi - phi_D, matched in value and slope.
+        let y = bwd.y_end();
+        let x = p_end - phi_d;
+        let dw = ef_rhs(p_end, &y)[2];
+        ((2.0 * y[2] - x * dw) / x, (x * dw - y[2]) / (x * x))
     } else {
         (0.0, 0.0)
     };
@@ -401,7 +407,8 @@ pub fn solve_graded<F: Flux + ?Sized>(
             let s = par.t(p);
             (c2 + c3 * s) * s * s
         } else if p < p_end {
-            bwd.y_end()[2] * (p - phi_d) / (p_end - phi_d)
+            let x = p - phi_d;
+            (c2 + c3 * x) * x
         } else {
             bwd.eval(p)[2]
         }
