@@ -85,12 +85,13 @@ pub const EF_END_OFFSET: f64 = 1e-9;
 /// c2 s^2 + c3 s^3, whose relative error O((s/s_E)^2) is below 1e-4 over that stretch,
 /// which lies beyond xi = 1e4 xi_E.
 pub const TRIPLE_EF_END_S: f64 = 1e-2;
-/// For a triple zero of F at 1, the EF (HF) and GH integrations also stop where the lens
-/// state comes within this of 1: F'' = O(1 - phi°) is then known to only ~1e-10 relative
-/// (phi° itself rounds to 1.1e-16), the noise floor the tolerance [`CURVE_RTOL`] can still
-/// be met through. EF continues by its expansion (see [`TRIPLE_EF_END_S`]), exact there to
-/// O(s^2) relative with s ~ 1e-6; GH not reaching the surface by then is
-/// [`Structure::GhMissesSurface`].
+/// For F'(1) = 0 the EF (HF) integration, and for a triple zero of F at 1 also GH, stop
+/// where the lens state comes within this of 1: F' (double zero) or F'' (triple zero) is
+/// O(1 - phi°) there and known to only ~1e-10 relative (phi° itself rounds to 1.1e-16),
+/// the noise floor the tolerance [`CURVE_RTOL`] can still be met through. 1/xi_EF continues
+/// by its two-term expansion at phi_D matched in value and slope (in phi - phi_D for a
+/// double zero, in s for a triple zero, see [`TRIPLE_EF_END_S`]), whose relative error is
+/// O(offset^2); GH not reaching the surface by then is [`Structure::GhMissesSurface`].
 pub const TRIPLE_MIN_GAP: f64 = 1e-6;
 /// The search for H along GH stops this fraction of [phi_D, phi_C] short of phi_D, where
 /// GH's equation is singular (phi° = 1): H is far from it in every case of the class with
