@@ -152,6 +152,25 @@ fn every_json_output_validates_against_its_schema() {
             ),
         ),
         (
+            "track",
+            with(
+                "track",
+                &[
+                    "--psi-a", "0.5", "--sr", "0.5", "--delta", "0.02", "--xi-end", "3", "--at",
+                    "1,0.5",
+                ],
+            ),
+        ),
+        (
+            "track",
+            with(
+                "track",
+                &[
+                    "--phi0", "0.4", "--sr", "0.5", "--delta", "0.05", "--xi-end", "1",
+                ],
+            ),
+        ),
+        (
             "simulate",
             with(
                 "simulate",
@@ -179,6 +198,38 @@ fn every_json_output_validates_against_its_schema() {
                     "bagnold",
                     "--limiter",
                     "mc",
+                ],
+            ),
+        ),
+        (
+            "fit",
+            with(
+                "fit",
+                &[
+                    "--free",
+                    "gamma,sr",
+                    "--observables",
+                    "data/section63_observables.csv",
+                    "--psi-a",
+                    "0.374",
+                ],
+            ),
+        ),
+        (
+            "fit",
+            with(
+                "fit",
+                &[
+                    "--free",
+                    "sr",
+                    "--profiles",
+                    "data/cubic_binned.csv",
+                    "--psi-a",
+                    "0.5",
+                    "--sr",
+                    "1",
+                    "--compare",
+                    "quartic",
                 ],
             ),
         ),
@@ -255,6 +306,28 @@ fn schemas_reject_what_they_must() {
         ("homogeneous", &["regime", "points", "xi_f"][..]),
         ("graded", &["regime", "points", "phi_f", "phi_e"][..]),
         ("simulate", &["mass_drift", "l1_error"][..]),
+        (
+            "fit",
+            &[
+                "parameters",
+                "chi2",
+                "dof",
+                "regime",
+                "warnings",
+                "aic",
+                "bic",
+            ][..],
+        ),
+        (
+            "track",
+            &[
+                "fronts",
+                "interactions",
+                "mass_drift",
+                "fronts_at_end",
+                "groups",
+            ][..],
+        ),
     ] {
         let s = schema(command);
         let req: Vec<&str> = s["required"]
