@@ -514,7 +514,7 @@ fn graded(args: &GradedArgs) -> Result<String, Error> {
 fn mirror_text(mirrored: bool, parameter: &str) -> String {
     if mirrored {
         format!(
-            "mirrored: the solution for F(1 - phi) with 1 - {parameter}, reflected (psi -> 1 - psi, phi -> 1 - phi); points keep their names\n"
+            "mirrored: the solution for F(1 - phi) with 1 - {parameter}, reflected (psi -> 1 - psi, phi -> 1 - phi); the letters keep their walls (see the README)\n"
         )
     } else {
         String::new()
