@@ -155,16 +155,17 @@ pub fn solve_diffusion(w: &[f64], s: &[f64], rhs: &mut [f64], scratch: &mut [f64
     }
     let upper = |i: usize| if i + 1 < n { s[i] } else { 0.0 };
     // Forward elimination: scratch[i] = s[i] / beta[i], rhs[i] the eliminated right side.
+    // One division a row: the reciprocal of the pivot, then products (each a few ulps).
     let mut r = w[0];
-    let mut beta = r + upper(0);
-    scratch[0] = upper(0) / beta;
-    rhs[0] /= beta;
+    let mut inv = 1.0 / (r + upper(0));
+    scratch[0] = upper(0) * inv;
+    rhs[0] *= inv;
     for i in 1..n {
         let t = s[i - 1];
-        r = w[i] + t * (r / beta);
-        beta = r + upper(i);
-        scratch[i] = upper(i) / beta;
-        rhs[i] = (rhs[i] + t * rhs[i - 1]) / beta;
+        r = w[i] + t * (r * inv);
+        inv = 1.0 / (r + upper(i));
+        scratch[i] = upper(i) * inv;
+        rhs[i] = (rhs[i] + t * rhs[i - 1]) * inv;
     }
     for i in (0..n - 1).rev() {
         rhs[i] += scratch[i] * rhs[i + 1];

@@ -498,15 +498,7 @@ impl<'a, F: Flux + ?Sized> Solver<'a, F> {
                 wk.rhs[i] = w[i] * wk.explicit[i].max(0.0);
             }
             solve_diffusion(w, &wk.acoef, &mut wk.rhs, &mut wk.scratch);
-            for p in wk.rhs.iter_mut() {
-                *p = p.min(1.0);
-            }
-            restore_mass(w, &mut wk.rhs, mass);
-            change = 0.0;
-            for i in 0..n {
-                change = f64::max(change, (wk.rhs[i] - dst[i]).abs());
-                dst[i] = wk.rhs[i];
-            }
+            change = restore_mass(w, &mut wk.rhs, mass, dst);
             if !d.is_nonlinear() {
                 return Ok(());
             }
@@ -525,25 +517,33 @@ impl<'a, F: Flux + ?Sized> Solver<'a, F> {
     }
 }
 
-/// Give `phi` (in [0, 1]) the mass `target` (the sum of `w phi`) by phi += c phi (1 - phi),
-/// one c for every cell: for |c| <= 1 this keeps phi in [0, 1] (phi (1 + c (1 - phi)) >= 0
-/// and (1 - phi) (1 - c phi) >= 0) and leaves pure cells (0 or 1) exactly as they are. The
-/// defect is a few ulps of the mass (the rounding of the solve and of the cut at 1), so c
-/// is of that size too wherever the profile is mixed.
-fn restore_mass(w: &[f64], phi: &mut [f64], target: f64) {
+/// Cut the solved `x` at 1 and give it the mass `target` (the sum of `w phi`) by
+/// phi = x + c x (1 - x), one c for every cell, into `dst`; returns the largest change of
+/// `dst`. For |c| <= 1 this keeps phi in [0, 1] (x (1 + c (1 - x)) >= 0 and
+/// (1 - x) (1 - c x) >= 0) and leaves pure cells (0 or 1) exactly as they are. The defect
+/// is a few ulps of the mass (the rounding of the solve and of the cut at 1), so c is of
+/// that size too wherever the profile is mixed.
+fn restore_mass(w: &[f64], x: &mut [f64], target: f64, dst: &mut [f64]) -> f64 {
     let mut mass = 0.0;
     let mut mixed = 0.0;
-    for (w, p) in w.iter().zip(phi.iter()) {
-        mass += w * p;
-        mixed += w * p * (1.0 - p);
+    for (w, p) in w.iter().zip(x.iter_mut()) {
+        *p = p.min(1.0);
+        mass += w * *p;
+        mixed += w * *p * (1.0 - *p);
     }
     let defect = target - mass;
-    if defect != 0.0 && mixed > 0.0 {
-        let c = (defect / mixed).clamp(-1.0, 1.0);
-        for p in phi.iter_mut() {
-            *p = (*p + c * *p * (1.0 - *p)).clamp(0.0, 1.0);
-        }
+    let c = if defect != 0.0 && mixed > 0.0 {
+        (defect / mixed).clamp(-1.0, 1.0)
+    } else {
+        0.0
+    };
+    let mut change = 0.0f64;
+    for (d, &p) in dst.iter_mut().zip(x.iter()) {
+        let v = (p + c * p * (1.0 - p)).clamp(0.0, 1.0);
+        change = change.max((v - *d).abs());
+        *d = v;
     }
+    change
 }
 
 /// Concentrations at one station.
