@@ -91,10 +91,20 @@ impl std::fmt::Display for Unproven {
 /// Enclosures of F, F', F'', F''' on `[a, b]`, tightened by the Taylor forms at the midpoint.
 #[allow(clippy::float_cmp)] // a box of one point is exactly that
 fn tight<F: Flux + ?Sized>(flux: &F, a: f64, b: f64) -> Option<[Interval; 4]> {
+    tight_and_mid(flux, a, b).map(|(e, _)| e)
+}
+
+/// [`tight`], and the enclosures at the midpoint it used (for the interval Newton step).
+#[allow(clippy::float_cmp)] // a box of one point is exactly that
+fn tight_and_mid<F: Flux + ?Sized>(
+    flux: &F,
+    a: f64,
+    b: f64,
+) -> Option<([Interval; 4], [Interval; 4])> {
     let x = Interval::new(a, b);
     let j = flux.enclose(x)?;
     if a == b {
-        return Some(j);
+        return Some((j, j));
     }
     let m = 0.5 * (a + b);
     let p = flux.enclose(Interval::point(m))?;
@@ -102,12 +112,15 @@ fn tight<F: Flux + ?Sized>(flux: &F, a: f64, b: f64) -> Option<[Interval; 4]> {
     let r2 = crate::expr::Scalar::powi(r, 2);
     let half = Interval::point(0.5);
     let meet = |nat: Interval, taylor: Interval| nat.intersect(taylor).unwrap_or(nat);
-    Some([
-        meet(j[0], p[0] + p[1] * r + half * j[2] * r2),
-        meet(j[1], p[1] + p[2] * r + half * j[3] * r2),
-        meet(j[2], p[2] + j[3] * r),
-        j[3],
-    ])
+    Some((
+        [
+            meet(j[0], p[0] + p[1] * r + half * j[2] * r2),
+            meet(j[1], p[1] + p[2] * r + half * j[3] * r2),
+            meet(j[2], p[2] + j[3] * r),
+            j[3],
+        ],
+        p,
+    ))
 }
 
 /// Prove (2.13) on [0, 1] by bisection: F, F', F'' bounded and F > 0 inside. `f_size` is
@@ -270,7 +283,7 @@ pub fn maximum<F: Flux + ?Sized>(flux: &F) -> Option<(f64, usize)> {
         }
         let m = 0.5 * (a + b);
         consider(m, &mut best, &mut best_x);
-        let e = tight(flux, a, b)?;
+        let (e, at_m) = tight_and_mid(flux, a, b)?;
         if e[0].hi < best {
             continue; // cannot hold the maximum
         }
@@ -295,7 +308,6 @@ pub fn maximum<F: Flux + ?Sized>(flux: &F) -> Option<(f64, usize)> {
             continue; // the midpoint was considered
         }
         // The global maximum is a root of F': keep the parts of the box that can hold one.
-        let at_m = tight(flux, m, m)?;
         let (pieces, _) = newton_pieces(a, b, m, at_m[1], e[2]);
         for (lo, hi) in pieces.into_iter().rev() {
             stack.push((lo, hi));
@@ -338,7 +350,7 @@ pub fn inflections_checked<F: Flux + ?Sized>(flux: &F) -> Option<(Vec<f64>, usiz
         if boxes > MAX_BOXES {
             return None;
         }
-        let e = tight(flux, a, b)?;
+        let (e, at_m) = tight_and_mid(flux, a, b)?;
         if e[2].lo > 0.0 || e[2].hi < 0.0 {
             continue; // F'' of one sign
         }
@@ -372,7 +384,6 @@ pub fn inflections_checked<F: Flux + ?Sized>(flux: &F) -> Option<(Vec<f64>, usiz
             continue;
         }
         // F'' is not monotone here: keep the parts of the box that can hold a root of F''.
-        let at_m = tight(flux, m, m)?;
         let (pieces, _) = newton_pieces(a, b, m, at_m[2], e[3]);
         for (lo, hi) in pieces.into_iter().rev() {
             stack.push((lo, hi));
