@@ -236,7 +236,7 @@ fn tidy(c: Coef) -> f64 {
 
 impl Expr {
     /// The collected form of `self` for printing (see the module notes), or `None` when the
-    /// expansion would exceed [`MAX_TERMS`] terms. Equal to `self` up to the rounding of
+    /// expansion would exceed 256 terms. Equal to `self` up to the rounding of
     /// the expanded coefficients, wherever `self` is defined.
     pub fn collected(&self, var: &str) -> Option<Expr> {
         let mut atoms = Atoms {
