@@ -784,20 +784,22 @@ impl<'a> Fit<'a> {
     }
 
     /// chi^2 minimised over the other free parameters with parameter `c` held at internal
-    /// value `x`, warm-started from `warm` (updated).
-    fn profile_cost(&self, c: usize, x: f64, warm: &mut Vec<f64>) -> Option<f64> {
+    /// value `x`, from `start` (the other parameters): the cost and the minimiser.
+    fn profile_cost(&self, c: usize, x: f64, start: &[f64]) -> Option<(f64, Vec<f64>)> {
         if self.free.len() == 1 {
             return self
                 .residuals(&self.values_at(&[], Some((0, x))))
-                .map(|r| r.iter().map(|v| v * v).sum());
+                .map(|r| (r.iter().map(|v| v * v).sum(), Vec::new()));
         }
-        let m = self.descend(warm, Some((c, x)), PROFILE_MAX_ITER).ok()?;
-        *warm = m.u.clone();
-        Some(m.cost)
+        let m = self.descend(start, Some((c, x)), PROFILE_MAX_ITER).ok()?;
+        Some((m.cost, m.u))
     }
 
     /// One end of the profile-likelihood interval of parameter `c` in direction `dir`:
-    /// (value, whether it is the bound of the range).
+    /// (value, whether it is the bound of the range). Each re-minimisation along the
+    /// profile starts from the optimum of the others at the nearest profile point found so
+    /// far (a start extrapolated along the correlation was tried: on point data, whose cost
+    /// is rugged at the scale of a shock crossing a datum, it lands in other local minima).
     fn profile_end(
         &self,
         best: &crate::lm::Minimum,
@@ -820,12 +822,21 @@ impl<'a> Fit<'a> {
             .filter(|&i| i != c)
             .map(|i| best.u[i])
             .collect();
-        let mut warm = others.clone();
-        let g = |x: f64, warm: &mut Vec<f64>| -> Option<f64> {
-            self.profile_cost(c, x, warm).map(|v| (v - chi2).max(0.0))
+        // The nearest profile point found so far (x, optimum of the others there).
+        let mut warm = (u_hat, others);
+        let g = |x: f64, warm: &(f64, Vec<f64>)| -> Option<(f64, Vec<f64>)> {
+            self.profile_cost(c, x, &warm.1)
+                .map(|(v, u)| ((v - chi2).max(0.0), u))
         };
-        // Bracket: steps of 1, 2, 4, ... standard errors (internal coordinates).
-        let mut step = se_u.unwrap_or(0.05).min((bound - u_hat).abs().max(1e-12));
+        // Accept a trial whose cost is this close to the target: for a cost quadratic in
+        // the parameter, |g - delta| < 2 sqrt(delta s^2) INTERVAL_TOL puts the end within
+        // INTERVAL_TOL standard errors (s^2 = delta / CHI2_1_95).
+        let close = 2.0 * delta / CHI2_1_95.sqrt() * INTERVAL_TOL;
+        // Bracket: the first trial where a quadratic cost would reach delta (sqrt(3.84) =
+        // 1.96 standard errors), then steps extrapolated from sqrt(g), which is linear in
+        // the parameter for a quadratic cost (at least 1.25x and at most 4x the last).
+        let mut step =
+            (CHI2_1_95.sqrt() * se_u.unwrap_or(0.05)).min((bound - u_hat).abs().max(1e-12));
         let (mut a, mut ga) = (u_hat, 0.0);
         let mut b;
         let mut gb;
@@ -835,8 +846,15 @@ impl<'a> Fit<'a> {
             if at_bound {
                 b = bound;
             }
-            match g(b, &mut warm) {
-                Some(v) => gb = v,
+            match g(b, &warm) {
+                Some((v, u)) => {
+                    gb = v;
+                    if gb < delta {
+                        warm = (b, u);
+                    } else if (gb - delta).abs() < close {
+                        return (p.to_p(b), false);
+                    }
+                }
                 // The model fails here: treat the failing region as excluded.
                 None => {
                     gb = f64::INFINITY;
@@ -845,12 +863,20 @@ impl<'a> Fit<'a> {
             if gb >= delta {
                 break;
             }
+            if (delta - gb) < close && !at_bound {
+                return (p.to_p(b), false);
+            }
             if at_bound {
                 return (bound_p, true);
             }
             a = b;
             ga = gb;
-            step *= 2.0;
+            let grow = if gb > 0.0 {
+                ((delta / gb).sqrt() * 1.1).clamp(1.25, 4.0)
+            } else {
+                4.0
+            };
+            step *= grow;
         }
         // Solve sqrt(g) = sqrt(delta) (sqrt(g) is nearly linear in the parameter) by
         // regula falsi with bisection when the bracket does not shrink.
@@ -870,15 +896,23 @@ impl<'a> Fit<'a> {
             let lo_x = a.min(b) + 0.05 * (b - a).abs();
             let hi_x = a.max(b) - 0.05 * (b - a).abs();
             x = x.clamp(lo_x, hi_x);
-            let mut w = warm.clone();
-            let gx = g(x, &mut w).unwrap_or(f64::INFINITY);
-            if gx < delta {
-                a = x;
-                ga = gx;
-                warm = w;
-            } else {
-                b = x;
-                gb = gx;
+            match g(x, &warm) {
+                Some((gx, _)) if (gx - delta).abs() < close => {
+                    return (p.to_p(x), false);
+                }
+                Some((gx, u)) if gx < delta => {
+                    a = x;
+                    ga = gx;
+                    warm = (x, u);
+                }
+                Some((gx, _)) => {
+                    b = x;
+                    gb = gx;
+                }
+                None => {
+                    b = x;
+                    gb = f64::INFINITY;
+                }
             }
         }
         let x = if gb.is_finite() && gb > ga {
