@@ -87,7 +87,7 @@ pub struct FitArgs {
     /// Forward model (default: exact, or fv when D_r is free or given > 0).
     #[arg(long, value_enum)]
     pub model: Option<ModelArg>,
-    /// Node spacing of F_delta for --model track, in (0, 0.1] (default 1/1024).
+    /// Node spacing of F_delta for --model track, in [1/65536, 0.1] (default 1/1024).
     #[arg(long, allow_hyphen_values = true)]
     pub delta: Option<f64>,
     /// Cells across the depth of the FV model.
@@ -141,6 +141,13 @@ fn model_kind(args: &FitArgs) -> Result<ModelKind, BoxError> {
                 .delta
                 .unwrap_or(segflux_fit::model::TRACK_DEFAULT_DELTA);
             segflux_track::node_intervals(delta)?;
+            if delta < segflux_fit::model::TRACK_MIN_DELTA {
+                return Err(format!(
+                    "--delta {delta}: --model track takes a node spacing in [1/65536, 0.1] \
+                     (each of the fit's hundreds of solves builds 1/delta nodes)"
+                )
+                .into());
+            }
             Ok(ModelKind::Track { delta })
         }
     }

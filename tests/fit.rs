@@ -205,6 +205,8 @@ fn bad_input_is_a_clear_error() {
     a.extend(["--profiles", ok.to_str().unwrap(), "--model", "track"]);
     let bad_delta = [a.clone(), vec!["--delta", "0.5"]].concat();
     assert!(segflux_err(&bad_delta).contains("--delta = 0.5 must lie in (0, 0.1]"));
+    let tiny_delta = [a.clone(), vec!["--delta", "1e-9"]].concat();
+    assert!(segflux_err(&tiny_delta).contains("[1/65536, 0.1]"));
     let diffuse = [a.clone(), vec!["--dr", "0.1"]].concat();
     assert!(segflux_err(&diffuse).contains("non-diffuse"));
     let mut a: Vec<&str> = base.to_vec();

@@ -68,6 +68,12 @@ pub enum ModelKind {
 /// solves stays interactive.
 pub const TRACK_DEFAULT_DELTA: f64 = 1.0 / 1024.0;
 
+/// The smallest node spacing the track model accepts: 2^-16. A fit makes hundreds of
+/// solves, each building F_delta on 1/delta nodes and tracking O(1/delta) fronts; at 2^-16
+/// (65,537 nodes) one solve is already ~64 times the default's work, and a spacing far
+/// below would ask for gigabytes (1e-9: 8 GB for the node table alone).
+pub const TRACK_MIN_DELTA: f64 = 1.0 / 65536.0;
+
 impl ModelKind {
     /// Whether the model is non-diffuse (D_r = 0).
     pub fn non_diffuse(self) -> bool {
@@ -588,6 +594,12 @@ impl Problem {
                     .into(),
             ));
         };
+        if delta < TRACK_MIN_DELTA {
+            return Err(Error::Setup(format!(
+                "--delta {delta}: the track model of the fit takes a node spacing of at least \
+                 1/65536 (each of its hundreds of solves builds 1/delta nodes)"
+            )));
+        }
         let sr = Self::get(values, "sr")?;
         let x = Self::get(values, self.inflow.parameter())?;
         let inflow = match self.inflow {
