@@ -321,6 +321,7 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
                 "convex": a.convex,
                 "inflections": a.inflections.iter().map(|x| num(*x)).collect::<Vec<_>>(),
                 "phi_inf": opt(a.phi_inf()),
+                "inflection_side": a.inflection_side().map(|x| x.as_str()),
                 "phi_c": opt(a.phi_c),
                 "phi_d": opt(a.phi_d),
                 "formula": f,
@@ -349,6 +350,17 @@ fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
     s += &format!("convex      {}   (-S_r F'' > 0 on (0, 1))\n", a.convex);
     let infl: Vec<String> = a.inflections.iter().map(|x| format!("{x:.12}")).collect();
     s += &format!("inflections [{}]\n", infl.join(", "));
+    if let Some(side) = a.inflection_side() {
+        s += &format!(
+            "side        {}   ({})\n",
+            side.as_str(),
+            match side {
+                generic::InflectionSide::AboveMax => "the paper's class (3.5)",
+                generic::InflectionSide::BelowMax =>
+                    "the mirrored class: solved as F(1 - phi) reflected, psi -> 1 - psi",
+            }
+        );
+    }
     s += &format!("phi_c = 1°  {}   (3.3)\n", show(a.phi_c));
     s += &format!("phi_d       {}   (3.9)\n", show(a.phi_d));
     Ok(s)
@@ -369,6 +381,12 @@ fn image(args: &ImageArgs) -> Result<String, Error> {
 }
 
 fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
+    if args.waves && !args.flux.json {
+        return Err(ignored(
+            "--waves",
+            "the wave geometry is printed only in the JSON; add --json",
+        ));
+    }
     let setup = Setup::load(&args.flux)?;
     let at = parse_at(&args.at)?;
     let problem = ProblemArgs {
@@ -398,6 +416,7 @@ fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
                 "xi_f": num(sol.xi_f),
                 "image": opt(sol.phi0_image),
                 "phi_fan": opt(sol.phi_fan),
+                "mirrored": sol.mirrored.is_some(),
             }),
         );
         if args.waves {
@@ -415,6 +434,7 @@ fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
         sol.sr,
         sol.regime.as_str()
     );
+    s += &mirror_text(sol.mirrored.is_some(), "phi0");
     s += &points_text(&pts);
     s += &format!("xi_F = {}   (5.14)\n", fmt_len(sol.xi_f));
     s += &at_text(&solution, &at)?;
@@ -422,6 +442,12 @@ fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
 }
 
 fn graded(args: &GradedArgs) -> Result<String, Error> {
+    if args.waves && !args.flux.json {
+        return Err(ignored(
+            "--waves",
+            "the wave geometry is printed only in the JSON; add --json",
+        ));
+    }
     let setup = Setup::load(&args.flux)?;
     let at = parse_at(&args.at)?;
     let problem = ProblemArgs {
@@ -454,6 +480,7 @@ fn graded(args: &GradedArgs) -> Result<String, Error> {
                 "points": points_json(&pts),
                 "phi_f": opt(sol.phi_f),
                 "phi_e": opt(sol.phi_e),
+                "mirrored": sol.mirrored.is_some(),
             }),
         );
         if args.waves {
@@ -471,6 +498,7 @@ fn graded(args: &GradedArgs) -> Result<String, Error> {
         sol.sr,
         sol.regime.as_str()
     );
+    s += &mirror_text(sol.mirrored.is_some(), "psi_A");
     s += &points_text(&pts);
     if let Some(p) = sol.phi_f {
         s += &format!("phi_F = {p}   (6.9)\n");
@@ -480,6 +508,17 @@ fn graded(args: &GradedArgs) -> Result<String, Error> {
     }
     s += &at_text(&solution, &at)?;
     Ok(s)
+}
+
+/// The line that says a solution is the reflection of the problem of F(1 - phi).
+fn mirror_text(mirrored: bool, parameter: &str) -> String {
+    if mirrored {
+        format!(
+            "mirrored: the solution for F(1 - phi) with 1 - {parameter}, reflected (psi -> 1 - psi, phi -> 1 - phi); points keep their names\n"
+        )
+    } else {
+        String::new()
+    }
 }
 
 fn at_text(sol: &Sol, at: &[(f64, f64)]) -> Result<String, Error> {
@@ -620,6 +659,13 @@ fn profile(args: &ProfileArgs) -> Result<String, Error> {
 }
 
 fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
+    if args.flux.json {
+        return Err(ignored(
+            "--json",
+            "`field` writes CSV (to --out, or to standard output with --out -)",
+        )
+        .into());
+    }
     let setup = Setup::load(&args.flux)?;
     if args.nx < 2 || args.nz < 2 {
         return Err("--nx and --nz must be at least 2".into());
@@ -627,6 +673,9 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
     // A grid point costs one CSV line of three or four shortest round-trip numbers.
     generic::input::check_memory("--nx * --nz", args.nx as u128 * args.nz as u128, 80)?;
     let track = args.engine == crate::track_cmd::FieldEngine::Track;
+    if args.delta.is_some() && !track {
+        return Err(ignored("--delta", "F_delta is used only with --engine track").into());
+    }
     // The exact solution answers, or gives the default extent for tracking.
     let sol = if track && args.xi_max.is_some() {
         None
@@ -719,6 +768,14 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
         args.nz,
         path.display()
     ))
+}
+
+/// The error for a flag that would do nothing in this combination.
+pub(crate) fn ignored(flag: &str, reason: &str) -> Error {
+    Error::IgnoredFlag {
+        flag: flag.into(),
+        reason: reason.into(),
+    }
 }
 
 /// Add the keys of `more` (an object) to `v` (an object).

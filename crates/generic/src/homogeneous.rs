@@ -13,7 +13,10 @@ pub const DOUBLE_ZERO_RTOL: f64 = 1e-13;
 
 /// Check the flux is in the class the section 5-6 constructions are derived for, and return
 /// its single inflection point phi_inf (None for a convex flux).
-pub fn construction_class<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis) -> Result<Option<f64>> {
+pub(crate) fn construction_class<F: Flux + ?Sized>(
+    flux: &F,
+    a: &FluxAnalysis,
+) -> Result<Option<f64>> {
     match a.inflections.as_slice() {
         [] => Ok(None),
         [x] if *x > a.phi_max && flux.d2f(0.5 * (x + 1.0)) > 0.0 => Ok(Some(*x)),
@@ -26,7 +29,7 @@ pub fn construction_class<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis) -> Resul
 }
 
 /// F'(1), with a double zero of F at 1 returned as exactly 0.
-pub fn slope_at_one<F: Flux + ?Sized>(flux: &F) -> f64 {
+pub(crate) fn slope_at_one<F: Flux + ?Sized>(flux: &F) -> f64 {
     let d1 = flux.df(1.0);
     let scale = flux.df(0.0).abs().max(d1.abs());
     if d1.abs() <= DOUBLE_ZERO_RTOL * scale {
@@ -80,6 +83,9 @@ pub fn solve_homogeneous<F: Flux + ?Sized>(
 ) -> Result<HomogeneousSolution> {
     check_open_unit("phi0", phi0)?;
     crate::error::check_positive("S_r", sr)?;
+    if crate::mirror::is_mirrored(a) {
+        return crate::mirror::solve_homogeneous(flux, a, phi0, sr);
+    }
     let phi_inf = construction_class(flux, a)?;
     let regime = homogeneous_regime(a, phi_inf, phi0);
     let f0 = flux.f(phi0);
@@ -109,6 +115,7 @@ pub fn solve_homogeneous<F: Flux + ?Sized>(
                 f: pf,
                 xi_f,
                 waves,
+                mirrored: None,
             })
         }
         HomogeneousRegime::SemiShock | HomogeneousRegime::Fan => {
@@ -167,6 +174,7 @@ pub fn solve_homogeneous<F: Flux + ?Sized>(
                 f: pf,
                 xi_f,
                 waves,
+                mirrored: None,
             })
         }
     }
