@@ -104,6 +104,9 @@ fn track_bad_input_names_the_flag() {
     assert!(e.contains("--delta = 0.2 must lie in (0, 0.1]"), "{e}");
     let e = run(&["--psi-a", "0.5", "--delta", "0"]);
     assert!(e.contains("--delta = 0 must lie in (0, 0.1]"), "{e}");
+    // Refused before allocation, not an abort on 8 GB (segflux_err checks the exit code).
+    let e = run(&["--psi-a", "0.5", "--delta", "1e-9"]);
+    assert!(e.contains("--delta nodes = 1000000001 needs about"), "{e}");
     let e = run(&["--phi0", "1.5", "--delta", "0.05"]);
     assert!(e.contains("--phi0: phi0 = 1.5 must lie in [0, 1]"), "{e}");
     let p = write_temp(

@@ -153,13 +153,27 @@ impl PartialOrd for Pending {
     }
 }
 
-/// The node count N = ceil(1 / delta) for a validated delta.
+/// Memory of one node of F_delta: its value (8 bytes), the two vertex links and the two
+/// run ends (4 x 4 bytes), and a hull slot in the Riemann solves (4 bytes), rounded up.
+const BYTES_PER_NODE: u128 = 32;
+
+/// The node count N = ceil(1 / delta) for a validated delta. A delta so small that the
+/// nodes would not fit in [`segflux_generic::input::MAX_REQUEST_BYTES`] (below about
+/// 1.5e-8) is refused before anything is allocated, with the count and the bytes.
 pub fn node_intervals(delta: f64) -> Result<u32> {
     if !(delta > 0.0 && delta <= DELTA_MAX) {
         return Err(Error::BadDelta { value: delta });
     }
     // 1/delta rounded up, tolerating the rounding of 1/(1/N).
-    Ok(((1.0 / delta) * (1.0 - 4.0 * f64::EPSILON)).ceil() as u32)
+    let n = ((1.0 / delta) * (1.0 - 4.0 * f64::EPSILON)).ceil();
+    // `as u128` saturates, so even 1/5e-324 gives a count the check refuses; every count
+    // it lets through is below 2^26 and fits in u32.
+    segflux_generic::input::check_memory(
+        "--delta nodes",
+        (n as u128).saturating_add(1),
+        BYTES_PER_NODE,
+    )?;
+    Ok(n as u32)
 }
 
 /// Solve (4.3) by front tracking for the inflow `inflow` (`flag` names its command-line

@@ -240,6 +240,16 @@ fn bad_input_is_a_typed_error_naming_the_flag() {
         assert!(matches!(e, Error::BadDelta { .. }), "{e}");
         assert!(e.to_string().starts_with("--delta = "), "{e}");
     }
+    // So small a delta that its nodes do not fit in memory: refused before allocation
+    // (1e-9 aborted the process on an 8 GB allocation; 5e-324 would overflow the u32 count).
+    for d in [1e-9, 1e-12, 5e-324] {
+        let e = solve(&f, 0.5, &g, d, 1.0).unwrap_err();
+        assert!(
+            matches!(e, Error::Flux(segflux_generic::Error::TooLarge { .. })),
+            "{e}"
+        );
+        assert!(e.to_string().starts_with("--delta nodes = "), "{e}");
+    }
     let e = solve(&f, 0.5, &g, 0.05, -1.0).unwrap_err();
     assert!(e.to_string().starts_with("--xi-end = -1"), "{e}");
     let bad = Inflow::Layers(vec![
