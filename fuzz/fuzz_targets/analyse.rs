@@ -27,7 +27,14 @@ fuzz_target!(|data: &[u8]| {
     let Ok(a) = analyse(&flux) else {
         return;
     };
-    assert!(a.scale.is_finite() && a.scale > 0.0, "{src}: scale {}", a.scale);
+    // The scale is positive; it may be infinite (or 0) only where the factor is beyond the
+    // f64 range (a formula of size 1e-320), and then log10_scale is finite (family.rs).
+    assert!(a.scale > 0.0, "{src}: scale {}", a.scale);
+    let log10 = flux.log10_scale();
+    assert!(log10.is_finite(), "{src}: log10_scale {log10}");
+    if !a.scale.is_finite() {
+        assert!(log10.abs() > 300.0, "{src}: scale {} with log10_scale {log10}", a.scale);
+    }
     assert!((0.0..=1.0).contains(&a.phi_max), "{src}: phi_max {}", a.phi_max);
     for x in a.inflections.iter().chain(a.phi_c.iter()).chain(a.phi_d.iter()) {
         assert!((0.0..=1.0).contains(x), "{src}: {x}");
