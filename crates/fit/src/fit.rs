@@ -19,7 +19,8 @@
 //! from 1/4 to 4 times the given value; for more, a Halton set of 12 points), with a
 //! smoothed objective ([`COARSE_WIDEN`]); runs Levenberg-Marquardt ([`crate::lm`]) from the
 //! [`LM_STARTS`] best on the smoothed objective, then from each distinct minimum of that on
-//! the data's own objective, and keeps the lowest minimum.
+//! the data's own objective, and keeps the lowest minimum. With the FV model the first
+//! stage (starts and smoothed descents) marches on a coarse grid ([`FV_COARSE_CELLS`]).
 //!
 //! **Uncertainty.** With J the Jacobian of the weighted residuals at the optimum (in the
 //! parameters themselves), the covariance is (J^T J)^-1 = V S^-2 V^T from the SVD of J,
@@ -41,8 +42,8 @@ use faer::Mat;
 
 use crate::data::Data;
 use crate::error::{Error, Result};
-use crate::lm::{jacobian, minimise, svd};
-use crate::model::{Problem, PROBLEM_PARAMETERS};
+use crate::lm::{jacobian_model, minimise_model, svd, Evaluation, Stop};
+use crate::model::{ModelKind, Problem, PROBLEM_PARAMETERS};
 
 /// Levenberg-Marquardt runs from the best starts.
 pub const LM_STARTS: usize = 4;
@@ -55,8 +56,21 @@ pub const LM_STARTS: usize = 4;
 pub const COARSE_WIDEN: f64 = 0.05;
 /// Iterations of one Levenberg-Marquardt run.
 const LM_MAX_ITER: usize = 100;
+/// The FV model's first stage (the starts and the coarse descents) marches on this many
+/// cells when the fit's own grid is finer. A march costs cells x steps, and the stable
+/// step is proportional to the cell width, so 50 cells cost 1/64 of 400. The first stage
+/// only has to find the basin: the second-order scheme's error at 50 cells (a numerical
+/// diffusion of order 1e-3 on these profiles, below the D_r of any measured avalanche) moves
+/// the coarse optimum a little, and the fine stage descends from there on the fit's grid.
+pub const FV_COARSE_CELLS: usize = 50;
 /// Iterations of a coarse-stage run: it only has to land in the right basin.
 const COARSE_MAX_ITER: usize = 20;
+/// A coarse-stage run stops when a step lowers the smoothed cost by less than this
+/// fraction. The smoothed optimum is not the answer (the fine stage descends from it with
+/// the data's own windows), so it need not be found to the fine stage's 1e-12: 1e-3 of the
+/// cost is a step of about 3 % of a standard error near a quadratic minimum, far inside the
+/// basin the fine stage needs.
+const COARSE_COST_TOL: f64 = 1e-3;
 /// Iterations of each re-minimisation along a profile (warm-started from its neighbour).
 const PROFILE_MAX_ITER: usize = 40;
 /// Profile-likelihood intervals for at most this many free parameters.
@@ -76,9 +90,14 @@ const SINGULAR_RATIO: f64 = 1e-6;
 /// Interval ends are found to this fraction of the standard error (in internal
 /// coordinates): far below the interval's own statistical uncertainty.
 const INTERVAL_TOL: f64 = 1e-4;
-/// Coarse minima closer than this in every internal coordinate are the same (1e-7 of an
-/// order-one range: far below any reported uncertainty, above the descent's tolerance).
-const SAME_MINIMUM: f64 = 1e-7;
+/// Coarse minima closer than this in every internal coordinate are the same, and need one
+/// fine descent. The coarse runs stop at [`COARSE_COST_TOL`], a few per cent of a standard
+/// error short of the smoothed optimum, so runs into one basin end up to that far apart;
+/// 1e-3 of an order-one range is more than that for any parameter the data determine to
+/// better than a few per cent of its range, and far less than the distance between the
+/// regimes' distinct minima. (Runs that end further apart in one basin only cost a second
+/// fine descent to the same minimum.)
+const SAME_MINIMUM: f64 = 1e-3;
 /// Two minima are distinct when some parameter differs by more than this many standard
 /// errors.
 const DISTINCT_MINIMA: f64 = 3.0;
@@ -261,6 +280,9 @@ pub struct Fit<'a> {
     obs: Vec<f64>,
     sigma: Vec<f64>,
     sigma_known: bool,
+    /// The first stage's problem where it differs from `problem` (the FV model on a
+    /// coarser grid, [`FV_COARSE_CELLS`]).
+    coarse: Option<Problem>,
     /// Compute profile-likelihood intervals.
     pub intervals: bool,
 }
@@ -301,12 +323,12 @@ impl<'a> Fit<'a> {
             }
             params.push(p);
         }
-        if free.iter().any(|f| f == "dr") && problem.model == crate::model::ModelKind::Exact {
-            return Err(Error::Setup(
-                "`dr` cannot be free with the exact model, which is non-diffuse (D_r = 0): \
-                 use --model fv"
-                    .into(),
-            ));
+        if free.iter().any(|f| f == "dr") && problem.model.non_diffuse() {
+            return Err(Error::Setup(format!(
+                "`dr` cannot be free with the {} model, which is non-diffuse (D_r = 0): \
+                 use --model fv",
+                problem.model.name()
+            )));
         }
         for k in PROBLEM_PARAMETERS {
             if k != "phi0" && k != "psi_a" && !values.contains_key(k) {
@@ -326,6 +348,14 @@ impl<'a> Fit<'a> {
             obs,
             sigma,
             sigma_known,
+            coarse: match problem.model {
+                ModelKind::Fv { cells } if cells > FV_COARSE_CELLS => {
+                    Some(problem.with_model(ModelKind::Fv {
+                        cells: FV_COARSE_CELLS,
+                    }))
+                }
+                _ => None,
+            },
             intervals: true,
         })
     }
@@ -352,10 +382,23 @@ impl<'a> Fit<'a> {
     }
 
     fn residuals_widened(&self, values: &BTreeMap<String, f64>, widen: f64) -> Option<Vec<f64>> {
-        let pred = self
-            .problem
-            .predict_widened(values, self.data, widen)
-            .ok()?;
+        self.evaluate(values, None, widen).map(|e| e.r)
+    }
+
+    /// The weighted residuals at `values`, with the closed-form Jacobian columns the
+    /// model has (in the internal coordinates of the free parameters other than `fixed`).
+    fn evaluate(
+        &self,
+        values: &BTreeMap<String, f64>,
+        fixed: Option<usize>,
+        widen: f64,
+    ) -> Option<Evaluation> {
+        // The first stage (widened windows) on the coarse problem where there is one.
+        let problem = match (&self.coarse, widen > 0.0) {
+            (Some(c), true) => c,
+            _ => self.problem,
+        };
+        let pred = problem.predict_widened(values, self.data, widen).ok()?;
         let r: Vec<f64> = pred
             .values
             .iter()
@@ -363,7 +406,26 @@ impl<'a> Fit<'a> {
             .zip(&self.sigma)
             .map(|((m, d), s)| (m - d) / s)
             .collect();
-        r.iter().all(|x| x.is_finite()).then_some(r)
+        if !r.iter().all(|x| x.is_finite()) {
+            return None;
+        }
+        let columns = self
+            .free
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| Some(*i) != fixed)
+            .map(|(_, p)| match (&pred.d_sr, p.name.as_str()) {
+                (Some(d), "sr") => {
+                    // u = ln S_r: dr/du = S_r dm/dS_r / sigma.
+                    let sr = values["sr"];
+                    let col: Vec<f64> =
+                        d.iter().zip(&self.sigma).map(|(d, s)| sr * d / s).collect();
+                    col.iter().all(|x| x.is_finite()).then_some(col)
+                }
+                _ => None,
+            })
+            .collect();
+        Some(Evaluation { r, columns })
     }
 
     fn bounds(&self, skip: Option<usize>) -> (Vec<f64>, Vec<f64>) {
@@ -459,9 +521,19 @@ impl<'a> Fit<'a> {
         max_iter: usize,
         widen: f64,
     ) -> Result<crate::lm::Minimum> {
+        self.descend_until(u0, fixed, Stop::iterations(max_iter), widen)
+    }
+
+    fn descend_until(
+        &self,
+        u0: &[f64],
+        fixed: Option<(usize, f64)>,
+        stop: Stop,
+        widen: f64,
+    ) -> Result<crate::lm::Minimum> {
         let (lo, hi) = self.bounds(fixed.map(|f| f.0));
-        let mut f = |u: &[f64]| self.residuals_widened(&self.values_at(u, fixed), widen);
-        minimise(&mut f, u0, &lo, &hi, max_iter)
+        let mut f = |u: &[f64]| self.evaluate(&self.values_at(u, fixed), fixed.map(|f| f.0), widen);
+        minimise_model(&mut f, u0, &lo, &hi, stop)
     }
 
     /// Run the fit.
@@ -495,7 +567,11 @@ impl<'a> Fit<'a> {
         for (_, u) in scored.iter().take(LM_STARTS) {
             // Coarse stage, then the data's own windows from there (and from the start
             // itself, in case the widened windows moved the minimum away).
-            let from = match self.descend_widened(u, None, COARSE_MAX_ITER, COARSE_WIDEN) {
+            let stop = Stop {
+                max_iter: COARSE_MAX_ITER,
+                cost_tol: COARSE_COST_TOL,
+            };
+            let from = match self.descend_until(u, None, stop, COARSE_WIDEN) {
                 Ok(c) => c.u,
                 Err(_) => u.clone(),
             };
@@ -538,8 +614,13 @@ impl<'a> Fit<'a> {
         // The Jacobian in the parameters themselves: J_p = J_u / (dp/du).
         let jp = if k > 0 {
             let (lo, hi) = self.bounds(None);
-            let mut f = |u: &[f64]| self.residuals(&self.values_at(u, None));
-            let ju = jacobian(&mut f, &best.u, &best.r, &lo, &hi).unwrap_or(best.jacobian.clone());
+            let mut f = |u: &[f64]| self.evaluate(&self.values_at(u, None), None, 0.0);
+            let at = Evaluation {
+                r: best.r.clone(),
+                columns: best.columns.clone(),
+            };
+            let ju =
+                jacobian_model(&mut f, &best.u, &at, &lo, &hi).unwrap_or(best.jacobian.clone());
             Mat::<f64>::from_fn(ju.nrows(), k, |i, c| {
                 ju[(i, c)] / self.free[c].dp_du(best.u[c])
             })

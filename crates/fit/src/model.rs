@@ -4,18 +4,23 @@
 //! - [`ModelKind::Exact`]: the exact non-diffuse solution (section 5 or 6) of the generic
 //!   engine, `solve_homogeneous` / `solve_graded`, for any flux family;
 //! - [`ModelKind::Fv`]: the finite-volume solver of segflux-fv with diffusion D_r, marched
-//!   to the data's stations.
+//!   to the data's stations;
+//! - [`ModelKind::Track`]: front tracking (segflux-track), the exact entropy solution for
+//!   the piecewise-linear interpolant F_delta of the flux on nodes of spacing delta; its
+//!   profiles are piecewise constant, so their window averages are exact, and it converges
+//!   to the exact non-diffuse solution in L1 at rate O(delta).
 
 use std::cell::{Cell, RefCell};
 use std::collections::BTreeMap;
+use std::rc::Rc;
 
 use segflux_fv::{Config, Diffusivity, Godunov, Grid, Inflow, Order, Solver};
 use segflux_generic::{
-    analyse, solve_graded, solve_homogeneous, ExprFlux, Field, FluxFamily, GradedSolution,
-    HomogeneousSolution, Profile, VelocityProfile,
+    analyse, solve_graded, solve_homogeneous, ExprFlux, Field, Flux, FluxAnalysis, FluxFamily,
+    GradedSolution, HomogeneousSolution, Profile, VelocityProfile,
 };
 
-use crate::average::{average_cells, average_psi, average_z, point_window};
+use crate::average::{average_cells, point_window, Station};
 use crate::data::{Data, Observable, Quantity, Sample};
 use crate::error::{Error, Result};
 
@@ -48,6 +53,26 @@ pub enum ModelKind {
         /// Cells across the depth.
         cells: usize,
     },
+    /// Front tracking (non-diffuse).
+    Track {
+        /// Node spacing of the piecewise-linear flux F_delta, in (0, 0.1].
+        delta: f64,
+    },
+}
+
+/// Node spacing of the front-tracking model unless told otherwise: 1/1024. Tracking
+/// converges in L1 at rate O(delta) (Lucier 1986); at 1/1024 the window averages of the
+/// graded problem lie within ~1e-3 of the exact solution's (measured in
+/// `track_model_recovers_exact_data`), below the noise of any measured profile, and one
+/// solve to xi_F costs under a millisecond (the `track` bench), so a fit of a few hundred
+/// solves stays interactive.
+pub const TRACK_DEFAULT_DELTA: f64 = 1.0 / 1024.0;
+
+impl ModelKind {
+    /// Whether the model is non-diffuse (D_r = 0).
+    pub fn non_diffuse(self) -> bool {
+        matches!(self, ModelKind::Exact | ModelKind::Track { .. })
+    }
 }
 
 impl ModelKind {
@@ -56,6 +81,7 @@ impl ModelKind {
         match self {
             ModelKind::Exact => "exact",
             ModelKind::Fv { .. } => "fv",
+            ModelKind::Track { .. } => "track",
         }
     }
 }
@@ -93,12 +119,29 @@ pub struct Problem {
     pub point_half_width: f64,
     /// FV: the fixed number of steps to the last station (0 until the first evaluation).
     fv_steps: Cell<usize>,
-    /// The last family member instantiated, with its settings.
-    last_flux: RefCell<Option<Member>>,
+    /// The family members instantiated last, most recent first ([`MEMBER_CACHE`]).
+    members: RefCell<Vec<Rc<Member>>>,
 }
 
-/// A family member with the settings it was instantiated with.
-type Member = (Vec<(String, f64)>, ExprFlux);
+/// Family members kept by a [`Problem`]. A member (its tapes compiled, its positivity
+/// proven by interval arithmetic, its maximum normalised) and its analysis depend only on
+/// the family parameters, and a fit asks for the same few parameter vectors again and
+/// again: a difference Jacobian perturbs one parameter at a time, so every column but the
+/// family parameter's own comes back to the base point, and the starts share their family
+/// values along each line of the grid. Eight members hold the base point, its perturbed
+/// neighbours for up to three family parameters, and a trial step.
+pub const MEMBER_CACHE: usize = 8;
+
+/// A family member with the settings it was instantiated with, and its analysis (an
+/// error kept as text: a member outside the class stays outside).
+#[derive(Debug)]
+pub struct Member {
+    settings: Vec<(String, f64)>,
+    /// The flux.
+    pub flux: ExprFlux,
+    /// Its analysis (section 3), or why it has none.
+    pub analysis: std::result::Result<FluxAnalysis, segflux_generic::Error>,
+}
 
 /// A model evaluation: the value for each datum, and the regime of the exact solution.
 #[derive(Debug, Clone)]
@@ -107,6 +150,9 @@ pub struct Prediction {
     pub values: Vec<f64>,
     /// The regime name of the exact solution (as in the solvers' JSON).
     pub regime: Option<String>,
+    /// d(value)/dS_r for each datum, where it is known in closed form (the exact model on
+    /// profiles in mapped coordinates, see [`Problem::predict_widened`]).
+    pub d_sr: Option<Vec<f64>>,
 }
 
 /// An exact solution of either problem.
@@ -164,19 +210,26 @@ impl Exact {
         })
     }
 
+    fn phi_at(&self, flux: &ExprFlux, st: &mut Station, psi: f64) -> Result<f64> {
+        Ok(match self {
+            Exact::Homogeneous(s) => st.phi_at(s, flux, psi)?,
+            Exact::Graded(s) => st.phi_at(s, flux, psi)?,
+        })
+    }
+
     fn average(
         &self,
         flux: &ExprFlux,
-        p: &Profile,
+        st: &mut Station,
         v: Option<&VelocityProfile>,
         a: f64,
         b: f64,
     ) -> Result<f64> {
         Ok(match (self, v) {
-            (Exact::Homogeneous(s), None) => average_psi(s, flux, p, a, b)?,
-            (Exact::Graded(s), None) => average_psi(s, flux, p, a, b)?,
-            (Exact::Homogeneous(s), Some(v)) => average_z(s, flux, p, v, a, b)?,
-            (Exact::Graded(s), Some(v)) => average_z(s, flux, p, v, a, b)?,
+            (Exact::Homogeneous(s), None) => st.average_psi(s, flux, a, b)?,
+            (Exact::Graded(s), None) => st.average_psi(s, flux, a, b)?,
+            (Exact::Homogeneous(s), Some(v)) => st.average_z(s, flux, v, a, b)?,
+            (Exact::Graded(s), Some(v)) => st.average_z(s, flux, v, a, b)?,
         })
     }
 }
@@ -206,14 +259,30 @@ impl Problem {
             model,
             point_half_width: crate::average::POINT_HALF_WIDTH,
             fv_steps: Cell::new(0),
-            last_flux: RefCell::new(None),
+            members: RefCell::new(Vec::new()),
         }
     }
 
-    /// The family member with the family parameters in `values` (the last one is kept:
-    /// a fit changes S_r or the inflow far more often than the flux, and instantiating a
-    /// member compiles its tapes and normalises it numerically).
+    /// The same problem with another forward model (an empty cache, its own FV step).
+    pub fn with_model(&self, model: ModelKind) -> Problem {
+        let mut p = Problem::new(
+            self.family.clone(),
+            self.inflow,
+            self.velocity.clone(),
+            model,
+        );
+        p.point_half_width = self.point_half_width;
+        p
+    }
+
+    /// The family member with the family parameters in `values`.
     pub fn flux(&self, values: &BTreeMap<String, f64>) -> Result<ExprFlux> {
+        Ok(self.member(values)?.flux.clone())
+    }
+
+    /// The family member with the family parameters in `values`, with its analysis, from
+    /// the cache of the last [`MEMBER_CACHE`] members (compared bit for bit).
+    pub fn member(&self, values: &BTreeMap<String, f64>) -> Result<Rc<Member>> {
         let settings: Vec<(String, f64)> = self
             .family
             .spec()
@@ -221,18 +290,29 @@ impl Problem {
             .keys()
             .filter_map(|k| values.get(k).map(|v| (k.clone(), *v)))
             .collect();
-        if let Some((s, f)) = self.last_flux.borrow().as_ref() {
-            if s.len() == settings.len()
-                && s.iter()
+        let same = |m: &Member| {
+            m.settings.len() == settings.len()
+                && m.settings
+                    .iter()
                     .zip(&settings)
                     .all(|(a, b)| a.0 == b.0 && a.1.to_bits() == b.1.to_bits())
-            {
-                return Ok(f.clone());
-            }
+        };
+        let mut cache = self.members.borrow_mut();
+        if let Some(i) = cache.iter().position(|m| same(m)) {
+            let m = cache.remove(i);
+            cache.insert(0, m.clone());
+            return Ok(m);
         }
-        let f = self.family.instantiate(&settings)?;
-        *self.last_flux.borrow_mut() = Some((settings, f.clone()));
-        Ok(f)
+        let flux = self.family.instantiate(&settings)?;
+        let analysis = analyse(&flux);
+        let m = Rc::new(Member {
+            settings,
+            flux,
+            analysis,
+        });
+        cache.insert(0, m.clone());
+        cache.truncate(MEMBER_CACHE);
+        Ok(m)
     }
 
     fn get(values: &BTreeMap<String, f64>, name: &str) -> Result<f64> {
@@ -244,12 +324,21 @@ impl Problem {
 
     /// The exact solution at these parameter values.
     pub fn exact(&self, flux: &ExprFlux, values: &BTreeMap<String, f64>) -> Result<Exact> {
-        let a = analyse(flux)?;
+        self.exact_with(flux, &analyse(flux)?, values)
+    }
+
+    /// The exact solution at these parameter values, with the flux's analysis.
+    fn exact_with(
+        &self,
+        flux: &ExprFlux,
+        a: &FluxAnalysis,
+        values: &BTreeMap<String, f64>,
+    ) -> Result<Exact> {
         let sr = Self::get(values, "sr")?;
         let x = Self::get(values, self.inflow.parameter())?;
         Ok(match self.inflow {
-            InflowKind::Homogeneous => Exact::Homogeneous(solve_homogeneous(flux, &a, x, sr)?),
-            InflowKind::Graded => Exact::Graded(solve_graded(flux, &a, x, sr)?),
+            InflowKind::Homogeneous => Exact::Homogeneous(solve_homogeneous(flux, a, x, sr)?),
+            InflowKind::Graded => Exact::Graded(solve_graded(flux, a, x, sr)?),
         })
     }
 
@@ -283,6 +372,18 @@ impl Problem {
 
     /// The model's value for every datum, averaged over each datum's window widened by
     /// `widen` on both sides (a smoother objective for the fit's first stage).
+    ///
+    /// For the exact model on profiles in mapped coordinates the prediction also carries
+    /// the derivative of each value with respect to S_r, in closed form. The non-diffuse
+    /// equation (2.18) in mapped coordinates, d phi/d xi - d(S_r F(phi))/d psi = 0 (its
+    /// characteristics psi = psi_c - S_r F'(phi)(xi - xi_c), (6.2), run downward for
+    /// F' > 0), depends on S_r and xi only through S_r xi, so
+    /// phi(xi, psi; S_r) = Phi(S_r xi, psi) and
+    /// d phi/d S_r = (xi / S_r) d phi/d xi = xi dF(phi)/d psi. Integrated over a window
+    /// [a, b] (the integral form of the conservation law, which holds across shocks):
+    /// d/dS_r of the average is xi [F(phi(b)) - F(phi(a))] / (b - a), with phi at the two
+    /// ends only, which the average has already found. It is exact wherever no shock sits
+    /// on a window end, which is where the average is differentiable at all.
     pub fn predict_widened(
         &self,
         values: &BTreeMap<String, f64>,
@@ -290,22 +391,30 @@ impl Problem {
         widen: f64,
     ) -> Result<Prediction> {
         self.check_data(data)?;
-        let flux = self.flux(values)?;
+        let m = self.member(values)?;
+        let analysis = m.analysis.as_ref().map_err(Clone::clone)?;
         match self.model {
-            ModelKind::Exact => self.predict_exact(&flux, values, data, widen),
-            ModelKind::Fv { cells } => self.predict_fv(&flux, values, data, cells, widen),
+            ModelKind::Exact => self.predict_exact(&m.flux, analysis, values, data, widen),
+            ModelKind::Fv { cells } => {
+                self.predict_fv(&m.flux, analysis, values, data, cells, widen)
+            }
+            ModelKind::Track { delta } => {
+                self.predict_track(&m.flux, analysis, values, data, delta, widen)
+            }
         }
     }
 
     fn predict_exact(
         &self,
         flux: &ExprFlux,
+        analysis: &FluxAnalysis,
         values: &BTreeMap<String, f64>,
         data: &Data,
         widen: f64,
     ) -> Result<Prediction> {
-        let sol = self.exact(flux, values)?;
+        let sol = self.exact_with(flux, analysis, values)?;
         let regime = Some(sol.regime().to_string());
+        let mut sr_derivative = None;
         let out = match data {
             Data::Observables(o) => o
                 .rows
@@ -341,18 +450,27 @@ impl Problem {
                 } else {
                     None
                 };
-                let mut cache: Option<Profile> = None;
+                let mut station: Option<Station> = None;
                 let mut out = Vec::with_capacity(p.rows.len());
+                let mut d_sr = Vec::with_capacity(if v.is_none() { p.rows.len() } else { 0 });
                 for r in &p.rows {
-                    let same = cache
+                    let same = station
                         .as_ref()
-                        .is_some_and(|c| c.xi.to_bits() == r.xi.to_bits());
+                        .is_some_and(|c| c.profile().xi.to_bits() == r.xi.to_bits());
                     if !same {
-                        cache = Some(sol.profile(flux, r.xi)?);
+                        station = Some(Station::new(sol.profile(flux, r.xi)?));
                     }
-                    let prof = cache.as_ref().expect("set above");
+                    let st = station.as_mut().expect("set above");
                     let (a, b) = self.window(r.sample, widen);
-                    out.push(sol.average(flux, prof, v, a, b)?);
+                    out.push(sol.average(flux, st, v, a, b)?);
+                    if v.is_none() {
+                        let fa = flux.f(sol.phi_at(flux, st, a)?);
+                        let fb = flux.f(sol.phi_at(flux, st, b)?);
+                        d_sr.push(r.xi * (fb - fa) / (b - a));
+                    }
+                }
+                if v.is_none() {
+                    sr_derivative = Some(d_sr);
                 }
                 out
             }
@@ -360,12 +478,14 @@ impl Problem {
         Ok(Prediction {
             values: out,
             regime,
+            d_sr: sr_derivative,
         })
     }
 
     fn predict_fv(
         &self,
         flux: &ExprFlux,
+        analysis: &FluxAnalysis,
         values: &BTreeMap<String, f64>,
         data: &Data,
         cells: usize,
@@ -390,8 +510,7 @@ impl Problem {
             Some(v) => Grid::physical(cells, |z| v.psi(z))?,
             None => Grid::uniform(cells)?,
         };
-        let analysis = analyse(flux)?;
-        let god = Godunov::new(flux, &analysis, sr)?;
+        let god = Godunov::new(flux, analysis, sr)?;
         // Second order: the stable step is half the first-order limit.
         let limit = 0.5 * grid.min_width() / god.max_speed();
         let mut stations: Vec<f64> = p.rows.iter().map(|r| r.xi).collect();
@@ -443,12 +562,156 @@ impl Problem {
             .collect();
         // The regime of the non-diffuse solution at the same parameters, for orientation.
         let regime = self
-            .exact(flux, values)
+            .exact_with(flux, analysis, values)
             .ok()
             .map(|e| e.regime().to_string());
         Ok(Prediction {
             values: out,
             regime,
+            d_sr: None,
         })
+    }
+
+    fn predict_track(
+        &self,
+        flux: &ExprFlux,
+        analysis: &FluxAnalysis,
+        values: &BTreeMap<String, f64>,
+        data: &Data,
+        delta: f64,
+        widen: f64,
+    ) -> Result<Prediction> {
+        let Data::Profiles(p) = data else {
+            return Err(Error::Setup(
+                "the track model fits profiles only: the key points of observables are \
+                 properties of the exact solution (use --model exact)"
+                    .into(),
+            ));
+        };
+        let sr = Self::get(values, "sr")?;
+        let x = Self::get(values, self.inflow.parameter())?;
+        let inflow = match self.inflow {
+            InflowKind::Homogeneous => Inflow::Homogeneous { phi0: x },
+            InflowKind::Graded => Inflow::Graded { psi_a: x },
+        };
+        inflow.validate(self.inflow.parameter())?;
+        let xi_end = p
+            .rows
+            .iter()
+            .map(|r| r.xi)
+            .fold(f64::NEG_INFINITY, f64::max);
+        if !xi_end.is_finite() {
+            return Err(Error::Setup("no data".into()));
+        }
+        let sol = segflux_track::solve(flux, sr, &inflow, delta, xi_end)?;
+        let v = if p.physical {
+            self.velocity.as_ref()
+        } else {
+            None
+        };
+        let mut out = Vec::with_capacity(p.rows.len());
+        let mut d_sr = Vec::with_capacity(p.rows.len());
+        let mut station: Option<(f64, Vec<f64>, Vec<f64>)> = None;
+        for r in &p.rows {
+            if station
+                .as_ref()
+                .is_none_or(|s| s.0.to_bits() != r.xi.to_bits())
+            {
+                // Edges and values of the piecewise-constant profile, edges in the data's
+                // depth coordinate (z through the velocity profile: still piecewise
+                // constant).
+                let pieces = sol.profile_at(r.xi)?;
+                let mut edges = Vec::with_capacity(pieces.len() + 1);
+                edges.push(0.0);
+                for q in &pieces {
+                    edges.push(match v {
+                        Some(v) => v.z(q.psi_hi)?,
+                        None => q.psi_hi,
+                    });
+                }
+                let phis = pieces.iter().map(|q| q.phi).collect();
+                station = Some((r.xi, edges, phis));
+            }
+            let (_, edges, phis) = station.as_ref().expect("set above");
+            let (a, b) = self.window(r.sample, widen);
+            out.push(average_cells(edges, phis, a, b));
+            // The S_r derivative of the average, as for the exact model (the tracked
+            // solution for F_delta depends on S_r xi only, and its states are nodes, where
+            // F_delta = F): xi [F(phi(b)) - F(phi(a))] / (b - a).
+            let at = |y: f64| phis[edges.partition_point(|&e| e < y).clamp(1, phis.len()) - 1];
+            d_sr.push(r.xi * (flux.f(at(b)) - flux.f(at(a))) / (b - a));
+        }
+        let regime = self
+            .exact_with(flux, analysis, values)
+            .ok()
+            .map(|e| e.regime().to_string());
+        Ok(Prediction {
+            values: out,
+            regime,
+            d_sr: v.is_none().then_some(d_sr),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::{values, Layout};
+
+    /// Central differences with step [`STEP`] err by ~STEP^2 |m'''| (~1e-10 here) plus
+    /// ~1e-12/STEP of rounding (~1e-7); 1e-6 leaves room for both and would still catch a
+    /// wrong sign, a missing factor xi or S_r, or a wrong window end.
+    const DIFFERENCE_TOL: f64 = 1e-6;
+    const STEP: f64 = 1e-5;
+
+    /// The closed-form d(average)/dS_r against central differences of the model itself,
+    /// for point windows and bins, in every graded regime and the homogeneous problem.
+    #[test]
+    fn sr_derivative_matches_differences() {
+        let mut checked = 0;
+        for (inflow, gamma, x) in [
+            (InflowKind::Graded, 0.35, 0.5),
+            (InflowKind::Graded, 0.65, 0.5),
+            (InflowKind::Graded, 0.9, 0.3),
+            (InflowKind::Homogeneous, 0.9, 0.5),
+        ] {
+            let problem = Problem::new(
+                FluxFamily::load("cubic").unwrap(),
+                inflow,
+                None,
+                ModelKind::Exact,
+            );
+            for points in [true, false] {
+                let layout = Layout {
+                    stations: vec![0.3, 0.8, 1.6],
+                    bins: 23,
+                    points,
+                    sigma: 0.02,
+                };
+                let data = layout.skeleton();
+                let sr = 0.5;
+                let at = |s: f64| {
+                    let v = values(&[
+                        ("gamma", gamma),
+                        ("sr", s),
+                        ("dr", 0.0),
+                        (inflow.parameter(), x),
+                    ]);
+                    problem.predict(&v, &data).unwrap()
+                };
+                let d = at(sr).d_sr.expect("closed form for mapped profiles");
+                let (up, down) = (at(sr + STEP).values, at(sr - STEP).values);
+                for i in 0..d.len() {
+                    let fd = (up[i] - down[i]) / (2.0 * STEP);
+                    assert!(
+                        (d[i] - fd).abs() < DIFFERENCE_TOL * (1.0 + fd.abs()),
+                        "{inflow:?} gamma {gamma} datum {i}: {} vs {fd}",
+                        d[i]
+                    );
+                    checked += usize::from(fd.abs() > 1e-3);
+                }
+            }
+        }
+        assert!(checked > 50, "only {checked} data see S_r");
     }
 }
