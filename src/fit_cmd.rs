@@ -140,7 +140,8 @@ fn model_kind(args: &FitArgs) -> Result<ModelKind, BoxError> {
             let delta = args
                 .delta
                 .unwrap_or(segflux_fit::model::TRACK_DEFAULT_DELTA);
-            segflux_track::node_intervals(delta)?;
+            // The fit's own floor first (it is far above the memory cap of a single track
+            // solve), then track's check of (0, 0.1] and NaN.
             if delta < segflux_fit::model::TRACK_MIN_DELTA {
                 return Err(format!(
                     "--delta {delta}: --model track takes a node spacing in [1/65536, 0.1] \
@@ -148,6 +149,7 @@ fn model_kind(args: &FitArgs) -> Result<ModelKind, BoxError> {
                 )
                 .into());
             }
+            segflux_track::node_intervals(delta)?;
             Ok(ModelKind::Track { delta })
         }
     }
