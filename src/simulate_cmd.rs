@@ -18,6 +18,7 @@ use serde_json::{json, Value};
 use segflux_fv::{
     l1_error, simulate as run_simulation, Config, Diffusivity, Grid, Inflow, Limiter, Order,
 };
+use segflux_generic::error::Num;
 use segflux_generic::{analyse, load_flux, solve_graded, solve_homogeneous};
 
 use crate::output::num;
@@ -287,8 +288,8 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
         let mut out = format!(
             "{} | S_r = {} | D_r = {} | {} cells, order {} ({:?}), CFL {}\n\
              marched to xi = {} in {} steps of {:.3e}\n\
-             mass {:.15} (inflow {:.15}), largest drift {:.2e}, largest change in one step {:.2e}\n\
-             phi in [{:.3e}, {:.15}]\n",
+             mass {} (inflow {}), largest drift {:.2e}, largest change in one step {:.2e}\n\
+             phi in [{}, {}]\n",
             segflux_generic::Flux::name(&flux),
             args.sr,
             diffusivity.describe(),
@@ -299,12 +300,12 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
             args.xi_end,
             s.steps,
             s.step,
-            s.mass,
-            s.mass_inflow,
+            Num(s.mass),
+            Num(s.mass_inflow),
             s.mass_drift,
             s.max_step_mass_change,
-            s.phi_min,
-            s.phi_max
+            Num(s.phi_min),
+            Num(s.phi_max)
         );
         if let Some(b) = balance_l1 {
             out.push_str(&format!(

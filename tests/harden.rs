@@ -747,3 +747,26 @@ fn loop_caps_name_the_count() {
     ]);
     assert!(e.contains("more than the limit of 10"), "{e}");
 }
+
+/// Class 8: an inflow far below the flush threshold of the upwind tail (phi0 = 1e-300)
+/// keeps its mass: the threshold is relative to the inflow (it set everything to zero in
+/// the first step, a mass drift of 1, that the fixed-decimal summary printed as
+/// `mass 0.000000000000000 (inflow 0.000000000000000)`).
+#[test]
+fn tiny_inflow_keeps_its_mass() {
+    for order in ["1", "2"] {
+        let v = segflux_json(&[
+            "simulate", "--flux", "cubic", "--phi0", "1e-300", "--sr", "0.5", "--cells", "50",
+            "--xi-end", "0.5", "--order", order, "--json",
+        ]);
+        let drift = v["mass_drift"].as_f64().unwrap();
+        assert!(drift < 1e-12, "order {order}: drift {drift}");
+    }
+    let out = segflux(&[
+        "simulate", "--flux", "cubic", "--phi0", "1e-300", "--sr", "0.5", "--cells", "50",
+        "--xi-end", "0.5",
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("(inflow 1.0000000000000002e-300)"), "{text}");
+}

@@ -103,7 +103,10 @@ pub const PICARD_MAX_ITER: usize = 100;
 /// once they reach the subnormal range (< 2.2e-308) every arithmetic operation on them
 /// costs ~100 cycles, which made whole runs 10-30x slower. 1e-280 is far above the
 /// subnormal range and changes the mass by at most cells x 1e-280, nothing next to the
-/// 1e-12 relative conservation this solver guarantees.
+/// 1e-12 relative conservation this solver guarantees. The threshold is relative to the
+/// largest inflow concentration (1e-280 for an inflow that reaches 1): an inflow of
+/// phi0 = 1e-300 has all its mass below the absolute 1e-280, which the flush set to zero
+/// in the first step.
 pub const FLUSH_BELOW: f64 = 1e-280;
 /// A last step shorter than this fraction of the full step is merged into the previous
 /// one instead (it would only add rounding).
@@ -195,6 +198,8 @@ pub struct Solver<'a, F: Flux + ?Sized> {
     dxi_max: f64,
     stats: Stats,
     work: Work,
+    /// [`FLUSH_BELOW`] times the largest inflow concentration.
+    flush_below: f64,
 }
 
 /// Work arrays, allocated once.
@@ -278,6 +283,7 @@ impl<'a, F: Flux + ?Sized> Solver<'a, F> {
             phi,
             grid,
             work: Work::new(n),
+            flush_below: FLUSH_BELOW * hi.abs().max(lo.abs()),
         })
     }
 
@@ -405,7 +411,7 @@ impl<'a, F: Flux + ?Sized> Solver<'a, F> {
             self.diffuse(src, dst, dxi)?;
         }
         for p in dst.iter_mut() {
-            if p.abs() < FLUSH_BELOW {
+            if p.abs() < self.flush_below {
                 *p = 0.0;
             }
         }
