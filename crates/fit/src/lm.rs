@@ -121,17 +121,7 @@ pub fn jacobian_forward(
     lo: &[f64],
     hi: &[f64],
 ) -> Option<Mat<f64>> {
-    let mut g = |x: &[f64]| {
-        f(x).map(|r| Evaluation {
-            r,
-            columns: Vec::new(),
-        })
-    };
-    let e = Evaluation {
-        r: r.to_vec(),
-        columns: Vec::new(),
-    };
-    jacobian_forward_model(&mut g, u, &e, lo, hi)
+    as_model(f, r, |g, e| jacobian_forward_model(g, u, e, lo, hi))
 }
 
 /// The Jacobian at `u` (evaluation `e` there): the model's closed-form columns, forward
@@ -191,6 +181,11 @@ pub fn jacobian(
     lo: &[f64],
     hi: &[f64],
 ) -> Option<Mat<f64>> {
+    as_model(f, r, |g, e| jacobian_model(g, u, e, lo, hi))
+}
+
+/// `jac` on plain residuals seen as a model with no closed-form columns (`r` at the point).
+fn as_model<T>(f: &mut Residuals, r: &[f64], jac: impl FnOnce(&mut Model, &Evaluation) -> T) -> T {
     let mut g = |x: &[f64]| {
         f(x).map(|r| Evaluation {
             r,
@@ -201,7 +196,7 @@ pub fn jacobian(
         r: r.to_vec(),
         columns: Vec::new(),
     };
-    jacobian_model(&mut g, u, &e, lo, hi)
+    jac(&mut g, &e)
 }
 
 /// The Jacobian at `u` (evaluation `e` there) for the statistics: the model's closed-form
