@@ -12,7 +12,7 @@
 //! * First order: piecewise-constant states, forward Euler in xi for G.
 //! * Second order: MUSCL reconstruction (limited slopes, interface values kept between the
 //!   neighbouring cell averages) and the two-stage SSP Runge-Kutta scheme of Shu & Osher
-//!   (Heun's method written as a convex combination of Euler steps).
+//!   (Heun's method written as a convex combination of Euler steps), with an entropy guard.
 //! * Diffusion: each Euler stage is an IMEX step, explicit in G and backward Euler in J,
 //!   (w_i + dxi A) phi^{new} = w_i phi^{explicit}, one tridiagonal solve whose pivots are
 //!   sums of positive terms (so it keeps phi in [0, 1] for any D_r, even 1e15);
@@ -25,6 +25,28 @@
 //! psi) changes only by rounding, and phi stays in [0, 1] under the CFL condition
 //! dxi S_r max|F'| <= w_min (first order) or w_min / 2 (second order), scaled by the CFL
 //! number of the [`Config`].
+//!
+//! # The entropy guard of the second-order scheme
+//! For a flux with inflection points a limited reconstruction can converge to a weak
+//! solution that is not the entropy solution: it sharpens a composite wave (shock plus
+//! attached fan, or shock-plateau-shock) into one shock that violates Oleinik's chord
+//! condition, and refinement does not remove it (Kurganov, Petrova & Popov 2007, SIAM J.
+//! Sci. Comput. 29, 2381-2401, who use a more dissipative limiter where the flux is not
+//! convex; here even minmod failed: a two-layer inflow under
+//! F = phi (1 - phi)(1 + 0.9 sin(12 phi)) kept an L1 distance of 0.043 from the entropy
+//! solution at 3200 cells). The guard follows their idea and goes one step further. A
+//! cell whose stencil phi_{i-1}, phi_i, phi_{i+1} jumps across an inflection point of F
+//! (the span exceeds [`ENTROPY_GUARD_JUMP`] sqrt(w_i), see there) by a jump
+//! phi_{i-1} -> phi_{i+1} that is not an admissible shock (Oleinik's chord condition of
+//! the paper's section 4, checked by `oleinik_chord`) gets no slope: its interface values
+//! are its average. Every interface Riemann problem is then one of cell averages (the
+//! first-order Godunov scheme, which converges to the entropy solution for any flux), or
+//! one inside a stencil on which F is convex or concave (a limited slope keeps the
+//! interface values between the neighbouring averages), or one inside an admissible jump,
+//! which sharpening does not make inadmissible. A jump that should split (a shock with an
+//! attached fan, or shock-plateau-shock) is left to the first-order scheme, which splits
+//! it. Smooth parts keep second order; `tests/oracle.rs` checks both against front
+//! tracking and characteristics on random fluxes with two to five inflection points.
 
 // Stencil loops read neighbours i - 1 and i + 1 of several arrays: index form is clearer.
 #![allow(clippy::needless_range_loop)]
@@ -108,6 +130,17 @@ pub const PICARD_MAX_ITER: usize = 100;
 /// phi0 = 1e-300 has all its mass below the absolute 1e-280, which the flush set to zero
 /// in the first step.
 pub const FLUSH_BELOW: f64 = 1e-280;
+/// The entropy guard of the second-order reconstruction (see the [module docs](self)) looks
+/// at a cell only if its three-cell stencil spans more than `ENTROPY_GUARD_JUMP * sqrt(w)`
+/// in phi (w the cell width). A smooth profile spans 2 w |dphi/dpsi| = O(w) there, below
+/// the threshold once w < (ENTROPY_GUARD_JUMP / (2 |dphi/dpsi|))^2, so smooth parts keep
+/// second order; a jump of fixed size spans O(1) and is looked at on every grid finer than
+/// its size squared. 1.0 was chosen on the oracle's random many-inflection problems
+/// (`tests/oracle.rs`): at 100-400 cells the smooth-part L1 orders are those of the
+/// unguarded scheme (1.56-2.39), while a guard without the threshold lost a factor ~100
+/// in accuracy on smooth parts (L1 order ~1.3); 2, 4 and 8 changed the shock cases by
+/// less than 20%.
+pub const ENTROPY_GUARD_JUMP: f64 = 1.0;
 /// A last step shorter than this fraction of the full step is merged into the previous
 /// one instead (it would only add rounding).
 const LAST_STEP_MERGE: f64 = 1e-9;
@@ -200,6 +233,51 @@ pub struct Solver<'a, F: Flux + ?Sized> {
     work: Work,
     /// [`FLUSH_BELOW`] times the largest inflow concentration.
     flush_below: f64,
+    /// Inflection points of F in (0, 1), ascending: the second-order reconstruction puts no
+    /// slope in a cell whose stencil straddles one.
+    inflections: Vec<f64>,
+}
+
+/// Whether an inflection point of F (ascending in `inflections`) lies in the open interval
+/// (lo, hi), i.e. whether F is neither convex nor concave between the states lo and hi.
+#[inline]
+fn straddles_inflection(inflections: &[f64], lo: f64, hi: f64) -> bool {
+    let k = inflections.partition_point(|&x| x <= lo);
+    k < inflections.len() && inflections[k] < hi
+}
+
+/// Points sampled on a chord by [`oleinik_chord`] besides the inflection points inside
+/// it: between consecutive samples and inflections F is convex or concave, so F minus the
+/// chord has at most one interior extremum per piece; 16 samples resolve the pieces of the
+/// fluxes with up to ~8 inflection points in a span.
+pub const CHORD_SAMPLES: usize = 16;
+/// Relative rounding allowance of the chord test: a semi-shock's chord is tangent to F at
+/// one end, where F minus the chord is zero to rounding (~1e-16 F_max).
+const CHORD_TOL: f64 = 1e-12;
+
+/// Whether the jump from `a` (below, lower psi) to `b` (above) satisfies Oleinik's chord
+/// condition for g = -S_r F, (4.10): for a < b the flux F lies on or below the chord on
+/// (a, b), for a > b on or above it. Sampled at [`CHORD_SAMPLES`] points and at the
+/// inflection points inside.
+fn oleinik_chord<F: Flux + ?Sized>(flux: &F, inflections: &[f64], a: f64, b: f64) -> bool {
+    let (fa, fb) = (flux.f(a), flux.f(b));
+    let side = if a < b { 1.0 } else { -1.0 };
+    let tol = CHORD_TOL * (fa.abs() + fb.abs() + 1.0);
+    // side * (F - chord) must be <= tol.
+    let bad = |x: f64| {
+        let chord = fa + (fb - fa) * (x - a) / (b - a);
+        side * (flux.f(x) - chord) > tol
+    };
+    let (lo, hi) = (a.min(b), a.max(b));
+    let k = inflections.partition_point(|&x| x <= lo);
+    if inflections[k..]
+        .iter()
+        .take_while(|&&x| x < hi)
+        .any(|&x| bad(x))
+    {
+        return false;
+    }
+    !(1..=CHORD_SAMPLES).any(|j| bad(lo + (hi - lo) * j as f64 / (CHORD_SAMPLES + 1) as f64))
 }
 
 /// Work arrays, allocated once.
@@ -284,6 +362,7 @@ impl<'a, F: Flux + ?Sized> Solver<'a, F> {
             grid,
             work: Work::new(n),
             flush_below: FLUSH_BELOW * hi.abs().max(lo.abs()),
+            inflections: analysis.inflections.clone(),
         })
     }
 
@@ -445,9 +524,23 @@ impl<'a, F: Flux + ?Sized> Solver<'a, F> {
                 wk.bottom[0] = phi[0];
                 wk.top[n - 1] = phi[n - 1];
                 wk.bottom[n - 1] = phi[n - 1];
+                let infl = &self.inflections;
                 for i in 1..n - 1 {
                     let d_back = phi[i] - phi[i - 1];
                     let d_fwd = phi[i + 1] - phi[i];
+                    // Entropy guard (see the module docs): no slope where the stencil
+                    // jumps across an inflection point of F by a jump that is not an
+                    // admissible shock.
+                    let lo = phi[i - 1].min(phi[i]).min(phi[i + 1]);
+                    let hi = phi[i - 1].max(phi[i]).max(phi[i + 1]);
+                    if hi - lo > ENTROPY_GUARD_JUMP * (e[i + 1] - e[i]).sqrt()
+                        && straddles_inflection(infl, lo, hi)
+                        && !oleinik_chord(flux, infl, phi[i - 1], phi[i + 1])
+                    {
+                        wk.top[i] = phi[i];
+                        wk.bottom[i] = phi[i];
+                        continue;
+                    }
                     let s = lim.slope(d_back / (c[i] - c[i - 1]), d_fwd / (c[i + 1] - c[i]));
                     // Interface values stay between the neighbouring averages (this only
                     // acts on non-uniform grids): the stage is then monotone.
