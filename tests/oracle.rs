@@ -814,3 +814,42 @@ fn riemann_vs_track_long() {
     let rep = riemann_vs_track(9009, 1000);
     rep.report();
 }
+
+// ---------------------------------------------------------------------------------------
+// With diffusion: the wiggle case, where the unguarded scheme lost the plateau.
+
+#[test]
+fn fv_order_two_with_diffusion_keeps_the_entropy_plateau() {
+    // At D_r = 1e-5 and 1e-4 a grid of 800 cells (dz = 1.25e-3) does not resolve the
+    // diffusive layers (sqrt(D_r xi) ~ 3e-3 to 1e-2), so the scheme is in its hyperbolic
+    // regime; the entropy structure 0.9 | plateau ~0.385 | 0.016 must survive, where the
+    // unguarded scheme gave one shock 0.9 | 0.03 (phi(0.5627) = 0.03).
+    let d = build(family_ron(
+        "wiggle",
+        "phi * (1 - phi) * (1 + a * sin(k * phi))",
+        &[("a", 0.9), ("k", 12.0)],
+    ))
+    .unwrap();
+    let inflow = Inflow::Layers(vec![
+        Layer { top: 0.5, phi: 0.9 },
+        Layer { top: 1.0, phi: 0.1 },
+    ]);
+    for dr in [1e-5, 1e-4] {
+        let run = simulate(
+            &d.flux,
+            Grid::uniform(800).unwrap(),
+            &inflow,
+            Config::new(0.5)
+                .order(Order::Second)
+                .diffusivity(segflux_fv::Diffusivity::Constant(dr)),
+            1.0,
+            &[],
+            &mut |_| {},
+        )
+        .unwrap();
+        let at = run.last().phi[(0.5627 * 800.0) as usize];
+        // Order 1 at 3200 cells gives 0.3847 (D_r = 1e-5) and 0.3849 (1e-4); 0.01 is far
+        // below the 0.36 by which the non-entropic shock misses the plateau.
+        assert!((at - 0.385).abs() < 0.01, "D_r {dr}: phi(0.5627) = {at}");
+    }
+}
