@@ -37,6 +37,56 @@ pub enum LimiterArg {
     Mc,
 }
 
+/// How a tabulated inflow is read between its samples.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum InterpolationArg {
+    /// Linear between neighbouring samples.
+    Linear,
+    /// Each sample's value holds up to the next sample.
+    Constant,
+}
+
+impl From<InterpolationArg> for segflux_generic::Interpolation {
+    fn from(a: InterpolationArg) -> Self {
+        match a {
+            InterpolationArg::Linear => segflux_generic::Interpolation::Linear,
+            InterpolationArg::Constant => segflux_generic::Interpolation::Constant,
+        }
+    }
+}
+
+/// The inflow of `--phi0`, `--psi-a` or `--inflow FILE` (RON, or a CSV table read with
+/// the velocity profile and interpolation given), and the name of its source for messages.
+pub(crate) fn read_inflow(
+    phi0: Option<f64>,
+    psi_a: Option<f64>,
+    path: Option<&str>,
+    velocity: Option<&segflux_generic::VelocityProfile>,
+    interpolation: Option<InterpolationArg>,
+) -> Result<(Inflow, String), Box<dyn std::error::Error>> {
+    let is_table = path.is_some_and(|p| p.to_ascii_lowercase().ends_with(".csv"));
+    if interpolation.is_some() && !is_table {
+        return Err(crate::commands::ignored(
+            "--interpolation",
+            "it reads a tabulated inflow (--inflow FILE.csv) between its samples",
+        )
+        .into());
+    }
+    Ok(match (phi0, psi_a, path) {
+        (Some(phi0), _, _) => (Inflow::Homogeneous { phi0 }, "--phi0".to_string()),
+        (_, Some(psi_a), _) => (Inflow::Graded { psi_a }, "--psi-a".to_string()),
+        (_, _, Some(path)) => (
+            Inflow::from_file(
+                path,
+                velocity,
+                interpolation.map_or_else(Default::default, Into::into),
+            )?,
+            path.to_string(),
+        ),
+        _ => return Err("one of --phi0, --psi-a, --inflow is required".into()),
+    })
+}
+
 /// Where the cells of a run with a velocity profile lie.
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum GridArg {
@@ -63,9 +113,15 @@ pub struct SimulateArgs {
     #[arg(long = "psi-a", allow_hyphen_values = true)]
     pub psi_a: Option<f64>,
     /// Inflow profile from a RON file: Homogeneous(phi0: X), Graded(psi_a: X),
-    /// Layers([(top: PSI, phi: X), ...]) or Formula("... psi ...").
+    /// Layers([(top: PSI, phi: X), ...]) or Formula("... psi ..."); or a table from a CSV
+    /// file (FILE.csv) with columns psi,phi (or z,phi with --velocity), ascending, covering
+    /// [0, 1].
     #[arg(long, value_name = "FILE")]
     pub inflow: Option<String>,
+    /// How a CSV inflow table is read between its samples: linear, or constant (each value
+    /// holds up to the next sample) [default: linear].
+    #[arg(long, value_enum)]
+    pub interpolation: Option<InterpolationArg>,
     /// Segregation number S_r > 0, (2.19a).
     #[arg(long, allow_hyphen_values = true)]
     pub sr: f64,
@@ -119,17 +175,18 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
     // fluxes, the tridiagonal diffusion system): ~128 bytes a cell.
     segflux_generic::input::check_memory("--cells", args.cells as u128, 128)?;
     let flux = load_flux(&args.flux, &args.set)?;
-    let inflow = match (args.phi0, args.psi_a, &args.inflow) {
-        (Some(phi0), _, _) => Inflow::Homogeneous { phi0 },
-        (_, Some(psi_a), _) => Inflow::Graded { psi_a },
-        (_, _, Some(path)) => Inflow::from_file(path)?,
-        _ => return Err("one of --phi0, --psi-a, --inflow is required".into()),
-    };
-    let source = match (&args.phi0, &args.psi_a) {
-        (Some(_), _) => "--phi0".to_string(),
-        (_, Some(_)) => "--psi-a".to_string(),
-        _ => args.inflow.clone().unwrap_or_default(),
-    };
+    let profile = args
+        .velocity
+        .as_deref()
+        .map(segflux_generic::VelocityProfile::parse)
+        .transpose()?;
+    let (inflow, source) = read_inflow(
+        args.phi0,
+        args.psi_a,
+        args.inflow.as_deref(),
+        profile.as_ref(),
+        args.interpolation,
+    )?;
     inflow.validate(&source)?;
     let diffusivity = Diffusivity::parse(&args.dr)?;
     let order = if args.order == 1 {
@@ -149,9 +206,8 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
         .cfl(args.cfl)
         .diffusivity(diffusivity.clone());
     cfg.max_steps = args.max_steps;
-    let grid = match &args.velocity {
-        Some(v) => {
-            let profile = segflux_generic::VelocityProfile::parse(v)?;
+    let grid = match &profile {
+        Some(profile) => {
             match args.grid.unwrap_or(GridArg::Mapped) {
                 GridArg::Mapped => {
                     // z(psi) fails only for psi outside [0, 1]; the edges are inside.

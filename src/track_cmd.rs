@@ -101,6 +101,14 @@ pub struct TrackArgs {
     /// Graded(psi_a: X), Layers([(top: PSI, phi: X), ...]) or Formula("... psi ...").
     #[arg(long, value_name = "FILE")]
     pub inflow: Option<String>,
+    /// How a CSV inflow table is read between its samples: linear, or constant (each value
+    /// holds up to the next sample) [default: linear].
+    #[arg(long, value_enum)]
+    pub interpolation: Option<crate::simulate_cmd::InterpolationArg>,
+    /// Velocity profile that maps the z column of a CSV inflow table to psi (bagnold, plug,
+    /// exponential:BETA, linear:SLIP, or a RON file).
+    #[arg(long)]
+    pub velocity: Option<String>,
     /// Node spacing of the piecewise-linear flux F_delta, in (0, 0.1].
     #[arg(long, allow_hyphen_values = true)]
     pub delta: f64,
@@ -121,14 +129,60 @@ pub struct TrackArgs {
 /// Run `segflux track`.
 pub fn track(args: &TrackArgs) -> Result<String, Box<dyn std::error::Error>> {
     let flux = load_flux(&args.flux, &args.set)?;
-    let (inflow, flag) = match (args.phi0, args.psi_a, &args.inflow) {
-        (Some(phi0), _, _) => (Inflow::Homogeneous { phi0 }, "--phi0".to_string()),
-        (_, Some(psi_a), _) => (Inflow::Graded { psi_a }, "--psi-a".to_string()),
-        (_, _, Some(path)) => (
-            segflux_track::inflow::read_inflow(path)?,
-            format!("--inflow {path}"),
-        ),
-        _ => return Err("one of --phi0, --psi-a, --inflow is required".into()),
+    let is_table = args
+        .inflow
+        .as_deref()
+        .is_some_and(|p| p.to_ascii_lowercase().ends_with(".csv"));
+    if args.velocity.is_some() && !is_table {
+        return Err(crate::commands::ignored(
+            "--velocity",
+            "track marches in mapped coordinates; the profile only maps the z column of a \
+             tabulated inflow (--inflow FILE.csv)",
+        )
+        .into());
+    }
+    let profile = args
+        .velocity
+        .as_deref()
+        .map(segflux_generic::VelocityProfile::parse)
+        .transpose()?;
+    let (inflow, flag) = match crate::simulate_cmd::read_inflow(
+        args.phi0,
+        args.psi_a,
+        args.inflow.as_deref(),
+        profile.as_ref(),
+        args.interpolation,
+    ) {
+        Ok((inflow, source)) => match (args.phi0, args.psi_a) {
+            (None, None) => (inflow, format!("--inflow {source}")),
+            _ => (inflow, source),
+        },
+        Err(e) => {
+            let path = args.inflow.clone().unwrap_or_default();
+            return Err(match e.downcast::<segflux_generic::Error>() {
+                Ok(g) => match *g {
+                    segflux_generic::Error::BadInflow {
+                        reason,
+                        source_name,
+                    } => {
+                        // A CSV table names the line as `path:LINE`.
+                        let line = source_name
+                            .strip_prefix(path.as_str())
+                            .and_then(|r| r.strip_prefix(':'));
+                        segflux_track::Error::Inflow {
+                            flag: format!("--inflow {path}"),
+                            message: match line {
+                                Some(l) => format!("line {l}: {reason}"),
+                                None => reason,
+                            },
+                        }
+                        .into()
+                    }
+                    other => other.into(),
+                },
+                Err(e) => e,
+            });
+        }
     };
     let at = crate::riemann_cmd::parse_at_line(&args.at)?;
     let sol = solve_with(&flux, args.sr, &inflow, &flag, args.delta, args.xi_end)?;

@@ -109,12 +109,43 @@ fn unbounded_reads_are_refused() {
         ]);
         assert!(e.contains("is not a regular file"), "{dev}: {e}");
     }
-    let fifo = std::env::temp_dir().join(format!("segflux-fifo-{}", std::process::id()));
-    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
-    if made.is_ok_and(|s| s.success()) {
-        let e = segflux_err(&["analyse", "--flux", fifo.to_str().unwrap()]);
-        assert!(e.contains("is not a regular file"), "{e}");
-        let _ = std::fs::remove_file(&fifo);
+    // Inflow files, RON and CSV, through the same reader, for every command that reads them.
+    let inflow_runs = |path: &str| {
+        [
+            vec![
+                "simulate", "--flux", "cubic", "--sr", "1", "--cells", "10", "--xi-end", "0.1",
+                "--inflow", path,
+            ],
+            vec![
+                "track", "--flux", "cubic", "--sr", "1", "--delta", "0.05", "--xi-end", "0.1",
+                "--inflow", path,
+            ],
+        ]
+        .into_iter()
+        .map(|a| a.into_iter().map(String::from).collect::<Vec<_>>())
+        .collect::<Vec<_>>()
+    };
+    for dev in ["/dev/zero", "/dev/urandom"] {
+        for a in inflow_runs(dev) {
+            let a: Vec<&str> = a.iter().map(String::as_str).collect();
+            let e = segflux_err(&a);
+            assert!(e.contains("is not a regular file"), "{a:?}: {e}");
+        }
+    }
+    for name in ["fifo", "fifo.csv"] {
+        let fifo = std::env::temp_dir().join(format!("segflux-{}-{name}", std::process::id()));
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            let f = fifo.to_str().unwrap();
+            let e = segflux_err(&["analyse", "--flux", f]);
+            assert!(e.contains("is not a regular file"), "{e}");
+            for a in inflow_runs(f) {
+                let a: Vec<&str> = a.iter().map(String::as_str).collect();
+                let e = segflux_err(&a);
+                assert!(e.contains("is not a regular file"), "{a:?}: {e}");
+            }
+            let _ = std::fs::remove_file(&fifo);
+        }
     }
     let big = write_temp("big.ron", &" ".repeat(2 << 20));
     let e = segflux_err(&["analyse", "--flux", &big]);

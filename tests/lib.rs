@@ -6,6 +6,7 @@ mod figure_cli;
 mod fit;
 mod fluxes;
 mod harden;
+mod inflow;
 mod mirror;
 mod oracle;
 mod paper;

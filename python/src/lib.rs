@@ -106,7 +106,9 @@ pub(crate) fn to_py(e: Error) -> PyErr {
         | Error::ParameterOutOfRange { .. }
         | Error::UnknownParameter { .. }
         | Error::BadSetting { .. }
-        | Error::TooLarge { .. } => ParameterError::new_err(msg),
+        | Error::TooLarge { .. }
+        | Error::BadInflow { .. }
+        | Error::InflowFormula { .. } => ParameterError::new_err(msg),
         Error::Ron { .. }
         | Error::Formula { .. }
         | Error::Io { .. }
@@ -306,7 +308,7 @@ impl NativeFlux {
                 ))
             }
         };
-        inflow.validate("inflow").map_err(fv_to_py)?;
+        inflow.validate("inflow").map_err(to_py)?;
         let order = match order {
             1 => Order::First,
             2 => Order::Second,

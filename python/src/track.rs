@@ -69,7 +69,7 @@ pub(crate) fn inflow(
         ),
         (_, _, _, Some(f), _) => (Inflow::Formula(f), "formula".into()),
         (.., Some(p)) => (
-            segflux_track::inflow::read_inflow(&p).map_err(track_to_py)?,
+            segflux_track::inflow::read_inflow(&p, None, Default::default()).map_err(track_to_py)?,
             format!("inflow {p}"),
         ),
         _ => unreachable!("exactly one inflow is given"),

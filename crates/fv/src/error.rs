@@ -19,15 +19,7 @@ pub enum Error {
         /// What it must satisfy.
         requirement: String,
     },
-    /// The inflow profile is not a valid concentration profile.
-    #[error("inflow {source_name}: {reason}")]
-    BadInflow {
-        /// Where the inflow came from (a file name, or `--phi0`, `--psi-a`).
-        source_name: String,
-        /// What is wrong with it.
-        reason: String,
-    },
-    /// A user formula (an inflow phi(psi) or a diffusivity D(phi)) does not parse.
+    /// A diffusivity formula D(phi) does not parse.
     #[error("{what} `{formula}`, column {column}: {message}\n  {formula}\n  {caret}")]
     Formula {
         /// Which formula (`diffusivity D(phi)`, `inflow phi(psi)`).

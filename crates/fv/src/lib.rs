@@ -53,5 +53,5 @@ pub use error::{Error, Result};
 pub use exact::{exact_cell_averages, l1_error};
 pub use godunov::Godunov;
 pub use grid::Grid;
-pub use inflow::{Inflow, Layer};
+pub use inflow::{Inflow, Interpolation, Layer, Table};
 pub use solver::{simulate, Config, Limiter, Order, Run, Solver, Station, Stats};

@@ -327,7 +327,7 @@ impl<'a, F: Flux + ?Sized> Solver<'a, F> {
         }
         let analysis = analyse(flux)?;
         let god = Godunov::new(flux, &analysis, cfg.sr)?;
-        let phi = inflow.cell_averages(&grid)?;
+        let phi = inflow.cell_averages(grid.psi_edges())?;
         let limit = grid.min_width() / god.max_speed();
         let dxi_max = cfg.cfl
             * match cfg.order {

@@ -694,7 +694,7 @@ fn bad_input_is_a_typed_error() {
             Config::new(0.5),
             1.0
         ),
-        Err(Error::BadInflow { .. })
+        Err(Error::Generic(segflux_generic::Error::BadInflow { .. }))
     ));
     let mut cfg = Config::new(0.5);
     cfg.max_steps = 10;

@@ -32,6 +32,26 @@ pub enum Error {
         /// A caret line pointing at the column.
         caret: String,
     },
+    /// An inflow profile is not a valid concentration profile.
+    #[error("inflow {source_name}: {reason}")]
+    BadInflow {
+        /// Where the inflow came from (a file name, or `phi0`, `psi_a`).
+        source_name: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// An inflow formula phi(psi) does not parse.
+    #[error("inflow phi(psi) `{formula}`, column {column}: {message}\n  {formula}\n  {caret}")]
+    InflowFormula {
+        /// The formula as given.
+        formula: String,
+        /// 1-based column of the problem.
+        column: usize,
+        /// What the parser said.
+        message: String,
+        /// A caret line pointing at the column.
+        caret: String,
+    },
     /// A file could not be read.
     #[error("cannot read `{path}`: {message}")]
     Io {

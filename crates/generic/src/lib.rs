@@ -53,6 +53,7 @@ pub mod field;
 pub mod flux;
 pub mod graded;
 pub mod homogeneous;
+pub mod inflow;
 pub mod input;
 pub mod interval;
 pub mod mirror;
@@ -84,6 +85,7 @@ pub use flux::{
 };
 pub use graded::solve_graded;
 pub use homogeneous::solve_homogeneous;
+pub use inflow::{Inflow, Interpolation, Layer, Table};
 pub use model::{
     Engine, Exact, FieldValues, Graded, Grid, Homogeneous, Model, ModelRef, Problem, Regime,
     Solution,

@@ -13,7 +13,7 @@
 //! 1 | 0); homogeneous F. "order" is log2(e(2 delta) / e(delta)), the observed order between
 //! successive rows (a factor 2 in delta).
 
-use segflux_fv::Inflow;
+use segflux_generic::Inflow;
 use segflux_generic::{analyse, load_flux, solve_graded, solve_homogeneous, ExprFlux, Field};
 use segflux_track::{solve, TrackSolution};
 

@@ -1,15 +1,16 @@
 //! Inflow profiles projected onto the nodes of F_delta, keeping the mass exactly.
 //!
-//! Every inflow of `segflux simulate --inflow FILE` (segflux-fv's [`Inflow`]) becomes
-//! piecewise-constant layers first: homogeneous (5.1) and graded (6.1) directly, `Layers` as
-//! given, a `Formula` as its cell averages on N cells of width 1/N (5-point Gauss-Legendre per
-//! cell, segflux-fv's [`Inflow::cell_averages`]). A layer whose value v lies between two
-//! nodes k/N < v < (k+1)/N is then split into a lower part at k/N and an upper part at
-//! (k+1)/N, of thicknesses (1 - theta) and theta times the layer's with theta = N v - k: the
-//! projected data have exactly the inflow's mass (to rounding), and differ from the inflow by
-//! at most 1/N in value on each layer.
+//! Every inflow (segflux-generic's [`Inflow`]) becomes piecewise-constant layers first:
+//! homogeneous (5.1) and graded (6.1) directly, `Layers` and piecewise-constant tables as
+//! given, a `Formula` or a linear `Table` as its cell averages on N cells of width 1/N
+//! ([`Inflow::cell_averages`]: 5-point Gauss-Legendre per cell for a formula, exact for a
+//! table). A layer whose value v lies
+//! between two nodes k/N < v < (k+1)/N is then split into a lower part at k/N and an upper
+//! part at (k+1)/N, of thicknesses (1 - theta) and theta times the layer's with
+//! theta = N v - k: the projected data have exactly the inflow's mass (to rounding), and
+//! differ from the inflow by at most 1/N in value on each layer.
 
-use segflux_fv::{Grid, Inflow};
+use segflux_generic::{Inflow, Interpolation, VelocityProfile};
 
 use crate::error::{Error, Result};
 
@@ -24,13 +25,17 @@ pub struct NodeLayer {
     pub k: u32,
 }
 
-/// Read an inflow RON file (the format of `segflux simulate --inflow FILE`); errors name
-/// the flag `--inflow FILE`.
-pub fn read_inflow(path: &str) -> Result<Inflow> {
-    Inflow::from_file(path).map_err(|e| Error::Inflow {
-        flag: format!("--inflow {path}"),
+/// Read an inflow file (RON, or a CSV table read with `velocity` and `interpolation`, see
+/// [`Inflow::from_file`]); errors name the file.
+pub fn read_inflow(
+    path: &str,
+    velocity: Option<&VelocityProfile>,
+    interpolation: Interpolation,
+) -> Result<Inflow> {
+    Inflow::from_file(path, velocity, interpolation).map_err(|e| Error::Inflow {
+        flag: path.to_string(),
         message: match e {
-            segflux_fv::Error::BadInflow { reason, .. } => reason,
+            segflux_generic::Error::BadInflow { reason, .. } => reason,
             other => other.to_string(),
         },
     })
@@ -39,10 +44,10 @@ pub fn read_inflow(path: &str) -> Result<Inflow> {
 /// The inflow as layers `(psi_lo, psi_hi, phi)`, from the base up. `flag` names the
 /// command-line source in messages.
 pub fn inflow_layers(inflow: &Inflow, n: u32, flag: &str) -> Result<Vec<(f64, f64, f64)>> {
-    let bad = |e: segflux_fv::Error| Error::Inflow {
+    let bad = |e: segflux_generic::Error| Error::Inflow {
         flag: flag.to_string(),
         message: match e {
-            segflux_fv::Error::BadInflow { reason, .. } => reason,
+            segflux_generic::Error::BadInflow { reason, .. } => reason,
             other => other.to_string(),
         },
     };
@@ -61,10 +66,16 @@ pub fn inflow_layers(inflow: &Inflow, n: u32, flag: &str) -> Result<Vec<(f64, f6
                 })
                 .collect()
         }
+        // A piecewise-constant table is a list of layers: each sample holds up to the next.
+        Inflow::Table(t) if t.interpolation() == Interpolation::Constant => t
+            .psi()
+            .windows(2)
+            .zip(t.phi())
+            .map(|(w, &phi)| (w[0], w[1], phi))
+            .collect(),
         _ => {
-            let grid = Grid::uniform(n as usize).map_err(bad)?;
-            let avg = inflow.cell_averages(&grid).map_err(bad)?;
-            let e = grid.psi_edges();
+            let e: Vec<f64> = (0..=n).map(|i| f64::from(i) / f64::from(n)).collect();
+            let avg = inflow.cell_averages(&e).map_err(bad)?;
             avg.iter()
                 .enumerate()
                 .map(|(i, &v)| (e[i], e[i + 1], v))

@@ -66,7 +66,7 @@
 //! crossed by a shock continues as a non-centred fan group).
 //!
 //! ```
-//! use segflux_fv::Inflow;
+//! use segflux_generic::Inflow;
 //! let flux = segflux_generic::load_flux("cubic", &["gamma=0.9".to_string()]).unwrap();
 //! let sol = segflux_track::solve(&flux, 0.5, &Inflow::Graded { psi_a: 0.5 }, 1.0 / 64.0, 2.0)
 //!     .unwrap();
@@ -92,7 +92,7 @@ pub use solve::{
 pub fn solve<F: segflux_generic::Flux + ?Sized>(
     flux: &F,
     sr: f64,
-    inflow: &segflux_fv::Inflow,
+    inflow: &segflux_generic::Inflow,
     delta: f64,
     xi_end: f64,
 ) -> Result<TrackSolution> {

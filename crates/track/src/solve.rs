@@ -4,8 +4,8 @@
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
 
-use segflux_fv::Inflow;
 use segflux_generic::Flux;
+use segflux_generic::Inflow;
 
 use crate::error::{Error, Result};
 use crate::inflow::{inflow_layers, project, NodeLayer};

@@ -2,8 +2,8 @@
 //! conservation, the smooth Riemann solver of segflux-generic, the exact graded and
 //! homogeneous solutions of sections 5-6, and hand-built simultaneous collisions.
 
-use segflux_fv::{Inflow, Layer};
 use segflux_generic::{analyse, load_flux, solve_graded, solve_homogeneous, ExprFlux, Field};
+use segflux_generic::{Inflow, Layer};
 
 use crate::pl::FluxDelta;
 use crate::{solve, Error};
