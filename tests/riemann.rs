@@ -117,3 +117,38 @@ fn two_inflection_family_has_two_inflections_in_its_whole_range() {
     };
     assert!(lower(0.0) > lower(0.2) && lower(0.2) > lower(0.45));
 }
+
+#[test]
+fn riemann_tiny_jumps_end_to_end() {
+    // The quadratic's g = -S_r F is convex: A < B fans out, A > B is one shock, however
+    // small the jump (these failed with "no sign change of the tangency condition").
+    for (l, r, kind) in [
+        ("0.5", "0.500001", "fan"),
+        ("0.500001", "0.5", "shock"),
+        ("0.3", "0.30000000000000004", "fan"),
+        ("0.30000000000000004", "0.3", "shock"),
+    ] {
+        let v = segflux_json(&[
+            "riemann",
+            "--flux",
+            "quadratic",
+            "--left",
+            l,
+            "--right",
+            r,
+            "--sr",
+            "1",
+            "--json",
+        ]);
+        let w = v["waves"].as_array().unwrap();
+        assert_eq!(w.len(), 1, "{l} -> {r}: {v}");
+        assert_eq!(w[0]["kind"], kind, "{l} -> {r}: {v}");
+        // Speeds: g' = 2 phi - 1 at the states; a shock's is the chord slope 2 m - 1 at
+        // the midpoint m, exactly, so near 0.5 they are within 1e-5 of 0.
+        let s = w[0]["speed_lo"].as_f64().unwrap();
+        let m = 0.5 * (l.parse::<f64>().unwrap() + r.parse::<f64>().unwrap());
+        if kind == "shock" {
+            assert!((s - (2.0 * m - 1.0)).abs() < 1e-15, "{v}");
+        }
+    }
+}
