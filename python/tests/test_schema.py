@@ -28,6 +28,9 @@ CASES = [
     ("homogeneous", ["homogeneous", *CUBIC, "--phi0", "0.05", "--sr", "0.5", "--path", "closed-form"]),
     ("graded", ["graded", *CUBIC, "--psi-a", "0.2", "--sr", "0.5", "--waves", "--at", "2,0.3"]),
     ("graded", ["graded", "--flux", "quartic", "--psi-a", "0.9", "--sr", "0.5"]),
+    # The pinched regime (points G and H), also at gamma = 1 (F at infinity).
+    ("graded", ["graded", *CUBIC, "--psi-a", "0.03", "--sr", "0.5", "--waves", "--at", "2,0.3"]),
+    ("graded", ["graded", "--flux", "quartic", "--set", "gamma=1", "--psi-a", "0.2", "--sr", "0.5", "--waves"]),
     ("profile", ["profile", *CUBIC, "--psi-a", "0.2", "--sr", "0.5", "--xi", "1", "--points", "5"]),
     ("profile", ["profile", *CUBIC, "--phi0", "0.5", "--sr", "0.5", "--xi", "1", "--velocity", "bagnold"]),
     ("riemann", ["riemann", *CUBIC, "--left", "0.2", "--right", "0.8", "--sr", "0.5", "--at", "1,0.1"]),
