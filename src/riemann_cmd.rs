@@ -47,8 +47,9 @@ pub struct RiemannArgs {
 pub fn parse_at_line(at: &[String]) -> Result<Vec<(f64, f64)>, Error> {
     at.iter()
         .map(|s| {
-            let bad = |reason: &str| Error::BadSetting {
-                text: format!("--at {s}"),
+            let bad = |reason: &str| Error::BadArgument {
+                flag: "--at".into(),
+                text: s.clone(),
                 reason: reason.into(),
             };
             let (x, y) = s.split_once(',').ok_or_else(|| bad("expected XI,PSI"))?;

@@ -18,7 +18,13 @@ fn family(name: &str, formula: &str) -> String {
     )
 }
 
-/// Class 1: deep formulas are refused with the limit named, never a stack overflow.
+/// Longest error message for a formula of any length: the message itself (~150
+/// characters), a window of 60 characters each side of the column with two ellipses, and
+/// the caret line under it.
+const FORMULA_MESSAGE_MAX: usize = 500;
+
+/// Class 1: deep formulas are refused with the limit named, never a stack overflow; the
+/// message quotes a window around the column, never the whole formula.
 #[test]
 fn deep_formulas_are_clear_errors() {
     let n = 10_000;
@@ -40,13 +46,32 @@ fn deep_formulas_are_clear_errors() {
             "sum",
             format!("phi*(1-phi)*({})", vec!["phi"; 40_000].join("+")),
         ),
+        // Past the length limit (over 200 000 characters).
+        ("long", vec!["phi*(1-phi)"; 40_000].join("+")),
+        // A name of 100 000 characters.
+        ("name", format!("phi*(1-phi)*{}", "x".repeat(100_000))),
     ];
     for (name, formula) in cases {
         let p = family(name, &formula);
         let out = segflux(&["analyse", "--flux", &p]);
         assert_eq!(out.status.code(), Some(1), "{name}: {out:?}");
         let e = String::from_utf8_lossy(&out.stderr);
-        assert!(e.contains("limit of"), "{name}: {e}");
+        assert!(e.contains("limit of") || name == "name", "{name}: {e}");
+        assert!(
+            e.chars().count() <= FORMULA_MESSAGE_MAX,
+            "{name}: {} characters: {}",
+            e.chars().count(),
+            &e[..FORMULA_MESSAGE_MAX]
+        );
+        assert!(e.contains("..."), "{name}: {e}");
+        // The caret points into the quoted line: the last two lines are the window and the
+        // caret, which is no longer than the window.
+        let lines: Vec<&str> = e.trim_end().lines().collect();
+        let (window, caret) = (lines[lines.len() - 2], lines[lines.len() - 1]);
+        assert!(
+            caret.trim_start() == "^" && caret.len() <= window.len(),
+            "{name}: {e}"
+        );
     }
 }
 
@@ -317,6 +342,43 @@ fn messages_name_the_flag() {
         "exponential:0",
     ]);
     assert!(e.contains("cannot read `--velocity exponential:0`"), "{e}");
+    // `--at` of the whole-line commands (track, riemann) is `--at`, not `--set`.
+    for cmd in [
+        &[
+            "track", "--flux", "cubic", "--sr", "0.5", "--psi-a", "0.5", "--delta", "0.05",
+            "--xi-end", "1", "--at", "1,nan",
+        ][..],
+        &[
+            "riemann", "--flux", "cubic", "--left", "0", "--right", "1", "--sr", "1", "--at",
+            "1,nan",
+        ][..],
+    ] {
+        let e = segflux_err(cmd);
+        assert!(
+            e.contains("cannot read `--at 1,nan`: PSI must be finite"),
+            "{e}"
+        );
+        assert!(!e.contains("--set"), "{e}");
+    }
+}
+
+/// `figure N --out DIR` where DIR exists and is not a directory: the error is that it is
+/// not a directory, not "File exists" (which is what creating it says).
+#[test]
+fn figure_out_that_is_a_file_says_not_a_directory() {
+    let file = write_temp("not-a-directory", "");
+    let mut outs = vec![file];
+    if std::path::Path::new("/dev/full").exists() {
+        outs.push("/dev/full".into());
+    }
+    for out in outs {
+        let e = segflux_err(&["figure", "10", "--format", "svg", "--out", &out]);
+        assert!(
+            e.contains(&format!("cannot write `{out}`: not a directory")),
+            "{e}"
+        );
+        assert!(!e.contains("File exists"), "{e}");
+    }
 }
 
 /// Class 8: an extreme exponential profile stays finite.

@@ -18,18 +18,20 @@ pub enum Error {
         /// What the RON reader said.
         message: String,
     },
-    /// The formula of a family does not parse.
-    #[error("family `{family}`: formula, column {column}: {message}\n  {formula}\n  {caret}")]
+    /// The formula of a family does not parse. The message quotes a window of the formula
+    /// around the column ([`crate::expr::excerpt`]), never the whole of a long formula.
+    #[error("family `{family}`: formula, column {column}: {message}\n  {excerpt}\n  {caret}")]
     Formula {
         /// Family name.
         family: String,
-        /// The formula text.
-        formula: String,
         /// 1-based column in the formula.
         column: usize,
         /// What was expected or found.
         message: String,
-        /// A caret line pointing at the column.
+        /// The part of the formula around the column that the message quotes (the whole
+        /// formula when it is short).
+        excerpt: String,
+        /// A caret line pointing at the column in `excerpt`.
         caret: String,
     },
     /// A file could not be read.
@@ -505,5 +507,20 @@ pub fn check_positive(name: &str, value: f64) -> Result<f64> {
             name: name.to_string(),
             value,
         })
+    }
+}
+
+impl Error {
+    /// [`Error::Formula`] for the parse error `e` of `formula` in `family`, quoting the
+    /// window of the formula around the error's column.
+    pub fn formula(family: &str, formula: &str, e: &crate::expr::ParseError) -> Self {
+        let (excerpt, caret) = crate::expr::excerpt(formula, e.column);
+        Error::Formula {
+            family: family.to_string(),
+            column: e.column,
+            message: e.message.clone(),
+            excerpt,
+            caret,
+        }
     }
 }

@@ -214,13 +214,8 @@ impl FluxFamily {
         }
         let mut known: Vec<&str> = vec![VARIABLE];
         known.extend(spec.parameters.keys().map(String::as_str));
-        let f = expr::parse(&spec.formula, &known).map_err(|e| Error::Formula {
-            family: spec.name.clone(),
-            formula: spec.formula.clone(),
-            column: e.column,
-            message: e.message.clone(),
-            caret: format!("{}^", " ".repeat(e.column.saturating_sub(1))),
-        })?;
+        let f = expr::parse(&spec.formula, &known)
+            .map_err(|e| Error::formula(&spec.name, &spec.formula, &e))?;
         let cap = expr::MAX_DERIVATIVE_NODES;
         // Differentiate the simplified formula: repeated factors are collected into powers
         // first, so a product of n equal factors has a 3-term derivative, not n terms.

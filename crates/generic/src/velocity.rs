@@ -67,13 +67,7 @@ const USER_CHECK_POINTS: usize = 256;
 impl UserProfile {
     /// Parse and check a profile formula in `z`.
     pub fn new(name: &str, formula: &str) -> Result<Self> {
-        let e = expr::parse(formula, &["z"]).map_err(|e| Error::Formula {
-            family: name.to_string(),
-            formula: formula.to_string(),
-            column: e.column,
-            message: e.message.clone(),
-            caret: format!("{}^", " ".repeat(e.column.saturating_sub(1))),
-        })?;
+        let e = expr::parse(formula, &["z"]).map_err(|e| Error::formula(name, formula, &e))?;
         let tape = Tape::compile(&[e.clone().simplify()], "z").map_err(|e| Error::BadFamily {
             family: name.to_string(),
             message: format!("cannot compile: {e}"),

@@ -140,7 +140,7 @@ pub fn save(scene: &Scene, stem: &Path, out: &Output) -> Result<Vec<PathBuf>> {
         if !dir.as_os_str().is_empty() {
             std::fs::create_dir_all(dir).map_err(|e| Error::Io {
                 path: dir.display().to_string(),
-                message: e.to_string(),
+                message: dir_error(dir, e),
             })?;
         }
     }
@@ -160,6 +160,17 @@ pub fn save(scene: &Scene, stem: &Path, out: &Output) -> Result<Vec<PathBuf>> {
         paths.push(path);
     }
     Ok(paths)
+}
+
+/// What to say when the output directory `dir` cannot be created. `create_dir_all` fails
+/// with "File exists" (EEXIST) when `dir` exists as something other than a directory (a
+/// file, `/dev/full`), which reads as if the figure were already there; the error that
+/// matters is that nothing can be written inside it (ENOTDIR, "not a directory").
+fn dir_error(dir: &Path, e: std::io::Error) -> String {
+    if e.kind() == std::io::ErrorKind::AlreadyExists && !dir.is_dir() {
+        return std::io::Error::from(std::io::ErrorKind::NotADirectory).to_string();
+    }
+    e.to_string()
 }
 
 #[cfg(test)]

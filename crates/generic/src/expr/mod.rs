@@ -39,7 +39,10 @@ use std::collections::BTreeSet;
 
 pub use diff::MAX_DERIVATIVE_NODES;
 pub use jet::{Jet, Scalar};
-pub use parse::{parse, ParseError, MAX_DEPTH, MAX_FORMULA_CHARS, MAX_NESTING};
+pub use parse::{
+    clip, excerpt, parse, ParseError, ELLIPSIS, MAX_DEPTH, MAX_FORMULA_CHARS, MAX_NESTING,
+    QUOTE_CHARS,
+};
 pub use tape::{Tape, TapeError, TaylorTape};
 
 /// Whether `name` is a built-in function of the formula language (`pow` included).

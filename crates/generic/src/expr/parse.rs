@@ -25,6 +25,60 @@ pub const MAX_DEPTH: usize = 2000;
 /// recurses about five frames per parenthesis, so this is kept well below [`MAX_DEPTH`].
 pub const MAX_NESTING: usize = 250;
 
+/// Characters of a formula quoted on each side of an error's column, and the longest
+/// token, name or list quoted whole: enough to recognise the place (a line of a terminal),
+/// while a message stays bounded for a formula of any length ([`MAX_FORMULA_CHARS`]).
+pub const QUOTE_CHARS: usize = 60;
+
+/// The marker of text left out of a quotation.
+pub const ELLIPSIS: &str = "...";
+
+/// `text` as quoted in a message: whole if it has at most `max` characters, else its first
+/// `max` characters and [`ELLIPSIS`].
+pub fn clip(text: &str, max: usize) -> String {
+    match text.char_indices().nth(max) {
+        None => text.to_string(),
+        Some((cut, _)) => format!("{}{ELLIPSIS}", &text[..cut]),
+    }
+}
+
+/// The line quoted under an error message, and a caret line under it pointing at the
+/// 1-based character `column` (one past the end for an error at the end of the text): at
+/// most [`QUOTE_CHARS`] characters on each side of the column, with [`ELLIPSIS`] where the
+/// text was cut. Tabs and line breaks are shown as spaces so that the caret stays aligned.
+///
+/// ```
+/// use segflux_generic::expr::excerpt;
+/// let (line, caret) = excerpt("phi * (1 - phi", 15);
+/// assert_eq!(line, "phi * (1 - phi");
+/// assert_eq!(caret, "              ^");
+/// let long = "x".repeat(1000);
+/// let (line, caret) = excerpt(&long, 500);
+/// assert_eq!(line.len(), 3 + 121 + 3);
+/// assert_eq!(caret.len(), 3 + 61);
+/// ```
+pub fn excerpt(text: &str, column: usize) -> (String, String) {
+    let chars: Vec<char> = text.chars().collect();
+    let at = column.saturating_sub(1).min(chars.len());
+    let start = at.saturating_sub(QUOTE_CHARS);
+    let end = (at + QUOTE_CHARS + 1).min(chars.len());
+    let mut line = String::new();
+    let mut offset = at - start;
+    if start > 0 {
+        line += ELLIPSIS;
+        offset += ELLIPSIS.len();
+    }
+    line.extend(
+        chars[start..end]
+            .iter()
+            .map(|&c| if c.is_control() { ' ' } else { c }),
+    );
+    if end < chars.len() {
+        line += ELLIPSIS;
+    }
+    (line, format!("{}^", " ".repeat(offset)))
+}
+
 fn err<T>(column: usize, message: impl Into<String>) -> Result<T, ParseError> {
     Err(ParseError {
         column,
@@ -47,7 +101,7 @@ impl Tok {
     fn describe(&self) -> String {
         match self {
             Tok::Num(v) => format!("number `{v}`"),
-            Tok::Ident(s) => format!("identifier `{s}`"),
+            Tok::Ident(s) => format!("identifier `{}`", clip(s, QUOTE_CHARS)),
             Tok::Op(c) => format!("`{c}`"),
             Tok::LParen => "`(`".into(),
             Tok::RParen => "`)`".into(),
@@ -113,6 +167,7 @@ fn lex(src: &str) -> Result<Vec<Spanned>, ParseError> {
                     j += 1;
                 }
                 let text: String = chars[start..j].iter().collect();
+                let text = clip(&text, QUOTE_CHARS);
                 return err(
                     col,
                     format!("malformed number `{text}`; expected digits with at most one `.` and an optional exponent like `1e-3` (use `*` to multiply)"),
@@ -121,7 +176,12 @@ fn lex(src: &str) -> Result<Vec<Spanned>, ParseError> {
             let text: String = chars[start..i].iter().collect();
             match text.parse::<f64>() {
                 Ok(v) => toks.push((Tok::Num(v), col)),
-                Err(_) => return err(col, format!("malformed number `{text}`")),
+                Err(_) => {
+                    return err(
+                        col,
+                        format!("malformed number `{}`", clip(&text, QUOTE_CHARS)),
+                    )
+                }
             }
         } else if c.is_ascii_alphabetic() || c == '_' {
             let start = i;
@@ -306,11 +366,12 @@ impl Parser<'_> {
 
     fn identifier(&mut self, name: String, col: usize) -> Result<Parsed, ParseError> {
         let is_call = self.peek().0 == Tok::LParen;
+        let quoted = clip(&name, QUOTE_CHARS);
         if is_call {
             if self.known.contains(&name.as_str()) {
                 return err(
                     col,
-                    format!("`{name}` is a variable, not a function; use `*` to multiply"),
+                    format!("`{quoted}` is a variable, not a function; use `*` to multiply"),
                 );
             }
             self.next();
@@ -329,7 +390,7 @@ impl Parser<'_> {
             let Some(&(_, f)) = Func::ALL.iter().find(|(n, _)| *n == name) else {
                 return err(
                     col,
-                    format!("unknown function `{name}`; known functions: ln, log, exp, sqrt, pow, sin, cos, tanh, abs, sign"),
+                    format!("unknown function `{quoted}`; known functions: ln, log, exp, sqrt, pow, sin, cos, tanh, abs, sign"),
                 );
             };
             let (a, d) = self.expr()?;
@@ -348,13 +409,13 @@ impl Parser<'_> {
             "pi" => Ok((Expr::num(std::f64::consts::PI), 1)),
             "e" => Ok((Expr::num(std::f64::consts::E), 1)),
             _ if name == "pow" || Func::ALL.iter().any(|(n, _)| *n == name) => {
-                err(col, format!("function `{name}` must be followed by `(`"))
+                err(col, format!("function `{quoted}` must be followed by `(`"))
             }
             _ => err(
                 col,
                 format!(
-                    "unknown identifier `{name}`; known: {}",
-                    self.known.join(", ")
+                    "unknown identifier `{quoted}`; known: {}",
+                    clip(&self.known.join(", "), 2 * QUOTE_CHARS)
                 ),
             ),
         }

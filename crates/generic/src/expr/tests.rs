@@ -759,3 +759,51 @@ fn capped_derivative_gives_up_early() {
     let d = e.simplify().diff_capped("phi", 50).unwrap();
     assert_eq!(d.to_string(), "10 * (1 + phi)^9");
 }
+
+#[test]
+fn errors_quote_a_window_around_the_column() {
+    use super::{excerpt, ELLIPSIS, QUOTE_CHARS};
+    // Short formulas are quoted whole, the caret under the column.
+    let (line, caret) = excerpt("phi * (1 - phi", 15);
+    assert_eq!(
+        (line.as_str(), caret.as_str()),
+        ("phi * (1 - phi", "              ^")
+    );
+    let (line, caret) = excerpt("a\tb", 3);
+    assert_eq!((line.as_str(), caret.as_str()), ("a b", "  ^"));
+    // Long ones: QUOTE_CHARS each side, an ellipsis where cut, the caret on the column's
+    // character.
+    let text: String = (0..10_000)
+        .map(|i| char::from(b'a' + (i % 26) as u8))
+        .collect();
+    for column in [1, 30, 61, 62, 5000, 9_990, 10_000, 10_001] {
+        let (line, caret) = excerpt(&text, column);
+        let at = caret.len() - 1;
+        let chars: Vec<char> = line.chars().collect();
+        assert!(
+            chars.len() <= 2 * QUOTE_CHARS + 1 + 2 * ELLIPSIS.len(),
+            "{column}"
+        );
+        assert_eq!(
+            line.starts_with(ELLIPSIS),
+            column > QUOTE_CHARS + 1,
+            "{column}"
+        );
+        assert_eq!(
+            line.ends_with(ELLIPSIS),
+            column + QUOTE_CHARS < 10_000,
+            "{column}"
+        );
+        if column <= 10_000 {
+            assert_eq!(chars[at], text.chars().nth(column - 1).unwrap(), "{column}");
+        } else {
+            assert_eq!(at, chars.len(), "one past the end");
+        }
+    }
+    // The parse errors themselves quote clipped names and numbers.
+    let long = "x".repeat(10_000);
+    let e = perr(&format!("phi * {long}"), &["phi"]);
+    assert!(e.message.len() < 200, "{}", e.message);
+    let e = perr(&format!("phi * 1{long}"), &["phi"]);
+    assert!(e.message.len() < 250, "{}", e.message);
+}
