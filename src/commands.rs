@@ -722,6 +722,7 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
             inflow.1,
             args.delta,
             xi_max,
+            segflux_track::MAX_COUNT,
         )?;
         crate::track_cmd::field(&tracked, &grid, tick)?
     } else {

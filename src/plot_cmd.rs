@@ -286,7 +286,45 @@ fn tracked_scene(
                 })?
         }
     };
-    let sol = crate::track_cmd::track_for_field(flux, sr, &inflow, flag, args.delta, xi_max)?;
+    let sol = crate::track_cmd::track_for_field(
+        flux,
+        sr,
+        &inflow,
+        flag,
+        args.delta,
+        xi_max,
+        crate::track_plot::MAX_PLOT_FRONTS,
+    )
+    .map_err(|e| match e.downcast_ref::<segflux_track::Error>() {
+        Some(segflux_track::Error::TooMany {
+            what, count, xi, ..
+        }) => format!(
+            "`plot --engine track` draws every front, and stops at {} fronts and \
+             interactions: {count} {what} by xi = {xi} of --xi-max {xi_max} (use a larger \
+             --delta or a smaller --xi-max)",
+            crate::track_plot::MAX_PLOT_FRONTS
+        )
+        .into(),
+        _ => e,
+    })?;
+    let work = crate::track_plot::sweep_work(&sol, xi_max);
+    if work > crate::track_plot::MAX_PLOT_WORK {
+        // The work grows about as 1/delta^2: the delta that would bring it under the cap,
+        // with a margin of 10 % for that "about", rounded up to two digits.
+        let d = args.delta.unwrap_or(f64::NAN);
+        let x = 1.1 * d * (work as f64 / crate::track_plot::MAX_PLOT_WORK as f64).sqrt();
+        let unit = 10f64.powf(x.log10().floor() - 1.0);
+        let suggest = (x / unit).ceil() * unit;
+        return Err(format!(
+            "`plot --engine track` would draw {work} front segments ({} fronts through {} \
+             strips between events), more than its cap of {}: use a larger --delta (about \
+             {suggest:.1e} or more) or a smaller --xi-max",
+            sol.fronts.len(),
+            sol.events.len(),
+            crate::track_plot::MAX_PLOT_WORK
+        )
+        .into());
+    }
     // delta as 1/N when it is one (1/1024 reads better than 0.0009765625).
     let delta = args.delta.map_or(String::new(), |d| {
         let n = (1.0 / d).round();

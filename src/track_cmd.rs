@@ -16,7 +16,7 @@ use serde_json::{json, Value};
 
 use segflux_fv::Inflow;
 use segflux_generic::{load_flux, Flux};
-use segflux_track::{solve_with, GroupKind};
+use segflux_track::{solve_capped, solve_with, GroupKind};
 
 use crate::output::num;
 
@@ -32,7 +32,9 @@ pub enum FieldEngine {
     Track,
 }
 
-/// Front tracking for `segflux field --engine track`.
+/// Front tracking for `segflux field --engine track` and `segflux plot --engine track`,
+/// under the caps of `segflux track` (the node table's memory, [`segflux_track::MAX_COUNT`]
+/// fronts and interactions) and, below those, `cap` fronts and interactions.
 pub fn track_for_field(
     flux: &dyn Flux,
     sr: f64,
@@ -40,10 +42,11 @@ pub fn track_for_field(
     flag: &str,
     delta: Option<f64>,
     xi_end: f64,
+    cap: usize,
 ) -> Result<segflux_track::TrackSolution, Box<dyn std::error::Error>> {
     let delta =
         delta.ok_or("--engine track needs --delta D (node spacing of F_delta, in (0, 0.1])")?;
-    Ok(solve_with(flux, sr, inflow, flag, delta, xi_end)?)
+    Ok(solve_capped(flux, sr, inflow, flag, delta, xi_end, cap)?)
 }
 
 /// The tracked concentration on a grid (the same layout as the exact engine's

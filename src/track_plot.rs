@@ -22,6 +22,18 @@ use segflux_track::{FrontKind, TrackSolution};
 /// (the steps of one fan are created together, so these are evenly spread in phi): more
 /// fill the fans with grey and hide the colours, as characteristics would.
 pub const MAX_STEP_LINES: usize = 60;
+/// Cap on the fronts and interactions of the tracking behind a plot (below the tracker's
+/// own [`segflux_track::MAX_COUNT`]): 10^6 fronts are tracked in about a second here (1.35
+/// million for the graded cubic at delta = 1e-6 in 0.96 s), where the tracker's own cap of
+/// 10^7 took 111 s to reach at delta = 1e-7; every front costs the drawing at least one
+/// unit of [`MAX_PLOT_WORK`], so a run near this cap is refused by that one anyway.
+pub const MAX_PLOT_FRONTS: usize = 1_000_000;
+/// Cap on [`sweep_work`], the (front, strip) pairs that the drawing visits: the drawing
+/// takes about 3e-8 s per pair here (0.54 s for 1.96e7 pairs at delta = 1e-4, 6.0 s for
+/// 2.18e8 at 3e-5, graded cubic gamma = 0.9 to xi = 7), so 10^8 pairs keep a plot to a few
+/// seconds and its SVG to tens of MB (4 MB at 1e-4, 42 MB at 1e-5); the fan steps are
+/// then already far closer together than a pixel.
+pub const MAX_PLOT_WORK: u128 = 100_000_000;
 /// Strips narrower than this (relative to the panel's xi range) are skipped: events at
 /// one xi up to the rounding of their positions (the tracker's `MERGE_TOL` is 1e-12).
 const MIN_STRIP: f64 = 1e-13;
@@ -109,8 +121,9 @@ fn step_stride(sol: &TrackSolution, xi_max: f64) -> usize {
 /// Appends the points of the straight edge psi from `pa` at xi = `a` to `pb` at `b`.
 type Edge<'a> = &'a dyn Fn(f64, f64, f64, f64, &mut Vec<(f64, f64)>);
 
-/// The band polygons: one strip per pair of consecutive event stations.
-fn fill(sol: &TrackSolution, xi_max: f64, edge: Edge<'_>) -> Vec<Item> {
+/// The strip boundaries of [`fill`]: 0, every event station inside (0, xi_max), xi_max,
+/// ascending, events closer than [`MIN_STRIP`] merged.
+fn strip_cuts(sol: &TrackSolution, xi_max: f64) -> Vec<f64> {
     let mut cuts: Vec<f64> = sol
         .events
         .iter()
@@ -121,6 +134,31 @@ fn fill(sol: &TrackSolution, xi_max: f64, edge: Edge<'_>) -> Vec<Item> {
     cuts.push(xi_max);
     cuts.sort_by(f64::total_cmp);
     cuts.dedup_by(|a, b| *a - *b <= MIN_STRIP * xi_max);
+    cuts
+}
+
+/// The work of drawing `sol` up to `xi_max`: the number of (front, strip) pairs the sweep
+/// of [`fill`] visits, each front counted in every strip it crosses (it is sorted and
+/// its trapezoid edges are emitted there). This is what the drawing's time and the size
+/// of the picture grow with, about as 1/delta^2 (1/delta fronts through 1/delta strips);
+/// it is counted exactly, by a binary search per front, before anything is drawn.
+pub fn sweep_work(sol: &TrackSolution, xi_max: f64) -> u128 {
+    let cuts = strip_cuts(sol, xi_max);
+    let mids: Vec<f64> = cuts.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
+    sol.fronts
+        .iter()
+        .map(|f| {
+            // Strips with xi0 <= mid < xi1, as the sweep keeps them.
+            let first = mids.partition_point(|&m| m < f.xi0);
+            let end = mids.partition_point(|&m| m < f.xi1);
+            end.saturating_sub(first) as u128
+        })
+        .sum()
+}
+
+/// The band polygons: one strip per pair of consecutive event stations.
+fn fill(sol: &TrackSolution, xi_max: f64, edge: Edge<'_>) -> Vec<Item> {
+    let cuts = strip_cuts(sol, xi_max);
     // Fronts by creation station: a sweep keeps those alive in each strip.
     let mut order: Vec<usize> = (0..sol.fronts.len()).collect();
     order.sort_by(|&a, &b| sol.fronts[a].xi0.total_cmp(&sol.fronts[b].xi0));
@@ -288,6 +326,32 @@ mod tests {
                 by_class[k],
                 sampled[k]
             );
+        }
+    }
+
+    /// `sweep_work` counts exactly the (front, strip) pairs the sweep of `fill` keeps alive:
+    /// against a brute-force count over every strip and front.
+    #[test]
+    fn sweep_work_is_the_count_of_the_sweep() {
+        let flux = segflux_generic::load_flux("cubic", &["gamma=0.9".into()]).unwrap();
+        for (inflow, xi_max) in [
+            (segflux_fv::Inflow::Graded { psi_a: 0.5 }, 8.0),
+            (segflux_fv::Inflow::Homogeneous { phi0: 0.4 }, 3.0),
+        ] {
+            let sol = segflux_track::solve(&flux, 0.5, &inflow, 1.0 / 128.0, xi_max).unwrap();
+            let cuts = strip_cuts(&sol, xi_max);
+            let brute: u128 = cuts
+                .windows(2)
+                .map(|w| {
+                    let mid = 0.5 * (w[0] + w[1]);
+                    sol.fronts
+                        .iter()
+                        .filter(|f| f.xi0 <= mid && f.xi1 > mid)
+                        .count() as u128
+                })
+                .sum();
+            assert_eq!(sweep_work(&sol, xi_max), brute);
+            assert!(brute > sol.fronts.len() as u128, "{brute}");
         }
     }
 }

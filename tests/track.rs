@@ -326,3 +326,61 @@ fn plot_engine_track_draws_the_tracked_field() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `plot --engine track` under the caps of `track` and its own: the node table's memory
+/// (1e-9), the fronts of the tracking (1e-7: the initial fan alone has millions), and the
+/// drawing's work (3e-5: 45 000 fronts through 22 000 strips); each refused with the
+/// count and what to change, before any drawing, and no file written.
+#[test]
+fn plot_engine_track_is_capped_like_track() {
+    let dir = std::env::temp_dir().join(format!("segflux-track-cap-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("capped").to_str().unwrap().to_string();
+    let plot = |delta: &str| {
+        segflux_err(&[
+            "plot",
+            "graded",
+            "--flux",
+            "cubic",
+            "--set",
+            "gamma=0.9",
+            "--psi-a",
+            "0.5",
+            "--sr",
+            "0.5",
+            "--engine",
+            "track",
+            "--delta",
+            delta,
+            "--format",
+            "svg",
+            "--out",
+            &out,
+        ])
+    };
+    let e = plot("1e-9");
+    assert!(
+        e.contains("--delta nodes = 1000000001") && e.contains("bytes"),
+        "{e}"
+    );
+    let e = plot("1e-7");
+    assert!(
+        e.contains("stops at 1000000 fronts") && e.contains("use a larger --delta"),
+        "{e}"
+    );
+    let e = plot("3e-5");
+    assert!(
+        e.contains("front segments") && e.contains("more than its cap of 100000000"),
+        "{e}"
+    );
+    // It suggests a coarser delta (the work grows about as 1/delta^2).
+    let suggest: f64 = e
+        .split("about ")
+        .nth(1)
+        .and_then(|s| s.split_whitespace().next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("{e}"));
+    assert!(suggest > 3e-5 && suggest < 1e-4, "{e}");
+    assert!(!std::path::Path::new(&format!("{out}.svg")).exists());
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -270,7 +270,8 @@ impl Tracker {
 
     /// Solve the Riemann problem (l below, r above) at (xi, psi) as event `ev`; `inherit`
     /// is the shock group continued through this event, if any. Returns the new front ids
-    /// (a contiguous range), not yet linked.
+    /// (a contiguous range), not yet linked; [`Error::TooMany`] before building any when
+    /// they would take the fronts past the cap.
     ///
     /// `single` says the answer is known to be the one front l | r (see `run`), which skips
     /// the hull.
@@ -284,7 +285,7 @@ impl Tracker {
         ev: u32,
         inherit: Option<u32>,
         single: bool,
-    ) -> (u32, u32) {
+    ) -> Result<(u32, u32)> {
         let mut out = std::mem::take(&mut self.scratch);
         out.clear();
         if single {
@@ -295,6 +296,17 @@ impl Tracker {
             });
         } else {
             self.fd.riemann(l, r, &mut out, &mut self.hull);
+        }
+        // The cap before the fronts are built: one Riemann problem of F_delta can emit a
+        // front per node interval (a fan over the whole range at delta = 1e-7 is 10^7).
+        let count = self.fronts.len() + out.len();
+        if count > self.cap {
+            return Err(Error::TooMany {
+                what: "fronts",
+                count,
+                limit: self.cap,
+                xi,
+            });
         }
         let first = self.fronts.len() as u32;
         // The widest shock continues the incoming lineage.
@@ -368,7 +380,7 @@ impl Tracker {
                 self.next[id as usize] = id + 1;
             }
         }
-        (first, last)
+        Ok((first, last))
     }
 
     fn schedule(&mut self, a: u32, b: u32, now: f64) {
@@ -426,7 +438,7 @@ impl Tracker {
         let mut last_front = NONE;
         for &(psi, l, r) in &jumps {
             let ev = self.events.len() as u32;
-            let (a, b) = self.emit(l, r, 0.0, psi, ev, None, false);
+            let (a, b) = self.emit(l, r, 0.0, psi, ev, None, false)?;
             self.events.push(Event {
                 xi: 0.0,
                 psi,
@@ -511,7 +523,7 @@ impl Tracker {
             // instead of a hull over |r - l| nodes).
             let m = self.above[lo as usize];
             let single = self.next[lo as usize] == hi && (l < m && m < r || l > m && m > r);
-            let (first, last) = self.emit(l, r, xi, psi, ev, widest.map(|(_, g)| g), single);
+            let (first, last) = self.emit(l, r, xi, psi, ev, widest.map(|(_, g)| g), single)?;
             self.events.push(Event {
                 xi,
                 psi,

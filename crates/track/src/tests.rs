@@ -377,6 +377,32 @@ fn the_front_and_interaction_cap_is_an_error_with_the_count() {
     // (The interaction count is guarded the same way; in the runs measured here fronts
     // always outnumber interactions, e.g. 1321 fronts for 642 interactions, so the front cap
     // is the one reached first.)
+    // The initial Riemann problems emit more than 100 fronts of F_delta at 1/256 (the fan
+    // and semi-shock at psi_A): under a cap of 100 the run is refused before they are
+    // built, at xi = 0, with the count they would have made.
+    let e = crate::solve_capped(&f, 0.5, &g, "--psi-a", 1.0 / 256.0, 10.0, 100).unwrap_err();
+    match e {
+        Error::TooMany {
+            what, count, xi, ..
+        } => {
+            assert_eq!((what, xi), ("fronts", 0.0));
+            // The initial Riemann problems of the full run, in order, up to the one that
+            // passes the cap.
+            let mut made = 0;
+            for e in full
+                .events
+                .iter()
+                .take_while(|e| e.xi == 0.0 && e.fronts_in == 0)
+            {
+                made += e.fronts_out as usize;
+                if made > 100 {
+                    break;
+                }
+            }
+            assert_eq!(count, made);
+        }
+        other => panic!("{other}"),
+    }
 }
 
 #[test]
