@@ -135,3 +135,43 @@ fn bad_tables_say_where() {
     ]);
     assert!(e.contains("`--interpolation` has no effect here"), "{e}");
 }
+
+/// A message quotes a window around the error column, never a whole long formula.
+const MAX_MESSAGE_CHARS: usize = 600;
+
+#[test]
+fn long_inflow_and_diffusivity_formulas_give_short_messages() {
+    let deep = format!("{}psi{}", "(".repeat(10_000), ")".repeat(9_999));
+    let p = write_temp("deep.ron", &format!("Formula(\"{deep}\")"));
+    let base = [
+        "simulate", "--flux", "cubic", "--sr", "1", "--cells", "10", "--xi-end", "0.1",
+    ];
+    let mut a = base.to_vec();
+    a.extend_from_slice(&["--inflow", &p]);
+    let e = segflux_err(&a);
+    assert!(
+        e.len() < MAX_MESSAGE_CHARS && e.contains("column"),
+        "{} chars: {e}",
+        e.len()
+    );
+    let deep_phi = deep.replace("psi", "phi");
+    let mut a = base.to_vec();
+    a.extend_from_slice(&["--phi0", "0.5", "--dr", &deep_phi]);
+    let e = segflux_err(&a);
+    assert!(
+        e.len() < MAX_MESSAGE_CHARS && e.contains("column"),
+        "{} chars: {e}",
+        e.len()
+    );
+    // A formula that parses but leaves [0, 1] is named by an excerpt too.
+    let long = format!("2 + {}", vec!["0 * psi"; 500].join(" + "));
+    let p = write_temp("long.ron", &format!("Formula(\"{long}\")"));
+    let mut a = base.to_vec();
+    a.extend_from_slice(&["--inflow", &p]);
+    let e = segflux_err(&a);
+    assert!(
+        e.len() < MAX_MESSAGE_CHARS && e.contains("not a concentration"),
+        "{} chars: {e}",
+        e.len()
+    );
+}

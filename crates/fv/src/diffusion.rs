@@ -38,16 +38,19 @@ impl Diffusivity {
 
     /// A formula in `phi`, checked to be finite and >= 0 on [0, 1].
     pub fn formula(text: &str) -> Result<Self> {
-        let e = parse(text, &["phi"]).map_err(|e| Error::Formula {
-            what: "diffusivity D(phi)".into(),
-            formula: text.to_string(),
-            column: e.column,
-            message: e.message.clone(),
-            caret: format!("{}^", " ".repeat(e.column.saturating_sub(1))),
+        let e = parse(text, &["phi"]).map_err(|e| {
+            let (excerpt, caret) = segflux_generic::expr::excerpt(text, e.column);
+            Error::Formula {
+                what: "diffusivity D(phi)".into(),
+                excerpt,
+                column: e.column,
+                message: e.message.clone(),
+                caret,
+            }
         })?;
         let tape = Tape::compile(&[e], "phi").map_err(|e| Error::Formula {
             what: "diffusivity D(phi)".into(),
-            formula: text.to_string(),
+            excerpt: segflux_generic::expr::excerpt(text, 1).0,
             column: 1,
             message: e.to_string(),
             caret: "^".into(),
@@ -57,7 +60,7 @@ impl Diffusivity {
             let v = tape.eval1(phi);
             if !(v.is_finite() && v >= 0.0) {
                 return Err(Error::BadDiffusivity {
-                    formula: text.to_string(),
+                    formula: segflux_generic::expr::excerpt(text, 1).0,
                     phi,
                     value: v,
                 });

@@ -20,12 +20,13 @@ pub enum Error {
         requirement: String,
     },
     /// A diffusivity formula D(phi) does not parse.
-    #[error("{what} `{formula}`, column {column}: {message}\n  {formula}\n  {caret}")]
+    #[error("{what}, column {column}: {message}\n  {excerpt}\n  {caret}")]
     Formula {
-        /// Which formula (`diffusivity D(phi)`, `inflow phi(psi)`).
+        /// Which formula (`diffusivity D(phi)`).
         what: String,
-        /// The formula as given.
-        formula: String,
+        /// The formula, or at most 60 characters each side of the column of a long one
+        /// ([`segflux_generic::expr::excerpt`]).
+        excerpt: String,
         /// 1-based column of the problem.
         column: usize,
         /// What the parser said.

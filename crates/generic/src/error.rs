@@ -43,10 +43,11 @@ pub enum Error {
         reason: String,
     },
     /// An inflow formula phi(psi) does not parse.
-    #[error("inflow phi(psi) `{formula}`, column {column}: {message}\n  {formula}\n  {caret}")]
+    #[error("inflow phi(psi), column {column}: {message}\n  {excerpt}\n  {caret}")]
     InflowFormula {
-        /// The formula as given.
-        formula: String,
+        /// The formula, or at most 60 characters each side of the column of a long one
+        /// ([`crate::expr::excerpt`]).
+        excerpt: String,
         /// 1-based column of the problem.
         column: usize,
         /// What the parser said.

@@ -447,7 +447,7 @@ impl Inflow {
                     });
                     if let Some((psi, v)) = worst {
                         return Err(Error::BadInflow {
-                            source_name: format!("formula `{text}`"),
+                            source_name: format!("formula `{}`", crate::expr::excerpt(text, 1).0),
                             reason: format!("phi({psi}) = {v} is not a concentration in [0, 1]"),
                         });
                     }
@@ -504,14 +504,17 @@ impl Inflow {
 }
 
 fn compile_formula(text: &str) -> Result<Tape> {
-    let e = parse(text, &["psi"]).map_err(|e| Error::InflowFormula {
-        formula: text.to_string(),
-        column: e.column,
-        message: e.message.clone(),
-        caret: format!("{}^", " ".repeat(e.column.saturating_sub(1))),
+    let e = parse(text, &["psi"]).map_err(|e| {
+        let (excerpt, caret) = crate::expr::excerpt(text, e.column);
+        Error::InflowFormula {
+            excerpt,
+            column: e.column,
+            message: e.message.clone(),
+            caret,
+        }
     })?;
     Tape::compile(&[e], "psi").map_err(|e| Error::BadInflow {
-        source_name: format!("formula `{text}`"),
+        source_name: format!("formula `{}`", crate::expr::excerpt(text, 1).0),
         reason: e.to_string(),
     })
 }
