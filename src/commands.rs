@@ -38,6 +38,9 @@ pub enum Command {
     Riemann(crate::riemann_cmd::RiemannArgs),
     /// Wave-front tracking for any flux and any inflow (exact for the piecewise-linear F_delta).
     Track(crate::track_cmd::TrackArgs),
+    /// The exact solutions over a grid of flux parameters, inflows and S_r, on all cores:
+    /// regime, key points and segregation distances per case.
+    Sweep(crate::sweep_cmd::SweepArgs),
 }
 
 /// Which inflow problem: exactly one of `--phi0` (section 5) or `--psi-a` (section 6).
@@ -215,6 +218,7 @@ pub fn run(cmd: Command) -> Result<String, Box<dyn std::error::Error>> {
         Command::Fit(a) => crate::fit_cmd::fit(&a)?,
         Command::Riemann(a) => crate::riemann_cmd::riemann(&a)?,
         Command::Track(a) => crate::track_cmd::track(&a)?,
+        Command::Sweep(a) => crate::sweep_cmd::sweep(&a)?,
     })
 }
 

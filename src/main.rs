@@ -8,6 +8,7 @@ mod output;
 mod plot_cmd;
 mod riemann_cmd;
 mod simulate_cmd;
+mod sweep_cmd;
 mod track_cmd;
 mod track_plot;
 

@@ -13,6 +13,7 @@ mod paper;
 mod pinched;
 mod riemann;
 mod schema;
+mod sweep;
 mod track;
 mod verify;
 

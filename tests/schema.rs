@@ -850,6 +850,33 @@ fn other_cases() -> Vec<Case> {
             &[("/regime", json!("non-convex-pinched"))],
         ),
         case("verify", &["--grid", "ci"], &[]),
+        // Every graded regime, gamma = 1 (infinite distances) and failing cases (sr = 0).
+        case_with(
+            "sweep",
+            &["--flux", "cubic"],
+            &[
+                "--grid",
+                "gamma=0:1:5",
+                "--grid",
+                "psi_a=0.02:0.9:4",
+                "--sr",
+                "0.5",
+            ],
+            &[("/problem", json!("graded"))],
+        ),
+        case_with(
+            "sweep",
+            &["--flux", "cubic"],
+            &[
+                "--grid",
+                "gamma=0:1:3",
+                "--grid",
+                "sr=0:1:3",
+                "--phi0",
+                "0.5",
+            ],
+            &[("/problem", json!("homogeneous"))],
+        ),
     ]
 }
 

@@ -55,6 +55,20 @@ pub enum Error {
         /// A caret line pointing at the column.
         caret: String,
     },
+    /// An axis of a parameter study is not `NAME=LO:HI:N`.
+    #[error("study axis `{text}`: {reason}")]
+    BadAxis {
+        /// The axis as given.
+        text: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A parameter study is not well posed (see [`crate::study::Study::new`]).
+    #[error("study: {reason}")]
+    BadStudy {
+        /// What is wrong with it.
+        reason: String,
+    },
     /// A file could not be read.
     #[error("cannot read `{path}`: {message}")]
     Io {

@@ -64,6 +64,7 @@ pub mod riemann;
 pub mod rigorous;
 pub mod seam;
 pub mod solution;
+pub mod study;
 pub mod velocity;
 
 #[cfg(test)]
