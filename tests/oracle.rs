@@ -736,8 +736,11 @@ fn riemann_vs_track(seed: u64, cases: usize) -> PairReport {
         };
         let sr = rng.range(0.2, 1.5);
         let left = rng.range(0.0, 1.0);
-        // Jumps of every size from O(1) down to 1e-3 of the range.
-        let size = 10f64.powf(-rng.range(0.0, 3.0));
+        // Jumps of every size from O(1) down to 1e-12 of the range, and one ulp.
+        let size = match rng.below(8) {
+            0 => f64::EPSILON * left.max(0.5),
+            _ => 10f64.powf(-rng.range(0.0, 12.0)),
+        };
         let right = if rng.below(2) == 0 {
             (left + size).min(1.0)
         } else {
