@@ -276,10 +276,7 @@ impl Setup {
 
 type Sol<'m> = Solution<'m, Box<dyn generic::Engine>>;
 
-/// Accepted range of S_r: the solution's distances scale as 1/S_r and are multiplied by
-/// F' and by each other in the constructions, so S_r far outside it overflows or underflows
-/// f64 (S_r = 1e-308 gave an overflow that read as "at infinity").
-const SR_RANGE: (f64, f64) = (1e-100, 1e100);
+use segflux_generic::model::SR_RANGE;
 
 /// Refuse inputs whose results would overflow, or that carry no precision (subnormal
 /// concentrations such as 5e-324), with the flag named.

@@ -108,7 +108,10 @@ pub(crate) fn to_py(e: Error) -> PyErr {
         | Error::BadSetting { .. }
         | Error::TooLarge { .. }
         | Error::BadInflow { .. }
-        | Error::InflowFormula { .. } => ParameterError::new_err(msg),
+        | Error::InflowFormula { .. }
+        | Error::Unsolvable { .. }
+        | Error::BadAxis { .. }
+        | Error::BadStudy { .. } => ParameterError::new_err(msg),
         Error::Ron { .. }
         | Error::Formula { .. }
         | Error::Io { .. }

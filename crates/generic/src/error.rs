@@ -55,6 +55,18 @@ pub enum Error {
         /// A caret line pointing at the column.
         caret: String,
     },
+    /// A problem parameter is a valid number but one the solvers cannot work with: S_r so
+    /// small or large that the distances (which scale as 1/S_r) overflow, or a subnormal
+    /// concentration that carries too few digits.
+    #[error("{name} = {value:e}: {reason}")]
+    Unsolvable {
+        /// The parameter (`sr`, `phi0`, `psi_a`).
+        name: String,
+        /// The value given.
+        value: f64,
+        /// Why, and what is accepted.
+        reason: String,
+    },
     /// An axis of a parameter study is not `NAME=LO:HI:N`.
     #[error("study axis `{text}`: {reason}")]
     BadAxis {

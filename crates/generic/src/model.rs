@@ -93,6 +93,43 @@ macro_rules! forward_engine {
 }
 forward_engine!(&T, Box<T>);
 
+/// Accepted range of S_r: the solution's distances scale as 1/S_r and are multiplied by
+/// F' and by each other in the constructions, so S_r far outside it overflows or underflows
+/// f64 (S_r = 1e-308 gave an overflow that read as "at infinity").
+pub const SR_RANGE: (f64, f64) = (1e-100, 1e100);
+
+/// S_r positive, finite and inside [`SR_RANGE`].
+fn check_sr(sr: f64) -> Result<f64> {
+    let sr = check_positive("sr", sr)?;
+    if !(SR_RANGE.0..=SR_RANGE.1).contains(&sr) {
+        return Err(Error::Unsolvable {
+            name: "sr".into(),
+            value: sr,
+            reason: format!(
+                "S_r must lie in [{:e}, {:e}]: the solution's distances scale as 1/S_r and \
+                 would overflow or underflow",
+                SR_RANGE.0, SR_RANGE.1
+            ),
+        });
+    }
+    Ok(sr)
+}
+
+/// A concentration or height strictly inside (0, 1) and not subnormal.
+fn check_inflow_value(name: &str, v: f64) -> Result<f64> {
+    let v = crate::homogeneous::check_open_unit(name, v)?;
+    if v < f64::MIN_POSITIVE {
+        return Err(Error::Unsolvable {
+            name: name.into(),
+            value: v,
+            reason: "a subnormal value carries too few digits to solve with; use at least \
+                     2.2250738585072014e-308"
+                .into(),
+        });
+    }
+    Ok(v)
+}
+
 /// The homogeneous inflow problem of section 5, phi(0, psi) = phi0 (5.1), validated.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Homogeneous {
@@ -101,11 +138,12 @@ pub struct Homogeneous {
 }
 
 impl Homogeneous {
-    /// phi0 strictly inside (0, 1) (at 0 or 1 nothing segregates), S_r > 0 and finite.
+    /// phi0 strictly inside (0, 1) (at 0 or 1 nothing segregates) and not subnormal, S_r
+    /// in [`SR_RANGE`].
     pub fn new(phi0: f64, sr: f64) -> Result<Self> {
         Ok(Homogeneous {
-            phi0: crate::homogeneous::check_open_unit("phi0", phi0)?,
-            sr: check_positive("sr", sr)?,
+            phi0: check_inflow_value("phi0", phi0)?,
+            sr: check_sr(sr)?,
         })
     }
     /// The inflow concentration.
@@ -127,11 +165,11 @@ pub struct Graded {
 }
 
 impl Graded {
-    /// psi_A strictly inside (0, 1), S_r > 0 and finite.
+    /// psi_A strictly inside (0, 1) and not subnormal, S_r in [`SR_RANGE`].
     pub fn new(psi_a: f64, sr: f64) -> Result<Self> {
         Ok(Graded {
-            psi_a: crate::homogeneous::check_open_unit("psi_a", psi_a)?,
-            sr: check_positive("sr", sr)?,
+            psi_a: check_inflow_value("psi_a", psi_a)?,
+            sr: check_sr(sr)?,
         })
     }
     /// The height of the initial discontinuity.
@@ -590,6 +628,27 @@ mod tests {
     /// The seam the review found: the k = 0.1 analysis with the k = 0.9 flux gave regime
     /// Convex (truly NonConvexSemiShock). A model cannot be given another flux's analysis,
     /// and its answer agrees with the free function called consistently.
+    #[test]
+    fn problems_refuse_values_the_solvers_cannot_work_with() {
+        for sr in [1e-101, 1e101] {
+            assert!(matches!(
+                Graded::new(0.5, sr),
+                Err(Error::Unsolvable { ref name, .. }) if name == "sr"
+            ));
+            assert!(Homogeneous::new(0.5, sr).is_err());
+        }
+        assert!(Graded::new(0.5, 1e-100).is_ok() && Graded::new(0.5, 1e100).is_ok());
+        assert!(matches!(
+            Homogeneous::new(5e-324, 1.0),
+            Err(Error::Unsolvable { ref name, .. }) if name == "phi0"
+        ));
+        assert!(matches!(
+            Graded::new(1e-310, 1.0),
+            Err(Error::Unsolvable { ref name, .. }) if name == "psi_a"
+        ));
+        assert!(Graded::new(f64::MIN_POSITIVE, 1.0).is_ok());
+    }
+
     #[test]
     fn a_model_answers_for_its_own_flux() {
         let m = model("cubic", &["gamma=0.9"]);
