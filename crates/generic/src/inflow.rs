@@ -98,7 +98,7 @@ impl From<Table> for TableSpec {
 /// Largest distance of a table's first and last sample from the walls psi = 0 and 1
 /// accepted as rounding (a z column mapped through a velocity profile lands within a few
 /// ulps of them); the ends are then set to exactly 0 and 1.
-const TABLE_END_SLACK: f64 = 1e-12;
+pub const TABLE_END_SLACK: f64 = 1e-12;
 /// Largest excursion of a formula inflow outside [0, 1] accepted as rounding (e.g.
 /// `0.5 + 0.5 cos(pi psi)` at psi = 1 gives ~1e-17 below zero); values in the excursion
 /// are clamped. Anything further out is an error.
