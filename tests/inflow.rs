@@ -175,3 +175,20 @@ fn long_inflow_and_diffusivity_formulas_give_short_messages() {
         e.len()
     );
 }
+
+#[test]
+fn csv_depths_are_the_grid_s_own_numbers() {
+    // (i + 1/2) / 400 is a decimal with at most five digits after the point; the CSV must
+    // print it as such (the midpoint of two rounded edges printed 0.49124999999999996).
+    let p = write_temp("grid.csv", "");
+    let o = crate::segflux(&[
+        "simulate", "--flux", "cubic", "--phi0", "0.4", "--sr", "1", "--cells", "400", "--xi-end",
+        "0.1", "--csv", &p,
+    ]);
+    assert!(o.status.success());
+    let text = std::fs::read_to_string(&p).unwrap();
+    for line in text.lines().skip(1) {
+        let psi = line.split(',').nth(1).unwrap();
+        assert!(psi.len() <= 7, "{line}");
+    }
+}

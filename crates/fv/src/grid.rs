@@ -38,12 +38,24 @@ fn check_cells(cells: usize) -> Result<()> {
     }
 }
 
+/// The centres (i + 1/2) / n of n equal cells on [0, 1], each one correctly rounded
+/// division, so that they print as the grid's own numbers (0.49125, not the
+/// 0.49124999999999996 of the midpoint of two rounded edges).
+fn uniform_centres(n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| (2 * i + 1) as f64 / (2 * n) as f64)
+        .collect()
+}
+
 impl Grid {
     /// `cells` equal cells in psi (and z = psi).
     pub fn uniform(cells: usize) -> Result<Self> {
         check_cells(cells)?;
         let edges: Vec<f64> = (0..=cells).map(|i| i as f64 / cells as f64).collect();
-        Self::from_edges(edges.clone(), edges)
+        let mut g = Self::from_edges(edges.clone(), edges)?;
+        g.psi_centres = uniform_centres(cells);
+        g.z_centres = g.psi_centres.clone();
+        Ok(g)
     }
 
     /// `cells` equal cells in z, mapped to psi by the stream function `psi_of_z`
@@ -83,6 +95,7 @@ impl Grid {
         z[0] = 0.0;
         z[cells] = 1.0;
         let mut g = Self::from_edges(psi, z)?;
+        g.psi_centres = uniform_centres(cells);
         // A cell average in psi is the value at the cell's psi centre to second order,
         // which sits at z(psi centre) in the depth (not midway between the z edges: the
         // map is far from linear where u is small).
