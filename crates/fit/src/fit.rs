@@ -16,11 +16,16 @@
 //! piecewise smooth, so one local descent can stop in the wrong piece. The fit evaluates a
 //! set of starts spread over the bounds (the given values, and for up to two free
 //! parameters the 5^n grid at 10 %, 30 %, ..., 90 % of each range, or for a log coordinate
-//! from 1/4 to 4 times the given value; for more, a Halton set of 12 points), with a
-//! smoothed objective ([`COARSE_WIDEN`]); runs Levenberg-Marquardt ([`crate::lm`]) from the
-//! [`LM_STARTS`] best on the smoothed objective, then from each distinct minimum of that on
-//! the data's own objective, and keeps the lowest minimum. With the FV model the first
-//! stage (starts and smoothed descents) marches on a coarse grid ([`FV_COARSE_CELLS`]).
+//! from 1/4 to 4 times the given value; for more, a Halton set of 12 points) on the data's
+//! own objective and on a smoothed one ([`COARSE_WIDEN`]); runs Levenberg-Marquardt
+//! ([`crate::lm`]) on the data's own objective from the given values, from the
+//! [`LM_STARTS`] best starts on it, and from the minima of coarse descents of the smoothed
+//! objective from its [`LM_STARTS`] best; and keeps the lowest minimum. The smoothed
+//! objective only guides the path: it is never the judge (on thin layers it prefers
+//! wrong structures: the pinched case psi_A = 0.03 has chi2 = 538 at the truth and 506 at
+//! a wrong minimum with widened windows). Every evaluation of the data's own objective is
+//! recorded, and the result is never worse than the lowest of them ([`Fit::run`]). With
+//! the FV model the smoothed stage marches on a coarse grid ([`FV_COARSE_CELLS`]).
 //!
 //! **Uncertainty.** With J the Jacobian of the weighted residuals at the optimum (in the
 //! parameters themselves), the covariance is (J^T J)^-1 = V S^-2 V^T from the SVD of J,
@@ -36,6 +41,7 @@
 //! data); with sigma estimated, n ln(chi^2/n) + 2k and n ln(chi^2/n) + k ln n (undefined,
 //! None, when n <= k).
 
+use std::cell::{Cell, RefCell};
 use std::collections::BTreeMap;
 
 use faer::Mat;
@@ -98,6 +104,20 @@ const INTERVAL_TOL: f64 = 1e-4;
 /// regimes' distinct minima. (Runs that end further apart in one basin only cost a second
 /// fine descent to the same minimum.)
 const SAME_MINIMUM: f64 = 1e-3;
+/// The result may be higher than the lowest point the fit evaluated by at most this, in
+/// units of s^2 (1 for given sigmas): a minimum 1e-6 s^2 above the true one lies ~1e-3
+/// standard errors from it (the cost is quadratic there), far inside every reported
+/// uncertainty, while a point lower by more is a better answer the fit must return.
+const BETTER_TOL: f64 = 1e-6;
+/// ... and at least this fraction of the cost: the rounding of a sum of squares of model
+/// values accurate to ~1e-10 (the window averages) is far below it, so noise-free data
+/// (s^2 ~ 1e-25 when sigma is estimated) do not restart the search on rounding alone.
+const BETTER_REL: f64 = 1e-9;
+/// Restarts when a point lower than the minimum turns up after the descents (in a
+/// profile, or where a descent failed). Each restart descends from the lower point and
+/// makes the statistics again; one is the rule (a profile that crossed into a lower
+/// basin), three bound the work of a pathological objective.
+pub const MAX_RESTARTS: usize = 3;
 /// Two minima are distinct when some parameter differs by more than this many standard
 /// errors.
 const DISTINCT_MINIMA: f64 = 3.0;
@@ -259,8 +279,11 @@ pub struct FitResult {
     pub warnings: Vec<String>,
     /// The model values at the optimum, one per datum.
     pub model: Vec<f64>,
-    /// Starts evaluated and LM runs made.
+    /// Starts evaluated and fine Levenberg-Marquardt descents made.
     pub starts: (usize, usize),
+    /// Evaluations of the data's own objective (every start, descent step, difference and
+    /// profile point), up to the report.
+    pub evaluations: usize,
 }
 
 impl FitResult {
@@ -285,6 +308,17 @@ pub struct Fit<'a> {
     coarse: Option<Problem>,
     /// Compute profile-likelihood intervals.
     pub intervals: bool,
+    /// The lowest point of the data's own objective evaluated in this run.
+    seen: RefCell<Option<Seen>>,
+    /// Evaluations of the data's own objective in this run.
+    evaluations: Cell<usize>,
+}
+
+/// A point of the data's own objective: its cost and internal coordinates.
+#[derive(Debug, Clone)]
+struct Seen {
+    cost: f64,
+    u: Vec<f64>,
 }
 
 impl<'a> Fit<'a> {
@@ -357,6 +391,8 @@ impl<'a> Fit<'a> {
                 _ => None,
             },
             intervals: true,
+            seen: RefCell::new(None),
+            evaluations: Cell::new(0),
         })
     }
 
@@ -408,6 +444,9 @@ impl<'a> Fit<'a> {
             .collect();
         if !r.iter().all(|x| x.is_finite()) {
             return None;
+        }
+        if widen == 0.0 {
+            self.record(values, &r);
         }
         let columns = self
             .free
@@ -536,21 +575,69 @@ impl<'a> Fit<'a> {
         minimise_model(&mut f, u0, &lo, &hi, stop)
     }
 
-    /// Run the fit.
-    pub fn run(&self) -> Result<FitResult> {
-        let n_data = self.obs.len();
-        let k = self.free.len();
-        let mut warnings = Vec::new();
-        // Evaluate every start; descend from the best few.
+    /// The cost |r|^2 at `u` on the data's own objective (`widen` 0) or the smoothed one.
+    fn cost(&self, u: &[f64], widen: f64) -> Option<f64> {
+        self.residuals_widened(&self.values_at(u, None), widen)
+            .map(|r| r.iter().map(|x| x * x).sum())
+    }
+
+    /// Whether the first stage's smoothed objective differs from the data's own: profiles
+    /// (observables have no windows to widen).
+    fn has_smoothed_path(&self) -> bool {
+        matches!(self.data, Data::Profiles(_))
+    }
+
+    /// Forget the lowest point seen (a new run).
+    fn reset_seen(&self) {
+        *self.seen.borrow_mut() = None;
+        self.evaluations.set(0);
+    }
+
+    /// Record an evaluation of the data's own objective at `values` (residuals `r`).
+    fn record(&self, values: &BTreeMap<String, f64>, r: &[f64]) {
+        self.evaluations.set(self.evaluations.get() + 1);
+        let cost: f64 = r.iter().map(|x| x * x).sum();
+        let mut seen = self.seen.borrow_mut();
+        if seen.as_ref().is_none_or(|s| cost < s.cost) {
+            let u = self.free.iter().map(|p| p.to_u(values[&p.name])).collect();
+            *seen = Some(Seen { cost, u });
+        }
+    }
+
+    /// The lowest point of the data's own objective evaluated so far.
+    fn seen(&self) -> Option<Seen> {
+        self.seen.borrow().clone()
+    }
+
+    /// How much lower than the reported minimum a point must be to count as better: see
+    /// [`BETTER_TOL`] and [`BETTER_REL`].
+    fn better_tol(&self, cost: f64, n_data: usize) -> f64 {
+        let dof = (n_data as i64 - self.free.len() as i64).max(1) as f64;
+        let s2 = if self.sigma_known { 1.0 } else { cost / dof };
+        (BETTER_TOL * s2).max(BETTER_REL * cost)
+    }
+
+    /// The starts and the local descents: every start is evaluated on the data's own
+    /// objective (and on the smoothed one for profiles); Levenberg-Marquardt runs from the
+    /// user's start, from the [`LM_STARTS`] best starts on the data's own objective, and,
+    /// through a coarse descent of the smoothed objective, from the [`LM_STARTS`] best on
+    /// that. Returns the minima, the number of starts and of fine descents.
+    fn search(&self) -> Result<(Vec<crate::lm::Minimum>, usize, usize)> {
         let starts = self.starts();
-        let mut scored: Vec<(f64, Vec<f64>)> = starts
-            .iter()
-            .filter_map(|u| {
-                self.residuals_widened(&self.values_at(u, None), COARSE_WIDEN)
-                    .map(|r| (r.iter().map(|x| x * x).sum(), u.clone()))
-            })
-            .collect();
-        if scored.is_empty() {
+        let smoothed = self.has_smoothed_path();
+        let mut on_data = Vec::new();
+        let mut on_smoothed = Vec::new();
+        for (i, u) in starts.iter().enumerate() {
+            if let Some(c) = self.cost(u, 0.0) {
+                on_data.push((c, i));
+            }
+            if smoothed {
+                if let Some(c) = self.cost(u, COARSE_WIDEN) {
+                    on_smoothed.push((c, i));
+                }
+            }
+        }
+        if on_data.is_empty() && on_smoothed.is_empty() {
             // Report why the model fails at the given values.
             let why = match self.problem.predict(&self.values, self.data) {
                 Err(e) => e.to_string(),
@@ -561,38 +648,139 @@ impl<'a> Fit<'a> {
                 starts.len()
             )));
         }
-        scored.sort_by(|a, b| a.0.total_cmp(&b.0));
+        on_data.sort_by(|a, b| a.0.total_cmp(&b.0));
+        on_smoothed.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // (start, through the smoothed objective first). The user's start (index 0) first.
+        let mut plan: Vec<(usize, bool)> = Vec::new();
+        if on_data.iter().any(|&(_, i)| i == 0) {
+            plan.push((0, false));
+        }
+        plan.extend(
+            on_data
+                .iter()
+                .filter(|&&(_, i)| i != 0)
+                .take(LM_STARTS)
+                .map(|&(_, i)| (i, false)),
+        );
+        plan.extend(on_smoothed.iter().take(LM_STARTS).map(|&(_, i)| (i, true)));
+        let coarse = Stop {
+            max_iter: COARSE_MAX_ITER,
+            cost_tol: COARSE_COST_TOL,
+        };
+        let mut descended: Vec<Vec<f64>> = Vec::new();
         let mut minima = Vec::new();
-        let mut coarse_seen = Vec::new();
-        for (_, u) in scored.iter().take(LM_STARTS) {
-            // Coarse stage, then the data's own windows from there (and from the start
-            // itself, in case the widened windows moved the minimum away).
-            let stop = Stop {
-                max_iter: COARSE_MAX_ITER,
-                cost_tol: COARSE_COST_TOL,
+        for (i, through_smoothed) in plan {
+            let from = if through_smoothed {
+                match self.descend_until(&starts[i], None, coarse, COARSE_WIDEN) {
+                    Ok(c) => c.u,
+                    Err(_) => starts[i].clone(),
+                }
+            } else {
+                starts[i].clone()
             };
-            let from = match self.descend_until(u, None, stop, COARSE_WIDEN) {
-                Ok(c) => c.u,
-                Err(_) => u.clone(),
-            };
-            // Starts that led to the same coarse minimum need one fine descent.
-            if coarse_seen.iter().any(|v: &Vec<f64>| {
+            // Points that lead to the same place need one fine descent.
+            if descended.iter().any(|v: &Vec<f64>| {
                 v.iter()
                     .zip(&from)
                     .all(|(a, b)| (a - b).abs() < SAME_MINIMUM)
             }) {
                 continue;
             }
-            coarse_seen.push(from.clone());
+            descended.push(from.clone());
             if let Ok(m) = self.descend(&from, None, LM_MAX_ITER) {
                 minima.push(m);
             }
         }
-        minima.sort_by(|a, b| a.cost.total_cmp(&b.cost));
-        let best = minima
-            .first()
-            .cloned()
-            .ok_or_else(|| Error::Failed("no descent succeeded".into()))?;
+        Ok((minima, starts.len(), descended.len()))
+    }
+
+    /// Run the fit. The result is never worse, on the data's own objective, than any
+    /// point the fit evaluated on it (the user's start, every start, every point of every
+    /// descent and of the profile likelihood): a lower point found after the descents
+    /// (by a profile, or where a descent failed) is descended from and the statistics are
+    /// made again there, up to [`MAX_RESTARTS`] times.
+    pub fn run(&self) -> Result<FitResult> {
+        self.reset_seen();
+        let n_data = self.obs.len();
+        let (mut minima, n_starts, mut descents) = self.search()?;
+        let mut restarts = 0;
+        loop {
+            minima.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+            let seen = self.seen();
+            let lower = |cost: f64| {
+                seen.as_ref()
+                    .filter(|s| s.cost < cost - self.better_tol(cost, n_data))
+                    .cloned()
+            };
+            // A lower point than every minimum (a descent that failed): descend from it.
+            let below = match minima.first() {
+                Some(b) => lower(b.cost),
+                None => seen.clone(),
+            };
+            if let (Some(s), true) = (below, restarts < MAX_RESTARTS) {
+                restarts += 1;
+                descents += 1;
+                minima.push(match self.descend(&s.u, None, LM_MAX_ITER) {
+                    Ok(m) => m,
+                    Err(_) => self.descend(&s.u, None, 0)?,
+                });
+                continue;
+            }
+            let best = minima
+                .first()
+                .cloned()
+                .ok_or_else(|| Error::Failed("no descent succeeded".into()))?;
+            let last = restarts >= MAX_RESTARTS;
+            let mut r = self.report(
+                &best,
+                &minima,
+                !last && self.intervals,
+                (n_starts, descents),
+            )?;
+            match lower(r.chi2) {
+                Some(s) if !last => {
+                    // A profile found a lower point: descend from it and start the report again.
+                    restarts += 1;
+                    descents += 1;
+                    minima.push(self.descend(&s.u, None, LM_MAX_ITER)?);
+                }
+                Some(s) => {
+                    // Out of restarts: report the lowest point itself, without intervals.
+                    let at = self.descend(&s.u, None, 0)?;
+                    r = self.report(&at, &minima, false, (n_starts, descents))?;
+                    r.warnings.push(format!(
+                        "the search kept finding lower points after {MAX_RESTARTS} restarts: \
+                         the result is the lowest point seen (chi2 = {:.6}), without intervals",
+                        r.chi2
+                    ));
+                    return Ok(r);
+                }
+                None => {
+                    if last && self.intervals {
+                        r.warnings.push(format!(
+                            "the profile likelihood found lower points {MAX_RESTARTS} times: \
+                             the result is the lowest, without intervals"
+                        ));
+                    }
+                    return Ok(r);
+                }
+            }
+        }
+    }
+
+    /// The statistics at the minimum `best` (the lowest of `minima`): standard errors,
+    /// correlations, profile-likelihood intervals when `profile`, warnings and information
+    /// criteria.
+    fn report(
+        &self,
+        best: &crate::lm::Minimum,
+        minima: &[crate::lm::Minimum],
+        profile: bool,
+        work: (usize, usize),
+    ) -> Result<FitResult> {
+        let n_data = self.obs.len();
+        let k = self.free.len();
+        let mut warnings = Vec::new();
         let chi2 = best.cost;
         let dof = n_data as i64 - k as i64;
         let values = self.values_at(&best.u, None);
@@ -619,8 +807,8 @@ impl<'a> Fit<'a> {
                 r: best.r.clone(),
                 columns: best.columns.clone(),
             };
-            let ju =
-                jacobian_model(&mut f, &best.u, &at, &lo, &hi).unwrap_or(best.jacobian.clone());
+            let ju = jacobian_model(&mut f, &best.u, &at, &lo, &hi)
+                .unwrap_or_else(|| best.jacobian.clone());
             Mat::<f64>::from_fn(ju.nrows(), k, |i, c| {
                 ju[(i, c)] / self.free[c].dp_du(best.u[c])
             })
@@ -701,7 +889,8 @@ impl<'a> Fit<'a> {
         }
         // Other minima nearly as good but elsewhere.
         if let Some(s2) = s2 {
-            for m in minima.iter().skip(1) {
+            // (The best itself, and descents that ended there, are not far from it.)
+            for m in minima {
                 if m.cost - chi2 < CHI2_1_95 * s2 {
                     let far = (0..k).any(|c| {
                         let se = stderr[c].unwrap_or(f64::INFINITY);
@@ -734,15 +923,15 @@ impl<'a> Fit<'a> {
                 interval: None,
             })
             .collect();
-        if self.intervals && k > 0 && k <= MAX_PROFILED {
+        if profile && k > 0 && k <= MAX_PROFILED {
             if let Some(s2) = s2 {
                 let delta = CHI2_1_95 * s2;
                 for c in 0..k {
                     let se_u = stderr[c]
                         .map(|s| s / self.free[c].dp_du(best.u[c]))
                         .filter(|s| s.is_finite() && *s > 0.0);
-                    let (lo, lo_bound) = self.profile_end(&best, c, chi2, delta, -1.0, se_u);
-                    let (hi, hi_bound) = self.profile_end(&best, c, chi2, delta, 1.0, se_u);
+                    let (lo, lo_bound) = self.profile_end(best, c, chi2, delta, -1.0, se_u);
+                    let (hi, hi_bound) = self.profile_end(best, c, chi2, delta, 1.0, se_u);
                     if lo_bound && hi_bound {
                         warnings.push(format!(
                             "the 95 % interval of `{}` spans its whole range: the data do not \
@@ -779,7 +968,8 @@ impl<'a> Fit<'a> {
             regime: pred.regime,
             warnings,
             model: pred.values,
-            starts: (starts.len(), scored.len().min(LM_STARTS)),
+            starts: work,
+            evaluations: self.evaluations.get(),
         })
     }
 

@@ -120,7 +120,10 @@ fn intervals_cover_the_truth() {
     );
 }
 
-/// Data past full segregation (xi > xi_F) are the same for every gamma and S_r.
+/// Data past full segregation (xi > xi_F) are the same for every gamma whose xi_F lies
+/// below the first station (here every gamma up to past the truth, 0.35): the profile
+/// likelihood of gamma is flat down to its bound 0, and the best fit is wherever the noise
+/// happens to favour (a gamma whose profiles are still segregating).
 #[test]
 fn unidentifiable_parameters_warn() {
     let p = problem("cubic", ModelKind::Exact);
@@ -133,10 +136,12 @@ fn unidentifiable_parameters_warn() {
     };
     let data = synthetic(&p, &values(&truth), &layout, 1.0, 7).unwrap();
     let r = run(&p, &data, &truth, &["gamma"]);
+    let (lo, hi) = r.parameters[0].interval.expect("an interval");
+    assert!(lo <= 0.0 && 0.35 < hi, "[{lo}, {hi}]: {:?}", r.warnings);
     assert!(
         r.warnings
             .iter()
-            .any(|w| w.contains("do not constrain `gamma`")),
+            .any(|w| w.contains("`gamma`") || w.contains("do not single out one solution")),
         "{:?}",
         r.warnings
     );

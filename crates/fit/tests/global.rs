@@ -1,0 +1,139 @@
+//! The fit never ends worse than a point it has seen, and its global stage finds the
+//! basin of the truth across regime changes: the reproducers of the pinched structure
+//! (psi_A = 0.03) and of its mirror image (psi_A = 0.97), where a first stage on widened
+//! windows alone led every descent into a wrong basin (chi2 = 364 against 3e-6 at the
+//! truth).
+
+use std::collections::BTreeMap;
+
+use segflux_fit::testing::{synthetic, values, Layout};
+use segflux_fit::{Data, Fit, FitResult, InflowKind, ModelKind, Problem};
+use segflux_generic::FluxFamily;
+
+/// The mirrored cubic F = A (1 - phi) phi (1 - k (1 - phi)): the cubic (3.4) reflected.
+const MIRRORED_CUBIC: &str = r#"(
+    name: "mirrored-cubic",
+    formula: "phi * (1 - phi) * (1 - k * (1 - phi))",
+    parameters: { "k": (default: 0.9, min: 0.0, max: 1.0) },
+    normalise: true,
+)"#;
+
+/// Noise-free data give back the truth to this: the descent stops at a relative cost
+/// change of 1e-12 from a zero-residual optimum, far closer than 1e-6.
+const RECOVERY_TOL: f64 = 1e-6;
+
+fn family(name: &str) -> FluxFamily {
+    if name == "mirrored-cubic" {
+        let dir = std::env::temp_dir().join(format!("segflux-fit-global-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("mirrored-cubic.ron");
+        std::fs::write(&path, MIRRORED_CUBIC).unwrap();
+        FluxFamily::load(path.to_str().unwrap()).unwrap()
+    } else {
+        FluxFamily::load(name).unwrap()
+    }
+}
+
+/// chi^2 of `problem` at `v` against `data`.
+fn chi2_at(problem: &Problem, data: &Data, v: &BTreeMap<String, f64>) -> f64 {
+    let m = problem.predict(v, data).unwrap().values;
+    let sigma = data.sigmas().unwrap();
+    m.iter()
+        .zip(data.values())
+        .zip(sigma)
+        .map(|((m, d), s)| ((m - d) / s).powi(2))
+        .sum()
+}
+
+fn fit(problem: &Problem, data: &Data, start: &BTreeMap<String, f64>, free: &[&str]) -> FitResult {
+    let free: Vec<String> = free.iter().map(|s| s.to_string()).collect();
+    let mut f = Fit::new(problem, data, start.clone(), &free).unwrap();
+    f.intervals = false;
+    f.run().unwrap()
+}
+
+/// The issue's reproducer: the exact cubic (gamma = 0.9, S_r = 0.5) with psi_A = 0.03
+/// (the pinched structure), point data at 20 depths at xi = 0.5, ..., 2.5, each the
+/// average over +-0.005, sigma = 0.02; and the mirrored cubic at psi_A = 0.97. From the
+/// truth and from a start far from it, the fit must end at the truth.
+#[test]
+fn pinched_and_mirrored_end_at_the_truth() {
+    for (name, shape, psi_a) in [("cubic", "gamma", 0.03), ("mirrored-cubic", "k", 0.97)] {
+        let mut p = Problem::new(family(name), InflowKind::Graded, None, ModelKind::Exact);
+        p.point_half_width = 0.005;
+        let truth = values(&[(shape, 0.9), ("sr", 0.5), ("dr", 0.0), ("psi_a", psi_a)]);
+        let layout = Layout {
+            stations: vec![0.5, 1.0, 1.5, 2.0, 2.5],
+            bins: 20,
+            points: true,
+            sigma: 0.02,
+        };
+        let data = synthetic(&p, &truth, &layout, 0.0, 0).unwrap();
+        let far = values(&[(shape, 0.5), ("sr", 1.0), ("dr", 0.0), ("psi_a", psi_a)]);
+        for start in [&truth, &far] {
+            let r = fit(&p, &data, start, &[shape, "sr"]);
+            eprintln!(
+                "{name} psi_A = {psi_a} from {shape} = {}: {shape} = {:.8}, sr = {:.8}, chi2 = \
+                 {:.3e}, regime {:?}, {} evaluations",
+                start[shape],
+                r.parameters[0].value,
+                r.parameters[1].value,
+                r.chi2,
+                r.regime,
+                r.evaluations
+            );
+            assert_eq!(r.regime.as_deref(), Some("non-convex-pinched"));
+            for (e, want) in r.parameters.iter().zip([0.9, 0.5]) {
+                assert!(
+                    (e.value - want).abs() < RECOVERY_TOL,
+                    "{name}: {} = {} (want {want}), chi2 {}",
+                    e.name,
+                    e.value,
+                    r.chi2
+                );
+            }
+        }
+    }
+}
+
+/// Started at the truth, the fit never reports a chi2 above the truth's: noisy data in
+/// the normal, pinched and homogeneous regimes, point and binned.
+#[test]
+fn never_worse_than_the_start() {
+    let cases: [(&str, InflowKind, &str, f64, f64, f64); 4] = [
+        ("cubic", InflowKind::Graded, "gamma", 0.8, 0.5, 0.5),
+        ("cubic", InflowKind::Graded, "gamma", 0.9, 0.5, 0.03),
+        ("quartic", InflowKind::Homogeneous, "gamma", 0.6, 0.8, 0.4),
+        ("mirrored-cubic", InflowKind::Graded, "k", 0.9, 0.5, 0.97),
+    ];
+    for (name, inflow, shape, value, sr, x) in cases {
+        let p = Problem::new(family(name), inflow, None, ModelKind::Exact);
+        let truth = values(&[
+            (shape, value),
+            ("sr", sr),
+            ("dr", 0.0),
+            (inflow.parameter(), x),
+        ]);
+        for points in [true, false] {
+            let layout = Layout {
+                stations: vec![0.2, 0.4, 0.6, 0.8, 1.0],
+                bins: 20,
+                points,
+                sigma: 0.02,
+            };
+            let data = synthetic(&p, &truth, &layout, 1.0, 11).unwrap();
+            let at_truth = chi2_at(&p, &data, &truth);
+            let r = fit(&p, &data, &truth, &[shape, "sr"]);
+            eprintln!(
+                "{name} {shape} = {value}, points {points}: chi2 {:.4} (truth {at_truth:.4}), \
+                 {shape} = {:.4}, sr = {:.4}",
+                r.chi2, r.parameters[0].value, r.parameters[1].value
+            );
+            assert!(
+                r.chi2 <= at_truth,
+                "{name} points {points}: chi2 {} above the start's {at_truth}",
+                r.chi2
+            );
+        }
+    }
+}
