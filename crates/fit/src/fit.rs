@@ -12,20 +12,28 @@
 //! phi0) as u = (p - lo)/(hi - lo); `sr` and `dr`, in (0, inf), as u = ln p; a family
 //! parameter with an open side as p itself over max(|default|, 1).
 //!
-//! **Starts.** The regime changes of the exact solutions (figure 11) make the objective
-//! piecewise smooth, so one local descent can stop in the wrong piece. The fit evaluates a
-//! set of starts spread over the bounds (the given values, and for up to two free
-//! parameters the 5^n grid at 10 %, 30 %, ..., 90 % of each range, or for a log coordinate
-//! from 1/4 to 4 times the given value; for more, a Halton set of 12 points) on the data's
-//! own objective and on a smoothed one ([`COARSE_WIDEN`]); runs Levenberg-Marquardt
-//! ([`crate::lm`]) on the data's own objective from the given values, from the
-//! [`LM_STARTS`] best starts on it, and from the minima of coarse descents of the smoothed
-//! objective from its [`LM_STARTS`] best; and keeps the lowest minimum. The smoothed
-//! objective only guides the path: it is never the judge (on thin layers it prefers
-//! wrong structures: the pinched case psi_A = 0.03 has chi2 = 538 at the truth and 506 at
-//! a wrong minimum with widened windows). Every evaluation of the data's own objective is
-//! recorded, and the result is never worse than the lowest of them ([`Fit::run`]). With
-//! the FV model the smoothed stage marches on a coarse grid ([`FV_COARSE_CELLS`]).
+//! **Search.** The regime changes of the exact solutions (figure 11) make the objective
+//! piecewise smooth, with flat valleys where the data cannot tell parameters apart (three
+//! shocks of a homogeneous inflow depend on S_r F(phi0) only) and, for point data and
+//! bins, a kink or a step wherever a shock crosses a datum or a bin edge; one local
+//! descent stops in the wrong piece. The search has three parts:
+//! - a global stage: the given values and `GLOBAL_BASE + GLOBAL_PER_FREE * k` points of a
+//!   Halton sequence over the parameter box (the bounds, or a decade either way of the
+//!   given S_r, D_r), each evaluated on the data's own objective and, for profiles, on the
+//!   coarsened data of [`crate::path`] (wide bins compared with the model's averages over
+//!   the same bins, smooth where the data's objective is rugged);
+//! - descents: Levenberg-Marquardt ([`crate::lm`]) on the data's own objective from the
+//!   given values, from the [`GLOBAL_DESCENTS`] best minima of the sample on it, and from
+//!   the [`SMOOTHED_DESCENTS`] best on the coarsened data after descents through its levels
+//!   (coarsest first);
+//! - a polish: descents from the best minimum kicked along the principal axes of its
+//!   Jacobian ([`KICK`]), repeated while they find a lower one.
+//!
+//! The coarsened data only guide the path: they never judge (wide windows on the thin
+//! layers of the pinched structure prefer a wrong one). Every evaluation of the data's own
+//! objective is recorded, and the result is never worse than the lowest of them
+//! ([`Fit::run`]). With the FV model the coarsened data are marched on a coarse grid
+//! ([`FV_COARSE_CELLS`]).
 //!
 //! **Uncertainty.** With J the Jacobian of the weighted residuals at the optimum (in the
 //! parameters themselves), the covariance is (J^T J)^-1 = V S^-2 V^T from the SVD of J,
@@ -50,16 +58,34 @@ use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::lm::{jacobian_model, minimise_model, svd, Evaluation, Stop};
 use crate::model::{ModelKind, Problem, PROBLEM_PARAMETERS};
+use crate::path::{coarsen, Coarse, PATH_SPANS};
 
-/// Levenberg-Marquardt runs from the best starts.
-pub const LM_STARTS: usize = 4;
-/// The first stage of the fit compares each datum with the model averaged over its window
-/// widened by this much on each side. Point data (and narrow bins) make the objective
-/// rugged: each time a shock crosses a datum the cost changes steeply over a tiny
-/// parameter range, which traps a local descent. A window of +-0.05 (a twentieth of the
-/// depth) smooths those steps into one broad basin around the true structure; the second
-/// stage then descends from the first stage's minima with the data's own windows.
-pub const COARSE_WIDEN: f64 = 0.05;
+/// Points of the global stage for k free parameters: `GLOBAL_BASE + GLOBAL_PER_FREE * k`
+/// (48 for two), a Halton set over the parameter box. Each point costs one evaluation of
+/// the data's objective and one of the smoothed one, together about a quarter of one
+/// descent's evaluations per point set of this size; the count grows linearly with k,
+/// because the descents, not the sampling, have to resolve each basin.
+pub const GLOBAL_BASE: usize = 16;
+/// See [`GLOBAL_BASE`].
+pub const GLOBAL_PER_FREE: usize = 16;
+/// Half-width of the global box in a log coordinate (`sr`, `dr`) around the given value:
+/// ln 10, a decade either way, covers a starting guess wrong by an order of magnitude.
+const GLOBAL_LOG_HALF: f64 = std::f64::consts::LN_10;
+/// Half-width of the global box of a family parameter with an open side, in its scale
+/// (max(|default|, 1)): the order of the default either way.
+const GLOBAL_OPEN_HALF: f64 = 1.0;
+/// Levenberg-Marquardt descents on the data's own objective from the best points of the
+/// global stage (besides the one from the given values).
+pub const GLOBAL_DESCENTS: usize = 3;
+/// Descents through the smoothed objective (a coarse descent there, then a fine one)
+/// from its best points of the global stage.
+pub const SMOOTHED_DESCENTS: usize = 2;
+/// Points chosen for descents are at least this many spacings of the global set
+/// (N^(-1/k) of the box in each coordinate, Chebyshev distance) from each other: the best
+/// points crowd into the deepest basin, and two neighbours there would descend to the
+/// same minimum, while a point two spacings away lies in another cell of the sampling and
+/// may lie in another basin.
+const SPREAD: f64 = 1.0;
 /// Iterations of one Levenberg-Marquardt run.
 const LM_MAX_ITER: usize = 100;
 /// The FV model's first stage (the starts and the coarse descents) marches on this many
@@ -70,13 +96,13 @@ const LM_MAX_ITER: usize = 100;
 /// the coarse optimum a little, and the fine stage descends from there on the fit's grid.
 pub const FV_COARSE_CELLS: usize = 50;
 /// Iterations of a coarse-stage run: it only has to land in the right basin.
-const COARSE_MAX_ITER: usize = 20;
+const COARSE_MAX_ITER: usize = 50;
 /// A coarse-stage run stops when a step lowers the smoothed cost by less than this
 /// fraction. The smoothed optimum is not the answer (the fine stage descends from it with
 /// the data's own windows), so it need not be found to the fine stage's 1e-12: 1e-3 of the
 /// cost is a step of about 3 % of a standard error near a quadratic minimum, far inside the
 /// basin the fine stage needs.
-const COARSE_COST_TOL: f64 = 1e-3;
+const COARSE_COST_TOL: f64 = 1e-6;
 /// Iterations of each re-minimisation along a profile (warm-started from its neighbour).
 const PROFILE_MAX_ITER: usize = 40;
 /// Profile-likelihood intervals for at most this many free parameters.
@@ -118,6 +144,17 @@ const BETTER_REL: f64 = 1e-9;
 /// makes the statistics again; one is the rule (a profile that crossed into a lower
 /// basin), three bound the work of a pathological objective.
 pub const MAX_RESTARTS: usize = 3;
+/// The polish kicks the best minimum this many standard errors either way along each
+/// principal axis of its Jacobian: half a standard error reaches the neighbouring pieces
+/// of a rugged objective (a shock moved past the next datum, a window on a shock), two
+/// reach past the kinks that stop a descent about a standard error short of the minimum
+/// of the next piece, and both stay in the basin the global stage found.
+pub const KICK: [f64; 2] = [0.5, 2.0];
+/// ... but at most this fraction of the global box in any coordinate (a near-singular
+/// direction has an unbounded standard error).
+const KICK_MAX: f64 = 0.25;
+/// Rounds of kicks: another round only after a kick found a lower minimum.
+const POLISH_ROUNDS: usize = 3;
 /// Two minima are distinct when some parameter differs by more than this many standard
 /// errors.
 const DISTINCT_MINIMA: f64 = 3.0;
@@ -306,6 +343,8 @@ pub struct Fit<'a> {
     /// The first stage's problem where it differs from `problem` (the FV model on a
     /// coarser grid, [`FV_COARSE_CELLS`]).
     coarse: Option<Problem>,
+    /// The first stage's coarsened data, coarsest first (profiles; [`crate::path`]).
+    paths: Vec<Coarse>,
     /// Compute profile-likelihood intervals.
     pub intervals: bool,
     /// The lowest point of the data's own objective evaluated in this run.
@@ -374,9 +413,17 @@ impl<'a> Fit<'a> {
             Some(s) => (s, true),
             None => (vec![1.0; obs.len()], false),
         };
+        let paths = match data {
+            Data::Profiles(p) => PATH_SPANS
+                .iter()
+                .filter_map(|&span| coarsen(p, &sigma, span))
+                .collect(),
+            Data::Observables(_) => Vec::new(),
+        };
         Ok(Fit {
             problem,
             data,
+            paths,
             values,
             free: params,
             obs,
@@ -414,38 +461,43 @@ impl<'a> Fit<'a> {
     }
 
     fn residuals(&self, values: &BTreeMap<String, f64>) -> Option<Vec<f64>> {
-        self.residuals_widened(values, 0.0)
-    }
-
-    fn residuals_widened(&self, values: &BTreeMap<String, f64>, widen: f64) -> Option<Vec<f64>> {
-        self.evaluate(values, None, widen).map(|e| e.r)
+        self.evaluate(values, None, None).map(|e| e.r)
     }
 
     /// The weighted residuals at `values`, with the closed-form Jacobian columns the
-    /// model has (in the internal coordinates of the free parameters other than `fixed`).
+    /// model has (in the internal coordinates of the free parameters other than `fixed`),
+    /// on the data's own objective (`level` None) or on the first stage's coarsened data
+    /// of that level ([`crate::path`]), with the coarse problem where there is one.
     fn evaluate(
         &self,
         values: &BTreeMap<String, f64>,
         fixed: Option<usize>,
-        widen: f64,
+        level: Option<usize>,
     ) -> Option<Evaluation> {
-        // The first stage (widened windows) on the coarse problem where there is one.
-        let problem = match (&self.coarse, widen > 0.0) {
-            (Some(c), true) => c,
-            _ => self.problem,
+        let (problem, data, obs, sigma) = match level {
+            Some(l) => {
+                let c = self.paths.get(l)?;
+                (
+                    self.coarse.as_ref().unwrap_or(self.problem),
+                    &c.data,
+                    &c.obs,
+                    &c.sigma,
+                )
+            }
+            None => (self.problem, self.data, &self.obs, &self.sigma),
         };
-        let pred = problem.predict_widened(values, self.data, widen).ok()?;
+        let pred = problem.predict(values, data).ok()?;
         let r: Vec<f64> = pred
             .values
             .iter()
-            .zip(&self.obs)
-            .zip(&self.sigma)
+            .zip(obs)
+            .zip(sigma)
             .map(|((m, d), s)| (m - d) / s)
             .collect();
         if !r.iter().all(|x| x.is_finite()) {
             return None;
         }
-        if widen == 0.0 {
+        if level.is_none() {
             self.record(values, &r);
         }
         let columns = self
@@ -457,8 +509,7 @@ impl<'a> Fit<'a> {
                 (Some(d), "sr") => {
                     // u = ln S_r: dr/du = S_r dm/dS_r / sigma.
                     let sr = values["sr"];
-                    let col: Vec<f64> =
-                        d.iter().zip(&self.sigma).map(|(d, s)| sr * d / s).collect();
+                    let col: Vec<f64> = d.iter().zip(sigma).map(|(d, s)| sr * d / s).collect();
                     col.iter().all(|x| x.is_finite()).then_some(col)
                 }
                 _ => None,
@@ -476,71 +527,110 @@ impl<'a> Fit<'a> {
             .unzip()
     }
 
-    fn starts(&self) -> Vec<Vec<f64>> {
-        let n = self.free.len();
-        let u0: Vec<f64> = self
-            .free
+    /// The given values in internal coordinates, clamped to the bounds.
+    fn start(&self) -> Vec<f64> {
+        self.free
             .iter()
             .map(|p| {
                 let (lo, hi) = p.u_bounds();
                 p.to_u(self.values[&p.name]).clamp(lo, hi)
             })
-            .collect();
-        let axis = |i: usize, t: f64| -> f64 {
-            let p = &self.free[i];
-            match p.scale {
-                // From 1/4 to 4 times the given value.
-                Scale::Log => u0[i] + (t - 0.5) * 2.0 * 4f64.ln() / 0.8,
-                Scale::Affine { .. } => {
-                    let (lo, hi) = p.u_bounds();
-                    if lo.is_finite() && hi.is_finite() {
-                        lo + t * (hi - lo)
-                    } else {
-                        u0[i] + (t - 0.5) * 2.0
+            .collect()
+    }
+
+    /// The box of the global stage in internal coordinates: the bounds where they are
+    /// finite (family ranges, psi_a, phi0), [`GLOBAL_LOG_HALF`] around the given value for
+    /// sr and dr, [`GLOBAL_OPEN_HALF`] for a family parameter with an open side.
+    fn global_box(&self, u0: &[f64]) -> Vec<(f64, f64)> {
+        self.free
+            .iter()
+            .zip(u0)
+            .map(|(p, &u)| {
+                let (lo, hi) = p.u_bounds();
+                let half = match p.scale {
+                    Scale::Log => GLOBAL_LOG_HALF,
+                    Scale::Affine { .. } if lo.is_finite() && hi.is_finite() => {
+                        return (lo, hi);
                     }
-                }
-            }
+                    Scale::Affine { .. } => GLOBAL_OPEN_HALF,
+                };
+                ((u - half).max(lo), (u + half).min(hi))
+            })
+            .collect()
+    }
+
+    /// The starts: the given values first, then the global stage's
+    /// `GLOBAL_BASE + GLOBAL_PER_FREE * k` points of the Halton sequence (Halton 1960;
+    /// radical inverses in the first k primes, from index 1) over [`Fit::global_box`];
+    /// each with its position in the box scaled to [0, 1]^k.
+    fn starts(&self) -> Vec<(Vec<f64>, Vec<f64>)> {
+        const PRIMES: [u64; 12] = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37];
+        let k = self.free.len();
+        let u0 = self.start();
+        let bx = self.global_box(&u0);
+        let scaled = |u: &[f64]| -> Vec<f64> {
+            u.iter()
+                .zip(&bx)
+                .map(|(&x, &(lo, hi))| if hi > lo { (x - lo) / (hi - lo) } else { 0.5 })
+                .collect()
         };
-        let mut out = vec![u0.clone()];
-        if n <= 2 {
-            let levels = [0.1, 0.3, 0.5, 0.7, 0.9];
-            let total = levels.len().pow(n as u32);
-            for m in 0..total {
-                let mut idx = m;
-                let pt: Vec<f64> = (0..n)
-                    .map(|i| {
-                        let l = levels[idx % levels.len()];
-                        idx /= levels.len();
-                        axis(i, l)
-                    })
-                    .collect();
-                out.push(pt);
-            }
-        } else {
-            const PRIMES: [u64; 8] = [2, 3, 5, 7, 11, 13, 17, 19];
-            for m in 1..=12u64 {
-                let pt: Vec<f64> = (0..n)
-                    .map(|i| {
-                        let b = PRIMES[i % PRIMES.len()];
-                        let (mut f, mut x, mut k) = (1.0, 0.0, m);
-                        while k > 0 {
-                            f /= b as f64;
-                            x += f * (k % b) as f64;
-                            k /= b;
-                        }
-                        axis(i, 0.1 + 0.8 * x)
-                    })
-                    .collect();
-                out.push(pt);
-            }
+        let mut out = vec![(u0.clone(), scaled(&u0))];
+        if k == 0 {
+            return out;
         }
-        for (i, p) in self.free.iter().enumerate() {
-            let (lo, hi) = p.u_bounds();
-            for s in &mut out {
-                s[i] = s[i].clamp(lo, hi);
-            }
+        let n = GLOBAL_BASE + GLOBAL_PER_FREE * k;
+        for m in 1..=n as u64 {
+            let t: Vec<f64> = (0..k)
+                .map(|i| {
+                    let b = PRIMES[i % PRIMES.len()];
+                    let (mut f, mut x, mut j) = (1.0, 0.0, m);
+                    while j > 0 {
+                        f /= b as f64;
+                        x += f * (j % b) as f64;
+                        j /= b;
+                    }
+                    x
+                })
+                .collect();
+            let u: Vec<f64> = t
+                .iter()
+                .zip(&bx)
+                .map(|(&t, &(lo, hi))| lo + t * (hi - lo))
+                .collect();
+            out.push((u, t));
         }
         out
+    }
+
+    /// Up to `take` of `ranked` (cost, index into `starts`, best first) that are minima of
+    /// the sample: no lower point of `ranked` within `radius` (Chebyshev, in the scaled
+    /// box), none within `radius` of `taken` (multi-level single linkage, Rinnooy Kan &
+    /// Timmer 1987: one descent per apparent basin of the sample).
+    fn spread(
+        ranked: &[(f64, usize)],
+        starts: &[(Vec<f64>, Vec<f64>)],
+        take: usize,
+        radius: f64,
+        taken: &[usize],
+    ) -> Vec<usize> {
+        let near = |i: usize, j: usize| {
+            starts[i]
+                .1
+                .iter()
+                .zip(&starts[j].1)
+                .all(|(a, b)| (a - b).abs() < radius)
+        };
+        let mut chosen: Vec<usize> = Vec::new();
+        for (rank, &(_, i)) in ranked.iter().enumerate() {
+            if chosen.len() >= take {
+                break;
+            }
+            let lower_near = ranked[..rank].iter().any(|&(_, j)| near(i, j));
+            if !lower_near && !taken.iter().any(|&j| near(i, j)) {
+                chosen.push(i);
+            }
+        }
+        chosen
     }
 
     /// Minimise over the free parameters other than `fixed` (index, internal value).
@@ -550,41 +640,28 @@ impl<'a> Fit<'a> {
         fixed: Option<(usize, f64)>,
         max_iter: usize,
     ) -> Result<crate::lm::Minimum> {
-        self.descend_widened(u0, fixed, max_iter, 0.0)
+        self.descend_until(u0, fixed, Stop::iterations(max_iter), None)
     }
 
-    fn descend_widened(
-        &self,
-        u0: &[f64],
-        fixed: Option<(usize, f64)>,
-        max_iter: usize,
-        widen: f64,
-    ) -> Result<crate::lm::Minimum> {
-        self.descend_until(u0, fixed, Stop::iterations(max_iter), widen)
-    }
-
+    /// Minimise over the free parameters other than `fixed`, on the data's own objective
+    /// (`level` None) or on the first stage's coarsened data of that level.
     fn descend_until(
         &self,
         u0: &[f64],
         fixed: Option<(usize, f64)>,
         stop: Stop,
-        widen: f64,
+        level: Option<usize>,
     ) -> Result<crate::lm::Minimum> {
         let (lo, hi) = self.bounds(fixed.map(|f| f.0));
-        let mut f = |u: &[f64]| self.evaluate(&self.values_at(u, fixed), fixed.map(|f| f.0), widen);
+        let mut f = |u: &[f64]| self.evaluate(&self.values_at(u, fixed), fixed.map(|f| f.0), level);
         minimise_model(&mut f, u0, &lo, &hi, stop)
     }
 
-    /// The cost |r|^2 at `u` on the data's own objective (`widen` 0) or the smoothed one.
-    fn cost(&self, u: &[f64], widen: f64) -> Option<f64> {
-        self.residuals_widened(&self.values_at(u, None), widen)
-            .map(|r| r.iter().map(|x| x * x).sum())
-    }
-
-    /// Whether the first stage's smoothed objective differs from the data's own: profiles
-    /// (observables have no windows to widen).
-    fn has_smoothed_path(&self) -> bool {
-        matches!(self.data, Data::Profiles(_))
+    /// The cost |r|^2 at `u` on the data's own objective (`level` None) or on the
+    /// coarsened data of that level.
+    fn cost(&self, u: &[f64], level: Option<usize>) -> Option<f64> {
+        self.evaluate(&self.values_at(u, None), None, level)
+            .map(|e| e.r.iter().map(|x| x * x).sum())
     }
 
     /// Forget the lowest point seen (a new run).
@@ -617,22 +694,23 @@ impl<'a> Fit<'a> {
         (BETTER_TOL * s2).max(BETTER_REL * cost)
     }
 
-    /// The starts and the local descents: every start is evaluated on the data's own
+    /// The global stage and the local descents: every start is evaluated on the data's own
     /// objective (and on the smoothed one for profiles); Levenberg-Marquardt runs from the
-    /// user's start, from the [`LM_STARTS`] best starts on the data's own objective, and,
-    /// through a coarse descent of the smoothed objective, from the [`LM_STARTS`] best on
-    /// that. Returns the minima, the number of starts and of fine descents.
+    /// given values, from the [`GLOBAL_DESCENTS`] best starts on the data's own objective,
+    /// and, through a coarse descent of the smoothed objective, from the
+    /// [`SMOOTHED_DESCENTS`] best on that, the chosen starts [`SPREAD`] apart. Returns the
+    /// minima, the number of starts and of fine descents.
     fn search(&self) -> Result<(Vec<crate::lm::Minimum>, usize, usize)> {
         let starts = self.starts();
-        let smoothed = self.has_smoothed_path();
+        let smoothed = !self.paths.is_empty();
         let mut on_data = Vec::new();
         let mut on_smoothed = Vec::new();
-        for (i, u) in starts.iter().enumerate() {
-            if let Some(c) = self.cost(u, 0.0) {
+        for (i, (u, _)) in starts.iter().enumerate() {
+            if let Some(c) = self.cost(u, None) {
                 on_data.push((c, i));
             }
             if smoothed {
-                if let Some(c) = self.cost(u, COARSE_WIDEN) {
+                if let Some(c) = self.cost(u, Some(0)) {
                     on_smoothed.push((c, i));
                 }
             }
@@ -650,19 +728,20 @@ impl<'a> Fit<'a> {
         }
         on_data.sort_by(|a, b| a.0.total_cmp(&b.0));
         on_smoothed.sort_by(|a, b| a.0.total_cmp(&b.0));
-        // (start, through the smoothed objective first). The user's start (index 0) first.
+        // (start, through the smoothed objective first). The given values (index 0) first.
+        let k = self.free.len().max(1);
+        let radius = SPREAD * ((starts.len() - 1).max(1) as f64).powf(-1.0 / k as f64);
         let mut plan: Vec<(usize, bool)> = Vec::new();
-        if on_data.iter().any(|&(_, i)| i == 0) {
+        let given: Vec<usize> = if on_data.iter().any(|&(_, i)| i == 0) {
             plan.push((0, false));
-        }
-        plan.extend(
-            on_data
-                .iter()
-                .filter(|&&(_, i)| i != 0)
-                .take(LM_STARTS)
-                .map(|&(_, i)| (i, false)),
-        );
-        plan.extend(on_smoothed.iter().take(LM_STARTS).map(|&(_, i)| (i, true)));
+            vec![0]
+        } else {
+            Vec::new()
+        };
+        let best_data = Self::spread(&on_data, &starts, GLOBAL_DESCENTS, radius, &given);
+        plan.extend(best_data.into_iter().map(|i| (i, false)));
+        let best_smoothed = Self::spread(&on_smoothed, &starts, SMOOTHED_DESCENTS, radius, &[]);
+        plan.extend(best_smoothed.into_iter().map(|i| (i, true)));
         let coarse = Stop {
             max_iter: COARSE_MAX_ITER,
             cost_tol: COARSE_COST_TOL,
@@ -670,14 +749,16 @@ impl<'a> Fit<'a> {
         let mut descended: Vec<Vec<f64>> = Vec::new();
         let mut minima = Vec::new();
         for (i, through_smoothed) in plan {
-            let from = if through_smoothed {
-                match self.descend_until(&starts[i], None, coarse, COARSE_WIDEN) {
-                    Ok(c) => c.u,
-                    Err(_) => starts[i].clone(),
+            // Through the coarsened data, coarsest first (a continuation: each level's
+            // minimum starts the next finer one).
+            let mut from = starts[i].0.clone();
+            if through_smoothed {
+                for level in 0..self.paths.len() {
+                    if let Ok(c) = self.descend_until(&from, None, coarse, Some(level)) {
+                        from = c.u;
+                    }
                 }
-            } else {
-                starts[i].clone()
-            };
+            }
             // Points that lead to the same place need one fine descent.
             if descended.iter().any(|v: &Vec<f64>| {
                 v.iter()
@@ -694,6 +775,66 @@ impl<'a> Fit<'a> {
         Ok((minima, starts.len(), descended.len()))
     }
 
+    /// Kicks from the best of `minima`: descents from it displaced by each of [`KICK`]
+    /// standard errors either way along each principal axis of its Jacobian (at most
+    /// [`KICK_MAX`] of the global box in any coordinate), repeated from a lower minimum
+    /// when one is found, at most [`POLISH_ROUNDS`] times. Bins and points make the
+    /// objective piecewise smooth, with a kink wherever a shock crosses a bin edge or a
+    /// datum, and a descent can stop at a kink a standard error or so from the minimum of
+    /// the next piece. Returns the number of descents made.
+    fn polish(&self, minima: &mut Vec<crate::lm::Minimum>, n_data: usize) -> usize {
+        let k = self.free.len();
+        let mut made = 0;
+        if k == 0 {
+            return made;
+        }
+        let u0 = self.start();
+        let bx = self.global_box(&u0);
+        let (lo, hi) = self.bounds(None);
+        for _ in 0..POLISH_ROUNDS {
+            minima.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+            let Some(best) = minima.first().cloned() else {
+                return made;
+            };
+            let Ok(d) = svd(&best.jacobian) else {
+                return made;
+            };
+            let dof = (n_data as i64 - k as i64).max(1) as f64;
+            let s = if self.sigma_known {
+                1.0
+            } else {
+                (best.cost / dof).sqrt()
+            };
+            let tol = self.better_tol(best.cost, n_data);
+            let mut improved = false;
+            for (axis, &sv) in d.s.iter().enumerate() {
+                for sign in KICK.iter().flat_map(|&x| [-x, x]) {
+                    let from: Vec<f64> = (0..k)
+                        .map(|c| {
+                            let width = bx[c].1 - bx[c].0;
+                            let step = if sv > 0.0 {
+                                s * d.v[(c, axis)] / sv
+                            } else {
+                                f64::INFINITY
+                            };
+                            let step = (sign * step).clamp(-KICK_MAX * width, KICK_MAX * width);
+                            (best.u[c] + step).clamp(lo[c], hi[c])
+                        })
+                        .collect();
+                    made += 1;
+                    if let Ok(m) = self.descend(&from, None, LM_MAX_ITER) {
+                        improved |= m.cost < best.cost - tol;
+                        minima.push(m);
+                    }
+                }
+            }
+            if !improved {
+                break;
+            }
+        }
+        made
+    }
+
     /// Run the fit. The result is never worse, on the data's own objective, than any
     /// point the fit evaluated on it (the user's start, every start, every point of every
     /// descent and of the profile likelihood): a lower point found after the descents
@@ -703,6 +844,7 @@ impl<'a> Fit<'a> {
         self.reset_seen();
         let n_data = self.obs.len();
         let (mut minima, n_starts, mut descents) = self.search()?;
+        descents += self.polish(&mut minima, n_data);
         let mut restarts = 0;
         loop {
             minima.sort_by(|a, b| a.cost.total_cmp(&b.cost));
@@ -802,7 +944,7 @@ impl<'a> Fit<'a> {
         // The Jacobian in the parameters themselves: J_p = J_u / (dp/du).
         let jp = if k > 0 {
             let (lo, hi) = self.bounds(None);
-            let mut f = |u: &[f64]| self.evaluate(&self.values_at(u, None), None, 0.0);
+            let mut f = |u: &[f64]| self.evaluate(&self.values_at(u, None), None, None);
             let at = Evaluation {
                 r: best.r.clone(),
                 columns: best.columns.clone(),

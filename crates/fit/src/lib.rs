@@ -33,6 +33,7 @@ pub mod error;
 pub mod fit;
 pub mod lm;
 pub mod model;
+pub mod path;
 pub mod testing;
 
 pub use data::{read_observables, read_profiles, Data, Measurement, Observables, Profiles, Sample};

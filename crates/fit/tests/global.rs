@@ -137,3 +137,81 @@ fn never_worse_than_the_start() {
         }
     }
 }
+
+/// The global stage from starts far from the truth, in flat valleys and across regime
+/// changes: the homogeneous cubic started in the three-shock valley (gamma = 0.1, where
+/// the profiles depend on S_r F(phi0) only) with the truth in the semi-shock regime; the
+/// quartic of the issue (gamma = 0.6, S_r = 0.8, phi0 = 0.4) from the same valley and
+/// from a start a decade off in S_r; the graded cubic (gamma = 0.65, figure 10b) from
+/// gamma = 0.1 (figure 10a). Each must end at least as low as the fit started at the
+/// truth.
+#[test]
+fn far_starts_find_the_truth() {
+    let cases: [(&str, InflowKind, f64, f64, f64, bool, [(f64, f64); 2]); 3] = [
+        (
+            "cubic",
+            InflowKind::Homogeneous,
+            0.9,
+            0.5,
+            0.5,
+            false,
+            [(0.1, 0.8), (0.95, 0.2)],
+        ),
+        (
+            "quartic",
+            InflowKind::Homogeneous,
+            0.6,
+            0.8,
+            0.4,
+            true,
+            [(0.2, 0.8), (0.3, 3.0)],
+        ),
+        (
+            "cubic",
+            InflowKind::Graded,
+            0.65,
+            0.5,
+            0.5,
+            true,
+            [(0.1, 0.8), (0.95, 0.2)],
+        ),
+    ];
+    for (name, inflow, gamma, sr, x, points, starts) in cases {
+        let p = Problem::new(family(name), inflow, None, ModelKind::Exact);
+        let truth = values(&[
+            ("gamma", gamma),
+            ("sr", sr),
+            ("dr", 0.0),
+            (inflow.parameter(), x),
+        ]);
+        let layout = Layout {
+            stations: vec![0.3, 0.6, 0.9],
+            bins: 20,
+            points,
+            sigma: 0.02,
+        };
+        let data = synthetic(&p, &truth, &layout, 1.0, 3).unwrap();
+        let reference = fit(&p, &data, &truth, &["gamma", "sr"]).chi2;
+        for (g0, s0) in starts {
+            let start = values(&[
+                ("gamma", g0),
+                ("sr", s0),
+                ("dr", 0.0),
+                (inflow.parameter(), x),
+            ]);
+            let r = fit(&p, &data, &start, &["gamma", "sr"]);
+            eprintln!(
+                "{name} gamma = {gamma} ({inflow:?}, points {points}) from ({g0}, {s0}): chi2 \
+                 {:.4} (from the truth {reference:.4}), gamma = {:.4}, sr = {:.4}, {} \
+                 evaluations",
+                r.chi2, r.parameters[0].value, r.parameters[1].value, r.evaluations
+            );
+            assert!(
+                r.chi2 <= reference + 1e-6 * reference,
+                "{name} from ({g0}, {s0}): chi2 {} above {reference} (gamma {})",
+                r.chi2,
+                r.parameters[0].value
+            );
+        }
+    }
+}

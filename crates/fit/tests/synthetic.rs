@@ -181,8 +181,8 @@ fn cubic_and_quartic_are_distinguished() {
         let rg = run_minimum(&pg, &data, &start, &["gamma", "sr"]);
         let ro = run_minimum(&po, &data, &start, &["gamma", "sr"]);
         eprintln!(
-            "data from {gen}: AIC {gen} {:?}, {other} {:?}",
-            rg.aic, ro.aic
+            "data from {gen}: AIC {gen} {:?}, {other} {:?} {:?}",
+            rg.aic, ro.aic, rg.parameters
         );
         assert!(
             rg.aic.unwrap() + 10.0 < ro.aic.unwrap(),
