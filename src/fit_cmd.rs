@@ -6,7 +6,10 @@
 //!             [--model exact|fv|track] [--delta D] [--compare F1,F2,...] [--plot FILE.svg]
 //!             [--json]
 //! ```
-//! JSON keys: `parameters` {name: {`value`, `stderr`, `interval`: [lo, hi]}}, `chi2`, `dof`,
+//! JSON keys: `parameters` {name: {`value`, `stderr`, `interval`: [lo, hi]}} (an end is
+//! `null` where the profile likelihood stays within its threshold up to a bound, across a
+//! flat valley or to where the model fails: the interval is one-sided; a warning says
+//! which), `chi2`, `dof`,
 //! `regime`, `warnings`, `aic`, `bic`; with `--compare`, `ranking` (list of {`flux`, `aic`,
 //! `bic`, `parameters`}), best first by AIC. Also `reduced_chi2`, `correlation`
 //! ({`names`, `matrix`}), `n_data`, `sigma` (`given` or `estimated`), `model`, `values`
@@ -99,7 +102,8 @@ pub struct FitArgs {
     /// Draw the data against the fitted model as SVG.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<std::path::PathBuf>,
-    /// Half-width of the window over which a point datum is compared with the model.
+    /// Half-width of the window a point datum averages over (a probe of finite size); 0,
+    /// the default, compares each point with the model's value at its depth.
     #[arg(long = "point-window", default_value_t = segflux_fit::average::POINT_HALF_WIDTH)]
     pub point_window: f64,
     /// Print one JSON object.
@@ -247,7 +251,10 @@ fn parameters_json(r: &FitResult) -> Value {
             json!({
                 "value": num(e.value),
                 "stderr": opt(e.stderr),
-                "interval": e.interval.map_or(Value::Null, |(a, b)| json!([num(a), num(b)])),
+                "interval": e.interval.map_or(Value::Null, |iv| {
+                    let (a, b) = iv.ends();
+                    json!([opt(a), opt(b)])
+                }),
             }),
         );
     }
@@ -353,7 +360,8 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
     let w = names.iter().map(|n| n.len()).max().unwrap_or(0);
     for e in &result.parameters {
         let se = e.stderr.map_or("-".to_string(), |s| format!("{s:.4e}"));
-        let iv = e.interval.map_or("-".to_string(), |(a, b)| {
+        let iv = e.interval.map_or("-".to_string(), |iv| {
+            let (a, b) = iv.ends();
             format!("[{}, {}]", fmt_end(a), fmt_end(b))
         });
         t.push_str(&format!(
@@ -423,12 +431,10 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
     Ok(t)
 }
 
-fn fmt_end(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.6}")
-    } else {
-        "infinity".into()
-    }
+/// An interval end for the text output: "open" where the profile likelihood does not
+/// close (a warning says why).
+fn fmt_end(x: Option<f64>) -> String {
+    x.map_or("open".into(), |x| format!("{x:.6}"))
 }
 
 /// Points of each model curve in the plot.

@@ -155,6 +155,37 @@ fn track_model_agrees_with_exact() {
     }
 }
 
+/// Points are points: `--point-window 0` (the default) fits the synthetic point file, whose
+/// values are the exact solution's at each depth plus noise, with intervals that hold the
+/// truth (it once failed with "no descent succeeded": a window of width zero).
+#[test]
+fn point_window_zero() {
+    let v = segflux_json(&[
+        "fit",
+        "--flux",
+        "cubic",
+        "--free",
+        "gamma,sr",
+        "--profiles",
+        "data/cubic_profiles.csv",
+        "--psi-a",
+        "0.5",
+        "--sr",
+        "1",
+        "--point-window",
+        "0",
+        "--json",
+    ]);
+    for (name, truth) in [("gamma", 0.8), ("sr", 0.5)] {
+        let iv = v["parameters"][name]["interval"].as_array().unwrap();
+        let (lo, hi) = (iv[0].as_f64().unwrap(), iv[1].as_f64().unwrap());
+        assert!(
+            lo <= truth && truth <= hi,
+            "{name}: [{lo}, {hi}] misses {truth}"
+        );
+    }
+}
+
 fn write(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("segflux-fit-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -566,8 +566,11 @@ class Estimate:
     value: float
     stderr: Optional[float]
     """The standard error from the Jacobian at the optimum (None when not estimable)."""
-    interval: Optional[Tuple[float, float]]
-    """The 95 % profile-likelihood interval (None when not computed or not estimable)."""
+    interval: Optional[Tuple[Optional[float], Optional[float]]]
+    """The 95 % profile-likelihood interval (None when not computed or not estimable); an
+    end is None where the interval is open (the profile likelihood stays within its
+    threshold to a bound, across a flat valley or to where the model fails: a warning
+    says which)."""
 
 
 @dataclass(frozen=True)
@@ -631,7 +634,7 @@ def fit(
     model: Optional[str] = None,
     cells: int = 200,
     delta: Optional[float] = None,
-    point_window: float = 0.005,
+    point_window: float = 0.0,
     intervals: bool = True,
     **parameters: float,
 ) -> FitResult:

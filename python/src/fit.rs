@@ -227,10 +227,12 @@ pub(crate) fn result_dict<'py>(
     flux.set_item("family", &identity.0)?;
     flux.set_item("parameters", identity.1.clone())?;
     d.set_item("flux", flux)?;
-    let params: Vec<(String, f64, Option<f64>, Option<(f64, f64)>)> = r
+    // An open interval end is None, as the JSON's null.
+    type Row = (String, f64, Option<f64>, Option<(Option<f64>, Option<f64>)>);
+    let params: Vec<Row> = r
         .parameters
         .iter()
-        .map(|e| (e.name.clone(), e.value, e.stderr, e.interval))
+        .map(|e| (e.name.clone(), e.value, e.stderr, e.interval.map(|i| i.ends())))
         .collect();
     d.set_item("parameters", params)?;
     let values: BTreeMap<String, f64> = r.values.clone();

@@ -5,11 +5,10 @@
 //! compared with the average of the model over the same interval, not with its value at
 //! the midpoint: the average moves continuously as a shock crosses the bin, so the
 //! least-squares objective stays continuous in the parameters (a point value jumps).
-//! Point measurements get the same treatment over a small window of half-width
-//! [`POINT_HALF_WIDTH`] centred on the point (clipped to [0, 1]): the model value of a
-//! point datum is the average of the model over that window. This is a smoothing of the
-//! model, documented as such; its bias is at most the change of phi across the window away
-//! from waves.
+//! A point measurement is compared with the model's value at its depth, or, when the
+//! problem gives point data a window (a probe of finite size, half-width
+//! [`POINT_HALF_WIDTH`] by default: none), with the model's average over the window
+//! centred on the point (clipped to [0, 1]).
 //!
 //! For the exact solution the average over psi is computed piece by piece of the exact
 //! profile ([`segflux_generic::Profile`]): constants exactly; centred fans in closed form
@@ -27,11 +26,15 @@ use segflux_generic::{Field, Flux, Law, Profile, VelocityProfile};
 use crate::error::Result;
 
 /// Half-width of the window over which a point measurement is compared with the model
-/// (in the data's depth coordinate, psi or z). 0.005 is a tenth of the spacing of a
-/// 50-point profile, so a smooth profile changes by well under its noise across the
-/// window, while a shock passing the point changes the model value over a parameter range
-/// instead of jumping.
-pub const POINT_HALF_WIDTH: f64 = 0.005;
+/// unless told otherwise (in the data's depth coordinate, psi or z): none. A point datum
+/// is compared with the model's value at its depth, the data as given: a window is a
+/// smoothing of the model that biases the fit wherever the profile curves or a shock
+/// passes within it (on exact point values of `phi (1 - phi) exp(-k phi)` with noise
+/// sigma = 0.03, a window of +-0.005 put the S_r interval off the truth in 10 of 10
+/// draws). A window describes a probe of finite size; the fit's first stage smooths the
+/// rugged objective of point data on its own ([`crate::path`]), without touching the
+/// statistics.
+pub const POINT_HALF_WIDTH: f64 = 0.0;
 
 /// Panels of the composite Gauss rule on a fan piece.
 const PANELS: usize = 4;
@@ -319,9 +322,12 @@ impl Station {
         match q.law {
             Law::Constant { phi } => Ok(phi),
             Law::CentredFan { .. } => self.centred(sol, flux, &q, psi.clamp(q.psi_lo, q.psi_hi)),
-            Law::NonCentredFan { .. } => match self.fan(sol, flux, k)? {
-                Some(f) => Ok(f.at_psi(psi)),
-                None => Ok(sol.eval_law(flux, &q.law, self.profile.xi, psi)?),
+            // The interpolant where an average has built it; otherwise one root find of the
+            // fan law (building the interpolant costs 33 or more, which only the many
+            // quadrature nodes of averages repay, not the few point values on a piece).
+            Law::NonCentredFan { .. } => match &self.fans[k] {
+                Some(Some(f)) => Ok(f.at_psi(psi)),
+                _ => Ok(sol.eval_law(flux, &q.law, self.profile.xi, psi)?),
             },
         }
     }
@@ -493,6 +499,31 @@ fn piece_integral<S: Field, F: Flux + ?Sized>(
     })
 }
 
+/// The value at `c` of the profile whose cell averages are `values` on `edges`: linear
+/// between the cell centres (second-order accurate where the profile is smooth, as the
+/// second-order scheme's reconstruction is), constant beyond the outermost centres.
+pub fn interpolate_cells(edges: &[f64], values: &[f64], c: f64) -> f64 {
+    let n = values.len();
+    let centre = |i: usize| 0.5 * (edges[i] + edges[i + 1]);
+    if n == 1 || c <= centre(0) {
+        return values[0];
+    }
+    if c >= centre(n - 1) {
+        return values[n - 1];
+    }
+    // The cell whose centre is the last at or below c.
+    let mut i = edges
+        .partition_point(|&e| e <= c)
+        .saturating_sub(1)
+        .min(n - 1);
+    if c < centre(i) {
+        i -= 1;
+    }
+    let (x0, x1) = (centre(i), centre(i + 1));
+    let t = (c - x0) / (x1 - x0);
+    values[i] + t * (values[i + 1] - values[i])
+}
+
 /// The average over [a, b] of a piecewise-constant profile: `values[i]` on
 /// \[edges\[i\], edges\[i + 1\]\] (finite-volume cell averages).
 pub fn average_cells(edges: &[f64], values: &[f64], a: f64, b: f64) -> f64 {
@@ -634,6 +665,18 @@ mod tests {
         );
         assert!(fans > 0, "the cases must cross the non-centred fan");
         assert!(worst < AVERAGE_TOL, "{worst:e}");
+    }
+
+    #[test]
+    fn cell_values() {
+        let edges = [0.0, 0.25, 0.5, 1.0];
+        let v = [1.0, 0.0, 0.5];
+        // Centres 0.125, 0.375, 0.75.
+        assert!((interpolate_cells(&edges, &v, 0.0) - 1.0).abs() < 1e-15);
+        assert!((interpolate_cells(&edges, &v, 0.25) - 0.5).abs() < 1e-15);
+        assert!((interpolate_cells(&edges, &v, 0.375)).abs() < 1e-15);
+        assert!((interpolate_cells(&edges, &v, 0.5625) - 0.25).abs() < 1e-15);
+        assert!((interpolate_cells(&edges, &v, 1.0) - 0.5).abs() < 1e-15);
     }
 
     #[test]

@@ -38,11 +38,18 @@
 //! **Uncertainty.** With J the Jacobian of the weighted residuals at the optimum (in the
 //! parameters themselves), the covariance is (J^T J)^-1 = V S^-2 V^T from the SVD of J,
 //! times s^2 when sigma is estimated; standard errors are the square roots of its
-//! diagonal, correlations its normalised entries. The 95 % interval of each parameter is
+//! diagonal, correlations its normalised entries. (Point values step where a shock passes
+//! a datum: a difference across such a step is no derivative, and the Jacobian takes the
+//! side without it, [`crate::lm::jacobian_model`].) The 95 % interval of each parameter is
 //! the profile-likelihood interval {p_k : min over the others of chi^2 <= chi^2_min + Delta}
 //! with Delta = 3.841 (the 95 % point of chi^2 with one degree of freedom; times s^2 when
-//! sigma is estimated), found by re-minimising over the other free parameters at each
-//! trial p_k. Intervals are computed for up to [`MAX_PROFILED`] free parameters.
+//! sigma is estimated), found by re-minimising over the other free parameters at trial
+//! values p_k scanned outward from the optimum in steps of half a standard error
+//! ([`SCAN_STEP`]) until well past the threshold, then refined (`Fit::profile_end`). An end
+//! is open ([`IntervalEnd`]) where the profile stays within the threshold to the end of the
+//! range, across a flat valley, or to where the model fails; the JSON shows it as `null`
+//! and a warning says which. Intervals are computed for up to [`MAX_PROFILED`] free
+//! parameters.
 //!
 //! **Model choice.** AIC = chi^2 + 2k and BIC = chi^2 + k ln n for known sigma (minus twice
 //! the Gaussian log-likelihood up to a constant common to all models fitted to the same
@@ -103,8 +110,11 @@ const COARSE_MAX_ITER: usize = 50;
 /// cost is a step of about 3 % of a standard error near a quadratic minimum, far inside the
 /// basin the fine stage needs.
 const COARSE_COST_TOL: f64 = 1e-6;
-/// Iterations of each re-minimisation along a profile (warm-started from its neighbour).
-const PROFILE_MAX_ITER: usize = 40;
+/// Iterations of each re-minimisation along a profile: it starts from the optimum at a
+/// neighbouring profile point, half a standard error away, and converges in a few; on
+/// point values a descent that has not converged in 20 is crawling along a step, which
+/// the profile's scan of the others handles instead.
+const PROFILE_MAX_ITER: usize = 20;
 /// Profile-likelihood intervals for at most this many free parameters.
 pub const MAX_PROFILED: usize = 3;
 /// The 95 % point of the chi^2 distribution with one degree of freedom.
@@ -120,8 +130,51 @@ const LOG_RANGE: (f64, f64) = (-18.420_680_743_952_367, 18.420_680_743_952_367);
 /// is still resolved, but whose standard error is no longer meaningful.
 const SINGULAR_RATIO: f64 = 1e-6;
 /// Interval ends are found to this fraction of the standard error (in internal
-/// coordinates): far below the interval's own statistical uncertainty.
-const INTERVAL_TOL: f64 = 1e-4;
+/// coordinates): far below the interval's own statistical uncertainty (a 95 % end is
+/// itself uncertain by ~1/sqrt(2n) of its distance from the estimate, a few per cent for
+/// the tens of data of a profile set), and reached in ~10 bisections of a step.
+const INTERVAL_TOL: f64 = 1e-3;
+/// Steps of the profile scan, in standard errors: a quadratic profile crosses the 95 %
+/// threshold at 1.96, the fourth step, and half a standard error is finer than the
+/// plateaus of a rugged profile (a shock between two data) that the scan must not jump.
+pub const SCAN_STEP: f64 = 0.5;
+/// The scan step (internal coordinates) where the standard error is unknown (a singular
+/// Jacobian): a hundredth of an order-one coordinate.
+const SCAN_STEP_UNKNOWN: f64 = 0.01;
+/// The scan goes on this many steps (two standard errors) past the last point inside the
+/// threshold: a rugged profile that steps out when a shock crosses a datum and back in
+/// when it crosses the next comes back within a step or two; one that comes back further
+/// out is another minimum, which has its own warning.
+pub const SCAN_PAST: usize = 4;
+/// ... or until the profile exceeds this many thresholds (4 x 3.84 = 15.4, a p-value of
+/// 1e-4 with one degree of freedom): beyond, a return within the threshold is not a
+/// plateau of the same minimum.
+pub const PROFILE_FAR: f64 = 4.0;
+/// After this many steps (six standard errors; a quadratic profile would be at 36 there)
+/// still inside the threshold, the profile is flat and the steps double.
+pub const SCAN_FINE: usize = 12;
+/// Steps of the scan in all: with doubling after [`SCAN_FINE`], 2^48 steps reach any
+/// bound of an order-one coordinate and the log range of sr and dr.
+const SCAN_MAX: usize = 60;
+/// A profile point outside the threshold is tried again from the others scanned about
+/// its start in steps of this many standard errors (of each other parameter), up to
+/// [`OTHERS_SCAN`] steps either way: a descent on point data or bins cannot cross the step
+/// a shock crossing a datum makes in the cost, and the profile's minimum over the others
+/// often lies just across one (the others' plateau moves with the parameter profiled).
+const OTHERS_STEP: f64 = 0.25;
+/// See [`OTHERS_STEP`]: 8 steps reach two standard errors either way, where the
+/// others' optimum moves with the parameter profiled across one scan step of half a
+/// standard error even when the two are correlated at 0.99 (the others move by at most
+/// 0.5 / sqrt(1 - 0.99^2) = 3.5 of their conditional standard errors, less than 2 of
+/// their marginal ones).
+const OTHERS_SCAN: usize = 8;
+/// Above this many thresholds at the outer end of the bracket, the end is found by
+/// bisection: a quadratic profile one step (half a standard error) past its crossing at
+/// 1.96 is at 2.46^2 / 1.96^2 = 1.6 thresholds, so 2 marks a steeper rise, a step.
+const STEP_LIKE: f64 = 2.0;
+/// Iterations of the end's regula falsi: from a bracket of one step, INTERVAL_TOL needs
+/// ~13 bisections, and regula falsi on sqrt(g) converges in a few.
+const REFINE_MAX: usize = 60;
 /// Coarse minima closer than this in every internal coordinate are the same, and need one
 /// fine descent. The coarse runs stop at [`COARSE_COST_TOL`], a few per cent of a standard
 /// error short of the smoothed optimum, so runs into one basin end up to that far apart;
@@ -131,10 +184,14 @@ const INTERVAL_TOL: f64 = 1e-4;
 /// fine descent to the same minimum.)
 const SAME_MINIMUM: f64 = 1e-3;
 /// The result may be higher than the lowest point the fit evaluated by at most this, in
-/// units of s^2 (1 for given sigmas): a minimum 1e-6 s^2 above the true one lies ~1e-3
-/// standard errors from it (the cost is quadratic there), far inside every reported
-/// uncertainty, while a point lower by more is a better answer the fit must return.
-const BETTER_TOL: f64 = 1e-6;
+/// units of s^2 (1 for given sigmas): a minimum 1e-3 s^2 too high moves the ends of the
+/// profile-likelihood intervals (where the profile rises by 3.84 s^2 with slope
+/// 2 x 1.96 s^2 per standard error) by 1e-3 / 3.9 = 3e-4 standard errors, far inside
+/// every reported uncertainty, while a point lower by more is a better answer the fit
+/// must return. (The rugged objective of point data, kinked at every datum a shock
+/// crosses, offers chains of ever so slightly lower points along a kink; chasing each
+/// 1e-6 would restart the search without end.)
+const BETTER_TOL: f64 = 1e-3;
 /// ... and at least this fraction of the cost: the rounding of a sum of squares of model
 /// values accurate to ~1e-10 (the window averages) is far below it, so noise-free data
 /// (s^2 ~ 1e-25 when sigma is estimated) do not restart the search on rounding alone.
@@ -142,14 +199,18 @@ const BETTER_REL: f64 = 1e-9;
 /// Restarts when a point lower than the minimum turns up after the descents (in a
 /// profile, or where a descent failed). Each restart descends from the lower point and
 /// makes the statistics again; one is the rule (a profile that crossed into a lower
-/// basin), three bound the work of a pathological objective.
-pub const MAX_RESTARTS: usize = 3;
-/// The polish kicks the best minimum this many standard errors either way along each
-/// principal axis of its Jacobian: half a standard error reaches the neighbouring pieces
-/// of a rugged objective (a shock moved past the next datum, a window on a shock), two
-/// reach past the kinks that stop a descent about a standard error short of the minimum
-/// of the next piece, and both stay in the basin the global stage found.
-pub const KICK: [f64; 2] = [0.5, 2.0];
+/// basin, or on the rugged objective of point data a neighbouring plateau), six bound the
+/// work of a pathological objective (a report stops at the first lower point its
+/// profiles find, so a restart costs little more than its descent).
+pub const MAX_RESTARTS: usize = 6;
+/// The polish kicks the best minimum by these many standard errors either way along each
+/// principal axis of its Jacobian: one standard error reaches the neighbouring pieces of
+/// a kinked or stepped objective (a shock moved past the next bin edge or datum), where a
+/// descent stops short of the lower minimum of the next piece, and stays in the basin the
+/// global stage found. (Measured on 48 fits from far starts, point and binned data: with
+/// kicks of 1, and with kicks of 0.5 and 2 together at a quarter more evaluations, 2 of
+/// the 48 ended on a neighbouring plateau 0.8 above the fit from the truth.)
+pub const KICK: [f64; 1] = [1.0];
 /// ... but at most this fraction of the global box in any coordinate (a near-singular
 /// direction has an unbounded standard error).
 const KICK_MAX: f64 = 0.25;
@@ -284,9 +345,56 @@ pub struct Estimate {
     /// Standard error from the Jacobian (None where it is not defined: a singular
     /// Jacobian, or sigma estimated with no degrees of freedom left).
     pub stderr: Option<f64>,
-    /// 95 % profile-likelihood interval (None where not computed). An end that reached a
-    /// bound is that bound (infinity for sr, dr).
-    pub interval: Option<(f64, f64)>,
+    /// 95 % profile-likelihood interval (None where not computed).
+    pub interval: Option<Interval>,
+}
+
+/// One end of a profile-likelihood interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IntervalEnd {
+    /// The profile likelihood crosses the threshold at this value.
+    Closed(f64),
+    /// The profile stays within the threshold up to the end of the parameter's range,
+    /// this value (0 or infinity for sr, dr): the interval is open on this side.
+    Bound(f64),
+    /// The profile stays within the threshold as far as the scan went, to this value,
+    /// rising by less than the threshold over many standard errors (a flat valley): open.
+    Flat(f64),
+    /// The model cannot be evaluated beyond this value, where the profile is still within
+    /// the threshold: open.
+    ModelFails(f64),
+}
+
+impl IntervalEnd {
+    /// The value where the interval closes; None for an open end.
+    pub fn closed(self) -> Option<f64> {
+        match self {
+            IntervalEnd::Closed(x) => Some(x),
+            _ => None,
+        }
+    }
+}
+
+/// A 95 % profile-likelihood interval, each end closed or open.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interval {
+    /// The lower end.
+    pub lo: IntervalEnd,
+    /// The upper end.
+    pub hi: IntervalEnd,
+}
+
+impl Interval {
+    /// The closed ends, None for an open one (the JSON's `[lo, null]`).
+    pub fn ends(&self) -> (Option<f64>, Option<f64>) {
+        (self.lo.closed(), self.hi.closed())
+    }
+
+    /// Whether `x` lies in the interval (an open end bounds nothing).
+    pub fn contains(&self, x: f64) -> bool {
+        let (lo, hi) = self.ends();
+        lo.is_none_or(|l| l <= x) && hi.is_none_or(|h| x <= h)
+    }
 }
 
 /// The outcome of a fit.
@@ -345,12 +453,25 @@ pub struct Fit<'a> {
     coarse: Option<Problem>,
     /// The first stage's coarsened data, coarsest first (profiles; [`crate::path`]).
     paths: Vec<Coarse>,
+    /// Whether some datum is a point value (no window): the model, and so the objective,
+    /// then steps wherever a shock crosses a datum, and the profile likelihood takes the
+    /// extra care of [`OTHERS_STEP`].
+    rugged: bool,
     /// Compute profile-likelihood intervals.
     pub intervals: bool,
     /// The lowest point of the data's own objective evaluated in this run.
     seen: RefCell<Option<Seen>>,
     /// Evaluations of the data's own objective in this run.
     evaluations: Cell<usize>,
+}
+
+/// What every profile of one report shares: the minimum, its chi^2, the threshold Delta
+/// and the standard errors in internal coordinates.
+struct Profiled<'m> {
+    best: &'m crate::lm::Minimum,
+    chi2: f64,
+    delta: f64,
+    se: &'m [Option<f64>],
 }
 
 /// A point of the data's own objective: its cost and internal coordinates.
@@ -420,10 +541,13 @@ impl<'a> Fit<'a> {
                 .collect(),
             Data::Observables(_) => Vec::new(),
         };
+        let rugged = problem.point_half_width == 0.0
+            && matches!(data, Data::Profiles(p) if p.rows.iter().any(|r| matches!(r.sample, crate::data::Sample::Point(_))));
         Ok(Fit {
             problem,
             data,
             paths,
+            rugged,
             values,
             free: params,
             obs,
@@ -848,16 +972,15 @@ impl<'a> Fit<'a> {
         let mut restarts = 0;
         loop {
             minima.sort_by(|a, b| a.cost.total_cmp(&b.cost));
-            let seen = self.seen();
+            // The lowest point seen, read afresh (a report evaluates new points).
             let lower = |cost: f64| {
-                seen.as_ref()
+                self.seen()
                     .filter(|s| s.cost < cost - self.better_tol(cost, n_data))
-                    .cloned()
             };
             // A lower point than every minimum (a descent that failed): descend from it.
             let below = match minima.first() {
                 Some(b) => lower(b.cost),
-                None => seen.clone(),
+                None => self.seen(),
             };
             if let (Some(s), true) = (below, restarts < MAX_RESTARTS) {
                 restarts += 1;
@@ -1068,20 +1191,48 @@ impl<'a> Fit<'a> {
         if profile && k > 0 && k <= MAX_PROFILED {
             if let Some(s2) = s2 {
                 let delta = CHI2_1_95 * s2;
-                for c in 0..k {
-                    let se_u = stderr[c]
-                        .map(|s| s / self.free[c].dp_du(best.u[c]))
-                        .filter(|s| s.is_finite() && *s > 0.0);
-                    let (lo, lo_bound) = self.profile_end(best, c, chi2, delta, -1.0, se_u);
-                    let (hi, hi_bound) = self.profile_end(best, c, chi2, delta, 1.0, se_u);
-                    if lo_bound && hi_bound {
-                        warnings.push(format!(
-                            "the 95 % interval of `{}` spans its whole range: the data do not \
-                             constrain it",
-                            self.free[c].name
-                        ));
+                // Standard errors in internal coordinates.
+                let se_all: Vec<Option<f64>> = (0..k)
+                    .map(|c| {
+                        stderr[c]
+                            .map(|s| s / self.free[c].dp_du(best.u[c]))
+                            .filter(|s| s.is_finite() && *s > 0.0)
+                    })
+                    .collect();
+                let tol = self.better_tol(chi2, n_data);
+                let lower = || self.seen().is_some_and(|s| s.cost < chi2 - tol);
+                let at = Profiled {
+                    best,
+                    chi2,
+                    delta,
+                    se: &se_all,
+                };
+                for (c, estimate) in estimates.iter_mut().enumerate() {
+                    // A profile that found a lower point ends the report: the fit descends
+                    // from there and makes it again ([`Fit::run`]).
+                    if lower() {
+                        break;
                     }
-                    estimates[c].interval = Some((lo, hi));
+                    let slope = conditional_slope(&best.jacobian, c);
+                    let lo = self.profile_end(&at, c, -1.0, &slope);
+                    if lower() {
+                        break;
+                    }
+                    let hi = self.profile_end(&at, c, 1.0, &slope);
+                    let name = &self.free[c].name;
+                    if matches!((lo, hi), (IntervalEnd::Bound(_), IntervalEnd::Bound(_))) {
+                        warnings.push(format!(
+                            "the 95 % interval of `{name}` spans its whole range: the data do \
+                             not constrain it"
+                        ));
+                    } else {
+                        for (end, side) in [(lo, "below"), (hi, "above")] {
+                            if let Some(w) = open_end_warning(name, end, side) {
+                                warnings.push(w);
+                            }
+                        }
+                    }
+                    estimate.interval = Some(Interval { lo, hi });
                 }
             }
         }
@@ -1116,31 +1267,42 @@ impl<'a> Fit<'a> {
     }
 
     /// chi^2 minimised over the other free parameters with parameter `c` held at internal
-    /// value `x`, from `start` (the other parameters): the cost and the minimiser.
+    /// value `x`, from `start` (values of the other parameters, clamped to their bounds):
+    /// the cost and the minimiser.
     fn profile_cost(&self, c: usize, x: f64, start: &[f64]) -> Option<(f64, Vec<f64>)> {
         if self.free.len() == 1 {
             return self
                 .residuals(&self.values_at(&[], Some((0, x))))
                 .map(|r| (r.iter().map(|v| v * v).sum(), Vec::new()));
         }
-        let m = self.descend(start, Some((c, x)), PROFILE_MAX_ITER).ok()?;
+        let (lo, hi) = self.bounds(Some(c));
+        let from: Vec<f64> = start
+            .iter()
+            .zip(lo.iter().zip(&hi))
+            .map(|(v, (l, h))| v.clamp(*l, *h))
+            .collect();
+        let m = self.descend(&from, Some((c, x)), PROFILE_MAX_ITER).ok()?;
         Some((m.cost, m.u))
     }
 
-    /// One end of the profile-likelihood interval of parameter `c` in direction `dir`:
-    /// (value, whether it is the bound of the range). Each re-minimisation along the
-    /// profile starts from the optimum of the others at the nearest profile point found so
-    /// far (a start extrapolated along the correlation was tried: on point data, whose cost
-    /// is rugged at the scale of a shock crossing a datum, it lands in other local minima).
-    fn profile_end(
-        &self,
-        best: &crate::lm::Minimum,
-        c: usize,
-        chi2: f64,
-        delta: f64,
-        dir: f64,
-        se_u: Option<f64>,
-    ) -> (f64, bool) {
+    /// One end of the profile-likelihood interval of parameter `c` in direction `dir`.
+    ///
+    /// The profile g(x) = min over the others of chi^2 - chi^2_min is scanned outward in
+    /// steps of [`SCAN_STEP`] standard errors, each re-minimisation starting from the
+    /// optimum of the others at the outermost point inside so far (a start extrapolated
+    /// along the correlation lands in other local minima of rugged objectives). Point data
+    /// and bins make g rugged: a shock crossing a datum raises it in a step, and it may
+    /// come back within the threshold beyond, so the scan goes on [`SCAN_PAST`] steps past
+    /// the last point inside (or until g exceeds [`PROFILE_FAR`] thresholds); the end is
+    /// then found between the outermost point inside and the next one outside, by regula
+    /// falsi on sqrt(g) (nearly linear in the parameter for a quadratic cost) with
+    /// bisection. A profile still inside after [`SCAN_FINE`] steps doubles its steps: it
+    /// either crosses far out (closed there), reaches the end of the range (open: a
+    /// bound), or never rises (open: a flat valley). Where the model fails the profile is
+    /// outside; an end set by a failure with the profile still inside is open.
+    fn profile_end(&self, at: &Profiled, c: usize, dir: f64, slope: &[f64]) -> IntervalEnd {
+        let (best, chi2, delta, se_all) = (at.best, at.chi2, at.delta, at.se);
+        let se_u = se_all[c];
         let p = &self.free[c];
         let (lo, hi) = p.u_bounds();
         let bound = if dir > 0.0 { hi } else { lo };
@@ -1150,76 +1312,135 @@ impl<'a> Fit<'a> {
             _ => p.to_p(bound),
         };
         let u_hat = best.u[c];
+        if (bound - u_hat) * dir <= 0.0 {
+            return IntervalEnd::Bound(bound_p);
+        }
         let others: Vec<f64> = (0..best.u.len())
             .filter(|&i| i != c)
             .map(|i| best.u[i])
             .collect();
-        // The nearest profile point found so far (x, optimum of the others there).
-        let mut warm = (u_hat, others);
-        let g = |x: f64, warm: &(f64, Vec<f64>)| -> Option<(f64, Vec<f64>)> {
-            self.profile_cost(c, x, &warm.1)
-                .map(|(v, u)| ((v - chi2).max(0.0), u))
+        // Starts for the others at x: the optimum at the outermost point inside, and the
+        // optimum at the minimum moved along the correlation (the conditional mean of the
+        // others given parameter c, from the Jacobian at the minimum).
+        let along = |x: f64| -> Vec<f64> {
+            others
+                .iter()
+                .zip(slope)
+                .map(|(o, s)| o + s * (x - u_hat))
+                .collect()
         };
+        // The others' scan steps (internal coordinates) for a profile point outside.
+        let steps: Vec<f64> = (0..best.u.len())
+            .filter(|&i| i != c)
+            .map(|i| OTHERS_STEP * se_all[i].unwrap_or(SCAN_STEP_UNKNOWN / SCAN_STEP))
+            .collect();
+        let outside = |o: &Option<(f64, Vec<f64>)>| o.as_ref().is_none_or(|o| o.0 - chi2 > delta);
+        let g = |x: f64, warm: &[f64], hard: bool| -> Option<(f64, Vec<f64>)> {
+            let mut out = self.profile_cost(c, x, warm);
+            // Outside: try harder before believing it.
+            if outside(&out) {
+                let other = self.profile_cost(c, x, &along(x));
+                if other
+                    .as_ref()
+                    .is_some_and(|o| out.as_ref().is_none_or(|b| o.0 < b.0))
+                {
+                    out = other;
+                }
+            }
+            if hard && outside(&out) && self.rugged && !steps.is_empty() {
+                // A descent on point values cannot cross the step a shock crossing a datum
+                // makes in the cost: descend from the lowest point of a scan of each other
+                // parameter about the start.
+                let mut lowest: Option<(f64, Vec<f64>)> = None;
+                for q in 0..steps.len() {
+                    for j in 1..=OTHERS_SCAN {
+                        for sign in [-1.0, 1.0] {
+                            let mut o = warm.to_vec();
+                            o[q] += sign * steps[q] * j as f64;
+                            let full = self.values_at(&o, Some((c, x)));
+                            if let Some(r) = self.residuals(&full) {
+                                let cost: f64 = r.iter().map(|v| v * v).sum();
+                                if lowest.as_ref().is_none_or(|l| cost < l.0) {
+                                    lowest = Some((cost, o));
+                                }
+                            }
+                        }
+                    }
+                }
+                if let Some((cost, o)) = lowest {
+                    if out.as_ref().is_none_or(|b| cost < b.0) {
+                        out = match self.profile_cost(c, x, &o) {
+                            Some(m) if m.0 <= cost => Some(m),
+                            _ => Some((cost, o)),
+                        };
+                    }
+                }
+            }
+            out.map(|(v, u)| ((v - chi2).max(0.0), u))
+        };
+        // The outermost point inside (x, g, optimum of the others there), and the first
+        // point outside beyond it (x, g; infinite where the model fails).
+        let mut inside = (u_hat, 0.0, others.clone());
+        let mut outside: Option<(f64, f64)> = None;
+        let se = se_u.unwrap_or(SCAN_STEP_UNKNOWN / SCAN_STEP);
+        let mut step = (SCAN_STEP * se).min((bound - u_hat).abs());
+        let mut x = u_hat;
+        let mut since_inside = 0;
+        let mut reached_bound = false;
+        for k in 0..SCAN_MAX {
+            x += dir * step;
+            if (x - bound) * dir >= 0.0 {
+                x = bound;
+                reached_bound = true;
+            }
+            match g(x, &inside.2, true) {
+                Some((v, u)) if v <= delta => {
+                    inside = (x, v, u);
+                    outside = None;
+                    since_inside = 0;
+                }
+                other => {
+                    let v = other.map_or(f64::INFINITY, |o| o.0);
+                    if outside.is_none() {
+                        outside = Some((x, v));
+                    }
+                    since_inside += 1;
+                    if v >= PROFILE_FAR * delta || since_inside >= SCAN_PAST {
+                        break;
+                    }
+                }
+            }
+            if reached_bound {
+                break;
+            }
+            if outside.is_none() && k + 1 >= SCAN_FINE {
+                step *= 2.0;
+            }
+        }
+        let Some((xo, go)) = outside else {
+            return if reached_bound {
+                IntervalEnd::Bound(bound_p)
+            } else {
+                IntervalEnd::Flat(p.to_p(inside.0))
+            };
+        };
+        // Between the outermost point inside and the first outside beyond it.
+        let (mut a, mut ga, mut warm) = (inside.0, inside.1, inside.2);
+        let (mut b, mut gb) = (xo, go);
+        let target = delta.sqrt();
+        let tol = INTERVAL_TOL * se_u.unwrap_or(SCAN_STEP_UNKNOWN);
         // Accept a trial whose cost is this close to the target: for a cost quadratic in
         // the parameter, |g - delta| < 2 sqrt(delta s^2) INTERVAL_TOL puts the end within
         // INTERVAL_TOL standard errors (s^2 = delta / CHI2_1_95).
         let close = 2.0 * delta / CHI2_1_95.sqrt() * INTERVAL_TOL;
-        // Bracket: the first trial where a quadratic cost would reach delta (sqrt(3.84) =
-        // 1.96 standard errors), then steps extrapolated from sqrt(g), which is linear in
-        // the parameter for a quadratic cost (at least 1.25x and at most 4x the last).
-        let mut step =
-            (CHI2_1_95.sqrt() * se_u.unwrap_or(0.05)).min((bound - u_hat).abs().max(1e-12));
-        let (mut a, mut ga) = (u_hat, 0.0);
-        let mut b;
-        let mut gb;
-        loop {
-            b = u_hat + dir * step;
-            let at_bound = (b - bound) * dir >= 0.0;
-            if at_bound {
-                b = bound;
-            }
-            match g(b, &warm) {
-                Some((v, u)) => {
-                    gb = v;
-                    if gb < delta {
-                        warm = (b, u);
-                    } else if (gb - delta).abs() < close {
-                        return (p.to_p(b), false);
-                    }
-                }
-                // The model fails here: treat the failing region as excluded.
-                None => {
-                    gb = f64::INFINITY;
-                }
-            }
-            if gb >= delta {
-                break;
-            }
-            if (delta - gb) < close && !at_bound {
-                return (p.to_p(b), false);
-            }
-            if at_bound {
-                return (bound_p, true);
-            }
-            a = b;
-            ga = gb;
-            let grow = if gb > 0.0 {
-                ((delta / gb).sqrt() * 1.1).clamp(1.25, 4.0)
-            } else {
-                4.0
-            };
-            step *= grow;
-        }
-        // Solve sqrt(g) = sqrt(delta) (sqrt(g) is nearly linear in the parameter) by
-        // regula falsi with bisection when the bracket does not shrink.
-        let target = delta.sqrt();
-        let tol = INTERVAL_TOL * se_u.unwrap_or(0.05);
-        for _ in 0..60 {
+        for _ in 0..REFINE_MAX {
             if (b - a).abs() < tol {
                 break;
             }
             let (sa, sb) = (ga.sqrt(), gb.sqrt());
-            let mut x = if sb.is_finite() && sb > sa {
+            // Regula falsi where sqrt(g) is nearly linear; bisection across a step (a
+            // shock crossing a datum), where the secant would crawl from the inside end.
+            let mut x = if sb.is_finite() && sb > sa && gb < STEP_LIKE * delta {
                 a + (b - a) * (target - sa) / (sb - sa)
             } else {
                 0.5 * (a + b)
@@ -1228,14 +1449,14 @@ impl<'a> Fit<'a> {
             let lo_x = a.min(b) + 0.05 * (b - a).abs();
             let hi_x = a.max(b) - 0.05 * (b - a).abs();
             x = x.clamp(lo_x, hi_x);
-            match g(x, &warm) {
+            match g(x, &warm, true) {
                 Some((gx, _)) if (gx - delta).abs() < close => {
-                    return (p.to_p(x), false);
+                    return IntervalEnd::Closed(p.to_p(x));
                 }
                 Some((gx, u)) if gx < delta => {
                     a = x;
                     ga = gx;
-                    warm = (x, u);
+                    warm = u;
                 }
                 Some((gx, _)) => {
                     b = x;
@@ -1247,12 +1468,70 @@ impl<'a> Fit<'a> {
                 }
             }
         }
-        let x = if gb.is_finite() && gb > ga {
+        if gb.is_infinite() {
+            // The model fails just beyond the last point inside.
+            return IntervalEnd::ModelFails(p.to_p(a));
+        }
+        let x = if gb > ga {
             a + (b - a) * (target - ga.sqrt()) / (gb.sqrt() - ga.sqrt())
         } else {
             0.5 * (a + b)
         };
-        (p.to_p(x), false)
+        IntervalEnd::Closed(p.to_p(x))
+    }
+}
+
+/// d(others)/d(parameter c) along the conditional mean of the others given parameter c,
+/// -H_oo^-1 H_oc with H = J^T J (internal coordinates); zeros where H_oo is singular.
+fn conditional_slope(j: &Mat<f64>, c: usize) -> Vec<f64> {
+    let n = j.ncols();
+    let others: Vec<usize> = (0..n).filter(|&i| i != c).collect();
+    let jo = Mat::<f64>::from_fn(j.nrows(), others.len(), |i, q| j[(i, others[q])]);
+    let jc: Vec<f64> = (0..j.nrows()).map(|i| j[(i, c)]).collect();
+    // Least squares jo s = -jc through the SVD (the minimiser of |jo s + jc|).
+    let Ok(d) = svd(&jo) else {
+        return vec![0.0; others.len()];
+    };
+    let smax = d.s.first().copied().unwrap_or(0.0);
+    let mut s = vec![0.0; others.len()];
+    for (k, &sk) in d.s.iter().enumerate() {
+        if sk <= SINGULAR_RATIO * smax || sk == 0.0 {
+            continue;
+        }
+        let ur: f64 = (0..jc.len()).map(|i| d.u[(i, k)] * jc[i]).sum();
+        for (q, v) in s.iter_mut().enumerate() {
+            *v -= d.v[(q, k)] * ur / sk;
+        }
+    }
+    s
+}
+
+/// The warning for an open end of the interval of `name` (`side`: "below" or "above").
+fn open_end_warning(name: &str, end: IntervalEnd, side: &str) -> Option<String> {
+    let fmt = |x: f64| {
+        if x.is_finite() {
+            format!("{x}")
+        } else {
+            "infinity".into()
+        }
+    };
+    match end {
+        IntervalEnd::Closed(_) => None,
+        IntervalEnd::Bound(x) => Some(format!(
+            "the 95 % interval of `{name}` is open {side}: the profile likelihood stays within \
+             its threshold to the end of the range, {name} = {}",
+            fmt(x)
+        )),
+        IntervalEnd::Flat(x) => Some(format!(
+            "the 95 % interval of `{name}` is open {side}: the profile likelihood stays within \
+             its threshold as far as {name} = {} (a flat valley)",
+            fmt(x)
+        )),
+        IntervalEnd::ModelFails(x) => Some(format!(
+            "the 95 % interval of `{name}` is open {side}: the model cannot be evaluated beyond \
+             {name} = {}, where the profile likelihood is still within its threshold",
+            fmt(x)
+        )),
     }
 }
 

@@ -15,8 +15,9 @@
 //! a few flux evaluations per datum instead of one more model evaluation per column. The
 //! other columns are differences in the internal coordinates: forward differences with step
 //! [`FORWARD_STEP`] inside the iteration, and central differences with step
-//! [`JACOBIAN_STEP`] (second-order one-sided differences at a bound) for the statistics
-//! at the optimum ([`jacobian`]). Why differences and this step: the forward models are root finds, ODE integrations and finite-volume marches
+//! [`JACOBIAN_STEP`] (second-order one-sided differences at a bound; the one-sided
+//! difference of a residual whose two sides disagree, a point value stepping as a shock
+//! passes its datum) for the statistics at the optimum ([`jacobian`]). Why differences and this step: the forward models are root finds, ODE integrations and finite-volume marches
 //! whose outputs are accurate to ~1e-12 but have no derivative code; the central
 //! difference's truncation error is ~h^2 |r'''| and its rounding error ~1e-12 / h, balanced
 //! near h ~ 1e-4 at ~1e-8 relative error, far below the statistical errors the Jacobian is
@@ -233,7 +234,12 @@ pub fn jacobian_model(
             let a = at(u[c] + h, &mut x);
             let b = at(u[c] - h, &mut x);
             match (a, b) {
-                (Some(a), Some(b)) => a.iter().zip(&b).map(|(p, q)| (p - q) / (2.0 * h)).collect(),
+                (Some(a), Some(b)) => a
+                    .iter()
+                    .zip(&b)
+                    .zip(r)
+                    .map(|((p, q), r0)| step_aware(p - r0, r0 - q, h))
+                    .collect(),
                 (Some(a), None) => {
                     let a2 = at(u[c] + 2.0 * h, &mut x)?;
                     one_sided(r, &a, &a2, h)
@@ -260,6 +266,28 @@ pub fn jacobian_model(
         }
     }
     Some(j)
+}
+
+/// Where the two sides of a central difference disagree by more than this fraction of
+/// their sum, one side holds a step of the residual (a point value with a shock passing
+/// the datum within the difference step), not a slope: a smooth residual's sides differ
+/// by h |r''|, a tiny fraction of the slope unless the slope itself vanishes (an
+/// extremum, where either side is as good).
+const STEP_SIDES: f64 = 0.5;
+
+/// The derivative from the forward and backward changes `up` = r(u + h) - r(u) and
+/// `down` = r(u) - r(u - h): the central difference, or, where the sides disagree
+/// ([`STEP_SIDES`]), the side of smaller change (the slope beside a step; the step itself
+/// is no derivative, and taking it would make the standard error of a parameter whose
+/// optimum sits next to a datum arbitrarily small).
+fn step_aware(up: f64, down: f64, h: f64) -> f64 {
+    if (up - down).abs() <= STEP_SIDES * (up.abs() + down.abs()) {
+        (up + down) / (2.0 * h)
+    } else if up.abs() < down.abs() {
+        up / h
+    } else {
+        down / h
+    }
 }
 
 /// Second-order one-sided difference from f(0), f(h), f(2h): (-3 f0 + 4 f1 - f2) / (2h).

@@ -20,9 +20,18 @@ use segflux_generic::{
     GradedSolution, HomogeneousSolution, Profile, VelocityProfile,
 };
 
-use crate::average::{average_cells, point_window, Station};
+use crate::average::{average_cells, interpolate_cells, point_window, Station};
 use crate::data::{Data, Observable, Quantity, Sample};
 use crate::error::{Error, Result};
+
+/// What a datum is compared with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Window {
+    /// The model's value at this depth.
+    At(f64),
+    /// The model's average over [a, b], a < b.
+    Over(f64, f64),
+}
 
 /// The inflow problem.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -348,14 +357,24 @@ impl Problem {
         })
     }
 
-    /// The depth interval a datum is compared over, widened by `widen` on each side (the
-    /// fit's coarse stage) and clipped to [0, 1].
-    fn window(&self, s: Sample, widen: f64) -> (f64, f64) {
+    /// What a datum is compared with: the model's value at a depth (a point datum with no
+    /// window), or its average over a depth interval (a bin, or a point's window), widened
+    /// by `widen` on each side and clipped to [0, 1].
+    fn window(&self, s: Sample, widen: f64) -> Window {
         let (a, b) = match s {
+            Sample::Point(c) if self.point_half_width == 0.0 && widen == 0.0 => {
+                return Window::At(c);
+            }
             Sample::Point(c) => point_window(c, self.point_half_width),
             Sample::Bin { lo, hi } => (lo, hi),
         };
-        ((a - widen).max(0.0), (b + widen).min(1.0))
+        let (a, b) = ((a - widen).max(0.0), (b + widen).min(1.0));
+        if b > a {
+            Window::Over(a, b)
+        } else {
+            // A window clipped to nothing at an end of the depth: the value there.
+            Window::At(a)
+        }
     }
 
     fn check_data(&self, data: &Data) -> Result<()> {
@@ -457,6 +476,7 @@ impl Problem {
                     None
                 };
                 let mut station: Option<Station> = None;
+                let mut point_values = false;
                 let mut out = Vec::with_capacity(p.rows.len());
                 let mut d_sr = Vec::with_capacity(if v.is_none() { p.rows.len() } else { 0 });
                 for r in &p.rows {
@@ -467,15 +487,27 @@ impl Problem {
                         station = Some(Station::new(sol.profile(flux, r.xi)?));
                     }
                     let st = station.as_mut().expect("set above");
-                    let (a, b) = self.window(r.sample, widen);
-                    out.push(sol.average(flux, st, v, a, b)?);
-                    if v.is_none() {
-                        let fa = flux.f(sol.phi_at(flux, st, a)?);
-                        let fb = flux.f(sol.phi_at(flux, st, b)?);
-                        d_sr.push(r.xi * (fb - fa) / (b - a));
+                    match self.window(r.sample, widen) {
+                        Window::Over(a, b) => {
+                            out.push(sol.average(flux, st, v, a, b)?);
+                            if v.is_none() {
+                                let fa = flux.f(sol.phi_at(flux, st, a)?);
+                                let fb = flux.f(sol.phi_at(flux, st, b)?);
+                                d_sr.push(r.xi * (fb - fa) / (b - a));
+                            }
+                        }
+                        Window::At(c) => {
+                            // A point value (its S_r derivative is left to differences).
+                            let psi = match v {
+                                Some(v) => v.psi(c),
+                                None => c,
+                            };
+                            out.push(sol.phi_at(flux, st, psi)?);
+                            point_values = true;
+                        }
                     }
                 }
-                if v.is_none() {
+                if v.is_none() && !point_values {
                     sr_derivative = Some(d_sr);
                 }
                 out
@@ -562,8 +594,10 @@ impl Problem {
             .iter()
             .map(|r| {
                 let k = stations.partition_point(|&s| s < r.xi);
-                let (a, b) = self.window(r.sample, widen);
-                average_cells(edges, &profiles[k], a, b)
+                match self.window(r.sample, widen) {
+                    Window::Over(a, b) => average_cells(edges, &profiles[k], a, b),
+                    Window::At(c) => interpolate_cells(edges, &profiles[k], c),
+                }
             })
             .collect();
         // The regime of the non-diffuse solution at the same parameters, for orientation.
@@ -645,13 +679,22 @@ impl Problem {
                 station = Some((r.xi, edges, phis));
             }
             let (_, edges, phis) = station.as_ref().expect("set above");
-            let (a, b) = self.window(r.sample, widen);
-            out.push(average_cells(edges, phis, a, b));
-            // The S_r derivative of the average, as for the exact model (the tracked
-            // solution for F_delta depends on S_r xi only, and its states are nodes, where
-            // F_delta = F): xi [F(phi(b)) - F(phi(a))] / (b - a).
             let at = |y: f64| phis[edges.partition_point(|&e| e < y).clamp(1, phis.len()) - 1];
-            d_sr.push(r.xi * (flux.f(at(b)) - flux.f(at(a))) / (b - a));
+            match self.window(r.sample, widen) {
+                Window::Over(a, b) => {
+                    out.push(average_cells(edges, phis, a, b));
+                    // The S_r derivative of the average, as for the exact model (the
+                    // tracked solution for F_delta depends on S_r xi only, and its states
+                    // are nodes, where F_delta = F): xi [F(phi(b)) - F(phi(a))] / (b - a).
+                    d_sr.push(r.xi * (flux.f(at(b)) - flux.f(at(a))) / (b - a));
+                }
+                Window::At(c) => {
+                    // The piecewise-constant value at the point: its S_r derivative is zero
+                    // except on a front, where it does not exist.
+                    out.push(at(c));
+                    d_sr.push(0.0);
+                }
+            }
         }
         let regime = self
             .exact_with(flux, analysis, values)
@@ -677,7 +720,8 @@ mod tests {
     const STEP: f64 = 1e-5;
 
     /// The closed-form d(average)/dS_r against central differences of the model itself,
-    /// for point windows and bins, in every graded regime and the homogeneous problem.
+    /// for point windows and bins, in every graded regime and the homogeneous problem; point
+    /// values (no window) have none (their S_r column is a difference).
     #[test]
     fn sr_derivative_matches_differences() {
         let mut checked = 0;
@@ -687,12 +731,14 @@ mod tests {
             (InflowKind::Graded, 0.9, 0.3),
             (InflowKind::Homogeneous, 0.9, 0.5),
         ] {
-            let problem = Problem::new(
+            let mut problem = Problem::new(
                 FluxFamily::load("cubic").unwrap(),
                 inflow,
                 None,
                 ModelKind::Exact,
             );
+            // Point data with a window of +-0.005 (a probe of finite size) are averages too.
+            problem.point_half_width = 0.005;
             for points in [true, false] {
                 let layout = Layout {
                     stations: vec![0.3, 0.8, 1.6],
@@ -725,5 +771,23 @@ mod tests {
             }
         }
         assert!(checked > 50, "only {checked} data see S_r");
+        let problem = Problem::new(
+            FluxFamily::load("cubic").unwrap(),
+            InflowKind::Graded,
+            None,
+            ModelKind::Exact,
+        );
+        let layout = Layout {
+            stations: vec![0.3, 0.8],
+            bins: 10,
+            points: true,
+            sigma: 0.02,
+        };
+        let v = values(&[("gamma", 0.9), ("sr", 0.5), ("dr", 0.0), ("psi_a", 0.5)]);
+        assert!(problem
+            .predict(&v, &layout.skeleton())
+            .unwrap()
+            .d_sr
+            .is_none());
     }
 }

@@ -99,8 +99,11 @@ fn intervals_cover_the_truth() {
         let data = synthetic(&p, &values(&truth), &layout, 1.0, seed).unwrap();
         let r = run(&p, &data, &truth, &["gamma", "sr"]);
         for (k, want) in [0.35, 0.5].into_iter().enumerate() {
-            let (lo, hi) = r.parameters[k].interval.expect("an interval");
-            if lo <= want && want <= hi {
+            if r.parameters[k]
+                .interval
+                .expect("an interval")
+                .contains(want)
+            {
                 covered[k] += 1;
             }
         }
@@ -136,12 +139,14 @@ fn unidentifiable_parameters_warn() {
     };
     let data = synthetic(&p, &values(&truth), &layout, 1.0, 7).unwrap();
     let r = run(&p, &data, &truth, &["gamma"]);
-    let (lo, hi) = r.parameters[0].interval.expect("an interval");
-    assert!(lo <= 0.0 && 0.35 < hi, "[{lo}, {hi}]: {:?}", r.warnings);
+    let iv = r.parameters[0].interval.expect("an interval");
+    assert_eq!(iv.lo, segflux_fit::IntervalEnd::Bound(0.0), "{iv:?}");
+    assert!(iv.contains(0.35), "{iv:?}");
     assert!(
-        r.warnings
-            .iter()
-            .any(|w| w.contains("`gamma`") || w.contains("do not single out one solution")),
+        r.warnings.iter().any(|w| w.contains(
+            "the 95 % interval of `gamma` is open below: the profile likelihood stays within \
+             its threshold to the end of the range, gamma = 0"
+        )),
         "{:?}",
         r.warnings
     );
@@ -296,8 +301,11 @@ fn fv_intervals_cover_the_truth() {
         let data = synthetic(&p, &values(&truth), &layout, 1.0, seed).unwrap();
         let r = run(&p, &data, &truth, &["sr", "dr"]);
         for (k, want) in [0.5, 0.02].into_iter().enumerate() {
-            let (lo, hi) = r.parameters[k].interval.expect("an interval");
-            if lo <= want && want <= hi {
+            if r.parameters[k]
+                .interval
+                .expect("an interval")
+                .contains(want)
+            {
                 covered[k] += 1;
             }
         }
