@@ -22,6 +22,7 @@ use clap::{ArgGroup, Args, ValueEnum};
 use serde_json::{json, Map, Value};
 
 use segflux_fit::{
+    compare::{free_names, CompareSpec},
     data::{read_observables, read_profiles, Sample},
     Data, Fit, FitResult, InflowKind, ModelKind, Problem,
 };
@@ -96,8 +97,11 @@ pub struct FitArgs {
     /// Cells across the depth of the FV model.
     #[arg(long, default_value_t = segflux_fit::model::FV_DEFAULT_CELLS)]
     pub cells: usize,
-    /// Also fit these families to the same data and rank all by AIC and BIC.
-    #[arg(long, value_delimiter = ',')]
+    /// Also fit these families to the same data and rank all by AIC and BIC. Each frees
+    /// the problem's names in --free (sr, dr, psi_a, phi0) and, when --free names a shape
+    /// parameter of --flux, every parameter it declares itself; FAMILY:NAME+NAME frees
+    /// exactly those of its parameters (FAMILY: none).
+    #[arg(long, value_delimiter = ',', value_name = "FAMILY[:NAME+NAME]")]
     pub compare: Vec<String>,
     /// Draw the data against the fitted model as SVG.
     #[arg(long, value_name = "FILE.svg")]
@@ -159,16 +163,17 @@ fn model_kind(args: &FitArgs) -> Result<ModelKind, BoxError> {
     }
 }
 
-/// The problem and starting values for one family (`only_declared`: drop settings and free
-/// names the family does not declare, for --compare).
+/// The problem and starting values for one family; `compare`: the free names of a
+/// compared family (settings it does not declare are then dropped).
 fn setup(
     args: &FitArgs,
     flux: &str,
     velocity: &Option<VelocityProfile>,
-    only_declared: bool,
+    compare: Option<Vec<String>>,
 ) -> Result<Setup, BoxError> {
     let family = FluxFamily::load(flux)?;
     let declared = |n: &str| family.spec().parameters.contains_key(n);
+    let only_declared = compare.is_some();
     let settings: Vec<String> = args
         .set
         .iter()
@@ -177,14 +182,10 @@ fn setup(
         .collect();
     let settings = family.parse_settings(&settings)?;
     let mut values = family.resolve(&settings)?;
-    let free: Vec<String> = args
-        .free
-        .iter()
-        .map(|s| s.trim().to_string())
-        .filter(|n| {
-            !only_declared || declared(n) || ["sr", "dr", "psi_a", "phi0"].contains(&n.as_str())
-        })
-        .collect();
+    let free: Vec<String> = match compare {
+        Some(names) => names,
+        None => args.free.iter().map(|s| s.trim().to_string()).collect(),
+    };
     let is_free = |n: &str| free.iter().any(|f| f == n);
     let sr = match args.sr {
         Some(s) => s,
@@ -269,20 +270,32 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
         .map(VelocityProfile::parse)
         .transpose()?;
     let data = read_data(args)?;
-    let s = setup(args, &args.flux, &velocity, false)?;
+    let s = setup(args, &args.flux, &velocity, None)?;
+    // --compare: each family with its own free names (segflux_fit::compare), checked before
+    // the fits run.
+    let main_free: Vec<String> = args.free.iter().map(|n| n.trim().to_string()).collect();
+    let mut compared: Vec<(String, Vec<String>)> = Vec::new();
+    for spec in &args.compare {
+        if spec.trim().is_empty() {
+            continue;
+        }
+        let c = CompareSpec::parse(spec).map_err(|e| format!("--compare {spec}: {e}"))?;
+        let family =
+            FluxFamily::load(&c.family).map_err(|e| format!("--compare {}: {e}", c.family))?;
+        let free = free_names(&s.problem.family, &family, &main_free, c.shape.as_deref())
+            .map_err(|e| format!("--compare {spec}: {e}"))?;
+        if c.family != args.flux && !compared.iter().any(|(n, _)| *n == c.family) {
+            compared.push((c.family, free));
+        }
+    }
     let f = Fit::new(&s.problem, &data, s.values.clone(), &s.free)?;
     let result = f.run()?;
     let mut warnings = result.warnings.clone();
-    // --compare: the same data, each family with the free names it declares.
     let identity = flux_json(&s.problem.flux(&result.values)?);
     let mut ranking: Vec<(String, FitResult, Value)> =
         vec![(args.flux.clone(), result.clone(), identity.clone())];
-    for other in &args.compare {
-        let other = other.trim();
-        if other.is_empty() || ranking.iter().any(|(n, _, _)| n == other) {
-            continue;
-        }
-        let run = setup(args, other, &velocity, true).and_then(|o| {
+    for (other, free) in compared {
+        let run = setup(args, &other, &velocity, Some(free)).and_then(|o| {
             let mut f = Fit::new(&o.problem, &data, o.values.clone(), &o.free)?;
             f.intervals = false;
             let r = f.run()?;
@@ -290,7 +303,7 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
             Ok((r, id))
         });
         match run {
-            Ok((r, id)) => ranking.push((other.to_string(), r, id)),
+            Ok((r, id)) => ranking.push((other, r, id)),
             Err(e) => warnings.push(format!("--compare {other}: {e}")),
         }
     }

@@ -186,6 +186,61 @@ fn point_window_zero() {
     }
 }
 
+/// `--compare` frees each family's own shape: with `--free k,sr` for the exponential
+/// family the cubic frees `gamma` (it once fitted only sr, silently); `cubic:` fixes it;
+/// a name the family does not declare is refused before any fit runs.
+#[test]
+fn compare_frees_each_familys_shape() {
+    let ron = write(
+        "exponential.ron",
+        r#"(name: "exponential", formula: "phi * (1 - phi) * exp(-k * phi)",
+            parameters: { "k": (default: 1.5, min: 0.0, max: 4.0) }, normalise: true)"#,
+    );
+    let base = [
+        "fit",
+        "--flux",
+        ron.to_str().unwrap(),
+        "--free",
+        "k,sr",
+        "--profiles",
+        "data/cubic_binned.csv",
+        "--psi-a",
+        "0.5",
+        "--sr",
+        "0.5",
+        "--json",
+    ];
+    let ranked = |compare: &str| {
+        let mut a = base.to_vec();
+        a.extend(["--compare", compare]);
+        let v = segflux_json(&a);
+        let entry = v["ranking"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["flux"]["family"] == "cubic")
+            .cloned()
+            .unwrap();
+        let mut names: Vec<String> = entry["parameters"]
+            .as_object()
+            .unwrap()
+            .keys()
+            .cloned()
+            .collect();
+        names.sort();
+        names
+    };
+    assert_eq!(ranked("cubic"), ["gamma", "sr"]);
+    assert_eq!(ranked("cubic:"), ["sr"]);
+    let mut a = base.to_vec();
+    a.extend(["--compare", "cubic:k"]);
+    let e = segflux_err(&a);
+    assert!(
+        e.contains("--compare cubic:k") && e.contains("`k` is not a parameter of family `cubic`"),
+        "{e}"
+    );
+}
+
 fn write(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("segflux-fit-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

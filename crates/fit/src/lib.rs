@@ -28,6 +28,7 @@
 #![deny(clippy::float_cmp)]
 
 pub mod average;
+pub mod compare;
 pub mod data;
 pub mod error;
 pub mod fit;
