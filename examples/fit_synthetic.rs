@@ -20,9 +20,9 @@ fn write(path: &std::path::Path, data: &Data, header: &str) -> std::io::Result<(
         "xi,psi,phi,sigma\n"
     });
     for r in &p.rows {
-        // Measured concentrations lie in [0, 1]: the noisy values are clipped, as a real
-        // instrument's would be.
-        let phi = r.phi.clamp(0.0, 1.0);
+        // Noisy values are written as they are, also where noise takes them past 0 or 1
+        // (clipping them would bias the pure layers); the fit accepts them.
+        let phi = r.phi;
         let sigma = r.sigma.unwrap_or(0.0);
         match r.sample {
             Sample::Point(c) => s.push_str(&format!("{},{c},{phi:.6},{sigma}\n", r.xi)),
@@ -58,7 +58,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let header = format!(
             "# Synthetic: the exact solution of the normally graded problem (section 6), {family} \
              flux (3.4)-type, gamma = 0.8, S_r = 0.5, psi_A = 0.5,\n# {} with Gaussian noise of \
-             sigma = 0.02 (seed 2014), clipped to [0, 1]. Written by `cargo run --example fit_synthetic`.\n",
+             sigma = 0.02 (seed 2014), not clipped. Written by `cargo run --example fit_synthetic`.\n",
             if points {
                 "point values at 20 depths per station"
             } else {

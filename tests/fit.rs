@@ -241,6 +241,53 @@ fn compare_frees_each_familys_shape() {
     );
 }
 
+/// Noise past the pure layers is data: values a little outside [0, 1] are fitted as they
+/// are, and one far outside its sigma gets a warning (with its line), not a refusal.
+#[test]
+fn noisy_data_outside_the_unit_interval() {
+    let text = std::fs::read_to_string("data/cubic_binned.csv").unwrap();
+    assert!(
+        text.lines()
+            .any(|l| l.split(',').nth(3).is_some_and(|v| v.starts_with('-'))),
+        "the synthetic bins have noise below 0"
+    );
+    let fit = |path: &str| {
+        segflux_json(&[
+            "fit",
+            "--flux",
+            "cubic",
+            "--free",
+            "gamma,sr",
+            "--profiles",
+            path,
+            "--psi-a",
+            "0.5",
+            "--sr",
+            "1",
+            "--json",
+        ])
+    };
+    let v = fit("data/cubic_binned.csv");
+    assert!(
+        !v["warnings"].to_string().contains("outside [0, 1]"),
+        "{}",
+        v["warnings"]
+    );
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let last = lines.len() - 1;
+    let mut cells: Vec<String> = lines[last].split(',').map(String::from).collect();
+    cells[3] = "1.3".into();
+    lines[last] = cells.join(",");
+    let f = write("outlier.csv", &(lines.join("\n") + "\n"));
+    let v = fit(f.to_str().unwrap());
+    let w = v["warnings"].to_string();
+    assert!(
+        w.contains("more than 4 standard deviations outside [0, 1]")
+            && w.contains(&format!("line {}", last + 1)),
+        "{w}"
+    );
+}
+
 fn write(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("segflux-fit-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -259,12 +306,28 @@ fn bad_input_is_a_clear_error() {
         a.extend([kind, file.to_str().unwrap()]);
         segflux_err(&a)
     };
-    let f = write("phi.csv", "xi,psi,phi\n0.5,0.2,0.1\n0.5,0.3,1.2\n");
+    let f = write("phi.csv", "xi,psi,phi\n0.5,0.2,0.1\n0.5,0.3,1.6\n");
     let e = run(&f, "--profiles");
     assert!(
-        e.contains("phi.csv:3:3") && e.contains("outside [0, 1]"),
+        e.contains("phi.csv:3:3") && e.contains("far outside [0, 1]"),
         "{e}"
     );
+    // Degenerate sigmas are typed errors, never chi2 = infinity with stderr 0.
+    for (bad, name) in [
+        ("1e-300", "tiny.csv"),
+        ("0", "zero.csv"),
+        ("inf", "inf.csv"),
+    ] {
+        let f = write(
+            name,
+            &format!("xi,psi,phi,sigma\n0.5,0.2,0.1,0.02\n1,0.5,0.3,{bad}\n"),
+        );
+        let e = run(&f, "--profiles");
+        assert!(
+            e.contains(&format!("{name}:3:4")) && e.contains("`sigma`"),
+            "{bad}: {e}"
+        );
+    }
     let f = write("nan.csv", "xi,psi,phi\n0.5,0.2,nan\n");
     assert!(run(&f, "--profiles").contains("nan.csv:2:3"));
     let f = write("col.csv", "xi,phi\n0.5,0.2\n");

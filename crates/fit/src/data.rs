@@ -15,7 +15,10 @@
 //! (`B.xi`, `C.xi`, `E.xi`, `F.xi` and the other points' `.xi` and `.psi`, `xi_f`, `phi_f`,
 //! `phi_e`), or a ratio of two of them (`C.xi/B.xi`).
 //!
-//! Every problem is an [`Error::Data`] naming the file, the line and the column.
+//! A concentration may lie outside [0, 1] by noise (a measured pure layer), within
+//! [`PHI_GROSS`]; a standard deviation must be positive, finite and within
+//! [`SIGMA_MIN`]..[`SIGMA_MAX`] of its value's scale. Every problem is an [`Error::Data`]
+//! naming the file, the line and the column.
 
 use crate::error::{Error, Result};
 
@@ -469,11 +472,20 @@ pub fn parse_profiles(file: &str, text: &str) -> Result<Profiles> {
             }
         };
         let v = t.required(line, cells, phi)?;
-        if !(0.0..=1.0).contains(&v) {
-            return Err(t.err(line, phi + 1, format!("`phi` = {v} is outside [0, 1]")));
+        if !(-PHI_GROSS..=1.0 + PHI_GROSS).contains(&v) {
+            return Err(t.err(
+                line,
+                phi + 1,
+                format!(
+                    "`phi` = {v} is far outside [0, 1] (beyond [{}, {}]): a concentration \
+                     in another unit (per cent?) or another column, not noise",
+                    -PHI_GROSS,
+                    1.0 + PHI_GROSS
+                ),
+            ));
         }
         let s = match sigma {
-            Some(c) => Some(positive_sigma(&t, line, cells, c)?),
+            Some(c) => Some(positive_sigma(&t, line, cells, c, 1.0)?),
             None => None,
         };
         rows.push(Measurement {
@@ -491,12 +503,49 @@ pub fn parse_profiles(file: &str, text: &str) -> Result<Profiles> {
     })
 }
 
-fn positive_sigma(t: &Table, line: usize, cells: &[&str], c: usize) -> Result<f64> {
-    let s = t.required(line, cells, c)?;
-    if s > 0.0 {
-        Ok(s)
+/// A measured concentration may lie outside [0, 1] by noise (a pure layer measured with
+/// noise sigma reads 1 + 3 sigma now and then), but not by this much: beyond
+/// [-0.5, 1.5] it is in another unit (per cent) or from another column, and fitting it
+/// would be a silent wrong answer. Values within are accepted; the fit warns about those
+/// more than [`crate::fit::OUTSIDE_SIGMAS`] standard deviations outside [0, 1].
+pub const PHI_GROSS: f64 = 0.5;
+
+/// A standard deviation must be at least this fraction of the scale of its value
+/// (max(|value|, 1); 1 for a concentration): the forward models are accurate to ~1e-10 at
+/// best (the window averages; far less for the FV and track models), so a sigma below
+/// 1e-9 makes chi^2 measure the models' rounding, and 1e-300 overflows it.
+pub const SIGMA_MIN: f64 = 1e-9;
+/// ... and at most this multiple of it: a datum with sigma a million times its scale
+/// carries no information, and its weight 1/sigma^2 underflows with sigmas near 1e300.
+pub const SIGMA_MAX: f64 = 1e6;
+
+/// Why a standard deviation `sigma` of a datum of scale `scale` cannot be used, if so
+/// ([`SIGMA_MIN`], [`SIGMA_MAX`]; non-finite or non-positive).
+pub fn sigma_problem(sigma: f64, scale: f64) -> Option<String> {
+    let scale = scale.abs().max(1.0);
+    if !(sigma.is_finite() && sigma > 0.0) {
+        Some(format!("`sigma` = {sigma} must be a finite number > 0"))
+    } else if sigma < SIGMA_MIN * scale {
+        Some(format!(
+            "`sigma` = {sigma:e} is below {:e}, the accuracy of the forward models: chi2 \
+             would measure their rounding",
+            SIGMA_MIN * scale
+        ))
+    } else if sigma > SIGMA_MAX * scale {
+        Some(format!(
+            "`sigma` = {sigma:e} is above {:e}: the datum carries no information",
+            SIGMA_MAX * scale
+        ))
     } else {
-        Err(t.err(line, c + 1, format!("`sigma` = {s} must be > 0")))
+        None
+    }
+}
+
+fn positive_sigma(t: &Table, line: usize, cells: &[&str], c: usize, scale: f64) -> Result<f64> {
+    let s = t.required(line, cells, c)?;
+    match sigma_problem(s, scale) {
+        None => Ok(s),
+        Some(m) => Err(t.err(line, c + 1, m)),
     }
 }
 
@@ -546,7 +595,7 @@ pub fn parse_observables(file: &str, text: &str) -> Result<Observables> {
         }
         let v = t.required(line, cells, value)?;
         let s = match sigma {
-            Some(c) => Some(positive_sigma(&t, line, cells, c)?),
+            Some(c) => Some(positive_sigma(&t, line, cells, c, v)?),
             None => None,
         };
         rows.push(ObservableRow {
@@ -603,10 +652,19 @@ mod tests {
         assert!(m.contains("finite"), "{m}");
         let (l, c, m) = data_err(parse_profiles(
             "p.csv",
-            "xi,psi,phi\n0.5,0.2,0.1\n1,0.3,1.2\n",
+            "xi,psi,phi\n0.5,0.2,0.1\n1,0.3,1.6\n",
         ));
         assert_eq!((l, c), (3, 3));
-        assert!(m.contains("outside [0, 1]"), "{m}");
+        assert!(m.contains("far outside [0, 1]"), "{m}");
+        // Noise past the pure layers is data.
+        let p = parse_profiles("p.csv", "xi,psi,phi\n0.5,0.2,-0.03\n1,0.3,1.04\n").unwrap();
+        assert!((p.rows[1].phi - 1.04).abs() < 1e-15);
+        for bad in ["1e-300", "0", "-0.1", "inf", "1e300"] {
+            let r = parse_profiles("p.csv", &format!("xi,psi,phi,sigma\n1,0.5,0.2,{bad}\n"));
+            let (l, c, m) = data_err(r);
+            assert_eq!((l, c), (2, 4), "{bad}: {m}");
+            assert!(m.contains("sigma"), "{bad}: {m}");
+        }
         let (l, c, m) = data_err(parse_profiles("p.csv", "xi,psi,phi\n0.5,1.5,0.1\n"));
         assert_eq!((l, c), (2, 2));
         assert!(m.contains("outside the depth"), "{m}");

@@ -216,6 +216,11 @@ pub const KICK: [f64; 1] = [1.0];
 const KICK_MAX: f64 = 0.25;
 /// Rounds of kicks: another round only after a kick found a lower minimum.
 const POLISH_ROUNDS: usize = 3;
+/// Concentrations further than this many standard deviations outside [0, 1] get a
+/// warning: noise on a pure layer (phi = 0 or 1) puts a datum 4 sigma out once in 31,000
+/// (one-sided Gaussian tail), so a data set of thousands triggers it by chance rarely,
+/// while a unit error or a wrong sigma trips it at once.
+pub const OUTSIDE_SIGMAS: f64 = 4.0;
 /// Two minima are distinct when some parameter differs by more than this many standard
 /// errors.
 const DISTINCT_MINIMA: f64 = 3.0;
@@ -530,10 +535,27 @@ impl<'a> Fit<'a> {
             }
         }
         let obs = data.values();
+        if let Some(i) = obs.iter().position(|v| !v.is_finite()) {
+            return Err(Error::Setup(format!(
+                "datum {}: the value {} is not finite",
+                i + 1,
+                obs[i]
+            )));
+        }
         let (sigma, sigma_known) = match data.sigmas() {
             Some(s) => (s, true),
             None => (vec![1.0; obs.len()], false),
         };
+        // The data's own sigmas, by the readers' rule (data built in code skip the readers).
+        let scale = |i: usize| match data {
+            Data::Profiles(_) => 1.0,
+            Data::Observables(_) => obs[i],
+        };
+        for (i, &s) in sigma.iter().enumerate().filter(|_| sigma_known) {
+            if let Some(m) = crate::data::sigma_problem(s, scale(i)) {
+                return Err(Error::Setup(format!("datum {}: {m}", i + 1)));
+            }
+        }
         let paths = match data {
             Data::Profiles(p) => PATH_SPANS
                 .iter()
@@ -1047,6 +1069,9 @@ impl<'a> Fit<'a> {
         let k = self.free.len();
         let mut warnings = Vec::new();
         let chi2 = best.cost;
+        if !chi2.is_finite() {
+            return Err(Error::Failed(format!("chi2 = {chi2} at the minimum")));
+        }
         let dof = n_data as i64 - k as i64;
         let values = self.values_at(&best.u, None);
         let pred = self.problem.predict(&values, self.data)?;
@@ -1129,7 +1154,7 @@ impl<'a> Fit<'a> {
             .map(|i| {
                 cov.as_ref()
                     .map(|c| c[i][i].sqrt())
-                    .filter(|s| s.is_finite())
+                    .filter(|s| s.is_finite() && *s > 0.0)
             })
             .collect();
         let correlation = cov.as_ref().map(|c| {
@@ -1236,6 +1261,9 @@ impl<'a> Fit<'a> {
                 }
             }
         }
+        if let Some(w) = self.outside_warning(s2) {
+            warnings.push(w);
+        }
         if self.sigma_known && dof > 0 {
             // chi^2 beyond mean + 4 standard deviations: the model or the sigmas are wrong.
             let limit = dof as f64 + 4.0 * (2.0 * dof as f64).sqrt();
@@ -1264,6 +1292,39 @@ impl<'a> Fit<'a> {
             starts: work,
             evaluations: self.evaluations.get(),
         })
+    }
+
+    /// The warning for concentrations more than [`OUTSIDE_SIGMAS`] standard deviations
+    /// outside [0, 1] (s^2 scales the sigmas when they are estimated), if any.
+    fn outside_warning(&self, s2: Option<f64>) -> Option<String> {
+        let Data::Profiles(p) = self.data else {
+            return None;
+        };
+        let s = s2?.sqrt();
+        let mut worst: Option<(f64, usize)> = None;
+        let mut count = 0;
+        for (i, r) in p.rows.iter().enumerate() {
+            let excess = (-r.phi).max(r.phi - 1.0).max(0.0) / (self.sigma[i] * s);
+            if excess > OUTSIDE_SIGMAS {
+                count += 1;
+                if worst.is_none_or(|w| excess > w.0) {
+                    worst = Some((excess, i));
+                }
+            }
+        }
+        let (excess, i) = worst?;
+        let r = &p.rows[i];
+        Some(format!(
+            "{count} concentration(s) lie more than {OUTSIDE_SIGMAS} standard deviations \
+             outside [0, 1], the furthest `phi` = {} ({excess:.1} sigma{}): more than noise \
+             on a pure layer; check the data or their sigmas",
+            r.phi,
+            if r.line > 0 {
+                format!(", {} line {}", p.file, r.line)
+            } else {
+                String::new()
+            }
+        ))
     }
 
     /// chi^2 minimised over the other free parameters with parameter `c` held at internal

@@ -380,3 +380,28 @@ fn track_model_recovers_exact_data() {
         }
     }
 }
+
+/// Degenerate sigmas in data built in code (the readers refuse them in files) are a
+/// setup error, never chi2 = infinity with a standard error of 0.
+#[test]
+fn degenerate_sigmas_are_refused() {
+    let p = problem("cubic", ModelKind::Exact);
+    let truth = [("gamma", 0.8), ("sr", 0.5), ("dr", 0.0), ("psi_a", 0.5)];
+    for sigma in [1e-300, 0.0, f64::INFINITY, 1e300] {
+        let layout = Layout {
+            stations: vec![0.5, 1.0],
+            bins: 5,
+            points: false,
+            sigma,
+        };
+        let data = layout.skeleton();
+        let free = ["sr".to_string()];
+        match Fit::new(&p, &data, values(&truth), &free) {
+            Err(segflux_fit::Error::Setup(m)) => {
+                assert!(m.starts_with("datum 1: `sigma`"), "{sigma}: {m}")
+            }
+            Err(e) => panic!("{sigma}: {e}"),
+            Ok(_) => panic!("sigma = {sigma} accepted"),
+        }
+    }
+}
