@@ -221,6 +221,22 @@ const POLISH_ROUNDS: usize = 3;
 /// (one-sided Gaussian tail), so a data set of thousands triggers it by chance rarely,
 /// while a unit error or a wrong sigma trips it at once.
 pub const OUTSIDE_SIGMAS: f64 = 4.0;
+/// The discretisation error of the FV or track model is small when it moves every
+/// parameter by at most this fraction of its standard error: a bias of 0.3 standard
+/// errors lowers the coverage of a 95 % interval to 94 % (Phi(1.66) - Phi(-2.26)), one of
+/// 0.5 to 92 %.
+pub const DISCRETISATION_FRACTION: f64 = 0.3;
+/// The order in the cell width assumed for the FV model's error in the fitted parameters:
+/// the semi-shocks and fans' corners of these problems converge at 1/2 to 2/3 in L1
+/// (Harten 1989; segflux-fv's refinement tests measure at least 0.65 at second order),
+/// shocks at 1; the lowest errs on the side of warning (measured on the graded cubic at 40
+/// cells: the estimate 0.94 times the bias against the exact model).
+pub const FV_ORDER: f64 = 0.5;
+/// The order in delta of the track model's error: O(delta) in L1 (Lucier 1986).
+pub const TRACK_ORDER: f64 = 1.0;
+/// The FV model's check runs at half the cells only from this many cells up (a coarser
+/// march does not resolve a profile at all).
+const DISCRETISATION_MIN_CELLS: usize = 10;
 /// Two minima are distinct when some parameter differs by more than this many standard
 /// errors.
 const DISTINCT_MINIMA: f64 = 3.0;
@@ -434,6 +450,10 @@ pub struct FitResult {
     /// Evaluations of the data's own objective (every start, descent step, difference and
     /// profile point), up to the report.
     pub evaluations: usize,
+    /// For the FV and track models: the estimated discretisation error of each free
+    /// parameter, from its change when the fit is repeated at half the resolution
+    /// ([`DISCRETISATION_FRACTION`]); None for the exact model.
+    pub discretisation: Option<Vec<f64>>,
 }
 
 impl FitResult {
@@ -1040,6 +1060,7 @@ impl<'a> Fit<'a> {
                          the result is the lowest point seen (chi2 = {:.6}), without intervals",
                         r.chi2
                     ));
+                    self.check_discretisation(&at.u, &mut r);
                     return Ok(r);
                 }
                 None => {
@@ -1049,6 +1070,7 @@ impl<'a> Fit<'a> {
                              the result is the lowest, without intervals"
                         ));
                     }
+                    self.check_discretisation(&best.u, &mut r);
                     return Ok(r);
                 }
             }
@@ -1291,7 +1313,78 @@ impl<'a> Fit<'a> {
             model: pred.values,
             starts: work,
             evaluations: self.evaluations.get(),
+            discretisation: None,
         })
+    }
+
+    /// The warning when the discretisation error of the FV or track model is not small
+    /// against the standard errors: the fit is repeated (one descent from the optimum `u`)
+    /// with the model at half the resolution (half the cells, twice the node spacing), and
+    /// the change of each parameter, divided by 2^p - 1 for the model's order p
+    /// ([`FV_ORDER`], [`TRACK_ORDER`]), estimates the error at the fit's own resolution.
+    /// Warned when a change exceeds [`DISCRETISATION_FRACTION`] of the standard error; the
+    /// changes go to [`FitResult::discretisation`].
+    fn check_discretisation(&self, u: &[f64], r: &mut FitResult) {
+        let (coarser, what) = match self.problem.model {
+            ModelKind::Fv { cells } if cells / 2 >= DISCRETISATION_MIN_CELLS => (
+                ModelKind::Fv { cells: cells / 2 },
+                format!("{cells} cells against {}", cells / 2),
+            ),
+            ModelKind::Track { delta } if 2.0 * delta <= segflux_track::DELTA_MAX => (
+                ModelKind::Track { delta: 2.0 * delta },
+                format!("delta = {delta} against {}", 2.0 * delta),
+            ),
+            _ => return,
+        };
+        let problem = self.problem.with_model(coarser);
+        let Ok(fit) = Fit::new(&problem, self.data, r.values.clone(), &self.names()) else {
+            return;
+        };
+        let Ok(m) = fit.descend(u, None, LM_MAX_ITER) else {
+            r.warnings.push(format!(
+                "the discretisation error of the {} model could not be estimated: the fit at \
+                 half its resolution failed",
+                self.problem.model.name()
+            ));
+            return;
+        };
+        // e(h) = C h^p: the change e(2h) - e(h) is e(h) (2^p - 1).
+        let order = match self.problem.model {
+            ModelKind::Fv { .. } => FV_ORDER,
+            _ => TRACK_ORDER,
+        };
+        let changes: Vec<f64> = r
+            .parameters
+            .iter()
+            .enumerate()
+            .map(|(c, e)| (self.free[c].to_p(m.u[c]) - e.value).abs() / (2f64.powf(order) - 1.0))
+            .collect();
+        let mut worst: Option<(f64, String, f64)> = None;
+        for (e, &change) in r.parameters.iter().zip(&changes) {
+            let Some(se) = e.stderr else { continue };
+            let ratio = change / se;
+            if ratio > DISCRETISATION_FRACTION && worst.as_ref().is_none_or(|w| ratio > w.0) {
+                worst = Some((ratio, e.name.clone(), change));
+            }
+        }
+        r.discretisation = Some(changes);
+        if let Some((ratio, name, change)) = worst {
+            r.warnings.push(format!(
+                "the {} model's discretisation error is not small against the standard \
+                 errors: {what} moves `{name}` by {change:.3e}, {ratio:.2} standard errors; \
+                 refine the model ({})",
+                self.problem.model.name(),
+                match self.problem.model {
+                    ModelKind::Fv { .. } => "more cells",
+                    _ => "a smaller delta",
+                }
+            ));
+        }
+    }
+
+    /// The names of the free parameters.
+    fn names(&self) -> Vec<String> {
+        self.free.iter().map(|p| p.name.clone()).collect()
     }
 
     /// The warning for concentrations more than [`OUTSIDE_SIGMAS`] standard deviations

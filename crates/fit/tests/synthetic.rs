@@ -2,6 +2,7 @@
 //! coverage of the reported intervals over seeded noise, identifiability warnings, and
 //! model choice between the cubic and the quartic.
 
+use segflux_fit::fit::DISCRETISATION_FRACTION;
 use segflux_fit::testing::{synthetic, values, Layout};
 use segflux_fit::{Data, Fit, FitResult, InflowKind, ModelKind, Problem};
 use segflux_generic::FluxFamily;
@@ -402,6 +403,61 @@ fn degenerate_sigmas_are_refused() {
             }
             Err(e) => panic!("{sigma}: {e}"),
             Ok(_) => panic!("sigma = {sigma} accepted"),
+        }
+    }
+}
+
+/// The discretisation error of the FV and track models, estimated by a fit at half the
+/// resolution, against the actual bias (the fit of the same data with the exact model,
+/// the limit of both): exact bins of the graded cubic (gamma = 0.65) with sigma = 0.005,
+/// S_r free. FV on 40 cells moves S_r by more than a standard error and warns, with an
+/// estimate within a factor 3 of the bias (measured: 0.94 of it); track at delta = 1/64 is
+/// exact enough and does not warn.
+#[test]
+fn discretisation_error_is_estimated() {
+    let truth = [("gamma", 0.65), ("sr", 0.5), ("dr", 0.0), ("psi_a", 0.5)];
+    let layout = Layout {
+        stations: vec![0.3, 0.6, 0.9],
+        bins: 20,
+        points: false,
+        sigma: 0.005,
+    };
+    let data = synthetic(
+        &problem("cubic", ModelKind::Exact),
+        &values(&truth),
+        &layout,
+        1.0,
+        1,
+    )
+    .unwrap();
+    let fit = |model| run_minimum(&problem("cubic", model), &data, &truth, &["sr"]);
+    let exact = fit(ModelKind::Exact);
+    assert!(exact.discretisation.is_none());
+    let fv = fit(ModelKind::Fv { cells: 40 });
+    let track = fit(ModelKind::Track { delta: 1.0 / 64.0 });
+    let reference = exact.parameters[0].value;
+    for (name, r, warns) in [("fv", &fv, true), ("track", &track, false)] {
+        let estimate = r.discretisation.as_ref().expect("an estimate")[0];
+        let bias = (r.parameters[0].value - reference).abs();
+        let se = r.parameters[0].stderr.unwrap();
+        eprintln!(
+            "{name}: S_r = {:.6} (exact model {reference:.6}), bias {bias:.2e}, estimate \
+             {estimate:.2e}, stderr {se:.2e}",
+            r.parameters[0].value
+        );
+        let warned = r
+            .warnings
+            .iter()
+            .any(|w| w.contains("discretisation error is not small"));
+        assert_eq!(warned, warns, "{name}: {:?}", r.warnings);
+        if warns {
+            assert!(bias > se, "{name}: bias {bias} within stderr {se}");
+            assert!(
+                bias / 3.0 < estimate && estimate < 3.0 * bias,
+                "{name}: estimate {estimate} against bias {bias}"
+            );
+        } else {
+            assert!(bias < DISCRETISATION_FRACTION * se && estimate < DISCRETISATION_FRACTION * se);
         }
     }
 }
