@@ -65,7 +65,7 @@ pub struct FitArgs {
     /// bins), optional sigma.
     #[arg(long, value_name = "CSV")]
     pub profiles: Option<String>,
-    /// Observables: CSV name,value[,sigma] (B.xi, C.xi, xi_f, phi_f, C.xi/B.xi, ...).
+    /// Observables: CSV name,value[,sigma] (B.xi, C.xi, G.xi, xi_f, phi_f, C.xi/B.xi, ...).
     #[arg(long, value_name = "CSV")]
     pub observables: Option<String>,
     /// Homogeneous inflow phi0 in (0, 1), (5.1) (the start if phi0 is free).

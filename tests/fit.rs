@@ -332,10 +332,10 @@ fn bad_input_is_a_clear_error() {
     assert!(run(&f, "--profiles").contains("nan.csv:2:3"));
     let f = write("col.csv", "xi,phi\n0.5,0.2\n");
     assert!(run(&f, "--profiles").contains("missing column `psi`"));
-    let f = write("obs.csv", "name,value\nB.xi,0.17\nG.xi,0.5\n");
+    let f = write("obs.csv", "name,value\nB.xi,0.17\nK.xi,0.5\n");
     let e = run(&f, "--observables");
     assert!(
-        e.contains("obs.csv:3:1") && e.contains("unknown observable `G.xi`"),
+        e.contains("obs.csv:3:1") && e.contains("unknown observable `K.xi`"),
         "{e}"
     );
     let f = write("depth.csv", "xi,psi,phi\n0.5,1.2,0.1\n");

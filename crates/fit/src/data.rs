@@ -12,8 +12,9 @@
 //! with `#` are skipped.
 //!
 //! **Observables**: `name,value[,sigma]`, where `name` is a key of the solvers' JSON
-//! (`B.xi`, `C.xi`, `E.xi`, `F.xi` and the other points' `.xi` and `.psi`, `xi_f`, `phi_f`,
-//! `phi_e`), or a ratio of two of them (`C.xi/B.xi`).
+//! (`B.xi`, `C.xi`, `E.xi`, `F.xi` and the other points' `.xi` and `.psi`, the pinched
+//! structure's `G` and `H` among them, `xi_f`, `phi_f`, `phi_e`, `phi_h`), or a ratio of two
+//! of them (`C.xi/B.xi`).
 //!
 //! A concentration may lie outside [0, 1] by noise (a measured pure layer), within
 //! [`PHI_GROSS`]; a standard deviation must be positive, finite and within
@@ -76,6 +77,9 @@ pub enum Quantity {
     PhiF,
     /// phi_E, section 6.2.
     PhiE,
+    /// phi_H, the DE parameter of the non-centred-fan characteristic through H (the
+    /// pinched structure).
+    PhiH,
 }
 
 impl Quantity {
@@ -85,12 +89,13 @@ impl Quantity {
             "xi_f" => return Some(Quantity::XiF),
             "phi_f" => return Some(Quantity::PhiF),
             "phi_e" => return Some(Quantity::PhiE),
+            "phi_h" => return Some(Quantity::PhiH),
             _ => {}
         }
         let (p, coord) = name.split_once('.')?;
         let mut chars = p.chars();
         let c = chars.next()?;
-        if chars.next().is_some() || !('A'..='F').contains(&c) {
+        if chars.next().is_some() || !('A'..='H').contains(&c) {
             return None;
         }
         match coord {
@@ -112,7 +117,8 @@ pub enum Observable {
 
 /// The names an observables file accepts, for messages.
 pub const OBSERVABLE_NAMES: &str =
-    "A.xi..F.xi, A.psi..F.psi, xi_f, phi_f, phi_e, and ratios such as C.xi/B.xi";
+    "A.xi..H.xi, A.psi..H.psi (G, H: the pinched structure), xi_f, phi_f, phi_e, phi_h, and \
+     ratios such as C.xi/B.xi";
 
 impl Observable {
     /// Parse `B.xi` or `C.xi/B.xi`.
@@ -704,10 +710,16 @@ mod tests {
         );
         let (l, c, m) = data_err(parse_observables(
             "o.csv",
-            "name,value\nB.xi,0.17\nG.xi,1\n",
+            "name,value\nB.xi,0.17\nK.xi,1\n",
         ));
         assert_eq!((l, c), (3, 1));
-        assert!(m.contains("unknown observable `G.xi`"), "{m}");
+        assert!(m.contains("unknown observable `K.xi`"), "{m}");
+        let o = parse_observables("o.csv", "name,value\nG.xi,0.4\nH.psi,1\nphi_h,0.6\n").unwrap();
+        assert_eq!(
+            o.rows[0].observable,
+            Observable::Single(Quantity::PointXi('G'))
+        );
+        assert_eq!(o.rows[2].observable, Observable::Single(Quantity::PhiH));
         let (l, c, _) = data_err(parse_observables("o.csv", "name,value\nB.xi,abc\n"));
         assert_eq!((l, c), (2, 2));
         let (_, _, m) = data_err(parse_observables("o.csv", "name\nB.xi\n"));

@@ -204,6 +204,8 @@ impl Exact {
                     'D' => s.d,
                     'E' => s.e,
                     'F' => Some(s.f),
+                    'G' => s.g(),
+                    'H' => s.h(),
                     _ => None,
                 },
             }
@@ -214,6 +216,7 @@ impl Exact {
             (Quantity::XiF, Exact::Homogeneous(s)) => Some(s.xi_f),
             (Quantity::PhiF, Exact::Graded(s)) => s.phi_f,
             (Quantity::PhiE, Exact::Graded(s)) => s.phi_e,
+            (Quantity::PhiH, Exact::Graded(s)) => s.phi_h(),
             _ => None,
         }
     }
@@ -256,6 +259,7 @@ fn describe(q: Quantity) -> String {
         Quantity::XiF => "xi_f".into(),
         Quantity::PhiF => "phi_f".into(),
         Quantity::PhiE => "phi_e".into(),
+        Quantity::PhiH => "phi_h".into(),
     }
 }
 

@@ -297,3 +297,35 @@ fn point_data_are_points() {
         }
     }
 }
+
+/// The pinched structure's points as observables: G and H (with F) of the graded cubic at
+/// gamma = 0.9, S_r = 0.5, psi_A = 0.03, from the exact solution, give back gamma and S_r;
+/// the fit starts outside the pinched structure, where G does not exist (an infinite cost
+/// for the search).
+#[test]
+fn pinched_points_are_observables() {
+    let p = Problem::new(family("cubic"), InflowKind::Graded, None, ModelKind::Exact);
+    let truth = values(&[("gamma", 0.9), ("sr", 0.5), ("dr", 0.0), ("psi_a", 0.03)]);
+    let flux = p.flux(&truth).unwrap();
+    let segflux_fit::model::Exact::Graded(sol) = p.exact(&flux, &truth).unwrap() else {
+        unreachable!("graded")
+    };
+    let (g, h) = (sol.g().unwrap(), sol.h().unwrap());
+    let text = format!(
+        "name,value,sigma\nG.xi,{},0.01\nG.psi,{},0.01\nH.xi,{},0.01\nF.xi,{},0.01\n",
+        g.xi, g.psi, h.xi, sol.f.xi
+    );
+    let data = Data::Observables(segflux_fit::data::parse_observables("pinched", &text).unwrap());
+    let start = values(&[("gamma", 0.5), ("sr", 1.0), ("dr", 0.0), ("psi_a", 0.03)]);
+    let r = fit(&p, &data, &start, &["gamma", "sr"]);
+    assert_eq!(r.regime.as_deref(), Some("non-convex-pinched"));
+    for (e, want) in r.parameters.iter().zip([0.9, 0.5]) {
+        assert!(
+            (e.value - want).abs() < RECOVERY_TOL,
+            "{} = {} (want {want}), chi2 {}",
+            e.name,
+            e.value,
+            r.chi2
+        );
+    }
+}
