@@ -288,6 +288,43 @@ fn noisy_data_outside_the_unit_interval() {
     );
 }
 
+/// An interval end the profile likelihood does not reach is `null` in the JSON (DESIGN:
+/// `[lo, null]`), with a warning: here a parameter the flux does not depend on.
+#[test]
+fn open_interval_ends_are_null() {
+    let ron = write(
+        "flat.ron",
+        r#"(name: "flat", formula: "phi * (1 - phi) * (1 - 0.5 * phi) * (1 + 0 * a)",
+            parameters: { "a": (default: 1.0) }, normalise: true)"#,
+    );
+    let v = segflux_json(&[
+        "fit",
+        "--flux",
+        ron.to_str().unwrap(),
+        "--free",
+        "a,sr",
+        "--profiles",
+        "data/cubic_binned.csv",
+        "--psi-a",
+        "0.5",
+        "--sr",
+        "0.5",
+        "--json",
+    ]);
+    assert_eq!(
+        v["parameters"]["a"]["interval"],
+        serde_json::json!([null, null])
+    );
+    assert!(v["parameters"]["sr"]["interval"][0].is_number());
+    assert!(
+        v["warnings"]
+            .to_string()
+            .contains("the 95 % interval of `a` is open below"),
+        "{}",
+        v["warnings"]
+    );
+}
+
 fn write(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("segflux-fit-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

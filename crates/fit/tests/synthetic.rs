@@ -461,3 +461,60 @@ fn discretisation_error_is_estimated() {
         }
     }
 }
+
+/// A parameter the model does not depend on has a flat profile likelihood: with an open
+/// range its interval is open on both sides (a flat valley), never closed at some value.
+#[test]
+fn flat_valleys_leave_intervals_open() {
+    let dir = std::env::temp_dir().join(format!("segflux-fit-flat-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("flat.ron");
+    std::fs::write(
+        &path,
+        r#"(name: "flat", formula: "phi * (1 - phi) * (1 - 0.5 * phi) * (1 + 0 * a)",
+            parameters: { "a": (default: 1.0) }, normalise: true)"#,
+    )
+    .unwrap();
+    let p = Problem::new(
+        FluxFamily::load(path.to_str().unwrap()).unwrap(),
+        InflowKind::Graded,
+        None,
+        ModelKind::Exact,
+    );
+    let truth = [("a", 1.0), ("sr", 0.5), ("dr", 0.0), ("psi_a", 0.5)];
+    let layout = Layout {
+        stations: vec![0.3, 0.6],
+        bins: 10,
+        points: false,
+        sigma: 0.02,
+    };
+    let data = synthetic(&p, &values(&truth), &layout, 1.0, 2).unwrap();
+    let r = run(&p, &data, &truth, &["a", "sr"]);
+    let iv = r.parameters[0].interval.expect("an interval");
+    assert!(
+        matches!(
+            (iv.lo, iv.hi),
+            (
+                segflux_fit::IntervalEnd::Flat(_),
+                segflux_fit::IntervalEnd::Flat(_)
+            )
+        ),
+        "{iv:?}"
+    );
+    assert_eq!(iv.ends(), (None, None));
+    for side in ["below", "above"] {
+        assert!(
+            r.warnings.iter().any(|w| w
+                .contains(&format!("the 95 % interval of `a` is open {side}"))
+                && w.contains("(a flat valley)")),
+            "{:?}",
+            r.warnings
+        );
+    }
+    // S_r is determined, and its interval closed on both sides around the truth.
+    let sr = r.parameters[1].interval.expect("an interval");
+    assert!(
+        sr.lo.closed().is_some() && sr.hi.closed().is_some() && sr.contains(0.5),
+        "{sr:?}"
+    );
+}
