@@ -6,7 +6,10 @@
 //!             [--model exact|fv|track] [--delta D] [--compare F1,F2,...] [--plot FILE.svg]
 //!             [--json]
 //! ```
-//! JSON keys: `parameters` {name: {`value`, `stderr`, `interval`: [lo, hi]}}, `chi2`, `dof`,
+//! JSON keys: `parameters` {name: {`value`, `stderr`, `interval`: [lo, hi]}} (an end is
+//! `null` where the profile likelihood stays within its threshold up to a bound, across a
+//! flat valley or to where the model fails: the interval is one-sided; a warning says
+//! which), `chi2`, `dof`,
 //! `regime`, `warnings`, `aic`, `bic`; with `--compare`, `ranking` (list of {`flux`, `aic`,
 //! `bic`, `parameters`}), best first by AIC. Also `reduced_chi2`, `correlation`
 //! ({`names`, `matrix`}), `n_data`, `sigma` (`given` or `estimated`), `model`, `values`
@@ -19,6 +22,7 @@ use clap::{ArgGroup, Args, ValueEnum};
 use serde_json::{json, Map, Value};
 
 use segflux_fit::{
+    compare::{free_names, CompareSpec},
     data::{read_observables, read_profiles, Sample},
     Data, Fit, FitResult, InflowKind, ModelKind, Problem,
 };
@@ -61,7 +65,7 @@ pub struct FitArgs {
     /// bins), optional sigma.
     #[arg(long, value_name = "CSV")]
     pub profiles: Option<String>,
-    /// Observables: CSV name,value[,sigma] (B.xi, C.xi, xi_f, phi_f, C.xi/B.xi, ...).
+    /// Observables: CSV name,value[,sigma] (B.xi, C.xi, G.xi, xi_f, phi_f, C.xi/B.xi, ...).
     #[arg(long, value_name = "CSV")]
     pub observables: Option<String>,
     /// Homogeneous inflow phi0 in (0, 1), (5.1) (the start if phi0 is free).
@@ -93,13 +97,17 @@ pub struct FitArgs {
     /// Cells across the depth of the FV model.
     #[arg(long, default_value_t = segflux_fit::model::FV_DEFAULT_CELLS)]
     pub cells: usize,
-    /// Also fit these families to the same data and rank all by AIC and BIC.
-    #[arg(long, value_delimiter = ',')]
+    /// Also fit these families to the same data and rank all by AIC and BIC. Each frees
+    /// the problem's names in --free (sr, dr, psi_a, phi0) and, when --free names a shape
+    /// parameter of --flux, every parameter it declares itself; FAMILY:NAME+NAME frees
+    /// exactly those of its parameters (FAMILY: none).
+    #[arg(long, value_delimiter = ',', value_name = "FAMILY[:NAME+NAME]")]
     pub compare: Vec<String>,
     /// Draw the data against the fitted model as SVG.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<std::path::PathBuf>,
-    /// Half-width of the window over which a point datum is compared with the model.
+    /// Half-width of the window a point datum averages over (a probe of finite size); 0,
+    /// the default, compares each point with the model's value at its depth.
     #[arg(long = "point-window", default_value_t = segflux_fit::average::POINT_HALF_WIDTH)]
     pub point_window: f64,
     /// Print one JSON object.
@@ -155,16 +163,17 @@ fn model_kind(args: &FitArgs) -> Result<ModelKind, BoxError> {
     }
 }
 
-/// The problem and starting values for one family (`only_declared`: drop settings and free
-/// names the family does not declare, for --compare).
+/// The problem and starting values for one family; `compare`: the free names of a
+/// compared family (settings it does not declare are then dropped).
 fn setup(
     args: &FitArgs,
     flux: &str,
     velocity: &Option<VelocityProfile>,
-    only_declared: bool,
+    compare: Option<Vec<String>>,
 ) -> Result<Setup, BoxError> {
     let family = FluxFamily::load(flux)?;
     let declared = |n: &str| family.spec().parameters.contains_key(n);
+    let only_declared = compare.is_some();
     let settings: Vec<String> = args
         .set
         .iter()
@@ -173,14 +182,10 @@ fn setup(
         .collect();
     let settings = family.parse_settings(&settings)?;
     let mut values = family.resolve(&settings)?;
-    let free: Vec<String> = args
-        .free
-        .iter()
-        .map(|s| s.trim().to_string())
-        .filter(|n| {
-            !only_declared || declared(n) || ["sr", "dr", "psi_a", "phi0"].contains(&n.as_str())
-        })
-        .collect();
+    let free: Vec<String> = match compare {
+        Some(names) => names,
+        None => args.free.iter().map(|s| s.trim().to_string()).collect(),
+    };
     let is_free = |n: &str| free.iter().any(|f| f == n);
     let sr = match args.sr {
         Some(s) => s,
@@ -247,7 +252,10 @@ fn parameters_json(r: &FitResult) -> Value {
             json!({
                 "value": num(e.value),
                 "stderr": opt(e.stderr),
-                "interval": e.interval.map_or(Value::Null, |(a, b)| json!([num(a), num(b)])),
+                "interval": e.interval.map_or(Value::Null, |iv| {
+                    let (a, b) = iv.ends();
+                    json!([opt(a), opt(b)])
+                }),
             }),
         );
     }
@@ -262,20 +270,32 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
         .map(VelocityProfile::parse)
         .transpose()?;
     let data = read_data(args)?;
-    let s = setup(args, &args.flux, &velocity, false)?;
+    let s = setup(args, &args.flux, &velocity, None)?;
+    // --compare: each family with its own free names (segflux_fit::compare), checked before
+    // the fits run.
+    let main_free: Vec<String> = args.free.iter().map(|n| n.trim().to_string()).collect();
+    let mut compared: Vec<(String, Vec<String>)> = Vec::new();
+    for spec in &args.compare {
+        if spec.trim().is_empty() {
+            continue;
+        }
+        let c = CompareSpec::parse(spec).map_err(|e| format!("--compare {spec}: {e}"))?;
+        let family =
+            FluxFamily::load(&c.family).map_err(|e| format!("--compare {}: {e}", c.family))?;
+        let free = free_names(&s.problem.family, &family, &main_free, c.shape.as_deref())
+            .map_err(|e| format!("--compare {spec}: {e}"))?;
+        if c.family != args.flux && !compared.iter().any(|(n, _)| *n == c.family) {
+            compared.push((c.family, free));
+        }
+    }
     let f = Fit::new(&s.problem, &data, s.values.clone(), &s.free)?;
     let result = f.run()?;
     let mut warnings = result.warnings.clone();
-    // --compare: the same data, each family with the free names it declares.
     let identity = flux_json(&s.problem.flux(&result.values)?);
     let mut ranking: Vec<(String, FitResult, Value)> =
         vec![(args.flux.clone(), result.clone(), identity.clone())];
-    for other in &args.compare {
-        let other = other.trim();
-        if other.is_empty() || ranking.iter().any(|(n, _, _)| n == other) {
-            continue;
-        }
-        let run = setup(args, other, &velocity, true).and_then(|o| {
+    for (other, free) in compared {
+        let run = setup(args, &other, &velocity, Some(free)).and_then(|o| {
             let mut f = Fit::new(&o.problem, &data, o.values.clone(), &o.free)?;
             f.intervals = false;
             let r = f.run()?;
@@ -283,7 +303,7 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
             Ok((r, id))
         });
         match run {
-            Ok((r, id)) => ranking.push((other.to_string(), r, id)),
+            Ok((r, id)) => ranking.push((other, r, id)),
             Err(e) => warnings.push(format!("--compare {other}: {e}")),
         }
     }
@@ -353,7 +373,8 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
     let w = names.iter().map(|n| n.len()).max().unwrap_or(0);
     for e in &result.parameters {
         let se = e.stderr.map_or("-".to_string(), |s| format!("{s:.4e}"));
-        let iv = e.interval.map_or("-".to_string(), |(a, b)| {
+        let iv = e.interval.map_or("-".to_string(), |iv| {
+            let (a, b) = iv.ends();
             format!("[{}, {}]", fmt_end(a), fmt_end(b))
         });
         t.push_str(&format!(
@@ -423,12 +444,10 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
     Ok(t)
 }
 
-fn fmt_end(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.6}")
-    } else {
-        "infinity".into()
-    }
+/// An interval end for the text output: "open" where the profile likelihood does not
+/// close (a warning says why).
+fn fmt_end(x: Option<f64>) -> String {
+    x.map_or("open".into(), |x| format!("{x:.6}"))
 }
 
 /// Points of each model curve in the plot.

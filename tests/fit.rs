@@ -155,6 +155,176 @@ fn track_model_agrees_with_exact() {
     }
 }
 
+/// Points are points: `--point-window 0` (the default) fits the synthetic point file, whose
+/// values are the exact solution's at each depth plus noise, with intervals that hold the
+/// truth (it once failed with "no descent succeeded": a window of width zero).
+#[test]
+fn point_window_zero() {
+    let v = segflux_json(&[
+        "fit",
+        "--flux",
+        "cubic",
+        "--free",
+        "gamma,sr",
+        "--profiles",
+        "data/cubic_profiles.csv",
+        "--psi-a",
+        "0.5",
+        "--sr",
+        "1",
+        "--point-window",
+        "0",
+        "--json",
+    ]);
+    for (name, truth) in [("gamma", 0.8), ("sr", 0.5)] {
+        let iv = v["parameters"][name]["interval"].as_array().unwrap();
+        let (lo, hi) = (iv[0].as_f64().unwrap(), iv[1].as_f64().unwrap());
+        assert!(
+            lo <= truth && truth <= hi,
+            "{name}: [{lo}, {hi}] misses {truth}"
+        );
+    }
+}
+
+/// `--compare` frees each family's own shape: with `--free k,sr` for the exponential
+/// family the cubic frees `gamma` (it once fitted only sr, silently); `cubic:` fixes it;
+/// a name the family does not declare is refused before any fit runs.
+#[test]
+fn compare_frees_each_familys_shape() {
+    let ron = write(
+        "exponential.ron",
+        r#"(name: "exponential", formula: "phi * (1 - phi) * exp(-k * phi)",
+            parameters: { "k": (default: 1.5, min: 0.0, max: 4.0) }, normalise: true)"#,
+    );
+    let base = [
+        "fit",
+        "--flux",
+        ron.to_str().unwrap(),
+        "--free",
+        "k,sr",
+        "--profiles",
+        "data/cubic_binned.csv",
+        "--psi-a",
+        "0.5",
+        "--sr",
+        "0.5",
+        "--json",
+    ];
+    let ranked = |compare: &str| {
+        let mut a = base.to_vec();
+        a.extend(["--compare", compare]);
+        let v = segflux_json(&a);
+        let entry = v["ranking"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["flux"]["family"] == "cubic")
+            .cloned()
+            .unwrap();
+        let mut names: Vec<String> = entry["parameters"]
+            .as_object()
+            .unwrap()
+            .keys()
+            .cloned()
+            .collect();
+        names.sort();
+        names
+    };
+    assert_eq!(ranked("cubic"), ["gamma", "sr"]);
+    assert_eq!(ranked("cubic:"), ["sr"]);
+    let mut a = base.to_vec();
+    a.extend(["--compare", "cubic:k"]);
+    let e = segflux_err(&a);
+    assert!(
+        e.contains("--compare cubic:k") && e.contains("`k` is not a parameter of family `cubic`"),
+        "{e}"
+    );
+}
+
+/// Noise past the pure layers is data: values a little outside [0, 1] are fitted as they
+/// are, and one far outside its sigma gets a warning (with its line), not a refusal.
+#[test]
+fn noisy_data_outside_the_unit_interval() {
+    let text = std::fs::read_to_string("data/cubic_binned.csv").unwrap();
+    assert!(
+        text.lines()
+            .any(|l| l.split(',').nth(3).is_some_and(|v| v.starts_with('-'))),
+        "the synthetic bins have noise below 0"
+    );
+    let fit = |path: &str| {
+        segflux_json(&[
+            "fit",
+            "--flux",
+            "cubic",
+            "--free",
+            "gamma,sr",
+            "--profiles",
+            path,
+            "--psi-a",
+            "0.5",
+            "--sr",
+            "1",
+            "--json",
+        ])
+    };
+    let v = fit("data/cubic_binned.csv");
+    assert!(
+        !v["warnings"].to_string().contains("outside [0, 1]"),
+        "{}",
+        v["warnings"]
+    );
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let last = lines.len() - 1;
+    let mut cells: Vec<String> = lines[last].split(',').map(String::from).collect();
+    cells[3] = "1.3".into();
+    lines[last] = cells.join(",");
+    let f = write("outlier.csv", &(lines.join("\n") + "\n"));
+    let v = fit(f.to_str().unwrap());
+    let w = v["warnings"].to_string();
+    assert!(
+        w.contains("more than 4 standard deviations outside [0, 1]")
+            && w.contains(&format!("line {}", last + 1)),
+        "{w}"
+    );
+}
+
+/// An interval end the profile likelihood does not reach is `null` in the JSON (DESIGN:
+/// `[lo, null]`), with a warning: here a parameter the flux does not depend on.
+#[test]
+fn open_interval_ends_are_null() {
+    let ron = write(
+        "flat.ron",
+        r#"(name: "flat", formula: "phi * (1 - phi) * (1 - 0.5 * phi) * (1 + 0 * a)",
+            parameters: { "a": (default: 1.0) }, normalise: true)"#,
+    );
+    let v = segflux_json(&[
+        "fit",
+        "--flux",
+        ron.to_str().unwrap(),
+        "--free",
+        "a,sr",
+        "--profiles",
+        "data/cubic_binned.csv",
+        "--psi-a",
+        "0.5",
+        "--sr",
+        "0.5",
+        "--json",
+    ]);
+    assert_eq!(
+        v["parameters"]["a"]["interval"],
+        serde_json::json!([null, null])
+    );
+    assert!(v["parameters"]["sr"]["interval"][0].is_number());
+    assert!(
+        v["warnings"]
+            .to_string()
+            .contains("the 95 % interval of `a` is open below"),
+        "{}",
+        v["warnings"]
+    );
+}
+
 fn write(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("segflux-fit-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -173,20 +343,36 @@ fn bad_input_is_a_clear_error() {
         a.extend([kind, file.to_str().unwrap()]);
         segflux_err(&a)
     };
-    let f = write("phi.csv", "xi,psi,phi\n0.5,0.2,0.1\n0.5,0.3,1.2\n");
+    let f = write("phi.csv", "xi,psi,phi\n0.5,0.2,0.1\n0.5,0.3,1.6\n");
     let e = run(&f, "--profiles");
     assert!(
-        e.contains("phi.csv:3:3") && e.contains("outside [0, 1]"),
+        e.contains("phi.csv:3:3") && e.contains("far outside [0, 1]"),
         "{e}"
     );
+    // Degenerate sigmas are typed errors, never chi2 = infinity with stderr 0.
+    for (bad, name) in [
+        ("1e-300", "tiny.csv"),
+        ("0", "zero.csv"),
+        ("inf", "inf.csv"),
+    ] {
+        let f = write(
+            name,
+            &format!("xi,psi,phi,sigma\n0.5,0.2,0.1,0.02\n1,0.5,0.3,{bad}\n"),
+        );
+        let e = run(&f, "--profiles");
+        assert!(
+            e.contains(&format!("{name}:3:4")) && e.contains("`sigma`"),
+            "{bad}: {e}"
+        );
+    }
     let f = write("nan.csv", "xi,psi,phi\n0.5,0.2,nan\n");
     assert!(run(&f, "--profiles").contains("nan.csv:2:3"));
     let f = write("col.csv", "xi,phi\n0.5,0.2\n");
     assert!(run(&f, "--profiles").contains("missing column `psi`"));
-    let f = write("obs.csv", "name,value\nB.xi,0.17\nG.xi,0.5\n");
+    let f = write("obs.csv", "name,value\nB.xi,0.17\nK.xi,0.5\n");
     let e = run(&f, "--observables");
     assert!(
-        e.contains("obs.csv:3:1") && e.contains("unknown observable `G.xi`"),
+        e.contains("obs.csv:3:1") && e.contains("unknown observable `K.xi`"),
         "{e}"
     );
     let f = write("depth.csv", "xi,psi,phi\n0.5,1.2,0.1\n");

@@ -12,30 +12,51 @@
 //! phi0) as u = (p - lo)/(hi - lo); `sr` and `dr`, in (0, inf), as u = ln p; a family
 //! parameter with an open side as p itself over max(|default|, 1).
 //!
-//! **Starts.** The regime changes of the exact solutions (figure 11) make the objective
-//! piecewise smooth, so one local descent can stop in the wrong piece. The fit evaluates a
-//! set of starts spread over the bounds (the given values, and for up to two free
-//! parameters the 5^n grid at 10 %, 30 %, ..., 90 % of each range, or for a log coordinate
-//! from 1/4 to 4 times the given value; for more, a Halton set of 12 points), with a
-//! smoothed objective ([`COARSE_WIDEN`]); runs Levenberg-Marquardt ([`crate::lm`]) from the
-//! [`LM_STARTS`] best on the smoothed objective, then from each distinct minimum of that on
-//! the data's own objective, and keeps the lowest minimum. With the FV model the first
-//! stage (starts and smoothed descents) marches on a coarse grid ([`FV_COARSE_CELLS`]).
+//! **Search.** The regime changes of the exact solutions (figure 11) make the objective
+//! piecewise smooth, with flat valleys where the data cannot tell parameters apart (three
+//! shocks of a homogeneous inflow depend on S_r F(phi0) only) and, for point data and
+//! bins, a kink or a step wherever a shock crosses a datum or a bin edge; one local
+//! descent stops in the wrong piece. The search has three parts:
+//! - a global stage: the given values and `GLOBAL_BASE + GLOBAL_PER_FREE * k` points of a
+//!   Halton sequence over the parameter box (the bounds, or a decade either way of the
+//!   given S_r, D_r), each evaluated on the data's own objective and, for profiles, on the
+//!   coarsened data of [`crate::path`] (wide bins compared with the model's averages over
+//!   the same bins, smooth where the data's objective is rugged);
+//! - descents: Levenberg-Marquardt ([`crate::lm`]) on the data's own objective from the
+//!   given values, from the [`GLOBAL_DESCENTS`] best minima of the sample on it, and from
+//!   the [`SMOOTHED_DESCENTS`] best on the coarsened data after descents through its levels
+//!   (coarsest first);
+//! - a polish: descents from the best minimum kicked along the principal axes of its
+//!   Jacobian ([`KICK`]), repeated while they find a lower one.
+//!
+//! The coarsened data only guide the path: they never judge (wide windows on the thin
+//! layers of the pinched structure prefer a wrong one). Every evaluation of the data's own
+//! objective is recorded, and the result is never worse than the lowest of them
+//! ([`Fit::run`]). With the FV model the coarsened data are marched on a coarse grid
+//! ([`FV_COARSE_CELLS`]).
 //!
 //! **Uncertainty.** With J the Jacobian of the weighted residuals at the optimum (in the
 //! parameters themselves), the covariance is (J^T J)^-1 = V S^-2 V^T from the SVD of J,
 //! times s^2 when sigma is estimated; standard errors are the square roots of its
-//! diagonal, correlations its normalised entries. The 95 % interval of each parameter is
+//! diagonal, correlations its normalised entries. (Point values step where a shock passes
+//! a datum: a difference across such a step is no derivative, and the Jacobian takes the
+//! side without it, [`crate::lm::jacobian_model`].) The 95 % interval of each parameter is
 //! the profile-likelihood interval {p_k : min over the others of chi^2 <= chi^2_min + Delta}
 //! with Delta = 3.841 (the 95 % point of chi^2 with one degree of freedom; times s^2 when
-//! sigma is estimated), found by re-minimising over the other free parameters at each
-//! trial p_k. Intervals are computed for up to [`MAX_PROFILED`] free parameters.
+//! sigma is estimated), found by re-minimising over the other free parameters at trial
+//! values p_k scanned outward from the optimum in steps of half a standard error
+//! ([`SCAN_STEP`]) until well past the threshold, then refined (`Fit::profile_end`). An end
+//! is open ([`IntervalEnd`]) where the profile stays within the threshold to the end of the
+//! range, across a flat valley, or to where the model fails; the JSON shows it as `null`
+//! and a warning says which. Intervals are computed for up to [`MAX_PROFILED`] free
+//! parameters.
 //!
 //! **Model choice.** AIC = chi^2 + 2k and BIC = chi^2 + k ln n for known sigma (minus twice
 //! the Gaussian log-likelihood up to a constant common to all models fitted to the same
 //! data); with sigma estimated, n ln(chi^2/n) + 2k and n ln(chi^2/n) + k ln n (undefined,
 //! None, when n <= k).
 
+use std::cell::{Cell, RefCell};
 use std::collections::BTreeMap;
 
 use faer::Mat;
@@ -44,16 +65,34 @@ use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::lm::{jacobian_model, minimise_model, svd, Evaluation, Stop};
 use crate::model::{ModelKind, Problem, PROBLEM_PARAMETERS};
+use crate::path::{coarsen, Coarse, PATH_SPANS};
 
-/// Levenberg-Marquardt runs from the best starts.
-pub const LM_STARTS: usize = 4;
-/// The first stage of the fit compares each datum with the model averaged over its window
-/// widened by this much on each side. Point data (and narrow bins) make the objective
-/// rugged: each time a shock crosses a datum the cost changes steeply over a tiny
-/// parameter range, which traps a local descent. A window of +-0.05 (a twentieth of the
-/// depth) smooths those steps into one broad basin around the true structure; the second
-/// stage then descends from the first stage's minima with the data's own windows.
-pub const COARSE_WIDEN: f64 = 0.05;
+/// Points of the global stage for k free parameters: `GLOBAL_BASE + GLOBAL_PER_FREE * k`
+/// (48 for two), a Halton set over the parameter box. Each point costs one evaluation of
+/// the data's objective and one of the smoothed one, together about a quarter of one
+/// descent's evaluations per point set of this size; the count grows linearly with k,
+/// because the descents, not the sampling, have to resolve each basin.
+pub const GLOBAL_BASE: usize = 16;
+/// See [`GLOBAL_BASE`].
+pub const GLOBAL_PER_FREE: usize = 16;
+/// Half-width of the global box in a log coordinate (`sr`, `dr`) around the given value:
+/// ln 10, a decade either way, covers a starting guess wrong by an order of magnitude.
+const GLOBAL_LOG_HALF: f64 = std::f64::consts::LN_10;
+/// Half-width of the global box of a family parameter with an open side, in its scale
+/// (max(|default|, 1)): the order of the default either way.
+const GLOBAL_OPEN_HALF: f64 = 1.0;
+/// Levenberg-Marquardt descents on the data's own objective from the best points of the
+/// global stage (besides the one from the given values).
+pub const GLOBAL_DESCENTS: usize = 3;
+/// Descents through the smoothed objective (a coarse descent there, then a fine one)
+/// from its best points of the global stage.
+pub const SMOOTHED_DESCENTS: usize = 2;
+/// Points chosen for descents are at least this many spacings of the global set
+/// (N^(-1/k) of the box in each coordinate, Chebyshev distance) from each other: the best
+/// points crowd into the deepest basin, and two neighbours there would descend to the
+/// same minimum, while a point two spacings away lies in another cell of the sampling and
+/// may lie in another basin.
+const SPREAD: f64 = 1.0;
 /// Iterations of one Levenberg-Marquardt run.
 const LM_MAX_ITER: usize = 100;
 /// The FV model's first stage (the starts and the coarse descents) marches on this many
@@ -64,15 +103,18 @@ const LM_MAX_ITER: usize = 100;
 /// the coarse optimum a little, and the fine stage descends from there on the fit's grid.
 pub const FV_COARSE_CELLS: usize = 50;
 /// Iterations of a coarse-stage run: it only has to land in the right basin.
-const COARSE_MAX_ITER: usize = 20;
+const COARSE_MAX_ITER: usize = 50;
 /// A coarse-stage run stops when a step lowers the smoothed cost by less than this
 /// fraction. The smoothed optimum is not the answer (the fine stage descends from it with
 /// the data's own windows), so it need not be found to the fine stage's 1e-12: 1e-3 of the
 /// cost is a step of about 3 % of a standard error near a quadratic minimum, far inside the
 /// basin the fine stage needs.
-const COARSE_COST_TOL: f64 = 1e-3;
-/// Iterations of each re-minimisation along a profile (warm-started from its neighbour).
-const PROFILE_MAX_ITER: usize = 40;
+const COARSE_COST_TOL: f64 = 1e-6;
+/// Iterations of each re-minimisation along a profile: it starts from the optimum at a
+/// neighbouring profile point, half a standard error away, and converges in a few; on
+/// point values a descent that has not converged in 20 is crawling along a step, which
+/// the profile's scan of the others handles instead.
+const PROFILE_MAX_ITER: usize = 20;
 /// Profile-likelihood intervals for at most this many free parameters.
 pub const MAX_PROFILED: usize = 3;
 /// The 95 % point of the chi^2 distribution with one degree of freedom.
@@ -88,8 +130,51 @@ const LOG_RANGE: (f64, f64) = (-18.420_680_743_952_367, 18.420_680_743_952_367);
 /// is still resolved, but whose standard error is no longer meaningful.
 const SINGULAR_RATIO: f64 = 1e-6;
 /// Interval ends are found to this fraction of the standard error (in internal
-/// coordinates): far below the interval's own statistical uncertainty.
-const INTERVAL_TOL: f64 = 1e-4;
+/// coordinates): far below the interval's own statistical uncertainty (a 95 % end is
+/// itself uncertain by ~1/sqrt(2n) of its distance from the estimate, a few per cent for
+/// the tens of data of a profile set), and reached in ~10 bisections of a step.
+const INTERVAL_TOL: f64 = 1e-3;
+/// Steps of the profile scan, in standard errors: a quadratic profile crosses the 95 %
+/// threshold at 1.96, the fourth step, and half a standard error is finer than the
+/// plateaus of a rugged profile (a shock between two data) that the scan must not jump.
+pub const SCAN_STEP: f64 = 0.5;
+/// The scan step (internal coordinates) where the standard error is unknown (a singular
+/// Jacobian): a hundredth of an order-one coordinate.
+const SCAN_STEP_UNKNOWN: f64 = 0.01;
+/// The scan goes on this many steps (two standard errors) past the last point inside the
+/// threshold: a rugged profile that steps out when a shock crosses a datum and back in
+/// when it crosses the next comes back within a step or two; one that comes back further
+/// out is another minimum, which has its own warning.
+pub const SCAN_PAST: usize = 4;
+/// ... or until the profile exceeds this many thresholds (4 x 3.84 = 15.4, a p-value of
+/// 1e-4 with one degree of freedom): beyond, a return within the threshold is not a
+/// plateau of the same minimum.
+pub const PROFILE_FAR: f64 = 4.0;
+/// After this many steps (six standard errors; a quadratic profile would be at 36 there)
+/// still inside the threshold, the profile is flat and the steps double.
+pub const SCAN_FINE: usize = 12;
+/// Steps of the scan in all: with doubling after [`SCAN_FINE`], 2^48 steps reach any
+/// bound of an order-one coordinate and the log range of sr and dr.
+const SCAN_MAX: usize = 60;
+/// A profile point outside the threshold is tried again from the others scanned about
+/// its start in steps of this many standard errors (of each other parameter), up to
+/// [`OTHERS_SCAN`] steps either way: a descent on point data or bins cannot cross the step
+/// a shock crossing a datum makes in the cost, and the profile's minimum over the others
+/// often lies just across one (the others' plateau moves with the parameter profiled).
+const OTHERS_STEP: f64 = 0.25;
+/// See [`OTHERS_STEP`]: 8 steps reach two standard errors either way, where the
+/// others' optimum moves with the parameter profiled across one scan step of half a
+/// standard error even when the two are correlated at 0.99 (the others move by at most
+/// 0.5 / sqrt(1 - 0.99^2) = 3.5 of their conditional standard errors, less than 2 of
+/// their marginal ones).
+const OTHERS_SCAN: usize = 8;
+/// Above this many thresholds at the outer end of the bracket, the end is found by
+/// bisection: a quadratic profile one step (half a standard error) past its crossing at
+/// 1.96 is at 2.46^2 / 1.96^2 = 1.6 thresholds, so 2 marks a steeper rise, a step.
+const STEP_LIKE: f64 = 2.0;
+/// Iterations of the end's regula falsi: from a bracket of one step, INTERVAL_TOL needs
+/// ~13 bisections, and regula falsi on sqrt(g) converges in a few.
+const REFINE_MAX: usize = 60;
 /// Coarse minima closer than this in every internal coordinate are the same, and need one
 /// fine descent. The coarse runs stop at [`COARSE_COST_TOL`], a few per cent of a standard
 /// error short of the smoothed optimum, so runs into one basin end up to that far apart;
@@ -98,6 +183,60 @@ const INTERVAL_TOL: f64 = 1e-4;
 /// regimes' distinct minima. (Runs that end further apart in one basin only cost a second
 /// fine descent to the same minimum.)
 const SAME_MINIMUM: f64 = 1e-3;
+/// The result may be higher than the lowest point the fit evaluated by at most this, in
+/// units of s^2 (1 for given sigmas): a minimum 1e-3 s^2 too high moves the ends of the
+/// profile-likelihood intervals (where the profile rises by 3.84 s^2 with slope
+/// 2 x 1.96 s^2 per standard error) by 1e-3 / 3.9 = 3e-4 standard errors, far inside
+/// every reported uncertainty, while a point lower by more is a better answer the fit
+/// must return. (The rugged objective of point data, kinked at every datum a shock
+/// crosses, offers chains of ever so slightly lower points along a kink; chasing each
+/// 1e-6 would restart the search without end.)
+const BETTER_TOL: f64 = 1e-3;
+/// ... and at least this fraction of the cost: the rounding of a sum of squares of model
+/// values accurate to ~1e-10 (the window averages) is far below it, so noise-free data
+/// (s^2 ~ 1e-25 when sigma is estimated) do not restart the search on rounding alone.
+const BETTER_REL: f64 = 1e-9;
+/// Restarts when a point lower than the minimum turns up after the descents (in a
+/// profile, or where a descent failed). Each restart descends from the lower point and
+/// makes the statistics again; one is the rule (a profile that crossed into a lower
+/// basin, or on the rugged objective of point data a neighbouring plateau), six bound the
+/// work of a pathological objective (a report stops at the first lower point its
+/// profiles find, so a restart costs little more than its descent).
+pub const MAX_RESTARTS: usize = 6;
+/// The polish kicks the best minimum by these many standard errors either way along each
+/// principal axis of its Jacobian: one standard error reaches the neighbouring pieces of
+/// a kinked or stepped objective (a shock moved past the next bin edge or datum), where a
+/// descent stops short of the lower minimum of the next piece, and stays in the basin the
+/// global stage found. (Measured on 48 fits from far starts, point and binned data: with
+/// kicks of 1, and with kicks of 0.5 and 2 together at a quarter more evaluations, 2 of
+/// the 48 ended on a neighbouring plateau 0.8 above the fit from the truth.)
+pub const KICK: [f64; 1] = [1.0];
+/// ... but at most this fraction of the global box in any coordinate (a near-singular
+/// direction has an unbounded standard error).
+const KICK_MAX: f64 = 0.25;
+/// Rounds of kicks: another round only after a kick found a lower minimum.
+const POLISH_ROUNDS: usize = 3;
+/// Concentrations further than this many standard deviations outside [0, 1] get a
+/// warning: noise on a pure layer (phi = 0 or 1) puts a datum 4 sigma out once in 31,000
+/// (one-sided Gaussian tail), so a data set of thousands triggers it by chance rarely,
+/// while a unit error or a wrong sigma trips it at once.
+pub const OUTSIDE_SIGMAS: f64 = 4.0;
+/// The discretisation error of the FV or track model is small when it moves every
+/// parameter by at most this fraction of its standard error: a bias of 0.3 standard
+/// errors lowers the coverage of a 95 % interval to 94 % (Phi(1.66) - Phi(-2.26)), one of
+/// 0.5 to 92 %.
+pub const DISCRETISATION_FRACTION: f64 = 0.3;
+/// The order in the cell width assumed for the FV model's error in the fitted parameters:
+/// the semi-shocks and fans' corners of these problems converge at 1/2 to 2/3 in L1
+/// (Harten 1989; segflux-fv's refinement tests measure at least 0.65 at second order),
+/// shocks at 1; the lowest errs on the side of warning (measured on the graded cubic at 40
+/// cells: the estimate 0.94 times the bias against the exact model).
+pub const FV_ORDER: f64 = 0.5;
+/// The order in delta of the track model's error: O(delta) in L1 (Lucier 1986).
+pub const TRACK_ORDER: f64 = 1.0;
+/// The FV model's check runs at half the cells only from this many cells up (a coarser
+/// march does not resolve a profile at all).
+const DISCRETISATION_MIN_CELLS: usize = 10;
 /// Two minima are distinct when some parameter differs by more than this many standard
 /// errors.
 const DISTINCT_MINIMA: f64 = 3.0;
@@ -227,9 +366,56 @@ pub struct Estimate {
     /// Standard error from the Jacobian (None where it is not defined: a singular
     /// Jacobian, or sigma estimated with no degrees of freedom left).
     pub stderr: Option<f64>,
-    /// 95 % profile-likelihood interval (None where not computed). An end that reached a
-    /// bound is that bound (infinity for sr, dr).
-    pub interval: Option<(f64, f64)>,
+    /// 95 % profile-likelihood interval (None where not computed).
+    pub interval: Option<Interval>,
+}
+
+/// One end of a profile-likelihood interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IntervalEnd {
+    /// The profile likelihood crosses the threshold at this value.
+    Closed(f64),
+    /// The profile stays within the threshold up to the end of the parameter's range,
+    /// this value (0 or infinity for sr, dr): the interval is open on this side.
+    Bound(f64),
+    /// The profile stays within the threshold as far as the scan went, to this value,
+    /// rising by less than the threshold over many standard errors (a flat valley): open.
+    Flat(f64),
+    /// The model cannot be evaluated beyond this value, where the profile is still within
+    /// the threshold: open.
+    ModelFails(f64),
+}
+
+impl IntervalEnd {
+    /// The value where the interval closes; None for an open end.
+    pub fn closed(self) -> Option<f64> {
+        match self {
+            IntervalEnd::Closed(x) => Some(x),
+            _ => None,
+        }
+    }
+}
+
+/// A 95 % profile-likelihood interval, each end closed or open.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interval {
+    /// The lower end.
+    pub lo: IntervalEnd,
+    /// The upper end.
+    pub hi: IntervalEnd,
+}
+
+impl Interval {
+    /// The closed ends, None for an open one (the JSON's `[lo, null]`).
+    pub fn ends(&self) -> (Option<f64>, Option<f64>) {
+        (self.lo.closed(), self.hi.closed())
+    }
+
+    /// Whether `x` lies in the interval (an open end bounds nothing).
+    pub fn contains(&self, x: f64) -> bool {
+        let (lo, hi) = self.ends();
+        lo.is_none_or(|l| l <= x) && hi.is_none_or(|h| x <= h)
+    }
 }
 
 /// The outcome of a fit.
@@ -259,8 +445,15 @@ pub struct FitResult {
     pub warnings: Vec<String>,
     /// The model values at the optimum, one per datum.
     pub model: Vec<f64>,
-    /// Starts evaluated and LM runs made.
+    /// Starts evaluated and fine Levenberg-Marquardt descents made.
     pub starts: (usize, usize),
+    /// Evaluations of the data's own objective (every start, descent step, difference and
+    /// profile point), up to the report.
+    pub evaluations: usize,
+    /// For the FV and track models: the estimated discretisation error of each free
+    /// parameter, from its change when the fit is repeated at half the resolution
+    /// ([`DISCRETISATION_FRACTION`]); None for the exact model.
+    pub discretisation: Option<Vec<f64>>,
 }
 
 impl FitResult {
@@ -283,8 +476,34 @@ pub struct Fit<'a> {
     /// The first stage's problem where it differs from `problem` (the FV model on a
     /// coarser grid, [`FV_COARSE_CELLS`]).
     coarse: Option<Problem>,
+    /// The first stage's coarsened data, coarsest first (profiles; [`crate::path`]).
+    paths: Vec<Coarse>,
+    /// Whether some datum is a point value (no window): the model, and so the objective,
+    /// then steps wherever a shock crosses a datum, and the profile likelihood takes the
+    /// extra care of [`OTHERS_STEP`].
+    rugged: bool,
     /// Compute profile-likelihood intervals.
     pub intervals: bool,
+    /// The lowest point of the data's own objective evaluated in this run.
+    seen: RefCell<Option<Seen>>,
+    /// Evaluations of the data's own objective in this run.
+    evaluations: Cell<usize>,
+}
+
+/// What every profile of one report shares: the minimum, its chi^2, the threshold Delta
+/// and the standard errors in internal coordinates.
+struct Profiled<'m> {
+    best: &'m crate::lm::Minimum,
+    chi2: f64,
+    delta: f64,
+    se: &'m [Option<f64>],
+}
+
+/// A point of the data's own objective: its cost and internal coordinates.
+#[derive(Debug, Clone)]
+struct Seen {
+    cost: f64,
+    u: Vec<f64>,
 }
 
 impl<'a> Fit<'a> {
@@ -336,13 +555,41 @@ impl<'a> Fit<'a> {
             }
         }
         let obs = data.values();
+        if let Some(i) = obs.iter().position(|v| !v.is_finite()) {
+            return Err(Error::Setup(format!(
+                "datum {}: the value {} is not finite",
+                i + 1,
+                obs[i]
+            )));
+        }
         let (sigma, sigma_known) = match data.sigmas() {
             Some(s) => (s, true),
             None => (vec![1.0; obs.len()], false),
         };
+        // The data's own sigmas, by the readers' rule (data built in code skip the readers).
+        let scale = |i: usize| match data {
+            Data::Profiles(_) => 1.0,
+            Data::Observables(_) => obs[i],
+        };
+        for (i, &s) in sigma.iter().enumerate().filter(|_| sigma_known) {
+            if let Some(m) = crate::data::sigma_problem(s, scale(i)) {
+                return Err(Error::Setup(format!("datum {}: {m}", i + 1)));
+            }
+        }
+        let paths = match data {
+            Data::Profiles(p) => PATH_SPANS
+                .iter()
+                .filter_map(|&span| coarsen(p, &sigma, span))
+                .collect(),
+            Data::Observables(_) => Vec::new(),
+        };
+        let rugged = problem.point_half_width == 0.0
+            && matches!(data, Data::Profiles(p) if p.rows.iter().any(|r| matches!(r.sample, crate::data::Sample::Point(_))));
         Ok(Fit {
             problem,
             data,
+            paths,
+            rugged,
             values,
             free: params,
             obs,
@@ -357,6 +604,8 @@ impl<'a> Fit<'a> {
                 _ => None,
             },
             intervals: true,
+            seen: RefCell::new(None),
+            evaluations: Cell::new(0),
         })
     }
 
@@ -378,36 +627,44 @@ impl<'a> Fit<'a> {
     }
 
     fn residuals(&self, values: &BTreeMap<String, f64>) -> Option<Vec<f64>> {
-        self.residuals_widened(values, 0.0)
-    }
-
-    fn residuals_widened(&self, values: &BTreeMap<String, f64>, widen: f64) -> Option<Vec<f64>> {
-        self.evaluate(values, None, widen).map(|e| e.r)
+        self.evaluate(values, None, None).map(|e| e.r)
     }
 
     /// The weighted residuals at `values`, with the closed-form Jacobian columns the
-    /// model has (in the internal coordinates of the free parameters other than `fixed`).
+    /// model has (in the internal coordinates of the free parameters other than `fixed`),
+    /// on the data's own objective (`level` None) or on the first stage's coarsened data
+    /// of that level ([`crate::path`]), with the coarse problem where there is one.
     fn evaluate(
         &self,
         values: &BTreeMap<String, f64>,
         fixed: Option<usize>,
-        widen: f64,
+        level: Option<usize>,
     ) -> Option<Evaluation> {
-        // The first stage (widened windows) on the coarse problem where there is one.
-        let problem = match (&self.coarse, widen > 0.0) {
-            (Some(c), true) => c,
-            _ => self.problem,
+        let (problem, data, obs, sigma) = match level {
+            Some(l) => {
+                let c = self.paths.get(l)?;
+                (
+                    self.coarse.as_ref().unwrap_or(self.problem),
+                    &c.data,
+                    &c.obs,
+                    &c.sigma,
+                )
+            }
+            None => (self.problem, self.data, &self.obs, &self.sigma),
         };
-        let pred = problem.predict_widened(values, self.data, widen).ok()?;
+        let pred = problem.predict(values, data).ok()?;
         let r: Vec<f64> = pred
             .values
             .iter()
-            .zip(&self.obs)
-            .zip(&self.sigma)
+            .zip(obs)
+            .zip(sigma)
             .map(|((m, d), s)| (m - d) / s)
             .collect();
         if !r.iter().all(|x| x.is_finite()) {
             return None;
+        }
+        if level.is_none() {
+            self.record(values, &r);
         }
         let columns = self
             .free
@@ -418,8 +675,7 @@ impl<'a> Fit<'a> {
                 (Some(d), "sr") => {
                     // u = ln S_r: dr/du = S_r dm/dS_r / sigma.
                     let sr = values["sr"];
-                    let col: Vec<f64> =
-                        d.iter().zip(&self.sigma).map(|(d, s)| sr * d / s).collect();
+                    let col: Vec<f64> = d.iter().zip(sigma).map(|(d, s)| sr * d / s).collect();
                     col.iter().all(|x| x.is_finite()).then_some(col)
                 }
                 _ => None,
@@ -437,71 +693,110 @@ impl<'a> Fit<'a> {
             .unzip()
     }
 
-    fn starts(&self) -> Vec<Vec<f64>> {
-        let n = self.free.len();
-        let u0: Vec<f64> = self
-            .free
+    /// The given values in internal coordinates, clamped to the bounds.
+    fn start(&self) -> Vec<f64> {
+        self.free
             .iter()
             .map(|p| {
                 let (lo, hi) = p.u_bounds();
                 p.to_u(self.values[&p.name]).clamp(lo, hi)
             })
-            .collect();
-        let axis = |i: usize, t: f64| -> f64 {
-            let p = &self.free[i];
-            match p.scale {
-                // From 1/4 to 4 times the given value.
-                Scale::Log => u0[i] + (t - 0.5) * 2.0 * 4f64.ln() / 0.8,
-                Scale::Affine { .. } => {
-                    let (lo, hi) = p.u_bounds();
-                    if lo.is_finite() && hi.is_finite() {
-                        lo + t * (hi - lo)
-                    } else {
-                        u0[i] + (t - 0.5) * 2.0
+            .collect()
+    }
+
+    /// The box of the global stage in internal coordinates: the bounds where they are
+    /// finite (family ranges, psi_a, phi0), [`GLOBAL_LOG_HALF`] around the given value for
+    /// sr and dr, [`GLOBAL_OPEN_HALF`] for a family parameter with an open side.
+    fn global_box(&self, u0: &[f64]) -> Vec<(f64, f64)> {
+        self.free
+            .iter()
+            .zip(u0)
+            .map(|(p, &u)| {
+                let (lo, hi) = p.u_bounds();
+                let half = match p.scale {
+                    Scale::Log => GLOBAL_LOG_HALF,
+                    Scale::Affine { .. } if lo.is_finite() && hi.is_finite() => {
+                        return (lo, hi);
                     }
-                }
-            }
+                    Scale::Affine { .. } => GLOBAL_OPEN_HALF,
+                };
+                ((u - half).max(lo), (u + half).min(hi))
+            })
+            .collect()
+    }
+
+    /// The starts: the given values first, then the global stage's
+    /// `GLOBAL_BASE + GLOBAL_PER_FREE * k` points of the Halton sequence (Halton 1960;
+    /// radical inverses in the first k primes, from index 1) over [`Fit::global_box`];
+    /// each with its position in the box scaled to [0, 1]^k.
+    fn starts(&self) -> Vec<(Vec<f64>, Vec<f64>)> {
+        const PRIMES: [u64; 12] = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37];
+        let k = self.free.len();
+        let u0 = self.start();
+        let bx = self.global_box(&u0);
+        let scaled = |u: &[f64]| -> Vec<f64> {
+            u.iter()
+                .zip(&bx)
+                .map(|(&x, &(lo, hi))| if hi > lo { (x - lo) / (hi - lo) } else { 0.5 })
+                .collect()
         };
-        let mut out = vec![u0.clone()];
-        if n <= 2 {
-            let levels = [0.1, 0.3, 0.5, 0.7, 0.9];
-            let total = levels.len().pow(n as u32);
-            for m in 0..total {
-                let mut idx = m;
-                let pt: Vec<f64> = (0..n)
-                    .map(|i| {
-                        let l = levels[idx % levels.len()];
-                        idx /= levels.len();
-                        axis(i, l)
-                    })
-                    .collect();
-                out.push(pt);
-            }
-        } else {
-            const PRIMES: [u64; 8] = [2, 3, 5, 7, 11, 13, 17, 19];
-            for m in 1..=12u64 {
-                let pt: Vec<f64> = (0..n)
-                    .map(|i| {
-                        let b = PRIMES[i % PRIMES.len()];
-                        let (mut f, mut x, mut k) = (1.0, 0.0, m);
-                        while k > 0 {
-                            f /= b as f64;
-                            x += f * (k % b) as f64;
-                            k /= b;
-                        }
-                        axis(i, 0.1 + 0.8 * x)
-                    })
-                    .collect();
-                out.push(pt);
-            }
+        let mut out = vec![(u0.clone(), scaled(&u0))];
+        if k == 0 {
+            return out;
         }
-        for (i, p) in self.free.iter().enumerate() {
-            let (lo, hi) = p.u_bounds();
-            for s in &mut out {
-                s[i] = s[i].clamp(lo, hi);
-            }
+        let n = GLOBAL_BASE + GLOBAL_PER_FREE * k;
+        for m in 1..=n as u64 {
+            let t: Vec<f64> = (0..k)
+                .map(|i| {
+                    let b = PRIMES[i % PRIMES.len()];
+                    let (mut f, mut x, mut j) = (1.0, 0.0, m);
+                    while j > 0 {
+                        f /= b as f64;
+                        x += f * (j % b) as f64;
+                        j /= b;
+                    }
+                    x
+                })
+                .collect();
+            let u: Vec<f64> = t
+                .iter()
+                .zip(&bx)
+                .map(|(&t, &(lo, hi))| lo + t * (hi - lo))
+                .collect();
+            out.push((u, t));
         }
         out
+    }
+
+    /// Up to `take` of `ranked` (cost, index into `starts`, best first) that are minima of
+    /// the sample: no lower point of `ranked` within `radius` (Chebyshev, in the scaled
+    /// box), none within `radius` of `taken` (multi-level single linkage, Rinnooy Kan &
+    /// Timmer 1987: one descent per apparent basin of the sample).
+    fn spread(
+        ranked: &[(f64, usize)],
+        starts: &[(Vec<f64>, Vec<f64>)],
+        take: usize,
+        radius: f64,
+        taken: &[usize],
+    ) -> Vec<usize> {
+        let near = |i: usize, j: usize| {
+            starts[i]
+                .1
+                .iter()
+                .zip(&starts[j].1)
+                .all(|(a, b)| (a - b).abs() < radius)
+        };
+        let mut chosen: Vec<usize> = Vec::new();
+        for (rank, &(_, i)) in ranked.iter().enumerate() {
+            if chosen.len() >= take {
+                break;
+            }
+            let lower_near = ranked[..rank].iter().any(|&(_, j)| near(i, j));
+            if !lower_near && !taken.iter().any(|&j| near(i, j)) {
+                chosen.push(i);
+            }
+        }
+        chosen
     }
 
     /// Minimise over the free parameters other than `fixed` (index, internal value).
@@ -511,46 +806,82 @@ impl<'a> Fit<'a> {
         fixed: Option<(usize, f64)>,
         max_iter: usize,
     ) -> Result<crate::lm::Minimum> {
-        self.descend_widened(u0, fixed, max_iter, 0.0)
+        self.descend_until(u0, fixed, Stop::iterations(max_iter), None)
     }
 
-    fn descend_widened(
-        &self,
-        u0: &[f64],
-        fixed: Option<(usize, f64)>,
-        max_iter: usize,
-        widen: f64,
-    ) -> Result<crate::lm::Minimum> {
-        self.descend_until(u0, fixed, Stop::iterations(max_iter), widen)
-    }
-
+    /// Minimise over the free parameters other than `fixed`, on the data's own objective
+    /// (`level` None) or on the first stage's coarsened data of that level.
     fn descend_until(
         &self,
         u0: &[f64],
         fixed: Option<(usize, f64)>,
         stop: Stop,
-        widen: f64,
+        level: Option<usize>,
     ) -> Result<crate::lm::Minimum> {
         let (lo, hi) = self.bounds(fixed.map(|f| f.0));
-        let mut f = |u: &[f64]| self.evaluate(&self.values_at(u, fixed), fixed.map(|f| f.0), widen);
+        let mut f = |u: &[f64]| self.evaluate(&self.values_at(u, fixed), fixed.map(|f| f.0), level);
         minimise_model(&mut f, u0, &lo, &hi, stop)
     }
 
-    /// Run the fit.
-    pub fn run(&self) -> Result<FitResult> {
-        let n_data = self.obs.len();
-        let k = self.free.len();
-        let mut warnings = Vec::new();
-        // Evaluate every start; descend from the best few.
+    /// The cost |r|^2 at `u` on the data's own objective (`level` None) or on the
+    /// coarsened data of that level.
+    fn cost(&self, u: &[f64], level: Option<usize>) -> Option<f64> {
+        self.evaluate(&self.values_at(u, None), None, level)
+            .map(|e| e.r.iter().map(|x| x * x).sum())
+    }
+
+    /// Forget the lowest point seen (a new run).
+    fn reset_seen(&self) {
+        *self.seen.borrow_mut() = None;
+        self.evaluations.set(0);
+    }
+
+    /// Record an evaluation of the data's own objective at `values` (residuals `r`).
+    fn record(&self, values: &BTreeMap<String, f64>, r: &[f64]) {
+        self.evaluations.set(self.evaluations.get() + 1);
+        let cost: f64 = r.iter().map(|x| x * x).sum();
+        let mut seen = self.seen.borrow_mut();
+        if seen.as_ref().is_none_or(|s| cost < s.cost) {
+            let u = self.free.iter().map(|p| p.to_u(values[&p.name])).collect();
+            *seen = Some(Seen { cost, u });
+        }
+    }
+
+    /// The lowest point of the data's own objective evaluated so far.
+    fn seen(&self) -> Option<Seen> {
+        self.seen.borrow().clone()
+    }
+
+    /// How much lower than the reported minimum a point must be to count as better: see
+    /// [`BETTER_TOL`] and [`BETTER_REL`].
+    fn better_tol(&self, cost: f64, n_data: usize) -> f64 {
+        let dof = (n_data as i64 - self.free.len() as i64).max(1) as f64;
+        let s2 = if self.sigma_known { 1.0 } else { cost / dof };
+        (BETTER_TOL * s2).max(BETTER_REL * cost)
+    }
+
+    /// The global stage and the local descents: every start is evaluated on the data's own
+    /// objective (and on the smoothed one for profiles); Levenberg-Marquardt runs from the
+    /// given values, from the [`GLOBAL_DESCENTS`] best starts on the data's own objective,
+    /// and, through a coarse descent of the smoothed objective, from the
+    /// [`SMOOTHED_DESCENTS`] best on that, the chosen starts [`SPREAD`] apart. Returns the
+    /// minima, the number of starts and of fine descents.
+    fn search(&self) -> Result<(Vec<crate::lm::Minimum>, usize, usize)> {
         let starts = self.starts();
-        let mut scored: Vec<(f64, Vec<f64>)> = starts
-            .iter()
-            .filter_map(|u| {
-                self.residuals_widened(&self.values_at(u, None), COARSE_WIDEN)
-                    .map(|r| (r.iter().map(|x| x * x).sum(), u.clone()))
-            })
-            .collect();
-        if scored.is_empty() {
+        let smoothed = !self.paths.is_empty();
+        let mut on_data = Vec::new();
+        let mut on_smoothed = Vec::new();
+        for (i, (u, _)) in starts.iter().enumerate() {
+            if let Some(c) = self.cost(u, None) {
+                on_data.push((c, i));
+            }
+            if smoothed {
+                if let Some(c) = self.cost(u, Some(0)) {
+                    on_smoothed.push((c, i));
+                }
+            }
+        }
+        if on_data.is_empty() && on_smoothed.is_empty() {
             // Report why the model fails at the given values.
             let why = match self.problem.predict(&self.values, self.data) {
                 Err(e) => e.to_string(),
@@ -561,39 +892,208 @@ impl<'a> Fit<'a> {
                 starts.len()
             )));
         }
-        scored.sort_by(|a, b| a.0.total_cmp(&b.0));
+        on_data.sort_by(|a, b| a.0.total_cmp(&b.0));
+        on_smoothed.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // (start, through the smoothed objective first). The given values (index 0) first.
+        let k = self.free.len().max(1);
+        let radius = SPREAD * ((starts.len() - 1).max(1) as f64).powf(-1.0 / k as f64);
+        let mut plan: Vec<(usize, bool)> = Vec::new();
+        let given: Vec<usize> = if on_data.iter().any(|&(_, i)| i == 0) {
+            plan.push((0, false));
+            vec![0]
+        } else {
+            Vec::new()
+        };
+        let best_data = Self::spread(&on_data, &starts, GLOBAL_DESCENTS, radius, &given);
+        plan.extend(best_data.into_iter().map(|i| (i, false)));
+        let best_smoothed = Self::spread(&on_smoothed, &starts, SMOOTHED_DESCENTS, radius, &[]);
+        plan.extend(best_smoothed.into_iter().map(|i| (i, true)));
+        let coarse = Stop {
+            max_iter: COARSE_MAX_ITER,
+            cost_tol: COARSE_COST_TOL,
+        };
+        let mut descended: Vec<Vec<f64>> = Vec::new();
         let mut minima = Vec::new();
-        let mut coarse_seen = Vec::new();
-        for (_, u) in scored.iter().take(LM_STARTS) {
-            // Coarse stage, then the data's own windows from there (and from the start
-            // itself, in case the widened windows moved the minimum away).
-            let stop = Stop {
-                max_iter: COARSE_MAX_ITER,
-                cost_tol: COARSE_COST_TOL,
-            };
-            let from = match self.descend_until(u, None, stop, COARSE_WIDEN) {
-                Ok(c) => c.u,
-                Err(_) => u.clone(),
-            };
-            // Starts that led to the same coarse minimum need one fine descent.
-            if coarse_seen.iter().any(|v: &Vec<f64>| {
+        for (i, through_smoothed) in plan {
+            // Through the coarsened data, coarsest first (a continuation: each level's
+            // minimum starts the next finer one).
+            let mut from = starts[i].0.clone();
+            if through_smoothed {
+                for level in 0..self.paths.len() {
+                    if let Ok(c) = self.descend_until(&from, None, coarse, Some(level)) {
+                        from = c.u;
+                    }
+                }
+            }
+            // Points that lead to the same place need one fine descent.
+            if descended.iter().any(|v: &Vec<f64>| {
                 v.iter()
                     .zip(&from)
                     .all(|(a, b)| (a - b).abs() < SAME_MINIMUM)
             }) {
                 continue;
             }
-            coarse_seen.push(from.clone());
+            descended.push(from.clone());
             if let Ok(m) = self.descend(&from, None, LM_MAX_ITER) {
                 minima.push(m);
             }
         }
-        minima.sort_by(|a, b| a.cost.total_cmp(&b.cost));
-        let best = minima
-            .first()
-            .cloned()
-            .ok_or_else(|| Error::Failed("no descent succeeded".into()))?;
+        Ok((minima, starts.len(), descended.len()))
+    }
+
+    /// Kicks from the best of `minima`: descents from it displaced by each of [`KICK`]
+    /// standard errors either way along each principal axis of its Jacobian (at most
+    /// [`KICK_MAX`] of the global box in any coordinate), repeated from a lower minimum
+    /// when one is found, at most [`POLISH_ROUNDS`] times. Bins and points make the
+    /// objective piecewise smooth, with a kink wherever a shock crosses a bin edge or a
+    /// datum, and a descent can stop at a kink a standard error or so from the minimum of
+    /// the next piece. Returns the number of descents made.
+    fn polish(&self, minima: &mut Vec<crate::lm::Minimum>, n_data: usize) -> usize {
+        let k = self.free.len();
+        let mut made = 0;
+        if k == 0 {
+            return made;
+        }
+        let u0 = self.start();
+        let bx = self.global_box(&u0);
+        let (lo, hi) = self.bounds(None);
+        for _ in 0..POLISH_ROUNDS {
+            minima.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+            let Some(best) = minima.first().cloned() else {
+                return made;
+            };
+            let Ok(d) = svd(&best.jacobian) else {
+                return made;
+            };
+            let dof = (n_data as i64 - k as i64).max(1) as f64;
+            let s = if self.sigma_known {
+                1.0
+            } else {
+                (best.cost / dof).sqrt()
+            };
+            let tol = self.better_tol(best.cost, n_data);
+            let mut improved = false;
+            for (axis, &sv) in d.s.iter().enumerate() {
+                for sign in KICK.iter().flat_map(|&x| [-x, x]) {
+                    let from: Vec<f64> = (0..k)
+                        .map(|c| {
+                            let width = bx[c].1 - bx[c].0;
+                            let step = if sv > 0.0 {
+                                s * d.v[(c, axis)] / sv
+                            } else {
+                                f64::INFINITY
+                            };
+                            let step = (sign * step).clamp(-KICK_MAX * width, KICK_MAX * width);
+                            (best.u[c] + step).clamp(lo[c], hi[c])
+                        })
+                        .collect();
+                    made += 1;
+                    if let Ok(m) = self.descend(&from, None, LM_MAX_ITER) {
+                        improved |= m.cost < best.cost - tol;
+                        minima.push(m);
+                    }
+                }
+            }
+            if !improved {
+                break;
+            }
+        }
+        made
+    }
+
+    /// Run the fit. The result is never worse, on the data's own objective, than any
+    /// point the fit evaluated on it (the user's start, every start, every point of every
+    /// descent and of the profile likelihood): a lower point found after the descents
+    /// (by a profile, or where a descent failed) is descended from and the statistics are
+    /// made again there, up to [`MAX_RESTARTS`] times.
+    pub fn run(&self) -> Result<FitResult> {
+        self.reset_seen();
+        let n_data = self.obs.len();
+        let (mut minima, n_starts, mut descents) = self.search()?;
+        descents += self.polish(&mut minima, n_data);
+        let mut restarts = 0;
+        loop {
+            minima.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+            // The lowest point seen, read afresh (a report evaluates new points).
+            let lower = |cost: f64| {
+                self.seen()
+                    .filter(|s| s.cost < cost - self.better_tol(cost, n_data))
+            };
+            // A lower point than every minimum (a descent that failed): descend from it.
+            let below = match minima.first() {
+                Some(b) => lower(b.cost),
+                None => self.seen(),
+            };
+            if let (Some(s), true) = (below, restarts < MAX_RESTARTS) {
+                restarts += 1;
+                descents += 1;
+                minima.push(match self.descend(&s.u, None, LM_MAX_ITER) {
+                    Ok(m) => m,
+                    Err(_) => self.descend(&s.u, None, 0)?,
+                });
+                continue;
+            }
+            let best = minima
+                .first()
+                .cloned()
+                .ok_or_else(|| Error::Failed("no descent succeeded".into()))?;
+            let last = restarts >= MAX_RESTARTS;
+            let mut r = self.report(
+                &best,
+                &minima,
+                !last && self.intervals,
+                (n_starts, descents),
+            )?;
+            match lower(r.chi2) {
+                Some(s) if !last => {
+                    // A profile found a lower point: descend from it and start the report again.
+                    restarts += 1;
+                    descents += 1;
+                    minima.push(self.descend(&s.u, None, LM_MAX_ITER)?);
+                }
+                Some(s) => {
+                    // Out of restarts: report the lowest point itself, without intervals.
+                    let at = self.descend(&s.u, None, 0)?;
+                    r = self.report(&at, &minima, false, (n_starts, descents))?;
+                    r.warnings.push(format!(
+                        "the search kept finding lower points after {MAX_RESTARTS} restarts: \
+                         the result is the lowest point seen (chi2 = {:.6}), without intervals",
+                        r.chi2
+                    ));
+                    self.check_discretisation(&at.u, &mut r);
+                    return Ok(r);
+                }
+                None => {
+                    if last && self.intervals {
+                        r.warnings.push(format!(
+                            "the profile likelihood found lower points {MAX_RESTARTS} times: \
+                             the result is the lowest, without intervals"
+                        ));
+                    }
+                    self.check_discretisation(&best.u, &mut r);
+                    return Ok(r);
+                }
+            }
+        }
+    }
+
+    /// The statistics at the minimum `best` (the lowest of `minima`): standard errors,
+    /// correlations, profile-likelihood intervals when `profile`, warnings and information
+    /// criteria.
+    fn report(
+        &self,
+        best: &crate::lm::Minimum,
+        minima: &[crate::lm::Minimum],
+        profile: bool,
+        work: (usize, usize),
+    ) -> Result<FitResult> {
+        let n_data = self.obs.len();
+        let k = self.free.len();
+        let mut warnings = Vec::new();
         let chi2 = best.cost;
+        if !chi2.is_finite() {
+            return Err(Error::Failed(format!("chi2 = {chi2} at the minimum")));
+        }
         let dof = n_data as i64 - k as i64;
         let values = self.values_at(&best.u, None);
         let pred = self.problem.predict(&values, self.data)?;
@@ -614,13 +1114,13 @@ impl<'a> Fit<'a> {
         // The Jacobian in the parameters themselves: J_p = J_u / (dp/du).
         let jp = if k > 0 {
             let (lo, hi) = self.bounds(None);
-            let mut f = |u: &[f64]| self.evaluate(&self.values_at(u, None), None, 0.0);
+            let mut f = |u: &[f64]| self.evaluate(&self.values_at(u, None), None, None);
             let at = Evaluation {
                 r: best.r.clone(),
                 columns: best.columns.clone(),
             };
-            let ju =
-                jacobian_model(&mut f, &best.u, &at, &lo, &hi).unwrap_or(best.jacobian.clone());
+            let ju = jacobian_model(&mut f, &best.u, &at, &lo, &hi)
+                .unwrap_or_else(|| best.jacobian.clone());
             Mat::<f64>::from_fn(ju.nrows(), k, |i, c| {
                 ju[(i, c)] / self.free[c].dp_du(best.u[c])
             })
@@ -676,7 +1176,7 @@ impl<'a> Fit<'a> {
             .map(|i| {
                 cov.as_ref()
                     .map(|c| c[i][i].sqrt())
-                    .filter(|s| s.is_finite())
+                    .filter(|s| s.is_finite() && *s > 0.0)
             })
             .collect();
         let correlation = cov.as_ref().map(|c| {
@@ -701,7 +1201,8 @@ impl<'a> Fit<'a> {
         }
         // Other minima nearly as good but elsewhere.
         if let Some(s2) = s2 {
-            for m in minima.iter().skip(1) {
+            // (The best itself, and descents that ended there, are not far from it.)
+            for m in minima {
                 if m.cost - chi2 < CHI2_1_95 * s2 {
                     let far = (0..k).any(|c| {
                         let se = stderr[c].unwrap_or(f64::INFINITY);
@@ -734,25 +1235,56 @@ impl<'a> Fit<'a> {
                 interval: None,
             })
             .collect();
-        if self.intervals && k > 0 && k <= MAX_PROFILED {
+        if profile && k > 0 && k <= MAX_PROFILED {
             if let Some(s2) = s2 {
                 let delta = CHI2_1_95 * s2;
-                for c in 0..k {
-                    let se_u = stderr[c]
-                        .map(|s| s / self.free[c].dp_du(best.u[c]))
-                        .filter(|s| s.is_finite() && *s > 0.0);
-                    let (lo, lo_bound) = self.profile_end(&best, c, chi2, delta, -1.0, se_u);
-                    let (hi, hi_bound) = self.profile_end(&best, c, chi2, delta, 1.0, se_u);
-                    if lo_bound && hi_bound {
-                        warnings.push(format!(
-                            "the 95 % interval of `{}` spans its whole range: the data do not \
-                             constrain it",
-                            self.free[c].name
-                        ));
+                // Standard errors in internal coordinates.
+                let se_all: Vec<Option<f64>> = (0..k)
+                    .map(|c| {
+                        stderr[c]
+                            .map(|s| s / self.free[c].dp_du(best.u[c]))
+                            .filter(|s| s.is_finite() && *s > 0.0)
+                    })
+                    .collect();
+                let tol = self.better_tol(chi2, n_data);
+                let lower = || self.seen().is_some_and(|s| s.cost < chi2 - tol);
+                let at = Profiled {
+                    best,
+                    chi2,
+                    delta,
+                    se: &se_all,
+                };
+                for (c, estimate) in estimates.iter_mut().enumerate() {
+                    // A profile that found a lower point ends the report: the fit descends
+                    // from there and makes it again ([`Fit::run`]).
+                    if lower() {
+                        break;
                     }
-                    estimates[c].interval = Some((lo, hi));
+                    let slope = conditional_slope(&best.jacobian, c);
+                    let lo = self.profile_end(&at, c, -1.0, &slope);
+                    if lower() {
+                        break;
+                    }
+                    let hi = self.profile_end(&at, c, 1.0, &slope);
+                    let name = &self.free[c].name;
+                    if matches!((lo, hi), (IntervalEnd::Bound(_), IntervalEnd::Bound(_))) {
+                        warnings.push(format!(
+                            "the 95 % interval of `{name}` spans its whole range: the data do \
+                             not constrain it"
+                        ));
+                    } else {
+                        for (end, side) in [(lo, "below"), (hi, "above")] {
+                            if let Some(w) = open_end_warning(name, end, side) {
+                                warnings.push(w);
+                            }
+                        }
+                    }
+                    estimate.interval = Some(Interval { lo, hi });
                 }
             }
+        }
+        if let Some(w) = self.outside_warning(s2) {
+            warnings.push(w);
         }
         if self.sigma_known && dof > 0 {
             // chi^2 beyond mean + 4 standard deviations: the model or the sigmas are wrong.
@@ -779,36 +1311,152 @@ impl<'a> Fit<'a> {
             regime: pred.regime,
             warnings,
             model: pred.values,
-            starts: (starts.len(), scored.len().min(LM_STARTS)),
+            starts: work,
+            evaluations: self.evaluations.get(),
+            discretisation: None,
         })
     }
 
+    /// The warning when the discretisation error of the FV or track model is not small
+    /// against the standard errors: the fit is repeated (one descent from the optimum `u`)
+    /// with the model at half the resolution (half the cells, twice the node spacing), and
+    /// the change of each parameter, divided by 2^p - 1 for the model's order p
+    /// ([`FV_ORDER`], [`TRACK_ORDER`]), estimates the error at the fit's own resolution.
+    /// Warned when a change exceeds [`DISCRETISATION_FRACTION`] of the standard error; the
+    /// changes go to [`FitResult::discretisation`].
+    fn check_discretisation(&self, u: &[f64], r: &mut FitResult) {
+        let (coarser, what) = match self.problem.model {
+            ModelKind::Fv { cells } if cells / 2 >= DISCRETISATION_MIN_CELLS => (
+                ModelKind::Fv { cells: cells / 2 },
+                format!("{cells} cells against {}", cells / 2),
+            ),
+            ModelKind::Track { delta } if 2.0 * delta <= segflux_track::DELTA_MAX => (
+                ModelKind::Track { delta: 2.0 * delta },
+                format!("delta = {delta} against {}", 2.0 * delta),
+            ),
+            _ => return,
+        };
+        let problem = self.problem.with_model(coarser);
+        let Ok(fit) = Fit::new(&problem, self.data, r.values.clone(), &self.names()) else {
+            return;
+        };
+        let Ok(m) = fit.descend(u, None, LM_MAX_ITER) else {
+            r.warnings.push(format!(
+                "the discretisation error of the {} model could not be estimated: the fit at \
+                 half its resolution failed",
+                self.problem.model.name()
+            ));
+            return;
+        };
+        // e(h) = C h^p: the change e(2h) - e(h) is e(h) (2^p - 1).
+        let order = match self.problem.model {
+            ModelKind::Fv { .. } => FV_ORDER,
+            _ => TRACK_ORDER,
+        };
+        let changes: Vec<f64> = r
+            .parameters
+            .iter()
+            .enumerate()
+            .map(|(c, e)| (self.free[c].to_p(m.u[c]) - e.value).abs() / (2f64.powf(order) - 1.0))
+            .collect();
+        let mut worst: Option<(f64, String, f64)> = None;
+        for (e, &change) in r.parameters.iter().zip(&changes) {
+            let Some(se) = e.stderr else { continue };
+            let ratio = change / se;
+            if ratio > DISCRETISATION_FRACTION && worst.as_ref().is_none_or(|w| ratio > w.0) {
+                worst = Some((ratio, e.name.clone(), change));
+            }
+        }
+        r.discretisation = Some(changes);
+        if let Some((ratio, name, change)) = worst {
+            r.warnings.push(format!(
+                "the {} model's discretisation error is not small against the standard \
+                 errors: {what} moves `{name}` by {change:.3e}, {ratio:.2} standard errors; \
+                 refine the model ({})",
+                self.problem.model.name(),
+                match self.problem.model {
+                    ModelKind::Fv { .. } => "more cells",
+                    _ => "a smaller delta",
+                }
+            ));
+        }
+    }
+
+    /// The names of the free parameters.
+    fn names(&self) -> Vec<String> {
+        self.free.iter().map(|p| p.name.clone()).collect()
+    }
+
+    /// The warning for concentrations more than [`OUTSIDE_SIGMAS`] standard deviations
+    /// outside [0, 1] (s^2 scales the sigmas when they are estimated), if any.
+    fn outside_warning(&self, s2: Option<f64>) -> Option<String> {
+        let Data::Profiles(p) = self.data else {
+            return None;
+        };
+        let s = s2?.sqrt();
+        let mut worst: Option<(f64, usize)> = None;
+        let mut count = 0;
+        for (i, r) in p.rows.iter().enumerate() {
+            let excess = (-r.phi).max(r.phi - 1.0).max(0.0) / (self.sigma[i] * s);
+            if excess > OUTSIDE_SIGMAS {
+                count += 1;
+                if worst.is_none_or(|w| excess > w.0) {
+                    worst = Some((excess, i));
+                }
+            }
+        }
+        let (excess, i) = worst?;
+        let r = &p.rows[i];
+        Some(format!(
+            "{count} concentration(s) lie more than {OUTSIDE_SIGMAS} standard deviations \
+             outside [0, 1], the furthest `phi` = {} ({excess:.1} sigma{}): more than noise \
+             on a pure layer; check the data or their sigmas",
+            r.phi,
+            if r.line > 0 {
+                format!(", {} line {}", p.file, r.line)
+            } else {
+                String::new()
+            }
+        ))
+    }
+
     /// chi^2 minimised over the other free parameters with parameter `c` held at internal
-    /// value `x`, from `start` (the other parameters): the cost and the minimiser.
+    /// value `x`, from `start` (values of the other parameters, clamped to their bounds):
+    /// the cost and the minimiser.
     fn profile_cost(&self, c: usize, x: f64, start: &[f64]) -> Option<(f64, Vec<f64>)> {
         if self.free.len() == 1 {
             return self
                 .residuals(&self.values_at(&[], Some((0, x))))
                 .map(|r| (r.iter().map(|v| v * v).sum(), Vec::new()));
         }
-        let m = self.descend(start, Some((c, x)), PROFILE_MAX_ITER).ok()?;
+        let (lo, hi) = self.bounds(Some(c));
+        let from: Vec<f64> = start
+            .iter()
+            .zip(lo.iter().zip(&hi))
+            .map(|(v, (l, h))| v.clamp(*l, *h))
+            .collect();
+        let m = self.descend(&from, Some((c, x)), PROFILE_MAX_ITER).ok()?;
         Some((m.cost, m.u))
     }
 
-    /// One end of the profile-likelihood interval of parameter `c` in direction `dir`:
-    /// (value, whether it is the bound of the range). Each re-minimisation along the
-    /// profile starts from the optimum of the others at the nearest profile point found so
-    /// far (a start extrapolated along the correlation was tried: on point data, whose cost
-    /// is rugged at the scale of a shock crossing a datum, it lands in other local minima).
-    fn profile_end(
-        &self,
-        best: &crate::lm::Minimum,
-        c: usize,
-        chi2: f64,
-        delta: f64,
-        dir: f64,
-        se_u: Option<f64>,
-    ) -> (f64, bool) {
+    /// One end of the profile-likelihood interval of parameter `c` in direction `dir`.
+    ///
+    /// The profile g(x) = min over the others of chi^2 - chi^2_min is scanned outward in
+    /// steps of [`SCAN_STEP`] standard errors, each re-minimisation starting from the
+    /// optimum of the others at the outermost point inside so far (a start extrapolated
+    /// along the correlation lands in other local minima of rugged objectives). Point data
+    /// and bins make g rugged: a shock crossing a datum raises it in a step, and it may
+    /// come back within the threshold beyond, so the scan goes on [`SCAN_PAST`] steps past
+    /// the last point inside (or until g exceeds [`PROFILE_FAR`] thresholds); the end is
+    /// then found between the outermost point inside and the next one outside, by regula
+    /// falsi on sqrt(g) (nearly linear in the parameter for a quadratic cost) with
+    /// bisection. A profile still inside after [`SCAN_FINE`] steps doubles its steps: it
+    /// either crosses far out (closed there), reaches the end of the range (open: a
+    /// bound), or never rises (open: a flat valley). Where the model fails the profile is
+    /// outside; an end set by a failure with the profile still inside is open.
+    fn profile_end(&self, at: &Profiled, c: usize, dir: f64, slope: &[f64]) -> IntervalEnd {
+        let (best, chi2, delta, se_all) = (at.best, at.chi2, at.delta, at.se);
+        let se_u = se_all[c];
         let p = &self.free[c];
         let (lo, hi) = p.u_bounds();
         let bound = if dir > 0.0 { hi } else { lo };
@@ -818,76 +1466,135 @@ impl<'a> Fit<'a> {
             _ => p.to_p(bound),
         };
         let u_hat = best.u[c];
+        if (bound - u_hat) * dir <= 0.0 {
+            return IntervalEnd::Bound(bound_p);
+        }
         let others: Vec<f64> = (0..best.u.len())
             .filter(|&i| i != c)
             .map(|i| best.u[i])
             .collect();
-        // The nearest profile point found so far (x, optimum of the others there).
-        let mut warm = (u_hat, others);
-        let g = |x: f64, warm: &(f64, Vec<f64>)| -> Option<(f64, Vec<f64>)> {
-            self.profile_cost(c, x, &warm.1)
-                .map(|(v, u)| ((v - chi2).max(0.0), u))
+        // Starts for the others at x: the optimum at the outermost point inside, and the
+        // optimum at the minimum moved along the correlation (the conditional mean of the
+        // others given parameter c, from the Jacobian at the minimum).
+        let along = |x: f64| -> Vec<f64> {
+            others
+                .iter()
+                .zip(slope)
+                .map(|(o, s)| o + s * (x - u_hat))
+                .collect()
         };
+        // The others' scan steps (internal coordinates) for a profile point outside.
+        let steps: Vec<f64> = (0..best.u.len())
+            .filter(|&i| i != c)
+            .map(|i| OTHERS_STEP * se_all[i].unwrap_or(SCAN_STEP_UNKNOWN / SCAN_STEP))
+            .collect();
+        let outside = |o: &Option<(f64, Vec<f64>)>| o.as_ref().is_none_or(|o| o.0 - chi2 > delta);
+        let g = |x: f64, warm: &[f64], hard: bool| -> Option<(f64, Vec<f64>)> {
+            let mut out = self.profile_cost(c, x, warm);
+            // Outside: try harder before believing it.
+            if outside(&out) {
+                let other = self.profile_cost(c, x, &along(x));
+                if other
+                    .as_ref()
+                    .is_some_and(|o| out.as_ref().is_none_or(|b| o.0 < b.0))
+                {
+                    out = other;
+                }
+            }
+            if hard && outside(&out) && self.rugged && !steps.is_empty() {
+                // A descent on point values cannot cross the step a shock crossing a datum
+                // makes in the cost: descend from the lowest point of a scan of each other
+                // parameter about the start.
+                let mut lowest: Option<(f64, Vec<f64>)> = None;
+                for q in 0..steps.len() {
+                    for j in 1..=OTHERS_SCAN {
+                        for sign in [-1.0, 1.0] {
+                            let mut o = warm.to_vec();
+                            o[q] += sign * steps[q] * j as f64;
+                            let full = self.values_at(&o, Some((c, x)));
+                            if let Some(r) = self.residuals(&full) {
+                                let cost: f64 = r.iter().map(|v| v * v).sum();
+                                if lowest.as_ref().is_none_or(|l| cost < l.0) {
+                                    lowest = Some((cost, o));
+                                }
+                            }
+                        }
+                    }
+                }
+                if let Some((cost, o)) = lowest {
+                    if out.as_ref().is_none_or(|b| cost < b.0) {
+                        out = match self.profile_cost(c, x, &o) {
+                            Some(m) if m.0 <= cost => Some(m),
+                            _ => Some((cost, o)),
+                        };
+                    }
+                }
+            }
+            out.map(|(v, u)| ((v - chi2).max(0.0), u))
+        };
+        // The outermost point inside (x, g, optimum of the others there), and the first
+        // point outside beyond it (x, g; infinite where the model fails).
+        let mut inside = (u_hat, 0.0, others.clone());
+        let mut outside: Option<(f64, f64)> = None;
+        let se = se_u.unwrap_or(SCAN_STEP_UNKNOWN / SCAN_STEP);
+        let mut step = (SCAN_STEP * se).min((bound - u_hat).abs());
+        let mut x = u_hat;
+        let mut since_inside = 0;
+        let mut reached_bound = false;
+        for k in 0..SCAN_MAX {
+            x += dir * step;
+            if (x - bound) * dir >= 0.0 {
+                x = bound;
+                reached_bound = true;
+            }
+            match g(x, &inside.2, true) {
+                Some((v, u)) if v <= delta => {
+                    inside = (x, v, u);
+                    outside = None;
+                    since_inside = 0;
+                }
+                other => {
+                    let v = other.map_or(f64::INFINITY, |o| o.0);
+                    if outside.is_none() {
+                        outside = Some((x, v));
+                    }
+                    since_inside += 1;
+                    if v >= PROFILE_FAR * delta || since_inside >= SCAN_PAST {
+                        break;
+                    }
+                }
+            }
+            if reached_bound {
+                break;
+            }
+            if outside.is_none() && k + 1 >= SCAN_FINE {
+                step *= 2.0;
+            }
+        }
+        let Some((xo, go)) = outside else {
+            return if reached_bound {
+                IntervalEnd::Bound(bound_p)
+            } else {
+                IntervalEnd::Flat(p.to_p(inside.0))
+            };
+        };
+        // Between the outermost point inside and the first outside beyond it.
+        let (mut a, mut ga, mut warm) = (inside.0, inside.1, inside.2);
+        let (mut b, mut gb) = (xo, go);
+        let target = delta.sqrt();
+        let tol = INTERVAL_TOL * se_u.unwrap_or(SCAN_STEP_UNKNOWN);
         // Accept a trial whose cost is this close to the target: for a cost quadratic in
         // the parameter, |g - delta| < 2 sqrt(delta s^2) INTERVAL_TOL puts the end within
         // INTERVAL_TOL standard errors (s^2 = delta / CHI2_1_95).
         let close = 2.0 * delta / CHI2_1_95.sqrt() * INTERVAL_TOL;
-        // Bracket: the first trial where a quadratic cost would reach delta (sqrt(3.84) =
-        // 1.96 standard errors), then steps extrapolated from sqrt(g), which is linear in
-        // the parameter for a quadratic cost (at least 1.25x and at most 4x the last).
-        let mut step =
-            (CHI2_1_95.sqrt() * se_u.unwrap_or(0.05)).min((bound - u_hat).abs().max(1e-12));
-        let (mut a, mut ga) = (u_hat, 0.0);
-        let mut b;
-        let mut gb;
-        loop {
-            b = u_hat + dir * step;
-            let at_bound = (b - bound) * dir >= 0.0;
-            if at_bound {
-                b = bound;
-            }
-            match g(b, &warm) {
-                Some((v, u)) => {
-                    gb = v;
-                    if gb < delta {
-                        warm = (b, u);
-                    } else if (gb - delta).abs() < close {
-                        return (p.to_p(b), false);
-                    }
-                }
-                // The model fails here: treat the failing region as excluded.
-                None => {
-                    gb = f64::INFINITY;
-                }
-            }
-            if gb >= delta {
-                break;
-            }
-            if (delta - gb) < close && !at_bound {
-                return (p.to_p(b), false);
-            }
-            if at_bound {
-                return (bound_p, true);
-            }
-            a = b;
-            ga = gb;
-            let grow = if gb > 0.0 {
-                ((delta / gb).sqrt() * 1.1).clamp(1.25, 4.0)
-            } else {
-                4.0
-            };
-            step *= grow;
-        }
-        // Solve sqrt(g) = sqrt(delta) (sqrt(g) is nearly linear in the parameter) by
-        // regula falsi with bisection when the bracket does not shrink.
-        let target = delta.sqrt();
-        let tol = INTERVAL_TOL * se_u.unwrap_or(0.05);
-        for _ in 0..60 {
+        for _ in 0..REFINE_MAX {
             if (b - a).abs() < tol {
                 break;
             }
             let (sa, sb) = (ga.sqrt(), gb.sqrt());
-            let mut x = if sb.is_finite() && sb > sa {
+            // Regula falsi where sqrt(g) is nearly linear; bisection across a step (a
+            // shock crossing a datum), where the secant would crawl from the inside end.
+            let mut x = if sb.is_finite() && sb > sa && gb < STEP_LIKE * delta {
                 a + (b - a) * (target - sa) / (sb - sa)
             } else {
                 0.5 * (a + b)
@@ -896,14 +1603,14 @@ impl<'a> Fit<'a> {
             let lo_x = a.min(b) + 0.05 * (b - a).abs();
             let hi_x = a.max(b) - 0.05 * (b - a).abs();
             x = x.clamp(lo_x, hi_x);
-            match g(x, &warm) {
+            match g(x, &warm, true) {
                 Some((gx, _)) if (gx - delta).abs() < close => {
-                    return (p.to_p(x), false);
+                    return IntervalEnd::Closed(p.to_p(x));
                 }
                 Some((gx, u)) if gx < delta => {
                     a = x;
                     ga = gx;
-                    warm = (x, u);
+                    warm = u;
                 }
                 Some((gx, _)) => {
                     b = x;
@@ -915,12 +1622,70 @@ impl<'a> Fit<'a> {
                 }
             }
         }
-        let x = if gb.is_finite() && gb > ga {
+        if gb.is_infinite() {
+            // The model fails just beyond the last point inside.
+            return IntervalEnd::ModelFails(p.to_p(a));
+        }
+        let x = if gb > ga {
             a + (b - a) * (target - ga.sqrt()) / (gb.sqrt() - ga.sqrt())
         } else {
             0.5 * (a + b)
         };
-        (p.to_p(x), false)
+        IntervalEnd::Closed(p.to_p(x))
+    }
+}
+
+/// d(others)/d(parameter c) along the conditional mean of the others given parameter c,
+/// -H_oo^-1 H_oc with H = J^T J (internal coordinates); zeros where H_oo is singular.
+fn conditional_slope(j: &Mat<f64>, c: usize) -> Vec<f64> {
+    let n = j.ncols();
+    let others: Vec<usize> = (0..n).filter(|&i| i != c).collect();
+    let jo = Mat::<f64>::from_fn(j.nrows(), others.len(), |i, q| j[(i, others[q])]);
+    let jc: Vec<f64> = (0..j.nrows()).map(|i| j[(i, c)]).collect();
+    // Least squares jo s = -jc through the SVD (the minimiser of |jo s + jc|).
+    let Ok(d) = svd(&jo) else {
+        return vec![0.0; others.len()];
+    };
+    let smax = d.s.first().copied().unwrap_or(0.0);
+    let mut s = vec![0.0; others.len()];
+    for (k, &sk) in d.s.iter().enumerate() {
+        if sk <= SINGULAR_RATIO * smax || sk == 0.0 {
+            continue;
+        }
+        let ur: f64 = (0..jc.len()).map(|i| d.u[(i, k)] * jc[i]).sum();
+        for (q, v) in s.iter_mut().enumerate() {
+            *v -= d.v[(q, k)] * ur / sk;
+        }
+    }
+    s
+}
+
+/// The warning for an open end of the interval of `name` (`side`: "below" or "above").
+fn open_end_warning(name: &str, end: IntervalEnd, side: &str) -> Option<String> {
+    let fmt = |x: f64| {
+        if x.is_finite() {
+            format!("{x}")
+        } else {
+            "infinity".into()
+        }
+    };
+    match end {
+        IntervalEnd::Closed(_) => None,
+        IntervalEnd::Bound(x) => Some(format!(
+            "the 95 % interval of `{name}` is open {side}: the profile likelihood stays within \
+             its threshold to the end of the range, {name} = {}",
+            fmt(x)
+        )),
+        IntervalEnd::Flat(x) => Some(format!(
+            "the 95 % interval of `{name}` is open {side}: the profile likelihood stays within \
+             its threshold as far as {name} = {} (a flat valley)",
+            fmt(x)
+        )),
+        IntervalEnd::ModelFails(x) => Some(format!(
+            "the 95 % interval of `{name}` is open {side}: the model cannot be evaluated beyond \
+             {name} = {}, where the profile likelihood is still within its threshold",
+            fmt(x)
+        )),
     }
 }
 

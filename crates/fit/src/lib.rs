@@ -28,14 +28,16 @@
 #![deny(clippy::float_cmp)]
 
 pub mod average;
+pub mod compare;
 pub mod data;
 pub mod error;
 pub mod fit;
 pub mod lm;
 pub mod model;
+pub mod path;
 pub mod testing;
 
 pub use data::{read_observables, read_profiles, Data, Measurement, Observables, Profiles, Sample};
 pub use error::{Error, Result};
-pub use fit::{Estimate, Fit, FitResult};
+pub use fit::{Estimate, Fit, FitResult, Interval, IntervalEnd};
 pub use model::{InflowKind, ModelKind, Problem};

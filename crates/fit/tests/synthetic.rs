@@ -2,6 +2,7 @@
 //! coverage of the reported intervals over seeded noise, identifiability warnings, and
 //! model choice between the cubic and the quartic.
 
+use segflux_fit::fit::DISCRETISATION_FRACTION;
 use segflux_fit::testing::{synthetic, values, Layout};
 use segflux_fit::{Data, Fit, FitResult, InflowKind, ModelKind, Problem};
 use segflux_generic::FluxFamily;
@@ -99,8 +100,11 @@ fn intervals_cover_the_truth() {
         let data = synthetic(&p, &values(&truth), &layout, 1.0, seed).unwrap();
         let r = run(&p, &data, &truth, &["gamma", "sr"]);
         for (k, want) in [0.35, 0.5].into_iter().enumerate() {
-            let (lo, hi) = r.parameters[k].interval.expect("an interval");
-            if lo <= want && want <= hi {
+            if r.parameters[k]
+                .interval
+                .expect("an interval")
+                .contains(want)
+            {
                 covered[k] += 1;
             }
         }
@@ -120,7 +124,10 @@ fn intervals_cover_the_truth() {
     );
 }
 
-/// Data past full segregation (xi > xi_F) are the same for every gamma and S_r.
+/// Data past full segregation (xi > xi_F) are the same for every gamma whose xi_F lies
+/// below the first station (here every gamma up to past the truth, 0.35): the profile
+/// likelihood of gamma is flat down to its bound 0, and the best fit is wherever the noise
+/// happens to favour (a gamma whose profiles are still segregating).
 #[test]
 fn unidentifiable_parameters_warn() {
     let p = problem("cubic", ModelKind::Exact);
@@ -133,10 +140,14 @@ fn unidentifiable_parameters_warn() {
     };
     let data = synthetic(&p, &values(&truth), &layout, 1.0, 7).unwrap();
     let r = run(&p, &data, &truth, &["gamma"]);
+    let iv = r.parameters[0].interval.expect("an interval");
+    assert_eq!(iv.lo, segflux_fit::IntervalEnd::Bound(0.0), "{iv:?}");
+    assert!(iv.contains(0.35), "{iv:?}");
     assert!(
-        r.warnings
-            .iter()
-            .any(|w| w.contains("do not constrain `gamma`")),
+        r.warnings.iter().any(|w| w.contains(
+            "the 95 % interval of `gamma` is open below: the profile likelihood stays within \
+             its threshold to the end of the range, gamma = 0"
+        )),
         "{:?}",
         r.warnings
     );
@@ -176,8 +187,8 @@ fn cubic_and_quartic_are_distinguished() {
         let rg = run_minimum(&pg, &data, &start, &["gamma", "sr"]);
         let ro = run_minimum(&po, &data, &start, &["gamma", "sr"]);
         eprintln!(
-            "data from {gen}: AIC {gen} {:?}, {other} {:?}",
-            rg.aic, ro.aic
+            "data from {gen}: AIC {gen} {:?}, {other} {:?} {:?}",
+            rg.aic, ro.aic, rg.parameters
         );
         assert!(
             rg.aic.unwrap() + 10.0 < ro.aic.unwrap(),
@@ -293,8 +304,11 @@ fn fv_intervals_cover_the_truth() {
         let data = synthetic(&p, &values(&truth), &layout, 1.0, seed).unwrap();
         let r = run(&p, &data, &truth, &["sr", "dr"]);
         for (k, want) in [0.5, 0.02].into_iter().enumerate() {
-            let (lo, hi) = r.parameters[k].interval.expect("an interval");
-            if lo <= want && want <= hi {
+            if r.parameters[k]
+                .interval
+                .expect("an interval")
+                .contains(want)
+            {
                 covered[k] += 1;
             }
         }
@@ -368,4 +382,141 @@ fn track_model_recovers_exact_data() {
             );
         }
     }
+}
+
+/// Degenerate sigmas in data built in code (the readers refuse them in files) are a
+/// setup error, never chi2 = infinity with a standard error of 0.
+#[test]
+fn degenerate_sigmas_are_refused() {
+    let p = problem("cubic", ModelKind::Exact);
+    let truth = [("gamma", 0.8), ("sr", 0.5), ("dr", 0.0), ("psi_a", 0.5)];
+    for sigma in [1e-300, 0.0, f64::INFINITY, 1e300] {
+        let layout = Layout {
+            stations: vec![0.5, 1.0],
+            bins: 5,
+            points: false,
+            sigma,
+        };
+        let data = layout.skeleton();
+        let free = ["sr".to_string()];
+        match Fit::new(&p, &data, values(&truth), &free) {
+            Err(segflux_fit::Error::Setup(m)) => {
+                assert!(m.starts_with("datum 1: `sigma`"), "{sigma}: {m}")
+            }
+            Err(e) => panic!("{sigma}: {e}"),
+            Ok(_) => panic!("sigma = {sigma} accepted"),
+        }
+    }
+}
+
+/// The discretisation error of the FV and track models, estimated by a fit at half the
+/// resolution, against the actual bias (the fit of the same data with the exact model,
+/// the limit of both): exact bins of the graded cubic (gamma = 0.65) with sigma = 0.005,
+/// S_r free. FV on 40 cells moves S_r by more than a standard error and warns, with an
+/// estimate within a factor 3 of the bias (measured: 0.94 of it); track at delta = 1/64 is
+/// exact enough and does not warn.
+#[test]
+fn discretisation_error_is_estimated() {
+    let truth = [("gamma", 0.65), ("sr", 0.5), ("dr", 0.0), ("psi_a", 0.5)];
+    let layout = Layout {
+        stations: vec![0.3, 0.6, 0.9],
+        bins: 20,
+        points: false,
+        sigma: 0.005,
+    };
+    let data = synthetic(
+        &problem("cubic", ModelKind::Exact),
+        &values(&truth),
+        &layout,
+        1.0,
+        1,
+    )
+    .unwrap();
+    let fit = |model| run_minimum(&problem("cubic", model), &data, &truth, &["sr"]);
+    let exact = fit(ModelKind::Exact);
+    assert!(exact.discretisation.is_none());
+    let fv = fit(ModelKind::Fv { cells: 40 });
+    let track = fit(ModelKind::Track { delta: 1.0 / 64.0 });
+    let reference = exact.parameters[0].value;
+    for (name, r, warns) in [("fv", &fv, true), ("track", &track, false)] {
+        let estimate = r.discretisation.as_ref().expect("an estimate")[0];
+        let bias = (r.parameters[0].value - reference).abs();
+        let se = r.parameters[0].stderr.unwrap();
+        eprintln!(
+            "{name}: S_r = {:.6} (exact model {reference:.6}), bias {bias:.2e}, estimate \
+             {estimate:.2e}, stderr {se:.2e}",
+            r.parameters[0].value
+        );
+        let warned = r
+            .warnings
+            .iter()
+            .any(|w| w.contains("discretisation error is not small"));
+        assert_eq!(warned, warns, "{name}: {:?}", r.warnings);
+        if warns {
+            assert!(bias > se, "{name}: bias {bias} within stderr {se}");
+            assert!(
+                bias / 3.0 < estimate && estimate < 3.0 * bias,
+                "{name}: estimate {estimate} against bias {bias}"
+            );
+        } else {
+            assert!(bias < DISCRETISATION_FRACTION * se && estimate < DISCRETISATION_FRACTION * se);
+        }
+    }
+}
+
+/// A parameter the model does not depend on has a flat profile likelihood: with an open
+/// range its interval is open on both sides (a flat valley), never closed at some value.
+#[test]
+fn flat_valleys_leave_intervals_open() {
+    let dir = std::env::temp_dir().join(format!("segflux-fit-flat-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("flat.ron");
+    std::fs::write(
+        &path,
+        r#"(name: "flat", formula: "phi * (1 - phi) * (1 - 0.5 * phi) * (1 + 0 * a)",
+            parameters: { "a": (default: 1.0) }, normalise: true)"#,
+    )
+    .unwrap();
+    let p = Problem::new(
+        FluxFamily::load(path.to_str().unwrap()).unwrap(),
+        InflowKind::Graded,
+        None,
+        ModelKind::Exact,
+    );
+    let truth = [("a", 1.0), ("sr", 0.5), ("dr", 0.0), ("psi_a", 0.5)];
+    let layout = Layout {
+        stations: vec![0.3, 0.6],
+        bins: 10,
+        points: false,
+        sigma: 0.02,
+    };
+    let data = synthetic(&p, &values(&truth), &layout, 1.0, 2).unwrap();
+    let r = run(&p, &data, &truth, &["a", "sr"]);
+    let iv = r.parameters[0].interval.expect("an interval");
+    assert!(
+        matches!(
+            (iv.lo, iv.hi),
+            (
+                segflux_fit::IntervalEnd::Flat(_),
+                segflux_fit::IntervalEnd::Flat(_)
+            )
+        ),
+        "{iv:?}"
+    );
+    assert_eq!(iv.ends(), (None, None));
+    for side in ["below", "above"] {
+        assert!(
+            r.warnings.iter().any(|w| w
+                .contains(&format!("the 95 % interval of `a` is open {side}"))
+                && w.contains("(a flat valley)")),
+            "{:?}",
+            r.warnings
+        );
+    }
+    // S_r is determined, and its interval closed on both sides around the truth.
+    let sr = r.parameters[1].interval.expect("an interval");
+    assert!(
+        sr.lo.closed().is_some() && sr.hi.closed().is_some() && sr.contains(0.5),
+        "{sr:?}"
+    );
 }
