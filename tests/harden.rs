@@ -173,7 +173,14 @@ fn unbounded_reads_are_refused() {
         }
     }
     let big = write_temp("big.ron", &" ".repeat(2 << 20));
-    let e = segflux_err(&["analyse", "--flux", &big]);
+    let o = segflux(&["analyse", "--flux", &big]);
+    assert!(
+        !o.status.success(),
+        "analyse of the {}-byte {big} must fail; stdout: {}",
+        std::fs::metadata(&big).map_or(0, |m| m.len()),
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("more than the limit of 1048576 bytes"), "{e}");
 }
 
