@@ -5,6 +5,7 @@ mod cli;
 mod figure_cli;
 mod fit;
 mod fluxes;
+mod guide;
 mod harden;
 mod inflow;
 mod mirror;
