@@ -282,7 +282,7 @@ const SR_RANGE: (f64, f64) = (1e-100, 1e100);
 fn check_extremes(problem: &ProblemArgs, sr: f64) -> Result<(), Error> {
     if sr.is_finite() && sr > 0.0 && !(SR_RANGE.0..=SR_RANGE.1).contains(&sr) {
         return Err(Error::BadArgument {
-            flag: "--sr".into(),
+            field: "sr".into(),
             text: sr.to_string(),
             reason: format!(
                 "S_r must lie in [{:e}, {:e}]: the solution's distances scale as 1/S_r and would overflow or underflow",
@@ -290,11 +290,11 @@ fn check_extremes(problem: &ProblemArgs, sr: f64) -> Result<(), Error> {
             ),
         });
     }
-    for (flag, v) in [("--phi0", problem.phi0), ("--psi-a", problem.psi_a)] {
+    for (field, v) in [("phi0", problem.phi0), ("psi_a", problem.psi_a)] {
         if let Some(v) = v {
             if v > 0.0 && v < f64::MIN_POSITIVE {
                 return Err(Error::BadArgument {
-                    flag: flag.into(),
+                    field: field.into(),
                     text: v.to_string(),
                     reason: "a subnormal value carries too few digits to solve with; use at least 2.2250738585072014e-308".into(),
                 });
@@ -383,7 +383,7 @@ fn image(args: &ImageArgs) -> Result<String, Error> {
 fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
     if args.waves && !args.flux.json {
         return Err(ignored(
-            "--waves",
+            "waves",
             "the wave geometry is printed only in the JSON; add --json",
         ));
     }
@@ -444,7 +444,7 @@ fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
 fn graded(args: &GradedArgs) -> Result<String, Error> {
     if args.waves && !args.flux.json {
         return Err(ignored(
-            "--waves",
+            "waves",
             "the wave geometry is printed only in the JSON; add --json",
         ));
     }
@@ -573,13 +573,13 @@ fn profile(args: &ProfileArgs) -> Result<String, Error> {
         .transpose()?;
     if args.points < 2 {
         return Err(Error::BadArgument {
-            flag: "--points".into(),
+            field: "points".into(),
             text: args.points.to_string(),
             reason: "at least 2 sample points are needed (both ends of the depth)".into(),
         });
     }
     // A sample costs its tuple and its JSON or text line: about 200 bytes.
-    generic::input::check_memory("--points", args.points as u128, 200)?;
+    generic::input::check_memory("points", args.points as u128, 200)?;
     let prof = sol.profile_at(args.xi)?;
     let n = args.points;
     let mut samples = Vec::with_capacity(n);
@@ -661,7 +661,7 @@ fn profile(args: &ProfileArgs) -> Result<String, Error> {
 fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
     if args.flux.json {
         return Err(ignored(
-            "--json",
+            "json",
             "`field` writes CSV (to --out, or to standard output with --out -)",
         )
         .into());
@@ -671,10 +671,10 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
         return Err("--nx and --nz must be at least 2".into());
     }
     // A grid point costs one CSV line of three or four shortest round-trip numbers.
-    generic::input::check_memory("--nx * --nz", args.nx as u128 * args.nz as u128, 80)?;
+    generic::input::check_memory("nx * nz", args.nx as u128 * args.nz as u128, 80)?;
     let track = args.engine == crate::track_cmd::FieldEngine::Track;
     if args.delta.is_some() && !track {
-        return Err(ignored("--delta", "F_delta is used only with --engine track").into());
+        return Err(ignored("delta", "F_delta is used only with --engine track").into());
     }
     // The exact solution answers, or gives the default extent for tracking.
     let sol = if track && args.xi_max.is_some() {
@@ -688,7 +688,7 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
         .map(generic::VelocityProfile::parse)
         .transpose()?;
     let xi_max = match (args.xi_max, &sol) {
-        (Some(x), _) => generic::error::check_positive("--xi-max", x)?,
+        (Some(x), _) => generic::error::check_positive("xi_max", x)?,
         (None, Some(sol)) => sol.xi_extent(),
         (None, None) => unreachable!("solved above when --xi-max is absent"),
     };
@@ -711,15 +711,14 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
     };
     let values = if track {
         let inflow = match (args.problem.phi0, args.problem.psi_a) {
-            (Some(phi0), _) => (segflux_fv::Inflow::Homogeneous { phi0 }, "--phi0"),
-            (_, Some(psi_a)) => (segflux_fv::Inflow::Graded { psi_a }, "--psi-a"),
+            (Some(phi0), _) => segflux_fv::Inflow::Homogeneous { phi0 },
+            (_, Some(psi_a)) => segflux_fv::Inflow::Graded { psi_a },
             _ => unreachable!("clap requires one of --phi0, --psi-a"),
         };
         let tracked = crate::track_cmd::track_for_field(
             setup.model.flux(),
             args.sr,
-            &inflow.0,
-            inflow.1,
+            &inflow,
             args.delta,
             xi_max,
             segflux_track::MAX_COUNT,
@@ -771,10 +770,11 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
     ))
 }
 
-/// The error for a flag that would do nothing in this combination.
-pub(crate) fn ignored(flag: &str, reason: &str) -> Error {
-    Error::IgnoredFlag {
-        flag: flag.into(),
+/// The error for a flag that would do nothing in this combination: `field` is the library's
+/// name of its input, which [`crate::flags`] writes as the flag.
+pub(crate) fn ignored(field: &str, reason: &str) -> Error {
+    Error::IgnoredArgument {
+        field: field.into(),
         reason: reason.into(),
     }
 }
@@ -791,7 +791,7 @@ fn parse_at(at: &[String]) -> Result<Vec<(f64, f64)>, Error> {
     at.iter()
         .map(|s| {
             let bad = |reason: &str| Error::BadArgument {
-                flag: "--at".into(),
+                field: "at".into(),
                 text: s.clone(),
                 reason: reason.into(),
             };

@@ -4,6 +4,7 @@
 mod commands;
 mod fit_cmd;
 mod fit_plot;
+mod flags;
 mod output;
 mod plot_cmd;
 mod riemann_cmd;
@@ -34,7 +35,7 @@ fn main() {
                 eprintln!("error: verification failed");
                 std::process::exit(2);
             }
-            eprintln!("error: {e}");
+            eprintln!("error: {}", flags::message(&*e));
             std::process::exit(1);
         }
     }

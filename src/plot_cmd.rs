@@ -149,20 +149,20 @@ const DEFAULT_PLOT_SR: f64 = 0.5;
 fn check_plot_flags(args: &PlotArgs) -> Result<(), segflux_generic::Error> {
     use crate::commands::ignored;
     let (kind, unused): (&str, &[(&str, bool)]) = match args.what {
-        PlotKind::Homogeneous => ("homogeneous", &[("--psi-a", args.psi_a.is_some())]),
-        PlotKind::Graded => ("graded", &[("--phi0", args.phi0.is_some())]),
+        PlotKind::Homogeneous => ("homogeneous", &[("psi_a", args.psi_a.is_some())]),
+        PlotKind::Graded => ("graded", &[("phi0", args.phi0.is_some())]),
         PlotKind::Flux => (
             "flux",
             &[
-                ("--phi0", args.phi0.is_some()),
-                ("--psi-a", args.psi_a.is_some()),
-                ("--sr", args.sr.is_some()),
-                ("--velocity", args.velocity.is_some()),
+                ("phi0", args.phi0.is_some()),
+                ("psi_a", args.psi_a.is_some()),
+                ("sr", args.sr.is_some()),
+                ("velocity", args.velocity.is_some()),
             ],
         ),
     };
     match unused.iter().find(|(_, given)| *given) {
-        Some((flag, _)) => Err(ignored(flag, &format!("`plot {kind}` does not use it"))),
+        Some((field, _)) => Err(ignored(field, &format!("`plot {kind}` does not use it"))),
         None => Ok(()),
     }
 }
@@ -174,7 +174,7 @@ pub fn plot(args: &PlotArgs) -> Result<String, Box<dyn std::error::Error>> {
     let to_stdout = args.out == "-";
     if to_stdout && draw.formats != [segflux_plot::Format::Svg] {
         return Err(segflux_generic::Error::BadArgument {
-            flag: "--out".into(),
+            field: "out".into(),
             text: "-".into(),
             reason:
                 "standard output takes one text image: add `--format svg` (PDF and PNG need a file)"
@@ -241,14 +241,13 @@ fn tracked_scene(
 ) -> Result<segflux_plot::Scene, Box<dyn std::error::Error>> {
     use segflux_generic::{Exact, Flux, Graded, Homogeneous, Model, Problem};
     use segflux_plot::panels::Sol;
-    let (inflow, flag, problem, what): (_, _, Problem, String) = match args.what {
+    let (inflow, problem, what): (_, Problem, String) = match args.what {
         PlotKind::Homogeneous => {
             let phi0 = args
                 .phi0
                 .ok_or("`plot homogeneous` needs --phi0 X (the inflow concentration)")?;
             (
                 segflux_fv::Inflow::Homogeneous { phi0 },
-                "--phi0",
                 Homogeneous::new(phi0, sr)?.into(),
                 format!("Homogeneous inflow, {}, $φ_0 = {phi0}$", flux.name()),
             )
@@ -259,7 +258,6 @@ fn tracked_scene(
                 .ok_or("`plot graded` needs --psi-a X (the height of the initial interface)")?;
             (
                 segflux_fv::Inflow::Graded { psi_a },
-                "--psi-a",
                 Graded::new(psi_a, sr)?.into(),
                 format!("Normally graded inflow, {}, $ψ_A = {psi_a}$", flux.name()),
             )
@@ -267,7 +265,7 @@ fn tracked_scene(
         PlotKind::Flux => return Err("`plot flux` has no --engine track: it draws F itself".into()),
     };
     let xi_max = match args.xi_max {
-        Some(x) => segflux_generic::error::check_positive("--xi-max", x)?,
+        Some(x) => segflux_generic::error::check_positive("xi_max", x)?,
         // The extent `plot` gives the exact solution, so the two pictures compare.
         None => {
             let extent = |model: &Model<segflux_generic::ExprFlux>| {
@@ -280,8 +278,9 @@ fn tracked_scene(
                 .and_then(|m| extent(&m))
                 .map_err(|e| {
                     format!(
-                        "{e}\n--engine track takes its default --xi-max from the exact \
-                         solution, which does not answer here: give --xi-max X"
+                        "{}\n--engine track takes its default --xi-max from the exact \
+                         solution, which does not answer here: give --xi-max X",
+                        crate::flags::message(&e)
                     )
                 })?
         }
@@ -290,7 +289,6 @@ fn tracked_scene(
         flux,
         sr,
         &inflow,
-        flag,
         args.delta,
         xi_max,
         crate::track_plot::MAX_PLOT_FRONTS,

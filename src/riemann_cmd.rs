@@ -12,7 +12,7 @@
 use clap::Args;
 use serde_json::{json, Value};
 
-use segflux_generic::riemann::{solve_riemann, RiemannError, RiemannSolution, RiemannWaveKind};
+use segflux_generic::riemann::{solve_riemann, RiemannSolution, RiemannWaveKind};
 use segflux_generic::{load_flux, Error};
 
 use crate::output::num;
@@ -48,7 +48,7 @@ pub fn parse_at_line(at: &[String]) -> Result<Vec<(f64, f64)>, Error> {
     at.iter()
         .map(|s| {
             let bad = |reason: &str| Error::BadArgument {
-                flag: "--at".into(),
+                field: "at".into(),
                 text: s.clone(),
                 reason: reason.into(),
             };
@@ -90,27 +90,12 @@ fn wave_json(w: &segflux_generic::riemann::RiemannWave) -> Value {
     v
 }
 
-/// The library's words for the states and S_r (`left`, `right`, `sr`) as this command's
-/// flags; every other error as the library words it.
-fn flag_words(e: RiemannError) -> Box<dyn std::error::Error> {
-    match e {
-        RiemannError::BadState { field, value } => {
-            format!("--{field} = {value} is not a concentration in [0, 1]").into()
-        }
-        RiemannError::BadSr { value } => {
-            format!("--sr = {value} must be positive and finite").into()
-        }
-        e => e.into(),
-    }
-}
-
 /// Run `segflux riemann`.
 pub fn riemann(args: &RiemannArgs) -> Result<String, Box<dyn std::error::Error>> {
     let flux = load_flux(&args.flux, &args.set)?;
     segflux_generic::validate(&flux)?;
     let at = parse_at_line(&args.at)?;
-    let sol: RiemannSolution =
-        solve_riemann(&flux, args.left, args.right, args.sr).map_err(flag_words)?;
+    let sol: RiemannSolution = solve_riemann(&flux, args.left, args.right, args.sr)?;
     let mut values = Vec::with_capacity(at.len());
     for &(xi, psi) in &at {
         values.push((xi, psi, sol.phi_at(&flux, xi, psi)?));

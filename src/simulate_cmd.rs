@@ -67,7 +67,7 @@ pub(crate) fn read_inflow(
     let is_table = path.is_some_and(|p| p.to_ascii_lowercase().ends_with(".csv"));
     if interpolation.is_some() && !is_table {
         return Err(crate::commands::ignored(
-            "--interpolation",
+            "interpolation",
             "it reads a tabulated inflow (--inflow FILE.csv) between its samples",
         )
         .into());
@@ -173,7 +173,7 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
     check_flags(args)?;
     // The solver keeps about a dozen f64 arrays over the cells (state, stages, slopes,
     // fluxes, the tridiagonal diffusion system): ~128 bytes a cell.
-    segflux_generic::input::check_memory("--cells", args.cells as u128, 128)?;
+    segflux_generic::input::check_memory("cells", args.cells as u128, 128)?;
     let flux = load_flux(&args.flux, &args.set)?;
     let profile = args
         .velocity
@@ -276,7 +276,7 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
                 _ => None,
             })
         };
-        let exact = exact().map_err(|e| e.to_string());
+        let exact = exact().map_err(|e| crate::flags::message(&*e));
         match exact {
             Ok(v) => v,
             Err(e) => {
@@ -403,25 +403,25 @@ fn check_flags(args: &SimulateArgs) -> Result<(), segflux_generic::Error> {
     use crate::commands::ignored;
     if args.order == 1 && args.limiter.is_some() {
         return Err(ignored(
-            "--limiter",
+            "limiter",
             "the first-order Godunov scheme (--order 1) reconstructs no slopes",
         ));
     }
     if args.grid.is_some() && args.velocity.is_none() {
         return Err(ignored(
-            "--grid",
+            "grid",
             "cells are placed in z only with --velocity",
         ));
     }
     if !args.stations.is_empty() && args.csv.is_none() {
         return Err(ignored(
-            "--stations",
+            "stations",
             "the profiles at the stations are written only with --csv FILE",
         ));
     }
     if let Some(s) = args.stations.iter().find(|&&s| s > args.xi_end) {
         return Err(segflux_generic::Error::BadArgument {
-            flag: "--stations".into(),
+            field: "stations".into(),
             text: crate::output::text(*s),
             reason: format!(
                 "the station lies beyond --xi-end {}, where the march stops",

@@ -16,7 +16,7 @@ use serde_json::{json, Value};
 
 use segflux_fv::Inflow;
 use segflux_generic::{load_flux, Flux};
-use segflux_track::{solve_capped, solve_with, GroupKind};
+use segflux_track::{solve, solve_capped, GroupKind};
 
 use crate::output::num;
 
@@ -39,14 +39,13 @@ pub fn track_for_field(
     flux: &dyn Flux,
     sr: f64,
     inflow: &Inflow,
-    flag: &str,
     delta: Option<f64>,
     xi_end: f64,
     cap: usize,
 ) -> Result<segflux_track::TrackSolution, Box<dyn std::error::Error>> {
     let delta =
         delta.ok_or("--engine track needs --delta D (node spacing of F_delta, in (0, 0.1])")?;
-    Ok(solve_capped(flux, sr, inflow, flag, delta, xi_end, cap)?)
+    Ok(solve_capped(flux, sr, inflow, delta, xi_end, cap)?)
 }
 
 /// The tracked concentration on a grid (the same layout as the exact engine's
@@ -138,7 +137,7 @@ pub fn track(args: &TrackArgs) -> Result<String, Box<dyn std::error::Error>> {
         .is_some_and(|p| p.to_ascii_lowercase().ends_with(".csv"));
     if args.velocity.is_some() && !is_table {
         return Err(crate::commands::ignored(
-            "--velocity",
+            "velocity",
             "track marches in mapped coordinates; the profile only maps the z column of a \
              tabulated inflow (--inflow FILE.csv)",
         )
@@ -149,46 +148,25 @@ pub fn track(args: &TrackArgs) -> Result<String, Box<dyn std::error::Error>> {
         .as_deref()
         .map(segflux_generic::VelocityProfile::parse)
         .transpose()?;
-    let (inflow, flag) = match crate::simulate_cmd::read_inflow(
+    let inflow = match crate::simulate_cmd::read_inflow(
         args.phi0,
         args.psi_a,
         args.inflow.as_deref(),
         profile.as_ref(),
         args.interpolation,
     ) {
-        Ok((inflow, source)) => match (args.phi0, args.psi_a) {
-            (None, None) => (inflow, format!("--inflow {source}")),
-            _ => (inflow, source),
-        },
+        Ok((inflow, _)) => inflow,
         Err(e) => {
+            // A file's errors as segflux-track words them (`inflow FILE: line 3: ...`).
             let path = args.inflow.clone().unwrap_or_default();
             return Err(match e.downcast::<segflux_generic::Error>() {
-                Ok(g) => match *g {
-                    segflux_generic::Error::BadInflow {
-                        reason,
-                        source_name,
-                    } => {
-                        // A CSV table names the line as `path:LINE`.
-                        let line = source_name
-                            .strip_prefix(path.as_str())
-                            .and_then(|r| r.strip_prefix(':'));
-                        segflux_track::Error::Inflow {
-                            flag: format!("--inflow {path}"),
-                            message: match line {
-                                Some(l) => format!("line {l}: {reason}"),
-                                None => reason,
-                            },
-                        }
-                        .into()
-                    }
-                    other => other.into(),
-                },
+                Ok(g) => segflux_track::inflow::file_error(&path, *g).into(),
                 Err(e) => e,
             });
         }
     };
     let at = crate::riemann_cmd::parse_at_line(&args.at)?;
-    let sol = solve_with(&flux, args.sr, &inflow, &flag, args.delta, args.xi_end)?;
+    let sol = solve(&flux, args.sr, &inflow, args.delta, args.xi_end)?;
     let stations: Vec<f64> = (0..MASS_STATIONS)
         .map(|i| args.xi_end * i as f64 / (MASS_STATIONS - 1) as f64)
         .collect();

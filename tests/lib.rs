@@ -7,6 +7,7 @@ mod fit;
 mod fluxes;
 mod harden;
 mod inflow;
+mod library_words;
 mod mirror;
 mod oracle;
 mod paper;

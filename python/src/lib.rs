@@ -372,10 +372,10 @@ impl NativeFlux {
         inflow: Option<String>,
         cap: usize,
     ) -> PyResult<track::NativeTrack> {
-        let (inflow, flag) = track::inflow(phi0, psi_a, layers, formula, inflow)?;
+        let (inflow, _source) = track::inflow(phi0, psi_a, layers, formula, inflow)?;
         let flux = &self.flux;
         let sol = py
-            .detach(|| segflux_track::solve_capped(flux, sr, &inflow, &flag, delta, xi_end, cap))
+            .detach(|| segflux_track::solve_capped(flux, sr, &inflow, delta, xi_end, cap))
             .map_err(track::track_to_py)?;
         Ok(track::NativeTrack { sol, sr, delta })
     }

@@ -1,8 +1,12 @@
 //! The error type of segflux-fv.
 
+use segflux_generic::error::{Naming, OwnNames};
 use segflux_generic::ode::OdeError;
 
 /// Everything that can go wrong in segflux-fv, with the values that explain it.
+///
+/// Messages name the inputs by their fields (`cells`, `xi_end`, `max_steps`, ...);
+/// [`Error::message_with`] writes them a front end's way.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
@@ -10,9 +14,10 @@ pub enum Error {
     #[error(transparent)]
     Generic(#[from] segflux_generic::Error),
     /// A numeric parameter is outside the range the solver accepts.
-    #[error("{name} = {value} is not allowed: {requirement}")]
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
     InvalidParameter {
-        /// Name of the parameter as the user knows it (`S_r`, `D_r`, `cells`, ...).
+        /// Name of the parameter: a field (`cells`, `cfl`, `xi_end`), written through
+        /// [`Error::message_with`], or a quantity of the paper (`S_r`, `D_r`).
         name: String,
         /// The value given.
         value: f64,
@@ -45,7 +50,7 @@ pub enum Error {
         value: f64,
     },
     /// The run would need more steps than allowed.
-    #[error("reaching xi = {xi_end} needs about {steps} steps of {step:e} (CFL limit with {cells} cells), more than the limit of {max_steps}; use fewer cells, a shorter xi-end, or raise the step limit (--max-steps)")]
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
     TooManySteps {
         /// Requested end station.
         xi_end: f64,
@@ -97,6 +102,45 @@ pub enum Error {
     },
 }
 
+impl Error {
+    /// The message with every field it names written by `names` ([`Naming`]);
+    /// `message_with(&OwnNames)` is the [`std::fmt::Display`] form.
+    pub fn message_with(&self, names: &dyn Naming) -> String {
+        match self {
+            Error::Generic(e) => e.message_with(names),
+            other => other.named(names).unwrap_or_else(|| other.to_string()),
+        }
+    }
+
+    /// The message of a variant that names a field; `None` for the others.
+    fn named(&self, names: &dyn Naming) -> Option<String> {
+        Some(match self {
+            Error::InvalidParameter {
+                name: field,
+                value,
+                requirement,
+            } => format!(
+                "{} = {value} is not allowed: {requirement}",
+                names.field(field)
+            ),
+            Error::TooManySteps {
+                xi_end,
+                steps,
+                step,
+                cells,
+                max_steps,
+            } => format!(
+                "reaching xi = {xi_end} needs about {steps} steps of {step:e} (CFL limit with \
+                 {cells} cells), more than the limit of {max_steps}; use fewer cells, a \
+                 shorter {}, or raise the step limit ({})",
+                names.field("xi_end"),
+                names.field("max_steps")
+            ),
+            _ => return None,
+        })
+    }
+}
+
 /// Result alias of this crate.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
@@ -123,5 +167,59 @@ pub(crate) fn non_negative(name: &str, value: f64) -> Result<f64> {
             value,
             requirement: "it must be >= 0 and finite".to_string(),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_name_fields_and_a_front_end_names_them_its_way() {
+        let flags = |word: &str| match word {
+            "xi_end" => "--xi-end".to_string(),
+            "max_steps" => "--max-steps".to_string(),
+            other => other.to_owned(),
+        };
+        let e = Error::TooManySteps {
+            xi_end: 10.0,
+            steps: 2000.0,
+            step: 0.005,
+            cells: 100,
+            max_steps: 10,
+        };
+        assert!(
+            e.to_string().ends_with(
+                "more than the limit of 10; use fewer cells, a shorter xi_end, or raise the \
+                 step limit (max_steps)"
+            ),
+            "{e}"
+        );
+        assert!(
+            e.message_with(&flags).ends_with(
+                "more than the limit of 10; use fewer cells, a shorter --xi-end, or raise the \
+                 step limit (--max-steps)"
+            ),
+            "{}",
+            e.message_with(&flags)
+        );
+        let e = non_negative("xi_end", -1.0).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "xi_end = -1 is not allowed: it must be >= 0 and finite"
+        );
+        assert_eq!(
+            e.message_with(&flags),
+            "--xi-end = -1 is not allowed: it must be >= 0 and finite"
+        );
+        // Errors of segflux-generic inside are named the same way.
+        let e = Error::from(segflux_generic::Error::NotPositiveFinite {
+            name: "xi_end".into(),
+            value: 0.0,
+        });
+        assert_eq!(
+            e.message_with(&flags),
+            "--xi-end = 0 must be positive and finite"
+        );
     }
 }

@@ -704,7 +704,7 @@ pub fn simulate<F: Flux + ?Sized>(
     stations: &[f64],
     progress: &mut dyn FnMut(f64),
 ) -> Result<Run> {
-    crate::error::non_negative("xi-end", xi_end)?;
+    crate::error::non_negative("xi_end", xi_end)?;
     for &s in stations {
         crate::error::non_negative("station xi", s)?;
     }

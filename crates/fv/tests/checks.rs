@@ -677,8 +677,8 @@ fn bad_input_is_a_typed_error() {
     is_param(run(g(), &h, Config::new(0.0), 1.0), "S_r");
     is_param(run(g(), &h, Config::new(f64::NAN), 1.0), "S_r");
     is_param(run(g(), &h, Config::new(0.5).cfl(1.5), 1.0), "cfl");
-    is_param(run(g(), &h, Config::new(0.5), -1.0), "xi-end");
-    is_param(run(g(), &h, Config::new(0.5), f64::INFINITY), "xi-end");
+    is_param(run(g(), &h, Config::new(0.5), -1.0), "xi_end");
+    is_param(run(g(), &h, Config::new(0.5), f64::INFINITY), "xi_end");
     assert!(matches!(
         Grid::uniform(1),
         Err(Error::InvalidParameter { .. })

@@ -63,7 +63,7 @@ pub enum Error {
         /// The operating-system message.
         message: String,
     },
-    /// `--flux NAME` named neither a file nor a built-in family.
+    /// A flux name that is neither a file nor a built-in family.
     #[error("unknown flux `{name}`: not a file, and not a built-in family (built-in: {known})")]
     UnknownFlux {
         /// What was asked for.
@@ -81,10 +81,12 @@ pub enum Error {
         /// Comma-separated declared parameters.
         known: String,
     },
-    /// A `--set` argument is not of the form `name=value` with a finite number.
-    #[error("cannot read `--set {text}`: {reason}")]
+    /// A parameter setting ([`crate::FluxFamily::parse_settings`]) is not of the form
+    /// `name=value` with a finite number. The message names the argument as of the field
+    /// `setting` ([`Naming::argument`]).
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
     BadSetting {
-        /// The argument as given.
+        /// The setting as given.
         text: String,
         /// Why it was rejected.
         reason: String,
@@ -146,25 +148,27 @@ pub enum Error {
         value: f64,
     },
     /// A concentration argument outside [0, 1] (or not a number).
-    #[error("{name} = {value} is outside [0, 1]")]
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
     OutOfUnitInterval {
-        /// Which argument.
+        /// Which argument (a field such as `psi`, written through [`Error::message_with`]).
         name: String,
         /// The value given.
         value: f64,
     },
     /// An inflow parameter (phi0, psi_A) that must lie strictly inside (0, 1) does not.
-    #[error("{name} = {value} must lie strictly inside (0, 1): at 0 or 1 the inflow is a single pure phase, which does not segregate")]
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
     NotInOpenUnit {
-        /// Which argument.
+        /// Which argument (a field such as `phi0` or `psi_a`, written through
+        /// [`Error::message_with`]).
         name: String,
         /// The value given.
         value: f64,
     },
     /// An argument that must be positive and finite is not.
-    #[error("{name} = {value} must be positive and finite")]
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
     NotPositiveFinite {
-        /// Which argument.
+        /// Which argument (a field such as `sr` or `xi_max`, written through
+        /// [`Error::message_with`]).
         name: String,
         /// The value given.
         value: f64,
@@ -261,11 +265,11 @@ pub enum Error {
         /// Its value.
         value: f64,
     },
-    /// The closed-form engine (`--path closed-form`) was asked for a flux
-    /// that is not the cubic family (3.4).
+    /// The closed-form engine (`"closed-form"`, [`crate::model::Engine::engine_name`]) was asked for a
+    /// flux that is not the cubic family (3.4).
     #[error(
         "flux `{flux}`: closed forms exist for the cubic family (3.4) only \
-         (`--flux cubic`); use the generic path for this flux"
+         (the built-in family `cubic`); use the generic engine for this flux"
     )]
     NoClosedForm {
         /// Flux name.
@@ -378,22 +382,24 @@ pub enum Error {
         /// What could not be proven.
         reason: crate::rigorous::Unproven,
     },
-    /// A command-line argument other than `--set` could not be read.
-    #[error("cannot read `{flag} {text}`: {reason}")]
+    /// An argument given as text (a velocity profile name, an evaluation point) could not be
+    /// read.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
     BadArgument {
-        /// The flag, e.g. `--velocity`.
-        flag: String,
+        /// The field the text is for, e.g. `velocity` (the message writes the field and the
+        /// text through [`Naming::argument`]).
+        field: String,
         /// The value as given.
         text: String,
         /// Why it was rejected.
         reason: String,
     },
-    /// A command-line flag that would have no effect in this combination: refused rather
-    /// than silently ignored.
-    #[error("`{flag}` has no effect here: {reason}")]
-    IgnoredFlag {
-        /// The flag, e.g. `--waves`.
-        flag: String,
+    /// An argument that would have no effect in this combination: refused rather than
+    /// silently ignored.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    IgnoredArgument {
+        /// The field, e.g. `waves` (written through [`Error::message_with`]).
+        field: String,
         /// Why it does nothing, and what would make it count.
         reason: String,
     },
@@ -411,9 +417,10 @@ pub enum Error {
         prescale: i32,
     },
     /// A requested grid or sample count would need more memory than allowed.
-    #[error("{what} = {count} needs about {bytes} bytes, more than the limit of {limit} bytes; use fewer points")]
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
     TooLarge {
-        /// Which count (e.g. `--nx * --nz`).
+        /// Which count, in field names (e.g. `nx * nz`, `points`; each field in it is written
+        /// through [`Error::message_with`]).
         what: String,
         /// The count asked for.
         count: u128,
@@ -507,6 +514,66 @@ impl std::fmt::Display for Defect {
 /// Result alias of this crate.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
+/// How a message writes the inputs it names: each field (an input such as `delta`,
+/// `xi_end`, `psi_a`, `nx`) and each argument given as text.
+///
+/// The messages of the library ([`std::fmt::Display`]) write each field as it is
+/// ([`OwnNames`]); a front end that spells its inputs its own way passes its spelling to
+/// `message_with` ([`Error::message_with`] here, and the same method on the errors of the
+/// other segflux crates), so that every message is worded once, in the library. A command
+/// line, for example, writes the field `psi_a` as `--psi-a`, and the argument `velocity`
+/// given as `exponential:0` as `` `--velocity exponential:0` ``.
+pub trait Naming {
+    /// The name of `field`. A word that is no field of the front end comes back as it is:
+    /// a count such as `delta nodes` asks for each of its words ([`name_fields`]).
+    fn field(&self, field: &str) -> String;
+    /// The argument `text` given for `field`: by default the field's name and the text in
+    /// backticks, `` velocity `exponential:0` ``.
+    fn argument(&self, field: &str, text: &str) -> String {
+        format!("{} `{text}`", self.field(field))
+    }
+}
+
+/// A function from a field to its name is a naming (with the default [`Naming::argument`]).
+impl<F: Fn(&str) -> String> Naming for F {
+    fn field(&self, field: &str) -> String {
+        self(field)
+    }
+}
+
+/// The library's own spelling of the inputs: each field as it is.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct OwnNames;
+
+impl Naming for OwnNames {
+    fn field(&self, field: &str) -> String {
+        field.to_owned()
+    }
+}
+
+/// `expr` (a count such as `nx * nz`, or `delta nodes`) with each identifier in it (a run of
+/// ASCII letters, digits and `_`) written as a field by `names`, and everything else as it
+/// is.
+pub fn name_fields(expr: &str, names: &dyn Naming) -> String {
+    let mut out = String::with_capacity(expr.len());
+    let mut word = String::new();
+    for c in expr.chars() {
+        if c.is_ascii_alphanumeric() || c == '_' {
+            word.push(c);
+        } else {
+            if !word.is_empty() {
+                out += &names.field(&word);
+                word.clear();
+            }
+            out.push(c);
+        }
+    }
+    if !word.is_empty() {
+        out += &names.field(&word);
+    }
+    out
+}
+
 /// Check that a concentration lies in [0, 1].
 pub fn check_unit(name: &str, value: f64) -> Result<f64> {
     if (0.0..=1.0).contains(&value) {
@@ -532,6 +599,56 @@ pub fn check_positive(name: &str, value: f64) -> Result<f64> {
 }
 
 impl Error {
+    /// The message with the inputs it names written by `names` (see [`Naming`]);
+    /// `message_with(&OwnNames)` is the [`std::fmt::Display`] form.
+    pub fn message_with(&self, names: &dyn Naming) -> String {
+        self.named(names).unwrap_or_else(|| self.to_string())
+    }
+
+    /// The message of a variant that names an input, with the input written by `names`;
+    /// `None` for the variants whose messages name none (their Display is the whole
+    /// message).
+    fn named(&self, names: &dyn Naming) -> Option<String> {
+        Some(match self {
+            Error::BadSetting { text, reason } => {
+                format!("cannot read {}: {reason}", names.argument("setting", text))
+            }
+            Error::OutOfUnitInterval { name, value } => {
+                format!("{} = {value} is outside [0, 1]", names.field(name))
+            }
+            Error::NotInOpenUnit { name, value } => format!(
+                "{} = {value} must lie strictly inside (0, 1): at 0 or 1 the inflow is a single \
+                 pure phase, which does not segregate",
+                names.field(name)
+            ),
+            Error::NotPositiveFinite { name, value } => {
+                format!(
+                    "{} = {value} must be positive and finite",
+                    names.field(name)
+                )
+            }
+            Error::BadArgument {
+                field,
+                text,
+                reason,
+            } => format!("cannot read {}: {reason}", names.argument(field, text)),
+            Error::IgnoredArgument { field, reason } => {
+                format!("`{}` has no effect here: {reason}", names.field(field))
+            }
+            Error::TooLarge {
+                what,
+                count,
+                bytes,
+                limit,
+            } => format!(
+                "{} = {count} needs about {bytes} bytes, more than the limit of {limit} bytes; \
+                 use fewer points",
+                name_fields(what, names)
+            ),
+            _ => return None,
+        })
+    }
+
     /// [`Error::Formula`] for the parse error `e` of `formula` in `family`, quoting the
     /// window of the formula around the error's column.
     pub fn formula(family: &str, formula: &str, e: &crate::expr::ParseError) -> Self {
@@ -543,5 +660,101 @@ impl Error {
             excerpt,
             caret,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A command line's naming: the fields it has flags for as `--flag`, an argument as
+    /// typed.
+    struct Cli;
+
+    impl Naming for Cli {
+        fn field(&self, field: &str) -> String {
+            match field {
+                "psi_a" => "--psi-a".into(),
+                "phi0" | "velocity" | "waves" | "setting" | "nx" | "nz" | "sr" => {
+                    format!("--{}", if field == "setting" { "set" } else { field })
+                }
+                other => other.to_owned(),
+            }
+        }
+        fn argument(&self, field: &str, text: &str) -> String {
+            format!("`{} {text}`", self.field(field))
+        }
+    }
+
+    #[test]
+    fn messages_name_fields_and_a_front_end_names_them_its_way() {
+        let cases = [
+            (
+                Error::BadSetting {
+                    text: "gamma=x".into(),
+                    reason: "`x` is not a number".into(),
+                },
+                "cannot read setting `gamma=x`: `x` is not a number",
+                "cannot read `--set gamma=x`: `x` is not a number",
+            ),
+            (
+                Error::BadArgument {
+                    field: "velocity".into(),
+                    text: "exponential:0".into(),
+                    reason: "beta must be non-zero".into(),
+                },
+                "cannot read velocity `exponential:0`: beta must be non-zero",
+                "cannot read `--velocity exponential:0`: beta must be non-zero",
+            ),
+            (
+                Error::IgnoredArgument {
+                    field: "waves".into(),
+                    reason: "it adds to the JSON output".into(),
+                },
+                "`waves` has no effect here: it adds to the JSON output",
+                "`--waves` has no effect here: it adds to the JSON output",
+            ),
+            (
+                Error::TooLarge {
+                    what: "nx * nz".into(),
+                    count: 4,
+                    bytes: 8,
+                    limit: 2,
+                },
+                "nx * nz = 4 needs about 8 bytes, more than the limit of 2 bytes; use fewer points",
+                "--nx * --nz = 4 needs about 8 bytes, more than the limit of 2 bytes; use fewer \
+                 points",
+            ),
+            (
+                check_unit("psi", 2.0).unwrap_err(),
+                "psi = 2 is outside [0, 1]",
+                "psi = 2 is outside [0, 1]",
+            ),
+            (
+                Error::NotInOpenUnit {
+                    name: "psi_a".into(),
+                    value: 1.0,
+                },
+                "psi_a = 1 must lie strictly inside (0, 1): at 0 or 1 the inflow is a single pure \
+                 phase, which does not segregate",
+                "--psi-a = 1 must lie strictly inside (0, 1): at 0 or 1 the inflow is a single \
+                 pure phase, which does not segregate",
+            ),
+            (
+                check_positive("sr", -1.0).unwrap_err(),
+                "sr = -1 must be positive and finite",
+                "--sr = -1 must be positive and finite",
+            ),
+        ];
+        for (e, own, cli) in cases {
+            assert_eq!(e.to_string(), own);
+            assert_eq!(e.message_with(&OwnNames), own);
+            assert_eq!(e.message_with(&Cli), cli);
+        }
+        // A variant that names no input reads the same for every naming.
+        let e = Error::NoPhiD { flux: "f".into() };
+        assert_eq!(e.message_with(&Cli), e.to_string());
+        assert_eq!(name_fields("delta nodes", &Cli), "delta nodes");
+        assert_eq!(name_fields("(nx*nz)", &Cli), "(--nx*--nz)");
     }
 }

@@ -284,7 +284,7 @@ impl FluxFamily {
         [self.formula.to_string(), d1, d2, d3]
     }
 
-    /// Parse `name=value` settings (the CLI's `--set`).
+    /// Parse `name=value` parameter settings.
     pub fn parse_settings(&self, settings: &[String]) -> Result<Vec<(String, f64)>> {
         settings
             .iter()
@@ -624,7 +624,7 @@ impl Flux for ExprFlux {
     }
 }
 
-/// Load a family and instantiate it with `--set`-style settings in one step.
+/// Load a family and instantiate it with `name=value` settings in one step.
 pub fn load_flux(name_or_path: &str, settings: &[String]) -> Result<ExprFlux> {
     let family = FluxFamily::load(name_or_path)?;
     let parsed = family.parse_settings(settings)?;

@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 
 /// Largest flux, velocity or inflow file read, in bytes. A family file is a few hundred
 /// bytes; 1 MiB leaves room for long comments and generated formulas (the formula itself
-/// is capped at [`crate::expr::MAX_FORMULA_CHARS`]) while `--flux /dev/zero` stops at once.
+/// is capped at [`crate::expr::MAX_FORMULA_CHARS`]) while `/dev/zero` as a flux file stops at once.
 pub const MAX_INPUT_FILE_BYTES: u64 = 1 << 20;
 
 /// The UTF-8 byte-order mark some editors write at the start of a text file.
@@ -63,12 +63,13 @@ pub fn strip_bom(text: &str) -> &str {
 }
 
 /// Most memory a requested grid, sample set or output may need, in bytes: a twelfth of the
-/// 24 GiB machine the project runs on, so that a mistyped `--nx 1000000000` is refused
+/// 24 GiB machine the project runs on, so that a mistyped grid of 10^9 points is refused
 /// before allocation instead of aborting the process (or the machine).
 pub const MAX_REQUEST_BYTES: u128 = 2 << 30;
 
 /// Check that `count` items of about `bytes_each` bytes fit in [`MAX_REQUEST_BYTES`];
-/// `what` names the flag(s) in the error.
+/// `what` names the count in field names (`points`, `nx * nz`), which the error writes
+/// through [`crate::error::Error::message_with`].
 pub fn check_memory(what: &str, count: u128, bytes_each: u128) -> Result<()> {
     let bytes = count.saturating_mul(bytes_each);
     if bytes > MAX_REQUEST_BYTES {
@@ -113,8 +114,8 @@ mod tests {
 
     #[test]
     fn memory_estimates_refuse_huge_requests() {
-        assert!(check_memory("--points", 1000, 200).is_ok());
-        let e = check_memory("--nx * --nz", 100_000 * 100_000, 64).unwrap_err();
+        assert!(check_memory("points", 1000, 200).is_ok());
+        let e = check_memory("nx * nz", 100_000 * 100_000, 64).unwrap_err();
         assert!(
             matches!(
                 e,
@@ -125,7 +126,18 @@ mod tests {
             ),
             "{e}"
         );
-        assert!(e.to_string().contains("--nx * --nz = 10000000000"), "{e}");
+        assert!(
+            e.to_string().starts_with("nx * nz = 10000000000 needs"),
+            "{e}"
+        );
+        // A front end names the fields its own way, and only the fields.
+        let flags = |f: &str| format!("--{f}");
+        assert!(
+            e.message_with(&flags)
+                .starts_with("--nx * --nz = 10000000000 needs about 640000000000 bytes"),
+            "{}",
+            e.message_with(&flags)
+        );
         assert!(check_memory("x", u128::MAX, 2).is_err());
     }
 

@@ -48,7 +48,8 @@ pub trait Engine: Flux {
     fn solve_graded(&self, a: &FluxAnalysis, psi_a: f64, sr: f64) -> Result<GradedSolution> {
         crate::graded::solve_graded(self, a, psi_a, sr)
     }
-    /// Which engine this is: `"generic"` or `"closed-form"` (the CLI's `--path` values).
+    /// Which engine this is: `"generic"` or `"closed-form"` (the names a front end chooses an
+    /// engine by).
     fn engine_name(&self) -> &'static str {
         "generic"
     }

@@ -41,7 +41,7 @@
 //! points to lie on the right side of g, so a structure that the inflection search missed
 //! fails loudly instead of silently.
 
-use crate::error::Error;
+use crate::error::{Error, Naming, OwnNames};
 use crate::flux::Flux;
 use crate::numerics::{brent, newton_bracketed, sign_changes};
 
@@ -124,15 +124,16 @@ const ENVELOPE_ROUNDING_ULPS: f64 = 64.0;
 #[non_exhaustive]
 pub enum RiemannError {
     /// A state is not a concentration in [0, 1].
-    #[error("{field} = {value} is not a concentration in [0, 1]")]
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
     BadState {
-        /// Which state: `left` (A, psi < 0) or `right` (B, psi > 0).
+        /// Which state: `left` (A, psi < 0) or `right` (B, psi > 0), written through
+        /// [`RiemannError::message_with`].
         field: String,
         /// The value given.
         value: f64,
     },
-    /// S_r is not positive and finite.
-    #[error("sr = {value} must be positive and finite")]
+    /// S_r (the field `sr`) is not positive and finite.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
     BadSr {
         /// The value given.
         value: f64,
@@ -170,6 +171,36 @@ pub enum RiemannError {
     /// An error of the flux (evaluation, inflection search).
     #[error(transparent)]
     Flux(#[from] Error),
+}
+
+impl RiemannError {
+    /// The message with every field it names (`left`, `right`, `sr`) written by `names`
+    /// ([`Naming`]); `message_with(&OwnNames)` is the [`std::fmt::Display`] form.
+    pub fn message_with(&self, names: &dyn Naming) -> String {
+        match self {
+            RiemannError::Flux(e) => e.message_with(names),
+            other => other.named(names).unwrap_or_else(|| other.to_string()),
+        }
+    }
+
+    /// The message of a variant that names a field; `None` for the others.
+    fn named(&self, names: &dyn Naming) -> Option<String> {
+        Some(match self {
+            RiemannError::BadState { field, value } => {
+                format!(
+                    "{} = {value} is not a concentration in [0, 1]",
+                    names.field(field)
+                )
+            }
+            RiemannError::BadSr { value } => {
+                format!(
+                    "{} = {value} must be positive and finite",
+                    names.field("sr")
+                )
+            }
+            _ => return None,
+        })
+    }
 }
 
 /// The kind of a wave of a Riemann solution.
@@ -1354,6 +1385,17 @@ mod tests {
         let e = solve_riemann(&Quadratic, 0.1, 0.5, 0.0).unwrap_err();
         assert!(matches!(e, RiemannError::BadSr { .. }));
         assert_eq!(e.to_string(), "sr = 0 must be positive and finite");
+        // A front end names the fields its own way.
+        let flags = |f: &str| format!("--{f}");
+        assert_eq!(
+            e.message_with(&flags),
+            "--sr = 0 must be positive and finite"
+        );
+        let e = solve_riemann(&Quadratic, 1.5, 0.5, 1.0).unwrap_err();
+        assert_eq!(
+            e.message_with(&flags),
+            "--left = 1.5 is not a concentration in [0, 1]"
+        );
         let s = solve_riemann(&Quadratic, 0.1, 0.5, 1.0).unwrap();
         assert!(s.phi_at(&Quadratic, -1.0, 0.0).is_err());
     }

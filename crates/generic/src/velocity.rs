@@ -152,11 +152,11 @@ impl UserProfile {
 }
 
 impl VelocityProfile {
-    /// Parse a CLI name: `bagnold`, `plug`, `exponential:BETA`, `linear:SLIP`, or a RON file
+    /// Parse a profile name: `bagnold`, `plug`, `exponential:BETA`, `linear:SLIP`, or a RON file
     /// with a user profile.
     pub fn parse(text: &str) -> Result<Self> {
         let bad = |m: String| Error::BadArgument {
-            flag: "--velocity".to_string(),
+            field: "velocity".to_string(),
             text: text.to_string(),
             reason: m,
         };
@@ -205,7 +205,7 @@ impl VelocityProfile {
         match *self {
             VelocityProfile::Exponential { beta } if beta == 0.0 || !beta.is_finite() => {
                 Err(Error::BadArgument {
-                    flag: "--velocity".to_string(),
+                    field: "velocity".to_string(),
                     text: format!("exponential:{beta}"),
                     reason: "beta must be finite and non-zero (beta -> 0 is the plug profile)"
                         .into(),
@@ -213,7 +213,7 @@ impl VelocityProfile {
             }
             VelocityProfile::LinearShear { slip } if !(0.0..=1.0).contains(&slip) => {
                 Err(Error::BadArgument {
-                    flag: "--velocity".to_string(),
+                    field: "velocity".to_string(),
                     text: format!("linear:{slip}"),
                     reason: "the basal slip s must lie in [0, 1] so that u >= 0".into(),
                 })

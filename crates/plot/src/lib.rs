@@ -35,7 +35,12 @@ pub use plots::{plot_flux, plot_graded, plot_homogeneous};
 pub use render::{parse_style, parse_width, render, render_svg, save, Format, Output};
 pub use scene::Scene;
 
+use segflux_generic::error::{Naming, OwnNames};
+
 /// Everything that can go wrong while drawing.
+///
+/// Messages name the output options by their fields (`format`, `width`, `style`);
+/// [`Error::message_with`] writes them a front end's way.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
@@ -59,6 +64,76 @@ pub enum Error {
     /// A request that cannot be drawn (e.g. a parameter missing from a family).
     #[error("{0}")]
     Invalid(String),
+    /// A `format` list ([`Format::parse_list`]) names a format that is not svg, pdf or png.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    UnknownFormat {
+        /// The unknown format.
+        format: String,
+        /// The list as given.
+        list: String,
+    },
+    /// A `format` list names no format at all.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    NoFormat,
+    /// A page `width` ([`parse_width`]) is not a number with a unit.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    BadWidth {
+        /// The width as given.
+        text: String,
+    },
+    /// A page `width` lies outside [`render::WIDTH_RANGE_CM`].
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    WidthOutOfRange {
+        /// The width as given.
+        text: String,
+    },
+    /// A `style` ([`parse_style`]) that is not one of the styles.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    UnknownStyle {
+        /// The style as given.
+        style: String,
+    },
+}
+
+impl Error {
+    /// The message with every field it names (`format`, `width`, `style`) written by `names`
+    /// ([`Naming`]); `message_with(&OwnNames)` is the [`std::fmt::Display`] form.
+    pub fn message_with(&self, names: &dyn Naming) -> String {
+        match self {
+            Error::Model(e) => e.message_with(names),
+            other => other.named(names).unwrap_or_else(|| other.to_string()),
+        }
+    }
+
+    /// The message of a variant that names a field; `None` for the others.
+    fn named(&self, names: &dyn Naming) -> Option<String> {
+        let (lo, hi) = render::WIDTH_RANGE_CM;
+        Some(match self {
+            Error::UnknownFormat { format, list } => format!(
+                "unknown format `{format}` in {} `{list}`: the formats are svg, pdf and png",
+                names.field("format")
+            ),
+            Error::NoFormat => format!(
+                "{} needs at least one of svg, pdf, png",
+                names.field("format")
+            ),
+            Error::BadWidth { text } => format!(
+                "{} `{text}`: give a number with a unit, e.g. 13cm, 130mm, 5.1in or 368pt",
+                names.field("width")
+            ),
+            Error::WidthOutOfRange { text } => {
+                format!(
+                    "{} `{text}` is outside {lo} to {hi} cm",
+                    names.field("width")
+                )
+            }
+            Error::UnknownStyle { style } => format!(
+                "unknown {} `{style}`: the styles are paper and slides",
+                names.field("style")
+            ),
+            _ => return None,
+        })
+    }
 }
 
 /// Results of this crate.

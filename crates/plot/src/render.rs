@@ -36,9 +36,10 @@ impl Format {
                 "pdf" => Format::Pdf,
                 "png" => Format::Png,
                 other => {
-                    return Err(Error::Invalid(format!(
-                    "unknown format `{other}` in --format `{s}`: the formats are svg, pdf and png"
-                )))
+                    return Err(Error::UnknownFormat {
+                        format: other.to_string(),
+                        list: s.to_string(),
+                    })
                 }
             };
             if !v.contains(&f) {
@@ -46,9 +47,7 @@ impl Format {
             }
         }
         if v.is_empty() {
-            return Err(Error::Invalid(
-                "--format needs at least one of svg, pdf, png".into(),
-            ));
+            return Err(Error::NoFormat);
         }
         Ok(v)
     }
@@ -68,10 +67,8 @@ pub fn parse_width(s: &str) -> Result<f64> {
         ("in", 72.0),
         ("pt", 1.0),
     ];
-    let bad = || {
-        Error::Invalid(format!(
-            "--width `{s}`: give a number with a unit, e.g. 13cm, 130mm, 5.1in or 368pt"
-        ))
+    let bad = || Error::BadWidth {
+        text: s.to_string(),
     };
     let (num, per) = units
         .iter()
@@ -81,20 +78,17 @@ pub fn parse_width(s: &str) -> Result<f64> {
     let pt = v * per;
     let (lo, hi) = (WIDTH_RANGE_CM.0 * PT_PER_CM, WIDTH_RANGE_CM.1 * PT_PER_CM);
     if !(pt.is_finite() && pt >= lo - 1e-9 && pt <= hi + 1e-9) {
-        return Err(Error::Invalid(format!(
-            "--width `{s}` is outside {} to {} cm",
-            WIDTH_RANGE_CM.0, WIDTH_RANGE_CM.1
-        )));
+        return Err(Error::WidthOutOfRange {
+            text: s.to_string(),
+        });
     }
     Ok(pt)
 }
 
 /// Parse a style name.
 pub fn parse_style(s: &str) -> Result<Style> {
-    Style::by_name(s).ok_or_else(|| {
-        Error::Invalid(format!(
-            "unknown --style `{s}`: the styles are paper and slides"
-        ))
+    Style::by_name(s).ok_or_else(|| Error::UnknownStyle {
+        style: s.to_string(),
     })
 }
 
@@ -192,5 +186,41 @@ mod tests {
         assert!(Format::parse_list("svg,jpg").is_err());
         assert!(Format::parse_list("").is_err());
         assert!(parse_style("poster").is_err());
+    }
+
+    #[test]
+    fn option_errors_name_the_fields_and_a_front_end_names_them_its_way() {
+        let flags = |f: &str| format!("--{f}");
+        let cases = [
+            (
+                Format::parse_list("svg,jpg").unwrap_err(),
+                "unknown format `jpg` in format `svg,jpg`: the formats are svg, pdf and png",
+                "unknown format `jpg` in --format `svg,jpg`: the formats are svg, pdf and png",
+            ),
+            (
+                Format::parse_list(" , ").unwrap_err(),
+                "format needs at least one of svg, pdf, png",
+                "--format needs at least one of svg, pdf, png",
+            ),
+            (
+                parse_width("13").unwrap_err(),
+                "width `13`: give a number with a unit, e.g. 13cm, 130mm, 5.1in or 368pt",
+                "--width `13`: give a number with a unit, e.g. 13cm, 130mm, 5.1in or 368pt",
+            ),
+            (
+                parse_width("1cm").unwrap_err(),
+                "width `1cm` is outside 4 to 60 cm",
+                "--width `1cm` is outside 4 to 60 cm",
+            ),
+            (
+                parse_style("poster").unwrap_err(),
+                "unknown style `poster`: the styles are paper and slides",
+                "unknown --style `poster`: the styles are paper and slides",
+            ),
+        ];
+        for (e, own, cli) in cases {
+            assert_eq!(e.to_string(), own);
+            assert_eq!(e.message_with(&flags), cli);
+        }
     }
 }

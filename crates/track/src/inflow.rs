@@ -26,32 +26,66 @@ pub struct NodeLayer {
 }
 
 /// Read an inflow file (RON, or a CSV table read with `velocity` and `interpolation`, see
-/// [`Inflow::from_file`]); errors name the file.
+/// [`Inflow::from_file`]); errors name the file ([`file_error`]).
 pub fn read_inflow(
     path: &str,
     velocity: Option<&VelocityProfile>,
     interpolation: Interpolation,
 ) -> Result<Inflow> {
-    Inflow::from_file(path, velocity, interpolation).map_err(|e| Error::Inflow {
-        flag: path.to_string(),
-        message: match e {
-            segflux_generic::Error::BadInflow { reason, .. } => reason,
-            other => other.to_string(),
-        },
-    })
+    Inflow::from_file(path, velocity, interpolation).map_err(|e| file_error(path, e))
 }
 
-/// The inflow as layers `(psi_lo, psi_hi, phi)`, from the base up. `flag` names the
-/// command-line source in messages.
-pub fn inflow_layers(inflow: &Inflow, n: u32, flag: &str) -> Result<Vec<(f64, f64, f64)>> {
+/// The error of reading the inflow file `path`: an invalid profile as [`Error::Inflow`] of
+/// the field `inflow` with the path (and the line, for a CSV table: `line 3: ...`), any
+/// other error (the file cannot be read, is not UTF-8, ...) as it is.
+pub fn file_error(path: &str, e: segflux_generic::Error) -> Error {
+    match e {
+        segflux_generic::Error::BadInflow {
+            reason,
+            source_name,
+        } => {
+            // A CSV table names the line as `path:LINE`.
+            let line = source_name
+                .strip_prefix(path)
+                .and_then(|r| r.strip_prefix(':'));
+            Error::Inflow {
+                field: "inflow".into(),
+                path: Some(path.to_string()),
+                message: match line {
+                    Some(l) => format!("line {l}: {reason}"),
+                    None => reason,
+                },
+            }
+        }
+        other => other.into(),
+    }
+}
+
+/// The input an inflow is given by, as the field of its messages: `phi0`, `psi_a`,
+/// `layers`, `formula`, or `inflow` for a table.
+pub fn inflow_field(inflow: &Inflow) -> &'static str {
+    match inflow {
+        Inflow::Homogeneous { .. } => "phi0",
+        Inflow::Graded { .. } => "psi_a",
+        Inflow::Layers(_) => "layers",
+        Inflow::Formula(_) => "formula",
+        _ => "inflow",
+    }
+}
+
+/// The inflow as layers `(psi_lo, psi_hi, phi)`, from the base up; an invalid inflow is
+/// [`Error::Inflow`] naming its field ([`inflow_field`]).
+pub fn inflow_layers(inflow: &Inflow, n: u32) -> Result<Vec<(f64, f64, f64)>> {
+    let field = inflow_field(inflow);
     let bad = |e: segflux_generic::Error| Error::Inflow {
-        flag: flag.to_string(),
+        field: field.to_string(),
+        path: None,
         message: match e {
             segflux_generic::Error::BadInflow { reason, .. } => reason,
             other => other.to_string(),
         },
     };
-    inflow.validate(flag).map_err(bad)?;
+    inflow.validate(field).map_err(bad)?;
     Ok(match inflow {
         Inflow::Homogeneous { phi0 } => vec![(0.0, 1.0, *phi0)],
         Inflow::Graded { psi_a } => vec![(0.0, *psi_a, 0.0), (*psi_a, 1.0, 1.0)],

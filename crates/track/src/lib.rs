@@ -82,13 +82,16 @@ pub mod solve;
 
 pub use error::{Error, Result};
 pub use solve::{
-    node_intervals, solve_capped, solve_with, Event, Front, FrontKind, Group, GroupKind,
-    ProfilePiece, TrackSolution, DELTA_MAX, MAX_COUNT, MERGE_TOL,
+    node_intervals, solve_capped, Event, Front, FrontKind, Group, GroupKind, ProfilePiece,
+    TrackSolution, DELTA_MAX, MAX_COUNT, MERGE_TOL,
 };
 
 /// Front tracking of (4.3) for `inflow` up to `xi_end`, with F_delta on nodes of spacing at
-/// most `delta` in (0, 0.1]: the library entry point (see [`solve_with`] for messages that
-/// name a command-line flag).
+/// most `delta` in (0, 0.1]: the library entry point ([`solve_capped`] takes a lower cap
+/// on fronts and interactions than [`MAX_COUNT`]).
+///
+/// The layer 0 <= psi <= 1 is the whole line with ghost states phi = 1 below psi = 0 and
+/// phi = 0 above psi = 1 (see the crate docs for why the no-flux walls need nothing else).
 pub fn solve<F: segflux_generic::Flux + ?Sized>(
     flux: &F,
     sr: f64,
@@ -96,7 +99,7 @@ pub fn solve<F: segflux_generic::Flux + ?Sized>(
     delta: f64,
     xi_end: f64,
 ) -> Result<TrackSolution> {
-    solve_with(flux, sr, inflow, "inflow", delta, xi_end)
+    solve_capped(flux, sr, inflow, delta, xi_end, MAX_COUNT)
 }
 
 #[cfg(test)]

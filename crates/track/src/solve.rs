@@ -169,36 +169,19 @@ pub fn node_intervals(delta: f64) -> Result<u32> {
     // `as u128` saturates, so even 1/5e-324 gives a count the check refuses; every count
     // it lets through is below 2^26 and fits in u32.
     segflux_generic::input::check_memory(
-        "--delta nodes",
+        "delta nodes",
         (n as u128).saturating_add(1),
         BYTES_PER_NODE,
     )?;
     Ok(n as u32)
 }
 
-/// Solve (4.3) by front tracking for the inflow `inflow` (`flag` names its command-line
-/// source in messages) up to `xi_end`, with F_delta on nodes of spacing at most `delta`.
-///
-/// The layer 0 <= psi <= 1 is the whole line with ghost states phi = 1 below psi = 0 and
-/// phi = 0 above psi = 1 (see the crate docs for why the no-flux walls need nothing else).
-pub fn solve_with<F: Flux + ?Sized>(
-    flux: &F,
-    sr: f64,
-    inflow: &Inflow,
-    flag: &str,
-    delta: f64,
-    xi_end: f64,
-) -> Result<TrackSolution> {
-    solve_capped(flux, sr, inflow, flag, delta, xi_end, MAX_COUNT)
-}
-
-/// [`solve_with`] with a cap on fronts and interactions below [`MAX_COUNT`] (a caller with
+/// [`crate::solve`] with a cap on fronts and interactions below [`MAX_COUNT`] (a caller with
 /// a time or memory budget); the cap is clamped to at most [`MAX_COUNT`].
 pub fn solve_capped<F: Flux + ?Sized>(
     flux: &F,
     sr: f64,
     inflow: &Inflow,
-    flag: &str,
     delta: f64,
     xi_end: f64,
     cap: usize,
@@ -211,7 +194,7 @@ pub fn solve_capped<F: Flux + ?Sized>(
         return Err(Error::BadXiEnd { value: xi_end });
     }
     segflux_generic::validate(flux)?;
-    let layers = inflow_layers(inflow, n, flag)?;
+    let layers = inflow_layers(inflow, n)?;
     let mass_inflow = layers.iter().map(|(a, b, v)| (b - a) * v).sum();
     let initial = project(&layers, n);
     let fd = FluxDelta::new(flux, sr, n);

@@ -232,13 +232,20 @@ fn graded_collisions_at_the_base_wall() {
 }
 
 #[test]
-fn bad_input_is_a_typed_error_naming_the_flag() {
+fn bad_input_is_a_typed_error_naming_the_field() {
     let f = flux("cubic", &[]);
     let g = Inflow::Graded { psi_a: 0.5 };
+    // A front end writes the fields its own way (here as a command line would), and other
+    // words as they are.
+    let flags = |word: &str| match word {
+        "delta" | "xi_end" | "sr" | "phi0" | "inflow" => format!("--{}", word.replace('_', "-")),
+        other => other.to_owned(),
+    };
     for d in [0.0, -1.0, 0.2, f64::NAN] {
         let e = solve(&f, 0.5, &g, d, 1.0).unwrap_err();
         assert!(matches!(e, Error::BadDelta { .. }), "{e}");
-        assert!(e.to_string().starts_with("--delta = "), "{e}");
+        assert!(e.to_string().starts_with("delta = "), "{e}");
+        assert!(e.message_with(&flags).starts_with("--delta = "), "{e}");
     }
     // So small a delta that its nodes do not fit in memory: refused before allocation
     // (1e-9 aborted the process on an 8 GB allocation; 5e-324 would overflow the u32 count).
@@ -248,33 +255,53 @@ fn bad_input_is_a_typed_error_naming_the_flag() {
             matches!(e, Error::Flux(segflux_generic::Error::TooLarge { .. })),
             "{e}"
         );
-        assert!(e.to_string().starts_with("--delta nodes = "), "{e}");
+        assert!(e.to_string().starts_with("delta nodes = "), "{e}");
+        assert!(
+            e.message_with(&flags).starts_with("--delta nodes = "),
+            "{e}"
+        );
     }
     let e = solve(&f, 0.5, &g, 0.05, -1.0).unwrap_err();
-    assert!(e.to_string().starts_with("--xi-end = -1"), "{e}");
+    assert!(e.to_string().starts_with("xi_end = -1"), "{e}");
+    assert!(e.message_with(&flags).starts_with("--xi-end = -1"), "{e}");
+    let e = solve(&f, -0.5, &g, 0.05, 1.0).unwrap_err();
+    assert_eq!(e.to_string(), "sr = -0.5 must be positive and finite");
     let bad = Inflow::Layers(vec![
         Layer { top: 0.6, phi: 0.2 },
         Layer { top: 0.4, phi: 0.3 },
         Layer { top: 1.0, phi: 0.3 },
     ]);
-    let e = crate::solve_with(&f, 0.5, &bad, "--inflow l.ron", 0.05, 1.0).unwrap_err();
-    assert!(e.to_string().starts_with("--inflow l.ron: layer 1"), "{e}");
+    let e = solve(&f, 0.5, &bad, 0.05, 1.0).unwrap_err();
+    assert!(e.to_string().starts_with("layers: layer 1"), "{e}");
     let bad = Inflow::Layers(vec![Layer { top: 1.0, phi: 1.2 }]);
-    let e = crate::solve_with(&f, 0.5, &bad, "--inflow l.ron", 0.05, 1.0).unwrap_err();
+    let e = solve(&f, 0.5, &bad, 0.05, 1.0).unwrap_err();
     assert!(
         e.to_string().contains("phi = 1.2 must lie in [0, 1]"),
         "{e}"
     );
-    let e = crate::solve_with(
-        &f,
-        0.5,
-        &Inflow::Homogeneous { phi0: 1.5 },
-        "--phi0",
-        0.05,
-        1.0,
-    )
-    .unwrap_err();
-    assert!(e.to_string().starts_with("--phi0: phi0 = 1.5"), "{e}");
+    let e = solve(&f, 0.5, &Inflow::Homogeneous { phi0: 1.5 }, 0.05, 1.0).unwrap_err();
+    assert!(
+        matches!(e, Error::Inflow { ref field, path: None, .. } if field == "phi0"),
+        "{e:?}"
+    );
+    assert!(e.to_string().starts_with("phi0: phi0 = 1.5"), "{e}");
+    assert!(
+        e.message_with(&flags).starts_with("--phi0: phi0 = 1.5"),
+        "{e}"
+    );
+    // A file's errors name the file, and the line of a CSV table.
+    let e = crate::inflow::file_error(
+        "t.csv",
+        segflux_generic::Error::BadInflow {
+            source_name: "t.csv:3".into(),
+            reason: "psi must ascend".into(),
+        },
+    );
+    assert_eq!(e.to_string(), "inflow t.csv: line 3: psi must ascend");
+    assert_eq!(
+        e.message_with(&flags),
+        "--inflow t.csv: line 3: psi must ascend"
+    );
 }
 
 #[test]
@@ -356,7 +383,7 @@ fn the_front_and_interaction_cap_is_an_error_with_the_count() {
     let g = Inflow::Graded { psi_a: 0.5 };
     let full = solve(&f, 0.5, &g, 1.0 / 256.0, 10.0).unwrap();
     assert!(full.interactions > 100 && full.fronts.len() > 300);
-    let e = crate::solve_capped(&f, 0.5, &g, "--psi-a", 1.0 / 256.0, 10.0, 300).unwrap_err();
+    let e = crate::solve_capped(&f, 0.5, &g, 1.0 / 256.0, 10.0, 300).unwrap_err();
     match e {
         Error::TooMany {
             what,
@@ -369,9 +396,11 @@ fn the_front_and_interaction_cap_is_an_error_with_the_count() {
         }
         other => panic!("{other}"),
     }
-    let e = crate::solve_capped(&f, 0.5, &g, "--psi-a", 1.0 / 256.0, 10.0, 300).unwrap_err();
+    let e = crate::solve_capped(&f, 0.5, &g, 1.0 / 256.0, 10.0, 300).unwrap_err();
     assert!(
-        e.to_string().contains("fronts reached the cap of 300"),
+        e.to_string().contains("fronts reached the cap of 300")
+            && e.to_string()
+                .ends_with("(use a larger delta or a shorter xi_end)"),
         "{e}"
     );
     // (The interaction count is guarded the same way; in the runs measured here fronts
@@ -380,7 +409,7 @@ fn the_front_and_interaction_cap_is_an_error_with_the_count() {
     // The initial Riemann problems emit more than 100 fronts of F_delta at 1/256 (the fan
     // and semi-shock at psi_A): under a cap of 100 the run is refused before they are
     // built, at xi = 0, with the count they would have made.
-    let e = crate::solve_capped(&f, 0.5, &g, "--psi-a", 1.0 / 256.0, 10.0, 100).unwrap_err();
+    let e = crate::solve_capped(&f, 0.5, &g, 1.0 / 256.0, 10.0, 100).unwrap_err();
     match e {
         Error::TooMany {
             what, count, xi, ..
