@@ -14,8 +14,10 @@
 
 use segflux_generic::error::Naming;
 
-/// Each library field that a message can name, and the flag that sets it. A field that is
-/// not here (`psi`, `S_r`) is written as the library writes it. The counts of memory
+/// Each library field that a message can name, and the flag that sets it: the fields of
+/// the library's errors and those of the errors the command line raises itself
+/// (`at`, `points`, `waves`, ...). A field that is not here (`psi`, `S_r`, `layers`) is
+/// written as the library writes it. The counts of memory
 /// errors name several fields at once (`nx * nz` becomes `--nx * --nz`; `delta nodes`, the
 /// node count of F_delta, `--delta nodes`).
 pub const FLAGS: &[(&str, &str)] = &[
@@ -23,9 +25,7 @@ pub const FLAGS: &[(&str, &str)] = &[
     ("cells", "--cells"),
     ("cfl", "--cfl"),
     ("delta", "--delta"),
-    ("dpi", "--dpi"),
-    ("dr", "--dr"),
-    ("engine", "--engine"),
+    ("flux", "--flux"),
     ("format", "--format"),
     ("grid", "--grid"),
     ("inflow", "--inflow"),
@@ -37,6 +37,7 @@ pub const FLAGS: &[(&str, &str)] = &[
     ("nx", "--nx"),
     ("nz", "--nz"),
     ("out", "--out"),
+    ("phi", "--phi"),
     ("phi0", "--phi0"),
     ("points", "--points"),
     ("psi_a", "--psi-a"),

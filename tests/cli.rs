@@ -33,11 +33,14 @@ fn bad_inputs_give_clear_errors() {
     let e = segflux_err(&["analyse", "--flux", "cubic", "--set", "gamma=1.5"]);
     assert!(e.contains("outside its range [0, 1]"), "{e}");
     let e = segflux_err(&["analyse", "--flux", "cubic", "--set", "gamma"]);
-    assert!(e.contains("expected NAME=VALUE"), "{e}");
+    assert!(
+        e.contains("cannot read `--set gamma`: expected NAME=VALUE"),
+        "{e}"
+    );
     let e = segflux_err(&["analyse", "--flux", "cubic", "--set", "gamma=abc"]);
     assert!(e.contains("`abc` is not a number"), "{e}");
     let e = segflux_err(&["image", "--flux", "cubic", "--phi", "1.5"]);
-    assert!(e.contains("phi = 1.5 is outside [0, 1]"), "{e}");
+    assert!(e.contains("--phi = 1.5 is outside [0, 1]"), "{e}");
 }
 
 fn write_temp(name: &str, text: &str) -> String {

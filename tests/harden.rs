@@ -838,7 +838,11 @@ fn loop_caps_name_the_count() {
         "--max-steps",
         "10",
     ]);
-    assert!(e.contains("more than the limit of 10"), "{e}");
+    assert!(
+        e.contains("more than the limit of 10")
+            && e.contains("a shorter --xi-end, or raise the step limit (--max-steps)"),
+        "{e}"
+    );
 }
 
 /// Class 8: an inflow far below the flush threshold of the upwind tail (phi0 = 1e-300)

@@ -491,3 +491,127 @@ const AFTER: &str = "--after";
         Path::new("crates/x/src/expr")
     );
 }
+
+/// The command line writes the fields of the library's messages as its flags, in messages
+/// of every crate: generic (value checks, arguments, memory caps, the closed-form engine),
+/// riemann, track, fv and plot.
+#[test]
+fn the_command_line_names_its_flags_in_library_messages() {
+    use crate::segflux_err;
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &[
+                "homogeneous",
+                "--flux",
+                "cubic",
+                "--phi0",
+                "1.5",
+                "--sr",
+                "1",
+            ],
+            "error: --phi0 = 1.5 must lie strictly inside (0, 1)",
+        ),
+        (
+            &["graded", "--flux", "cubic", "--psi-a", "0", "--sr", "1"],
+            "error: --psi-a = 0 must lie strictly inside (0, 1)",
+        ),
+        (
+            &[
+                "homogeneous",
+                "--flux",
+                "cubic",
+                "--phi0",
+                "0.5",
+                "--sr",
+                "-1",
+            ],
+            "error: --sr = -1 must be positive and finite",
+        ),
+        (
+            &[
+                "homogeneous",
+                "--flux",
+                "quartic",
+                "--phi0",
+                "0.5",
+                "--sr",
+                "1",
+                "--path",
+                "closed-form",
+            ],
+            "only (`--flux cubic`); use the generic engine",
+        ),
+        (
+            &[
+                "simulate", "--flux", "cubic", "--phi0", "0.5", "--sr", "1", "--cells", "100",
+                "--xi-end", "-1",
+            ],
+            "error: --xi-end = -1 is not allowed: it must be >= 0 and finite",
+        ),
+        (
+            &[
+                "simulate", "--flux", "cubic", "--phi0", "0.5", "--sr", "1", "--cells", "0",
+                "--xi-end", "1",
+            ],
+            "error: --cells = 0 is not allowed",
+        ),
+        (
+            &[
+                "track", "--flux", "cubic", "--psi-a", "0.5", "--sr", "1", "--delta", "0.05",
+                "--xi-end", "-1",
+            ],
+            "error: --xi-end = -1 must be finite and >= 0",
+        ),
+        (
+            &[
+                "track", "--flux", "cubic", "--psi-a", "0.5", "--sr", "-1", "--delta", "0.05",
+                "--xi-end", "1",
+            ],
+            "error: --sr = -1 must be positive and finite",
+        ),
+        (
+            &[
+                "riemann", "--flux", "cubic", "--left", "0.1", "--right", "1.5", "--sr", "1",
+            ],
+            "error: --right = 1.5 is not a concentration in [0, 1]",
+        ),
+        (
+            &[
+                "plot",
+                "homogeneous",
+                "--flux",
+                "cubic",
+                "--phi0",
+                "0.5",
+                "--out",
+                "-",
+                "--format",
+                "svg,jpg",
+            ],
+            "error: unknown format `jpg` in --format `svg,jpg`",
+        ),
+        (
+            &[
+                "plot",
+                "homogeneous",
+                "--flux",
+                "cubic",
+                "--phi0",
+                "0.5",
+                "--out",
+                "-",
+                "--width",
+                "1cm",
+            ],
+            "error: --width `1cm` is outside 4 to 60 cm",
+        ),
+    ];
+    for (args, want) in cases {
+        let e = segflux_err(args);
+        assert!(e.contains(want), "segflux {args:?}: {e}");
+        // The library's own spelling of a field never reaches the command line.
+        for own in ["psi_a =", "xi_end", "max_steps", "(flux `cubic`)"] {
+            assert!(!e.contains(own), "segflux {args:?}: {e}");
+        }
+    }
+}

@@ -265,12 +265,12 @@ pub enum Error {
         /// Its value.
         value: f64,
     },
-    /// The closed-form engine (`"closed-form"`, [`crate::model::Engine::engine_name`]) was asked for a
-    /// flux that is not the cubic family (3.4).
-    #[error(
-        "flux `{flux}`: closed forms exist for the cubic family (3.4) only \
-         (the built-in family `cubic`); use the generic engine for this flux"
-    )]
+    /// The closed-form engine (`"closed-form"`, [`crate::model::Engine::engine_name`]) was
+    /// asked for a flux that is not the cubic family (3.4).
+    ///
+    /// The message names the family as the argument `cubic` of the field `flux`
+    /// ([`Naming::argument`]).
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
     NoClosedForm {
         /// Flux name.
         flux: String,
@@ -635,6 +635,11 @@ impl Error {
             Error::IgnoredArgument { field, reason } => {
                 format!("`{}` has no effect here: {reason}", names.field(field))
             }
+            Error::NoClosedForm { flux } => format!(
+                "flux `{flux}`: closed forms exist for the cubic family (3.4) only ({}); use \
+                 the generic engine for this flux",
+                names.argument("flux", "cubic")
+            ),
             Error::TooLarge {
                 what,
                 count,
@@ -675,7 +680,7 @@ mod tests {
         fn field(&self, field: &str) -> String {
             match field {
                 "psi_a" => "--psi-a".into(),
-                "phi0" | "velocity" | "waves" | "setting" | "nx" | "nz" | "sr" => {
+                "phi0" | "velocity" | "waves" | "setting" | "nx" | "nz" | "sr" | "flux" => {
                     format!("--{}", if field == "setting" { "set" } else { field })
                 }
                 other => other.to_owned(),
@@ -751,6 +756,13 @@ mod tests {
             assert_eq!(e.message_with(&OwnNames), own);
             assert_eq!(e.message_with(&Cli), cli);
         }
+        let e = Error::NoClosedForm { flux: "f".into() };
+        assert_eq!(
+            e.to_string(),
+            "flux `f`: closed forms exist for the cubic family (3.4) only (flux `cubic`); use \
+             the generic engine for this flux"
+        );
+        assert!(e.message_with(&Cli).contains("only (`--flux cubic`); use"));
         // A variant that names no input reads the same for every naming.
         let e = Error::NoPhiD { flux: "f".into() };
         assert_eq!(e.message_with(&Cli), e.to_string());
