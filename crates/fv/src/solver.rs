@@ -246,7 +246,7 @@ fn straddles_inflection(inflections: &[f64], lo: f64, hi: f64) -> bool {
     k < inflections.len() && inflections[k] < hi
 }
 
-/// Points sampled on a chord by [`oleinik_chord`] besides the inflection points inside
+/// Points sampled on a chord by `oleinik_chord` besides the inflection points inside
 /// it: between consecutive samples and inflections F is convex or concave, so F minus the
 /// chord has at most one interior extremum per piece; 16 samples resolve the pieces of the
 /// fluxes with up to ~8 inflection points in a span.

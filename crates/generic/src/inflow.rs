@@ -106,7 +106,7 @@ const FORMULA_BOUND_SLACK: f64 = 1e-12;
 
 impl Table {
     /// A table from samples; `source_name` is used in messages. The psi must ascend
-    /// strictly from 0 to 1 (ends within [`TABLE_END_SLACK`] are snapped), the phi lie in
+    /// strictly from 0 to 1 (ends within `TABLE_END_SLACK` are snapped), the phi lie in
     /// [0, 1], and there must be at least two samples.
     pub fn new(
         mut psi: Vec<f64>,

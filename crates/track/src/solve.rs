@@ -176,7 +176,7 @@ pub fn node_intervals(delta: f64) -> Result<u32> {
     Ok(n as u32)
 }
 
-/// [`crate::solve`] with a cap on fronts and interactions below [`MAX_COUNT`] (a caller with
+/// [`crate::solve()`] with a cap on fronts and interactions below [`MAX_COUNT`] (a caller with
 /// a time or memory budget); the cap is clamped to at most [`MAX_COUNT`].
 pub fn solve_capped<F: Flux + ?Sized>(
     flux: &F,
