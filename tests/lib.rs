@@ -8,6 +8,7 @@ mod fluxes;
 mod guide;
 mod harden;
 mod inflow;
+mod library_words;
 mod mirror;
 mod oracle;
 mod paper;
