@@ -674,7 +674,7 @@ fn the_guide_runner_catches_what_it_should() {
         "{e}"
     );
     // An expected failure: the exit and the stderr are both checked.
-    try_block("segflux graded --flux cubic --psi-a 1.5 --sr 0.5\n# expect-error: psi_a = 1.5")
+    try_block("segflux graded --flux cubic --psi-a 1.5 --sr 0.5\n# expect-error: --psi-a = 1.5")
         .expect("an expected error passes");
     let e = try_block("echo fine\n# expect-error: anything").unwrap_err();
     assert!(e.contains("succeeded"), "{e}");
