@@ -1,0 +1,2 @@
+//! Criterion benchmarks of the mixture march (filled in with the solver).
+fn main() {}
