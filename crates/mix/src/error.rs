@@ -215,6 +215,32 @@ pub enum Error {
 /// Result alias of this crate.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
+/// `value` must be positive and finite.
+pub(crate) fn positive(name: &str, value: f64) -> Result<f64> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name: name.to_string(),
+            value,
+            requirement: "it must be positive and finite".to_string(),
+        })
+    }
+}
+
+/// `value` must be >= 0 and finite.
+pub(crate) fn non_negative(name: &str, value: f64) -> Result<f64> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name: name.to_string(),
+            value,
+            requirement: "it must be >= 0 and finite".to_string(),
+        })
+    }
+}
+
 /// A composition for messages: `phi_fine = 0.2, phi_medium = 0.3, phi_coarse = 0.5`.
 pub fn composition_text(species: &[String], phi: &[f64]) -> String {
     species

@@ -19,7 +19,17 @@ pub mod error;
 pub mod inflow;
 pub mod law;
 pub mod mixture;
+pub mod solver;
+pub mod speeds;
+
+#[cfg(test)]
+mod tests;
 
 pub use error::{Error, Result};
 pub use inflow::{MixInflow, MixLayer};
 pub use mixture::{load_mixture, Mixture, MixtureFamily, MixtureSpec, Pair, PairSpec};
+pub use segflux_fv::{Grid, Limiter, Order};
+pub use solver::{
+    simulate, EllipticEvent, EllipticPolicy, MixConfig, MixRun, MixSolver, MixStation, MixStats,
+};
+pub use speeds::{speeds, Class, Speeds};

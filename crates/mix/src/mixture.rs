@@ -487,8 +487,8 @@ impl Mixture {
         &self.pairs
     }
 
-    /// The antisymmetric matrix of constant effective rates R (row-major N x N, R[l][s] =
-    /// rate g, R[s][l] = -rate g) when every pair law is a constant; `None` otherwise. Then
+    /// The antisymmetric matrix of constant effective rates R (row-major N x N, `R[l][s]` =
+    /// rate g, `R[s][l]` = -rate g) when every pair law is a constant; `None` otherwise. Then
     /// Phi_k = phi_k (R phi)_k.
     pub fn constant_rates(&self) -> Option<Vec<f64>> {
         let n = self.len();

@@ -1,0 +1,401 @@
+//! Tests of the march against independent answers: the bidisperse exact solutions of
+//! segflux-generic and front tracking of segflux-track (N = 2), reductions of ternary
+//! mixtures to bidisperse problems, conservation, positivity.
+//!
+//! Convergence criterion used throughout ([`assert_converges`]): on three grids (h, h/2,
+//! h/4) the least-squares slope of log L1 against log h must be at least
+//! [`MIN_REFINEMENT_ORDER`], and on the finest grid the error must be within
+//! [`FV_REFERENCE_FACTOR`] of segflux-fv's error on the same problem and grid (its exact
+//! Godunov flux is the least dissipative first-order flux, so it is the yardstick of what a
+//! scheme of this order achieves there). Three grids rather than two: where a shock crosses
+//! cell edges differently on two grids, the error of one pair can stall (segflux-fv itself
+//! goes from 1.43e-3 to 1.28e-3 between 100 and 200 cells on the three-layer problem).
+
+use segflux_fv::{exact_cell_averages, Config, Grid, Inflow, Layer, Order};
+use segflux_generic::{analyse, load_flux, solve_graded, solve_homogeneous, ExprFlux};
+
+use crate::{simulate, MixConfig, MixInflow, MixLayer, Mixture};
+
+/// Smallest observed L1 order accepted (the least-squares slope over [`GRIDS`]): a monotone
+/// scheme converges at least like h^(1/2) in L1 where the solution has shocks (Kuznetsov
+/// 1976); the slopes measured here over 50-200 cells were 0.57-1.10 at first order and
+/// 0.79-1.18 at second order; an order below 1/2 means the scheme is not converging to that
+/// solution.
+const MIN_REFINEMENT_ORDER: f64 = 0.5;
+/// Largest ratio of the mixture march's L1 error to segflux-fv's on the same grid: the
+/// Rusanov flux is more dissipative than the exact Godunov flux of segflux-fv; the ratios
+/// measured at 200 cells were 1.04-2.0 at first order (2.0: the homogeneous convex case,
+/// whose shocks are slow) and 0.68-1.51 at second order (different limiters and entropy
+/// treatment), so 2.5 fails a scheme that converges to the solution at a visibly worse
+/// rate.
+const FV_REFERENCE_FACTOR: f64 = 2.5;
+/// The grids of the default tests (cells).
+const GRIDS: [usize; 3] = [50, 100, 200];
+/// Node spacing of the front-tracking reference: its L1 error is O(delta) ~ 1e-3 at most,
+/// below the FV errors it is compared with at 200 cells (> 2e-3) by a factor 2 or more.
+const TRACK_DELTA: f64 = 1.0 / 1024.0;
+/// Largest mass drift of a run (any species, relative to the total mass 1): a few ulps per
+/// step over at most a few thousand steps.
+const MASS_DRIFT_TOL: f64 = 1e-13;
+/// Largest |sum_k phi_k - 1| of a run: rounding, as for the mass.
+const SUM_TOL: f64 = 1e-13;
+
+/// The bidisperse family `family` (cubic or quartic) as a two-species mixture: fines and
+/// coarse, g = `law` in phi_s with the rate the family's normalisation A, and the segflux
+/// flux it must reproduce.
+pub(crate) fn bidisperse(family: &str, law: &str, gamma: f64) -> (Mixture, ExprFlux) {
+    let flux = load_flux(family, &[format!("gamma={gamma}")]).unwrap();
+    let a = flux.scale();
+    let mix = Mixture::from_pairs(
+        "bidisperse",
+        &["fine", "coarse"],
+        &[("coarse", "fine", a, law)],
+        &[("gamma", gamma)],
+    )
+    .unwrap();
+    (mix, flux)
+}
+
+/// Species k's profile of a cell-major state.
+pub(crate) fn species(phi: &[f64], k: usize, n: usize) -> Vec<f64> {
+    phi.iter().skip(k).step_by(n).copied().collect()
+}
+
+/// A bidisperse inflow both as a segflux-fv inflow of the fines and as layers of the
+/// mixture (fines, coarse) with `extra` zero species inserted at `at`.
+fn two_species_layers(layers: &[(f64, f64)], extra_at: Option<usize>) -> (Inflow, MixInflow) {
+    let fv = Inflow::Layers(
+        layers
+            .iter()
+            .map(|&(top, phi)| Layer { top, phi })
+            .collect(),
+    );
+    let mix = MixInflow::Layers(
+        layers
+            .iter()
+            .map(|&(top, phi)| {
+                let mut c = vec![phi, 1.0 - phi];
+                if let Some(k) = extra_at {
+                    c.insert(k, 0.0);
+                }
+                MixLayer { top, phi: c }
+            })
+            .collect(),
+    );
+    (fv, mix)
+}
+
+/// The problems of the bidisperse reductions: (label, layers (top, phi_fines)).
+const PROBLEMS: [(&str, &[(f64, f64)]); 3] = [
+    ("homogeneous phi0 = 0.5", &[(1.0, 0.5)]),
+    ("graded psi_A = 0.5", &[(0.5, 0.0), (1.0, 1.0)]),
+    ("three layers", &[(0.25, 0.3), (0.6, 0.9), (1.0, 0.1)]),
+];
+
+const SR: f64 = 0.5;
+const XI: f64 = 1.0;
+
+/// The exact (or front-tracking) solution of a problem of [`PROBLEMS`], solved once.
+pub(crate) enum Reference {
+    /// Section 5.
+    Homogeneous(segflux_generic::HomogeneousSolution),
+    /// Section 6.
+    Graded(segflux_generic::GradedSolution),
+    /// Front tracking at [`TRACK_DELTA`].
+    Track(Box<segflux_track::TrackSolution>),
+}
+
+impl Reference {
+    /// Solve the problem with the exact engines (one layer: homogeneous; two layers 0 | 1:
+    /// graded) or by front tracking.
+    #[allow(clippy::float_cmp)] // the graded inflow is exactly 0 below, 1 above
+    pub(crate) fn new(flux: &ExprFlux, layers: &[(f64, f64)]) -> Reference {
+        let a = analyse(flux).unwrap();
+        match layers {
+            [(_, phi0)] => Reference::Homogeneous(solve_homogeneous(flux, &a, *phi0, SR).unwrap()),
+            [(psi_a, lo), (_, hi)] if *lo == 0.0 && *hi == 1.0 => {
+                Reference::Graded(solve_graded(flux, &a, *psi_a, SR).unwrap())
+            }
+            _ => {
+                let (fv, _) = two_species_layers(layers, None);
+                Reference::Track(Box::new(
+                    segflux_track::solve(flux, SR, &fv, TRACK_DELTA, XI).unwrap(),
+                ))
+            }
+        }
+    }
+
+    /// The fines' cell averages at [`XI`].
+    pub(crate) fn cells(&self, flux: &ExprFlux, grid: &Grid) -> Vec<f64> {
+        match self {
+            Reference::Homogeneous(s) => exact_cell_averages(s, flux, grid, XI).unwrap(),
+            Reference::Graded(s) => exact_cell_averages(s, flux, grid, XI).unwrap(),
+            Reference::Track(t) => t.cell_averages(XI, grid.psi_edges()).unwrap(),
+        }
+    }
+}
+
+/// segflux-fv's L1 error for the same problem.
+fn fv_error(
+    flux: &ExprFlux,
+    reference: &Reference,
+    layers: &[(f64, f64)],
+    order: Order,
+    cells: usize,
+) -> f64 {
+    let grid = Grid::uniform(cells).unwrap();
+    let (fv, _) = two_species_layers(layers, None);
+    let run = segflux_fv::simulate(
+        flux,
+        grid.clone(),
+        &fv,
+        Config::new(SR).order(order),
+        XI,
+        &[],
+        &mut |_| {},
+    )
+    .unwrap();
+    grid.l1_distance(&run.last().phi, &reference.cells(flux, &grid))
+}
+
+/// The least-squares slope of log(error) against log(1 / cells): the observed order.
+pub(crate) fn observed_order(cells: &[usize], errors: &[f64]) -> f64 {
+    let x: Vec<f64> = cells.iter().map(|&c| (c as f64).ln()).collect();
+    let y: Vec<f64> = errors.iter().map(|e| -e.ln()).collect();
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxy: f64 = x.iter().zip(&y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
+    sxy / sxx
+}
+
+/// Check the criterion of the module docs for errors on [`GRIDS`].
+fn assert_converges(what: &str, errors: [f64; 3], fv_fine: f64) {
+    let order = observed_order(&GRIDS, &errors);
+    assert!(
+        order >= MIN_REFINEMENT_ORDER,
+        "{what}: L1 {errors:?} on {GRIDS:?} cells, observed order {order:.2}"
+    );
+    assert!(
+        errors[2] <= FV_REFERENCE_FACTOR * fv_fine,
+        "{what}: L1 {:.3e} at {} cells vs segflux-fv {fv_fine:.3e}",
+        errors[2],
+        GRIDS[2]
+    );
+}
+
+/// March `mix` on `inflow` and return the fines' profile (`fines` lists the species whose
+/// sum is compared) with the checks every run must pass.
+fn march(
+    mix: &Mixture,
+    inflow: &MixInflow,
+    order: Order,
+    cells: usize,
+    fines: &[usize],
+) -> (Grid, Vec<f64>) {
+    let grid = Grid::uniform(cells).unwrap();
+    let run = simulate(
+        mix,
+        grid.clone(),
+        inflow,
+        MixConfig::new(SR).order(order),
+        XI,
+        &[],
+        &mut |_| {},
+    )
+    .unwrap();
+    let s = &run.stats;
+    assert!(
+        s.mass_drift < MASS_DRIFT_TOL,
+        "mass drift {:e}",
+        s.mass_drift
+    );
+    assert!(s.sum_error < SUM_TOL, "sum error {:e}", s.sum_error);
+    assert!(s.phi_min >= 0.0, "phi_min {:e}", s.phi_min);
+    let n = mix.len();
+    let last = &run.last().phi;
+    let profile = (0..cells)
+        .map(|i| fines.iter().map(|&k| last[i * n + k]).sum())
+        .collect();
+    (grid, profile)
+}
+
+/// N = 2 with the cubic at gamma = 0.35 (convex) and 0.9 (non-convex: semi-shocks), and the
+/// quartic at 0.8: the march converges to the exact homogeneous (section 5) and graded
+/// (section 6) solutions of segflux-generic and to front tracking for a three-layer inflow,
+/// at first and second order.
+#[test]
+fn bidisperse_reproduces_exact_solutions_and_tracking() {
+    let cases = [
+        ("cubic", "1 - gamma * phi_s", 0.35),
+        ("cubic", "1 - gamma * phi_s", 0.9),
+        ("quartic", "(1 - gamma * phi_s)^2", 0.8),
+    ];
+    for (family, law, gamma) in cases {
+        let (mix, flux) = bidisperse(family, law, gamma);
+        for (label, layers) in PROBLEMS {
+            let (_, inflow) = two_species_layers(layers, None);
+            let reference = Reference::new(&flux, layers);
+            for order in [Order::First, Order::Second] {
+                let errors = GRIDS.map(|cells| {
+                    let (grid, fines) = march(&mix, &inflow, order, cells, &[0]);
+                    grid.l1_distance(&fines, &reference.cells(&flux, &grid))
+                });
+                let what = format!("{family} gamma = {gamma}, {label}, {order:?}");
+                let fv = fv_error(&flux, &reference, layers, order, GRIDS[2]);
+                assert_converges(&what, errors, fv);
+            }
+        }
+    }
+}
+
+/// A ternary mixture whose middle species is absent everywhere is the bidisperse problem of
+/// the other two: the absent species stays exactly zero (every term of its update carries
+/// its concentration), and the other two converge to the bidisperse solution.
+#[test]
+#[allow(clippy::float_cmp)] // the absent species must stay exactly zero
+fn ternary_with_an_absent_species_is_bidisperse() {
+    let gamma = 0.9;
+    let flux = load_flux("cubic", &[format!("gamma={gamma}")]).unwrap();
+    let a = flux.scale();
+    let mix = Mixture::from_pairs(
+        "ternary",
+        &["fine", "medium", "coarse"],
+        &[
+            ("medium", "fine", 0.7, "1 + phi_coarse"),
+            ("coarse", "fine", a, "1 - gamma * phi_s"),
+            ("coarse", "medium", 1.3, "1"),
+        ],
+        &[("gamma", gamma)],
+    )
+    .unwrap();
+    for (label, layers) in PROBLEMS {
+        let (_, inflow) = two_species_layers(layers, Some(1));
+        let reference = Reference::new(&flux, layers);
+        for order in [Order::First, Order::Second] {
+            let errors = GRIDS.map(|cells| {
+                let grid = Grid::uniform(cells).unwrap();
+                let run = simulate(
+                    &mix,
+                    grid.clone(),
+                    &inflow,
+                    MixConfig::new(SR).order(order),
+                    XI,
+                    &[],
+                    &mut |_| {},
+                )
+                .unwrap();
+                let last = &run.last().phi;
+                assert!(species(last, 1, 3).iter().all(|&p| p == 0.0));
+                grid.l1_distance(&species(last, 0, 3), &reference.cells(&flux, &grid))
+            });
+            assert_converges(
+                &format!("absent medium, {label}, {order:?}"),
+                errors,
+                fv_error(&flux, &reference, layers, order, GRIDS[2]),
+            );
+        }
+    }
+}
+
+/// Two species with identical behaviour (no segregation between them, the same law and
+/// rate with the third) merge into the bidisperse problem of their sum. The law is written
+/// in phi_l = 1 - (phi_a + phi_b), so that it is the cubic's 1 - gamma phi_s of the sum.
+/// The two are given different inflow profiles: only their sum is bidisperse.
+#[test]
+fn identical_species_merge_into_their_sum() {
+    let gamma = 0.9;
+    let flux = load_flux("cubic", &[format!("gamma={gamma}")]).unwrap();
+    let a = flux.scale();
+    let mix = Mixture::from_pairs(
+        "two colours of fines",
+        &["fine_a", "fine_b", "coarse"],
+        &[
+            ("coarse", "fine_a", a, "1 - gamma * (1 - phi_l)"),
+            ("coarse", "fine_b", a, "1 - gamma * (1 - phi_l)"),
+        ],
+        &[("gamma", gamma)],
+    )
+    .unwrap();
+    for (label, layers) in PROBLEMS {
+        // Colour a is 30 % of the fines in the lower half of the depth, 80 % in the upper.
+        let split = |top: f64| if top <= 0.5 { 0.3 } else { 0.8 };
+        let mut pieces: Vec<(f64, f64)> = Vec::new();
+        let mut below = 0.0;
+        for &(top, phi) in layers {
+            if below < 0.5 && top > 0.5 {
+                pieces.push((0.5, phi));
+            }
+            pieces.push((top, phi));
+            below = top;
+        }
+        let inflow = MixInflow::Layers(
+            pieces
+                .iter()
+                .map(|&(top, phi)| MixLayer {
+                    top,
+                    phi: vec![split(top) * phi, (1.0 - split(top)) * phi, 1.0 - phi],
+                })
+                .collect(),
+        );
+        let reference = Reference::new(&flux, layers);
+        for order in [Order::First, Order::Second] {
+            let errors = GRIDS.map(|cells| {
+                let (grid, sum) = march(&mix, &inflow, order, cells, &[0, 1]);
+                grid.l1_distance(&sum, &reference.cells(&flux, &grid))
+            });
+            assert_converges(
+                &format!("merged fines, {label}, {order:?}"),
+                errors,
+                fv_error(&flux, &reference, layers, order, GRIDS[2]),
+            );
+        }
+    }
+}
+
+/// Refinement tables of the bidisperse reduction (run with `cargo test -p segflux-mix
+/// --release -- --ignored --nocapture refinement_tables_bidisperse`).
+#[test]
+#[ignore]
+fn refinement_tables_bidisperse() {
+    for (family, law, gamma) in [
+        ("cubic", "1 - gamma * phi_s", 0.35),
+        ("cubic", "1 - gamma * phi_s", 0.9),
+    ] {
+        let (mix, flux) = bidisperse(family, law, gamma);
+        for (label, layers) in PROBLEMS {
+            let (_, inflow) = two_species_layers(layers, None);
+            let reference = Reference::new(&flux, layers);
+            for order in [Order::First, Order::Second] {
+                println!("\n{family} gamma = {gamma}, {label}, {order:?}, S_r = {SR}, xi = {XI}");
+                println!("| cells | L1 mix | order | L1 segflux-fv | mass drift |");
+                println!("|---|---|---|---|---|");
+                let mut prev: Option<f64> = None;
+                for cells in [100, 200, 400, 800, 1600] {
+                    let grid = Grid::uniform(cells).unwrap();
+                    let run = simulate(
+                        &mix,
+                        grid.clone(),
+                        &inflow,
+                        MixConfig::new(SR).order(order),
+                        XI,
+                        &[],
+                        &mut |_| {},
+                    )
+                    .unwrap();
+                    let l1 = grid.l1_distance(
+                        &species(&run.last().phi, 0, 2),
+                        &reference.cells(&flux, &grid),
+                    );
+                    let o = prev.map_or("".to_string(), |p| format!("{:.2}", (p / l1).log2()));
+                    println!(
+                        "| {cells} | {l1:.3e} | {o} | {:.3e} | {:.1e} |",
+                        fv_error(&flux, &reference, layers, order, cells),
+                        run.stats.mass_drift
+                    );
+                    prev = Some(l1);
+                }
+            }
+        }
+    }
+}
