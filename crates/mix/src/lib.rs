@@ -15,6 +15,7 @@
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]
 
+pub mod analysis;
 pub mod error;
 pub mod inflow;
 pub mod law;
@@ -25,6 +26,7 @@ pub mod speeds;
 #[cfg(test)]
 mod tests;
 
+pub use analysis::{analyse, Hyperbolicity, MostElliptic, Umbilic};
 pub use error::{Error, Result};
 pub use inflow::{MixInflow, MixLayer};
 pub use mixture::{load_mixture, Mixture, MixtureFamily, MixtureSpec, Pair, PairSpec};

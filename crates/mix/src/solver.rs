@@ -10,15 +10,25 @@
 //!
 //! with the Rusanov (local Lax-Friedrichs) flux: it needs no eigenvectors and no Riemann
 //! solver, so it is robust where the system is non-strictly hyperbolic (umbilic and
-//! coincidence points, the simplex's edges) and stays defined where it is elliptic. The
-//! dissipation coefficient at an interface is a = max(a(U_L), a(U_R)) with
+//! coincidence points, the simplex's edges) and stays defined where it is elliptic. Its
+//! coefficient at an interface is a = max(-s_L, s_R) with wave-speed bounds in the manner
+//! of Einfeldt's HLLE (Einfeldt 1988, SIAM J. Numer. Anal. 25, 294-318):
 //!
 //! ```text
-//! a(U) = max( rho(J(U)),  max_k |h_k(U)| ),   Phi_k = phi_k h_k,
+//! s_L = min(0, lambda_min(U_L), lambda_min(Jbar), min_{k present in U_L} h_k(U_L)),
+//! s_R = max(0, lambda_max(U_R), lambda_max(Jbar), max_{k present in U_R} h_k(U_R)),
 //! ```
 //!
-//! rho the spectral radius of the reduced Jacobian (exact for N <= 3, a norm bound
-//! beyond, see [`crate::speeds::radius_bound`]) and h_k the species velocities.
+//! lambda the eigenvalues of the reduced Jacobian (exact for N <= 3, Gershgorin bounds
+//! beyond; a complex pair of modulus r counts as [-r, r]), Jbar the mean Jacobian of the
+//! chord from U_L to U_R (Roe's speed for N = 2), and h_k the species velocities
+//! (Phi_k = phi_k h_k) of the species present (phi_k > 0). The slowest speed of the state
+//! below and the fastest of the state above, with the chord's, decide whether the jump
+//! spreads: a stable interface between two pure phases (smaller species below) has
+//! s_L = s_R = 0, a = 0 and stays exactly sharp, like the exact stationary shock, where
+//! a dissipation coefficient from the spectral radius alone (the plain local Lax-Friedrichs
+//! flux) would leak the species across it for ever; an unstable one (larger species
+//! below) has lambda_min(U_L) < 0 or lambda_max(U_R) > 0 and opens into its fan.
 //!
 //! # Positivity, the sum and the masses
 //! **Claim.** Under dxi S_r a_max <= w_min (first order; w_min / 2 at second order), every
@@ -33,14 +43,17 @@
 //!           + (lambda / 2) phi_{k,i-1} (a_- + h_k(U_{i-1})),
 //! ```
 //!
-//! a sum of non-negative terms because a >= |h_k| at both neighbours (the second term of
-//! a(U)) and lambda a_max <= 1; at a wall cell the missing flux only drops a term. Second
-//! order: the interface values are phi_i -+ (slope) w / 2, so phi_i is their mean, and the
-//! update is the mean of two first-order updates with 2 lambda on the states
-//! (U_{i-1}^+, U_i^-, U_i^+) and (U_i^-, U_i^+, U_{i+1}^-) (a virtual flux between U_i^-
-//! and U_i^+ cancels), each non-negative when every reconstructed value is >= 0 and
-//! 2 lambda a_max <= 1; the limiter keeps the reconstructed values between neighbouring
-//! averages. SSP-RK2 is a convex combination of such stages. The sum: the Rusanov fluxes
+//! a sum of non-negative terms: a_+ >= s_R >= h_k(U_{i+1}) wherever phi_{k,i+1} > 0, and
+//! a_- >= -s_L >= -h_k(U_{i-1}) wherever phi_{k,i-1} > 0 (a species absent from a
+//! neighbour contributes nothing there), and lambda a_max <= 1, where a_max also bounds
+//! |h_k| of every species present at every state (it enters the wall cells, whose missing
+//! flux leaves phi_{k,i} (1 - lambda (a_+ + h_k(U_i)) / 2)). Second order: the interface
+//! values are phi_i -+ (slope) w / 2, so phi_i is their mean, and the update is the mean
+//! of two first-order updates with 2 lambda on the states (U_{i-1}^+, U_i^-, U_i^+) and
+//! (U_i^-, U_i^+, U_{i+1}^-) (a virtual flux between U_i^- and U_i^+, with a coefficient
+//! max |h_k| of those two states, cancels), each non-negative when every reconstructed
+//! value is >= 0 and 2 lambda a_max <= 1; the limiter keeps the reconstructed values
+//! between neighbouring averages. SSP-RK2 is a convex combination of such stages. The sum: the Rusanov fluxes
 //! of one interface sum over k to the mean of sum_k Phi_k(U_L) and sum_k Phi_k(U_R) minus
 //! a / 2 times (sum_k phi_k(U_R) - sum_k phi_k(U_L)); sum_k Phi_k = 0 identically (every
 //! pair flux enters once with each sign) and the reconstruction keeps sum_k phi_k = 1

@@ -399,3 +399,92 @@ fn refinement_tables_bidisperse() {
         }
     }
 }
+
+/// Constant rates with r_31 below r_21 and r_32 (non-monotone in the size ratio): an
+/// elliptic region around the middle of the simplex (analysis::tests).
+fn non_monotone() -> Mixture {
+    Mixture::from_pairs(
+        "non-monotone",
+        &["fine", "medium", "coarse"],
+        &[
+            ("medium", "fine", 1.0, "1"),
+            ("coarse", "fine", 0.2, "1"),
+            ("coarse", "medium", 1.0, "1"),
+        ],
+        &[],
+    )
+    .unwrap()
+}
+
+/// How much later (as a factor of the station) the diffusive second-order march may first
+/// meet the elliptic region than the non-diffuse first-order one: diffusion and the sharper
+/// scheme move the first elliptic cell by a few steps, not by a factor 2.
+const ELLIPTIC_XI_FACTOR: f64 = 2.0;
+/// How many cells apart the two marches may first meet it (the region is met at the
+/// surface, where the fines-free layer forms; 5 cells of 100 is the width of that front).
+const ELLIPTIC_CELLS_APART: usize = 5;
+
+/// An inflow inside the elliptic region is refused at xi = 0; a hyperbolic inflow whose
+/// march enters it is stopped there, with the station, the cell and the composition; with
+/// D_r > 0 and the policy `Proceed` the march continues, records where it first met the
+/// region, and keeps positivity, the sums and the masses.
+#[test]
+fn elliptic_states_are_refused_or_recorded() {
+    use crate::{EllipticPolicy, Error};
+    let mix = non_monotone();
+    let grid = Grid::uniform(100).unwrap();
+    let run = |inflow: &MixInflow, cfg: MixConfig| {
+        simulate(&mix, grid.clone(), inflow, cfg, 1.0, &[], &mut |_| {})
+    };
+    let inside = MixInflow::Uniform(vec![0.45, 0.1, 0.45]);
+    match run(&inside, MixConfig::new(1.0)) {
+        Err(Error::Elliptic { xi, .. }) => assert!(xi <= 0.0, "{xi}"),
+        other => panic!("{other:?}"),
+    }
+    let outside = MixInflow::Uniform(vec![0.8, 0.1, 0.1]);
+    assert_eq!(
+        crate::speeds(&mix, &[0.8, 0.1, 0.1]).unwrap().class,
+        crate::Class::Strict
+    );
+    let (xi_met, cell_met) = match run(&outside, MixConfig::new(1.0)) {
+        Err(e @ Error::Elliptic { .. }) => {
+            let text = e.to_string();
+            assert!(text.contains("has complex wave speeds"), "{text}");
+            let Error::Elliptic { xi, cell, .. } = e else {
+                unreachable!()
+            };
+            assert!(xi > 0.0 && xi < 1.0, "{xi}");
+            (xi, cell)
+        }
+        other => panic!("{other:?}"),
+    };
+    match run(
+        &outside,
+        MixConfig::new(1.0).elliptic(EllipticPolicy::Proceed),
+    ) {
+        Err(Error::InvalidParameter { name, .. }) => assert_eq!(name, "D_r"),
+        other => panic!("{other:?}"),
+    }
+    let ok = run(
+        &outside,
+        MixConfig::new(1.0)
+            .dr(0.01)
+            .order(Order::Second)
+            .elliptic(EllipticPolicy::Proceed),
+    )
+    .unwrap();
+    let ev = ok.elliptic.expect("the march meets the elliptic region");
+    assert!(
+        ev.xi > 0.0 && ev.xi <= ELLIPTIC_XI_FACTOR * xi_met,
+        "{} vs {xi_met}",
+        ev.xi
+    );
+    assert!(
+        ev.cell.abs_diff(cell_met) <= ELLIPTIC_CELLS_APART,
+        "{} vs {cell_met}",
+        ev.cell
+    );
+    assert!(ok.stats.elliptic_steps > 0);
+    assert!(ok.stats.phi_min >= 0.0 && ok.stats.mass_drift < MASS_DRIFT_TOL);
+    assert!(ok.stats.sum_error < SUM_TOL);
+}
