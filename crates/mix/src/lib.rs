@@ -17,9 +17,11 @@
 
 pub mod analysis;
 pub mod error;
+pub mod exact;
 pub mod inflow;
 pub mod law;
 pub mod mixture;
+pub mod observables;
 pub mod solver;
 pub mod speeds;
 
@@ -28,8 +30,10 @@ mod tests;
 
 pub use analysis::{analyse, Hyperbolicity, MostElliptic, Umbilic};
 pub use error::{Error, Result};
+pub use exact::{ExactShock, TernaryExact};
 pub use inflow::{MixInflow, MixLayer};
 pub use mixture::{load_mixture, Mixture, MixtureFamily, MixtureSpec, Pair, PairSpec};
+pub use observables::{FinalLayer, Observables};
 pub use segflux_fv::{Grid, Limiter, Order};
 pub use solver::{
     simulate, EllipticEvent, EllipticPolicy, MixConfig, MixRun, MixSolver, MixStation, MixStats,

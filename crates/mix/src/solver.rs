@@ -4,15 +4,15 @@
 //!
 //! ```text
 //! w_i d phi_{k,i} / d xi = -(G_{k,i+1/2} - G_{k,i-1/2}) + (J_{k,i+1/2} - J_{k,i-1/2}),
-//! G = S_r [ (Phi_k(U_L) + Phi_k(U_R)) / 2 - a (phi_k(U_R) - phi_k(U_L)) / 2 ],
+//! G = S_r [ s_R Phi_k(U_L) - s_L Phi_k(U_R) + s_L s_R (phi_k(U_R) - phi_k(U_L)) ] / (s_R - s_L),
 //! G = J = 0 at the base and the surface (no-flux walls),
 //! ```
 //!
-//! with the Rusanov (local Lax-Friedrichs) flux: it needs no eigenvectors and no Riemann
+//! the HLL flux (Harten, Lax & van Leer 1983): it needs no eigenvectors and no Riemann
 //! solver, so it is robust where the system is non-strictly hyperbolic (umbilic and
 //! coincidence points, the simplex's edges) and stays defined where it is elliptic. Its
-//! coefficient at an interface is a = max(-s_L, s_R) with wave-speed bounds in the manner
-//! of Einfeldt's HLLE (Einfeldt 1988, SIAM J. Numer. Anal. 25, 294-318):
+//! wave-speed bounds are in the manner of Einfeldt's HLLE (Einfeldt 1988, SIAM J. Numer.
+//! Anal. 25, 294-318), widened by the species velocities:
 //!
 //! ```text
 //! s_L = min(0, lambda_min(U_L), lambda_min(Jbar), min_{k present in U_L} h_k(U_L)),
@@ -25,41 +25,50 @@
 //! (Phi_k = phi_k h_k) of the species present (phi_k > 0). The slowest speed of the state
 //! below and the fastest of the state above, with the chord's, decide whether the jump
 //! spreads: a stable interface between two pure phases (smaller species below) has
-//! s_L = s_R = 0, a = 0 and stays exactly sharp, like the exact stationary shock, where
-//! a dissipation coefficient from the spectral radius alone (the plain local Lax-Friedrichs
-//! flux) would leak the species across it for ever; an unstable one (larger species
-//! below) has lambda_min(U_L) < 0 or lambda_max(U_R) > 0 and opens into its fan.
+//! s_L = 0, so G = Phi(U_L) = 0 and it stays exactly sharp, like the exact stationary
+//! shock, even where the pure phase above carries a transverse wave (pure medium: the
+//! coarse would rise through it), which a single dissipation coefficient (local
+//! Lax-Friedrichs) cannot tell apart, leaking species across the interface for ever; an
+//! unstable interface (larger species below) has lambda_min(U_L) < 0 < lambda_max(U_R)
+//! and opens into its fan.
 //!
 //! # Positivity, the sum and the masses
-//! **Claim.** Under dxi S_r a_max <= w_min (first order; w_min / 2 at second order), every
-//! stage maps compositions (phi_k >= 0, sum 1) to compositions, and conserves each
-//! species' mass.
-//!
-//! **Proof.** First order, interior cell, lambda = dxi S_r / w, a_+ and a_- the interface
-//! coefficients above and below: since Phi_k = phi_k h_k,
+//! Write the flux as G_k = S_r (alpha_k phi_k(U_L) - beta_k phi_k(U_R)) with, for
+//! t = s_R / (s_R - s_L),
 //!
 //! ```text
-//! phi_k^new = phi_{k,i} (1 - lambda (a_+ + a_-) / 2) + (lambda / 2) phi_{k,i+1} (a_+ - h_k(U_{i+1}))
-//!           + (lambda / 2) phi_{k,i-1} (a_- + h_k(U_{i-1})),
+//! alpha_k = t h_k(U_L) + (1 - t) s_R,     beta_k = -t s_L - (1 - t) h_k(U_R),
 //! ```
 //!
-//! a sum of non-negative terms: a_+ >= s_R >= h_k(U_{i+1}) wherever phi_{k,i+1} > 0, and
-//! a_- >= -s_L >= -h_k(U_{i-1}) wherever phi_{k,i-1} > 0 (a species absent from a
-//! neighbour contributes nothing there), and lambda a_max <= 1, where a_max also bounds
-//! |h_k| of every species present at every state (it enters the wall cells, whose missing
-//! flux leaves phi_{k,i} (1 - lambda (a_+ + h_k(U_i)) / 2)). Second order: the interface
-//! values are phi_i -+ (slope) w / 2, so phi_i is their mean, and the update is the mean
-//! of two first-order updates with 2 lambda on the states (U_{i-1}^+, U_i^-, U_i^+) and
-//! (U_i^-, U_i^+, U_{i+1}^-) (a virtual flux between U_i^- and U_i^+, with a coefficient
-//! max |h_k| of those two states, cancels), each non-negative when every reconstructed
-//! value is >= 0 and 2 lambda a_max <= 1; the limiter keeps the reconstructed values
-//! between neighbouring averages. SSP-RK2 is a convex combination of such stages. The sum: the Rusanov fluxes
-//! of one interface sum over k to the mean of sum_k Phi_k(U_L) and sum_k Phi_k(U_R) minus
-//! a / 2 times (sum_k phi_k(U_R) - sum_k phi_k(U_L)); sum_k Phi_k = 0 identically (every
-//! pair flux enters once with each sign) and the reconstruction keeps sum_k phi_k = 1
-//! (below), so the fluxes sum to zero and the cell sums stay 1. The masses: the update is
-//! in flux form, so sum_i w_i phi_{k,i} changes only by the wall fluxes, which are zero.
-//! QED.
+//! both >= 0 where the species is present (s_L <= h_k(U_L), s_R >= h_k(U_R)).
+//!
+//! **Claim.** If dxi S_r D_i <= w_i in every cell, with D_i the cell's positivity coefficient
+//! below, every stage maps compositions (phi_k >= 0, sum 1) to compositions and conserves
+//! each species' mass.
+//!
+//! **Proof.** First order, lambda_i = dxi S_r / w_i:
+//!
+//! ```text
+//! phi_k^new = phi_{k,i} (1 - lambda_i (alpha_{k,i+1/2} + beta_{k,i-1/2}))
+//!           + lambda_i beta_{k,i+1/2} phi_{k,i+1} + lambda_i alpha_{k,i-1/2} phi_{k,i-1},
+//! ```
+//!
+//! a sum of non-negative terms for D_i = max over the species present in cell i of
+//! alpha_{k,i+1/2} + beta_{k,i-1/2} (alpha of the surface and beta of the base are 0: no
+//! wall flux); a species absent from a neighbour contributes nothing. Second order: the
+//! interface values are phi_i -+ (slope) w / 2, so phi_i is their mean, and the update is
+//! the mean of two first-order updates with 2 lambda_i on the states (U_{i-1}^+, U_i^-,
+//! U_i^+) and (U_i^-, U_i^+, U_{i+1}^-), with a virtual local Lax-Friedrichs flux between
+//! U_i^- and U_i^+ (it cancels) whose coefficient a_v bounds |h_k| of the species present
+//! in either: D_i = 2 max over the species of (a_v + h_k(U_i^-)) / 2 + beta_{k,i-1/2} and
+//! (a_v - h_k(U_i^+)) / 2 + alpha_{k,i+1/2}, the limiter keeping every reconstructed value
+//! non-negative. SSP-RK2 is a convex combination of such stages. The sum: the HLL fluxes of one
+//! interface sum over k to (s_R sum_k Phi_k(U_L) - s_L sum_k Phi_k(U_R)) / (s_R - s_L)
+//! plus a multiple of sum_k phi_k(U_R) - sum_k phi_k(U_L); sum_k Phi_k = 0 identically
+//! (every pair flux enters once with each sign) and the reconstruction keeps
+//! sum_k phi_k = 1 (below), so the fluxes sum to zero and the cell sums stay 1. The
+//! masses: the update is in flux form, so sum_i w_i phi_{k,i} changes only by the wall
+//! fluxes, which are zero. QED.
 //!
 //! In floating point all three hold to rounding: [`MixStats`] records the largest
 //! |sum_k phi_k - 1|, the mass drift, and the smallest concentration; a value below
@@ -67,7 +76,7 @@
 //!
 //! # The reconstruction keeps the sum
 //! Limiting each species on its own does not keep sum_k phi_k = 1 at the interfaces (a
-//! limiter is not linear), and then the Rusanov fluxes no longer sum to zero. Here every
+//! limiter is not linear), and then the HLL fluxes no longer sum to zero. Here every
 //! species gets the central slope c_k = (back_k + fwd_k) / 2, which sums to zero over k,
 //! scaled by one factor theta_i for all species: theta_i = min over k of theta_k, where
 //! theta_k c_k is the limiter's slope for species k ([`Limiter`] of segflux-fv: minmod, van
@@ -77,10 +86,12 @@
 //! local extremum gets no slope for any species.
 //!
 //! # Steps
-//! The step is dxi = CFL w_min / (S_r a_max) (times 1/2 at second order), from the state at
-//! the start of the step. At second order the stage state has its own a_max; if the step
-//! breaks the bound there, the step is repeated with the smaller step (counted in
-//! [`MixStats::retries`]).
+//! The step is the CFL number times the largest step allowed by both the positivity
+//! coefficients (dxi S_r D_i <= w_i) and the waves (dxi S_r max |s| <= w_min, w_min / 2 at
+//! second order: no wave bound crosses more than a cell, whether or not the species it
+//! would carry are present yet), from the state at the start of the step. At second order
+//! the stage state has its own bound; if the step breaks it, the step is repeated with the
+//! smaller step (counted in [`MixStats::retries`]).
 //!
 //! # Diffusion
 //! With D_r > 0 every Euler stage is an IMEX step, explicit in G and backward Euler in J,
@@ -105,6 +116,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{composition_text, non_negative, positive, Error, Result};
 use crate::inflow::MixInflow;
 use crate::mixture::Mixture;
+use crate::observables::{centres_of_mass, final_layers, Observables, PurityTracker};
 use crate::speeds::{classify, eigenvalues, Class};
 
 /// Default CFL number, a fraction of the positivity limit (the margin covers the rounding
@@ -137,6 +149,9 @@ pub const MASS_SAMPLES: usize = 64;
 /// second stage's speed exceeds the first's by a bounded factor for a Lipschitz flux, and
 /// each repeat uses the larger of the two, so two repeats suffice in practice.
 const MAX_RETRIES: usize = 8;
+
+/// Called after every step with the station, the state (cell-major) and the masses.
+type Recorder<'r> = dyn FnMut(f64, &[f64], &[f64]) + 'r;
 
 /// What the march does on meeting complex wave speeds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -260,6 +275,11 @@ struct Work {
     /// (second order: bottom then top of each cell).
     fst: Vec<f64>,
     ast: Vec<Bounds>,
+    /// Species velocities at the states, 2 cells x N.
+    hst: Vec<f64>,
+    /// The HLL flux as alpha_k phi_k(L) - beta_k phi_k(R) at each interface, (cells + 1) x N.
+    alpha: Vec<f64>,
+    beta: Vec<f64>,
     /// Reconstructed states: bottom and top of each cell, cells x N each.
     bottom: Vec<f64>,
     top: Vec<f64>,
@@ -380,6 +400,9 @@ impl<'a> MixSolver<'a> {
             iface: v((cells + 1) * n),
             fst: v(2 * cells * n),
             ast: vec![Bounds::default(); 2 * cells],
+            hst: v(2 * cells * n),
+            alpha: v((cells + 1) * n),
+            beta: v((cells + 1) * n),
             mid_state: v(n),
             bottom: v(cells * n),
             top: v(cells * n),
@@ -552,15 +575,15 @@ impl<'a> MixSolver<'a> {
     /// March to `xi_target` (>= the current station), calling `progress(xi)` after every
     /// step; the last step lands on `xi_target` exactly.
     pub fn advance_to(&mut self, xi_target: f64, progress: &mut dyn FnMut(f64)) -> Result<()> {
-        self.advance_recording(xi_target, progress, &mut |_, _| {})
+        self.advance_recording(xi_target, progress, &mut |_, _, _| {})
     }
 
-    /// [`Self::advance_to`], also calling `record(xi, masses)` after every step.
+    /// [`Self::advance_to`], also calling `record(xi, phi, masses)` after every step.
     fn advance_recording(
         &mut self,
         xi_target: f64,
         progress: &mut dyn FnMut(f64),
-        record: &mut dyn FnMut(f64, &[f64]),
+        record: &mut Recorder,
     ) -> Result<()> {
         if !(xi_target.is_finite() && xi_target >= self.xi) {
             return Err(Error::InvalidParameter {
@@ -588,21 +611,22 @@ impl<'a> MixSolver<'a> {
                 self.xi + taken
             };
             self.check_elliptic()?;
-            record(self.xi, &self.stats.mass);
+            record(self.xi, &self.phi, &self.stats.mass);
             progress(self.xi);
         }
         Ok(())
     }
 
     /// The step limit for the speed `a` (without the CFL number).
-    fn limit(&self, a: f64) -> f64 {
-        let w = self.grid.min_width();
-        let a = a.max(self.speed_floor);
-        let l = w / (self.cfg.sr * a);
-        match self.cfg.order {
-            Order::First => l,
-            _ => 0.5 * l,
-        }
+    /// The positivity limit on the step for `rate` = max over cells of D_i / w_i (see
+    /// [`Self::interface_fluxes`]; without S_r), never below the speed floor's.
+    fn limit(&self, rate: f64) -> f64 {
+        let floor = self.speed_floor / self.grid.min_width()
+            * match self.cfg.order {
+                Order::First => 1.0,
+                _ => 2.0,
+            };
+        1.0 / (self.cfg.sr * rate.max(floor))
     }
 
     /// One step of at most `remaining`; returns the step taken.
@@ -626,8 +650,7 @@ impl<'a> MixSolver<'a> {
         s2: &mut [f64],
         remaining: f64,
     ) -> Result<f64> {
-        let a0 = self.interface_fluxes(phi);
-        let mut a = a0;
+        let mut a = self.interface_fluxes(phi);
         let mut tries = 0;
         loop {
             let full = self.cfg.cfl * self.limit(a);
@@ -732,21 +755,27 @@ impl<'a> MixSolver<'a> {
         }
     }
 
-    /// Rusanov fluxes of `phi` (times S_r) into `work.iface`, zero at the walls; returns
-    /// the largest coefficient the positivity bound needs (without S_r): the largest
-    /// interface coefficient a and the largest |h_k| of a present species at any state.
+    /// HLL fluxes of `phi` (times S_r) into `work.iface`, zero at the walls (see the module
+    /// docs); returns the rate that bounds the step (without S_r): the largest of D_i / w_i,
+    /// D_i the positivity coefficient of cell i (the step is positive for dxi S_r D_i <= w_i
+    /// in every cell), and of the CFL rate max |s| / w_min (times 2 at second order).
     fn interface_fluxes(&mut self, phi: &[f64]) -> f64 {
         let n = self.n;
         let cells = self.grid.cells();
         let sr = self.cfg.sr;
         let mut fst = std::mem::take(&mut self.work.fst);
+        let mut hst = std::mem::take(&mut self.work.hst);
         let mut ast = std::mem::take(&mut self.work.ast);
         let mut iface = std::mem::take(&mut self.work.iface);
+        let mut alpha = std::mem::take(&mut self.work.alpha);
+        let mut beta = std::mem::take(&mut self.work.beta);
         let mut bottom = std::mem::take(&mut self.work.bottom);
         let mut top = std::mem::take(&mut self.work.top);
-        let mut amax = 0.0f64;
         iface[..n].iter_mut().for_each(|v| *v = 0.0);
         iface[cells * n..].iter_mut().for_each(|v| *v = 0.0);
+        // No flux through the walls: alpha of the surface, beta of the base are zero.
+        alpha[cells * n..].iter_mut().for_each(|v| *v = 0.0);
+        beta[..n].iter_mut().for_each(|v| *v = 0.0);
         let first = self.cfg.order == Order::First;
         if first {
             bottom.copy_from_slice(phi);
@@ -759,19 +788,20 @@ impl<'a> MixSolver<'a> {
         for i in 0..cells {
             let (b0, b1) = (2 * i * n, (2 * i + 1) * n);
             let bb = self.state_at(&bottom[i * n..(i + 1) * n], &mut fst[b0..b0 + n]);
+            hst[b0..b0 + n].copy_from_slice(&self.work.vel);
             let bt = if first {
-                let (lo, hi) = fst.split_at_mut(b1);
-                hi[..n].copy_from_slice(&lo[b0..b0 + n]);
+                fst.copy_within(b0..b0 + n, b1);
+                hst.copy_within(b0..b0 + n, b1);
                 bb
             } else {
-                self.state_at(&top[i * n..(i + 1) * n], &mut fst[b1..b1 + n])
+                let bt = self.state_at(&top[i * n..(i + 1) * n], &mut fst[b1..b1 + n]);
+                hst[b1..b1 + n].copy_from_slice(&self.work.vel);
+                bt
             };
             ast[2 * i] = bb;
             ast[2 * i + 1] = bt;
-            for b in [bb, bt] {
-                amax = amax.max(b.hmin.abs()).max(b.hmax.abs());
-            }
         }
+        let mut smax = 0.0f64;
         for i in 1..cells {
             // Top of cell i - 1 below (L), bottom of cell i above (R).
             let (l, r) = (ast[2 * (i - 1) + 1], ast[2 * i]);
@@ -784,20 +814,74 @@ impl<'a> MixSolver<'a> {
             );
             let s_l = 0.0f64.min(l.lmin).min(cmin).min(l.hmin);
             let s_r = 0.0f64.max(r.lmax).max(cmax).max(r.hmax);
-            let a = (-s_l).max(s_r);
-            amax = amax.max(a);
+            let width = s_r - s_l;
+            smax = smax.max(-s_l).max(s_r);
+            // t = s_R / (s_R - s_L); 1/2 when both bounds are zero (the flux is then the
+            // mean of the two, which are zero-flux states moving nowhere).
+            let t = if width > 0.0 { s_r / width } else { 0.5 };
             for k in 0..n {
                 let (fl, fr) = (fst[fl0 + k], fst[fr0 + k]);
                 let (ul, ur) = (top[(i - 1) * n + k], bottom[i * n + k]);
-                iface[i * n + k] = sr * (0.5 * (fl + fr) - 0.5 * a * (ur - ul));
+                let f = if width > 0.0 {
+                    (s_r * fl - s_l * fr + s_l * s_r * (ur - ul)) / width
+                } else {
+                    0.5 * (fl + fr)
+                };
+                iface[i * n + k] = sr * f;
+                // F_k = alpha_k phi_k(L) - beta_k phi_k(R) (module docs).
+                let (hl, hr) = (hst[fl0 + k], hst[fr0 + k]);
+                alpha[i * n + k] = t * hl + (1.0 - t) * s_r;
+                beta[i * n + k] = -t * s_l - (1.0 - t) * hr;
             }
+        }
+        // The positivity coefficient of each cell, and the CFL condition of the waves: no
+        // wave bound may cross more than a cell (half a cell at second order) in a step,
+        // whether or not the species it would carry are present yet.
+        let w = self.grid.widths();
+        let mut rate = smax / self.grid.min_width() * if first { 1.0 } else { 2.0 };
+        for i in 0..cells {
+            let (b0, b1) = (2 * i * n, (2 * i + 1) * n);
+            let mut d = 0.0f64;
+            if first {
+                for k in 0..n {
+                    if phi[i * n + k] > 0.0 {
+                        d = d.max(alpha[(i + 1) * n + k] + beta[i * n + k]);
+                    }
+                }
+            } else {
+                // The cell average is the mean of its bottom and top values; each half is a
+                // first-order update with twice the step, with a virtual local
+                // Lax-Friedrichs flux between them whose coefficient a_v bounds |h_k| of
+                // the species present at both.
+                let mut av = 0.0f64;
+                for k in 0..n {
+                    if bottom[i * n + k] > 0.0 {
+                        av = av.max(hst[b0 + k].abs());
+                    }
+                    if top[i * n + k] > 0.0 {
+                        av = av.max(hst[b1 + k].abs());
+                    }
+                }
+                for k in 0..n {
+                    if bottom[i * n + k] > 0.0 {
+                        d = d.max(2.0 * (0.5 * (av + hst[b0 + k]) + beta[i * n + k]));
+                    }
+                    if top[i * n + k] > 0.0 {
+                        d = d.max(2.0 * (0.5 * (av - hst[b1 + k]) + alpha[(i + 1) * n + k]));
+                    }
+                }
+            }
+            rate = rate.max(d / w[i]);
         }
         self.work.bottom = bottom;
         self.work.top = top;
         self.work.fst = fst;
+        self.work.hst = hst;
         self.work.ast = ast;
         self.work.iface = iface;
-        amax
+        self.work.alpha = alpha;
+        self.work.beta = beta;
+        rate
     }
 
     /// MUSCL interface values with one slope factor per cell for all species (see the
@@ -975,6 +1059,8 @@ pub struct MixRun {
     pub mass_history: Vec<(f64, Vec<f64>)>,
     /// What the run did.
     pub stats: MixStats,
+    /// Final layers, purity distances, the final order ([`crate::observables`]).
+    pub observables: Observables,
     /// The first elliptic state met (with [`EllipticPolicy::Proceed`]; with `Refuse` the
     /// run ends in [`Error::Elliptic`] instead).
     pub elliptic: Option<EllipticEvent>,
@@ -1022,9 +1108,13 @@ pub fn simulate(
     let sample = xi_end / MASS_SAMPLES as f64;
     let mut history = vec![(0.0, solver.stats.mass.clone())];
     let mut next_sample = sample;
+    let (layers, determined) = final_layers(mix, &solver.stats.mass_inflow);
+    let mut purity = PurityTracker::new(layers.clone(), solver.grid.psi_edges());
+    purity.update(0.0, &solver.phi);
     for xi in at {
         {
-            let mut record = |x: f64, m: &[f64]| {
+            let mut record = |x: f64, phi: &[f64], m: &[f64]| {
+                purity.update(x, phi);
                 if sample > 0.0 && x >= next_sample {
                     history.push((x, m.to_vec()));
                     while next_sample <= x {
@@ -1042,7 +1132,23 @@ pub fn simulate(
     if history.last().is_none_or(|h| h.0 < xi_end) {
         history.push((xi_end, solver.stats.mass.clone()));
     }
+    let n = mix.len();
+    let observables = Observables {
+        layers,
+        determined,
+        purity_distance: purity.distances(),
+        deviation: purity.deviations().to_vec(),
+        purity_threshold: purity.threshold(),
+        order: {
+            let com = centres_of_mass(&solver.phi, solver.grid.psi_edges(), n);
+            let mut order: Vec<usize> = (0..n).filter(|&k| com[k].is_some()).collect();
+            order.sort_by(|&a, &b| com[a].unwrap_or(0.0).total_cmp(&com[b].unwrap_or(0.0)));
+            order
+        },
+        centre_of_mass: centres_of_mass(&solver.phi, solver.grid.psi_edges(), n),
+    };
     Ok(MixRun {
+        observables,
         species: mix.species().to_vec(),
         stations: out,
         mass_history: history,

@@ -18,19 +18,20 @@ use crate::{simulate, MixConfig, MixInflow, MixLayer, Mixture};
 
 /// Smallest observed L1 order accepted (the least-squares slope over [`GRIDS`]): a monotone
 /// scheme converges at least like h^(1/2) in L1 where the solution has shocks (Kuznetsov
-/// 1976); the slopes measured here over 50-200 cells were 0.57-1.10 at first order and
-/// 0.79-1.18 at second order; an order below 1/2 means the scheme is not converging to that
-/// solution.
+/// 1976); the slopes measured here over 100-400 cells were 0.58-0.82 at first order and
+/// 0.59-0.99 at second order (segflux-fv's own slope over 50-200 cells on the quartic's
+/// graded problem is 0.56: 50 cells are not yet in the asymptotic range); an order below
+/// 1/2 means the scheme is not converging to that solution.
 const MIN_REFINEMENT_ORDER: f64 = 0.5;
-/// Largest ratio of the mixture march's L1 error to segflux-fv's on the same grid: the
-/// Rusanov flux is more dissipative than the exact Godunov flux of segflux-fv; the ratios
-/// measured at 200 cells were 1.04-2.0 at first order (2.0: the homogeneous convex case,
-/// whose shocks are slow) and 0.68-1.51 at second order (different limiters and entropy
-/// treatment), so 2.5 fails a scheme that converges to the solution at a visibly worse
-/// rate.
+/// Largest ratio of the mixture march's L1 error to segflux-fv's on the same grid (the
+/// middle one, 200 cells): the HLL flux is more dissipative than the exact Godunov flux of
+/// segflux-fv at first order, and the limiters and the entropy treatment differ at second
+/// order; the ratios measured were 0.51-1.57, so 2.5 fails a scheme that converges to the
+/// solution at a visibly worse rate.
 const FV_REFERENCE_FACTOR: f64 = 2.5;
-/// The grids of the default tests (cells).
-const GRIDS: [usize; 3] = [50, 100, 200];
+/// The grids of the default tests (cells): refinement by 2 twice, from where the errors of
+/// these problems are in their asymptotic range.
+const GRIDS: [usize; 3] = [100, 200, 400];
 /// Node spacing of the front-tracking reference: its L1 error is O(delta) ~ 1e-3 at most,
 /// below the FV errors it is compared with at 200 cells (> 2e-3) by a factor 2 or more.
 const TRACK_DELTA: f64 = 1.0 / 1024.0;
@@ -177,10 +178,10 @@ fn assert_converges(what: &str, errors: [f64; 3], fv_fine: f64) {
         "{what}: L1 {errors:?} on {GRIDS:?} cells, observed order {order:.2}"
     );
     assert!(
-        errors[2] <= FV_REFERENCE_FACTOR * fv_fine,
+        errors[1] <= FV_REFERENCE_FACTOR * fv_fine,
         "{what}: L1 {:.3e} at {} cells vs segflux-fv {fv_fine:.3e}",
-        errors[2],
-        GRIDS[2]
+        errors[1],
+        GRIDS[1]
     );
 }
 
@@ -242,7 +243,7 @@ fn bidisperse_reproduces_exact_solutions_and_tracking() {
                     grid.l1_distance(&fines, &reference.cells(&flux, &grid))
                 });
                 let what = format!("{family} gamma = {gamma}, {label}, {order:?}");
-                let fv = fv_error(&flux, &reference, layers, order, GRIDS[2]);
+                let fv = fv_error(&flux, &reference, layers, order, GRIDS[1]);
                 assert_converges(&what, errors, fv);
             }
         }
@@ -269,7 +270,10 @@ fn ternary_with_an_absent_species_is_bidisperse() {
         &[("gamma", gamma)],
     )
     .unwrap();
-    for (label, layers) in PROBLEMS {
+    // The graded and three-layer problems (fans, semi-shocks, interactions); the
+    // homogeneous one adds nothing here that the bidisperse test does not check.
+    for (label, layers) in &PROBLEMS[1..] {
+        let (label, layers) = (*label, *layers);
         let (_, inflow) = two_species_layers(layers, Some(1));
         let reference = Reference::new(&flux, layers);
         for order in [Order::First, Order::Second] {
@@ -292,7 +296,7 @@ fn ternary_with_an_absent_species_is_bidisperse() {
             assert_converges(
                 &format!("absent medium, {label}, {order:?}"),
                 errors,
-                fv_error(&flux, &reference, layers, order, GRIDS[2]),
+                fv_error(&flux, &reference, layers, order, GRIDS[1]),
             );
         }
     }
@@ -317,7 +321,8 @@ fn identical_species_merge_into_their_sum() {
         &[("gamma", gamma)],
     )
     .unwrap();
-    for (label, layers) in PROBLEMS {
+    for (label, layers) in &PROBLEMS[1..] {
+        let (label, layers) = (*label, *layers);
         // Colour a is 30 % of the fines in the lower half of the depth, 80 % in the upper.
         let split = |top: f64| if top <= 0.5 { 0.3 } else { 0.8 };
         let mut pieces: Vec<(f64, f64)> = Vec::new();
@@ -347,7 +352,7 @@ fn identical_species_merge_into_their_sum() {
             assert_converges(
                 &format!("merged fines, {label}, {order:?}"),
                 errors,
-                fv_error(&flux, &reference, layers, order, GRIDS[2]),
+                fv_error(&flux, &reference, layers, order, GRIDS[1]),
             );
         }
     }
@@ -487,4 +492,186 @@ fn elliptic_states_are_refused_or_recorded() {
     assert!(ok.stats.elliptic_steps > 0);
     assert!(ok.stats.phi_min >= 0.0 && ok.stats.mass_drift < MASS_DRIFT_TOL);
     assert!(ok.stats.sum_error < SUM_TOL);
+}
+
+/// The ternary mixture of the exact-solution tests: additive rates sigma = (0, 1, 2.5).
+pub(crate) fn ternary_additive() -> Mixture {
+    Mixture::from_pairs(
+        "ternary",
+        &["fine", "medium", "coarse"],
+        &[
+            ("medium", "fine", 1.0, "1"),
+            ("coarse", "fine", 2.5, "1"),
+            ("coarse", "medium", 1.5, "1"),
+        ],
+        &[],
+    )
+    .unwrap()
+}
+
+/// Smallest L1 order of the ternary march against the exact solution: the solution is
+/// made of shocks and constant states only, whose L1 error is O(h) for a monotone scheme
+/// and for the limited second-order one alike; measured 0.93-1.26 over 100-400 cells.
+const TERNARY_MIN_ORDER: f64 = 0.8;
+/// Largest error of the march's purity distances at 400 cells: the threshold of
+/// [`crate::observables::PURITY_CELLS`] cell widths is crossed that many cells' travel
+/// before the exact merge (measured 0.007-0.010 at 400 cells, halving with the cells).
+const PURITY_XI_TOL: f64 = 0.02;
+
+/// The ternary march against the exact homogeneous solution (crate::exact) for additive
+/// and non-additive monotone rates: L1 over all species at three stations (before the
+/// depletion fronts meet, between, after the final layers formed) at the order of a
+/// shock-only solution, and the purity distances.
+#[test]
+fn ternary_march_converges_to_the_exact_solution() {
+    use crate::TernaryExact;
+    let non_additive = Mixture::from_pairs(
+        "ternary",
+        &["fine", "medium", "coarse"],
+        &[
+            ("medium", "fine", 1.0, "1"),
+            ("coarse", "fine", 1.5, "1"),
+            ("coarse", "medium", 0.8, "1"),
+        ],
+        &[],
+    )
+    .unwrap();
+    for (mix, u) in [
+        (ternary_additive(), [0.3, 0.3, 0.4]),
+        (non_additive, [0.5, 0.2, 0.3]),
+    ] {
+        let sr = 1.0;
+        let ex = TernaryExact::new(&mix, &u, sr).unwrap();
+        let xi_pure = ex.purity_distances();
+        let stations = [
+            0.5 * ex.meet.0,
+            0.5 * (ex.meet.0 + xi_pure[0].min(xi_pure[2])),
+        ];
+        let xi_end = 1.2 * xi_pure[1];
+        for order in [Order::First, Order::Second] {
+            let mut errors = vec![[0.0; 3]; GRIDS.len()];
+            let mut purity = Vec::new();
+            for (g, &cells) in GRIDS.iter().enumerate() {
+                let grid = Grid::uniform(cells).unwrap();
+                let run = simulate(
+                    &mix,
+                    grid.clone(),
+                    &MixInflow::Uniform(u.to_vec()),
+                    MixConfig::new(sr).order(order),
+                    xi_end,
+                    &stations,
+                    &mut |_| {},
+                )
+                .unwrap();
+                assert!(run.stats.mass_drift < MASS_DRIFT_TOL);
+                assert!(run.stats.sum_error < SUM_TOL && run.stats.phi_min >= 0.0);
+                for (s, st) in run.stations.iter().enumerate() {
+                    let exact = ex.cell_averages(st.xi, grid.psi_edges());
+                    errors[g][s] = st
+                        .phi
+                        .iter()
+                        .zip(&exact)
+                        .enumerate()
+                        .map(|(idx, (a, b))| grid.widths()[idx / 3] * (a - b).abs())
+                        .sum();
+                }
+                purity.push(run.observables.purity_distance.clone());
+                assert_eq!(run.observables.order, vec![0, 1, 2]);
+            }
+            for s in 0..3 {
+                let e: Vec<f64> = errors.iter().map(|x| x[s]).collect();
+                let o = observed_order(&GRIDS, &e);
+                assert!(
+                    o >= TERNARY_MIN_ORDER,
+                    "{u:?} {order:?} station {s}: L1 {e:?}, order {o:.2}"
+                );
+            }
+            let fine = purity.last().unwrap();
+            for k in 0..3 {
+                let got = fine[k].expect("every layer is pure by xi_end");
+                assert!(
+                    (got - xi_pure[k]).abs() <= PURITY_XI_TOL,
+                    "{u:?} {order:?} species {k}: {got} vs exact {}",
+                    xi_pure[k]
+                );
+            }
+        }
+    }
+}
+
+/// Refinement tables of the ternary march against the exact solution (run with
+/// `cargo test -p segflux-mix -- --ignored --nocapture refinement_tables_ternary`).
+#[test]
+#[ignore]
+fn refinement_tables_ternary() {
+    use crate::TernaryExact;
+    let mix = ternary_additive();
+    let u = [0.3, 0.3, 0.4];
+    let sr = 1.0;
+    let ex = TernaryExact::new(&mix, &u, sr).unwrap();
+    let xi_pure = ex.purity_distances();
+    let stations = [
+        0.5 * ex.meet.0,
+        0.5 * (ex.meet.0 + xi_pure[0].min(xi_pure[2])),
+    ];
+    let xi_end = 1.2 * xi_pure[1];
+    println!(
+        "exact: meet {:?}, fines pure {:?}, coarse pure {:?}",
+        ex.meet, ex.fines_pure, ex.coarse_pure
+    );
+    for order in [Order::First, Order::Second] {
+        println!("\nternary additive rates (1, 2.5, 1.5), U0 = {u:?}, S_r = {sr}, {order:?}");
+        println!("| cells | L1 xi = {:.3} | order | L1 xi = {:.3} | order | L1 xi = {:.3} | order | purity fine / medium / coarse | mass drift | sum error |", stations[0], stations[1], xi_end);
+        println!("|---|---|---|---|---|---|---|---|---|---|");
+        let mut prev: Option<[f64; 3]> = None;
+        for cells in [50, 100, 200, 400, 800, 1600] {
+            let grid = Grid::uniform(cells).unwrap();
+            let run = simulate(
+                &mix,
+                grid.clone(),
+                &MixInflow::Uniform(u.to_vec()),
+                MixConfig::new(sr).order(order),
+                xi_end,
+                &stations,
+                &mut |_| {},
+            )
+            .unwrap();
+            let mut e = [0.0; 3];
+            for (s, st) in run.stations.iter().enumerate() {
+                let exact = ex.cell_averages(st.xi, grid.psi_edges());
+                e[s] = st
+                    .phi
+                    .iter()
+                    .zip(&exact)
+                    .enumerate()
+                    .map(|(idx, (a, b))| grid.widths()[idx / 3] * (a - b).abs())
+                    .sum();
+            }
+            let o =
+                |s: usize| prev.map_or(String::new(), |p| format!("{:.2}", (p[s] / e[s]).log2()));
+            let p: Vec<String> = run
+                .observables
+                .purity_distance
+                .iter()
+                .map(|x| x.map_or("-".into(), |v| format!("{v:.4}")))
+                .collect();
+            println!(
+                "| {cells} | {:.3e} | {} | {:.3e} | {} | {:.3e} | {} | {} | {:.1e} | {:.1e} |",
+                e[0],
+                o(0),
+                e[1],
+                o(1),
+                e[2],
+                o(2),
+                p.join(" / "),
+                run.stats.mass_drift,
+                run.stats.sum_error
+            );
+            prev = Some(e);
+        }
+        println!(
+            "exact purity: {:.4} / {:.4} / {:.4}",
+            xi_pure[0], xi_pure[1], xi_pure[2]
+        );
+    }
 }
