@@ -38,6 +38,8 @@ pub enum Command {
     Riemann(crate::riemann_cmd::RiemannArgs),
     /// Wave-front tracking for any flux and any inflow (exact for the piecewise-linear F_delta).
     Track(crate::track_cmd::TrackArgs),
+    /// Polydisperse mixtures: N species with pairwise fluxes (hyperbolicity map, march).
+    Mixture(crate::mixture_cmd::MixtureArgs),
 }
 
 /// Which inflow problem: exactly one of `--phi0` (section 5) or `--psi-a` (section 6).
@@ -215,6 +217,7 @@ pub fn run(cmd: Command) -> Result<String, Box<dyn std::error::Error>> {
         Command::Fit(a) => crate::fit_cmd::fit(&a)?,
         Command::Riemann(a) => crate::riemann_cmd::riemann(&a)?,
         Command::Track(a) => crate::track_cmd::track(&a)?,
+        Command::Mixture(a) => crate::mixture_cmd::run(&a)?,
     })
 }
 

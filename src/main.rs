@@ -4,6 +4,7 @@
 mod commands;
 mod fit_cmd;
 mod fit_plot;
+mod mixture_cmd;
 mod output;
 mod plot_cmd;
 mod riemann_cmd;

@@ -7,6 +7,7 @@ mod fit;
 mod fluxes;
 mod harden;
 mod mirror;
+mod mixture;
 mod oracle;
 mod paper;
 mod pinched;
