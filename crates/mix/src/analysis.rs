@@ -551,30 +551,35 @@ mod tests {
         assert!(h.umbilic.iter().all(|u| u.diagonalisable));
     }
 
-    /// Four species with additive rates: faer's eigenvalues, real and interlacing the
-    /// sigma's (mu_i in (sigma_i, sigma_i+1)) in the interior.
+    /// Four and five species with additive rates: the 3 x 3 closed form and faer's
+    /// eigenvalues, real and interlacing the sigma's (mu_i in (sigma_i, sigma_i+1)) in the
+    /// interior, each a root of the secular equation.
     #[test]
-    fn four_species_use_faer_and_stay_hyperbolic() {
-        let sigma = [0.0, 1.0, 1.7, 3.0];
-        let names = ["a", "b", "c", "d"];
-        let mut pairs = Vec::new();
-        for l in 1..4 {
-            for s in 0..l {
-                pairs.push((names[l], names[s], sigma[l] - sigma[s], "1"));
+    fn four_and_five_species_stay_hyperbolic() {
+        for sigma in [&[0.0, 1.0, 1.7, 3.0][..], &[0.0, 0.6, 1.0, 1.7, 3.0][..]] {
+            let names = ["a", "b", "c", "d", "e"];
+            let n = sigma.len();
+            let mut pairs = Vec::new();
+            for l in 1..n {
+                for s in 0..l {
+                    pairs.push((names[l], names[s], sigma[l] - sigma[s], "1"));
+                }
             }
+            let mix = Mixture::from_pairs("many", &names[..n], &pairs, &[]).unwrap();
+            let phi: Vec<f64> = (1..=n)
+                .map(|k| k as f64 / (n * (n + 1) / 2) as f64)
+                .collect();
+            let sbar: f64 = phi.iter().zip(sigma).map(|(p, s)| p * s).sum();
+            let sp = crate::speeds(&mix, &phi).unwrap();
+            assert_eq!(sp.class, Class::Strict);
+            for (i, z) in sp.eigenvalues.iter().enumerate() {
+                let mu = z.re + sbar;
+                assert!(mu > sigma[i] && mu < sigma[i + 1], "{mu} {i}");
+                let secular: f64 = phi.iter().zip(sigma).map(|(p, s)| p / (s - mu)).sum();
+                assert!(secular.abs() < SECULAR_TOL, "{secular}");
+            }
+            let h = analyse(&mix, if n == 4 { 12 } else { 6 }).unwrap();
+            assert!(h.hyperbolic && h.counts[2] == 0);
         }
-        let mix = Mixture::from_pairs("four", &names, &pairs, &[]).unwrap();
-        let phi = [0.1, 0.2, 0.3, 0.4];
-        let sbar: f64 = phi.iter().zip(&sigma).map(|(p, s)| p * s).sum();
-        let sp = crate::speeds(&mix, &phi).unwrap();
-        assert_eq!(sp.class, Class::Strict);
-        for (i, z) in sp.eigenvalues.iter().enumerate() {
-            let mu = z.re + sbar;
-            assert!(mu > sigma[i] && mu < sigma[i + 1], "{mu} {i}");
-            let secular: f64 = phi.iter().zip(&sigma).map(|(p, s)| p / (s - mu)).sum();
-            assert!(secular.abs() < SECULAR_TOL, "{secular}");
-        }
-        let h = analyse(&mix, 12).unwrap();
-        assert!(h.hyperbolic && h.counts[2] == 0);
     }
 }

@@ -10,8 +10,47 @@
 //! d phi_k / d xi + S_r d Phi_k / d psi = 0,   Phi_k = sum_{k large} P - sum_{k small} P,
 //! ```
 //!
-//! with Phi_k = 0 at the base psi = 0 and the surface psi = 1. With two species and
-//! g = A (1 - gamma phi_s) this is the paper's (4.3) with the cubic (3.4) for phi = phi_s.
+//! with Phi_k = 0 at the base psi = 0 and the surface psi = 1: the large species of a pair
+//! rises, the small one sinks. With two species and g = A (1 - gamma phi_s) this is the
+//! paper's (4.3) with the cubic (3.4) for phi = phi_s (the fines' flux is -P = -F).
+//!
+//! * [`mod@mixture`]: mixture files and instantiation, fluxes and the exact Jacobian;
+//!   [`law`]: the pair laws and their validation on the simplex; [`inflow`]: inflows;
+//! * [`mod@speeds`] and [`analysis`]: wave speeds, the hyperbolicity map, umbilic points;
+//! * [`solver`]: the finite-volume march (HLL, MUSCL, SSP-RK2, implicit diffusion),
+//!   positive, sum-preserving and conservative, with the elliptic policy;
+//! * [`observables`]: final layers, purity distances; [`exact`]: the exact ternary
+//!   homogeneous solution for constant rates.
+//!
+//! ```
+//! use segflux_mix::{analyse, simulate, Grid, MixConfig, MixInflow, Mixture, Order, TernaryExact};
+//!
+//! // Three sizes, constant rates increasing with the size ratio (Gray & Ancey's linear theory).
+//! let mix = Mixture::from_pairs(
+//!     "ternary",
+//!     &["fine", "medium", "coarse"],
+//!     &[("medium", "fine", 1.0, "1"), ("coarse", "fine", 2.5, "1"), ("coarse", "medium", 1.5, "1")],
+//!     &[],
+//! )?;
+//! assert!(analyse(&mix, 50)?.hyperbolic);
+//!
+//! let u0 = [0.3, 0.3, 0.4];
+//! let run = simulate(
+//!     &mix,
+//!     Grid::uniform(100)?,
+//!     &MixInflow::Uniform(u0.to_vec()),
+//!     MixConfig::new(1.0).order(Order::Second),
+//!     1.0,
+//!     &[],
+//!     &mut |_| {},
+//! )?;
+//! assert!(run.stats.mass_drift < 1e-13 && run.stats.phi_min >= 0.0);
+//! // Fines at the base, coarse at the surface, each layer as thick as its inflow mass.
+//! assert_eq!(run.observables.order, vec![0, 1, 2]);
+//! let exact = TernaryExact::new(&mix, &u0, 1.0)?;
+//! assert!((exact.fines_pure.1 - 0.3).abs() < 1e-12);
+//! # Ok::<(), segflux_mix::Error>(())
+//! ```
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]
 

@@ -19,8 +19,8 @@
 //! s_R = max(0, lambda_max(U_R), lambda_max(Jbar), max_{k present in U_R} h_k(U_R)),
 //! ```
 //!
-//! lambda the eigenvalues of the reduced Jacobian (exact for N <= 3, Gershgorin bounds
-//! beyond; a complex pair of modulus r counts as [-r, r]), Jbar the mean Jacobian of the
+//! lambda the eigenvalues of the reduced Jacobian (closed form for N <= 4, faer's beyond;
+//! a complex pair of modulus r counts as [-r, r]), Jbar the mean Jacobian of the
 //! chord from U_L to U_R (Roe's speed for N = 2), and h_k the species velocities
 //! (Phi_k = phi_k h_k) of the species present (phi_k > 0). The slowest speed of the state
 //! below and the fastest of the state above, with the chord's, decide whether the jump
@@ -100,7 +100,10 @@
 //! stays 1, and its solution is >= 0 for a right-hand side >= 0.
 //!
 //! # Elliptic states
-//! After every step each cell's composition is classified ([`crate::speeds()`]). The first
+//! Every state the march reaches is classified, cell by cell ([`crate::speeds()`]): at the
+//! start of each step, from the Jacobians the step computes anyway when the laws are
+//! constant (the Jacobian is then linear in phi, and a cell average is the mean of its
+//! reconstructed values), and at the inflow and at every station landed on. The first
 //! cell with complex wave speeds is recorded ([`EllipticEvent`]); with
 //! [`EllipticPolicy::Refuse`] the march stops there with [`Error::Elliptic`], with
 //! [`EllipticPolicy::Proceed`] (only allowed with D_r > 0, which regularises the problem)
@@ -117,7 +120,7 @@ use crate::error::{composition_text, non_negative, positive, Error, Result};
 use crate::inflow::MixInflow;
 use crate::mixture::Mixture;
 use crate::observables::{centres_of_mass, final_layers, Observables, PurityTracker};
-use crate::speeds::{classify, eigenvalues, Class};
+use crate::speeds::{classify, Class, REPEATED_RTOL_2X2};
 
 /// Default CFL number, a fraction of the positivity limit (the margin covers the rounding
 /// of a_max; 0.9 costs 10% more steps than the limit), as in segflux-fv.
@@ -143,6 +146,13 @@ pub const SPEED_FLOOR_FRACTION: f64 = 1e-3;
 const SPEED_SCALE_DIVISIONS: usize = 8;
 /// A last step shorter than this fraction of the full step is merged into the previous one.
 const LAST_STEP_MERGE: f64 = 1e-9;
+/// Smallest jump |phi(R) - phi(L)| for which the two-species chord speed is Roe's quotient
+/// (Phi(R) - Phi(L)) / (phi(R) - phi(L)): the flux difference carries a rounding error of
+/// ~1e-16 of the flux, so across a jump of 1e-300 (ahead of a front, where the upwind scheme
+/// leaves geometrically decaying values) the quotient is noise of size 1e284 and collapsed
+/// the step; below 1e-10 the mean of the two states' derivatives is used, which differs from
+/// the quotient by O(jump) and carries no such error.
+const ROE_MIN_JUMP: f64 = 1e-10;
 /// Mass samples kept along xi by [`simulate`] (besides the stations).
 pub const MASS_SAMPLES: usize = 64;
 /// Largest number of times one step is repeated with a smaller step before giving up: the
@@ -277,6 +287,12 @@ struct Work {
     ast: Vec<Bounds>,
     /// Species velocities at the states, 2 cells x N.
     hst: Vec<f64>,
+    /// Reduced Jacobians at the states, 2 cells x (N - 1)^2.
+    jst: Vec<f64>,
+    /// A chord's mean Jacobian, (N - 1)^2.
+    mean: Vec<f64>,
+    /// Scratch of length N for a chord's evaluations.
+    chord_grad: Vec<f64>,
     /// The HLL flux as alpha_k phi_k(L) - beta_k phi_k(R) at each interface, (cells + 1) x N.
     alpha: Vec<f64>,
     beta: Vec<f64>,
@@ -308,8 +324,12 @@ struct Bounds {
 }
 
 /// Bounds on the real parts of the eigenvalues of the m x m matrix `j`: exact for m <= 2
-/// (for a complex pair of modulus r: [-r, r]); Gershgorin's discs by rows and by columns
-/// for m >= 3 (every eigenvalue lies in the union of the discs of either kind).
+/// (for a complex pair of modulus r: [-r, r]); for m >= 3 the eigenvalues (closed form for
+/// m = 3, faer's beyond: real parts, or [-r, r] with r the largest modulus if any is
+/// complex), or Gershgorin's discs by rows
+/// and by columns if faer fails (every eigenvalue lies in the union of the discs of either
+/// kind). Gershgorin alone is too loose: at a pure phase it gives lambda_min < 0 where
+/// every wave speed is >= 0, and the stable interfaces it borders would leak for ever.
 #[inline]
 fn eig_bounds(j: &[f64], m: usize) -> (f64, f64) {
     match m {
@@ -328,6 +348,25 @@ fn eig_bounds(j: &[f64], m: usize) -> (f64, f64) {
             }
         }
         _ => {
+            let ev = if m == 3 {
+                Ok(crate::speeds::eigenvalues_3x3(j).to_vec())
+            } else {
+                faer::Mat::<f64>::from_fn(m, m, |r, c| j[r * m + c]).eigenvalues()
+            };
+            if let Ok(ev) = ev {
+                if ev.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
+                    let complex = ev.iter().any(|z| z.im != 0.0);
+                    if complex {
+                        let r = ev.iter().map(|z| z.norm()).fold(0.0, f64::max);
+                        return (-r, r);
+                    }
+                    return ev
+                        .iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), z| {
+                            (lo.min(z.re), hi.max(z.re))
+                        });
+                }
+            }
             let (mut lo_r, mut hi_r) = (f64::INFINITY, f64::NEG_INFINITY);
             let (mut lo_c, mut hi_c) = (f64::INFINITY, f64::NEG_INFINITY);
             for i in 0..m {
@@ -366,6 +405,10 @@ pub struct MixSolver<'a> {
     /// Every pair law is a constant: the Jacobian is linear in phi, and the mean Jacobian
     /// of a chord is the Jacobian at its midpoint.
     linear_jacobian: bool,
+    /// The step count at which the state was last classified (each state once).
+    checked_at: Option<usize>,
+    /// The smallest cell width in psi.
+    w_min: f64,
 }
 
 impl<'a> MixSolver<'a> {
@@ -401,6 +444,9 @@ impl<'a> MixSolver<'a> {
             fst: v(2 * cells * n),
             ast: vec![Bounds::default(); 2 * cells],
             hst: v(2 * cells * n),
+            jst: v(2 * cells * (n - 1) * (n - 1)),
+            mean: v((n - 1) * (n - 1)),
+            chord_grad: v(n),
             alpha: v((cells + 1) * n),
             beta: v((cells + 1) * n),
             mid_state: v(n),
@@ -444,7 +490,10 @@ impl<'a> MixSolver<'a> {
             speed_floor: 0.0,
             elliptic: None,
             linear_jacobian: mix.constant_rates().is_some(),
+            checked_at: None,
+            w_min: 0.0,
         };
+        s.w_min = s.grid.min_width();
         s.speed_floor = SPEED_FLOOR_FRACTION * s.speed_scale();
         s.check_elliptic()?;
         Ok(s)
@@ -457,7 +506,7 @@ impl<'a> MixSolver<'a> {
         let mut best = 0.0f64;
         let mut buf = vec![0.0; n];
         crate::law::for_each_lattice_point(n, SPEED_SCALE_DIVISIONS, |phi| {
-            let b = self.state_at(phi, &mut buf);
+            let b = self.state_at(phi, &mut buf, None);
             best = best
                 .max(b.lmin.abs())
                 .max(b.lmax.abs())
@@ -471,9 +520,10 @@ impl<'a> MixSolver<'a> {
         }
     }
 
-    /// The fluxes at `phi` into `flux`, and the state's [`Bounds`] (without S_r).
+    /// The fluxes at `phi` into `flux`, the reduced Jacobian into slot `slot` of
+    /// `work.jst` (if any), and the state's [`Bounds`] (without S_r).
     #[inline]
-    fn state_at(&mut self, phi: &[f64], flux: &mut [f64]) -> Bounds {
+    fn state_at(&mut self, phi: &[f64], flux: &mut [f64], slot: Option<usize>) -> Bounds {
         let n = self.n;
         let wk = &mut self.work;
         self.mix
@@ -485,6 +535,9 @@ impl<'a> MixSolver<'a> {
             }
         }
         let (lmin, lmax) = eig_bounds(&wk.red, m);
+        if let Some(k) = slot {
+            wk.jst[k * m * m..(k + 1) * m * m].copy_from_slice(&wk.red);
+        }
         let (mut hmin, mut hmax) = (0.0f64, 0.0f64);
         for (&p, &h) in phi.iter().zip(&wk.vel) {
             if p > 0.0 {
@@ -501,54 +554,72 @@ impl<'a> MixSolver<'a> {
     }
 
     /// Bounds on the eigenvalues of the mean Jacobian of the chord from `ul` to `ur` (the
-    /// Roe speed (Phi(R) - Phi(L)) / (phi(R) - phi(L)) for two species; the Jacobian at the
-    /// midpoint when it is linear in phi, i.e. every law constant; else the two-point
-    /// Gauss mean, exact for laws linear in the concentrations).
+    /// Roe speed (Phi(R) - Phi(L)) / (phi(R) - phi(L)) for two species; when the Jacobian
+    /// is linear in phi (every law constant) the mean of the two states' Jacobians, slots
+    /// `sl` and `sr` of `work.jst`; else the two-point Gauss mean, exact for laws linear in
+    /// the concentrations).
     #[inline]
-    fn chord(&mut self, ul: &[f64], ur: &[f64], fl: &[f64], fr: &[f64]) -> (f64, f64) {
+    fn chord(
+        &mut self,
+        ul: &[f64],
+        ur: &[f64],
+        fl: &[f64],
+        fr: &[f64],
+        slots: (usize, usize),
+    ) -> (f64, f64) {
         let n = self.n;
         if n == 2 {
             let d = ur[0] - ul[0];
-            if d != 0.0 {
+            if d.abs() > ROE_MIN_JUMP {
                 let r = (fr[0] - fl[0]) / d;
                 return (r, r);
             }
         }
         let m = n - 1;
-        let mut mid = std::mem::take(&mut self.work.mid_state);
-        let mut flux = std::mem::take(&mut self.work.grad);
-        let nodes: &[(f64, f64)] = if self.linear_jacobian || n == 2 {
-            &[(0.5, 1.0)]
-        } else {
-            // Gauss-Legendre on [0, 1]: 1/2 -+ 1/(2 sqrt 3), weights 1/2.
-            &[
-                (0.211_324_865_405_187_1, 0.5),
-                (0.788_675_134_594_812_9, 0.5),
-            ]
-        };
-        let mut mean = vec![0.0; m * m];
-        let mut scratch = vec![0.0; n];
-        for &(t, wgt) in nodes {
-            for k in 0..n {
-                mid[k] = ul[k] + t * (ur[k] - ul[k]);
-            }
-            let wk = &mut self.work;
-            self.mix.eval_into(
-                &mid,
-                &mut flux,
-                &mut wk.vel,
-                Some(&mut wk.jac),
-                &mut scratch,
+        let mm = m * m;
+        let mut mean = std::mem::take(&mut self.work.mean);
+        if self.linear_jacobian || n == 2 {
+            // Two species across a jump too small for Roe's quotient: the mean of the two
+            // states' derivatives, which differs from it by O(jump).
+            let jst = &self.work.jst;
+            let (a, b) = (
+                &jst[slots.0 * mm..(slots.0 + 1) * mm],
+                &jst[slots.1 * mm..(slots.1 + 1) * mm],
             );
-            for i in 0..m {
-                for j in 0..m {
-                    mean[i * m + j] += wgt * (wk.jac[i * n + j] - wk.jac[i * n + m]);
+            for k in 0..mm {
+                mean[k] = 0.5 * (a[k] + b[k]);
+            }
+        } else {
+            mean.iter_mut().for_each(|v| *v = 0.0);
+            let mut mid = std::mem::take(&mut self.work.mid_state);
+            let mut flux = std::mem::take(&mut self.work.grad);
+            let mut scratch = std::mem::take(&mut self.work.chord_grad);
+            // Gauss-Legendre on [0, 1]: 1/2 -+ 1/(2 sqrt 3), weights 1/2.
+            for t in [0.211_324_865_405_187_1, 0.788_675_134_594_812_9] {
+                for k in 0..n {
+                    mid[k] = ul[k] + t * (ur[k] - ul[k]);
+                }
+                let wk = &mut self.work;
+                self.mix.eval_into(
+                    &mid,
+                    &mut flux,
+                    &mut wk.vel,
+                    Some(&mut wk.jac),
+                    &mut scratch,
+                );
+                for i in 0..m {
+                    for j in 0..m {
+                        mean[i * m + j] += 0.5 * (wk.jac[i * n + j] - wk.jac[i * n + m]);
+                    }
                 }
             }
+            self.work.mid_state = mid;
+            self.work.grad = flux;
+            self.work.chord_grad = scratch;
         }
-        self.work.mid_state = mid;
-        self.work.grad = flux;
-        eig_bounds(&mean, m)
+        let bounds = eig_bounds(&mean, m);
+        self.work.mean = mean;
+        bounds
     }
 
     /// The current station.
@@ -610,18 +681,17 @@ impl<'a> MixSolver<'a> {
             } else {
                 self.xi + taken
             };
-            self.check_elliptic()?;
             record(self.xi, &self.phi, &self.stats.mass);
             progress(self.xi);
         }
-        Ok(())
+        // The end state (the next step would check it first).
+        self.check_elliptic()
     }
 
-    /// The step limit for the speed `a` (without the CFL number).
     /// The positivity limit on the step for `rate` = max over cells of D_i / w_i (see
     /// [`Self::interface_fluxes`]; without S_r), never below the speed floor's.
     fn limit(&self, rate: f64) -> f64 {
-        let floor = self.speed_floor / self.grid.min_width()
+        let floor = self.speed_floor / self.w_min
             * match self.cfg.order {
                 Order::First => 1.0,
                 _ => 2.0,
@@ -651,6 +721,8 @@ impl<'a> MixSolver<'a> {
         remaining: f64,
     ) -> Result<f64> {
         let mut a = self.interface_fluxes(phi);
+        // The state at the start of the step (the previous step's result).
+        self.check_elliptic_of(phi, true)?;
         let mut tries = 0;
         loop {
             let full = self.cfg.cfl * self.limit(a);
@@ -787,14 +859,26 @@ impl<'a> MixSolver<'a> {
         // average, evaluated once).
         for i in 0..cells {
             let (b0, b1) = (2 * i * n, (2 * i + 1) * n);
-            let bb = self.state_at(&bottom[i * n..(i + 1) * n], &mut fst[b0..b0 + n]);
+            let bb = self.state_at(
+                &bottom[i * n..(i + 1) * n],
+                &mut fst[b0..b0 + n],
+                Some(2 * i),
+            );
             hst[b0..b0 + n].copy_from_slice(&self.work.vel);
             let bt = if first {
                 fst.copy_within(b0..b0 + n, b1);
                 hst.copy_within(b0..b0 + n, b1);
+                let mm = (n - 1) * (n - 1);
+                self.work
+                    .jst
+                    .copy_within(2 * i * mm..(2 * i + 1) * mm, (2 * i + 1) * mm);
                 bb
             } else {
-                let bt = self.state_at(&top[i * n..(i + 1) * n], &mut fst[b1..b1 + n]);
+                let bt = self.state_at(
+                    &top[i * n..(i + 1) * n],
+                    &mut fst[b1..b1 + n],
+                    Some(2 * i + 1),
+                );
                 hst[b1..b1 + n].copy_from_slice(&self.work.vel);
                 bt
             };
@@ -811,6 +895,7 @@ impl<'a> MixSolver<'a> {
                 &bottom[i * n..(i + 1) * n],
                 &fst[fl0..fl0 + n],
                 &fst[fr0..fr0 + n],
+                (2 * (i - 1) + 1, 2 * i),
             );
             let s_l = 0.0f64.min(l.lmin).min(cmin).min(l.hmin);
             let s_r = 0.0f64.max(r.lmax).max(cmax).max(r.hmax);
@@ -838,7 +923,7 @@ impl<'a> MixSolver<'a> {
         // wave bound may cross more than a cell (half a cell at second order) in a step,
         // whether or not the species it would carry are present yet.
         let w = self.grid.widths();
-        let mut rate = smax / self.grid.min_width() * if first { 1.0 } else { 2.0 };
+        let mut rate = smax / self.w_min * if first { 1.0 } else { 2.0 };
         for i in 0..cells {
             let (b0, b1) = (2 * i * n, (2 * i + 1) * n);
             let mut d = 0.0f64;
@@ -958,40 +1043,58 @@ impl<'a> MixSolver<'a> {
         Ok(())
     }
 
-    /// Classify every cell; record (and with [`EllipticPolicy::Refuse`] refuse) the first
-    /// elliptic one.
-    fn check_elliptic(&mut self) -> Result<()> {
+    /// Classify every cell of `phi`; record (and with [`EllipticPolicy::Refuse`] refuse)
+    /// the first elliptic one. With `from_states` and a Jacobian linear in phi (constant
+    /// laws), the cells' Jacobians are the means of their bottom and top values' in
+    /// `work.jst` (the cell average is their mean), which the step has just computed;
+    /// otherwise each cell is evaluated.
+    fn check_elliptic_of(&mut self, phi: &[f64], from_states: bool) -> Result<()> {
         let n = self.n;
-        if n < 3 {
+        if n < 3 || self.checked_at == Some(self.stats.steps) {
             return Ok(());
         }
+        self.checked_at = Some(self.stats.steps);
         let m = n - 1;
+        let mm = m * m;
         let cells = self.grid.cells();
         let mut found: Option<(usize, f64)> = None;
-        let mut flux = vec![0.0; n];
+        let use_states = from_states && self.linear_jacobian;
+        let mut red = std::mem::take(&mut self.work.mean);
+        let mut flux = std::mem::take(&mut self.work.mid_state);
         for i in 0..cells {
-            let phi = &self.phi[i * n..(i + 1) * n];
-            let wk = &mut self.work;
-            self.mix
-                .eval_into(phi, &mut flux, &mut wk.vel, Some(&mut wk.jac), &mut wk.grad);
-            for r in 0..m {
-                for c in 0..m {
-                    wk.red[r * m + c] = wk.jac[r * n + c] - wk.jac[r * n + m];
+            let cell = &phi[i * n..(i + 1) * n];
+            if use_states {
+                let jst = &self.work.jst;
+                for k in 0..mm {
+                    red[k] = 0.5 * (jst[2 * i * mm + k] + jst[(2 * i + 1) * mm + k]);
+                }
+            } else {
+                let wk = &mut self.work;
+                self.mix.eval_into(
+                    cell,
+                    &mut flux,
+                    &mut wk.vel,
+                    Some(&mut wk.jac),
+                    &mut wk.grad,
+                );
+                for r in 0..m {
+                    for c in 0..m {
+                        red[r * m + c] = wk.jac[r * n + c] - wk.jac[r * n + m];
+                    }
                 }
             }
-            let ev = eigenvalues(&wk.red, m, || composition_text(self.mix.species(), phi))?;
-            let sp = classify(ev, m);
-            if sp.class == Class::Elliptic {
-                let worse = found.is_none_or(|(_, im)| sp.imaginary > im);
-                if worse {
-                    found = Some((i, sp.imaginary));
+            if let Some(im) = elliptic_imaginary(&red, m) {
+                if found.is_none_or(|(_, best)| im > best) {
+                    found = Some((i, im));
                 }
             }
         }
+        self.work.mean = red;
+        self.work.mid_state = flux;
         let Some((cell, im)) = found else {
             return Ok(());
         };
-        let composition = self.phi[cell * n..(cell + 1) * n].to_vec();
+        let composition = phi[cell * n..(cell + 1) * n].to_vec();
         let psi = self.grid.psi_centres()[cell];
         let imaginary = im * self.cfg.sr;
         if self.elliptic.is_none() {
@@ -1015,6 +1118,47 @@ impl<'a> MixSolver<'a> {
                 composition: composition_text(self.mix.species(), &composition),
                 imaginary,
             }),
+        }
+    }
+
+    /// [`Self::check_elliptic_of`] on the current state, evaluating every cell.
+    fn check_elliptic(&mut self) -> Result<()> {
+        let phi = std::mem::take(&mut self.phi);
+        let r = self.check_elliptic_of(&phi, false);
+        self.phi = phi;
+        r
+    }
+}
+
+/// The largest |imaginary part| of the eigenvalues of the m x m matrix `j` when it is
+/// classed elliptic ([`crate::speeds::classify`]'s tolerances), `None` otherwise; without
+/// allocation for m <= 3.
+#[inline]
+fn elliptic_imaginary(j: &[f64], m: usize) -> Option<f64> {
+    match m {
+        0 | 1 => None,
+        2 => {
+            let (a, b, c, d) = (j[0], j[1], j[2], j[3]);
+            let mean = 0.5 * (a + d);
+            let half = 0.5 * (a - d);
+            let disc = half * half + b * c;
+            if disc >= 0.0 {
+                return None;
+            }
+            let im = (-disc).sqrt();
+            let radius = (mean * mean - disc).sqrt();
+            (im > REPEATED_RTOL_2X2 * radius).then_some(im)
+        }
+        _ => {
+            let ev = if m == 3 {
+                crate::speeds::eigenvalues_3x3(j).to_vec()
+            } else {
+                faer::Mat::<f64>::from_fn(m, m, |r, c| j[r * m + c])
+                    .eigenvalues()
+                    .ok()?
+            };
+            let sp = classify(ev, m);
+            (sp.class == Class::Elliptic).then_some(sp.imaginary)
         }
     }
 }

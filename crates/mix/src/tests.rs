@@ -376,7 +376,9 @@ fn refinement_tables_bidisperse() {
                 println!("| cells | L1 mix | order | L1 segflux-fv | mass drift |");
                 println!("|---|---|---|---|---|");
                 let mut prev: Option<f64> = None;
-                for cells in [100, 200, 400, 800, 1600] {
+                let grids = [100, 200, 400, 800, 1600];
+                let mut all = Vec::new();
+                for cells in grids {
                     let grid = Grid::uniform(cells).unwrap();
                     let run = simulate(
                         &mix,
@@ -399,7 +401,12 @@ fn refinement_tables_bidisperse() {
                         run.stats.mass_drift
                     );
                     prev = Some(l1);
+                    all.push(l1);
                 }
+                println!(
+                    "least-squares order over {grids:?}: {:.2}",
+                    observed_order(&grids, &all)
+                );
             }
         }
     }
@@ -624,7 +631,9 @@ fn refinement_tables_ternary() {
         println!("| cells | L1 xi = {:.3} | order | L1 xi = {:.3} | order | L1 xi = {:.3} | order | purity fine / medium / coarse | mass drift | sum error |", stations[0], stations[1], xi_end);
         println!("|---|---|---|---|---|---|---|---|---|---|");
         let mut prev: Option<[f64; 3]> = None;
-        for cells in [50, 100, 200, 400, 800, 1600] {
+        let grids = [50, 100, 200, 400, 800, 1600];
+        let mut all = Vec::new();
+        for cells in grids {
             let grid = Grid::uniform(cells).unwrap();
             let run = simulate(
                 &mix,
@@ -668,10 +677,202 @@ fn refinement_tables_ternary() {
                 run.stats.sum_error
             );
             prev = Some(e);
+            all.push(e);
         }
+        let ls: Vec<String> = (0..3)
+            .map(|s| {
+                let e: Vec<f64> = all.iter().map(|x| x[s]).collect();
+                format!("{:.2}", observed_order(&grids, &e))
+            })
+            .collect();
+        println!("least-squares orders over {grids:?}: {}", ls.join(" / "));
         println!(
             "exact purity: {:.4} / {:.4} / {:.4}",
             xi_pure[0], xi_pure[1], xi_pure[2]
         );
     }
+}
+
+/// Smallest L1 order towards the fully developed balance with diffusion: the profile is
+/// smooth, so the first-order scheme converges like h and the second-order one like h^2
+/// (measured 0.98-1.0 and 2.01-2.02 over 50-200 cells).
+const BALANCE_MIN_ORDER: [f64; 2] = [0.9, 1.8];
+/// Largest ratio to segflux-fv's distance to the same balance on the same grid (measured
+/// 1.20 at first order, 0.99-1.0 at second).
+const BALANCE_FV_FACTOR: f64 = 1.5;
+
+/// With diffusion, two species reach the fully developed balance S_r F = -D_r dphi/dz of
+/// segflux-fv (integrated by its ODE solver, independent of both marches), at first and
+/// second order in the cells.
+#[test]
+fn bidisperse_with_diffusion_reaches_the_balance() {
+    let (mix, flux) = bidisperse("cubic", "1 - gamma * phi_s", 0.9);
+    let (sr, dr, xi) = (1.0, 0.1, 8.0);
+    let d = segflux_fv::Diffusivity::constant(dr).unwrap();
+    let bal = segflux_fv::fully_developed(&flux, sr, &d, 0.5).unwrap();
+    for (o, order) in [Order::First, Order::Second].into_iter().enumerate() {
+        let cells = [50, 100, 200];
+        let mut errors = Vec::new();
+        for &c in &cells {
+            let grid = Grid::uniform(c).unwrap();
+            let run = simulate(
+                &mix,
+                grid.clone(),
+                &MixInflow::Uniform(vec![0.5, 0.5]),
+                MixConfig::new(sr).order(order).dr(dr),
+                xi,
+                &[],
+                &mut |_| {},
+            )
+            .unwrap();
+            assert!(run.stats.mass_drift < MASS_DRIFT_TOL && run.stats.sum_error < SUM_TOL);
+            let b = bal.cell_averages(&grid);
+            errors.push(grid.l1_distance(&species(&run.last().phi, 0, 2), &b));
+            if c == 200 {
+                let fv = segflux_fv::simulate(
+                    &flux,
+                    grid.clone(),
+                    &Inflow::Homogeneous { phi0: 0.5 },
+                    Config::new(sr).order(order).diffusivity(d.clone()),
+                    xi,
+                    &[],
+                    &mut |_| {},
+                )
+                .unwrap();
+                let e_fv = grid.l1_distance(&fv.last().phi, &b);
+                assert!(
+                    errors[2] <= BALANCE_FV_FACTOR * e_fv,
+                    "{order:?}: {} vs segflux-fv {e_fv}",
+                    errors[2]
+                );
+            }
+        }
+        let got = observed_order(&cells, &errors);
+        assert!(
+            got >= BALANCE_MIN_ORDER[o],
+            "{order:?}: L1 {errors:?}, order {got:.2}"
+        );
+    }
+}
+
+/// Largest mean relative error of the log-ratio slopes of the ternary balance at 200
+/// cells, second order: the profile is smooth, so the slopes are second order in the cells
+/// (measured mean 6.8e-4 at 100 cells, 1.8e-4 at 200, 4.5e-5 at 400).
+const BOLTZMANN_MEAN_RTOL: f64 = 5e-4;
+/// Largest relative error of a single slope: the wall cells are reconstructed as
+/// constants (no ghost data beyond a no-flux wall), first order there (measured 3.0e-2 at
+/// 100 cells, 1.5e-2 at 200, 7.7e-3 at 400).
+const BOLTZMANN_WALL_RTOL: f64 = 3e-2;
+
+/// Three species with additive rates (v_k = sigma_k - sigma_bar) and diffusion: the fully
+/// developed state has zero net flux of every species, phi_k v_k S_r = D_r d phi_k / dz,
+/// so d ln(phi_k / phi_j) / dz = S_r (sigma_k - sigma_j) / D_r exactly: a closed form
+/// independent of the march.
+#[test]
+fn ternary_with_diffusion_reaches_the_boltzmann_balance() {
+    let mix = ternary_additive();
+    let sigma = [0.0, 1.0, 2.5];
+    let (sr, dr) = (1.0, 0.5);
+    let cells = 200;
+    let grid = Grid::uniform(cells).unwrap();
+    let run = simulate(
+        &mix,
+        grid.clone(),
+        &MixInflow::Uniform(vec![0.3, 0.3, 0.4]),
+        MixConfig::new(sr).order(Order::Second).dr(dr),
+        6.0,
+        &[],
+        &mut |_| {},
+    )
+    .unwrap();
+    let phi = &run.last().phi;
+    let z = grid.z_centres();
+    let (mut worst, mut mean) = (0.0f64, 0.0f64);
+    for (k, j) in [(1usize, 0usize), (2, 0), (2, 1)] {
+        let want = sr * (sigma[k] - sigma[j]) / dr;
+        for i in 0..cells - 1 {
+            let r0 = (phi[i * 3 + k] / phi[i * 3 + j]).ln();
+            let r1 = (phi[(i + 1) * 3 + k] / phi[(i + 1) * 3 + j]).ln();
+            let slope = (r1 - r0) / (z[i + 1] - z[i]);
+            let e = (slope - want).abs() / want;
+            worst = worst.max(e);
+            mean += e / (3 * (cells - 1)) as f64;
+        }
+    }
+    assert!(
+        mean < BOLTZMANN_MEAN_RTOL,
+        "mean relative slope error {mean:e}"
+    );
+    assert!(
+        worst < BOLTZMANN_WALL_RTOL,
+        "largest relative slope error {worst:e}"
+    );
+    assert!(run.stats.mass_drift < MASS_DRIFT_TOL && run.stats.sum_error < SUM_TOL);
+}
+
+/// Station of the four-species test: beyond the last purity distance.
+const XI_FOUR: f64 = 8.0;
+
+/// Four species with additive rates (the 3 x 3 closed-form eigenvalues in the flux and the
+/// hyperbolicity check): positivity, sums, masses, and the final layering in
+/// size order with sharp interfaces.
+#[test]
+fn four_species_segregate_in_size_order() {
+    let sigma = [0.0, 1.0, 1.7, 3.0];
+    let names = ["a", "b", "c", "d"];
+    let mut pairs = Vec::new();
+    for l in 1..4 {
+        for s in 0..l {
+            pairs.push((names[l], names[s], sigma[l] - sigma[s], "1"));
+        }
+    }
+    let mix = Mixture::from_pairs("four", &names, &pairs, &[]).unwrap();
+    let run = simulate(
+        &mix,
+        Grid::uniform(100).unwrap(),
+        &MixInflow::Uniform(vec![0.1, 0.2, 0.3, 0.4]),
+        MixConfig::new(1.0).order(Order::Second),
+        XI_FOUR,
+        &[],
+        &mut |_| {},
+    )
+    .unwrap();
+    let s = &run.stats;
+    assert!(s.mass_drift < MASS_DRIFT_TOL && s.sum_error < SUM_TOL && s.phi_min >= 0.0);
+    assert_eq!(run.observables.order, vec![0, 1, 2, 3]);
+    assert!(
+        run.observables.purity_distance.iter().all(Option::is_some),
+        "{:?}",
+        run.observables.deviation
+    );
+}
+
+/// Most steps per cell a bidisperse march to xi = 1 at S_r = 0.5 may take: the CFL step is
+/// about w / (2 S_r max speed), so ~0.66 steps per cell were measured at 1600 cells; a
+/// collapsed step (the Roe quotient across a jump of 1e-300 once made it 1e-7) takes
+/// tens of thousands.
+const STEPS_PER_CELL: f64 = 2.0;
+
+/// Regression: ahead of a front the upwind scheme leaves values like 1e-300, and a chord
+/// speed computed as a quotient of rounding noise by such a jump must not collapse the step.
+#[test]
+fn tiny_jumps_do_not_collapse_the_step() {
+    let (mix, _) = bidisperse("cubic", "1 - gamma * phi_s", 0.35);
+    let (_, inflow) = two_species_layers(&[(0.5, 0.0), (1.0, 1.0)], None);
+    let cells = 1600;
+    let run = simulate(
+        &mix,
+        Grid::uniform(cells).unwrap(),
+        &inflow,
+        MixConfig::new(SR),
+        XI,
+        &[],
+        &mut |_| {},
+    )
+    .unwrap();
+    assert!(
+        (run.stats.steps as f64) <= STEPS_PER_CELL * cells as f64,
+        "{} steps",
+        run.stats.steps
+    );
 }
