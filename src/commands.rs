@@ -41,6 +41,8 @@ pub enum Command {
     /// The exact solutions over a grid of flux parameters, inflows and S_r, on all cores:
     /// regime, key points and segregation distances per case.
     Sweep(crate::sweep_cmd::SweepArgs),
+    /// Polydisperse mixtures: N species with pairwise fluxes (hyperbolicity map, march).
+    Mixture(crate::mixture_cmd::MixtureArgs),
 }
 
 /// Which inflow problem: exactly one of `--phi0` (section 5) or `--psi-a` (section 6).
@@ -219,6 +221,7 @@ pub fn run(cmd: Command) -> Result<String, Box<dyn std::error::Error>> {
         Command::Riemann(a) => crate::riemann_cmd::riemann(&a)?,
         Command::Track(a) => crate::track_cmd::track(&a)?,
         Command::Sweep(a) => crate::sweep_cmd::sweep(&a)?,
+        Command::Mixture(a) => crate::mixture_cmd::run(&a)?,
     })
 }
 

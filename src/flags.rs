@@ -21,10 +21,12 @@ use segflux_generic::error::Naming;
 /// errors name several fields at once (`nx * nz` becomes `--nx * --nz`; `delta nodes`, the
 /// node count of F_delta, `--delta nodes`).
 pub const FLAGS: &[(&str, &str)] = &[
+    ("allow_elliptic", "--allow-elliptic"),
     ("at", "--at"),
     ("cells", "--cells"),
     ("cfl", "--cfl"),
     ("delta", "--delta"),
+    ("divisions", "--divisions"),
     ("flux", "--flux"),
     ("format", "--format"),
     ("grid", "--grid"),

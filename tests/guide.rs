@@ -36,7 +36,7 @@ const EXPECT_ERROR: &str = "# expect-error:";
 const LANGUAGES: [&str; 7] = ["sh", "text", "python", "rust", "ron", "csv", "toml"];
 
 /// The repository directories every page's working directory links to.
-const LINKED_DIRS: [&str; 4] = ["data", "fluxes", "examples", "docs"];
+const LINKED_DIRS: [&str; 5] = ["data", "fluxes", "examples", "docs", "mixtures"];
 
 /// A block that runs longer than this is killed and reported. Every command in the guide
 /// takes well under 3 s with the debug binary on a loaded 2-core machine (the slowest is

@@ -10,6 +10,7 @@ mod harden;
 mod inflow;
 mod library_words;
 mod mirror;
+mod mixture;
 mod oracle;
 mod paper;
 mod pinched;

@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 ///
 /// An entry is removed once its crate is clean (the test says so when that happens); an
 /// entry for a crate that does not exist (yet) is allowed.
-const PENDING: &[&str] = &["fit", "mix"];
+const PENDING: &[&str] = &["fit"];
 
 /// A flag named in a string literal.
 #[derive(Debug, Clone, PartialEq)]

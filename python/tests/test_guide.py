@@ -11,7 +11,7 @@ import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
-LINKED = ["data", "fluxes", "examples", "docs"]
+LINKED = ["data", "fluxes", "examples", "docs", "mixtures"]
 
 
 def python_blocks(text):
