@@ -199,6 +199,15 @@ pub enum Error {
         /// The value given.
         value: f64,
     },
+    /// An argument that must be finite and at least zero is not (a station xi: xi = 0 is
+    /// the inflow).
+    #[error("{name} = {value} must be finite and >= 0")]
+    NotFiniteNonNegative {
+        /// Which argument.
+        name: String,
+        /// The value given.
+        value: f64,
+    },
     /// F or F' cannot be evaluated (or is infinite) at a pure phase phi = 0 or 1, where
     /// (2.13) needs F = 0 and the wall characteristics (4.7) need a finite F'.
     #[error(
@@ -606,6 +615,18 @@ pub fn check_unit(name: &str, value: f64) -> Result<f64> {
         Ok(value)
     } else {
         Err(Error::OutOfUnitInterval {
+            name: name.to_string(),
+            value,
+        })
+    }
+}
+
+/// Check that a number is finite and >= 0.
+pub fn check_non_negative(name: &str, value: f64) -> Result<f64> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::NotFiniteNonNegative {
             name: name.to_string(),
             value,
         })

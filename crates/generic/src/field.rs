@@ -182,14 +182,7 @@ impl<S: Direct> Field for Unmirrored<'_, S> {
 }
 
 fn check_xi(xi: f64) -> Result<f64> {
-    if xi >= 0.0 && xi.is_finite() {
-        Ok(xi)
-    } else {
-        Err(Error::NotPositiveFinite {
-            name: "xi (>= 0)".into(),
-            value: xi,
-        })
-    }
+    crate::error::check_non_negative("xi", xi)
 }
 
 fn constant(lo: f64, hi: f64, phi: f64) -> Piece {

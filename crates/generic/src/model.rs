@@ -576,14 +576,7 @@ impl Grid {
 }
 
 fn check_station(x: f64) -> Result<f64> {
-    if x.is_finite() && x >= 0.0 {
-        Ok(x)
-    } else {
-        Err(Error::NotPositiveFinite {
-            name: "xi".into(),
-            value: x,
-        })
-    }
+    crate::error::check_non_negative("xi", x)
 }
 
 fn uniform_axes(xi_max: f64, nx: usize, nz: usize) -> Result<(Vec<f64>, Vec<f64>)> {
@@ -695,6 +688,26 @@ mod tests {
         assert!(Grid::uniform(f64::INFINITY, 3, 5).is_err());
         assert!(Grid::new(vec![0.0, -1.0], vec![0.5]).is_err());
         assert!(Grid::new(vec![0.0], vec![1.5]).is_err());
+    }
+
+    /// A station below the inflow is refused with what is allowed: xi = 0 (the inflow) is a
+    /// station, so the message says ">= 0", not "positive".
+    #[test]
+    fn a_negative_station_says_what_is_allowed() {
+        let m = model("cubic", &["gamma=0.9"]);
+        let sol = m.solve(Graded::new(0.5, 0.5).unwrap()).unwrap();
+        assert!(sol.phi_at(0.0, 0.25).is_ok());
+        for e in [
+            sol.phi_at(-1.0, 0.5).unwrap_err(),
+            sol.mass_at(f64::INFINITY).unwrap_err(),
+            Grid::new(vec![-0.5], vec![0.5]).unwrap_err(),
+        ] {
+            assert!(matches!(e, Error::NotFiniteNonNegative { ref name, .. } if name == "xi"));
+        }
+        assert_eq!(
+            sol.phi_at(-1.0, 0.5).unwrap_err().to_string(),
+            "xi = -1 must be finite and >= 0"
+        );
     }
 
     /// The grid evaluation agrees with pointwise evaluation, node by node.
