@@ -16,7 +16,9 @@ The same concepts as the Rust library and the command line::
     r = segflux.fit("cubic", free=["gamma", "sr"], observables="obs.csv", psi_a=0.374)
     r.parameters["gamma"].value, .stderr, .interval
 
-Every error raised by the package is a subclass of :class:`SegfluxError`.
+Every error raised by the package is a subclass of :class:`SegfluxError` and of the builtin
+it means: ``ValueError`` for bad values, parameters, data and input files, ``RuntimeError``
+for a computation that did not finish.
 """
 
 from __future__ import annotations

@@ -11,7 +11,7 @@ use segflux_fit::data::{parse_observables, parse_profiles, read_observables, rea
 use segflux_fit::{Data, Fit, FitResult, InflowKind, ModelKind, Problem};
 use segflux_generic::{FluxFamily, VelocityProfile};
 
-use crate::{fv_to_py, to_py, DataError, FitError, ParameterError};
+use crate::{fv_to_py, to_py, DataError, FitError, NumericalError, ParameterError};
 
 /// Starting S_r when `sr` is free and not given: the CLI's `DEFAULT_SR_START` (the paper's
 /// examples use 0.5-1).
@@ -48,7 +48,11 @@ pub(crate) fn fit_to_py(e: segflux_fit::Error) -> PyErr {
             err
         }
         E::Setup(_) => ParameterError::new_err(msg),
-        _ => FitError::new_err(msg),
+        E::Track(t) => crate::track::track_to_py(t),
+        E::Failed(_) => FitError::new_err(msg),
+        E::Svd(_) => NumericalError::new_err(msg),
+        // Forced by #[non_exhaustive]: crate::errors states the rule and its test.
+        _ => crate::errors::Class::Segflux.err(msg),
     }
 }
 
@@ -232,7 +236,14 @@ pub(crate) fn result_dict<'py>(
     let params: Vec<Row> = r
         .parameters
         .iter()
-        .map(|e| (e.name.clone(), e.value, e.stderr, e.interval.map(|i| i.ends())))
+        .map(|e| {
+            (
+                e.name.clone(),
+                e.value,
+                e.stderr,
+                e.interval.map(|i| i.ends()),
+            )
+        })
         .collect();
     d.set_item("parameters", params)?;
     let values: BTreeMap<String, f64> = r.values.clone();

@@ -5,8 +5,6 @@
 use std::sync::Arc;
 
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
-use pyo3::create_exception;
-use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -14,127 +12,12 @@ use segflux_generic::{
     Error, Exact, ExprFlux, FluxFamily, Graded, Homogeneous, Model, Problem, Solution,
 };
 
+mod errors;
 mod fit;
 mod riemann;
 mod track;
 
-create_exception!(
-    _native,
-    SegfluxError,
-    PyException,
-    "Every error raised by segflux."
-);
-create_exception!(
-    _native,
-    FluxError,
-    SegfluxError,
-    "A flux that violates (2.13) or lies outside the class the constructions cover."
-);
-create_exception!(
-    _native,
-    NotCoveredError,
-    SegfluxError,
-    "Parameters whose solution structure the construction does not build (attribute psi_a_min)."
-);
-create_exception!(
-    _native,
-    ParameterError,
-    SegfluxError,
-    "An argument outside its range (a concentration outside [0, 1], S_r <= 0, NaN, ...)."
-);
-create_exception!(
-    _native,
-    FamilyError,
-    SegfluxError,
-    "A flux family that cannot be read: RON syntax, formula syntax, unknown names, I/O."
-);
-create_exception!(
-    _native,
-    NumericalError,
-    SegfluxError,
-    "A root finder or ODE integration that failed, with what and where."
-);
-create_exception!(
-    _native,
-    SimulationError,
-    SegfluxError,
-    "The finite-volume solver refused its input or did not finish."
-);
-
-create_exception!(
-    _native,
-    TrackingError,
-    SegfluxError,
-    "Front tracking stopped at its cap on fronts or interactions (attributes what, count, limit, xi)."
-);
-create_exception!(
-    _native,
-    DataError,
-    SegfluxError,
-    "A measurement file or table that cannot be read (attributes file, line, column where known)."
-);
-create_exception!(
-    _native,
-    FitError,
-    SegfluxError,
-    "A fit whose forward model failed everywhere it looked, or whose optimiser found nothing."
-);
-
-/// The typed error as the exception of the same kind (the message is the Rust one).
-pub(crate) fn to_py(e: Error) -> PyErr {
-    let msg = e.to_string();
-    match e {
-        Error::NotCovered { psi_a_min, .. } => {
-            let err = NotCoveredError::new_err(msg);
-            Python::attach(|py| {
-                let _ = err.value(py).setattr("psi_a_min", psi_a_min);
-            });
-            err
-        }
-        Error::NotZeroAtEnd { .. }
-        | Error::NotPositive { .. }
-        | Error::NonFinite { .. }
-        | Error::SingularAtEnd { .. }
-        | Error::NoInteriorMaximum { .. }
-        | Error::OutsideClass { .. }
-        | Error::NoImagePoint { .. }
-        | Error::NoPhiD { .. }
-        | Error::NoClosedForm { .. } => FluxError::new_err(msg),
-        Error::OutOfUnitInterval { .. }
-        | Error::NotInOpenUnit { .. }
-        | Error::NotPositiveFinite { .. }
-        | Error::ParameterOutOfRange { .. }
-        | Error::UnknownParameter { .. }
-        | Error::BadSetting { .. }
-        | Error::TooLarge { .. }
-        | Error::BadInflow { .. }
-        | Error::InflowFormula { .. }
-        | Error::Unsolvable { .. }
-        | Error::BadAxis { .. }
-        | Error::BadStudy { .. } => ParameterError::new_err(msg),
-        Error::Ron { .. }
-        | Error::Formula { .. }
-        | Error::Io { .. }
-        | Error::UnknownFlux { .. }
-        | Error::BadFamily { .. }
-        | Error::NotARegularFile { .. }
-        | Error::FileTooLarge { .. }
-        | Error::NotUtf8 { .. } => FamilyError::new_err(msg),
-        Error::NoBracket { .. }
-        | Error::NonFiniteValue { .. }
-        | Error::IterationCap { .. }
-        | Error::Eigenvalues { .. }
-        | Error::Ode { .. } => NumericalError::new_err(msg),
-        _ => SegfluxError::new_err(msg),
-    }
-}
-
-pub(crate) fn fv_to_py(e: segflux_fv::Error) -> PyErr {
-    match e {
-        segflux_fv::Error::Generic(g) => to_py(g),
-        other => SimulationError::new_err(other.to_string()),
-    }
-}
+pub(crate) use errors::{fv_to_py, to_py, DataError, FitError, NumericalError, ParameterError};
 
 type Shared = Arc<Model<ExprFlux>>;
 
@@ -617,21 +500,11 @@ fn evaluate(s: &Solution<'static, ExprFlux>, xi: &[f64], psi: &[f64]) -> Result<
 /// The extension module.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    let py = m.py();
     m.add_class::<NativeFlux>()?;
     m.add_class::<NativeSolution>()?;
     m.add_class::<riemann::NativeRiemann>()?;
     m.add_class::<track::NativeTrack>()?;
     m.add_function(wrap_pyfunction!(fit_family, m)?)?;
-    m.add("SegfluxError", py.get_type::<SegfluxError>())?;
-    m.add("FluxError", py.get_type::<FluxError>())?;
-    m.add("NotCoveredError", py.get_type::<NotCoveredError>())?;
-    m.add("ParameterError", py.get_type::<ParameterError>())?;
-    m.add("FamilyError", py.get_type::<FamilyError>())?;
-    m.add("NumericalError", py.get_type::<NumericalError>())?;
-    m.add("SimulationError", py.get_type::<SimulationError>())?;
-    m.add("TrackingError", py.get_type::<TrackingError>())?;
-    m.add("DataError", py.get_type::<DataError>())?;
-    m.add("FitError", py.get_type::<FitError>())?;
+    errors::register(m)?;
     Ok(())
 }

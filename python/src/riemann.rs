@@ -8,19 +8,8 @@ use pyo3::types::PyDict;
 use segflux_generic::riemann::{RiemannError, RiemannSolution, RiemannWaveKind};
 use segflux_generic::ExprFlux;
 
-use crate::{to_py, NumericalError, ParameterError};
-
-/// The Riemann error as the exception of the same kind.
-pub(crate) fn riemann_to_py(e: RiemannError) -> PyErr {
-    let msg = e.to_string();
-    match e {
-        RiemannError::BadState { .. }
-        | RiemannError::BadSr { .. }
-        | RiemannError::BadPoint { .. } => ParameterError::new_err(msg),
-        RiemannError::Flux(g) => to_py(g),
-        _ => NumericalError::new_err(msg),
-    }
-}
+pub(crate) use crate::errors::riemann_to_py;
+use crate::ParameterError;
 
 /// The entropy solution of one Riemann problem, with its flux.
 #[pyclass(frozen, module = "segflux._native")]

@@ -8,36 +8,11 @@ use pyo3::types::PyDict;
 use segflux_fv::{Inflow, Layer};
 use segflux_track::{FrontKind, GroupKind, ProfilePiece, TrackSolution};
 
-use crate::{to_py, ParameterError, TrackingError};
+pub(crate) use crate::errors::track_to_py;
+use crate::ParameterError;
 
 /// Stations for `mass_drift`, as `segflux track` measures it (`MASS_STATIONS` there).
 pub(crate) const MASS_STATIONS: usize = 17;
-
-/// The tracking error as the exception of the same kind; `TooMany` carries its counts.
-pub(crate) fn track_to_py(e: segflux_track::Error) -> PyErr {
-    use segflux_track::Error as E;
-    let msg = e.to_string();
-    match e {
-        E::Flux(g) => to_py(g),
-        E::TooMany {
-            what,
-            count,
-            limit,
-            xi,
-        } => {
-            let err = TrackingError::new_err(msg);
-            Python::attach(|py| {
-                let v = err.value(py);
-                let _ = v.setattr("what", what);
-                let _ = v.setattr("count", count);
-                let _ = v.setattr("limit", limit);
-                let _ = v.setattr("xi", xi);
-            });
-            err
-        }
-        _ => ParameterError::new_err(msg),
-    }
-}
 
 /// The inflow from exactly one of the keyword forms, and the name used in messages.
 pub(crate) fn inflow(
@@ -69,7 +44,8 @@ pub(crate) fn inflow(
         ),
         (_, _, _, Some(f), _) => (Inflow::Formula(f), "formula".into()),
         (.., Some(p)) => (
-            segflux_track::inflow::read_inflow(&p, None, Default::default()).map_err(track_to_py)?,
+            segflux_track::inflow::read_inflow(&p, None, Default::default())
+                .map_err(track_to_py)?,
             format!("inflow {p}"),
         ),
         _ => unreachable!("exactly one inflow is given"),

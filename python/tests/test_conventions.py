@@ -1,0 +1,145 @@
+"""The conventions of numpy and scipy that the package follows: exception classes that
+subclass the builtin they mean, ``__version__``, pickling, scalars in and Python floats out,
+NaN propagation, one profile type, numpydoc docstrings."""
+
+import pathlib
+import pickle
+import re
+
+import numpy as np
+import pytest
+
+import segflux
+from segflux import _native
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+# ---------------------------------------------------------------- exceptions
+
+VALUE = [
+    segflux.FluxError,
+    segflux.NotCoveredError,
+    segflux.ParameterError,
+    segflux.FamilyError,
+    segflux.DataError,
+]
+RUNTIME = [
+    segflux.NumericalError,
+    segflux.SimulationError,
+    segflux.TrackingError,
+    segflux.FitError,
+]
+
+
+def test_every_exception_subclasses_segflux_error_and_its_builtin():
+    assert issubclass(segflux.SegfluxError, Exception)
+    assert segflux.SegfluxError.__module__ == "segflux"
+    for cls in VALUE + RUNTIME:
+        assert issubclass(cls, segflux.SegfluxError), cls
+        assert cls.__module__ == "segflux", cls
+        assert repr(cls) == f"<class 'segflux.{cls.__name__}'>"
+        assert cls.__doc__ and len(cls.__doc__) > 40
+    for cls in VALUE:
+        assert issubclass(cls, ValueError) and not issubclass(cls, RuntimeError), cls
+    for cls in RUNTIME:
+        assert issubclass(cls, RuntimeError) and not issubclass(cls, ValueError), cls
+    # Every class the package exports is one of these.
+    exported = {n for n in segflux.__all__ if n.endswith("Error")}
+    assert exported == {c.__name__ for c in VALUE + RUNTIME} | {"SegfluxError"}
+
+
+def test_a_scipy_user_catches_value_error():
+    cubic = segflux.Flux.family("cubic", gamma=0.9)
+    with pytest.raises(ValueError):
+        cubic.graded(psi_a=1.5, sr=0.5)
+    with pytest.raises(ValueError):
+        segflux.Flux.family("nope")
+    with pytest.raises(ValueError):
+        segflux.simulate(cubic, sr=0.5, cells=0, xi_end=1.0, psi_a=0.5)
+    with pytest.raises(RuntimeError) as e:
+        cubic.track(sr=0.5, delta=1 / 64, xi_end=3, psi_a=0.5, cap=5)
+    assert isinstance(e.value, segflux.TrackingError) and e.value.limit == 5
+
+
+def test_exceptions_pickle_with_their_attributes():
+    cubic = segflux.Flux.family("cubic", gamma=0.9)
+    with pytest.raises(segflux.TrackingError) as e:
+        cubic.track(sr=0.5, delta=1 / 64, xi_end=3, psi_a=0.5, cap=5)
+    back = pickle.loads(pickle.dumps(e.value))
+    assert type(back) is segflux.TrackingError
+    assert str(back) == str(e.value)
+    assert (back.what, back.count, back.limit, back.xi) == (
+        e.value.what, e.value.count, e.value.limit, e.value.xi)
+
+
+# The class each variant of each Rust error enum becomes: the table a reviewer reads. A
+# variant of the crates' sources missing from it fails test_the_mapping_covers_every_variant.
+P, F, N, FAM, NUM, SIM, TR, D, FIT = (
+    segflux.ParameterError, segflux.FluxError, segflux.NotCoveredError, segflux.FamilyError,
+    segflux.NumericalError, segflux.SimulationError, segflux.TrackingError, segflux.DataError,
+    segflux.FitError,
+)
+# The wrapped generic error of the cases is NoPhiD, a FluxError.
+WRAPPED = F
+EXPECTED = {
+    ("segflux_generic::Error", "crates/generic/src/error.rs", "Error"): {
+        "Ron": FAM, "Formula": FAM, "BadInflow": P, "InflowFormula": P, "Io": FAM,
+        "UnknownFlux": FAM, "UnknownParameter": P, "BadSetting": P, "ParameterOutOfRange": P,
+        "BadFamily": FAM, "NotZeroAtEnd": F, "NotPositive": F, "NonFinite": F,
+        "OutOfUnitInterval": P, "NotInOpenUnit": P, "NotPositiveFinite": P,
+        "NotFiniteNonNegative": P, "SingularAtEnd": F, "NoInteriorMaximum": F,
+        "OutsideClass": F, "NoImagePoint": F, "NoPhiD": F, "NotCovered": N,
+        "MirrorRoundsAway": P, "NoClosedForm": F, "NoBracket": NUM, "NonFiniteValue": NUM,
+        "IterationCap": NUM, "Eigenvalues": NUM, "Ode": NUM, "MalformedSolution": P,
+        "NotARegularFile": FAM, "FileTooLarge": FAM, "NotUtf8": FAM, "NotProven": F,
+        "ProfileNotProven": P, "BadArgument": P, "IgnoredArgument": P, "ScaleOverflow": F,
+        "TooLarge": P, "Unsolvable": P, "BadAxis": P, "BadStudy": P,
+    },
+    ("segflux_fv::Error", "crates/fv/src/error.rs", "Error"): {
+        "Generic": WRAPPED, "InvalidParameter": P, "Formula": P, "BadDiffusivity": P,
+        "TooManySteps": SIM, "PicardNotConverged": SIM, "NonFinite": SIM, "Balance": SIM,
+        "Ode": NUM, "Io": D,
+    },
+    ("segflux_track::Error", "crates/track/src/error.rs", "Error"): {
+        "BadDelta": P, "BadXiEnd": P, "BadSr": P, "BadPoint": P, "TooMany": TR, "Inflow": P,
+        "Flux": WRAPPED,
+    },
+    ("segflux_fit::Error", "crates/fit/src/error.rs", "Error"): {
+        "Io": D, "Data": D, "Generic": WRAPPED, "Fv": SIM, "Track": P, "Setup": P,
+        "Failed": FIT, "Svd": NUM,
+    },
+    ("segflux_generic::riemann::RiemannError", "crates/generic/src/riemann.rs", "RiemannError"): {
+        "BadState": P, "BadSr": P, "BadPoint": P, "Contact": NUM, "EnvelopeCrossing": NUM,
+        "Flux": WRAPPED,
+    },
+}
+
+
+def source_variants(path, enum):
+    """The variant names of `pub enum <enum>` in a Rust source file (one per line at four
+    spaces of indentation)."""
+    text = (ROOT / path).read_text()
+    m = re.search(rf"^pub enum {enum} \{{\n(.*?)^\}}", text, re.S | re.M)
+    assert m, f"pub enum {enum} not found in {path}"
+    return [v for v in re.findall(r"^    ([A-Z]\w*)\b", m.group(1), re.M)]
+
+
+def test_the_mapping_covers_every_variant():
+    cases = {}
+    for enum, variant, exc in _native._error_cases():
+        cases.setdefault(enum, {})[variant] = exc
+    assert set(cases) == {k[0] for k in EXPECTED}
+    for (enum, path, name), table in EXPECTED.items():
+        in_source = source_variants(path, name)
+        assert sorted(in_source) == sorted(table), (
+            f"{enum}: the variants in {path} differ from the expected table: "
+            f"{sorted(set(in_source) ^ set(table))}")
+        assert sorted(cases[enum]) == sorted(table), (
+            f"{enum}: _error_cases builds {sorted(cases[enum])}")
+        for variant, cls in table.items():
+            exc = cases[enum][variant]
+            assert type(exc) is cls, f"{enum}::{variant} -> {type(exc).__name__}, not {cls.__name__}"
+    notcov = cases["segflux_generic::Error"]["NotCovered"]
+    assert notcov.psi_a_min == 0.02
+    data = cases["segflux_fit::Error"]["Data"]
+    assert (data.file, data.line, data.column) == ("x", 2, 3)
