@@ -41,6 +41,7 @@ from ._native import (
     SegfluxError,
     SimulationError,
     TrackingError,
+    __version__,
 )
 
 __all__ = [

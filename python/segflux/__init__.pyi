@@ -7,6 +7,8 @@ import numpy.typing as npt
 
 ArrayLike = npt.ArrayLike
 
+__version__: str
+
 class SegfluxError(Exception): ...
 class FluxError(SegfluxError, ValueError): ...
 class NotCoveredError(SegfluxError, ValueError):

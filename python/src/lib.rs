@@ -506,5 +506,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<track::NativeTrack>()?;
     m.add_function(wrap_pyfunction!(fit_family, m)?)?;
     errors::register(m)?;
+    // The Cargo package version: python/Cargo.toml, which pyproject.toml reads too.
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

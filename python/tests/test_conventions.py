@@ -143,3 +143,22 @@ def test_the_mapping_covers_every_variant():
     assert notcov.psi_a_min == 0.02
     data = cases["segflux_fit::Error"]["Data"]
     assert (data.file, data.line, data.column) == ("x", 2, 3)
+
+
+# ---------------------------------------------------------------- version
+
+
+def cargo_version(path):
+    """The `version` of the [package] table of a Cargo.toml."""
+    text = path.read_text()
+    package = text[text.index("[package]"):]
+    return re.search(r'^version = "([^"]+)"', package, re.M).group(1)
+
+
+def test_version_is_the_cargo_package_version():
+    assert segflux.__version__ == cargo_version(ROOT / "python" / "Cargo.toml")
+    # The Python package and the CLI are released together.
+    assert segflux.__version__ == cargo_version(ROOT / "Cargo.toml")
+    from importlib.metadata import version
+    assert version("segflux") == segflux.__version__
+    assert re.fullmatch(r"\d+\.\d+\.\d+([-.+].*)?", segflux.__version__)
