@@ -191,6 +191,11 @@ class Flux:
     def __repr__(self) -> str:
         return f"segflux.Flux({self.name})"
 
+    def __reduce__(self):
+        # The family's specification and the member's values: rebuilt, the flux evaluates
+        # and solves bit for bit as this one (no file is read again).
+        return (_flux_from_state, (self._native.state(),))
+
     def analyse(self) -> Analysis:
         """The analysis of section 3 (computed once, when the flux was made)."""
         d = self._native.analysis()
@@ -211,21 +216,20 @@ class Flux:
 
     def homogeneous(self, phi0: float, sr: float) -> "Solution":
         """The exact solution for homogeneous inflow phi0 (section 5)."""
-        return Solution(self._native.homogeneous(float(phi0), float(sr)))
+        phi0, sr = float(phi0), float(sr)
+        return Solution(self._native.homogeneous(phi0, sr), self, ("homogeneous", phi0, sr))
 
     def graded(self, psi_a: float, sr: float) -> "Solution":
         """The exact solution for normally graded inflow with the jump at psi_a (section 6)."""
-        return Solution(self._native.graded(float(psi_a), float(sr)))
+        psi_a, sr = float(psi_a), float(sr)
+        return Solution(self._native.graded(psi_a, sr), self, ("graded", psi_a, sr))
 
     def riemann(self, left: float, right: float, sr: float) -> "Riemann":
         """The exact (Oleinik-admissible) solution of the Riemann problem of (4.3) on the
         whole psi-line: ``left`` below psi = 0, ``right`` above, for this smooth flux with any
         number of inflections (the CLI's ``segflux riemann``)."""
-        return Riemann(
-            self._native.riemann(
-                _scalar(left, "left"), _scalar(right, "right"), _scalar(sr, "sr")
-            )
-        )
+        args = (_scalar(left, "left"), _scalar(right, "right"), _scalar(sr, "sr"))
+        return Riemann(self._native.riemann(*args), self, args)
 
     def track(
         self,
@@ -251,28 +255,40 @@ class Flux:
                 layers = [(_scalar(t, "layer top"), _scalar(v, "layer phi")) for t, v in layers]
             except (TypeError, ValueError):
                 raise ParameterError("layers must be a sequence of (top, phi) pairs") from None
-        return Track(
-            self._native.track(
-                _scalar(sr, "sr"),
-                _scalar(delta, "delta"),
-                _scalar(xi_end, "xi_end"),
-                _opt(phi0, "phi0"),
-                _opt(psi_a, "psi_a"),
-                layers,
-                None if formula is None else str(formula),
-                None if inflow is None else os.fspath(inflow),
-                int(cap),
-            )
+        args = (_scalar(sr, "sr"), _scalar(delta, "delta"), _scalar(xi_end, "xi_end"), int(cap))
+        native = self._native.track(
+            args[0],
+            args[1],
+            args[2],
+            _opt(phi0, "phi0"),
+            _opt(psi_a, "psi_a"),
+            layers,
+            None if formula is None else str(formula),
+            None if inflow is None else os.fspath(inflow),
+            args[3],
         )
+        return Track(native, self, args)
 
 
 class Solution:
     """An exact solution together with its flux: evaluate it anywhere."""
 
-    __slots__ = ("_native",)
+    __slots__ = ("_native", "_flux", "_args")
 
-    def __init__(self, native: "_native.NativeSolution"):
+    def __init__(self, native: "_native.NativeSolution", flux: Flux, args: tuple):
         self._native = native
+        self._flux = flux
+        self._args = args
+
+    def __reduce__(self):
+        # Solved again from the flux and the problem: the construction is deterministic, so
+        # every number is the same bit for bit.
+        return (_solution_from_state, (self._flux, *self._args))
+
+    @property
+    def flux(self) -> Flux:
+        """The flux it solves."""
+        return self._flux
 
     @property
     def regime(self) -> str:
@@ -336,6 +352,10 @@ class Simulation:
     mass_drift: float
     march_phi_min: float
     march_phi_max: float
+    xi: float
+    """The station of the profile (xi_end)."""
+    psi_edges: np.ndarray
+    """The cell edges in psi, from 0 to 1 (one more than the cells)."""
 
 
 def simulate(
@@ -351,10 +371,10 @@ def simulate(
     """March the segregation equation with the finite-volume solver (the CLI's
     ``simulate``): exactly one of phi0 (homogeneous) or psi_a (graded inflow), diffusive
     remixing D_r = dr."""
-    psi, phi, stats = flux._native.simulate(
+    psi, phi, edges, stats = flux._native.simulate(
         float(sr), int(cells), float(xi_end), phi0, psi_a, float(dr), int(order)
     )
-    return Simulation(psi=psi, phi=phi, **stats)
+    return Simulation(psi=psi, phi=phi, psi_edges=edges, **stats)
 
 
 @dataclass(frozen=True)
@@ -381,10 +401,20 @@ class RiemannWave:
 class Riemann:
     """The entropy solution of one Riemann problem, self-similar in psi / xi."""
 
-    __slots__ = ("_native",)
+    __slots__ = ("_native", "_flux", "_args")
 
-    def __init__(self, native: "_native.NativeRiemann"):
+    def __init__(self, native: "_native.NativeRiemann", flux: Flux, args: tuple):
         self._native = native
+        self._flux = flux
+        self._args = args
+
+    def __reduce__(self):
+        return (_riemann_from_state, (self._flux, *self._args))
+
+    @property
+    def flux(self) -> Flux:
+        """The flux it solves."""
+        return self._flux
 
     @property
     def left(self) -> float:
@@ -463,11 +493,24 @@ class Track:
     """A front-tracked solution: the exact entropy solution for F_delta and the projected
     inflow, with its full history of fronts, events and groups."""
 
-    __slots__ = ("_native", "_summary")
+    __slots__ = ("_native", "_summary", "_flux", "_args")
 
-    def __init__(self, native: "_native.NativeTrack"):
+    def __init__(self, native: "_native.NativeTrack", flux: Flux, args: tuple):
         self._native = native
         self._summary = native.summary()
+        self._flux = flux
+        self._args = args
+
+    def __reduce__(self):
+        # Tracked again from the flux, the inflow as it was read (a file's contents, not its
+        # name) and the same settings: front tracking is deterministic.
+        key, value = self._native.inflow_state()
+        return (_track_from_state, (self._flux, key, value, *self._args))
+
+    @property
+    def flux(self) -> Flux:
+        """The flux it tracks (F_delta interpolates it)."""
+        return self._flux
 
     @property
     def sr(self) -> float:
@@ -555,6 +598,24 @@ class Track:
             f"segflux.Track(delta={self.delta}, xi_end={self.xi_end}: "
             f"{len(self.fronts)} fronts, {self.interactions} interactions)"
         )
+
+
+def _flux_from_state(state) -> Flux:
+    return Flux(_native.NativeFlux.from_state(state))
+
+
+def _solution_from_state(flux: Flux, problem: str, value: float, sr: float) -> Solution:
+    return getattr(flux, problem)(value, sr)
+
+
+def _riemann_from_state(flux: Flux, left: float, right: float, sr: float) -> Riemann:
+    return flux.riemann(left, right, sr)
+
+
+def _track_from_state(flux: Flux, key: str, value, sr: float, delta: float, xi_end: float,
+                      cap: int) -> Track:
+    native = flux._native.track(sr, delta, xi_end, cap=cap, **{key: value})
+    return Track(native, flux, (sr, delta, xi_end, cap))
 
 
 def track(flux: Flux, sr: float, delta: float, xi_end: float, **inflow) -> Track:

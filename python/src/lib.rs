@@ -20,6 +20,20 @@ mod track;
 pub(crate) use errors::{fv_to_py, to_py, DataError, FitError, NumericalError, ParameterError};
 
 type Shared = Arc<Model<ExprFlux>>;
+type Array<'py> = Bound<'py, PyArray1<f64>>;
+/// A declared parameter as plain values: (name, default, min, max, description).
+type ParameterState = (String, f64, Option<f64>, Option<f64>, Option<String>);
+/// A flux as plain values, for pickling: the family's specification (name, formula,
+/// parameters, normalise, citation, description) and the parameter values of the member.
+type FluxState = (
+    String,
+    String,
+    Vec<ParameterState>,
+    bool,
+    Option<String>,
+    Option<String>,
+    Vec<(String, f64)>,
+);
 
 /// A flux family member with its analysis (a segflux Model).
 #[pyclass(frozen, module = "segflux._native")]
@@ -89,6 +103,60 @@ impl NativeFlux {
             );
         }
         build(&FluxFamily::from_spec(spec).map_err(to_py)?, None)
+    }
+
+    /// The flux as plain values (for pickling): rebuilt by `from_state`, it evaluates and
+    /// solves bit for bit as this one does.
+    fn state(&self) -> FluxState {
+        let spec = self.family.spec();
+        (
+            spec.name.clone(),
+            spec.formula.clone(),
+            spec.parameters
+                .iter()
+                .map(|(k, p)| (k.clone(), p.default, p.min, p.max, p.description.clone()))
+                .collect(),
+            spec.normalise,
+            spec.citation.clone(),
+            spec.description.clone(),
+            self.parameters(),
+        )
+    }
+
+    /// The flux of a `state()`.
+    #[staticmethod]
+    fn from_state(state: FluxState) -> PyResult<Self> {
+        use segflux_generic::family::{FamilySpec, ParameterSpec};
+        let (name, formula, parameters, normalise, citation, description, values) = state;
+        let spec = FamilySpec {
+            name,
+            formula,
+            parameters: parameters
+                .into_iter()
+                .map(|(k, default, min, max, description)| {
+                    (
+                        k,
+                        ParameterSpec {
+                            default,
+                            min,
+                            max,
+                            description,
+                        },
+                    )
+                })
+                .collect(),
+            normalise,
+            citation,
+            description,
+        };
+        let family = FluxFamily::from_spec(spec).map_err(to_py)?;
+        let member = family.instantiate(&values).map_err(to_py)?;
+        let model = Model::new(member.clone()).map_err(to_py)?;
+        Ok(NativeFlux {
+            model: Arc::new(model),
+            flux: member,
+            family,
+        })
     }
 
     /// `cubic(gamma=0.9)`.
@@ -179,11 +247,7 @@ impl NativeFlux {
         psi_a: Option<f64>,
         dr: f64,
         order: u8,
-    ) -> PyResult<(
-        Bound<'py, PyArray1<f64>>,
-        Bound<'py, PyArray1<f64>>,
-        Bound<'py, PyDict>,
-    )> {
+    ) -> PyResult<(Array<'py>, Array<'py>, Array<'py>, Bound<'py, PyDict>)> {
         use segflux_fv::{Config, Diffusivity, Grid, Inflow, Order};
         let inflow = match (phi0, psi_a) {
             (Some(phi0), None) => Inflow::Homogeneous { phi0 },
@@ -219,9 +283,11 @@ impl NativeFlux {
         stats.set_item("mass_drift", s.mass_drift)?;
         stats.set_item("march_phi_min", s.phi_min)?;
         stats.set_item("march_phi_max", s.phi_max)?;
+        stats.set_item("xi", run.last().xi)?;
         let psi = run.grid.psi_centres().to_vec().into_pyarray(py);
+        let edges = run.grid.psi_edges().to_vec().into_pyarray(py);
         let phi = run.last().phi.clone().into_pyarray(py);
-        Ok((psi, phi, stats))
+        Ok((psi, phi, edges, stats))
     }
 
     /// The Riemann problem `left` (psi < 0) | `right` (psi > 0) on the whole psi-line.
@@ -243,7 +309,7 @@ impl NativeFlux {
     }
 
     /// Front tracking from exactly one inflow up to xi_end with F_delta of spacing delta.
-    #[pyo3(signature = (sr, delta, xi_end, phi0=None, psi_a=None, layers=None, formula=None, inflow=None, cap=segflux_track::MAX_COUNT))]
+    #[pyo3(signature = (sr, delta, xi_end, phi0=None, psi_a=None, layers=None, formula=None, inflow=None, cap=segflux_track::MAX_COUNT, table=None))]
     #[allow(clippy::too_many_arguments)]
     fn track(
         &self,
@@ -257,13 +323,27 @@ impl NativeFlux {
         formula: Option<String>,
         inflow: Option<String>,
         cap: usize,
+        table: Option<track::TableState>,
     ) -> PyResult<track::NativeTrack> {
-        let (inflow, _source) = track::inflow(phi0, psi_a, layers, formula, inflow)?;
+        let given = track::Given {
+            phi0,
+            psi_a,
+            layers,
+            formula,
+            path: inflow,
+            table,
+        };
+        let inflow = track::inflow(given)?;
         let flux = &self.flux;
         let sol = py
             .detach(|| segflux_track::solve_capped(flux, sr, &inflow, delta, xi_end, cap))
             .map_err(track::track_to_py)?;
-        Ok(track::NativeTrack { sol, sr, delta })
+        Ok(track::NativeTrack {
+            sol,
+            sr,
+            delta,
+            inflow,
+        })
     }
 }
 
@@ -391,15 +471,7 @@ impl NativeSolution {
     }
 
     /// The waves as [(name, kind, xi array, psi array)].
-    fn waves<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> Vec<(
-        String,
-        &'static str,
-        Bound<'py, PyArray1<f64>>,
-        Bound<'py, PyArray1<f64>>,
-    )> {
+    fn waves<'py>(&self, py: Python<'py>) -> Vec<(String, &'static str, Array<'py>, Array<'py>)> {
         use segflux_generic::WaveKind;
         self.s
             .waves()
@@ -445,7 +517,7 @@ impl NativeSolution {
         py: Python<'py>,
         xi: f64,
         n: usize,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    ) -> PyResult<(Array<'py>, Array<'py>)> {
         if n < 2 {
             return Err(ParameterError::new_err("n must be at least 2"));
         }

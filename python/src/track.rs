@@ -5,50 +5,122 @@ use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use segflux_fv::{Inflow, Layer};
+use segflux_generic::{Inflow, Interpolation, Layer, Table};
 use segflux_track::{FrontKind, GroupKind, ProfilePiece, TrackSolution};
 
 pub(crate) use crate::errors::track_to_py;
-use crate::ParameterError;
+use crate::{to_py, ParameterError};
 
 /// Stations for `mass_drift`, as `segflux track` measures it (`MASS_STATIONS` there).
 pub(crate) const MASS_STATIONS: usize = 17;
 
-/// The inflow from exactly one of the keyword forms, and the name used in messages.
-pub(crate) fn inflow(
-    phi0: Option<f64>,
-    psi_a: Option<f64>,
-    layers: Option<Vec<(f64, f64)>>,
-    formula: Option<String>,
-    path: Option<String>,
-) -> PyResult<(Inflow, String)> {
-    let given = [
-        phi0.is_some(),
-        psi_a.is_some(),
-        layers.is_some(),
-        formula.is_some(),
-        path.is_some(),
-    ];
-    if given.iter().filter(|&&g| g).count() != 1 {
-        return Err(ParameterError::new_err(
-            "give exactly one inflow: phi0 (homogeneous), psi_a (graded), layers \
-             [(top, phi), ...], formula (in psi) or inflow (a RON file)",
-        ));
+/// A table inflow as plain values: (psi, phi, interpolation), the samples of
+/// `segflux_generic::Table` and `constant` or `linear`.
+pub(crate) type TableState = (Vec<f64>, Vec<f64>, String);
+
+/// The inflow keywords of `Flux.track`; exactly one is given. `table` is the form a
+/// pickled track carries a tabulated inflow in.
+pub(crate) struct Given {
+    pub phi0: Option<f64>,
+    pub psi_a: Option<f64>,
+    pub layers: Option<Vec<(f64, f64)>>,
+    pub formula: Option<String>,
+    pub path: Option<String>,
+    pub table: Option<TableState>,
+}
+
+fn interpolation(name: &str) -> PyResult<Interpolation> {
+    match name {
+        "constant" => Ok(Interpolation::Constant),
+        "linear" => Ok(Interpolation::Linear),
+        other => Err(ParameterError::new_err(format!(
+            "interpolation = {other:?}: expected 'constant' or 'linear'"
+        ))),
     }
-    Ok(match (phi0, psi_a, layers, formula, path) {
-        (Some(phi0), ..) => (Inflow::Homogeneous { phi0 }, "phi0".into()),
-        (_, Some(psi_a), ..) => (Inflow::Graded { psi_a }, "psi_a".into()),
-        (_, _, Some(l), ..) => (
-            Inflow::Layers(l.into_iter().map(|(top, phi)| Layer { top, phi }).collect()),
-            "layers".into(),
+}
+
+/// The inflow from exactly one of the keyword forms.
+pub(crate) fn inflow(g: Given) -> PyResult<Inflow> {
+    let count = [
+        g.phi0.is_some(),
+        g.psi_a.is_some(),
+        g.layers.is_some(),
+        g.formula.is_some(),
+        g.path.is_some(),
+        g.table.is_some(),
+    ]
+    .iter()
+    .filter(|&&b| b)
+    .count();
+    let one = || {
+        ParameterError::new_err(
+            "give exactly one inflow: phi0 (homogeneous), psi_a (graded), layers \
+             [(top, phi), ...], formula (in psi) or inflow (a RON or CSV file)",
+        )
+    };
+    if count != 1 {
+        return Err(one());
+    }
+    if let Some(phi0) = g.phi0 {
+        return Ok(Inflow::Homogeneous { phi0 });
+    }
+    if let Some(psi_a) = g.psi_a {
+        return Ok(Inflow::Graded { psi_a });
+    }
+    if let Some(l) = g.layers {
+        let layers = l.into_iter().map(|(top, phi)| Layer { top, phi }).collect();
+        return Ok(Inflow::Layers(layers));
+    }
+    if let Some(f) = g.formula {
+        return Ok(Inflow::Formula(f));
+    }
+    if let Some(p) = g.path {
+        let inflow = segflux_track::inflow::read_inflow(&p, None, Default::default())
+            .map_err(track_to_py)?;
+        return Ok(inflow);
+    }
+    match g.table {
+        Some((psi, phi, how)) => {
+            let t = Table::new(psi, phi, interpolation(&how)?, "table").map_err(to_py)?;
+            Ok(Inflow::Table(t))
+        }
+        None => Err(one()),
+    }
+}
+
+/// The inflow as the keyword that rebuilds it: (keyword, value) with `phi0`, `psi_a`,
+/// `layers`, `formula` or `table` (a `TableState`).
+fn inflow_state<'py>(
+    py: Python<'py>,
+    inflow: &Inflow,
+) -> PyResult<(&'static str, Bound<'py, PyAny>)> {
+    Ok(match inflow {
+        Inflow::Homogeneous { phi0 } => ("phi0", phi0.into_pyobject(py)?.into_any()),
+        Inflow::Graded { psi_a } => ("psi_a", psi_a.into_pyobject(py)?.into_any()),
+        Inflow::Layers(l) => (
+            "layers",
+            l.iter()
+                .map(|l| (l.top, l.phi))
+                .collect::<Vec<_>>()
+                .into_pyobject(py)?
+                .into_any(),
         ),
-        (_, _, _, Some(f), _) => (Inflow::Formula(f), "formula".into()),
-        (.., Some(p)) => (
-            segflux_track::inflow::read_inflow(&p, None, Default::default())
-                .map_err(track_to_py)?,
-            format!("inflow {p}"),
+        Inflow::Formula(f) => ("formula", f.into_pyobject(py)?.into_any()),
+        Inflow::Table(t) => (
+            "table",
+            (
+                t.psi().to_vec(),
+                t.phi().to_vec(),
+                t.interpolation().as_str(),
+            )
+                .into_pyobject(py)?
+                .into_any(),
         ),
-        _ => unreachable!("exactly one inflow is given"),
+        // Inflow is #[non_exhaustive]; a form added to it needs its keyword here.
+        other => {
+            return Err(crate::errors::Class::Segflux
+                .err(format!("this inflow cannot be pickled yet: {other:?}")))
+        }
     })
 }
 
@@ -58,6 +130,8 @@ pub(crate) struct NativeTrack {
     pub(crate) sol: TrackSolution,
     pub(crate) sr: f64,
     pub(crate) delta: f64,
+    /// The inflow it was tracked from (for pickling).
+    pub(crate) inflow: Inflow,
 }
 
 /// phi in a profile at psi: on a front, the value above it (`TrackSolution::phi_at`).
@@ -268,6 +342,11 @@ impl NativeTrack {
     /// The mass (the integral of phi over psi in [0, 1]) at xi.
     fn mass(&self, xi: f64) -> PyResult<f64> {
         self.sol.mass_at(xi).map_err(track_to_py)
+    }
+
+    /// The inflow as the keyword of `Flux.track` that rebuilds it: (keyword, value).
+    fn inflow_state<'py>(&self, py: Python<'py>) -> PyResult<(&'static str, Bound<'py, PyAny>)> {
+        inflow_state(py, &self.inflow)
     }
 
     /// The fronts as the CSV that `segflux track --fronts FILE` writes.

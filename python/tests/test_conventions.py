@@ -162,3 +162,118 @@ def test_version_is_the_cargo_package_version():
     from importlib.metadata import version
     assert version("segflux") == segflux.__version__
     assert re.fullmatch(r"\d+\.\d+\.\d+([-.+].*)?", segflux.__version__)
+
+
+# ---------------------------------------------------------------- pickling
+
+
+def bits(x):
+    """A value as something whose equality is bit equality: floats by their bytes (NaN and
+    -0.0 included), arrays by dtype, shape and bytes, containers and dataclasses by their
+    parts."""
+    import dataclasses
+    import struct
+    if isinstance(x, np.ndarray):
+        return ("array", x.dtype.str, x.shape, x.tobytes())
+    if isinstance(x, (float, np.floating)):
+        return ("float", struct.pack("<d", float(x)))
+    if isinstance(x, dict):
+        return ("dict", tuple((k, bits(v)) for k, v in x.items()))
+    if isinstance(x, (list, tuple)):
+        return (type(x).__name__, tuple(bits(v) for v in x))
+    if dataclasses.is_dataclass(x) and not isinstance(x, type):
+        return (type(x).__name__, tuple((f.name, bits(getattr(x, f.name)))
+                                         for f in dataclasses.fields(x)))
+    return x
+
+
+XI = np.linspace(0, 4, 9)[:, None]
+PSI = np.linspace(0, 1, 11)[None, :]
+
+
+def fingerprint(obj):
+    """Every number an object answers with, as bits: two objects that agree here are the
+    same solution."""
+    if isinstance(obj, segflux.Flux):
+        phi = np.linspace(0, 1, 33)
+        return bits([obj.name, obj.family_name, obj.parameters, obj.analyse(),
+                     [obj.f(phi, d) for d in (0, 1, 2)],
+                     [obj.image_point(p) for p in (0.1, 0.5, 0.9)]])
+    if isinstance(obj, segflux.Solution):
+        return bits([obj.regime, obj.problem, obj.points, obj.quantities, obj.waves(),
+                     obj.phi(XI, PSI), tuple(obj.profile(1.0, 17)), obj.xi_extent(),
+                     obj.mass(1.5), fingerprint(obj.flux)])
+    if isinstance(obj, segflux.Riemann):
+        return bits([obj.left, obj.right, obj.sr, obj.waves, obj.phi(XI, 2 * PSI - 1)])
+    if isinstance(obj, segflux.Track):
+        return bits([obj.sr, obj.delta, obj.nodes, obj.xi_end, obj.interactions,
+                     obj.mass_drift, obj.mass_inflow, obj.fronts_at_end, obj.groups,
+                     obj.fronts, obj.events, obj.phi(XI * obj.xi_end / 4, PSI),
+                     tuple(obj.profile(obj.xi_end)), obj.fronts_csv(), fingerprint(obj.flux)])
+    return bits(obj)
+
+
+def pickled_objects(tmp_path):
+    cubic = segflux.Flux.family("cubic", gamma=0.9)
+    formula = segflux.Flux.from_formula("phi*(1-phi)*(1-g*phi)^2", g=0.6)
+    ron = tmp_path / "mine.ron"
+    ron.write_text('(name: "mine", formula: "phi*(1-phi)*(1-g*phi)", '
+                   'parameters: {"g": (default: 0.5, min: 0.0, max: 1.0)})')
+    from_file = segflux.Flux.load(str(ron), g=0.7)
+    table = tmp_path / "inflow.csv"
+    table.write_text("psi,phi\n0,0.1\n0.3,0.2\n0.6,0.9\n1,0.7\n")
+    out = {
+        "flux": cubic,
+        "formula flux": formula,
+        "file flux": from_file,
+        "graded": cubic.graded(psi_a=0.2, sr=0.5),
+        "homogeneous": formula.homogeneous(phi0=0.4, sr=0.7),
+        "pinched": cubic.graded(psi_a=0.03, sr=0.5),
+        "riemann": cubic.riemann(0.9, 0.1, 0.5),
+        "track graded": cubic.track(sr=0.5, delta=1 / 64, xi_end=3, psi_a=0.5),
+        "track layers": cubic.track(sr=0.5, delta=1 / 32, xi_end=2,
+                                    layers=[(0.3, 0.8), (0.7, 0.1), (1.0, 0.5)]),
+        "track formula": cubic.track(sr=0.5, delta=1 / 32, xi_end=2, formula="0.5+0.4*cos(3*psi)"),
+        "track table": from_file.track(sr=0.5, delta=1 / 32, xi_end=2, inflow=table),
+        "simulation": segflux.simulate(cubic, sr=0.5, cells=50, xi_end=1.0, psi_a=0.5),
+        "fit": segflux.fit("cubic", "gamma,sr", observables={"B.xi": 0.17, "C.xi": 0.53},
+                           psi_a=0.374),
+    }
+    return out
+
+
+def test_everything_pickles_bit_for_bit(tmp_path):
+    objects = pickled_objects(tmp_path)
+    for name, obj in objects.items():
+        for protocol in (2, pickle.HIGHEST_PROTOCOL):
+            back = pickle.loads(pickle.dumps(obj, protocol=protocol))
+            assert type(back) is type(obj), name
+            assert fingerprint(back) == fingerprint(obj), name
+    # The file is not needed to unpickle a flux or a track read from one.
+    blob = pickle.dumps([objects["file flux"], objects["track table"]])
+    (tmp_path / "mine.ron").unlink()
+    (tmp_path / "inflow.csv").unlink()
+    flux, track = pickle.loads(blob)
+    assert fingerprint(flux) == fingerprint(objects["file flux"])
+    assert fingerprint(track) == fingerprint(objects["track table"])
+    import copy
+    assert fingerprint(copy.deepcopy(objects["graded"])) == fingerprint(objects["graded"])
+
+
+def _solve_in_a_worker(flux, psi_a):
+    """Runs in another process: a solution and its fingerprint there."""
+    sol = flux.graded(psi_a=psi_a, sr=0.5)
+    return sol, fingerprint(sol)
+
+
+def test_solutions_cross_process_boundaries():
+    # What multiprocessing, joblib and Dask do: the flux goes to a fresh interpreter, the
+    # solution comes back; both sides see the same numbers.
+    import concurrent.futures
+    import multiprocessing
+    cubic = segflux.Flux.family("cubic", gamma=0.9)
+    ctx = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(max_workers=1, mp_context=ctx) as pool:
+        sol, there = pool.submit(_solve_in_a_worker, cubic, 0.2).result(timeout=120)
+    here = cubic.graded(psi_a=0.2, sr=0.5)
+    assert fingerprint(sol) == there == fingerprint(here)
