@@ -73,17 +73,43 @@ __all__ = [
 ]
 
 
-def _pairs(xi, psi, native_phi) -> np.ndarray:
-    """native_phi over xi and psi broadcast against each other, in their shape."""
-    x = _floats(xi, "xi")
-    p = _floats(psi, "psi")
+def _numbers(x, name: str) -> np.ndarray:
+    """x as a float64 array (NaN and infinities kept), or a ParameterError naming it."""
     try:
-        x, p = np.broadcast_arrays(x, p)
+        return np.asarray(x, dtype=np.float64)
+    except (TypeError, ValueError) as e:
+        raise ParameterError(f"{name} is not an array of numbers: {e}") from None
+
+
+def _evaluate(native, names: Sequence[str], *args):
+    """``native`` (1-D contiguous float64 arrays in, one array out) over ``args`` broadcast
+    against each other, in their broadcast shape, as numpy's functions work: where any
+    argument is NaN the result is NaN (``native`` never sees it); every other value is
+    checked by ``native``, which raises for it; a result of scalars is a Python float."""
+    arrays = [_numbers(a, n) for a, n in zip(args, names)]
+    try:
+        arrays = np.broadcast_arrays(*arrays)
     except ValueError as e:
-        raise ParameterError(f"xi and psi do not broadcast: {e}") from None
-    shape = x.shape
-    out = native_phi(np.ascontiguousarray(x.ravel()), np.ascontiguousarray(p.ravel()))
-    return out.reshape(shape)
+        raise ParameterError(f"{' and '.join(names)} do not broadcast: {e}") from None
+    shape = arrays[0].shape
+    flat = [a.ravel() for a in arrays]
+    nan = np.zeros(flat[0].shape, dtype=bool)
+    for a in flat:
+        nan |= np.isnan(a)
+    if nan.any():
+        out = np.full(nan.shape, np.nan)
+        keep = ~nan
+        if keep.any():
+            out[keep] = native(*(np.ascontiguousarray(a[keep]) for a in flat))
+    else:
+        out = native(*(np.ascontiguousarray(a) for a in flat))
+    out = np.asarray(out, dtype=np.float64).reshape(shape)
+    return float(out[()]) if out.ndim == 0 else out
+
+
+def _each(native_scalar):
+    """A scalar function of the native layer as one over 1-D arrays."""
+    return lambda a: np.array([native_scalar(float(v)) for v in a], dtype=np.float64)
 
 
 def _scalar(x, name: str) -> float:
@@ -202,17 +228,22 @@ class Flux:
         d["inflections"] = tuple(d["inflections"])
         return Analysis(**d)
 
-    def f(self, phi, derivative: int = 0) -> np.ndarray:
-        """F(phi) (derivative=0), F'(phi) (1) or F''(phi) (2), vectorised."""
+    def f(self, phi, derivative: int = 0):
+        """F(phi) (derivative=0), F'(phi) (1) or F''(phi) (2) for phi in [0, 1]; vectorised
+        (a scalar gives a float, NaN gives NaN)."""
         if derivative not in (0, 1, 2):
-            raise ParameterError("derivative must be 0, 1 or 2")
-        a = _floats(phi, "phi")
-        flat = np.ascontiguousarray(a.ravel())
-        return self._native.eval(flat, derivative).reshape(a.shape)
+            raise ParameterError(f"derivative = {derivative!r} must be 0, 1 or 2")
+        return _evaluate(lambda p: self._native.eval(p, derivative), ("phi",), phi)
 
-    def image_point(self, phi: float) -> Optional[float]:
-        """The image point phi° of phi (3.6), or None where none exists in [0, 1]."""
-        return self._native.image_point(float(phi))
+    def image_point(self, phi):
+        """The image point phi° of phi (3.6). A scalar gives a float, or None where no image
+        point exists in [0, 1]; an array gives an array with NaN there. NaN gives NaN."""
+        if np.ndim(phi) == 0:
+            v = _numbers(phi, "phi")
+            if np.isnan(v):
+                return float("nan")
+            return self._native.image_point(float(v))
+        return _evaluate(self._native.image_points, ("phi",), phi)
 
     def homogeneous(self, phi0: float, sr: float) -> "Solution":
         """The exact solution for homogeneous inflow phi0 (section 5)."""
@@ -317,16 +348,17 @@ class Solution:
     def phi(self, xi, psi) -> np.ndarray:
         """The exact concentration phi(xi, psi); xi and psi broadcast against each other
         (any shapes, strides, dtypes convertible to float64). Evaluated without the GIL, in
-        parallel for large inputs. A scalar pair gives a 0-d array."""
-        return _pairs(xi, psi, self._native.phi)
+        parallel for large inputs. A scalar pair gives a float; NaN gives NaN."""
+        return _evaluate(self._native.phi, ("xi", "psi"), xi, psi)
 
     def profile(self, xi: float, n: int = 101) -> Tuple[np.ndarray, np.ndarray]:
         """The profile at station xi at n depths uniform in psi: (psi, phi)."""
         return self._native.profile(float(xi), int(n))
 
-    def mass(self, xi: float) -> float:
-        """The integral of phi over psi in [0, 1] at xi: the same at every station."""
-        return self._native.mass(float(xi))
+    def mass(self, xi):
+        """The integral of phi over psi in [0, 1] at xi: the same at every station.
+        Vectorised in xi."""
+        return _evaluate(_each(self._native.mass), ("xi",), xi)
 
     def xi_extent(self) -> float:
         """A downstream extent that shows the whole structure (1.25 xi_F, or 3 xi_E when F
@@ -438,7 +470,7 @@ class Riemann:
     def phi(self, xi, psi) -> np.ndarray:
         """phi(xi, psi) for xi >= 0 and any psi (the whole line); xi and psi broadcast.
         At xi = 0 the initial jump; on a jump either side's value may be returned."""
-        return _pairs(xi, psi, self._native.phi)
+        return _evaluate(self._native.phi, ("xi", "psi"), xi, psi)
 
     def __repr__(self) -> str:
         kinds = ", ".join(w.kind for w in self.waves)
@@ -573,7 +605,7 @@ class Track:
     def phi(self, xi, psi) -> np.ndarray:
         """The tracked phi(xi, psi) for 0 <= xi <= xi_end, 0 <= psi <= 1 (on a front, the
         value above it); xi and psi broadcast; same values as the CLI's ``--at``."""
-        return _pairs(xi, psi, self._native.phi)
+        return _evaluate(self._native.phi, ("xi", "psi"), xi, psi)
 
     def profile(self, xi: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The piecewise-constant profile at xi: (psi_lo, psi_hi, phi), from the base up."""
@@ -585,9 +617,9 @@ class Track:
         e = np.ascontiguousarray(_floats(edges, "edges").ravel())
         return self._native.cell_averages(_scalar(xi, "xi"), e)
 
-    def mass(self, xi: float) -> float:
-        """The integral of phi over psi in [0, 1] at xi."""
-        return self._native.mass(_scalar(xi, "xi"))
+    def mass(self, xi):
+        """The integral of phi over psi in [0, 1] at xi. Vectorised in xi."""
+        return _evaluate(_each(self._native.mass), ("xi",), xi)
 
     def fronts_csv(self) -> str:
         """The CSV that ``segflux track --fronts FILE`` writes."""

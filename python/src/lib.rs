@@ -208,18 +208,40 @@ impl NativeFlux {
         let f = &self.flux;
         let out: Vec<f64> = phi
             .iter()
-            .map(|&p| match derivative {
-                0 => f.f(p),
-                1 => f.df(p),
-                _ => f.d2f(p),
+            .map(|&p| {
+                segflux_generic::error::check_unit("phi", p).map(|p| match derivative {
+                    0 => f.f(p),
+                    1 => f.df(p),
+                    _ => f.d2f(p),
+                })
             })
-            .collect();
+            .collect::<Result<_, Error>>()
+            .map_err(to_py)?;
         Ok(out.into_pyarray(py))
     }
 
     /// The image point (3.6) of phi, or None.
     fn image_point(&self, phi: f64) -> PyResult<Option<f64>> {
         self.model.image_point(phi).map_err(to_py)
+    }
+
+    /// The image points (3.6) of a 1-D array, NaN where none exists in [0, 1], without the
+    /// GIL.
+    fn image_points<'py>(
+        &self,
+        py: Python<'py>,
+        phi: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Array<'py>> {
+        let phi = phi.as_slice()?;
+        let model = &self.model;
+        let out = py
+            .detach(|| {
+                phi.iter()
+                    .map(|&p| Ok(model.image_point(p)?.unwrap_or(f64::NAN)))
+                    .collect::<Result<Vec<f64>, Error>>()
+            })
+            .map_err(to_py)?;
+        Ok(out.into_pyarray(py))
     }
 
     /// The homogeneous inflow problem, section 5.

@@ -277,3 +277,100 @@ def test_solutions_cross_process_boundaries():
         sol, there = pool.submit(_solve_in_a_worker, cubic, 0.2).result(timeout=120)
     here = cubic.graded(psi_a=0.2, sr=0.5)
     assert fingerprint(sol) == there == fingerprint(here)
+
+
+# ---------------------------------------------------------------- scalars, NaN, broadcasting
+
+
+@pytest.fixture(scope="module")
+def evaluators():
+    cubic = segflux.Flux.family("cubic", gamma=0.9)
+    sol = cubic.graded(psi_a=0.2, sr=0.5)
+    rp = cubic.riemann(0.2, 0.8, 0.5)
+    tr = cubic.track(sr=0.5, delta=1 / 64, xi_end=3, psi_a=0.5)
+    # name -> (function, valid arguments, one argument list that must raise)
+    return cubic, {
+        "Flux.f": (cubic.f, (0.3,), (1.5,)),
+        "Flux.f'": (lambda p: cubic.f(p, derivative=1), (0.3,), (-0.5,)),
+        "Solution.phi": (sol.phi, (1.0, 0.3), (1.0, 1.5)),
+        "Solution.mass": (sol.mass, (1.0,), (-1.0,)),
+        "Riemann.phi": (rp.phi, (1.0, -0.1), (-1.0, 0.5)),
+        "Track.phi": (tr.phi, (1.0, 0.3), (4.0, 0.5)),
+        "Track.mass": (tr.mass, (1.0,), (4.0,)),
+        "Flux.image_point": (cubic.image_point, (0.5,), (1.5,)),
+    }
+
+
+def test_scalars_give_python_floats(evaluators):
+    _, table = evaluators
+    for name, (fn, args, _) in table.items():
+        for conv in (float, np.float64, np.asarray, int):
+            a = [conv(x) if conv is not int else x for x in args]
+            v = fn(*a)
+            assert type(v) is float, (name, conv, type(v))
+        # A 1-element array stays an array.
+        v = fn(*[np.array([x]) for x in args])
+        assert isinstance(v, np.ndarray) and v.shape == (1,), name
+        assert v[0] == fn(*args)
+
+
+def test_nan_propagates_and_other_bad_values_raise(evaluators):
+    _, table = evaluators
+    for name, (fn, args, bad) in table.items():
+        # NaN in any argument: NaN there, the other values unchanged.
+        for k in range(len(args)):
+            a = [np.array([x, x]) for x in args]
+            a[k] = np.array([args[k], np.nan])
+            out = fn(*a)
+            assert np.isnan(out[1]) and out[0] == fn(*args), (name, k)
+            s = list(args)
+            s[k] = float("nan")
+            assert np.isnan(fn(*s)), name
+        # All NaN: no evaluation at all.
+        assert np.isnan(fn(*[np.full(3, np.nan) for _ in args])).all(), name
+        # Infinite and out-of-range values raise, also next to a NaN.
+        with pytest.raises(segflux.ParameterError):
+            fn(*bad)
+        with pytest.raises(segflux.ParameterError):
+            fn(*[np.array([b, np.nan]) for b in bad])
+        with pytest.raises(segflux.ParameterError):
+            fn(*[np.inf] * len(args))
+        with pytest.raises(segflux.ParameterError):
+            fn(*[["not", "numbers"]] * len(args))
+
+
+def test_pointwise_functions_broadcast(evaluators):
+    _, table = evaluators
+    for name, (fn, args, _) in table.items():
+        if len(args) == 1:
+            x = np.linspace(0.1, 0.9, 12).reshape(3, 4) * (1 if "mass" not in name else 3)
+            out = fn(x)
+            assert out.shape == (3, 4) and out.dtype == np.float64, name
+            # (A scalar image point that does not exist is None, NaN in an array.)
+            each = np.array([[np.nan if fn(v) is None else fn(v) for v in row] for row in x])
+            assert np.array_equal(out, each, equal_nan=True), name
+            assert np.array_equal(fn(x.T), out.T, equal_nan=True), name  # strided input
+        else:
+            a = np.linspace(0.1, 2.0, 3)[:, None]
+            b = np.linspace(-0.2 if "Riemann" in name else 0.0, 1.0, 4)[None, :]
+            out = fn(a, b)
+            assert out.shape == (3, 4), name
+            assert np.array_equal(out, np.array([[fn(x, y) for y in b[0]] for x in a[:, 0]]))
+            with pytest.raises(segflux.ParameterError):
+                fn(np.ones(3), np.ones(4))
+
+
+def test_vectorised_image_points_are_the_closed_form(evaluators):
+    # (3.7): the cubic's image point is ((1 + g)/g - phi)/2, in [0, 1] from phi_D = (1-g)/g
+    # (3.9) up; below phi_D there is none (NaN in an array, None for a scalar).
+    cubic, _ = evaluators
+    g = 0.9
+    phi = np.linspace(0, 1, 41)
+    got = cubic.image_point(phi)
+    want = ((1 + g) / g - phi) / 2
+    above = phi > (1 - g) / g + 1e-9
+    assert np.allclose(got[above], want[above], rtol=0, atol=1e-12)
+    assert np.isnan(got[phi < (1 - g) / g - 1e-9]).all()
+    for p, v in zip(phi, got):
+        s = cubic.image_point(p)
+        assert (s is None and np.isnan(v)) or s == v

@@ -105,8 +105,9 @@ def test_riemann_bad_points(cubic):
     r = cubic.riemann(0.2, 0.8, 0.5)
     with pytest.raises(segflux.ParameterError):
         r.phi(-1.0, 0.5)
-    with pytest.raises(segflux.ParameterError):
-        r.phi([1.0, np.nan], 0.5)
+    # NaN propagates (numpy's convention); out-of-range values still raise.
+    got = r.phi([1.0, np.nan], 0.5)
+    assert np.isnan(got[1]) and got[0] == r.phi(1.0, 0.5)
 
 
 # ---------------------------------------------------------------- track

@@ -79,9 +79,9 @@ def test_phi_broadcasts_and_keeps_shapes(cubic):
     out = s.phi(xi, psi)
     assert out.shape == (30, 20) and out.dtype == np.float64
     assert np.all((out >= 0) & (out <= 1))
-    # Scalars give a 0-d array; integer input is converted.
-    assert s.phi(0, 1).shape == ()
-    assert float(s.phi(0, 1)) == 1.0 and float(s.phi(0, 0)) == 0.0
+    # Scalars give a Python float; integer input is converted.
+    assert type(s.phi(0, 1)) is float
+    assert s.phi(0, 1) == 1.0 and s.phi(0, 0) == 0.0
 
 
 def test_non_contiguous_and_large_arrays(cubic):
@@ -157,8 +157,9 @@ def test_errors_are_typed():
     with pytest.raises(segflux.FluxError):
         wavy.homogeneous(phi0=0.5, sr=1)
     s = cubic.graded(psi_a=0.5, sr=0.5)
-    with pytest.raises(segflux.ParameterError):
-        s.phi([1.0, np.nan], [0.5, 0.5])
+    # NaN propagates (numpy's convention); out-of-range values still raise.
+    got = s.phi([1.0, np.nan], [0.5, 0.5])
+    assert np.isnan(got[1]) and got[0] == s.phi(1.0, 0.5)
     with pytest.raises(segflux.ParameterError):
         s.phi(1.0, 1.5)
     with pytest.raises(segflux.ParameterError):
