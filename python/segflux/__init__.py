@@ -58,6 +58,7 @@ __all__ = [
     "NotCoveredError",
     "NumericalError",
     "ParameterError",
+    "Profile",
     "Riemann",
     "RiemannWave",
     "SegfluxError",
@@ -158,6 +159,54 @@ class Analysis:
     """phi_crit = 1°, the image point of 1 (3.3), or None."""
     phi_d: Optional[float]
     """phi_D, whose image point is 1 (3.9), or None."""
+
+
+PROFILE_KINDS = ("samples", "cells", "pieces")
+
+
+@dataclass(frozen=True, eq=False)
+class Profile:
+    """A concentration profile phi(psi) at one station xi, the one type that exact solutions,
+    front tracking and finite volumes give: entry k says phi = ``phi[k]`` over
+    [``psi_lo[k]``, ``psi_hi[k]``], a point for samples, a cell for cell averages, a piece
+    for a piecewise-constant profile."""
+
+    xi: float
+    """The station."""
+    psi: np.ndarray
+    """Where each value sits: the sample depth, the cell centre or the piece's midpoint."""
+    phi: np.ndarray
+    """The concentration: the exact value, the cell average or the piece's constant."""
+    psi_lo: np.ndarray
+    """The lower end of what each value covers (``psi`` itself for samples)."""
+    psi_hi: np.ndarray
+    """The upper end of what each value covers (``psi`` itself for samples)."""
+    kind: str
+    """``samples`` (exact values at points), ``cells`` (finite-volume cell averages) or
+    ``pieces`` (the constant pieces of a front-tracked profile)."""
+
+    def __iter__(self):
+        # The tuples these methods returned before Profile: (psi, phi) for samples and
+        # cells, (psi_lo, psi_hi, phi) for pieces.
+        if self.kind == "pieces":
+            return iter((self.psi_lo, self.psi_hi, self.phi))
+        return iter((self.psi, self.phi))
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, Profile):
+            return NotImplemented
+        return (self.xi == other.xi and self.kind == other.kind and all(
+            np.array_equal(getattr(self, k), getattr(other, k))
+            for k in ("psi", "phi", "psi_lo", "psi_hi")))
+
+    __hash__ = None
+
+    def __repr__(self) -> str:
+        return f"segflux.Profile(xi={self.xi!r}, kind={self.kind!r}, {len(self.phi)} values)"
+
+
+def _profile(xi: float, kind: str, psi, phi, lo, hi) -> Profile:
+    return Profile(xi=float(xi), psi=psi, phi=phi, psi_lo=lo, psi_hi=hi, kind=kind)
 
 
 @dataclass(frozen=True)
@@ -351,9 +400,12 @@ class Solution:
         parallel for large inputs. A scalar pair gives a float; NaN gives NaN."""
         return _evaluate(self._native.phi, ("xi", "psi"), xi, psi)
 
-    def profile(self, xi: float, n: int = 101) -> Tuple[np.ndarray, np.ndarray]:
-        """The profile at station xi at n depths uniform in psi: (psi, phi)."""
-        return self._native.profile(float(xi), int(n))
+    def profile(self, xi: float, n: int = 101) -> Profile:
+        """The profile at station xi, sampled at n depths uniform in psi (a
+        :class:`Profile` of kind ``samples``; it unpacks as ``psi, phi``)."""
+        xi = _scalar(xi, "xi")
+        psi, phi = self._native.profile(xi, int(n))
+        return _profile(xi, "samples", psi, phi, psi, psi)
 
     def mass(self, xi):
         """The integral of phi over psi in [0, 1] at xi: the same at every station.
@@ -388,6 +440,12 @@ class Simulation:
     """The station of the profile (xi_end)."""
     psi_edges: np.ndarray
     """The cell edges in psi, from 0 to 1 (one more than the cells)."""
+
+    @property
+    def profile(self) -> Profile:
+        """The profile at xi_end (a :class:`Profile` of kind ``cells``)."""
+        e = self.psi_edges
+        return _profile(self.xi, "cells", self.psi, self.phi, e[:-1], e[1:])
 
 
 def simulate(
@@ -607,9 +665,12 @@ class Track:
         value above it); xi and psi broadcast; same values as the CLI's ``--at``."""
         return _evaluate(self._native.phi, ("xi", "psi"), xi, psi)
 
-    def profile(self, xi: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The piecewise-constant profile at xi: (psi_lo, psi_hi, phi), from the base up."""
-        return self._native.profile(_scalar(xi, "xi"))
+    def profile(self, xi: float) -> Profile:
+        """The piecewise-constant profile at xi from the base up (a :class:`Profile` of kind
+        ``pieces``; it unpacks as ``psi_lo, psi_hi, phi``)."""
+        xi = _scalar(xi, "xi")
+        lo, hi, phi = self._native.profile(xi)
+        return _profile(xi, "pieces", 0.5 * (lo + hi), phi, lo, hi)
 
     def cell_averages(self, xi: float, edges) -> np.ndarray:
         """Exact averages of the profile at xi over cells with these ascending edges in

@@ -1,6 +1,6 @@
 from dataclasses import dataclass
 import os
-from typing import Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -40,6 +40,16 @@ class Analysis:
     phi_inf: Optional[float]
     phi_c: Optional[float]
     phi_d: Optional[float]
+
+@dataclass(frozen=True, eq=False)
+class Profile:
+    xi: float
+    psi: npt.NDArray[np.float64]
+    phi: npt.NDArray[np.float64]
+    psi_lo: npt.NDArray[np.float64]
+    psi_hi: npt.NDArray[np.float64]
+    kind: str
+    def __iter__(self) -> Iterator[npt.NDArray[np.float64]]: ...
 
 @dataclass(frozen=True)
 class Wave:
@@ -84,6 +94,8 @@ class Flux:
 
 class Solution:
     @property
+    def flux(self) -> Flux: ...
+    @property
     def regime(self) -> str: ...
     @property
     def problem(self) -> str: ...
@@ -92,9 +104,7 @@ class Solution:
     @property
     def quantities(self) -> Dict[str, Optional[float]]: ...
     def phi(self, xi: ArrayLike, psi: ArrayLike) -> FloatOrArray: ...
-    def profile(
-        self, xi: float, n: int = 101
-    ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    def profile(self, xi: float, n: int = 101) -> Profile: ...
     def mass(self, xi: ArrayLike) -> FloatOrArray: ...
     def xi_extent(self) -> float: ...
     def waves(self) -> List[Wave]: ...
@@ -109,6 +119,10 @@ class Simulation:
     mass_drift: float
     march_phi_min: float
     march_phi_max: float
+    xi: float
+    psi_edges: npt.NDArray[np.float64]
+    @property
+    def profile(self) -> Profile: ...
 
 def simulate(
     flux: Flux,
@@ -132,6 +146,8 @@ class RiemannWave:
     tangent: Optional[str]
 
 class Riemann:
+    @property
+    def flux(self) -> Flux: ...
     @property
     def left(self) -> float: ...
     @property
@@ -166,6 +182,8 @@ class Groups:
 
 class Track:
     @property
+    def flux(self) -> Flux: ...
+    @property
     def sr(self) -> float: ...
     @property
     def delta(self) -> float: ...
@@ -188,9 +206,7 @@ class Track:
     @property
     def events(self) -> Dict[str, npt.NDArray[np.generic]]: ...
     def phi(self, xi: ArrayLike, psi: ArrayLike) -> FloatOrArray: ...
-    def profile(
-        self, xi: float
-    ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    def profile(self, xi: float) -> Profile: ...
     def cell_averages(self, xi: float, edges: ArrayLike) -> npt.NDArray[np.float64]: ...
     def mass(self, xi: ArrayLike) -> FloatOrArray: ...
     def fronts_csv(self) -> str: ...

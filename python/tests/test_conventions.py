@@ -374,3 +374,42 @@ def test_vectorised_image_points_are_the_closed_form(evaluators):
     for p, v in zip(phi, got):
         s = cubic.image_point(p)
         assert (s is None and np.isnan(v)) or s == v
+
+
+# ---------------------------------------------------------------- one profile type
+
+
+def test_one_profile_type_across_engines():
+    cubic = segflux.Flux.family("cubic", gamma=0.9)
+    sol = cubic.graded(psi_a=0.5, sr=0.5)
+    tr = cubic.track(sr=0.5, delta=1 / 64, xi_end=2, psi_a=0.5)
+    sim = segflux.simulate(cubic, sr=0.5, cells=80, xi_end=2.0, psi_a=0.5)
+    exact, pieces, cells = sol.profile(2.0, 41), tr.profile(2.0), sim.profile
+    for p, kind in [(exact, "samples"), (pieces, "pieces"), (cells, "cells")]:
+        assert type(p) is segflux.Profile and p.kind == kind
+        assert p.xi == 2.0
+        n = len(p.phi)
+        for name in ("psi", "phi", "psi_lo", "psi_hi"):
+            a = getattr(p, name)
+            assert a.shape == (n,) and a.dtype == np.float64, (kind, name)
+        assert np.all(p.psi_lo <= p.psi) and np.all(p.psi <= p.psi_hi)
+        assert np.all((p.phi >= 0) & (p.phi <= 1))
+        assert pickle.loads(pickle.dumps(p)) == p
+    # Samples are the exact values at their depths.
+    assert np.array_equal(exact.phi, sol.phi(2.0, exact.psi))
+    assert np.array_equal(exact.psi_lo, exact.psi) and np.array_equal(exact.psi_hi, exact.psi)
+    # Pieces and cells tile [0, 1]; their integrals are the masses each engine reports.
+    for p, mass in [(pieces, tr.mass(2.0)), (cells, sim.mass)]:
+        assert p.psi_lo[0] == 0.0 and p.psi_hi[-1] == 1.0
+        assert np.array_equal(p.psi_lo[1:], p.psi_hi[:-1])
+        assert np.sum(p.phi * (p.psi_hi - p.psi_lo)) == pytest.approx(mass, abs=1e-13)
+    assert np.allclose(cells.psi, 0.5 * (cells.psi_lo + cells.psi_hi), rtol=0, atol=1e-15)
+    assert np.array_equal(tr.cell_averages(2.0, sim.psi_edges),
+                          tr.cell_averages(2.0, np.append(cells.psi_lo, 1.0)))
+    # The tuples of before still unpack.
+    psi, phi = sol.profile(2.0, 41)
+    assert np.array_equal(psi, exact.psi) and np.array_equal(phi, exact.phi)
+    lo, hi, phi = tr.profile(2.0)
+    assert np.array_equal(lo, pieces.psi_lo) and np.array_equal(phi, pieces.phi)
+    psi, phi = sim.profile
+    assert np.array_equal(psi, sim.psi) and np.array_equal(phi, sim.phi)
