@@ -159,6 +159,20 @@ impl Request {
         let data = self.data()?;
         let mut values = self.family.resolve(&self.settings).map_err(to_py)?;
         let is_free = |n: &str| self.free.iter().any(|f| f == n);
+        // Unknown free names first: a misspelt name (`gama` for `gamma`) can be why `sr`
+        // looks missing. `psi_a` and `phi0` are checked against the inflow in Fit::new.
+        let kind = match self.phi0 {
+            Some(_) => InflowKind::Homogeneous,
+            None => InflowKind::Graded,
+        };
+        let names = Problem::new(self.family.clone(), kind, None, ModelKind::Exact);
+        for name in self
+            .free
+            .iter()
+            .filter(|n| !matches!(n.as_str(), "psi_a" | "phi0"))
+        {
+            segflux_fit::fit::free_parameter(&names, name, 1.0).map_err(fit_to_py)?;
+        }
         let sr = match self.sr {
             Some(s) => s,
             None if is_free("sr") => DEFAULT_SR_START,

@@ -413,3 +413,31 @@ def test_one_profile_type_across_engines():
     assert np.array_equal(lo, pieces.psi_lo) and np.array_equal(phi, pieces.phi)
     psi, phi = sim.profile
     assert np.array_equal(psi, sim.psi) and np.array_equal(phi, sim.phi)
+
+
+# ---------------------------------------------------------------- messages
+
+
+def test_a_station_below_the_inflow_says_what_is_allowed():
+    sol = segflux.Flux.family("cubic", gamma=0.9).graded(psi_a=0.5, sr=0.5)
+    assert sol.phi(0.0, 0.25) == 0.0  # xi = 0, the inflow, is a station
+    for call in (lambda: sol.phi(-1.0, 0.5), lambda: sol.mass(-1.0),
+                 lambda: sol.profile(-1.0)):
+        with pytest.raises(segflux.ParameterError, match=r"^xi = -1 must be finite and >= 0$"):
+            call()
+    with pytest.raises(segflux.ParameterError, match=r"^xi = inf must be finite and >= 0$"):
+        sol.phi(np.inf, 0.5)
+
+
+def test_a_misspelt_free_name_is_reported_before_a_missing_sr():
+    obs = {"B.xi": 0.17, "C.xi": 0.53}
+    with pytest.raises(segflux.ParameterError) as e:
+        segflux.fit("cubic", ["gama"], observables=obs, psi_a=0.374)
+    assert str(e.value).startswith("`gama` is not a parameter of family `cubic`")
+    assert "gamma, sr, dr, psi_a" in str(e.value)
+    with pytest.raises(segflux.ParameterError) as e:
+        segflux.fit("cubic", ["gama"], observables={"E.xi": 1.0}, phi0=0.5)
+    assert "gamma, sr, dr, phi0" in str(e.value)
+    # With the names right, the missing sr is what is reported.
+    with pytest.raises(segflux.ParameterError, match="sr is required"):
+        segflux.fit("cubic", ["gamma"], observables=obs, psi_a=0.374)
