@@ -113,6 +113,51 @@ def _each(native_scalar):
     return lambda a: np.array([native_scalar(float(v)) for v in a], dtype=np.float64)
 
 
+def _xarray():
+    """The xarray module, or an ImportError that says how to get it (an optional
+    dependency)."""
+    try:
+        import xarray
+    except ImportError:
+        raise ImportError("to_xarray needs xarray, an optional dependency: pip install xarray") from None
+    return xarray
+
+
+def _axis(values, n: int, end: float, name: str) -> np.ndarray:
+    """The given coordinates as a 1-D float64 array, or n points uniform in [0, end] as
+    ``segflux field`` makes them (end * i / (n - 1), so the same numbers)."""
+    if values is not None:
+        a = _floats(values, name)
+        if a.ndim != 1 or a.size == 0:
+            raise ParameterError(f"{name} must be a non-empty 1-D array of stations or depths")
+        return a
+    n = int(n)
+    if n < 2:
+        raise ParameterError(f"n{name} = {n} must be at least 2")
+    return end * np.arange(n, dtype=np.float64) / (n - 1)
+
+
+def _flux_attrs(flux: "Flux") -> Dict[str, object]:
+    """The flux as netCDF-safe attributes (strings and numbers)."""
+    attrs: Dict[str, object] = {"flux": flux.name, "family": flux.family_name}
+    attrs.update({f"parameter_{k}": v for k, v in flux.parameters.items()})
+    attrs["segflux_version"] = __version__
+    return attrs
+
+
+def _field(evaluate, xi, psi, attrs):
+    """phi on the grid xi x psi as an xarray.DataArray."""
+    xr = _xarray()
+    phi = evaluate(xi[:, None], psi[None, :])
+    return xr.DataArray(
+        np.asarray(phi, dtype=np.float64).reshape(len(xi), len(psi)),
+        dims=("xi", "psi"),
+        coords={"xi": xi, "psi": psi},
+        name="phi",
+        attrs={"long_name": "small-particle concentration", **attrs},
+    )
+
+
 def _scalar(x, name: str) -> float:
     """x as a finite float, or a ParameterError naming it."""
     try:
@@ -200,6 +245,20 @@ class Profile:
             for k in ("psi", "phi", "psi_lo", "psi_hi")))
 
     __hash__ = None
+
+    def to_xarray(self):
+        """The profile as an ``xarray.DataArray`` ``phi`` over ``psi``, with ``psi_lo`` and
+        ``psi_hi`` as coordinates and ``xi``, ``kind`` as attributes (needs xarray)."""
+        xr = _xarray()
+        return xr.DataArray(
+            self.phi,
+            dims=("psi",),
+            coords={"psi": self.psi, "psi_lo": ("psi", self.psi_lo),
+                    "psi_hi": ("psi", self.psi_hi)},
+            name="phi",
+            attrs={"long_name": "small-particle concentration", "xi": self.xi,
+                   "kind": self.kind},
+        )
 
     def __repr__(self) -> str:
         return f"segflux.Profile(xi={self.xi!r}, kind={self.kind!r}, {len(self.phi)} values)"
@@ -421,6 +480,21 @@ class Solution:
         """The shocks, semi-shocks and fan edges with their sampled paths."""
         return [Wave(n, k, x, p) for n, k, x, p in self._native.waves()]
 
+    def to_xarray(self, xi=None, psi=None, *, nx: int = 200, npsi: int = 100):
+        """The concentration field as an ``xarray.DataArray`` ``phi`` over (``xi``,
+        ``psi``): at the given stations and depths, or on the grid of ``segflux field``
+        (nx stations uniform in [0, xi_extent()], npsi depths uniform in [0, 1]), with the
+        flux, problem and key points as attributes (needs xarray)."""
+        xs = _axis(xi, nx, self.xi_extent() if xi is None else 0.0, "xi")
+        ps = _axis(psi, npsi, 1.0, "psi")
+        kind, value, sr = self._args
+        attrs = {**_flux_attrs(self._flux), "problem": kind,
+                 ("phi0" if kind == "homogeneous" else "psi_a"): value, "sr": sr,
+                 "regime": self.regime}
+        for name, (x, p) in self.points.items():
+            attrs[f"{name}_xi"], attrs[f"{name}_psi"] = x, p
+        return _field(self.phi, xs, ps, attrs)
+
 
 @dataclass(frozen=True)
 class Simulation:
@@ -446,6 +520,14 @@ class Simulation:
         """The profile at xi_end (a :class:`Profile` of kind ``cells``)."""
         e = self.psi_edges
         return _profile(self.xi, "cells", self.psi, self.phi, e[:-1], e[1:])
+
+    def to_xarray(self):
+        """The profile at xi_end as an ``xarray.DataArray`` (see :meth:`Profile.to_xarray`),
+        with the run's statistics as attributes (needs xarray)."""
+        da = self.profile.to_xarray()
+        da.attrs.update({k: getattr(self, k) for k in (
+            "steps", "mass", "mass_inflow", "mass_drift", "march_phi_min", "march_phi_max")})
+        return da
 
 
 def simulate(
@@ -685,6 +767,17 @@ class Track:
     def fronts_csv(self) -> str:
         """The CSV that ``segflux track --fronts FILE`` writes."""
         return self._native.fronts_csv()
+
+    def to_xarray(self, xi=None, psi=None, *, nx: int = 200, npsi: int = 100):
+        """The tracked field as an ``xarray.DataArray`` ``phi`` over (``xi``, ``psi``): at
+        the given stations and depths, or nx stations uniform in [0, xi_end] and npsi depths
+        uniform in [0, 1], with the run's settings as attributes (needs xarray)."""
+        xs = _axis(xi, nx, self.xi_end, "xi")
+        ps = _axis(psi, npsi, 1.0, "psi")
+        attrs = {**_flux_attrs(self._flux), "sr": self.sr, "delta": self.delta,
+                 "xi_end": self.xi_end, "interactions": self.interactions,
+                 "mass_drift": self.mass_drift}
+        return _field(self.phi, xs, ps, attrs)
 
     def __repr__(self) -> str:
         return (

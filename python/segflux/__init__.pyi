@@ -1,6 +1,6 @@
 from dataclasses import dataclass
 import os
-from typing import Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -50,6 +50,7 @@ class Profile:
     psi_hi: npt.NDArray[np.float64]
     kind: str
     def __iter__(self) -> Iterator[npt.NDArray[np.float64]]: ...
+    def to_xarray(self) -> Any: ...
 
 @dataclass(frozen=True)
 class Wave:
@@ -108,6 +109,14 @@ class Solution:
     def mass(self, xi: ArrayLike) -> FloatOrArray: ...
     def xi_extent(self) -> float: ...
     def waves(self) -> List[Wave]: ...
+    def to_xarray(
+        self,
+        xi: Optional[ArrayLike] = None,
+        psi: Optional[ArrayLike] = None,
+        *,
+        nx: int = 200,
+        npsi: int = 100,
+    ) -> Any: ...
 
 @dataclass(frozen=True)
 class Simulation:
@@ -123,6 +132,7 @@ class Simulation:
     psi_edges: npt.NDArray[np.float64]
     @property
     def profile(self) -> Profile: ...
+    def to_xarray(self) -> Any: ...
 
 def simulate(
     flux: Flux,
@@ -210,6 +220,14 @@ class Track:
     def cell_averages(self, xi: float, edges: ArrayLike) -> npt.NDArray[np.float64]: ...
     def mass(self, xi: ArrayLike) -> FloatOrArray: ...
     def fronts_csv(self) -> str: ...
+    def to_xarray(
+        self,
+        xi: Optional[ArrayLike] = None,
+        psi: Optional[ArrayLike] = None,
+        *,
+        nx: int = 200,
+        npsi: int = 100,
+    ) -> Any: ...
 
 def track(
     flux: Flux,
