@@ -1,6 +1,11 @@
 """segflux: particle-size segregation with asymmetric flux functions (Gajjar & Gray 2014).
 
-The same concepts as the Rust library and the command line::
+The steady, non-diffuse segregation equation (4.3) of the paper, d(phi)/d(xi) +
+S_r d(F(phi))/d(psi) = 0, for a flux F that is yours: its analysis (section 3), the exact
+solutions of the homogeneous (section 5) and normally graded (section 6) inflow problems,
+Riemann problems, front tracking from any inflow, finite volumes with diffusion, and fits
+of all of these to measurements. The same concepts as the Rust library and the command
+line::
 
     import segflux
     flux = segflux.Flux.family("cubic", gamma=0.9)        # or Flux.load("my.ron", g=0.6)
@@ -137,7 +142,7 @@ def _axis(values, n: int, end: float, name: str) -> np.ndarray:
     return end * np.arange(n, dtype=np.float64) / (n - 1)
 
 
-def _flux_attrs(flux: "Flux") -> Dict[str, object]:
+def _flux_attrs(flux: Flux) -> Dict[str, object]:
     """The flux as netCDF-safe attributes (strings and numbers)."""
     attrs: Dict[str, object] = {"flux": flux.name, "family": flux.family_name}
     attrs.update({f"parameter_{k}": v for k, v in flux.parameters.items()})
@@ -186,24 +191,46 @@ def _floats(x, name: str) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Analysis:
-    """The key concentrations of section 3 of the paper."""
+    """The key concentrations of a flux, section 3 of the paper (:meth:`Flux.analyse`).
+
+    Attributes
+    ----------
+    scale : float
+        The factor A that makes max F = 1/4 (1 for a family that is not normalised).
+    phi_max : float
+        Where F is largest.
+    f_max : float
+        max F (1/4 for a normalised family).
+    convex : bool
+        True when -S_r F'' > 0 on (0, 1): no inflection point.
+    inflections : tuple of float
+        Every point in (0, 1) where F'' changes sign, ascending.
+    phi_inf : float or None
+        The single inflection point (3.5) of the paper's class, or None.
+    phi_c : float or None
+        phi_crit = 1°, the image point of 1 (3.3), (3.8); None for a convex flux.
+    phi_d : float or None
+        phi_D, whose image point is 1 (3.9); None for a convex flux.
+
+    Examples
+    --------
+    >>> import segflux
+    >>> a = segflux.Flux.family("cubic", gamma=0.9).analyse()
+    >>> a.convex, len(a.inflections)
+    (False, 1)
+    >>> # (3.5), (3.8), (3.9): phi_inf = (1 + g)/(3 g), phi_C = 1/(2 g), phi_D = (1 - g)/g
+    >>> [round(v, 12) for v in (a.phi_inf, a.phi_c, a.phi_d)]
+    [0.703703703704, 0.555555555556, 0.111111111111]
+    """
 
     scale: float
-    """The factor A that makes max F = 1/4."""
     phi_max: float
-    """Where F is largest."""
     f_max: float
-    """max F (1/4 for a normalised family)."""
     convex: bool
-    """-S_r F'' > 0 on (0, 1): no inflection point."""
     inflections: Tuple[float, ...]
-    """Every point in (0, 1) where F'' changes sign, ascending."""
     phi_inf: Optional[float]
-    """The single inflection point (3.5) of the paper's class, or None."""
     phi_c: Optional[float]
-    """phi_crit = 1°, the image point of 1 (3.3), or None."""
     phi_d: Optional[float]
-    """phi_D, whose image point is 1 (3.9), or None."""
 
 
 PROFILE_KINDS = ("samples", "cells", "pieces")
@@ -211,24 +238,49 @@ PROFILE_KINDS = ("samples", "cells", "pieces")
 
 @dataclass(frozen=True, eq=False)
 class Profile:
-    """A concentration profile phi(psi) at one station xi, the one type that exact solutions,
-    front tracking and finite volumes give: entry k says phi = ``phi[k]`` over
-    [``psi_lo[k]``, ``psi_hi[k]``], a point for samples, a cell for cell averages, a piece
-    for a piecewise-constant profile."""
+    """A concentration profile phi(psi) at one station xi.
+
+    The one type that exact solutions (:meth:`Solution.profile`), front tracking
+    (:meth:`Track.profile`) and finite volumes (:attr:`Simulation.profile`) give. Entry k
+    says phi = ``phi[k]`` over [``psi_lo[k]``, ``psi_hi[k]``]: a point for samples, a cell
+    for cell averages, a constant piece for a front-tracked profile. Iterating gives the
+    tuples these methods returned before: ``psi, phi`` for samples and cells, ``psi_lo,
+    psi_hi, phi`` for pieces.
+
+    Attributes
+    ----------
+    xi : float
+        The station.
+    psi : numpy.ndarray
+        Where each value sits: the sample depth, the cell centre or the piece's midpoint.
+    phi : numpy.ndarray
+        The concentration: the exact value, the cell average or the piece's constant.
+    psi_lo : numpy.ndarray
+        The lower end of what each value covers (``psi`` itself for samples).
+    psi_hi : numpy.ndarray
+        The upper end of what each value covers (``psi`` itself for samples).
+    kind : str
+        ``samples`` (exact values at points), ``cells`` (finite-volume cell averages) or
+        ``pieces`` (the constant pieces of a front-tracked profile).
+
+    Examples
+    --------
+    >>> import segflux
+    >>> flux = segflux.Flux.family("cubic", gamma=0.9)
+    >>> p = flux.track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5).profile(3.0)
+    >>> p.kind, float(p.psi_lo[0]), float(p.psi_hi[-1])
+    ('pieces', 0.0, 1.0)
+    >>> # The pieces integrate to the mass of the inflow, psi_A = 0.5 of fines.
+    >>> round(float(sum(p.phi * (p.psi_hi - p.psi_lo))), 12)
+    0.5
+    """
 
     xi: float
-    """The station."""
     psi: np.ndarray
-    """Where each value sits: the sample depth, the cell centre or the piece's midpoint."""
     phi: np.ndarray
-    """The concentration: the exact value, the cell average or the piece's constant."""
     psi_lo: np.ndarray
-    """The lower end of what each value covers (``psi`` itself for samples)."""
     psi_hi: np.ndarray
-    """The upper end of what each value covers (``psi`` itself for samples)."""
     kind: str
-    """``samples`` (exact values at points), ``cells`` (finite-volume cell averages) or
-    ``pieces`` (the constant pieces of a front-tracked profile)."""
 
     def __iter__(self):
         # The tuples these methods returned before Profile: (psi, phi) for samples and
@@ -247,8 +299,27 @@ class Profile:
     __hash__ = None
 
     def to_xarray(self):
-        """The profile as an ``xarray.DataArray`` ``phi`` over ``psi``, with ``psi_lo`` and
-        ``psi_hi`` as coordinates and ``xi``, ``kind`` as attributes (needs xarray)."""
+        """The profile as an xarray object (xarray is an optional dependency).
+
+        Returns
+        -------
+        xarray.DataArray
+            ``phi`` over the dimension ``psi``, with ``psi_lo`` and ``psi_hi`` as
+            coordinates on it and ``xi``, ``kind`` as attributes.
+
+        Raises
+        ------
+        ImportError
+            If xarray is not installed.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> sol = segflux.Flux.family("cubic", gamma=0.9).graded(psi_a=0.5, sr=0.5)
+        >>> da = sol.profile(1.0, n=5).to_xarray()  # doctest: +SKIP
+        >>> da.dims, da.attrs["kind"]  # doctest: +SKIP
+        (('psi',), 'samples')
+        """
         xr = _xarray()
         return xr.DataArray(
             self.phi,
@@ -270,56 +341,182 @@ def _profile(xi: float, kind: str, psi, phi, lo, hi) -> Profile:
 
 @dataclass(frozen=True)
 class Wave:
-    """A wave of an exact solution: its name in the paper, kind and sampled path."""
+    """A wave of an exact solution (:meth:`Solution.waves`).
+
+    Attributes
+    ----------
+    name : str
+        Its name in the paper: the key points it joins, e.g. ``DE``.
+    kind : str
+        ``shock``, ``semi-shock`` or ``fan-edge``.
+    xi, psi : numpy.ndarray
+        Its path, sampled from its start to its end.
+    """
 
     name: str
     kind: str
-    """``shock``, ``semi-shock`` or ``fan-edge``."""
     xi: np.ndarray
     psi: np.ndarray
 
 
 class Flux:
-    """A flux family member F(phi) with exact derivatives, validated and analysed."""
+    """A flux function F(phi), validated against (2.13) and analysed (section 3).
+
+    A member of a family, with exact (symbolic) derivatives. Made by :meth:`family` (built-in families), :meth:`load` (a RON file) or
+    :meth:`from_formula`; solved by :meth:`homogeneous`, :meth:`graded`, :meth:`riemann`,
+    :meth:`track` and :func:`simulate`. Fluxes pickle (the family's specification and the
+    member's values travel, not a file name).
+
+    Attributes
+    ----------
+    name : str
+        The member, e.g. ``cubic(gamma=0.9)``.
+    family_name : str
+        The family, e.g. ``cubic``.
+    parameters : dict of str to float
+        The parameter values.
+
+    Examples
+    --------
+    >>> import segflux
+    >>> flux = segflux.Flux.family("cubic", gamma=0.9)
+    >>> flux
+    segflux.Flux(cubic(gamma=0.9))
+    >>> flux.f(0.0), flux.f(1.0)
+    (0.0, 0.0)
+    """
 
     __slots__ = ("_native",)
 
-    def __init__(self, native: "_native.NativeFlux"):
+    def __init__(self, native: _native.NativeFlux):
         self._native = native
 
     @staticmethod
-    def family(name: str, **parameters: float) -> "Flux":
-        """A built-in family (``quadratic``, ``cubic``, ``quartic``, ``logarithmic``, ...)
-        with parameter values, e.g. ``Flux.family("cubic", gamma=0.9)``."""
+    def family(name: str, **parameters: float) -> Flux:
+        """A member of a built-in family.
+
+        Parameters
+        ----------
+        name : str
+            ``quadratic``, ``cubic`` (3.4), ``quartic``, ``logarithmic``, ``two-inflection``
+            and the others of ``fluxes/``; a path to a RON file works as in :meth:`load`.
+        **parameters : float
+            Parameter values; the family's defaults for the others.
+
+        Returns
+        -------
+        Flux
+            The member, validated and analysed.
+
+        Raises
+        ------
+        FamilyError
+            If ``name`` is neither a built-in family nor a readable RON file.
+        ParameterError
+            If a parameter is unknown to the family or outside its declared range.
+        FluxError
+            If the member violates (2.13) (F = 0 at 0 and 1, F > 0 inside).
+
+        Examples
+        --------
+        >>> import segflux
+        >>> segflux.Flux.family("cubic", gamma=0.9).parameters
+        {'gamma': 0.9}
+        >>> segflux.Flux.family("cubic", gamma=2.0)
+        Traceback (most recent call last):
+        ...
+        segflux.ParameterError: family `cubic`: parameter `gamma` = 2 is outside its range [0, 1]
+        """
         return Flux(_native.NativeFlux.load(name, parameters))
 
     @staticmethod
-    def load(path: str, **parameters: float) -> "Flux":
-        """A family from a RON file (the format of ``fluxes/``), with parameter values."""
-        return Flux(_native.NativeFlux.load(str(path), parameters))
+    def load(path: Union[str, "os.PathLike[str]"], **parameters: float) -> Flux:
+        """A member of a family read from a RON file (the format of ``fluxes/``).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The RON file: ``(name: .., formula: .., parameters: {..})``.
+        **parameters : float
+            Parameter values; the file's defaults for the others.
+
+        Returns
+        -------
+        Flux
+            The member, validated and analysed.
+
+        Raises
+        ------
+        FamilyError
+            If the file cannot be read, is not valid RON, or its formula does not parse.
+        ParameterError
+            If a parameter is unknown to the family or outside its declared range.
+        FluxError
+            If the member violates (2.13).
+
+        Examples
+        --------
+        >>> import pathlib, tempfile, segflux
+        >>> path = pathlib.Path(tempfile.mkdtemp()) / "mine.ron"
+        >>> _ = path.write_text('(name: "mine", formula: "phi*(1-phi)*(1-g*phi)", '
+        ...                     'parameters: {"g": (default: 0.5, min: 0.0, max: 1.0)})')
+        >>> segflux.Flux.load(path, g=0.9).name
+        'mine(g=0.9)'
+        """
+        return Flux(_native.NativeFlux.load(os.fspath(path), parameters))
 
     @staticmethod
     def from_formula(
         formula: str, normalise: bool = True, name: str = "formula", **parameters: float
-    ) -> "Flux":
-        """A family from a formula in ``phi``; each keyword is a parameter and its value,
-        e.g. ``Flux.from_formula("phi*(1-phi)*(1-g*phi)^2", g=0.6)``. Normalised to
-        max F = 1/4 unless ``normalise=False``."""
+    ) -> Flux:
+        """A flux from a formula in ``phi``.
+
+        Parameters
+        ----------
+        formula : str
+            F(phi) in the expression language of the RON files: ``+ - * / ^``, ``sqrt``,
+            ``exp``, ``ln``, ``sin``, ``cos``, ... and the parameters.
+        normalise : bool, default True
+            Scale F so that max F = 1/4, as the paper does for (3.4).
+        name : str, default "formula"
+            The family name in messages and output.
+        **parameters : float
+            Each keyword is a parameter of the formula and its value.
+
+        Returns
+        -------
+        Flux
+            The flux, validated and analysed.
+
+        Raises
+        ------
+        FamilyError
+            If the formula does not parse (the message shows the column).
+        FluxError
+            If F violates (2.13).
+
+        Examples
+        --------
+        >>> import segflux
+        >>> flux = segflux.Flux.from_formula("phi*(1-phi)*(1-g*phi)^2", g=0.6)
+        >>> flux.name, round(flux.analyse().f_max, 12)
+        ('formula(g=0.6)', 0.25)
+        """
         return Flux(_native.NativeFlux.from_formula(formula, parameters, normalise, name))
 
     @property
     def name(self) -> str:
-        """E.g. ``cubic(gamma=0.9)``."""
+        """The member's name, e.g. ``cubic(gamma=0.9)``."""
         return self._native.name
 
     @property
     def family_name(self) -> str:
-        """The family, e.g. ``cubic``."""
+        """The family's name, e.g. ``cubic``."""
         return self._native.family
 
     @property
     def parameters(self) -> Dict[str, float]:
-        """The parameter values."""
+        """The parameter values, by name."""
         return dict(self._native.parameters)
 
     def __repr__(self) -> str:
@@ -331,21 +528,92 @@ class Flux:
         return (_flux_from_state, (self._native.state(),))
 
     def analyse(self) -> Analysis:
-        """The analysis of section 3 (computed once, when the flux was made)."""
+        """The analysis of section 3 of the paper.
+
+        The maximum, normalisation, convexity, inflection points, phi_crit = 1° and phi_D.
+
+        Returns
+        -------
+        Analysis
+            Computed once, when the flux was made.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> a = segflux.Flux.family("quadratic").analyse()
+        >>> a.convex, a.phi_max, a.phi_c
+        (True, 0.5, None)
+        """
         d = self._native.analysis()
         d["inflections"] = tuple(d["inflections"])
         return Analysis(**d)
 
     def f(self, phi, derivative: int = 0):
-        """F(phi) (derivative=0), F'(phi) (1) or F''(phi) (2) for phi in [0, 1]; vectorised
-        (a scalar gives a float, NaN gives NaN)."""
+        """F(phi) or a derivative, vectorised as numpy's functions are.
+
+        Parameters
+        ----------
+        phi : array_like
+            Concentrations in [0, 1]; NaN gives NaN.
+        derivative : {0, 1, 2}, default 0
+            F (0), F' (1) or F'' (2), exact (symbolic derivatives of the formula).
+
+        Returns
+        -------
+        float or numpy.ndarray
+            A float for a scalar ``phi``, else an array of its shape.
+
+        Raises
+        ------
+        ParameterError
+            If a value of ``phi`` is outside [0, 1] (NaN aside), or ``derivative`` is not
+            0, 1 or 2.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> flux = segflux.Flux.family("quadratic")
+        >>> flux.f(0.5), flux.f(0.5, derivative=1)
+        (0.25, 0.0)
+        >>> flux.f([0.0, float("nan"), 1.0]).tolist()
+        [0.0, nan, 0.0]
+        """
         if derivative not in (0, 1, 2):
             raise ParameterError(f"derivative = {derivative!r} must be 0, 1 or 2")
         return _evaluate(lambda p: self._native.eval(p, derivative), ("phi",), phi)
 
     def image_point(self, phi):
-        """The image point phi° of phi (3.6). A scalar gives a float, or None where no image
-        point exists in [0, 1]; an array gives an array with NaN there. NaN gives NaN."""
+        """The image point phi° of phi, (3.6).
+
+        The point where the tangent to F has the slope of the chord from phi.
+
+        Parameters
+        ----------
+        phi : array_like
+            Concentrations in [0, 1]; NaN gives NaN.
+
+        Returns
+        -------
+        float, None or numpy.ndarray
+            For a scalar, the image point, or None where none exists in [0, 1]; for an
+            array, an array of its shape with NaN where none exists.
+
+        Raises
+        ------
+        ParameterError
+            If a value is outside [0, 1] (NaN aside).
+
+        Examples
+        --------
+        >>> import segflux
+        >>> flux = segflux.Flux.family("cubic", gamma=0.9)
+        >>> round(flux.image_point(1.0), 12)  # (3.8): 1/(2 gamma)
+        0.555555555556
+        >>> flux.image_point(0.05) is None  # below phi_D = (1 - gamma)/gamma
+        True
+        >>> flux.image_point([0.05, 1.0]).round(6).tolist()
+        [nan, 0.555556]
+        """
         if np.ndim(phi) == 0:
             v = _numbers(phi, "phi")
             if np.isnan(v):
@@ -353,20 +621,118 @@ class Flux:
             return self._native.image_point(float(v))
         return _evaluate(self._native.image_points, ("phi",), phi)
 
-    def homogeneous(self, phi0: float, sr: float) -> "Solution":
-        """The exact solution for homogeneous inflow phi0 (section 5)."""
+    def homogeneous(self, phi0: float, sr: float) -> Solution:
+        """The exact solution for homogeneous inflow phi = phi0 (section 5).
+
+        Parameters
+        ----------
+        phi0 : float
+            The inflow concentration of small particles, in (0, 1), (5.1).
+        sr : float
+            The segregation number S_r > 0, (2.19).
+
+        Returns
+        -------
+        Solution
+            Regime ``three-shock``, ``semi-shock`` or ``fan``.
+
+        Raises
+        ------
+        ParameterError
+            If phi0 is not in (0, 1) or sr is not positive and finite.
+        FluxError
+            If the flux lies outside the class the exact construction covers (more than
+            one inflection point: use :meth:`track` or :func:`simulate`).
+
+        Examples
+        --------
+        >>> import segflux
+        >>> flux = segflux.Flux.family("cubic", gamma=0.35)
+        >>> sol = flux.homogeneous(phi0=0.5, sr=0.5)
+        >>> sol.regime
+        'three-shock'
+        >>> # (5.14): xi_F = 1 / (S_r A (1 - gamma phi0)) for a convex cubic
+        >>> a = flux.analyse().scale
+        >>> round(sol.points["F"][0] - 1 / (0.5 * a * (1 - 0.35 * 0.5)), 10)
+        0.0
+        """
         phi0, sr = float(phi0), float(sr)
         return Solution(self._native.homogeneous(phi0, sr), self, ("homogeneous", phi0, sr))
 
-    def graded(self, psi_a: float, sr: float) -> "Solution":
-        """The exact solution for normally graded inflow with the jump at psi_a (section 6)."""
+    def graded(self, psi_a: float, sr: float) -> Solution:
+        """The exact solution for normally graded inflow, section 6.
+
+        Large particles (phi = 0) below psi_A, small ones (phi = 1) above, (6.1).
+
+        Parameters
+        ----------
+        psi_a : float
+            The height of the inflow's jump in psi, in (0, 1).
+        sr : float
+            The segregation number S_r > 0, (2.19).
+
+        Returns
+        -------
+        Solution
+            Regime ``convex``, ``non-convex``, ``non-convex-semi-shock`` or
+            ``non-convex-pinched``.
+
+        Raises
+        ------
+        ParameterError
+            If psi_a is not in (0, 1) or sr is not positive and finite.
+        FluxError
+            If the flux lies outside the class the exact construction covers.
+        NotCoveredError
+            If psi_a is so small that the structure is one the construction does not build
+            (its ``psi_a_min`` says from where it does).
+
+        Examples
+        --------
+        >>> import segflux
+        >>> sol = segflux.Flux.family("cubic", gamma=0.9).graded(psi_a=0.5, sr=0.5)
+        >>> sol.regime
+        'non-convex-semi-shock'
+        >>> sorted(sol.points)
+        ['A', 'B', 'C', 'D', 'E', 'F']
+        """
         psi_a, sr = float(psi_a), float(sr)
         return Solution(self._native.graded(psi_a, sr), self, ("graded", psi_a, sr))
 
-    def riemann(self, left: float, right: float, sr: float) -> "Riemann":
-        """The exact (Oleinik-admissible) solution of the Riemann problem of (4.3) on the
-        whole psi-line: ``left`` below psi = 0, ``right`` above, for this smooth flux with any
-        number of inflections (the CLI's ``segflux riemann``)."""
+    def riemann(self, left: float, right: float, sr: float) -> Riemann:
+        """The exact entropy solution of a Riemann problem of (4.3) on the whole psi-line.
+
+        The Oleinik-admissible solution for a flux with any number of inflections (the
+        CLI's ``segflux riemann``).
+
+        Parameters
+        ----------
+        left : float
+            The state below psi = 0, in [0, 1].
+        right : float
+            The state above psi = 0, in [0, 1].
+        sr : float
+            The segregation number S_r > 0.
+
+        Returns
+        -------
+        Riemann
+            Its waves (shocks, semi-shocks, fans) in order of speed.
+
+        Raises
+        ------
+        ParameterError
+            If a state is outside [0, 1] or sr is not positive and finite.
+        NumericalError
+            If a contact point of the convex envelope cannot be solved for.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> r = segflux.Flux.family("cubic", gamma=0.9).riemann(left=0.2, right=0.8, sr=0.5)
+        >>> [w.kind for w in r.waves]
+        ['fan', 'semi-shock']
+        """
         args = (_scalar(left, "left"), _scalar(right, "right"), _scalar(sr, "sr"))
         return Riemann(self._native.riemann(*args), self, args)
 
@@ -381,14 +747,58 @@ class Flux:
         formula: Optional[str] = None,
         inflow: Optional[Union[str, "os.PathLike[str]"]] = None,
         cap: int = 10_000_000,
-    ) -> "Track":
-        """Wave-front tracking (the CLI's ``segflux track``): the exact entropy solution for
-        the piecewise-linear interpolant F_delta of this flux on nodes of spacing at most
-        ``delta`` in (0, 0.1], from xi = 0 to ``xi_end``. Exactly one inflow: ``phi0``
-        (homogeneous), ``psi_a`` (graded), ``layers`` [(top, phi), ...] from the base up
-        (the last top is 1), ``formula`` (in ``psi``) or ``inflow`` (a RON file, the format
-        of ``simulate --inflow``). A run that needs more than ``cap`` fronts or interactions
-        (at most 10**7) raises :class:`TrackingError` with the count reached."""
+    ) -> Track:
+        """Wave-front tracking from any inflow (the CLI's ``segflux track``).
+
+        The exact entropy solution for F_delta, the piecewise-linear interpolant of this
+        flux, and the inflow projected on its nodes, from xi = 0 to ``xi_end``. Exactly
+        one of ``phi0``, ``psi_a``, ``layers``, ``formula`` and ``inflow`` is given.
+
+        Parameters
+        ----------
+        sr : float
+            The segregation number S_r > 0.
+        delta : float
+            The largest node spacing of F_delta, in (0, 0.1] (1/256 to 1/4096 resolve F).
+        xi_end : float
+            Where the run ends, >= 0.
+        phi0 : float, optional
+            Homogeneous inflow.
+        psi_a : float, optional
+            Normally graded inflow with its jump at psi_a.
+        layers : sequence of (top, phi), optional
+            Piecewise-constant layers from the base up; the last top is 1.
+        formula : str, optional
+            A formula phi(psi) in ``psi`` with values in [0, 1].
+        inflow : str or os.PathLike, optional
+            A file: RON (the format of ``simulate --inflow``) or a CSV table ``psi,phi``.
+        cap : int, default 10**7
+            The most fronts or interactions the run may need (at most 10**7).
+
+        Returns
+        -------
+        Track
+            Every front, event and group of the run.
+
+        Raises
+        ------
+        ParameterError
+            If the inflow is not one concentration profile in [0, 1], delta is outside
+            (0, 0.1], sr is not positive or xi_end is negative.
+        TrackingError
+            If the run needs more than ``cap`` fronts or interactions (with the count).
+
+        Examples
+        --------
+        >>> import segflux
+        >>> flux = segflux.Flux.family("cubic", gamma=0.9)
+        >>> t = flux.track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+        >>> len(t.fronts), t.interactions, t.mass_drift < 1e-13
+        (75, 30, True)
+        >>> t = flux.track(sr=0.5, delta=1/64, xi_end=1, layers=[(0.3, 0.8), (1.0, 0.2)])
+        >>> t.phi(0.0, [0.1, 0.9]).tolist()
+        [0.796875, 0.203125]
+        """
         if layers is not None:
             try:
                 layers = [(_scalar(t, "layer top"), _scalar(v, "layer phi")) for t, v in layers]
@@ -410,11 +820,38 @@ class Flux:
 
 
 class Solution:
-    """An exact solution together with its flux: evaluate it anywhere."""
+    """An exact solution of the homogeneous or normally graded inflow problem.
+
+    Sections 5 and 6, with its flux: its regime, key points and waves, and phi anywhere.
+    Made by :meth:`Flux.homogeneous` and :meth:`Flux.graded`. Solutions pickle (solved
+    again on the other side, bit for bit the same).
+
+    Attributes
+    ----------
+    flux : Flux
+        The flux it solves.
+    regime : str
+        The structure, as the JSON names it.
+    problem : str
+        ``homogeneous`` or ``graded``.
+    points : dict of str to (float, float)
+        The key points that exist, ``{"A": (xi, psi), ...}``.
+    quantities : dict of str to float or None
+        The solution's scalars.
+
+    Examples
+    --------
+    >>> import segflux
+    >>> sol = segflux.Flux.family("cubic", gamma=0.9).graded(psi_a=0.5, sr=0.5)
+    >>> sol
+    segflux.Solution(graded, non-convex-semi-shock)
+    >>> round(sol.mass(2.0), 12)  # psi_A = 0.5 of fines, at every station
+    0.5
+    """
 
     __slots__ = ("_native", "_flux", "_args")
 
-    def __init__(self, native: "_native.NativeSolution", flux: Flux, args: tuple):
+    def __init__(self, native: _native.NativeSolution, flux: Flux, args: tuple):
         self._native = native
         self._flux = flux
         self._args = args
@@ -431,8 +868,11 @@ class Solution:
 
     @property
     def regime(self) -> str:
-        """``three-shock``, ``semi-shock``, ``fan`` (homogeneous) or ``convex``,
-        ``non-convex``, ``non-convex-semi-shock`` (graded)."""
+        """The structure, as the JSON names it.
+
+        ``three-shock``, ``semi-shock`` or ``fan`` (homogeneous); ``convex``,
+        ``non-convex``, ``non-convex-semi-shock`` or ``non-convex-pinched`` (graded).
+        """
         return self._native.regime
 
     @property
@@ -442,49 +882,186 @@ class Solution:
 
     @property
     def points(self) -> Dict[str, Tuple[float, float]]:
-        """The key points that exist: {"A": (xi, psi), ...}."""
+        """The key points that exist, ``{"A": (xi, psi), ...}``, as in the CLI's JSON."""
         return {n: (x, p) for n, x, p in self._native.points()}
 
     @property
     def quantities(self) -> Dict[str, Optional[float]]:
-        """phi0/psi_a, sr and xi_f, image, phi_fan (homogeneous) or phi_f, phi_e (graded)."""
+        """The solution's scalars, by name.
+
+        ``phi0``, ``sr``, ``xi_f``, ``image``, ``phi_fan`` (homogeneous) or ``psi_a``,
+        ``sr``, ``phi_f``, ``phi_e`` (graded); None where a quantity does not arise.
+        """
         return dict(self._native.quantities())
 
     def __repr__(self) -> str:
         return f"segflux.Solution({self.problem}, {self.regime})"
 
-    def phi(self, xi, psi) -> np.ndarray:
-        """The exact concentration phi(xi, psi); xi and psi broadcast against each other
-        (any shapes, strides, dtypes convertible to float64). Evaluated without the GIL, in
-        parallel for large inputs. A scalar pair gives a float; NaN gives NaN."""
+    def phi(self, xi, psi):
+        """The exact concentration phi(xi, psi), vectorised as numpy's functions are.
+
+        Parameters
+        ----------
+        xi : array_like
+            Stations, >= 0 (xi = 0 is the inflow).
+        psi : array_like
+            Depths in [0, 1]; broadcast against ``xi`` (any shapes, strides and dtypes
+            that convert to float64).
+
+        Returns
+        -------
+        float or numpy.ndarray
+            A float for scalars, else an array of the broadcast shape; NaN where ``xi`` or
+            ``psi`` is NaN. Evaluated without the GIL, in parallel for large inputs; the
+            same values as the CLI's ``--at``.
+
+        Raises
+        ------
+        ParameterError
+            If a station is negative or infinite, a depth is outside [0, 1], or the
+            arguments do not broadcast.
+
+        Examples
+        --------
+        >>> import numpy as np, segflux
+        >>> sol = segflux.Flux.family("cubic", gamma=0.9).graded(psi_a=0.5, sr=0.5)
+        >>> sol.phi(0.0, 0.25), sol.phi(0.0, 0.75)  # the inflow (6.1)
+        (0.0, 1.0)
+        >>> sol.phi(np.linspace(0, 8, 5)[:, None], np.linspace(0, 1, 3)).shape
+        (5, 3)
+        """
         return _evaluate(self._native.phi, ("xi", "psi"), xi, psi)
 
     def profile(self, xi: float, n: int = 101) -> Profile:
-        """The profile at station xi, sampled at n depths uniform in psi (a
-        :class:`Profile` of kind ``samples``; it unpacks as ``psi, phi``)."""
+        """The profile at one station, sampled at depths uniform in psi.
+
+        Parameters
+        ----------
+        xi : float
+            The station, >= 0.
+        n : int, default 101
+            The number of depths, from psi = 0 to 1 (at least 2).
+
+        Returns
+        -------
+        Profile
+            Of kind ``samples``; it unpacks as ``psi, phi``.
+
+        Raises
+        ------
+        ParameterError
+            If xi is negative or not finite, or n < 2.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> sol = segflux.Flux.family("cubic", gamma=0.9).graded(psi_a=0.5, sr=0.5)
+        >>> psi, phi = sol.profile(1.0, n=5)
+        >>> psi.tolist(), phi.round(4).tolist()
+        ([0.0, 0.25, 0.5, 0.75, 1.0], [1.0, 0.2135, 0.3504, 1.0, 1.0])
+        """
         xi = _scalar(xi, "xi")
         psi, phi = self._native.profile(xi, int(n))
         return _profile(xi, "samples", psi, phi, psi, psi)
 
     def mass(self, xi):
-        """The integral of phi over psi in [0, 1] at xi: the same at every station.
-        Vectorised in xi."""
+        """The mass of small particles at a station, the same at every station.
+
+        The integral of phi over psi in [0, 1] (a conservation law the construction does
+        not impose).
+
+        Parameters
+        ----------
+        xi : array_like
+            Stations, >= 0; NaN gives NaN.
+
+        Returns
+        -------
+        float or numpy.ndarray
+            A float for a scalar, else an array of the shape of ``xi``.
+
+        Raises
+        ------
+        ParameterError
+            If a station is negative or infinite.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> sol = segflux.Flux.family("cubic", gamma=0.9).homogeneous(phi0=0.4, sr=0.5)
+        >>> sol.mass([0.0, 1.0, 5.0]).round(12).tolist()
+        [0.4, 0.4, 0.4]
+        """
         return _evaluate(_each(self._native.mass), ("xi",), xi)
 
     def xi_extent(self) -> float:
-        """A downstream extent that shows the whole structure (1.25 xi_F, or 3 xi_E when F
-        is at infinity)."""
+        """A downstream extent that shows the whole structure.
+
+        Returns
+        -------
+        float
+            1.25 xi_F, or 3 xi_E when F is at infinity (the CLI's default ``--xi-max``).
+
+        Examples
+        --------
+        >>> import segflux
+        >>> sol = segflux.Flux.family("cubic", gamma=0.9).graded(psi_a=0.5, sr=0.5)
+        >>> sol.xi_extent() == 1.25 * sol.points["F"][0]
+        True
+        """
         return self._native.xi_extent()
 
     def waves(self) -> List[Wave]:
-        """The shocks, semi-shocks and fan edges with their sampled paths."""
+        """The shocks, semi-shocks and fan edges with their sampled paths.
+
+        Returns
+        -------
+        list of Wave
+            In the order the CLI's ``--waves`` lists them.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> sol = segflux.Flux.family("cubic", gamma=0.9).graded(psi_a=0.5, sr=0.5)
+        >>> [(w.name, w.kind) for w in sol.waves()][:3]
+        [('AB', 'fan-edge'), ('AC', 'semi-shock'), ('BD', 'shock')]
+        """
         return [Wave(n, k, x, p) for n, k, x, p in self._native.waves()]
 
     def to_xarray(self, xi=None, psi=None, *, nx: int = 200, npsi: int = 100):
-        """The concentration field as an ``xarray.DataArray`` ``phi`` over (``xi``,
-        ``psi``): at the given stations and depths, or on the grid of ``segflux field``
-        (nx stations uniform in [0, xi_extent()], npsi depths uniform in [0, 1]), with the
-        flux, problem and key points as attributes (needs xarray)."""
+        """The concentration field as an xarray object (xarray is an optional dependency).
+
+        Parameters
+        ----------
+        xi : array_like, optional
+            The stations (1-D); by default nx stations uniform in [0, :meth:`xi_extent`].
+        psi : array_like, optional
+            The depths (1-D); by default npsi depths uniform in [0, 1].
+        nx, npsi : int, default 200 and 100
+            The default grid's sizes: the grid of ``segflux field --nx --nz``, the same
+            numbers.
+
+        Returns
+        -------
+        xarray.DataArray
+            ``phi`` over (``xi``, ``psi``), with the flux, problem, regime and key points
+            (``B_xi``, ``B_psi``, ...) as attributes.
+
+        Raises
+        ------
+        ImportError
+            If xarray is not installed.
+        ParameterError
+            If a coordinate is out of range, or a grid size is below 2.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> sol = segflux.Flux.family("cubic", gamma=0.9).graded(psi_a=0.5, sr=0.5)
+        >>> da = sol.to_xarray(nx=50, npsi=20)  # doctest: +SKIP
+        >>> da.dims, da.shape, da.attrs["regime"]  # doctest: +SKIP
+        (('xi', 'psi'), (50, 20), 'non-convex-semi-shock')
+        """
         xs = _axis(xi, nx, self.xi_extent() if xi is None else 0.0, "xi")
         ps = _axis(psi, npsi, 1.0, "psi")
         kind, value, sr = self._args
@@ -498,12 +1075,43 @@ class Solution:
 
 @dataclass(frozen=True)
 class Simulation:
-    """A finite-volume march: the profile at xi_end and what the run did."""
+    """A finite-volume march (:func:`simulate`): the profile at xi_end and the run's work.
+
+    Attributes
+    ----------
+    psi : numpy.ndarray
+        Cell centres in psi.
+    phi : numpy.ndarray
+        Cell averages of phi at xi_end.
+    steps : int
+        The steps in xi the march took.
+    mass : float
+        The mass of small particles at xi_end (the integral of phi over psi).
+    mass_inflow : float
+        The mass of the inflow.
+    mass_drift : float
+        The largest relative change of the mass from the inflow's during the march.
+    march_phi_min, march_phi_max : float
+        The smallest and largest cell average during the march (inside [0, 1] for a
+        bounded scheme).
+    xi : float
+        The station of the profile (xi_end).
+    psi_edges : numpy.ndarray
+        The cell edges in psi, from 0 to 1 (one more than the cells).
+    profile : Profile
+        The profile at xi_end, of kind ``cells``.
+
+    Examples
+    --------
+    >>> import segflux
+    >>> flux = segflux.Flux.family("cubic", gamma=0.9)
+    >>> r = segflux.simulate(flux, sr=0.5, cells=100, xi_end=1.0, psi_a=0.5)
+    >>> r.psi.shape, round(r.mass, 12), r.mass_drift < 1e-12
+    ((100,), 0.5, True)
+    """
 
     psi: np.ndarray
-    """Cell centres in psi."""
     phi: np.ndarray
-    """Cell averages of phi at xi_end."""
     steps: int
     mass: float
     mass_inflow: float
@@ -511,19 +1119,36 @@ class Simulation:
     march_phi_min: float
     march_phi_max: float
     xi: float
-    """The station of the profile (xi_end)."""
     psi_edges: np.ndarray
-    """The cell edges in psi, from 0 to 1 (one more than the cells)."""
 
     @property
     def profile(self) -> Profile:
-        """The profile at xi_end (a :class:`Profile` of kind ``cells``)."""
+        """The profile at xi_end: a :class:`Profile` of kind ``cells``."""
         e = self.psi_edges
         return _profile(self.xi, "cells", self.psi, self.phi, e[:-1], e[1:])
 
     def to_xarray(self):
-        """The profile at xi_end as an ``xarray.DataArray`` (see :meth:`Profile.to_xarray`),
-        with the run's statistics as attributes (needs xarray)."""
+        """The profile at xi_end as an xarray object (xarray is an optional dependency).
+
+        Returns
+        -------
+        xarray.DataArray
+            As :meth:`Profile.to_xarray`, with the run's statistics (``steps``, ``mass``,
+            ``mass_drift``, ...) as attributes.
+
+        Raises
+        ------
+        ImportError
+            If xarray is not installed.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> flux = segflux.Flux.family("cubic", gamma=0.9)
+        >>> r = segflux.simulate(flux, sr=0.5, cells=50, xi_end=1.0, psi_a=0.5)
+        >>> r.to_xarray().attrs["steps"] == r.steps  # doctest: +SKIP
+        True
+        """
         da = self.profile.to_xarray()
         da.attrs.update({k: getattr(self, k) for k in (
             "steps", "mass", "mass_inflow", "mass_drift", "march_phi_min", "march_phi_max")})
@@ -540,9 +1165,51 @@ def simulate(
     dr: float = 0.0,
     order: int = 2,
 ) -> Simulation:
-    """March the segregation equation with the finite-volume solver (the CLI's
-    ``simulate``): exactly one of phi0 (homogeneous) or psi_a (graded inflow), diffusive
-    remixing D_r = dr."""
+    """March the segregation equation by finite volumes (the CLI's ``segflux simulate``).
+
+    With or without diffusive remixing.
+
+    Parameters
+    ----------
+    flux : Flux
+        The flux (any shape: the finite volumes need no class).
+    sr : float
+        The segregation number S_r > 0.
+    cells : int
+        Cells across the depth, uniform in psi.
+    xi_end : float
+        Where the march ends, > 0.
+    phi0 : float, optional
+        Homogeneous inflow.
+    psi_a : float, optional
+        Normally graded inflow with its jump at psi_a. Exactly one of phi0 and psi_a.
+    dr : float, default 0
+        The diffusive-remixing number D_r >= 0.
+    order : {1, 2}, default 2
+        First order (exact Godunov fluxes) or second (MUSCL reconstruction and SSP
+        Runge-Kutta in xi, with an entropy guard at inflections).
+
+    Returns
+    -------
+    Simulation
+        The profile at xi_end and the run's statistics.
+
+    Raises
+    ------
+    ParameterError
+        If an argument is out of range, or not exactly one inflow is given.
+    SimulationError
+        If the march would need more steps than the limit, or did not finish.
+
+    Examples
+    --------
+    >>> import numpy as np, segflux
+    >>> flux = segflux.Flux.family("cubic", gamma=0.9)
+    >>> r = segflux.simulate(flux, sr=0.5, cells=200, xi_end=1.0, psi_a=0.5)
+    >>> exact = flux.graded(psi_a=0.5, sr=0.5).phi(1.0, r.psi)
+    >>> float(np.mean(np.abs(r.phi - exact))) < 0.01  # L1 distance to the exact solution
+    True
+    """
     psi, phi, edges, stats = flux._native.simulate(
         float(sr), int(cells), float(xi_end), phi0, psi_a, float(dr), int(order)
     )
@@ -551,31 +1218,63 @@ def simulate(
 
 @dataclass(frozen=True)
 class RiemannWave:
-    """One wave of a Riemann solution (the JSON keys of ``segflux riemann``)."""
+    """One wave of a Riemann solution (the JSON keys of ``segflux riemann``).
+
+    Attributes
+    ----------
+    kind : str
+        ``shock``, ``semi-shock`` or ``fan``.
+    below : float
+        The state on its lower-psi side.
+    above : float
+        The state on its upper-psi side.
+    speed_lo : float
+        The slowest speed d(psi)/d(xi) (the jump's speed for a shock).
+    speed_hi : float
+        The fastest speed (equal to speed_lo for a jump).
+    speed : float or None
+        The jump's speed (None for a fan).
+    tangent : str or None
+        For a semi-shock, the side(s) where the chord is tangent to -S_r F: ``below``,
+        ``above`` or ``both``; None otherwise.
+    """
 
     kind: str
-    """``shock``, ``semi-shock`` or ``fan``."""
     below: float
-    """The state on its lower-psi side."""
     above: float
-    """The state on its upper-psi side."""
     speed_lo: float
-    """Slowest speed d(psi)/d(xi) (the jump's speed for a shock)."""
     speed_hi: float
-    """Fastest speed (equal to speed_lo for a jump)."""
     speed: Optional[float]
-    """The jump's speed (None for a fan)."""
     tangent: Optional[str]
-    """For a semi-shock, the side(s) where the chord is tangent: ``below``, ``above`` or
-    ``both``; None otherwise."""
 
 
 class Riemann:
-    """The entropy solution of one Riemann problem, self-similar in psi / xi."""
+    """The entropy solution of one Riemann problem of (4.3) on the whole psi-line.
+
+    Self-similar in psi / xi (:meth:`Flux.riemann`). Riemann solutions pickle.
+
+    Attributes
+    ----------
+    flux : Flux
+        The flux it solves.
+    left, right : float
+        The states below and above psi = 0.
+    sr : float
+        The segregation number.
+    waves : list of RiemannWave
+        The waves in increasing order of speed; empty when left == right.
+
+    Examples
+    --------
+    >>> import segflux
+    >>> r = segflux.Flux.family("cubic", gamma=0.9).riemann(0.2, 0.8, 0.5)
+    >>> r
+    segflux.Riemann(0.2 | 0.8: fan, semi-shock)
+    """
 
     __slots__ = ("_native", "_flux", "_args")
 
-    def __init__(self, native: "_native.NativeRiemann", flux: Flux, args: tuple):
+    def __init__(self, native: _native.NativeRiemann, flux: Flux, args: tuple):
         self._native = native
         self._flux = flux
         self._args = args
@@ -600,6 +1299,7 @@ class Riemann:
 
     @property
     def sr(self) -> float:
+        """The segregation number S_r."""
         return self._native.states()[2]
 
     @property
@@ -607,9 +1307,39 @@ class Riemann:
         """The waves in increasing order of speed; empty when left == right."""
         return [RiemannWave(**w) for w in self._native.waves()]
 
-    def phi(self, xi, psi) -> np.ndarray:
-        """phi(xi, psi) for xi >= 0 and any psi (the whole line); xi and psi broadcast.
-        At xi = 0 the initial jump; on a jump either side's value may be returned."""
+    def phi(self, xi, psi):
+        """The concentration phi(xi, psi) on the whole line, vectorised.
+
+        Parameters
+        ----------
+        xi : array_like
+            Stations, >= 0; at xi = 0 the initial jump.
+        psi : array_like
+            Any depths (the whole line), broadcast against ``xi``. On a jump either side's
+            value may be returned.
+
+        Returns
+        -------
+        float or numpy.ndarray
+            A float for scalars, else an array of the broadcast shape; NaN where ``xi`` or
+            ``psi`` is NaN.
+
+        Raises
+        ------
+        ParameterError
+            If a station is negative or infinite, or the arguments do not broadcast.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> flux = segflux.Flux.family("cubic", gamma=0.9)
+        >>> r = flux.riemann(0.2, 0.8, 0.5)
+        >>> r.phi(1.0, [-0.5, 0.5]).tolist()
+        [0.2, 0.8]
+        >>> # Inside the fan, -S_r F'(phi) = psi / xi (4.7).
+        >>> round(-0.5 * flux.f(r.phi(1.0, 0.1), derivative=1), 12)
+        0.1
+        """
         return _evaluate(self._native.phi, ("xi", "psi"), xi, psi)
 
     def __repr__(self) -> str:
@@ -619,26 +1349,41 @@ class Riemann:
 
 @dataclass(frozen=True)
 class Fronts:
-    """Every front of a tracked solution as columns (the ``--fronts`` CSV), in order of
-    creation. ``len(fronts)`` is the JSON's ``fronts``."""
+    """Every front of a tracked solution as columns (the ``--fronts`` CSV).
+
+    In order of creation; ``len(fronts)`` is the JSON's ``fronts``.
+
+    Attributes
+    ----------
+    xi0, psi0 : numpy.ndarray
+        Where each front starts (an event).
+    xi1, psi1 : numpy.ndarray
+        Where it ends (an interaction), capped at xi_end.
+    speed : numpy.ndarray
+        d(psi)/d(xi) = -S_r [F_delta] / [phi], (4.9).
+    below, above : numpy.ndarray
+        The states on its two sides.
+    kind : list of str
+        ``step`` (one node interval: a fan's staircase) or ``shock``.
+    group : numpy.ndarray of int64
+        Index into :attr:`Track.groups`.
+    created_by : numpy.ndarray of int64
+        Index of the event that created it (see :attr:`Track.events`).
+    ended_by : numpy.ndarray of int64
+        Index of the interaction that ended it, -1 if it reaches xi_end.
+    """
 
     xi0: np.ndarray
     psi0: np.ndarray
     xi1: np.ndarray
-    """Where it ends (an interaction), capped at xi_end."""
     psi1: np.ndarray
     speed: np.ndarray
-    """d(psi)/d(xi) = -S_r [F_delta] / [phi], (4.9)."""
     below: np.ndarray
     above: np.ndarray
     kind: List[str]
-    """``step`` (one node interval: a fan's staircase) or ``shock``."""
     group: np.ndarray
-    """Index into :attr:`Track.groups`."""
     created_by: np.ndarray
-    """Index of the event that created it (see :attr:`Track.events`)."""
     ended_by: np.ndarray
-    """Index of the interaction that ended it, -1 if it reaches xi_end."""
 
     def __len__(self) -> int:
         return len(self.xi0)
@@ -646,28 +1391,75 @@ class Fronts:
 
 @dataclass(frozen=True)
 class Groups:
-    """The groups of a tracked solution, indexed by :attr:`Fronts.group`."""
+    """The groups of a tracked solution, indexed by :attr:`Fronts.group`.
+
+    Each approximates one smooth wave.
+
+    Attributes
+    ----------
+    kind : list of str
+        ``centred-fan`` (the steps out of one Riemann problem), ``non-centred-fan`` (steps
+        emitted beside one shock lineage) or ``shock`` (one shock through its
+        interactions).
+    fronts : numpy.ndarray of int64
+        The number of fronts in each group.
+    counts : dict of str to int
+        The JSON's ``groups``: how many groups of each kind (``centred_fan``,
+        ``non_centred_fan``, ``shock``).
+    """
 
     kind: List[str]
-    """``centred-fan`` (the steps out of one Riemann problem), ``non-centred-fan`` (steps
-    emitted beside one shock lineage) or ``shock`` (one shock through its interactions)."""
     fronts: np.ndarray
-    """The number of fronts in each group."""
     counts: Dict[str, int]
-    """The JSON's ``groups``: how many groups of each kind (``centred_fan``,
-    ``non_centred_fan``, ``shock``)."""
 
     def __len__(self) -> int:
         return len(self.kind)
 
 
 class Track:
-    """A front-tracked solution: the exact entropy solution for F_delta and the projected
-    inflow, with its full history of fronts, events and groups."""
+    """A front-tracked solution (:meth:`Flux.track`) with its history.
+
+    The exact entropy solution for F_delta and the inflow projected on its nodes, with
+    every front, event and group. Tracks pickle (tracked again on the other side, bit for bit the same, from
+    the inflow as it was read).
+
+    Attributes
+    ----------
+    flux : Flux
+        The flux F_delta interpolates.
+    sr, delta, xi_end : float
+        The run's settings.
+    nodes : int
+        The nodes of F_delta.
+    interactions : int
+        The collisions resolved.
+    mass_inflow : float
+        The mass of the projected inflow.
+    mass_drift : float
+        The largest relative change of the mass over 17 stations (the CLI's
+        ``mass_drift``).
+    fronts_at_end : int
+        The fronts that reach xi_end.
+    fronts : Fronts
+        Every front.
+    groups : Groups
+        The groups of fronts.
+    events : dict of str to numpy.ndarray
+        Every event as columns.
+
+    Examples
+    --------
+    >>> import segflux
+    >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+    >>> t
+    segflux.Track(delta=0.015625, xi_end=3.0: 75 fronts, 30 interactions)
+    >>> t.groups.counts
+    {'centred_fan': 1, 'non_centred_fan': 1, 'shock': 3}
+    """
 
     __slots__ = ("_native", "_summary", "_flux", "_args")
 
-    def __init__(self, native: "_native.NativeTrack", flux: Flux, args: tuple):
+    def __init__(self, native: _native.NativeTrack, flux: Flux, args: tuple):
         self._native = native
         self._summary = native.summary()
         self._flux = flux
@@ -686,10 +1478,12 @@ class Track:
 
     @property
     def sr(self) -> float:
+        """The segregation number S_r."""
         return self._summary["sr"]
 
     @property
     def delta(self) -> float:
+        """The largest node spacing of F_delta asked for."""
         return self._summary["delta"]
 
     @property
@@ -699,6 +1493,7 @@ class Track:
 
     @property
     def xi_end(self) -> float:
+        """Where the run ends."""
         return self._summary["xi_end"]
 
     @property
@@ -708,22 +1503,28 @@ class Track:
 
     @property
     def mass_drift(self) -> float:
-        """The largest relative change of the mass from mass_inflow over 17 stations from 0
-        to xi_end (the CLI's ``mass_drift``)."""
+        """The largest relative change of the mass (the CLI's ``mass_drift``).
+
+        From mass_inflow, over 17 stations from 0 to xi_end.
+        """
         return self._summary["mass_drift"]
 
     @property
     def mass_inflow(self) -> float:
+        """The mass of the inflow projected on the nodes of F_delta."""
         return self._summary["mass_inflow"]
 
     @property
     def fronts_at_end(self) -> int:
+        """The number of fronts that reach xi_end."""
         return self._summary["fronts_at_end"]
 
     @property
-    def groups(self) -> "Groups":
-        """The groups of fronts that approximate one smooth wave each (``len`` is the
-        number of groups; ``.counts`` is the JSON's ``groups``)."""
+    def groups(self) -> Groups:
+        """The groups of fronts that approximate one smooth wave each.
+
+        ``len`` is the number of groups; ``.counts`` is the JSON's ``groups``.
+        """
         g = self._native.groups()
         return Groups(
             kind=[k for k, _ in g],
@@ -738,40 +1539,184 @@ class Track:
 
     @property
     def events(self) -> Dict[str, np.ndarray]:
-        """Every event (initial Riemann problems first, then interactions in xi order) as
-        columns ``xi``, ``psi``, ``fronts_in``, ``fronts_out``, ``first_out``."""
+        """Every event as columns ``xi``, ``psi``, ``fronts_in``, ``fronts_out``, ``first_out``.
+
+        The initial Riemann problems first, then the interactions in xi order.
+        """
         return dict(self._native.events())
 
-    def phi(self, xi, psi) -> np.ndarray:
-        """The tracked phi(xi, psi) for 0 <= xi <= xi_end, 0 <= psi <= 1 (on a front, the
-        value above it); xi and psi broadcast; same values as the CLI's ``--at``."""
+    def phi(self, xi, psi):
+        """The tracked concentration phi(xi, psi), vectorised as numpy's functions are.
+
+        Parameters
+        ----------
+        xi : array_like
+            Stations in [0, xi_end].
+        psi : array_like
+            Depths in [0, 1], broadcast against ``xi``; on a front, the value above it.
+
+        Returns
+        -------
+        float or numpy.ndarray
+            A float for scalars, else an array of the broadcast shape; NaN where ``xi`` or
+            ``psi`` is NaN. The same values as the CLI's ``--at``.
+
+        Raises
+        ------
+        ParameterError
+            If a point lies outside the tracked domain, or the arguments do not broadcast.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+        >>> t.phi(0.0, [0.25, 0.75]).tolist()  # the inflow (6.1)
+        [0.0, 1.0]
+        """
         return _evaluate(self._native.phi, ("xi", "psi"), xi, psi)
 
     def profile(self, xi: float) -> Profile:
-        """The piecewise-constant profile at xi from the base up (a :class:`Profile` of kind
-        ``pieces``; it unpacks as ``psi_lo, psi_hi, phi``)."""
+        """The piecewise-constant profile at one station, from the base up.
+
+        Parameters
+        ----------
+        xi : float
+            The station, in [0, xi_end].
+
+        Returns
+        -------
+        Profile
+            Of kind ``pieces``; it unpacks as ``psi_lo, psi_hi, phi``.
+
+        Raises
+        ------
+        ParameterError
+            If xi is outside [0, xi_end].
+
+        Examples
+        --------
+        >>> import segflux
+        >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+        >>> p = t.profile(0.0)
+        >>> p.psi_lo.tolist(), p.psi_hi.tolist(), p.phi.tolist()
+        ([0.0, 0.5], [0.5, 1.0], [0.0, 1.0])
+        """
         xi = _scalar(xi, "xi")
         lo, hi, phi = self._native.profile(xi)
         return _profile(xi, "pieces", 0.5 * (lo + hi), phi, lo, hi)
 
     def cell_averages(self, xi: float, edges) -> np.ndarray:
-        """Exact averages of the profile at xi over cells with these ascending edges in
-        [0, 1] (compare with a finite-volume solution)."""
+        """Exact averages of the profile at one station over cells.
+
+        To compare with a finite-volume solution.
+
+        Parameters
+        ----------
+        xi : float
+            The station, in [0, xi_end].
+        edges : array_like
+            At least two ascending cell edges in [0, 1].
+
+        Returns
+        -------
+        numpy.ndarray
+            One average per cell (one fewer than the edges).
+
+        Raises
+        ------
+        ParameterError
+            If the edges are not ascending in [0, 1], or xi is outside [0, xi_end].
+
+        Examples
+        --------
+        >>> import segflux
+        >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+        >>> t.cell_averages(0.0, [0.0, 0.25, 0.75, 1.0]).tolist()
+        [0.0, 0.5, 1.0]
+        """
         e = np.ascontiguousarray(_floats(edges, "edges").ravel())
         return self._native.cell_averages(_scalar(xi, "xi"), e)
 
     def mass(self, xi):
-        """The integral of phi over psi in [0, 1] at xi. Vectorised in xi."""
+        """The mass of small particles at a station.
+
+        The integral of phi over psi in [0, 1], exact for F_delta (it changes only by
+        rounding).
+
+        Parameters
+        ----------
+        xi : array_like
+            Stations in [0, xi_end]; NaN gives NaN.
+
+        Returns
+        -------
+        float or numpy.ndarray
+            A float for a scalar, else an array of the shape of ``xi``.
+
+        Raises
+        ------
+        ParameterError
+            If a station is outside [0, xi_end].
+
+        Examples
+        --------
+        >>> import segflux
+        >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+        >>> bool((abs(t.mass([0.0, 1.5, 3.0]) - 0.5) < 1e-13).all())
+        True
+        """
         return _evaluate(_each(self._native.mass), ("xi",), xi)
 
     def fronts_csv(self) -> str:
-        """The CSV that ``segflux track --fronts FILE`` writes."""
+        """The fronts as the CSV that ``segflux track --fronts FILE`` writes.
+
+        Returns
+        -------
+        str
+            A header line and one line per front.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+        >>> t.fronts_csv().splitlines()[0]
+        'id,xi0,psi0,xi1,psi1,speed,below,above,kind,group,group_kind,created_by,ended_by'
+        """
         return self._native.fronts_csv()
 
     def to_xarray(self, xi=None, psi=None, *, nx: int = 200, npsi: int = 100):
-        """The tracked field as an ``xarray.DataArray`` ``phi`` over (``xi``, ``psi``): at
-        the given stations and depths, or nx stations uniform in [0, xi_end] and npsi depths
-        uniform in [0, 1], with the run's settings as attributes (needs xarray)."""
+        """The tracked field as an xarray object (xarray is an optional dependency).
+
+        Parameters
+        ----------
+        xi : array_like, optional
+            The stations (1-D); by default nx stations uniform in [0, xi_end].
+        psi : array_like, optional
+            The depths (1-D); by default npsi depths uniform in [0, 1].
+        nx, npsi : int, default 200 and 100
+            The default grid's sizes (the grid of ``segflux field --engine track --xi-max
+            XI_END``, the same numbers).
+
+        Returns
+        -------
+        xarray.DataArray
+            ``phi`` over (``xi``, ``psi``), with the flux and the run's settings as
+            attributes.
+
+        Raises
+        ------
+        ImportError
+            If xarray is not installed.
+        ParameterError
+            If a coordinate is out of range, or a grid size is below 2.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+        >>> t.to_xarray(nx=4, npsi=3).shape  # doctest: +SKIP
+        (4, 3)
+        """
         xs = _axis(xi, nx, self.xi_end, "xi")
         ps = _axis(psi, npsi, 1.0, "psi")
         attrs = {**_flux_attrs(self._flux), "sr": self.sr, "delta": self.delta,
@@ -805,36 +1750,103 @@ def _track_from_state(flux: Flux, key: str, value, sr: float, delta: float, xi_e
 
 
 def track(flux: Flux, sr: float, delta: float, xi_end: float, **inflow) -> Track:
-    """Front tracking of ``flux``: the same as ``flux.track(sr, delta, xi_end, ...)``."""
+    """Wave-front tracking of ``flux``: the same as :meth:`Flux.track`.
+
+    Parameters
+    ----------
+    flux : Flux
+        The flux.
+    sr, delta, xi_end : float
+        As for :meth:`Flux.track`.
+    **inflow
+        Exactly one of ``phi0``, ``psi_a``, ``layers``, ``formula``, ``inflow``, and
+        optionally ``cap``, as for :meth:`Flux.track`.
+
+    Returns
+    -------
+    Track
+        The tracked solution.
+
+    Raises
+    ------
+    ParameterError, TrackingError
+        As :meth:`Flux.track`.
+
+    Examples
+    --------
+    >>> import segflux
+    >>> flux = segflux.Flux.family("cubic", gamma=0.9)
+    >>> segflux.track(flux, 0.5, 1/64, 3, psi_a=0.5).interactions
+    30
+    """
     return flux.track(sr, delta, xi_end, **inflow)
 
 
 @dataclass(frozen=True)
 class Estimate:
-    """A fitted parameter."""
+    """A fitted parameter (:attr:`FitResult.parameters`).
+
+    Attributes
+    ----------
+    value : float
+        The best value.
+    stderr : float or None
+        The standard error from the Jacobian at the optimum (None when not estimable).
+    interval : (float or None, float or None) or None
+        The 95 % profile-likelihood interval (None when not computed or not estimable);
+        an end is None where the interval is open (the profile likelihood stays within
+        its threshold to a bound, across a flat valley or to where the model fails: a
+        warning says which).
+    """
 
     value: float
     stderr: Optional[float]
-    """The standard error from the Jacobian at the optimum (None when not estimable)."""
     interval: Optional[Tuple[Optional[float], Optional[float]]]
-    """The 95 % profile-likelihood interval (None when not computed or not estimable); an
-    end is None where the interval is open (the profile likelihood stays within its
-    threshold to a bound, across a flat valley or to where the model fails: a warning
-    says which)."""
 
 
 @dataclass(frozen=True)
 class FitResult:
-    """The result of :func:`fit` (the JSON keys of ``segflux fit``)."""
+    """The result of :func:`fit` (the JSON keys of ``segflux fit``). Fit results pickle.
+
+    Attributes
+    ----------
+    flux : dict
+        The fitted member as the JSON's ``flux``: ``{"family": .., "parameters": {..}}``.
+    model : str
+        The forward model: ``exact``, ``fv`` or ``track``.
+    parameters : dict of str to Estimate
+        The free parameters, in the order given.
+    values : dict of str to float
+        Every parameter at the optimum, free and fixed.
+    correlation : numpy.ndarray or None
+        The correlation matrix of the free parameters (None where the covariance is not
+        defined).
+    chi2 : float
+        chi^2 at the optimum.
+    dof : int
+        The degrees of freedom: data minus free parameters.
+    reduced_chi2 : float or None
+        chi2 / dof (None for dof = 0).
+    regime : str or None
+        The regime of the exact solution at the optimum.
+    warnings : list of str
+        Identifiability and quality warnings.
+    aic, bic : float or None
+        Akaike's and the Bayesian information criterion.
+    n_data : int
+        The number of data.
+    sigma : str
+        ``given`` (in the data) or ``estimated`` (from the residuals).
+    fitted : numpy.ndarray
+        The model at the data, in data order.
+    best : dict of str to float
+        The best values of the free parameters.
+    """
 
     flux: Dict[str, object]
-    """The fitted member as the JSON's ``flux``: ``{"family": .., "parameters": {..}}``."""
     model: str
-    """``exact``, ``fv`` or ``track``."""
     parameters: Dict[str, Estimate]
-    """The free parameters, in the order given."""
     values: Dict[str, float]
-    """Every parameter at the optimum, free and fixed."""
     correlation: Optional[np.ndarray]
     chi2: float
     dof: int
@@ -845,13 +1857,11 @@ class FitResult:
     bic: Optional[float]
     n_data: int
     sigma: str
-    """``given`` (in the data) or ``estimated`` (from the residuals)."""
     fitted: np.ndarray
-    """The model at the data, in data order."""
 
     @property
     def best(self) -> Dict[str, float]:
-        """The best values of the free parameters."""
+        """The best values of the free parameters, by name."""
         return {k: e.value for k, e in self.parameters.items()}
 
 
@@ -888,18 +1898,80 @@ def fit(
     intervals: bool = True,
     **parameters: float,
 ) -> FitResult:
-    """Fit the ``free`` parameters (family parameters, ``sr``, ``dr``, ``psi_a``, ``phi0``)
-    to measurements, as ``segflux fit`` does.
+    """Fit flux parameters, S_r, D_r or the inflow to measurements (``segflux fit``).
 
-    ``flux`` is a family name or RON file (its defaults, overridden by keyword parameters,
-    are the starting values) or a :class:`Flux` (its family, starting from its values).
-    The data: ``profiles``, a CSV file (columns ``xi,psi,phi[,sigma]``, ``psi_lo,psi_hi`` for
-    bins, or ``x,z,...`` with ``velocity``) or a mapping of those column names to arrays;
-    or ``observables``, a CSV file (``name,value[,sigma]``) or a mapping name -> value or
-    name -> (value, sigma), with names such as ``B.xi``, ``C.xi``, ``xi_f``, ``C.xi/B.xi``.
-    The inflow: exactly one of ``phi0``, ``psi_a`` or ``z_a`` (with ``velocity``). ``model``
-    ``exact`` (default), ``fv`` (default when D_r is free or > 0; ``cells`` across the
-    depth) or ``track`` (front tracking with node spacing ``delta``, default 1/1024)."""
+    Weighted least squares by Levenberg-Marquardt, profile-likelihood intervals.
+
+    Parameters
+    ----------
+    flux : str, os.PathLike or Flux
+        A family name or RON file (its defaults, overridden by ``**parameters``, are the
+        starting values) or a :class:`Flux` (its family, starting from its values).
+    free : sequence of str or str
+        The free names (a list, or one comma-separated string): family parameters,
+        ``sr``, ``dr``, ``psi_a``, ``phi0``.
+    profiles : str, os.PathLike or mapping, optional
+        Concentration data: a CSV file with columns ``xi,psi,phi[,sigma]`` (``psi_lo,psi_hi``
+        in place of ``psi`` for bins, or ``x,z,...`` with ``velocity``), or a mapping of
+        those column names to arrays.
+    observables : str, os.PathLike or mapping, optional
+        Key-point data: a CSV file ``name,value[,sigma]`` or a mapping name -> value or
+        name -> (value, sigma), with names such as ``B.xi``, ``C.xi``, ``xi_f`` and
+        ratios ``C.xi/B.xi``. Exactly one of ``profiles`` and ``observables``.
+    phi0, psi_a : float, optional
+        The inflow (homogeneous or graded); the start when it is free.
+    z_a : float, optional
+        The graded inflow's jump in physical height, mapped by ``velocity`` (4.2).
+        Exactly one of ``phi0``, ``psi_a`` and ``z_a``.
+    velocity : str, optional
+        The velocity profile u(z) for physical data, e.g. ``exponential:3.3``.
+    sr : float, optional
+        S_r (required unless ``sr`` is free; the start when it is).
+    dr : float, optional
+        D_r (0 unless given; the start when ``dr`` is free).
+    model : {"exact", "fv", "track"}, optional
+        The forward model: the exact solution (default), finite volumes (default when D_r
+        is free or > 0) or front tracking.
+    cells : int, default 200
+        Cells across the depth for ``model="fv"``.
+    delta : float, optional
+        The node spacing for ``model="track"`` (default 1/1024).
+    point_window : float, default 0
+        The half-width in psi of a probe of finite size: a point datum is compared with
+        the model's average over it (0: with the model's value at its depth).
+    intervals : bool, default True
+        Compute the profile-likelihood intervals (the costly part).
+    **parameters : float
+        Family parameter values (fixed ones, and the starts of free ones).
+
+    Returns
+    -------
+    FitResult
+        Estimates, chi^2, information criteria, warnings and the fitted model.
+
+    Raises
+    ------
+    ParameterError
+        If the set-up is inconsistent: an unknown free name, no sr, not exactly one inflow
+        or one kind of data, a model that cannot fit the free names.
+    DataError
+        If a data file or mapping cannot be read (with file, line and column).
+    FamilyError
+        If the family cannot be read.
+    FitError
+        If the forward model failed everywhere the optimiser looked.
+
+    Examples
+    --------
+    Section 6.3 of the paper: xi_B = 0.17 and xi_C = 0.53 with psi_A = 0.374 give gamma
+    and S_r exactly (two data, two parameters).
+
+    >>> import segflux
+    >>> r = segflux.fit("cubic", ["gamma", "sr"], observables={"B.xi": 0.17, "C.xi": 0.53},
+    ...                 psi_a=0.374)
+    >>> round(r.best["gamma"], 6), r.dof, r.chi2 < 1e-20
+    (0.463122, 0, True)
+    """
     settings = {}
     native = flux
     if isinstance(flux, Flux):

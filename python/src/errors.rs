@@ -110,41 +110,41 @@ impl Class {
                  ParameterError True\n"
             }
             Class::Flux => {
-                "A flux that violates (2.13) or lies outside the class the exact constructions\n\
-                 cover (a ``ValueError``).\n\n\
-                 Raised when F is not zero at phi = 0 and 1, not positive inside, not finite,\n\
-                 cannot be normalised, or, for the exact solutions of sections 5-6, has more\n\
-                 than one inflection point (front tracking and finite volumes solve any flux).\n"
+                "A flux that violates (2.13) or lies outside the exact constructions' class.\n\n\
+                 A ``ValueError``, raised when F is not zero at phi = 0 and 1, not positive\n\
+                 inside, not finite, cannot be normalised, or, for the exact solutions of\n\
+                 sections 5-6, has more than one inflection point (front tracking and finite\n\
+                 volumes solve any flux).\n"
             }
             Class::NotCovered => {
-                "Parameters whose solution structure the exact construction does not build (a\n\
-                 ``ValueError``).\n\n\
+                "Parameters whose solution structure the exact construction does not build.\n\n\
+                 A ``ValueError``.\n\n\
                  Attributes\n\
                  ----------\n\
                  psi_a_min : float or None\n\
                  \x20   The smallest psi_A the construction covers for this flux, where known.\n"
             }
             Class::Parameter => {
-                "An argument outside its range (a ``ValueError``): a concentration outside\n\
-                 [0, 1], S_r <= 0, a station xi < 0, an unknown parameter name, an inflow\n\
+                "An argument outside its range (a ``ValueError``).\n\n\
+                 A concentration outside [0, 1], S_r <= 0, a station xi < 0, an unknown parameter name, an inflow\n\
                  that is not a concentration profile, a count that would not fit in memory.\n"
             }
             Class::Family => {
-                "A flux family that cannot be read (a ``ValueError``): RON syntax, formula\n\
-                 syntax, unknown names, a file that cannot be read.\n"
+                "A flux family that cannot be read (a ``ValueError``).\n\n\
+                 RON syntax, formula syntax, unknown names, a file that cannot be read.\n"
             }
             Class::Numerical => {
-                "A root finder, eigenvalue solver or ODE integration that failed, with what\n\
-                 and where (a ``RuntimeError``).\n"
+                "A root finder, eigenvalue solver or ODE integration that failed.\n\n\
+                 A ``RuntimeError``; the message says what and where.\n"
             }
             Class::Simulation => {
-                "A finite-volume march that did not finish (a ``RuntimeError``): more steps\n\
-                 than the limit, a Picard iteration that did not converge, a state that\n\
+                "A finite-volume march that did not finish (a ``RuntimeError``).\n\n\
+                 More steps than the limit, a Picard iteration that did not converge, a state that\n\
                  became non-finite.\n"
             }
             Class::Tracking => {
-                "Front tracking stopped at its cap on fronts or interactions (a\n\
-                 ``RuntimeError``).\n\n\
+                "Front tracking stopped at its cap on fronts or interactions.\n\n\
+                 A ``RuntimeError``.\n\n\
                  Attributes\n\
                  ----------\n\
                  what : str\n\
@@ -168,8 +168,8 @@ impl Class {
                  \x20   1-based column (CSV field), where known.\n"
             }
             Class::Fit => {
-                "A fit whose forward model failed everywhere it looked, or whose optimiser\n\
-                 found nothing (a ``RuntimeError``).\n"
+                "A fit whose model failed everywhere it looked, or that found nothing.\n\n\
+                 A ``RuntimeError``.\n"
             }
         }
     }
