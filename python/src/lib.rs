@@ -5,8 +5,6 @@
 use std::sync::Arc;
 
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
-use pyo3::create_exception;
-use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -14,129 +12,28 @@ use segflux_generic::{
     Error, Exact, ExprFlux, FluxFamily, Graded, Homogeneous, Model, Problem, Solution,
 };
 
+mod errors;
 mod fit;
 mod riemann;
 mod track;
 
-create_exception!(
-    _native,
-    SegfluxError,
-    PyException,
-    "Every error raised by segflux."
-);
-create_exception!(
-    _native,
-    FluxError,
-    SegfluxError,
-    "A flux that violates (2.13) or lies outside the class the constructions cover."
-);
-create_exception!(
-    _native,
-    NotCoveredError,
-    SegfluxError,
-    "Parameters whose solution structure the construction does not build (attribute psi_a_min)."
-);
-create_exception!(
-    _native,
-    ParameterError,
-    SegfluxError,
-    "An argument outside its range (a concentration outside [0, 1], S_r <= 0, NaN, ...)."
-);
-create_exception!(
-    _native,
-    FamilyError,
-    SegfluxError,
-    "A flux family that cannot be read: RON syntax, formula syntax, unknown names, I/O."
-);
-create_exception!(
-    _native,
-    NumericalError,
-    SegfluxError,
-    "A root finder or ODE integration that failed, with what and where."
-);
-create_exception!(
-    _native,
-    SimulationError,
-    SegfluxError,
-    "The finite-volume solver refused its input or did not finish."
-);
-
-create_exception!(
-    _native,
-    TrackingError,
-    SegfluxError,
-    "Front tracking stopped at its cap on fronts or interactions (attributes what, count, limit, xi)."
-);
-create_exception!(
-    _native,
-    DataError,
-    SegfluxError,
-    "A measurement file or table that cannot be read (attributes file, line, column where known)."
-);
-create_exception!(
-    _native,
-    FitError,
-    SegfluxError,
-    "A fit whose forward model failed everywhere it looked, or whose optimiser found nothing."
-);
-
-/// The typed error as the exception of the same kind (the message is the Rust one).
-pub(crate) fn to_py(e: Error) -> PyErr {
-    let msg = e.to_string();
-    match e {
-        Error::NotCovered { psi_a_min, .. } => {
-            let err = NotCoveredError::new_err(msg);
-            Python::attach(|py| {
-                let _ = err.value(py).setattr("psi_a_min", psi_a_min);
-            });
-            err
-        }
-        Error::NotZeroAtEnd { .. }
-        | Error::NotPositive { .. }
-        | Error::NonFinite { .. }
-        | Error::SingularAtEnd { .. }
-        | Error::NoInteriorMaximum { .. }
-        | Error::OutsideClass { .. }
-        | Error::NoImagePoint { .. }
-        | Error::NoPhiD { .. }
-        | Error::NoClosedForm { .. } => FluxError::new_err(msg),
-        Error::OutOfUnitInterval { .. }
-        | Error::NotInOpenUnit { .. }
-        | Error::NotPositiveFinite { .. }
-        | Error::ParameterOutOfRange { .. }
-        | Error::UnknownParameter { .. }
-        | Error::BadSetting { .. }
-        | Error::TooLarge { .. }
-        | Error::BadInflow { .. }
-        | Error::InflowFormula { .. }
-        | Error::Unsolvable { .. }
-        | Error::BadAxis { .. }
-        | Error::BadStudy { .. } => ParameterError::new_err(msg),
-        Error::Ron { .. }
-        | Error::Formula { .. }
-        | Error::Io { .. }
-        | Error::UnknownFlux { .. }
-        | Error::BadFamily { .. }
-        | Error::NotARegularFile { .. }
-        | Error::FileTooLarge { .. }
-        | Error::NotUtf8 { .. } => FamilyError::new_err(msg),
-        Error::NoBracket { .. }
-        | Error::NonFiniteValue { .. }
-        | Error::IterationCap { .. }
-        | Error::Eigenvalues { .. }
-        | Error::Ode { .. } => NumericalError::new_err(msg),
-        _ => SegfluxError::new_err(msg),
-    }
-}
-
-pub(crate) fn fv_to_py(e: segflux_fv::Error) -> PyErr {
-    match e {
-        segflux_fv::Error::Generic(g) => to_py(g),
-        other => SimulationError::new_err(other.to_string()),
-    }
-}
+pub(crate) use errors::{fv_to_py, to_py, DataError, FitError, NumericalError, ParameterError};
 
 type Shared = Arc<Model<ExprFlux>>;
+type Array<'py> = Bound<'py, PyArray1<f64>>;
+/// A declared parameter as plain values: (name, default, min, max, description).
+type ParameterState = (String, f64, Option<f64>, Option<f64>, Option<String>);
+/// A flux as plain values, for pickling: the family's specification (name, formula,
+/// parameters, normalise, citation, description) and the parameter values of the member.
+type FluxState = (
+    String,
+    String,
+    Vec<ParameterState>,
+    bool,
+    Option<String>,
+    Option<String>,
+    Vec<(String, f64)>,
+);
 
 /// A flux family member with its analysis (a segflux Model).
 #[pyclass(frozen, module = "segflux._native")]
@@ -208,6 +105,60 @@ impl NativeFlux {
         build(&FluxFamily::from_spec(spec).map_err(to_py)?, None)
     }
 
+    /// The flux as plain values (for pickling): rebuilt by `from_state`, it evaluates and
+    /// solves bit for bit as this one does.
+    fn state(&self) -> FluxState {
+        let spec = self.family.spec();
+        (
+            spec.name.clone(),
+            spec.formula.clone(),
+            spec.parameters
+                .iter()
+                .map(|(k, p)| (k.clone(), p.default, p.min, p.max, p.description.clone()))
+                .collect(),
+            spec.normalise,
+            spec.citation.clone(),
+            spec.description.clone(),
+            self.parameters(),
+        )
+    }
+
+    /// The flux of a `state()`.
+    #[staticmethod]
+    fn from_state(state: FluxState) -> PyResult<Self> {
+        use segflux_generic::family::{FamilySpec, ParameterSpec};
+        let (name, formula, parameters, normalise, citation, description, values) = state;
+        let spec = FamilySpec {
+            name,
+            formula,
+            parameters: parameters
+                .into_iter()
+                .map(|(k, default, min, max, description)| {
+                    (
+                        k,
+                        ParameterSpec {
+                            default,
+                            min,
+                            max,
+                            description,
+                        },
+                    )
+                })
+                .collect(),
+            normalise,
+            citation,
+            description,
+        };
+        let family = FluxFamily::from_spec(spec).map_err(to_py)?;
+        let member = family.instantiate(&values).map_err(to_py)?;
+        let model = Model::new(member.clone()).map_err(to_py)?;
+        Ok(NativeFlux {
+            model: Arc::new(model),
+            flux: member,
+            family,
+        })
+    }
+
     /// `cubic(gamma=0.9)`.
     #[getter]
     fn name(&self) -> String {
@@ -257,18 +208,40 @@ impl NativeFlux {
         let f = &self.flux;
         let out: Vec<f64> = phi
             .iter()
-            .map(|&p| match derivative {
-                0 => f.f(p),
-                1 => f.df(p),
-                _ => f.d2f(p),
+            .map(|&p| {
+                segflux_generic::error::check_unit("phi", p).map(|p| match derivative {
+                    0 => f.f(p),
+                    1 => f.df(p),
+                    _ => f.d2f(p),
+                })
             })
-            .collect();
+            .collect::<Result<_, Error>>()
+            .map_err(to_py)?;
         Ok(out.into_pyarray(py))
     }
 
     /// The image point (3.6) of phi, or None.
     fn image_point(&self, phi: f64) -> PyResult<Option<f64>> {
         self.model.image_point(phi).map_err(to_py)
+    }
+
+    /// The image points (3.6) of a 1-D array, NaN where none exists in [0, 1], without the
+    /// GIL.
+    fn image_points<'py>(
+        &self,
+        py: Python<'py>,
+        phi: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Array<'py>> {
+        let phi = phi.as_slice()?;
+        let model = &self.model;
+        let out = py
+            .detach(|| {
+                phi.iter()
+                    .map(|&p| Ok(model.image_point(p)?.unwrap_or(f64::NAN)))
+                    .collect::<Result<Vec<f64>, Error>>()
+            })
+            .map_err(to_py)?;
+        Ok(out.into_pyarray(py))
     }
 
     /// The homogeneous inflow problem, section 5.
@@ -296,11 +269,7 @@ impl NativeFlux {
         psi_a: Option<f64>,
         dr: f64,
         order: u8,
-    ) -> PyResult<(
-        Bound<'py, PyArray1<f64>>,
-        Bound<'py, PyArray1<f64>>,
-        Bound<'py, PyDict>,
-    )> {
+    ) -> PyResult<(Array<'py>, Array<'py>, Array<'py>, Bound<'py, PyDict>)> {
         use segflux_fv::{Config, Diffusivity, Grid, Inflow, Order};
         let inflow = match (phi0, psi_a) {
             (Some(phi0), None) => Inflow::Homogeneous { phi0 },
@@ -336,9 +305,11 @@ impl NativeFlux {
         stats.set_item("mass_drift", s.mass_drift)?;
         stats.set_item("march_phi_min", s.phi_min)?;
         stats.set_item("march_phi_max", s.phi_max)?;
+        stats.set_item("xi", run.last().xi)?;
         let psi = run.grid.psi_centres().to_vec().into_pyarray(py);
+        let edges = run.grid.psi_edges().to_vec().into_pyarray(py);
         let phi = run.last().phi.clone().into_pyarray(py);
-        Ok((psi, phi, stats))
+        Ok((psi, phi, edges, stats))
     }
 
     /// The Riemann problem `left` (psi < 0) | `right` (psi > 0) on the whole psi-line.
@@ -360,7 +331,7 @@ impl NativeFlux {
     }
 
     /// Front tracking from exactly one inflow up to xi_end with F_delta of spacing delta.
-    #[pyo3(signature = (sr, delta, xi_end, phi0=None, psi_a=None, layers=None, formula=None, inflow=None, cap=segflux_track::MAX_COUNT))]
+    #[pyo3(signature = (sr, delta, xi_end, phi0=None, psi_a=None, layers=None, formula=None, inflow=None, cap=segflux_track::MAX_COUNT, table=None))]
     #[allow(clippy::too_many_arguments)]
     fn track(
         &self,
@@ -374,13 +345,27 @@ impl NativeFlux {
         formula: Option<String>,
         inflow: Option<String>,
         cap: usize,
+        table: Option<track::TableState>,
     ) -> PyResult<track::NativeTrack> {
-        let (inflow, _source) = track::inflow(phi0, psi_a, layers, formula, inflow)?;
+        let given = track::Given {
+            phi0,
+            psi_a,
+            layers,
+            formula,
+            path: inflow,
+            table,
+        };
+        let inflow = track::inflow(given)?;
         let flux = &self.flux;
         let sol = py
             .detach(|| segflux_track::solve_capped(flux, sr, &inflow, delta, xi_end, cap))
             .map_err(track::track_to_py)?;
-        Ok(track::NativeTrack { sol, sr, delta })
+        Ok(track::NativeTrack {
+            sol,
+            sr,
+            delta,
+            inflow,
+        })
     }
 }
 
@@ -508,15 +493,7 @@ impl NativeSolution {
     }
 
     /// The waves as [(name, kind, xi array, psi array)].
-    fn waves<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> Vec<(
-        String,
-        &'static str,
-        Bound<'py, PyArray1<f64>>,
-        Bound<'py, PyArray1<f64>>,
-    )> {
+    fn waves<'py>(&self, py: Python<'py>) -> Vec<(String, &'static str, Array<'py>, Array<'py>)> {
         use segflux_generic::WaveKind;
         self.s
             .waves()
@@ -562,7 +539,7 @@ impl NativeSolution {
         py: Python<'py>,
         xi: f64,
         n: usize,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    ) -> PyResult<(Array<'py>, Array<'py>)> {
         if n < 2 {
             return Err(ParameterError::new_err("n must be at least 2"));
         }
@@ -617,21 +594,13 @@ fn evaluate(s: &Solution<'static, ExprFlux>, xi: &[f64], psi: &[f64]) -> Result<
 /// The extension module.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    let py = m.py();
     m.add_class::<NativeFlux>()?;
     m.add_class::<NativeSolution>()?;
     m.add_class::<riemann::NativeRiemann>()?;
     m.add_class::<track::NativeTrack>()?;
     m.add_function(wrap_pyfunction!(fit_family, m)?)?;
-    m.add("SegfluxError", py.get_type::<SegfluxError>())?;
-    m.add("FluxError", py.get_type::<FluxError>())?;
-    m.add("NotCoveredError", py.get_type::<NotCoveredError>())?;
-    m.add("ParameterError", py.get_type::<ParameterError>())?;
-    m.add("FamilyError", py.get_type::<FamilyError>())?;
-    m.add("NumericalError", py.get_type::<NumericalError>())?;
-    m.add("SimulationError", py.get_type::<SimulationError>())?;
-    m.add("TrackingError", py.get_type::<TrackingError>())?;
-    m.add("DataError", py.get_type::<DataError>())?;
-    m.add("FitError", py.get_type::<FitError>())?;
+    errors::register(m)?;
+    // The Cargo package version: python/Cargo.toml, which pyproject.toml reads too.
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
