@@ -115,12 +115,15 @@ mod tests {
         use clap::CommandFactory;
         let cli = crate::Cli::command();
         let mut longs = Vec::new();
-        for sub in cli.get_subcommands() {
+        // Subcommands and their own subcommands (`mixture analyse`, `plot graded`).
+        let mut stack: Vec<&clap::Command> = cli.get_subcommands().collect();
+        while let Some(sub) = stack.pop() {
             for a in sub.get_arguments() {
                 if let Some(l) = a.get_long() {
                     longs.push(format!("--{l}"));
                 }
             }
+            stack.extend(sub.get_subcommands());
         }
         for (field, flag) in FLAGS {
             assert!(
