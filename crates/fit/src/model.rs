@@ -661,6 +661,7 @@ impl Problem {
         };
         let mut out = Vec::with_capacity(p.rows.len());
         let mut d_sr = Vec::with_capacity(p.rows.len());
+        let mut point_values = false;
         let mut station: Option<(f64, Vec<f64>, Vec<f64>)> = None;
         for r in &p.rows {
             if station
@@ -693,10 +694,8 @@ impl Problem {
                     d_sr.push(r.xi * (flux.f(at(b)) - flux.f(at(a))) / (b - a));
                 }
                 Window::At(c) => {
-                    // The piecewise-constant value at the point: its S_r derivative is zero
-                    // except on a front, where it does not exist.
-                    out.push(at(c));
-                    d_sr.push(0.0);
+                    out.push(track_point_value(edges, phis, c, delta));
+                    point_values = true;
                 }
             }
         }
@@ -707,15 +706,61 @@ impl Problem {
         Ok(Prediction {
             values: out,
             regime,
-            d_sr: v.is_none().then_some(d_sr),
+            // Point values have no closed form (their column is a difference).
+            d_sr: (v.is_none() && !point_values).then_some(d_sr),
         })
     }
+}
+
+/// Adjacent pieces of a tracked profile whose states differ by at most this many node
+/// spacings are two stairs of one fan of F_delta (its states are consecutive nodes), not a
+/// shock: a hair above one absorbs the rounding of the node values.
+const STAIR_NODES: f64 = 1.000_001;
+
+/// The track model's value at depth `c` of the piecewise-constant profile `values` on
+/// `edges` (nodes of spacing `delta`). A centred fan of F_delta is a staircase of states
+/// one node apart, whose value at a point errs by up to half a stair from the fan of F
+/// and does not change with the parameters until a stair edge passes the point (a zero
+/// derivative, then a step); through the stairs' midpoints it is linear, which errs by
+/// O(stair^2) and moves with the parameters. Larger jumps are shocks and stay jumps.
+pub fn track_point_value(edges: &[f64], values: &[f64], c: f64, delta: f64) -> f64 {
+    let n = values.len();
+    let i = edges.partition_point(|&e| e < c).clamp(1, n) - 1;
+    let mid = |k: usize| 0.5 * (edges[k] + edges[k + 1]);
+    let stair = |a: usize, b: usize| (values[a] - values[b]).abs() <= STAIR_NODES * delta;
+    let (k, l) = if c < mid(i) {
+        if i == 0 || !stair(i - 1, i) {
+            return values[i];
+        }
+        (i - 1, i)
+    } else {
+        if i + 1 >= n || !stair(i, i + 1) {
+            return values[i];
+        }
+        (i, i + 1)
+    };
+    let t = ((c - mid(k)) / (mid(l) - mid(k))).clamp(0.0, 1.0);
+    values[k] + t * (values[l] - values[k])
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::testing::{values, Layout};
+
+    /// Stairs one node apart are interpolated through their midpoints; a shock is not.
+    #[test]
+    fn track_point_values() {
+        let delta = 0.25;
+        let edges = [0.0, 0.2, 0.4, 0.6, 1.0];
+        let phis = [0.0, 0.25, 0.5, 1.0];
+        // Midpoints 0.1, 0.3, 0.5, 0.8; 0.5 -> 1.0 is a shock.
+        assert!((track_point_value(&edges, &phis, 0.2, delta) - 0.125).abs() < 1e-15);
+        assert!((track_point_value(&edges, &phis, 0.05, delta)).abs() < 1e-15);
+        assert!((track_point_value(&edges, &phis, 0.45, delta) - 0.4375).abs() < 1e-15);
+        assert!((track_point_value(&edges, &phis, 0.55, delta) - 0.5).abs() < 1e-15);
+        assert!((track_point_value(&edges, &phis, 0.7, delta) - 1.0).abs() < 1e-15);
+    }
 
     /// Central differences with step [`STEP`] err by ~STEP^2 |m'''| (~1e-10 here) plus
     /// ~1e-12/STEP of rounding (~1e-7); 1e-6 leaves room for both and would still catch a
