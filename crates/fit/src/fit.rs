@@ -214,6 +214,19 @@ pub const KICK: [f64; 1] = [1.0];
 /// ... but at most this fraction of the global box in any coordinate (a near-singular
 /// direction has an unbounded standard error).
 const KICK_MAX: f64 = 0.25;
+/// Doublings of the search along the direction to a lower point (see `Fit::descend_along`):
+/// 30 take a difference step of 1e-4 to 1e5, past any range.
+const ALONG_DOUBLINGS: usize = 30;
+/// The compass search (`Fit::compass`) starts with steps of 1e-2 of the order-one
+/// internal coordinates, about the distance a restart's lower point lies from the
+/// descent's minimum on a kink...
+const COMPASS_START: f64 = 1e-2;
+/// ... and ends at steps of 1e-6, where the cost changes by ~1e-12 of its value near a
+/// smooth minimum, below every tolerance of the fit.
+const COMPASS_END: f64 = 1e-6;
+/// At most this many evaluations per compass search: 15 halvings of 2k directions with a
+/// few doublings each, for k up to 3, with room to spare.
+const COMPASS_MAX: usize = 600;
 /// Rounds of kicks: another round only after a kick found a lower minimum.
 const POLISH_ROUNDS: usize = 3;
 /// Concentrations further than this many standard deviations outside [0, 1] get a
@@ -941,6 +954,95 @@ impl<'a> Fit<'a> {
         Ok((minima, starts.len(), descended.len()))
     }
 
+    /// A descent from the point `lower` found below the minimum `from`, after a search
+    /// along their difference d: the cost at from + 2^j d, j = 1, 2, ..., while it falls
+    /// (at most [`ALONG_DOUBLINGS`] doublings). A descent on a kinked objective can stop
+    /// where a small step (a difference of the Jacobian, a profile point) still goes down;
+    /// a descent from that point then stops a step further on, and the restarts would
+    /// crawl down the kink a difference step at a time.
+    fn descend_along(&self, from: &[f64], lower: &[f64]) -> Result<crate::lm::Minimum> {
+        let (lo, hi) = self.bounds(None);
+        let d: Vec<f64> = lower.iter().zip(from).map(|(a, b)| a - b).collect();
+        let mut best = lower.to_vec();
+        let mut best_cost = self.cost(lower, None).unwrap_or(f64::INFINITY);
+        let mut scale = 2.0;
+        for _ in 0..ALONG_DOUBLINGS {
+            let trial: Vec<f64> = (0..from.len())
+                .map(|i| (from[i] + scale * d[i]).clamp(lo[i], hi[i]))
+                .collect();
+            match self.cost(&trial, None) {
+                Some(c) if c < best_cost => {
+                    best = trial;
+                    best_cost = c;
+                    scale *= 2.0;
+                }
+                _ => break,
+            }
+        }
+        let m = match self.descend(&best, None, LM_MAX_ITER) {
+            Ok(m) => m,
+            Err(_) => self.descend(&best, None, 0)?,
+        };
+        self.compass(m)
+    }
+
+    /// A compass search from the minimum `m` of a descent: steps along each coordinate
+    /// and each principal axis of its Jacobian, both ways, each step taken while it
+    /// lowers the cost and doubled after a success, halved after a round without one,
+    /// from [`COMPASS_START`] down to [`COMPASS_END`] (internal coordinates). A descent's
+    /// quadratic model cannot follow the V-shaped valley along a kink (a shock on a datum,
+    /// or on a bin edge), so it stops on the kink short of the valley's lowest point; a
+    /// compass search walks down the kink (Kolda, Lewis & Torczon 2003).
+    fn compass(&self, m: crate::lm::Minimum) -> Result<crate::lm::Minimum> {
+        let n = m.u.len();
+        if n == 0 {
+            return Ok(m);
+        }
+        let (lo, hi) = self.bounds(None);
+        let mut dirs: Vec<Vec<f64>> = (0..n)
+            .map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.0 }).collect())
+            .collect();
+        if let Ok(d) = svd(&m.jacobian) {
+            dirs.extend((0..d.v.ncols()).map(|k| (0..n).map(|i| d.v[(i, k)]).collect()));
+        }
+        let mut u = m.u.clone();
+        let mut cost = m.cost;
+        let mut step = COMPASS_START;
+        let mut evaluations = 0;
+        let mut moved = false;
+        while step > COMPASS_END && evaluations < COMPASS_MAX {
+            let mut success = false;
+            for d in &dirs {
+                for sign in [1.0, -1.0] {
+                    let mut s = step;
+                    loop {
+                        let trial: Vec<f64> = (0..n)
+                            .map(|i| (u[i] + sign * s * d[i]).clamp(lo[i], hi[i]))
+                            .collect();
+                        evaluations += 1;
+                        match self.cost(&trial, None) {
+                            Some(c) if c < cost => {
+                                u = trial;
+                                cost = c;
+                                success = true;
+                                moved = true;
+                                s *= 2.0;
+                            }
+                            _ => break,
+                        }
+                    }
+                }
+            }
+            if !success {
+                step *= 0.5;
+            }
+        }
+        if !moved {
+            return Ok(m);
+        }
+        self.descend(&u, None, 0)
+    }
+
     /// Kicks from the best of `minima`: descents from it displaced by each of [`KICK`]
     /// standard errors either way along each principal axis of its Jacobian (at most
     /// [`KICK_MAX`] of the global box in any coordinate), repeated from a lower minimum
@@ -1011,6 +1113,11 @@ impl<'a> Fit<'a> {
         let n_data = self.obs.len();
         let (mut minima, n_starts, mut descents) = self.search()?;
         descents += self.polish(&mut minima, n_data);
+        // The best minimum walked down its kink, if it sits on one.
+        minima.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+        if let Some(best) = minima.first().cloned() {
+            minima.push(self.compass(best)?);
+        }
         let mut restarts = 0;
         loop {
             minima.sort_by(|a, b| a.cost.total_cmp(&b.cost));
@@ -1046,10 +1153,11 @@ impl<'a> Fit<'a> {
             )?;
             match lower(r.chi2) {
                 Some(s) if !last => {
-                    // A profile found a lower point: descend from it and start the report again.
+                    // A profile (or a difference of the Jacobian) found a lower point:
+                    // descend from it and start the report again.
                     restarts += 1;
                     descents += 1;
-                    minima.push(self.descend(&s.u, None, LM_MAX_ITER)?);
+                    minima.push(self.descend_along(&best.u, &s.u)?);
                 }
                 Some(s) => {
                     // Out of restarts: report the lowest point itself, without intervals.
