@@ -39,6 +39,7 @@ CASES = [
     ("track", ["track", "--flux", "two-inflection", "--phi0", "0.4", "--sr", "0.5", "--delta", "0.05",
                "--xi-end", "1"]),
     ("simulate", ["simulate", *CUBIC, "--psi-a", "0.5", "--sr", "0.5", "--cells", "40", "--xi-end", "1"]),
+    ("sweep", ["sweep", "--flux", "cubic", "--grid", "gamma=0:1:3", "--grid", "sr=0:1:2", "--phi0", "0.5"]),
     ("simulate", ["simulate", *CUBIC, "--phi0", "0.5", "--sr", "0.5", "--dr", "0.05", "--cells", "40",
                   "--xi-end", "1", "--velocity", "bagnold", "--limiter", "mc"]),
     ("fit", ["fit", *CUBIC, "--free", "gamma,sr", "--observables", str(ROOT / "data/section63_observables.csv"),

@@ -57,7 +57,12 @@ pub fn file_error(path: &str, e: segflux_generic::Error) -> Error {
                 },
             }
         }
-        other => other.into(),
+        // Unreadable, not a regular file, too large: still a fault of the inflow input.
+        other => Error::Inflow {
+            field: "inflow".into(),
+            path: Some(path.to_string()),
+            message: other.to_string(),
+        },
     }
 }
 
