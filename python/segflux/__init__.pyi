@@ -1484,7 +1484,10 @@ class Estimate:
     stderr : float or None
         The standard error from the Jacobian at the optimum (None when not estimable).
     interval : (float or None, float or None) or None
-        The 95 % profile-likelihood interval (None when not computed or not estimable).
+        The 95 % profile-likelihood interval (None when not computed or not estimable);
+        an end is None where the interval is open (the profile likelihood stays within
+        its threshold to a bound, across a flat valley or to where the model fails: a
+        warning says which).
     """
     value: float
     stderr: Optional[float]
@@ -1587,8 +1590,9 @@ def fit(flux: Union[str, Flux], free: Union[str, Sequence[str]], *, profiles: Un
         Cells across the depth for ``model="fv"``.
     delta : float, optional
         The node spacing for ``model="track"`` (default 1/1024).
-    point_window : float, default 0.005
-        The half-width in psi over which a point datum is averaged.
+    point_window : float, default 0
+        The half-width in psi of a probe of finite size: a point datum is compared with
+        the model's average over it (0: with the model's value at its depth).
     intervals : bool, default True
         Compute the profile-likelihood intervals (the costly part).
     **parameters : float
