@@ -16,25 +16,17 @@
 //! (every parameter at the optimum, free and fixed), and `flux`, the fitted member as
 //! `{"family", "parameters"}` like every other command (also in each `ranking` entry).
 
-use std::collections::BTreeMap;
-
 use clap::{ArgGroup, Args, ValueEnum};
 use serde_json::{json, Map, Value};
 
 use segflux_fit::{
     compare::{free_names, CompareSpec},
     data::{read_observables, read_profiles, Sample},
-    Data, Fit, FitResult, InflowKind, ModelKind, Problem,
+    Data, Fit, FitResult, ModelChoice, Request,
 };
 use segflux_generic::{FluxFamily, VelocityProfile};
 
 use crate::output::{flux_json, num, opt};
-
-/// Starting S_r when `sr` is free and `--sr` is not given: the paper's examples use 0.5-1.
-const DEFAULT_SR_START: f64 = 1.0;
-/// Starting D_r when `dr` is free and `--dr` is not given: a Péclet number S_r/D_r of 100,
-/// in the range measured in experiments (section 2.3 quotes Pe > 10).
-const DEFAULT_DR_START: f64 = 0.01;
 
 /// Forward model names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -117,123 +109,28 @@ pub struct FitArgs {
 
 type BoxError = Box<dyn std::error::Error>;
 
-struct Setup {
-    problem: Problem,
-    values: BTreeMap<String, f64>,
-    free: Vec<String>,
-}
-
-fn model_kind(args: &FitArgs) -> Result<ModelKind, BoxError> {
-    let diffuse = args.free.iter().any(|f| f == "dr") || args.dr.is_some_and(|d| d > 0.0);
-    let fv = ModelKind::Fv { cells: args.cells };
-    if args.delta.is_some() && args.model != Some(ModelArg::Track) {
-        return Err("--delta is the node spacing of front tracking: it needs --model track".into());
-    }
-    match args.model {
-        None => Ok(if diffuse { fv } else { ModelKind::Exact }),
-        Some(ModelArg::Exact) if args.dr.is_some_and(|d| d > 0.0) => Err(format!(
-            "--model exact is the non-diffuse solution (D_r = 0), but --dr {} was given: use \
-             --model fv",
-            args.dr.unwrap_or(0.0)
-        )
-        .into()),
-        Some(ModelArg::Exact) => Ok(ModelKind::Exact),
-        Some(ModelArg::Fv) => Ok(fv),
-        Some(ModelArg::Track) if args.dr.is_some_and(|d| d > 0.0) => Err(format!(
-            "--model track is non-diffuse (D_r = 0), but --dr {} was given: use --model fv",
-            args.dr.unwrap_or(0.0)
-        )
-        .into()),
-        Some(ModelArg::Track) => {
-            let delta = args
-                .delta
-                .unwrap_or(segflux_fit::model::TRACK_DEFAULT_DELTA);
-            // The fit's own floor first (it is far above the memory cap of a single track
-            // solve), then track's check of (0, 0.1] and NaN.
-            if delta < segflux_fit::model::TRACK_MIN_DELTA {
-                return Err(format!(
-                    "--delta {delta}: --model track takes a node spacing in [1/65536, 0.1] \
-                     (each of the fit's hundreds of solves builds 1/delta nodes)"
-                )
-                .into());
-            }
-            segflux_track::node_intervals(delta)?;
-            Ok(ModelKind::Track { delta })
-        }
-    }
-}
-
-/// The problem and starting values for one family; `compare`: the free names of a
-/// compared family (settings it does not declare are then dropped).
-fn setup(
-    args: &FitArgs,
-    flux: &str,
-    velocity: &Option<VelocityProfile>,
-    compare: Option<Vec<String>>,
-) -> Result<Setup, BoxError> {
-    let family = FluxFamily::load(flux)?;
-    let declared = |n: &str| family.spec().parameters.contains_key(n);
-    let only_declared = compare.is_some();
-    let settings: Vec<String> = args
-        .set
-        .iter()
-        .filter(|s| !only_declared || s.split_once('=').is_some_and(|(n, _)| declared(n.trim())))
-        .cloned()
-        .collect();
-    let settings = family.parse_settings(&settings)?;
-    let mut values = family.resolve(&settings)?;
-    let free: Vec<String> = match compare {
-        Some(names) => names,
-        None => args.free.iter().map(|s| s.trim().to_string()).collect(),
-    };
-    let is_free = |n: &str| free.iter().any(|f| f == n);
-    let sr = match args.sr {
-        Some(s) => s,
-        None if is_free("sr") => DEFAULT_SR_START,
-        None => return Err("--sr is required unless sr is free".into()),
-    };
-    values.insert("sr".into(), sr);
-    let dr = match args.dr {
-        Some(d) => d,
-        None if is_free("dr") => DEFAULT_DR_START,
-        None => 0.0,
-    };
-    values.insert("dr".into(), dr);
-    let inflow = match (args.phi0, args.psi_a, args.z_a) {
-        (Some(phi0), _, _) => {
-            values.insert("phi0".into(), phi0);
-            InflowKind::Homogeneous
-        }
-        (_, Some(psi_a), _) => {
-            values.insert("psi_a".into(), psi_a);
-            InflowKind::Graded
-        }
-        (_, _, Some(z_a)) => {
-            let v = velocity
-                .as_ref()
-                .ok_or("--z-a needs --velocity to map z_A to psi_A by (4.2)")?;
-            if !(z_a > 0.0 && z_a < 1.0) {
-                return Err(format!("--z-a {z_a}: z_A must lie in (0, 1)").into());
-            }
-            values.insert("psi_a".into(), v.psi(z_a));
-            InflowKind::Graded
-        }
-        _ => return Err("one of --phi0, --psi-a, --z-a is required".into()),
-    };
-    let mut problem = Problem::new(family, inflow, velocity.clone(), model_kind(args)?);
-    if !(args.point_window >= 0.0 && args.point_window < 0.5) {
-        return Err(format!(
-            "--point-window {}: the half-width must lie in [0, 0.5)",
-            args.point_window
-        )
-        .into());
-    }
-    problem.point_half_width = args.point_window;
-    Ok(Setup {
-        problem,
-        values,
-        free,
-    })
+/// The library's request for `args` with the family `flux` (the defaults, the model rule
+/// and the checks are segflux-fit's, [`segflux_fit::Request`]).
+fn request(args: &FitArgs, velocity: &Option<VelocityProfile>) -> Result<Request, BoxError> {
+    let family = FluxFamily::load(&args.flux)?;
+    let mut r = Request::new(family);
+    r.settings = r.family.parse_settings(&args.set)?;
+    r.free = args.free.clone();
+    r.phi0 = args.phi0;
+    r.psi_a = args.psi_a;
+    r.z_a = args.z_a;
+    r.velocity = velocity.clone();
+    r.sr = args.sr;
+    r.dr = args.dr;
+    r.model = args.model.map(|m| match m {
+        ModelArg::Exact => ModelChoice::Exact,
+        ModelArg::Fv => ModelChoice::Fv,
+        ModelArg::Track => ModelChoice::Track,
+    });
+    r.cells = args.cells;
+    r.delta = args.delta;
+    r.point_window = args.point_window;
+    Ok(r)
 }
 
 fn read_data(args: &FitArgs) -> Result<Data, BoxError> {
@@ -270,7 +167,8 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
         .map(VelocityProfile::parse)
         .transpose()?;
     let data = read_data(args)?;
-    let s = setup(args, &args.flux, &velocity, None)?;
+    let req = request(args, &velocity)?;
+    let s = req.setup()?;
     // --compare: each family with its own free names (segflux_fit::compare), checked before
     // the fits run.
     let main_free: Vec<String> = args.free.iter().map(|n| n.trim().to_string()).collect();
@@ -295,16 +193,19 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
     let mut ranking: Vec<(String, FitResult, Value)> =
         vec![(args.flux.clone(), result.clone(), identity.clone())];
     for (other, free) in compared {
-        let run = setup(args, &other, &velocity, Some(free)).and_then(|o| {
-            let mut f = Fit::new(&o.problem, &data, o.values.clone(), &o.free)?;
-            f.intervals = false;
-            let r = f.run()?;
-            let id = flux_json(&o.problem.flux(&r.values)?);
-            Ok((r, id))
-        });
+        let run = FluxFamily::load(&other)
+            .map_err(BoxError::from)
+            .and_then(|family| {
+                let o = req.for_family(family, free).setup()?;
+                let mut f = Fit::new(&o.problem, &data, o.values.clone(), &o.free)?;
+                f.intervals = false;
+                let r = f.run()?;
+                let id = flux_json(&o.problem.flux(&r.values)?);
+                Ok((r, id))
+            });
         match run {
             Ok((r, id)) => ranking.push((other, r, id)),
-            Err(e) => warnings.push(format!("--compare {other}: {e}")),
+            Err(e) => warnings.push(format!("--compare {other}: {}", crate::flags::message(&*e))),
         }
     }
     let key = |r: &FitResult| {

@@ -27,8 +27,10 @@ pub const FLAGS: &[(&str, &str)] = &[
     ("cfl", "--cfl"),
     ("delta", "--delta"),
     ("divisions", "--divisions"),
+    ("dr", "--dr"),
     ("flux", "--flux"),
     ("format", "--format"),
+    ("free", "--free"),
     ("grid", "--grid"),
     ("inflow", "--inflow"),
     ("interpolation", "--interpolation"),
@@ -36,11 +38,13 @@ pub const FLAGS: &[(&str, &str)] = &[
     ("left", "--left"),
     ("limiter", "--limiter"),
     ("max_steps", "--max-steps"),
+    ("model", "--model"),
     ("nx", "--nx"),
     ("nz", "--nz"),
     ("out", "--out"),
     ("phi", "--phi"),
     ("phi0", "--phi0"),
+    ("point_window", "--point-window"),
     ("points", "--points"),
     ("psi_a", "--psi-a"),
     ("right", "--right"),
@@ -53,6 +57,7 @@ pub const FLAGS: &[(&str, &str)] = &[
     ("width", "--width"),
     ("xi_end", "--xi-end"),
     ("xi_max", "--xi-max"),
+    ("z_a", "--z-a"),
 ];
 
 /// The flag of a library field, if the command line has one.
@@ -91,14 +96,7 @@ pub fn message(e: &(dyn std::error::Error + 'static)) -> String {
     } else if let Some(e) = e.downcast_ref::<segflux_plot::Error>() {
         e.message_with(&Flags)
     } else if let Some(e) = e.downcast_ref::<segflux_fit::Error>() {
-        // segflux-fit words its own messages (they still name flags) and passes on those
-        // of the crates it runs.
-        match e {
-            segflux_fit::Error::Generic(g) => g.message_with(&Flags),
-            segflux_fit::Error::Fv(f) => f.message_with(&Flags),
-            segflux_fit::Error::Track(t) => t.message_with(&Flags),
-            other => other.to_string(),
-        }
+        e.message_with(&Flags)
     } else {
         e.to_string()
     }

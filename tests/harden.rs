@@ -134,7 +134,8 @@ fn unbounded_reads_are_refused() {
         ]);
         assert!(e.contains("is not a regular file"), "{dev}: {e}");
     }
-    // Inflow files, RON and CSV, through the same reader, for every command that reads them.
+    // Inflow files (RON and CSV), data files and velocity files, through the same reader,
+    // for every command that reads them.
     let inflow_runs = |path: &str| {
         [
             vec![
@@ -144,6 +145,22 @@ fn unbounded_reads_are_refused() {
             vec![
                 "track", "--flux", "cubic", "--sr", "1", "--delta", "0.05", "--xi-end", "0.1",
                 "--inflow", path,
+            ],
+            vec![
+                "fit", "--flux", "cubic", "--free", "gamma", "--sr", "1", "--psi-a", "0.3",
+                "--profiles", path,
+            ],
+            vec![
+                "fit", "--flux", "cubic", "--free", "gamma", "--sr", "1", "--psi-a", "0.3",
+                "--observables", path,
+            ],
+            vec![
+                "fit", "--flux", "cubic", "--free", "gamma", "--sr", "1", "--z-a", "0.3",
+                "--velocity", path, "--observables", "data/section63_observables.csv",
+            ],
+            vec![
+                "simulate", "--flux", "cubic", "--sr", "1", "--cells", "10", "--xi-end", "0.1",
+                "--psi-a", "0.3", "--velocity", path,
             ],
         ]
         .into_iter()

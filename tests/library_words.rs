@@ -10,14 +10,10 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Library crates (directories under `crates/`) whose strings still name flags, to be
-/// reworded by the work that owns them; every other crate is held to the rule now.
-/// - `fit`: its set-up messages name `--delta`, `--free`, `--model`, ... (segflux-fit is
-///   being moved behind the shared application layer, which will word them).
-/// - `mix`: the polydisperse engine, a new crate on its own branch.
-///
-/// An entry is removed once its crate is clean (the test says so when that happens); an
-/// entry for a crate that does not exist (yet) is allowed.
-const PENDING: &[&str] = &["fit"];
+/// reworded by the work that owns them; every other crate is held to the rule now. None
+/// today. An entry is removed once its crate is clean (the test says so when that
+/// happens); an entry for a crate that does not exist (yet) is allowed.
+const PENDING: &[&str] = &[];
 
 /// A flag named in a string literal.
 #[derive(Debug, Clone, PartialEq)]

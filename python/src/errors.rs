@@ -20,6 +20,21 @@ use pyo3::types::{PyDict, PyTuple, PyType};
 use segflux_generic::riemann::RiemannError;
 use segflux_generic::Error;
 
+/// Python's naming of the library's inputs ([`segflux_generic::error::Naming`]): each field
+/// is its keyword argument (`delta`, `psi_a`), and an argument as it is written in a call,
+/// `model='fv'`.
+pub(crate) struct PyNames;
+
+impl segflux_generic::error::Naming for PyNames {
+    fn field(&self, field: &str) -> String {
+        field.to_owned()
+    }
+
+    fn argument(&self, field: &str, text: &str) -> String {
+        format!("{field}='{text}'")
+    }
+}
+
 /// The exception classes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Class {
@@ -665,6 +680,29 @@ pub(crate) fn error_cases(py: Python<'_>) -> Vec<(&'static str, String, Py<PyAny
         segflux_fit::Error::Fv(segflux_fv::Error::Balance { reason: s() }),
         segflux_fit::Error::Track(segflux_track::Error::BadSr { value: 0.0 }),
         segflux_fit::Error::Setup(s()),
+        segflux_fit::Error::SrRequired,
+        segflux_fit::Error::InflowChoice { given: 2 },
+        segflux_fit::Error::NeedsVelocity {
+            what: segflux_fit::error::VelocityNeed::ZA,
+        },
+        segflux_fit::Error::OutOfRange {
+            field: "z_a",
+            value: 2.0,
+            range: "(0, 1)",
+            reason: "",
+        },
+        segflux_fit::Error::DiffuseNeedsFv {
+            model: "exact",
+            dr: 0.1,
+        },
+        segflux_fit::Error::DrNotFree { model: "exact" },
+        segflux_fit::Error::DeltaNeedsTrack,
+        segflux_fit::Error::ListedTwice { name: s() },
+        segflux_fit::Error::InflowNotFree {
+            name: "phi0".into(),
+            inflow: "psi_a",
+        },
+        segflux_fit::Error::ProfilesOnly { model: "fv" },
         segflux_fit::Error::Failed(s()),
         segflux_fit::Error::Svd(s()),
     ];

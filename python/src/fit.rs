@@ -8,23 +8,16 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use segflux_fit::data::{parse_observables, parse_profiles, read_observables, read_profiles};
-use segflux_fit::{Data, Fit, FitResult, InflowKind, ModelKind, Problem};
+use segflux_fit::{Data, Fit, FitResult, ModelChoice};
 use segflux_generic::{FluxFamily, VelocityProfile};
 
 use crate::{fv_to_py, to_py, DataError, FitError, NumericalError, ParameterError};
-
-/// Starting S_r when `sr` is free and not given: the CLI's `DEFAULT_SR_START` (the paper's
-/// examples use 0.5-1).
-const DEFAULT_SR_START: f64 = 1.0;
-/// Starting D_r when `dr` is free and not given: the CLI's `DEFAULT_DR_START` (a Péclet
-/// number S_r/D_r of 100, in the range measured in experiments).
-const DEFAULT_DR_START: f64 = 0.01;
 
 /// The fit error as the exception of the same kind; a data error carries file, line and
 /// column.
 pub(crate) fn fit_to_py(e: segflux_fit::Error) -> PyErr {
     use segflux_fit::Error as E;
-    let msg = e.to_string();
+    let msg = e.message_with(&crate::errors::PyNames);
     match e {
         E::Generic(g) => to_py(g),
         E::Fv(f) => fv_to_py(f),
@@ -47,7 +40,17 @@ pub(crate) fn fit_to_py(e: segflux_fit::Error) -> PyErr {
             });
             err
         }
-        E::Setup(_) => ParameterError::new_err(msg),
+        E::Setup(_)
+        | E::SrRequired
+        | E::InflowChoice { .. }
+        | E::NeedsVelocity { .. }
+        | E::OutOfRange { .. }
+        | E::DiffuseNeedsFv { .. }
+        | E::DrNotFree { .. }
+        | E::DeltaNeedsTrack
+        | E::ListedTwice { .. }
+        | E::InflowNotFree { .. }
+        | E::ProfilesOnly { .. } => ParameterError::new_err(msg),
         E::Track(t) => crate::track::track_to_py(t),
         E::Failed(_) => FitError::new_err(msg),
         E::Svd(_) => NumericalError::new_err(msg),
@@ -111,125 +114,54 @@ impl Request {
         })
     }
 
-    /// The forward model: the CLI's rule (exact unless D_r is free or given > 0).
-    fn model_kind(&self) -> PyRes<ModelKind> {
-        let is_free = |n: &str| self.free.iter().any(|f| f == n);
-        let diffuse = is_free("dr") || self.dr.is_some_and(|d| d > 0.0);
-        let fv = ModelKind::Fv { cells: self.cells };
-        if self.delta.is_some() && self.model.as_deref() != Some("track") {
-            return Err(setup_err(
-                "delta is the node spacing of front tracking: it needs model='track'".into(),
-            ));
-        }
-        match self.model.as_deref() {
-            None => Ok(if diffuse { fv } else { ModelKind::Exact }),
-            Some("exact") if self.dr.is_some_and(|d| d > 0.0) => Err(setup_err(format!(
-                "model='exact' is the non-diffuse solution (D_r = 0), but dr = {} was given: \
-                 use model='fv'",
-                self.dr.unwrap_or(0.0)
-            ))),
-            Some("exact") => Ok(ModelKind::Exact),
-            Some("fv") => Ok(fv),
-            Some("track") if self.dr.is_some_and(|d| d > 0.0) => Err(setup_err(format!(
-                "model='track' is non-diffuse (D_r = 0), but dr = {} was given: use model='fv'",
-                self.dr.unwrap_or(0.0)
-            ))),
-            Some("track") => {
-                let delta = self
-                    .delta
-                    .unwrap_or(segflux_fit::model::TRACK_DEFAULT_DELTA);
-                segflux_track::node_intervals(delta).map_err(crate::track::track_to_py)?;
-                Ok(ModelKind::Track { delta })
+    /// The library's request (segflux-fit's defaults, model rule and checks, shared with
+    /// the command line).
+    fn request(&self) -> PyRes<segflux_fit::Request> {
+        let model = match self.model.as_deref() {
+            None => None,
+            Some("exact") => Some(ModelChoice::Exact),
+            Some("fv") => Some(ModelChoice::Fv),
+            Some("track") => Some(ModelChoice::Track),
+            Some(other) => {
+                return Err(setup_err(format!(
+                    "model={other:?}: expected 'exact', 'fv' or 'track'"
+                )))
             }
-            Some(other) => Err(setup_err(format!(
-                "model={other:?}: expected 'exact', 'fv' or 'track'"
-            ))),
-        }
-    }
-
-    /// Run the fit (the CLI's `setup` and `Fit::run`): the model's name, the result and the
-    /// fitted member's identity (family, parameters).
-    pub(crate) fn run(self) -> PyRes<(String, FitResult, Identity)> {
+        };
         let velocity = self
             .velocity
             .as_deref()
             .map(VelocityProfile::parse)
             .transpose()
             .map_err(to_py)?;
+        let mut r = segflux_fit::Request::new(self.family.clone());
+        r.settings = self.settings.clone();
+        r.free = self.free.clone();
+        r.phi0 = self.phi0;
+        r.psi_a = self.psi_a;
+        r.z_a = self.z_a;
+        r.velocity = velocity;
+        r.sr = self.sr;
+        r.dr = self.dr;
+        r.model = model;
+        r.cells = self.cells;
+        r.delta = self.delta;
+        r.point_window = self.point_window;
+        Ok(r)
+    }
+
+    /// Run the fit: the model's name, the result and the fitted member's identity (family,
+    /// parameters).
+    pub(crate) fn run(self) -> PyRes<(String, FitResult, Identity)> {
+        let request = self.request()?;
+        let s = request.setup().map_err(fit_to_py)?;
         let data = self.data()?;
-        let mut values = self.family.resolve(&self.settings).map_err(to_py)?;
-        let is_free = |n: &str| self.free.iter().any(|f| f == n);
-        // Unknown free names first: a misspelt name (`gama` for `gamma`) can be why `sr`
-        // looks missing. `psi_a` and `phi0` are checked against the inflow in Fit::new.
-        let kind = match self.phi0 {
-            Some(_) => InflowKind::Homogeneous,
-            None => InflowKind::Graded,
-        };
-        let names = Problem::new(self.family.clone(), kind, None, ModelKind::Exact);
-        for name in self
-            .free
-            .iter()
-            .filter(|n| !matches!(n.as_str(), "psi_a" | "phi0"))
-        {
-            segflux_fit::fit::free_parameter(&names, name, 1.0).map_err(fit_to_py)?;
-        }
-        let sr = match self.sr {
-            Some(s) => s,
-            None if is_free("sr") => DEFAULT_SR_START,
-            None => return Err(setup_err("sr is required unless sr is free".into())),
-        };
-        values.insert("sr".into(), sr);
-        let dr = match self.dr {
-            Some(d) => d,
-            None if is_free("dr") => DEFAULT_DR_START,
-            None => 0.0,
-        };
-        values.insert("dr".into(), dr);
-        let given = [self.phi0, self.psi_a, self.z_a]
-            .iter()
-            .filter(|v| v.is_some())
-            .count();
-        if given != 1 {
-            return Err(setup_err(
-                "give exactly one inflow: phi0 (homogeneous), psi_a or z_a (graded)".into(),
-            ));
-        }
-        let inflow = match (self.phi0, self.psi_a, self.z_a) {
-            (Some(phi0), _, _) => {
-                values.insert("phi0".into(), phi0);
-                InflowKind::Homogeneous
-            }
-            (_, Some(psi_a), _) => {
-                values.insert("psi_a".into(), psi_a);
-                InflowKind::Graded
-            }
-            (_, _, Some(z_a)) => {
-                let v = velocity.as_ref().ok_or_else(|| {
-                    setup_err("z_a needs velocity to map z_A to psi_A by (4.2)".into())
-                })?;
-                if !(z_a > 0.0 && z_a < 1.0) {
-                    return Err(setup_err(format!("z_a = {z_a}: z_A must lie in (0, 1)")));
-                }
-                values.insert("psi_a".into(), v.psi(z_a));
-                InflowKind::Graded
-            }
-            _ => unreachable!("exactly one inflow is given"),
-        };
-        if !(self.point_window >= 0.0 && self.point_window < 0.5) {
-            return Err(setup_err(format!(
-                "point_window = {}: the half-width must lie in [0, 0.5)",
-                self.point_window
-            )));
-        }
-        let model = self.model_kind()?;
-        let mut problem = Problem::new(self.family, inflow, velocity, model);
-        problem.point_half_width = self.point_window;
-        let mut f = Fit::new(&problem, &data, values, &self.free).map_err(fit_to_py)?;
+        let mut f = Fit::new(&s.problem, &data, s.values, &s.free).map_err(fit_to_py)?;
         f.intervals = self.intervals;
         let r = f.run().map_err(fit_to_py)?;
-        let member = problem.flux(&r.values).map_err(fit_to_py)?;
+        let member = s.problem.flux(&r.values).map_err(fit_to_py)?;
         let identity = (member.family().to_string(), member.parameters().clone());
-        Ok((problem.model.name().to_string(), r, identity))
+        Ok((s.problem.model.name().to_string(), r, identity))
     }
 }
 

@@ -194,10 +194,14 @@ impl Data {
     }
 }
 
+/// A data file's text, through the hardened reader of every input file
+/// ([`segflux_generic::input::read_text_file`]: regular files only, at most
+/// [`segflux_generic::input::MAX_INPUT_FILE_BYTES`], so `/dev/zero` or a FIFO is refused
+/// without reading); a file that cannot be opened is this crate's [`Error::Io`].
 fn read(path: &str) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|e| Error::Io {
-        path: path.to_string(),
-        message: e.to_string(),
+    segflux_generic::input::read_text_file(path).map_err(|e| match e {
+        segflux_generic::Error::Io { path, message } => Error::Io { path, message },
+        other => Error::Generic(other),
     })
 }
 

@@ -1,5 +1,7 @@
 //! The error type of segflux-fit.
 
+use segflux_generic::error::{Naming, OwnNames};
+
 /// Everything that can go wrong in segflux-fit, with the values that explain it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -33,15 +35,181 @@ pub enum Error {
     /// A problem in the front-tracking model.
     #[error(transparent)]
     Track(#[from] segflux_track::Error),
-    /// The fit was set up inconsistently (free names, models, data kinds).
+    /// The fit was set up inconsistently (free names, models, data kinds), in words that
+    /// name no input.
     #[error("{0}")]
     Setup(String),
+    /// S_r (`sr`) was neither given nor free.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    SrRequired,
+    /// Not exactly one of the inflow inputs `phi0`, `psi_a`, `z_a` was given.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    InflowChoice {
+        /// How many were given.
+        given: usize,
+    },
+    /// An input that is a depth z (`z_a`) or data in physical columns (a file) was given
+    /// without a velocity profile to map z to psi by (4.2).
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    NeedsVelocity {
+        /// `z_a`, or the data file with physical columns.
+        what: VelocityNeed,
+    },
+    /// A number of the set-up is outside its range.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    OutOfRange {
+        /// The input (`z_a`, `point_window`, `delta`).
+        field: &'static str,
+        /// The value given.
+        value: f64,
+        /// The range, as text (`(0, 1)`).
+        range: &'static str,
+        /// Why the range is what it is.
+        reason: &'static str,
+    },
+    /// A non-diffuse forward model (`exact`, `track`) was chosen with D_r > 0.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    DiffuseNeedsFv {
+        /// The model chosen.
+        model: &'static str,
+        /// The D_r given.
+        dr: f64,
+    },
+    /// `dr` is free but the forward model is non-diffuse.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    DrNotFree {
+        /// The model.
+        model: &'static str,
+    },
+    /// The node spacing `delta` was given for a model other than front tracking.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    DeltaNeedsTrack,
+    /// A name is listed twice among the free parameters.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    ListedTwice {
+        /// The name.
+        name: String,
+    },
+    /// The inflow parameter named free is not that of the problem's inflow.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    InflowNotFree {
+        /// The name given (`psi_a` or `phi0`).
+        name: String,
+        /// The problem's own inflow parameter.
+        inflow: &'static str,
+    },
+    /// A model that fits profiles only was given observables.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    ProfilesOnly {
+        /// The model.
+        model: &'static str,
+    },
     /// The forward model failed everywhere the fit looked, or the optimiser found nothing.
     #[error("fit failed: {0}")]
     Failed(String),
     /// The linear algebra (faer's SVD) failed.
     #[error("singular value decomposition failed: {0}")]
     Svd(String),
+}
+
+/// What needs a velocity profile ([`Error::NeedsVelocity`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum VelocityNeed {
+    /// The depth `z_a` of a graded inflow.
+    ZA,
+    /// A data file with physical columns (x, z).
+    PhysicalData {
+        /// The file.
+        file: String,
+    },
+}
+
+impl Error {
+    /// The message with every input it names written by `names` ([`Naming`]: the command
+    /// line writes `--sr`, Python `sr`); `message_with(&OwnNames)` is the
+    /// [`std::fmt::Display`] form. The errors of the crates the fit runs are passed on with
+    /// the same naming.
+    pub fn message_with(&self, names: &dyn Naming) -> String {
+        match self {
+            Error::Generic(e) => e.message_with(names),
+            Error::Fv(e) => e.message_with(names),
+            Error::Track(e) => e.message_with(names),
+            other => other.named(names).unwrap_or_else(|| other.to_string()),
+        }
+    }
+
+    /// The message of a variant that names an input; `None` for the others.
+    fn named(&self, n: &dyn Naming) -> Option<String> {
+        Some(match self {
+            Error::SrRequired => format!("{} is required unless sr is free", n.field("sr")),
+            Error::InflowChoice { given } => format!(
+                "give exactly one inflow ({given} given): {} (homogeneous), {} or {} (graded)",
+                n.field("phi0"),
+                n.field("psi_a"),
+                n.field("z_a")
+            ),
+            Error::NeedsVelocity { what } => match what {
+                VelocityNeed::ZA => format!(
+                    "{} needs a velocity profile ({}) to map z_A to psi_A by (4.2)",
+                    n.field("z_a"),
+                    n.field("velocity")
+                ),
+                VelocityNeed::PhysicalData { file } => format!(
+                    "{file}: physical columns (x, z) need a velocity profile ({}) to map z to \
+                     psi by (4.2)",
+                    n.field("velocity")
+                ),
+            },
+            Error::OutOfRange {
+                field,
+                value,
+                range,
+                reason,
+            } => format!(
+                "{} = {value} must lie in {range}{}",
+                n.field(field),
+                if reason.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({reason})")
+                }
+            ),
+            Error::DiffuseNeedsFv { model, dr } => format!(
+                "{} is non-diffuse (D_r = 0), but {} = {dr} was given: use {}",
+                n.argument("model", model),
+                n.field("dr"),
+                n.argument("model", "fv")
+            ),
+            Error::DrNotFree { model } => format!(
+                "`dr` cannot be free with the {model} model, which is non-diffuse (D_r = 0): \
+                 use {}",
+                n.argument("model", "fv")
+            ),
+            Error::DeltaNeedsTrack => format!(
+                "{} is the node spacing of front tracking: it needs {}",
+                n.field("delta"),
+                n.argument("model", "track")
+            ),
+            Error::ListedTwice { name } => {
+                format!("`{name}` is listed twice in {}", n.field("free"))
+            }
+            Error::InflowNotFree { name, inflow } => format!(
+                "`{name}` cannot be free: the inflow is {} (given by {})",
+                if *inflow == "phi0" {
+                    "homogeneous"
+                } else {
+                    "normally graded"
+                },
+                n.field(inflow)
+            ),
+            Error::ProfilesOnly { model } => format!(
+                "the {model} model fits profiles only: the key points of observables are \
+                 properties of the non-diffuse exact solution (use {})",
+                n.argument("model", "exact")
+            ),
+            _ => return None,
+        })
+    }
 }
 
 /// Result with this crate's [`Error`].

@@ -316,14 +316,10 @@ pub fn free_parameter(problem: &Problem, name: &str, default: f64) -> Result<Fre
         "sr" | "dr" => (0.0, f64::INFINITY, Scale::Log),
         "psi_a" | "phi0" => {
             if name != problem.inflow.parameter() {
-                return Err(Error::Setup(format!(
-                    "`{name}` cannot be free: the inflow is {} (given by --{})",
-                    match problem.inflow {
-                        crate::model::InflowKind::Graded => "normally graded",
-                        crate::model::InflowKind::Homogeneous => "homogeneous",
-                    },
-                    problem.inflow.parameter().replace('_', "-")
-                )));
+                return Err(Error::InflowNotFree {
+                    name: name.to_string(),
+                    inflow: problem.inflow.parameter(),
+                });
             }
             (
                 OPEN_MARGIN,
@@ -531,10 +527,13 @@ impl<'a> Fit<'a> {
         if data.is_empty() {
             return Err(Error::Setup("no data".into()));
         }
+        // Data the model cannot read at all (physical columns without a velocity profile)
+        // are a set-up error, not a model that fails at every start.
+        problem.check_data(data)?;
         let mut params = Vec::new();
         for name in free {
             if params.iter().any(|p: &FreeParameter| &p.name == name) {
-                return Err(Error::Setup(format!("`{name}` is listed twice in --free")));
+                return Err(Error::ListedTwice { name: name.clone() });
             }
             // The name first (a clear message for a misspelt parameter), then its start.
             free_parameter(problem, name, 1.0)?;
@@ -556,11 +555,9 @@ impl<'a> Fit<'a> {
             params.push(p);
         }
         if free.iter().any(|f| f == "dr") && problem.model.non_diffuse() {
-            return Err(Error::Setup(format!(
-                "`dr` cannot be free with the {} model, which is non-diffuse (D_r = 0): \
-                 use --model fv",
-                problem.model.name()
-            )));
+            return Err(Error::DrNotFree {
+                model: problem.model.name(),
+            });
         }
         for k in PROBLEM_PARAMETERS {
             if k != "phi0" && k != "psi_a" && !values.contains_key(k) {

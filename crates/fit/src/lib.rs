@@ -35,9 +35,11 @@ pub mod fit;
 pub mod lm;
 pub mod model;
 pub mod path;
+pub mod request;
 pub mod testing;
 
 pub use data::{read_observables, read_profiles, Data, Measurement, Observables, Profiles, Sample};
 pub use error::{Error, Result};
 pub use fit::{Estimate, Fit, FitResult, Interval, IntervalEnd};
 pub use model::{InflowKind, ModelKind, Problem};
+pub use request::{ModelChoice, Request, Setup};

@@ -83,6 +83,12 @@ pub const TRACK_DEFAULT_DELTA: f64 = 1.0 / 1024.0;
 /// below would ask for gigabytes (1e-9: 8 GB for the node table alone).
 pub const TRACK_MIN_DELTA: f64 = 1.0 / 65536.0;
 
+/// The range of the track model's node spacing, as the error states it: from
+/// [`TRACK_MIN_DELTA`] to segflux-track's own cap of 0.1.
+pub const TRACK_DELTA_RANGE: &str = "[1/65536, 0.1]";
+/// Why the track model's node spacing has the floor [`TRACK_MIN_DELTA`].
+pub const TRACK_DELTA_REASON: &str = "each of the fit's hundreds of solves builds 1/delta nodes";
+
 impl ModelKind {
     /// Whether the model is non-diffuse (D_r = 0).
     pub fn non_diffuse(self) -> bool {
@@ -381,14 +387,21 @@ impl Problem {
         }
     }
 
-    fn check_data(&self, data: &Data) -> Result<()> {
+    /// Whether the model can read `data` at all: physical columns need a velocity profile,
+    /// and observables (key points of the exact solution) need the exact model.
+    pub(crate) fn check_data(&self, data: &Data) -> Result<()> {
+        if matches!(data, Data::Observables(_)) && self.model != ModelKind::Exact {
+            return Err(Error::ProfilesOnly {
+                model: self.model.name(),
+            });
+        }
         if let Data::Profiles(p) = data {
             if p.physical && self.velocity.is_none() {
-                return Err(Error::Setup(format!(
-                    "{}: physical columns (x, z) need a velocity profile (--velocity) to map z \
-                     to psi by (4.2)",
-                    p.file
-                )));
+                return Err(Error::NeedsVelocity {
+                    what: crate::error::VelocityNeed::PhysicalData {
+                        file: p.file.clone(),
+                    },
+                });
             }
         }
         Ok(())
@@ -534,11 +547,7 @@ impl Problem {
         widen: f64,
     ) -> Result<Prediction> {
         let Data::Profiles(p) = data else {
-            return Err(Error::Setup(
-                "the fv model fits profiles only: the key points of observables are \
-                 properties of the non-diffuse exact solution (use --model exact)"
-                    .into(),
-            ));
+            return Err(Error::ProfilesOnly { model: "fv" });
         };
         let sr = Self::get(values, "sr")?;
         let dr = Self::get(values, "dr")?;
@@ -626,17 +635,15 @@ impl Problem {
         widen: f64,
     ) -> Result<Prediction> {
         let Data::Profiles(p) = data else {
-            return Err(Error::Setup(
-                "the track model fits profiles only: the key points of observables are \
-                 properties of the exact solution (use --model exact)"
-                    .into(),
-            ));
+            return Err(Error::ProfilesOnly { model: "track" });
         };
         if delta < TRACK_MIN_DELTA {
-            return Err(Error::Setup(format!(
-                "--delta {delta}: the track model of the fit takes a node spacing of at least \
-                 1/65536 (each of its hundreds of solves builds 1/delta nodes)"
-            )));
+            return Err(Error::OutOfRange {
+                field: "delta",
+                value: delta,
+                range: TRACK_DELTA_RANGE,
+                reason: TRACK_DELTA_REASON,
+            });
         }
         let sr = Self::get(values, "sr")?;
         let x = Self::get(values, self.inflow.parameter())?;
