@@ -112,15 +112,30 @@ pub struct FieldArgs {
     /// Velocity profile for physical coordinates (as for `profile`).
     #[arg(long)]
     velocity: Option<String>,
-    /// The CSV file to write (`-`: standard output; a directory: `field.csv` inside it).
+    /// The file to write (`-`: standard output, CSV only; a directory: `field.csv` or
+    /// `field.npy` inside it).
     #[arg(long)]
     out: String,
+    /// csv: one row per grid point, `xi,psi,phi` (or `x,z,psi,phi`), xi slowest; npy: the
+    /// same columns as a NumPy array of shape (nx, nz, columns), so `np.load(f)[..., -1]`
+    /// is phi on the grid.
+    #[arg(long, value_enum, default_value = "csv")]
+    format: FieldFormat,
     /// Engine: the exact construction, or front tracking (needs --delta).
     #[arg(long, value_enum, default_value = "exact")]
     engine: crate::track_cmd::FieldEngine,
     /// Node spacing of F_delta for `--engine track`, in (0, 0.1].
     #[arg(long, allow_hyphen_values = true)]
     delta: Option<f64>,
+}
+
+/// The file format of `segflux field`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FieldFormat {
+    /// Comma-separated values with a header, one grid point per row.
+    Csv,
+    /// A NumPy `.npy` array (little-endian f64) of shape (nx, nz, columns).
+    Npy,
 }
 
 /// `segflux homogeneous`.
@@ -173,7 +188,7 @@ pub enum Engine {
 /// Options shared by every command that takes a flux.
 #[derive(Args)]
 pub struct FluxArgs {
-    /// A built-in family (quadratic, cubic, quartic, logarithmic) or a RON file.
+    /// A built-in family (quadratic, cubic, quartic, logarithmic, two-inflection) or a RON file.
     #[arg(long)]
     pub flux: String,
     /// Set a family parameter, NAME=VALUE (repeatable).
@@ -737,39 +752,69 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let mut out = String::with_capacity(args.nx * args.nz * 32);
-    out += if velocity.is_some() {
-        "x,z,psi,phi\n"
+    let columns: &[&str] = if values.z.is_some() {
+        &["x", "z", "psi", "phi"]
     } else {
-        "xi,psi,phi\n"
+        &["xi", "psi", "phi"]
     };
     let nz = values.psi.len();
-    for (i, xi) in values.xi.iter().enumerate() {
-        for (j, psi) in values.psi.iter().enumerate() {
-            let phi = values.phi[i * nz + j];
-            match &values.z {
-                Some(z) => out += &format!("{xi},{},{psi},{phi}\n", z[j]),
-                None => out += &format!("{xi},{psi},{phi}\n"),
-            }
+    let row = |i: usize, j: usize| -> Vec<f64> {
+        let (xi, psi, phi) = (values.xi[i], values.psi[j], values.phi[i * nz + j]);
+        match &values.z {
+            Some(z) => vec![xi, z[j], psi, phi],
+            None => vec![xi, psi, phi],
         }
-    }
-    // `--out -` is stdout; `--out DIR/` (or an existing directory) writes DIR/field.csv.
-    if args.out == "-" {
-        return Ok(out);
-    }
+    };
+    let bytes = match args.format {
+        FieldFormat::Csv => {
+            let mut out = String::with_capacity(args.nx * args.nz * 32);
+            out += &columns.join(",");
+            out.push('\n');
+            for i in 0..values.xi.len() {
+                for j in 0..nz {
+                    let cells: Vec<String> = row(i, j).iter().map(f64::to_string).collect();
+                    out += &cells.join(",");
+                    out.push('\n');
+                }
+            }
+            if args.out == "-" {
+                return Ok(out);
+            }
+            out.into_bytes()
+        }
+        FieldFormat::Npy => {
+            if args.out == "-" {
+                return Err(Error::BadArgument {
+                    field: "out".into(),
+                    text: "-".into(),
+                    reason: "an .npy array is binary: give a file or a directory".into(),
+                }
+                .into());
+            }
+            let data: Vec<f64> = (0..values.xi.len())
+                .flat_map(|i| (0..nz).flat_map(move |j| row(i, j)))
+                .collect();
+            crate::output::npy(&[values.xi.len(), nz, columns.len()], &data)
+        }
+    };
+    // `--out DIR/` (or an existing directory) writes DIR/field.csv (or field.npy).
     let path = {
         let p = std::path::Path::new(&args.out);
         if args.out.ends_with('/') || p.is_dir() {
-            p.join("field.csv")
+            p.join(match args.format {
+                FieldFormat::Csv => "field.csv",
+                FieldFormat::Npy => "field.npy",
+            })
         } else {
             p.to_path_buf()
         }
     };
-    std::fs::write(&path, out).map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
+    std::fs::write(&path, bytes).map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
     Ok(format!(
-        "wrote {} x {} grid to {}\n",
+        "wrote {} x {} grid ({}) to {}\n",
         args.nx,
         args.nz,
+        columns.join(", "),
         path.display()
     ))
 }

@@ -44,7 +44,7 @@ pub enum ModelArg {
 #[command(group(ArgGroup::new("data").required(true).args(["profiles", "observables"])))]
 #[command(group(ArgGroup::new("inflow").required(true).args(["phi0", "psi_a", "z_a"])))]
 pub struct FitArgs {
-    /// A built-in family or a RON file.
+    /// A built-in family (quadratic, cubic, quartic, logarithmic, two-inflection) or a RON file.
     #[arg(long)]
     pub flux: String,
     /// Set a family parameter, NAME=VALUE (repeatable); free ones start from it.

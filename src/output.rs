@@ -35,3 +35,31 @@ pub fn flux_json(flux: &segflux_generic::ExprFlux) -> Value {
 pub fn text(x: f64) -> String {
     segflux_generic::error::Num(x).to_string()
 }
+
+/// A NumPy `.npy` file (format version 1.0) holding `data`, little-endian f64 in C order,
+/// with the given `shape`: the magic string, the header dictionary padded with spaces to a
+/// multiple of 64 bytes and ended by a newline, then the values
+/// (<https://numpy.org/doc/stable/reference/generated/numpy.lib.format.html>).
+pub fn npy(shape: &[usize], data: &[f64]) -> Vec<u8> {
+    debug_assert_eq!(shape.iter().product::<usize>(), data.len());
+    let dims: Vec<String> = shape.iter().map(usize::to_string).collect();
+    let dims = if dims.len() == 1 {
+        format!("{},", dims[0])
+    } else {
+        dims.join(", ")
+    };
+    let mut header = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({dims}), }}");
+    // magic (6) + version (2) + header length (2) + header + '\n', to a multiple of 64.
+    let unpadded = 10 + header.len() + 1;
+    header.push_str(&" ".repeat((64 - unpadded % 64) % 64));
+    header.push('\n');
+    let mut out = Vec::with_capacity(10 + header.len() + 8 * data.len());
+    out.extend_from_slice(b"\x93NUMPY\x01\x00");
+    let len = u16::try_from(header.len()).expect("a header of a few dimensions fits in u16");
+    out.extend_from_slice(&len.to_le_bytes());
+    out.extend_from_slice(header.as_bytes());
+    for x in data {
+        out.extend_from_slice(&x.to_le_bytes());
+    }
+    out
+}

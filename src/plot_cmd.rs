@@ -89,7 +89,7 @@ pub struct PlotArgs {
     /// What to draw.
     #[arg(value_enum)]
     pub what: PlotKind,
-    /// A built-in family (quadratic, cubic, quartic, logarithmic) or a RON file.
+    /// A built-in family (quadratic, cubic, quartic, logarithmic, two-inflection) or a RON file.
     #[arg(long)]
     pub flux: String,
     /// Set a family parameter, NAME=VALUE (repeatable).

@@ -20,7 +20,7 @@ use crate::output::num;
 /// `segflux riemann ...`.
 #[derive(Args)]
 pub struct RiemannArgs {
-    /// A built-in family or a RON file.
+    /// A built-in family (quadratic, cubic, quartic, logarithmic, two-inflection) or a RON file.
     #[arg(long)]
     pub flux: String,
     /// Set a family parameter, NAME=VALUE (repeatable).

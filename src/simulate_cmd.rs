@@ -100,7 +100,7 @@ pub enum GridArg {
 #[derive(Args)]
 #[command(group(ArgGroup::new("inflow_kind").required(true).args(["phi0", "psi_a", "inflow"])))]
 pub struct SimulateArgs {
-    /// A built-in family or a RON file.
+    /// A built-in family (quadratic, cubic, quartic, logarithmic, two-inflection) or a RON file.
     #[arg(long)]
     pub flux: String,
     /// Set a family parameter, NAME=VALUE (repeatable).

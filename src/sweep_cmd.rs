@@ -27,7 +27,7 @@ const POINTS: [&str; 8] = ["A", "B", "C", "D", "E", "F", "G", "H"];
 /// `segflux sweep ...`.
 #[derive(Args)]
 pub struct SweepArgs {
-    /// A built-in family or a RON file.
+    /// A built-in family (quadratic, cubic, quartic, logarithmic, two-inflection) or a RON file.
     #[arg(long)]
     pub flux: String,
     /// Set a family parameter, NAME=VALUE (repeatable), for every case.

@@ -99,3 +99,102 @@ fn bad_flux_files_give_located_errors() {
     let e = segflux_err(&["analyse", "--flux", &p]);
     assert!(e.contains("default 2 of `k` is outside"), "{e}");
 }
+
+/// `field --format npy` holds the CSV's numbers bit for bit, as an array of shape
+/// (nx, nz, columns) that NumPy reads (the header is parsed here as `np.load` parses it).
+#[test]
+fn field_npy_is_the_csv_with_its_shape() {
+    let dir = std::env::temp_dir().join(format!("segflux-npy-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for velocity in [None, Some("bagnold")] {
+        let mut a = vec![
+            "field", "--flux", "cubic", "--psi-a", "0.3", "--sr", "1", "--nx", "4", "--nz", "5",
+        ];
+        if let Some(v) = velocity {
+            a.extend(["--velocity", v]);
+        }
+        let csv = crate::segflux(&[a.clone(), vec!["--out", "-"]].concat());
+        assert!(csv.status.success());
+        let csv = String::from_utf8(csv.stdout).unwrap();
+        let rows: Vec<Vec<f64>> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+            .collect();
+        let out = dir.join("f.npy");
+        let o =
+            crate::segflux(&[a, vec!["--out", out.to_str().unwrap(), "--format", "npy"]].concat());
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let bytes = std::fs::read(&out).unwrap();
+        assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00");
+        let hlen = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+        assert_eq!((10 + hlen) % 64, 0, "the data start 64-byte aligned");
+        let header = std::str::from_utf8(&bytes[10..10 + hlen]).unwrap();
+        let cols = rows[0].len();
+        assert!(
+            header.contains(&format!("'shape': (4, 5, {cols})"))
+                && header.contains("'descr': '<f8'")
+                && header.contains("'fortran_order': False")
+                && header.ends_with('\n'),
+            "{header}"
+        );
+        let values: Vec<f64> = bytes[10 + hlen..]
+            .chunks_exact(8)
+            .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
+            .collect();
+        let flat: Vec<f64> = rows.concat();
+        assert_eq!(values.len(), flat.len());
+        assert!(values
+            .iter()
+            .zip(&flat)
+            .all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
+    let e = segflux_err(&[
+        "field", "--flux", "cubic", "--psi-a", "0.3", "--sr", "1", "--out", "-", "--format", "npy",
+    ]);
+    assert!(e.contains("--out -") && e.contains("binary"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Every subcommand that takes `--flux` names every built-in family (the files of
+/// `fluxes/`) in its help.
+#[test]
+fn flux_help_names_every_built_in_family() {
+    let mut families: Vec<String> = std::fs::read_dir("fluxes")
+        .unwrap()
+        .filter_map(|e| {
+            let p = e.unwrap().path();
+            (p.extension()? == "ron").then(|| p.file_stem().unwrap().to_string_lossy().into_owned())
+        })
+        .collect();
+    families.sort();
+    assert!(families.len() >= 5, "{families:?}");
+    for sub in [
+        "analyse",
+        "image",
+        "homogeneous",
+        "graded",
+        "profile",
+        "field",
+        "simulate",
+        "riemann",
+        "track",
+        "fit",
+        "sweep",
+    ] {
+        let o = crate::segflux(&[sub, "--help"]);
+        let help = String::from_utf8_lossy(&o.stdout);
+        // The flag's line and its help, which clap writes on the same line or the next.
+        let line: String = help
+            .lines()
+            .skip_while(|l| !l.trim_start().starts_with("--flux <"))
+            .take(2)
+            .collect();
+        for f in &families {
+            assert!(
+                line.contains(f.as_str()),
+                "{sub} --help: {f} missing in `{line}`"
+            );
+        }
+    }
+}

@@ -106,7 +106,9 @@ EXPECTED = {
     },
     ("segflux_fit::Error", "crates/fit/src/error.rs", "Error"): {
         "Io": D, "Data": D, "Generic": WRAPPED, "Fv": SIM, "Track": P, "Setup": P,
-        "Failed": FIT, "Svd": NUM,
+        "Failed": FIT, "Svd": NUM, "SrRequired": P, "InflowChoice": P, "NeedsVelocity": P,
+        "OutOfRange": P, "DiffuseNeedsFv": P, "DrNotFree": P, "DeltaNeedsTrack": P,
+        "ListedTwice": P, "InflowNotFree": P, "ProfilesOnly": P,
     },
     ("segflux_generic::riemann::RiemannError", "crates/generic/src/riemann.rs", "RiemannError"): {
         "BadState": P, "BadSr": P, "BadPoint": P, "Contact": NUM, "EnvelopeCrossing": NUM,
