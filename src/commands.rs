@@ -718,7 +718,10 @@ fn field(args: &FieldArgs) -> Result<String, Box<dyn std::error::Error>> {
     let total = (args.nx * args.nz) as u64;
     let bar = if total > 200_000 && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
         let b = indicatif::ProgressBar::new(args.nx as u64);
-        b.set_message("columns");
+        b.set_style(
+            indicatif::ProgressStyle::with_template("field {bar:40} {pos}/{len} columns {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
         Some(b)
     } else {
         None
