@@ -59,7 +59,6 @@ pub mod interval;
 pub mod mirror;
 pub mod model;
 pub mod numerics;
-pub mod ode;
 pub mod riemann;
 pub mod rigorous;
 pub mod seam;
@@ -96,3 +95,6 @@ pub use solution::{
     WaveKind,
 };
 pub use velocity::VelocityProfile;
+
+/// The ODE integrator (DOP853 with dense output) of segflux-numerics.
+pub use segflux_numerics::ode;
