@@ -1,7 +1,7 @@
 //! Diffusive remixing, the right-hand side of (2.18): d/dpsi (D_r dphi/dz) in mapped
 //! coordinates, treated implicitly, with tridiagonal systems solved by the Thomas algorithm.
 
-use segflux_generic::expr::{parse, Tape};
+use segflux_expr::{parse, Tape};
 
 use crate::error::{Error, Result};
 
@@ -39,7 +39,7 @@ impl Diffusivity {
     /// A formula in `phi`, checked to be finite and >= 0 on [0, 1].
     pub fn formula(text: &str) -> Result<Self> {
         let e = parse(text, &["phi"]).map_err(|e| {
-            let (excerpt, caret) = segflux_generic::expr::excerpt(text, e.column);
+            let (excerpt, caret) = segflux_expr::excerpt(text, e.column);
             Error::Formula {
                 what: "diffusivity D(phi)".into(),
                 excerpt,
@@ -50,7 +50,7 @@ impl Diffusivity {
         })?;
         let tape = Tape::compile(&[e], "phi").map_err(|e| Error::Formula {
             what: "diffusivity D(phi)".into(),
-            excerpt: segflux_generic::expr::excerpt(text, 1).0,
+            excerpt: segflux_expr::excerpt(text, 1).0,
             column: 1,
             message: e.to_string(),
             caret: "^".into(),
@@ -60,7 +60,7 @@ impl Diffusivity {
             let v = tape.eval1(phi);
             if !(v.is_finite() && v >= 0.0) {
                 return Err(Error::BadDiffusivity {
-                    formula: segflux_generic::expr::excerpt(text, 1).0,
+                    formula: segflux_expr::excerpt(text, 1).0,
                     phi,
                     value: v,
                 });

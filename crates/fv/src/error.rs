@@ -30,7 +30,7 @@ pub enum Error {
         /// Which formula (`diffusivity D(phi)`).
         what: String,
         /// The formula, or at most 60 characters each side of the column of a long one
-        /// ([`segflux_generic::expr::excerpt`]).
+        /// ([`segflux_expr::excerpt`]).
         excerpt: String,
         /// 1-based column of the problem.
         column: usize,

@@ -47,7 +47,6 @@
 
 pub mod analysis;
 pub mod error;
-pub mod expr;
 pub mod family;
 pub mod field;
 pub mod flux;
@@ -55,7 +54,6 @@ pub mod graded;
 pub mod homogeneous;
 pub mod inflow;
 pub mod input;
-pub mod interval;
 pub mod mirror;
 pub mod model;
 pub mod numerics;
@@ -96,5 +94,10 @@ pub use solution::{
 };
 pub use velocity::VelocityProfile;
 
+/// Formulas, their derivatives and tapes, interval arithmetic and enclosures
+/// (segflux-expr).
+pub use segflux_expr as expr;
+/// Outward-rounded interval arithmetic (segflux-expr).
+pub use segflux_expr::interval;
 /// The ODE integrator (DOP853 with dense output) of segflux-numerics.
 pub use segflux_numerics::ode;

@@ -19,15 +19,12 @@
 use crate::analysis::END_ZERO_RTOL;
 use crate::error::{Error, Result};
 use crate::flux::Flux;
-use crate::interval::Interval;
+use segflux_expr::enclosure::{self, Enclose};
+use segflux_expr::Interval;
 
-/// Most boxes examined by each of the three searches (validation, maximum, inflections).
-/// A smooth flux needs a few hundred; each narrow feature adds about 2 log2(1/width) ~ 100
-/// boxes per decade of narrowness. At ~1 us a box this bounds each search to ~50 ms.
-pub const MAX_BOXES: usize = 50_000;
-/// Boxes narrower than this are not split: below it, rounding in the enclosures (relative
-/// ~1e-16 of values that vary by |F'| * width) stops the bisection from making progress.
-pub const MIN_BOX_WIDTH: f64 = 1e-13;
+/// The box budget and the narrowest box of the searches, shared with segflux-expr's
+/// enclosure searches (the validation of (2.13) here uses the same).
+pub use segflux_expr::enclosure::{MAX_BOXES, MIN_BOX_WIDTH};
 
 /// What the interval search proved about a flux.
 #[derive(Debug, Clone, PartialEq)]
@@ -89,39 +86,27 @@ impl std::fmt::Display for Unproven {
     }
 }
 
-/// Enclosures of F, F', F'', F''' on `[a, b]`, tightened by the Taylor forms at the midpoint.
-#[allow(clippy::float_cmp)] // a box of one point is exactly that
-fn tight<F: Flux + ?Sized>(flux: &F, a: f64, b: f64) -> Option<[Interval; 4]> {
-    tight_and_mid(flux, a, b).map(|(e, _)| e)
+/// A flux as a function segflux-expr's enclosure searches run on.
+struct AsEnclosed<'a, F: ?Sized>(&'a F);
+
+impl<F: Flux + ?Sized> Enclose for AsEnclosed<'_, F> {
+    fn value(&self, x: f64) -> f64 {
+        self.0.f(x)
+    }
+    fn d1(&self, x: f64) -> f64 {
+        self.0.df(x)
+    }
+    fn d2(&self, x: f64) -> f64 {
+        self.0.d2f(x)
+    }
+    fn enclose(&self, x: Interval) -> Option<[Interval; 4]> {
+        self.0.enclose(x)
+    }
 }
 
-/// [`tight`], and the enclosures at the midpoint it used (for the interval Newton step).
-#[allow(clippy::float_cmp)] // a box of one point is exactly that
-fn tight_and_mid<F: Flux + ?Sized>(
-    flux: &F,
-    a: f64,
-    b: f64,
-) -> Option<([Interval; 4], [Interval; 4])> {
-    let x = Interval::new(a, b);
-    let j = flux.enclose(x)?;
-    if a == b {
-        return Some((j, j));
-    }
-    let m = 0.5 * (a + b);
-    let p = flux.enclose(Interval::point(m))?;
-    let r = x - Interval::point(m);
-    let r2 = crate::expr::Scalar::powi(r, 2);
-    let half = Interval::point(0.5);
-    let meet = |nat: Interval, taylor: Interval| nat.intersect(taylor).unwrap_or(nat);
-    Some((
-        [
-            meet(j[0], p[0] + p[1] * r + half * j[2] * r2),
-            meet(j[1], p[1] + p[2] * r + half * j[3] * r2),
-            meet(j[2], p[2] + j[3] * r),
-            j[3],
-        ],
-        p,
-    ))
+/// Enclosures of F, F', F'', F''' on `[a, b]`, tightened by the Taylor forms at the midpoint.
+fn tight<F: Flux + ?Sized>(flux: &F, a: f64, b: f64) -> Option<[Interval; 4]> {
+    enclosure::tight(&AsEnclosed(flux), a, b)
 }
 
 /// Prove (2.13) on [0, 1] by bisection: F, F', F'' bounded and F > 0 inside. `f_size` is
@@ -206,195 +191,22 @@ fn not_proven(flux: &str, lo: f64, hi: f64, why: Unproven) -> Error {
     }
 }
 
-/// The parts of `[a, b]` that can hold a root of g, by the interval Newton operator
-/// N = m - g(m) / g'(X) (Moore 1966; Hansen's extended division when 0 is in g'(X)):
-/// by the mean value theorem every root x of g in X satisfies x = m - g(m) / g'(xi) for
-/// some xi in X, so it lies in X ∩ N. `gm` encloses g at the midpoint m, `dg` encloses
-/// g' on X. Returns at most two boxes; a piece wider than half of X is bisected, so the
-/// boxes shrink geometrically whatever the contraction. Also returns whether X is proven
-/// to hold exactly one root: 0 not in g'(X) and N inside the interior of X (then g is
-/// monotone on X and N ⊂ X gives existence).
-fn newton_pieces(a: f64, b: f64, m: f64, gm: Interval, dg: Interval) -> (Vec<(f64, f64)>, bool) {
-    let x = Interval::new(a, b);
-    let mut kept: Vec<Interval> = Vec::with_capacity(2);
-    let mut unique = false;
-    if !(gm.is_bounded() && dg.is_bounded()) {
-        kept.push(x);
-    } else if !dg.contains(0.0) {
-        let n = Interval::point(m) - gm / dg;
-        unique = n.lo > a && n.hi < b;
-        kept.extend(x.intersect(n));
-    } else if gm.contains(0.0) {
-        kept.push(x); // no information: 0 in both
-    } else {
-        // g(m) != 0 and 0 in g'(X): g(m) / g'(X) = (-inf, u] ∪ [l, inf) with u < 0 < l
-        // (a piece is absent when g'(X) ends at 0), so the roots lie in
-        // [a, m - l] ∪ [m - u, b]: the gap around m is free of roots.
-        let g = if gm.lo > 0.0 { gm.lo } else { gm.hi };
-        let (u, l) = if g > 0.0 {
-            (
-                (dg.lo < 0.0).then(|| (g / dg.lo).next_up()),
-                (dg.hi > 0.0).then(|| (g / dg.hi).next_down()),
-            )
-        } else {
-            (
-                (dg.hi > 0.0).then(|| (g / dg.hi).next_up()),
-                (dg.lo < 0.0).then(|| (g / dg.lo).next_down()),
-            )
-        };
-        if let Some(l) = l {
-            kept.extend(x.intersect(Interval::new(f64::NEG_INFINITY, (m - l).next_up())));
-        }
-        if let Some(u) = u {
-            kept.extend(x.intersect(Interval::new((m - u).next_down(), f64::INFINITY)));
-        }
-    }
-    let mut out = Vec::with_capacity(4);
-    for k in kept {
-        if k.width() > 0.5 * (b - a) {
-            let c = k.mid();
-            out.push((k.lo, c));
-            out.push((c, k.hi));
-        } else {
-            out.push((k.lo, k.hi));
-        }
-    }
-    (out, unique)
-}
-
 /// The global maximum of a validated flux by branch and bound: `(phi_max, boxes)`, or
-/// `None` if the flux has no enclosures or the budget ran out.
+/// `None` if the flux has no enclosures or the budget ran out ([`enclosure::maximum`]).
 pub fn maximum<F: Flux + ?Sized>(flux: &F) -> Option<(f64, usize)> {
-    flux.enclose(Interval::point(0.5))?;
-    let mut best_x = 0.5;
-    let mut best = flux.f(0.5);
-    let mut stack = vec![(0.0f64, 1.0f64)];
-    let mut boxes = 0;
-    let consider = |x: f64, best: &mut f64, best_x: &mut f64| {
-        let v = flux.f(x);
-        if v > *best {
-            *best = v;
-            *best_x = x;
-        }
-    };
-    while let Some((a, b)) = stack.pop() {
-        boxes += 1;
-        if boxes > MAX_BOXES {
-            return None;
-        }
-        let m = 0.5 * (a + b);
-        consider(m, &mut best, &mut best_x);
-        let (e, at_m) = tight_and_mid(flux, a, b)?;
-        if e[0].hi < best {
-            continue; // cannot hold the maximum
-        }
-        if e[1].lo > 0.0 || e[1].hi < 0.0 {
-            continue; // monotone: its maximum is at an end, examined by a neighbour
-        }
-        if e[2].hi < 0.0 {
-            // Strictly concave: at most one critical point, the box's maximum.
-            let (ga, gb) = (flux.df(a), flux.df(b));
-            if ga >= 0.0 && gb <= 0.0 {
-                let x = crate::numerics::brent("F' (maximum)", a, b, |x| flux.df(x)).unwrap_or(m);
-                consider(x, &mut best, &mut best_x);
-            }
-            continue;
-        }
-        if e[2].lo > 0.0 {
-            // Strictly convex: a critical point here is a minimum, and the maximum of F on
-            // [0, 1] (F = 0 at the ends, > 0 inside) is an interior critical point.
-            continue;
-        }
-        if b - a < MIN_BOX_WIDTH {
-            continue; // the midpoint was considered
-        }
-        // The global maximum is a root of F': keep the parts of the box that can hold one.
-        let (pieces, _) = newton_pieces(a, b, m, at_m[1], e[2]);
-        for (lo, hi) in pieces.into_iter().rev() {
-            stack.push((lo, hi));
-        }
-    }
-    // Root finding on F' locates the peak to a few ulps; on a feature of width 1e-10 one
-    // ulp of phi is 1e-12 of F. Step ulp by ulp while F grows.
-    for step in [f64::next_up, f64::next_down] {
-        for _ in 0..MAX_ULP_STEPS {
-            let x = step(best_x);
-            if !(0.0..=1.0).contains(&x) || flux.f(x) <= best {
-                break;
-            }
-            best_x = x;
-            best = flux.f(x);
-        }
-    }
-    Some((best_x, boxes))
+    enclosure::maximum(&AsEnclosed(flux))
 }
-
-/// Ulp steps of the final hill climb of [`maximum`] in each direction.
-const MAX_ULP_STEPS: usize = 64;
 
 /// Every sign change of F'' in (0, 1), ascending, each once, with the boxes used; `None`
-/// if the flux has no enclosures or the budget ran out.
+/// if the flux has no enclosures or the budget ran out ([`enclosure::inflections`]).
 pub fn inflections<F: Flux + ?Sized>(flux: &F) -> Option<(Vec<f64>, usize)> {
-    inflections_checked(flux).map(|(r, b, _)| (r, b))
+    enclosure::inflections(&AsEnclosed(flux))
 }
 
 /// [`inflections`], and whether each root was isolated alone in a box where F''' has one
 /// sign ([`Certificate::inflections_unique`]).
 pub fn inflections_checked<F: Flux + ?Sized>(flux: &F) -> Option<(Vec<f64>, usize, bool)> {
-    flux.enclose(Interval::point(0.5))?;
-    let mut unique = true;
-    let mut roots: Vec<f64> = Vec::new();
-    let mut stack = vec![(0.0f64, 1.0f64)];
-    let mut boxes = 0;
-    while let Some((a, b)) = stack.pop() {
-        boxes += 1;
-        if boxes > MAX_BOXES {
-            return None;
-        }
-        let (e, at_m) = tight_and_mid(flux, a, b)?;
-        if e[2].lo > 0.0 || e[2].hi < 0.0 {
-            continue; // F'' of one sign
-        }
-        let (ga, gb) = (flux.d2f(a), flux.d2f(b));
-        // A zero exactly at the left end (the dyadic splits hit phi = 1/2 exactly, the
-        // inflection of phi (1 - phi)^3) counts for this box when F'' changes sign there.
-        let left = if ga == 0.0 && a > 0.0 {
-            flux.d2f((a - MIN_BOX_WIDTH).max(0.0))
-        } else {
-            ga
-        };
-        let changes = (left < 0.0 && gb > 0.0) || (left > 0.0 && gb < 0.0);
-        if changes && ga == 0.0 {
-            roots.push(a); // found again from the sub-boxes at a: removed by the dedup
-        }
-        if e[3].lo > 0.0 || e[3].hi < 0.0 {
-            // F'' monotone on the box: one root if the ends differ in sign.
-            if changes && ga != 0.0 {
-                if let Ok(x) = crate::numerics::brent("F'' (inflection)", a, b, |x| flux.d2f(x)) {
-                    roots.push(x);
-                }
-            }
-            continue;
-        }
-        let m = 0.5 * (a + b);
-        if b - a < MIN_BOX_WIDTH {
-            if changes {
-                roots.push(m);
-                unique = false;
-            }
-            continue;
-        }
-        // F'' is not monotone here: keep the parts of the box that can hold a root of F''.
-        let (pieces, _) = newton_pieces(a, b, m, at_m[2], e[3]);
-        for (lo, hi) in pieces.into_iter().rev() {
-            stack.push((lo, hi));
-        }
-    }
-    roots.retain(|&x| x > 0.0 && x < 1.0);
-    roots.sort_by(f64::total_cmp);
-    // A root on the border of two boxes is found from both: keep one.
-    roots.dedup_by(|x, y| (*x - *y).abs() <= 4.0 * MIN_BOX_WIDTH);
-    Some((roots, boxes, unique))
+    enclosure::inflections_checked(&AsEnclosed(flux))
 }
 
 /// Validate, find the maximum and the inflections: the certificate of a flux with
@@ -424,7 +236,7 @@ pub fn certify<F: Flux + ?Sized>(flux: &F, f_size: f64) -> Result<Option<Certifi
 /// [`END_ZERO_RTOL`] of `u_size` suffices (no slip, u = 0 at a wall, is allowed, and its
 /// enclosure may straddle 0 by rounding). Returns the number of boxes used.
 #[allow(clippy::float_cmp)] // boxes touch the ends 0 and 1 exactly (bisection of [0, 1])
-pub fn prove_profile(name: &str, tape: &crate::expr::TaylorTape, u_size: f64) -> Result<usize> {
+pub fn prove_profile(name: &str, tape: &segflux_expr::TaylorTape, u_size: f64) -> Result<usize> {
     let tol = END_ZERO_RTOL * u_size;
     let bad = |message: String| Error::BadFamily {
         family: name.to_string(),

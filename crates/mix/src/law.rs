@@ -9,7 +9,7 @@
 //!   concentration): no evaluation at all; validated by its value (finite, > 0);
 //! * **one variable** (a single identifier, e.g. the cubic's `1 - gamma * phi_s`): g and
 //!   dg/dphi compiled together into a [`Tape`]; validated by **interval arithmetic**
-//!   ([`segflux_generic::interval`] through a [`TaylorTape`]): adaptive bisection of [0, 1]
+//!   ([`segflux_expr::interval`] through a [`TaylorTape`]): adaptive bisection of [0, 1]
 //!   proves g finite everywhere and > 0 inside, with g >= 0 within
 //!   [`END_ZERO_RTOL`] of its size on the end boxes (a law such as `1 - phi_s` may vanish
 //!   where its variable is 1, where the pair flux vanishes anyway). Every value of the
@@ -25,10 +25,10 @@
 //!   variables are not available from the expression engine, so this is a sampled check,
 //!   not a proof: a feature narrower than 1/M (a spike of width 1e-3) can pass it.
 
+use segflux_expr::enclosure::{MAX_BOXES, MIN_BOX_WIDTH};
+use segflux_expr::Interval;
+use segflux_expr::{Expr, Tape, TaylorTape};
 use segflux_generic::analysis::END_ZERO_RTOL;
-use segflux_generic::expr::{Expr, Tape, TaylorTape};
-use segflux_generic::interval::Interval;
-use segflux_generic::rigorous::{MAX_BOXES, MIN_BOX_WIDTH};
 
 use crate::error::{composition_text, Error, Result};
 

@@ -28,7 +28,7 @@
 
 use std::collections::BTreeMap;
 
-use segflux_generic::expr::{self, Expr};
+use segflux_expr::{self as expr, Expr};
 use segflux_generic::family::ParameterSpec;
 use serde::{Deserialize, Serialize};
 

@@ -48,7 +48,7 @@ pub fn clip(text: &str, max: usize) -> String {
 /// text was cut. Tabs and line breaks are shown as spaces so that the caret stays aligned.
 ///
 /// ```
-/// use segflux_generic::expr::excerpt;
+/// use segflux_expr::excerpt;
 /// let (line, caret) = excerpt("phi * (1 - phi", 15);
 /// assert_eq!(line, "phi * (1 - phi");
 /// assert_eq!(caret, "              ^");

@@ -1,3 +1,13 @@
+//! segflux-expr: formulas of one or more variables, with no knowledge of segregation.
+//!
+//! - parsing ([`parse`], errors with their column), exact symbolic derivatives
+//!   ([`Expr::diff`]), compiled evaluation ([`Tape`]) and Taylor jets ([`TaylorTape`]);
+//! - [`interval`]: outward-rounded interval arithmetic, so that a tape evaluated on an
+//!   [`Interval`] encloses every value of the formula there;
+//! - [`enclosure`]: rigorous searches on [0, 1] built on those enclosures (the global
+//!   maximum, every sign change of the second derivative), for any function that can
+//!   enclose itself and its first three derivatives ([`Enclose`]).
+//!
 //! Formula expressions: parsing, exact symbolic derivatives, compiled evaluation.
 //!
 //! Flux functions are written by users as text, e.g. `"phi * (1 - phi) * (1 - gamma * phi)"`.
@@ -14,7 +24,7 @@
 //! `known` shadows a constant). Whitespace is ignored.
 //!
 //! ```
-//! use segflux_generic::expr::{parse, Tape};
+//! use segflux_expr::{parse, Tape};
 //! let f = parse("phi * (1 - phi) * (1 - gamma * phi)", &["phi", "gamma"]).unwrap();
 //! let df = f.diff("phi");
 //! let g = [("gamma", 0.9)];
@@ -24,9 +34,14 @@
 //! assert!((out[0] - 0.5 * 0.5 * 0.55).abs() < 1e-15);
 //! ```
 
+#![warn(missing_docs)]
+#![deny(clippy::float_cmp)]
+
 mod collect;
 mod diff;
 mod display;
+pub mod enclosure;
+pub mod interval;
 mod jet;
 mod parse;
 mod poly;
@@ -38,6 +53,8 @@ mod tests;
 use std::collections::BTreeSet;
 
 pub use diff::MAX_DERIVATIVE_NODES;
+pub use enclosure::Enclose;
+pub use interval::Interval;
 pub use jet::{Jet, Scalar};
 pub use parse::{
     clip, excerpt, parse, ParseError, ELLIPSIS, MAX_DEPTH, MAX_FORMULA_CHARS, MAX_NESTING,
@@ -51,8 +68,8 @@ pub fn is_function_name(name: &str) -> bool {
 }
 
 /// The ascending coefficients of `e` as a polynomial in `var`, or `None` if it is not one
-/// (exact symbolic expansion, see `poly.rs`).
-pub(crate) fn polynomial_coefficients(e: &Expr, var: &str) -> Option<Vec<f64>> {
+/// (exact symbolic expansion).
+pub fn polynomial_coefficients(e: &Expr, var: &str) -> Option<Vec<f64>> {
     poly::to_poly(e, var)
 }
 

@@ -1,6 +1,6 @@
 //! Outward-rounded interval arithmetic for rigorous enclosures of a formula and its
-//! derivatives over a whole interval of phi (through [`crate::expr::Jet`] on a
-//! [`crate::expr::TaylorTape`]).
+//! derivatives over a whole interval of phi (through [`crate::Jet`] on a
+//! [`crate::TaylorTape`]).
 //!
 //! Own implementation rather than a crate: the validation needs only the operations of the
 //! tape (about twenty), with a policy a general crate does not have (an undefined value, e.g.
@@ -16,7 +16,7 @@
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use crate::expr::Scalar;
+use crate::Scalar;
 
 /// Ulps by which a result of the platform's exp, ln, sin, cos, tanh, sqrt or pow is widened
 /// on each side: twice the documented worst case of glibc's libm (2 ulps) for these.
@@ -322,7 +322,7 @@ impl Scalar for Interval {
     }
 
     fn sign(self) -> Interval {
-        let s = |x: f64| crate::expr::Scalar::sign(x);
+        let s = |x: f64| crate::Scalar::sign(x);
         Interval::new(s(self.lo), s(self.hi))
     }
 
@@ -388,7 +388,7 @@ fn sqr(x: Interval) -> Interval {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::expr::{parse, TaylorTape};
+    use crate::{parse, TaylorTape};
 
     /// Every enclosure must contain the f64 values at sample points of the box (which are
     /// within an ulp or so of the exact values; the enclosure is widened by at least that).
