@@ -9,7 +9,7 @@
 //! - For a cubic, the line through (phi, F(phi)) tangent at phi° meets F in the roots
 //!   {phi, phi°, phi°}; their sum is (1 + g)/g (Vieta), which is (3.7).
 
-use segflux_generic::{Flux, FluxAnalysis, SegregationVelocities};
+use segflux_generic::{Flux, FluxAnalysis, FluxFingerprint, SegregationVelocities};
 
 use crate::error::{check_gamma, Result};
 
@@ -172,6 +172,7 @@ pub fn analyse(gamma: f64) -> Result<FluxAnalysis> {
         inflections: phi_inf(gamma).into_iter().collect(),
         phi_c: phi_c(gamma),
         phi_d: phi_d(gamma),
+        fingerprint: Some(FluxFingerprint::of(&Cubic { gamma }, phi_max(gamma))),
     })
 }
 
@@ -297,6 +298,34 @@ mod tests {
         assert_eq!(Cubic { gamma: 1.0 }.df(1.0).to_bits(), 0.0f64.to_bits());
         assert_eq!(phi_d(1.0), Some(0.0));
         assert!(analyse(1.5).is_err() && analyse(-0.1).is_err());
+    }
+
+    /// The fingerprints of the two engines accept each other's flux (the closed form and
+    /// the compiled formula of the built-in family differ only by rounding), and refuse
+    /// the cubic with gamma moved by 1e-8.
+    #[test]
+    fn fingerprints_accept_the_same_flux_from_either_engine() {
+        let family = generic::FluxFamily::load("cubic").unwrap();
+        for &g in GAMMAS {
+            let expr = family.instantiate(&[("gamma".into(), g)]).unwrap();
+            let closed = analyse(g).unwrap();
+            let gen = generic::analyse(&expr).unwrap();
+            assert!(closed.check_flux(&expr).is_ok(), "g {g}");
+            assert!(gen.check_flux(&Cubic { gamma: g }).is_ok(), "g {g}");
+            let sol = crate::solve_graded(g, 0.2, 0.5).unwrap();
+            assert!(
+                generic::Field::phi_at(&sol, &expr, 1.0, 0.5).is_ok(),
+                "g {g}"
+            );
+            let moved = Cubic {
+                gamma: if g < 0.5 { g + 1e-8 } else { g - 1e-8 },
+            };
+            assert!(closed.check_flux(&moved).is_err(), "g {g}");
+            assert!(
+                generic::Field::phi_at(&sol, &moved, 1.0, 0.5).is_err(),
+                "g {g}"
+            );
+        }
     }
 
     #[test]

@@ -488,6 +488,16 @@ const PINCH_SEARCH_OFFSET: f64 = 1e-6;
 ///
 /// Errors: gamma outside [0, 1], psi_A not strictly inside (0, 1), S_r not positive.
 pub fn solve_graded(gamma: f64, psi_a: f64, sr: f64) -> Result<GradedSolution> {
+    let mut sol = construct(gamma, psi_a, sr)?;
+    sol.fingerprint = Some(segflux_generic::FluxFingerprint::of(
+        &crate::Cubic { gamma },
+        crate::analysis::phi_max(gamma),
+    ));
+    Ok(sol)
+}
+
+/// [`solve_graded`] before it records the fingerprint of its flux.
+fn construct(gamma: f64, psi_a: f64, sr: f64) -> Result<GradedSolution> {
     check_gamma(gamma)?;
     check_open_unit("psi_a", psi_a)?;
     check_sr(sr)?;

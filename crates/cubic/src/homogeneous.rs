@@ -69,6 +69,16 @@ pub(crate) fn ef_point(gamma: f64, phi0: f64, sr: f64, phi: f64) -> Point {
 ///
 /// Errors: gamma outside [0, 1], phi0 not strictly inside (0, 1), S_r not positive.
 pub fn solve_homogeneous(gamma: f64, phi0: f64, sr: f64) -> Result<HomogeneousSolution> {
+    let mut sol = construct(gamma, phi0, sr)?;
+    sol.fingerprint = Some(segflux_generic::FluxFingerprint::of(
+        &crate::Cubic { gamma },
+        crate::analysis::phi_max(gamma),
+    ));
+    Ok(sol)
+}
+
+/// [`solve_homogeneous`] before it records the fingerprint of its flux.
+fn construct(gamma: f64, phi0: f64, sr: f64) -> Result<HomogeneousSolution> {
     check_gamma(gamma)?;
     check_open_unit("phi0", phi0)?;
     check_sr(sr)?;
@@ -153,6 +163,7 @@ pub fn solve_homogeneous(gamma: f64, phi0: f64, sr: f64) -> Result<HomogeneousSo
         xi_f: f.xi,
         waves,
         mirrored: None,
+        fingerprint: None,
     })
 }
 

@@ -114,6 +114,11 @@ pub struct FluxAnalysis {
     pub phi_c: Option<f64>,
     /// phi_D, the concentration whose image point is 1 (3.9); `None` if it does not exist.
     pub phi_d: Option<f64>,
+    /// The fingerprint of the flux analysed, checked by the functions that take a flux
+    /// beside its analysis. Not serialised: an analysis read back from JSON carries none
+    /// and is not checked.
+    #[serde(skip)]
+    pub fingerprint: Option<crate::fingerprint::FluxFingerprint>,
 }
 
 /// Where the single inflection point of a singly non-convex flux lies against its maximum.
@@ -138,6 +143,17 @@ impl InflectionSide {
 }
 
 impl FluxAnalysis {
+    /// `Ok` if `flux` is the flux this analysis was computed for (its [`Self::fingerprint`]
+    /// matches; an analysis without one is not checked), otherwise
+    /// [`Error::MalformedSolution`] with [`crate::error::Defect::OtherFlux`].
+    pub fn check_flux<F: Flux + ?Sized>(&self, flux: &F) -> Result<()> {
+        crate::fingerprint::check_flux(
+            &self.fingerprint,
+            flux,
+            crate::fingerprint::Recorded::Analysis,
+        )
+    }
+
     /// Which side of phi_max the single inflection point lies on; `None` for a convex flux
     /// or one with several inflection points.
     pub fn inflection_side(&self) -> Option<InflectionSide> {
@@ -188,6 +204,7 @@ pub fn analyse<F: Flux + ?Sized>(flux: &F) -> Result<FluxAnalysis> {
         inflections,
         phi_c: None,
         phi_d: None,
+        fingerprint: Some(crate::fingerprint::FluxFingerprint::of(flux, phi_max)),
     };
     if !convex {
         a.phi_c = image_point(flux, &a, 1.0)?;
@@ -214,6 +231,7 @@ fn tangent_chord<F: Flux + ?Sized>(flux: &F, phi: f64, f_phi: f64, y: f64) -> (f
 /// safeguarded Newton. With several candidates (fluxes with several inflections) the one
 /// nearest to phi is returned.
 pub fn image_point<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis, phi: f64) -> Result<Option<f64>> {
+    a.check_flux(flux)?;
     image_point_with(flux, &a.inflections, phi)
 }
 

@@ -363,7 +363,8 @@ pub enum Error {
         source: OdeError,
     },
     /// A solution value (e.g. one deserialised from JSON, or built by hand) is not one the
-    /// solvers produce, so it cannot be evaluated.
+    /// solvers produce, so it cannot be evaluated; or a solution or an analysis is given
+    /// with a flux other than the one it was computed for ([`Defect::OtherFlux`]).
     #[error("malformed solution: {defect}")]
     MalformedSolution {
         /// What is wrong with it.
@@ -520,9 +521,21 @@ impl std::fmt::Display for Structure {
 }
 
 /// What is wrong with a malformed solution (see [`Error::MalformedSolution`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub enum Defect {
+    /// A solution or an analysis was given with a flux other than the one it was computed
+    /// for: the flux's fingerprint ([`crate::FluxFingerprint`]) differs at `phi`.
+    OtherFlux {
+        /// What recorded the fingerprint.
+        recorded: crate::fingerprint::Recorded,
+        /// Where the values differ.
+        phi: f64,
+        /// F(phi) of the flux it was computed for.
+        was: f64,
+        /// F(phi) of the flux given.
+        given: f64,
+    },
     /// A profile with no pieces.
     EmptyProfile,
     /// A non-centred fan where only constants and centred fans can be.
@@ -535,14 +548,27 @@ pub enum Defect {
 
 impl std::fmt::Display for Defect {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
+        let text = match self {
+            Defect::OtherFlux {
+                recorded,
+                phi,
+                was,
+                given,
+            } => {
+                return write!(
+                    f,
+                    "the {recorded} was computed for another flux: F({phi}) = {was:e} for that \
+                     flux, {given:e} for the flux given"
+                )
+            }
             Defect::EmptyProfile => "a profile with no pieces",
             Defect::UnexpectedNonCentredFan => {
                 "a non-centred fan where only constants and centred fans arise"
             }
             Defect::WavesDoNotMatchRegime => "its waves do not match its regime",
             Defect::NoDeCurve => "a non-centred fan without the semi-shock DE it leaves",
-        })
+        };
+        f.write_str(text)
     }
 }
 

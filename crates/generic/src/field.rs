@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::analysis::image_point_with;
 use crate::error::{Defect, Error, Result};
+use crate::fingerprint::{check_flux, Recorded};
 use crate::flux::Flux;
 use crate::graded::{xi_bf, xi_cf};
 use crate::homogeneous::slope_at_one;
@@ -63,6 +64,10 @@ pub struct Profile {
 }
 
 /// Evaluation of an exact solution anywhere.
+///
+/// Each method takes the flux the solution was computed for; the solutions of the solvers
+/// record its fingerprint ([`crate::FluxFingerprint`]) and refuse another flux with
+/// [`Error::MalformedSolution`] ([`Defect::OtherFlux`]).
 pub trait Field {
     /// The segregation number S_r of the solution.
     fn sr(&self) -> f64;
@@ -272,18 +277,21 @@ impl Field for HomogeneousSolution {
         self.sr
     }
     fn mass_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<f64> {
+        check_flux(&self.fingerprint, flux, Recorded::Solution)?;
         match &self.mirrored {
             Some(m) => crate::mirror::mass_at(&Unmirrored(m.as_ref()), flux, xi),
             None => profile_mass(&Unmirrored(self), flux, xi),
         }
     }
     fn profile_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<Profile> {
+        check_flux(&self.fingerprint, flux, Recorded::Solution)?;
         match &self.mirrored {
             Some(m) => crate::mirror::profile_at(&Unmirrored(m.as_ref()), flux, xi),
             None => self.profile_direct(flux, xi),
         }
     }
     fn eval_law<F: Flux + ?Sized>(&self, flux: &F, law: &Law, xi: f64, psi: f64) -> Result<f64> {
+        check_flux(&self.fingerprint, flux, Recorded::Solution)?;
         match &self.mirrored {
             Some(m) => crate::mirror::eval_law(&Unmirrored(m.as_ref()), flux, law, xi, psi),
             None => self.eval_law_direct(flux, law, xi, psi),
@@ -415,18 +423,21 @@ impl Field for GradedSolution {
         self.sr
     }
     fn mass_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<f64> {
+        check_flux(&self.fingerprint, flux, Recorded::Solution)?;
         match &self.mirrored {
             Some(m) => crate::mirror::mass_at(&Unmirrored(m.as_ref()), flux, xi),
             None => profile_mass(&Unmirrored(self), flux, xi),
         }
     }
     fn profile_at<F: Flux + ?Sized>(&self, flux: &F, xi: f64) -> Result<Profile> {
+        check_flux(&self.fingerprint, flux, Recorded::Solution)?;
         match &self.mirrored {
             Some(m) => crate::mirror::profile_at(&Unmirrored(m.as_ref()), flux, xi),
             None => self.profile_direct(flux, xi),
         }
     }
     fn eval_law<F: Flux + ?Sized>(&self, flux: &F, law: &Law, xi: f64, psi: f64) -> Result<f64> {
+        check_flux(&self.fingerprint, flux, Recorded::Solution)?;
         match &self.mirrored {
             Some(m) => crate::mirror::eval_law(&Unmirrored(m.as_ref()), flux, law, xi, psi),
             None => self.eval_law_direct(flux, law, xi, psi),

@@ -61,6 +61,7 @@
 
 use crate::analysis::FluxAnalysis;
 use crate::error::{Error, Result, Structure};
+use crate::fingerprint::FluxFingerprint;
 use crate::flux::Flux;
 use crate::homogeneous::{check_open_unit, construction_class, slope_at_one, straight};
 use crate::numerics::{brent, newton_bracketed};
@@ -133,6 +134,7 @@ pub fn graded_regime<F: Flux + ?Sized>(
     a: &FluxAnalysis,
     psi_a: f64,
 ) -> Result<(GradedRegime, Option<f64>)> {
+    a.check_flux(flux)?;
     if crate::mirror::is_mirrored(a) {
         return crate::mirror::graded_regime(flux, a, psi_a);
     }
@@ -193,6 +195,10 @@ pub const FLAT_AT_ONE_RTOL: f64 = 1e-12;
 ///
 /// Below psi_A* (DE reaches phi_C before CE exists) the pinched structure of the module
 /// documentation: G, the shock GH by (GH) below, H, the shock HF by the EF equation from H.
+///
+/// `a` must be the analysis of `flux`: another flux's analysis is refused
+/// ([`crate::error::Defect::OtherFlux`]), and the solution records the fingerprint of
+/// `flux`, which its [`crate::Field`] methods check.
 pub fn solve_graded<F: Flux + ?Sized>(
     flux: &F,
     a: &FluxAnalysis,
@@ -216,6 +222,19 @@ pub(crate) struct GradedWork {
 
 /// [`solve_graded`] with its [`GradedWork`].
 pub(crate) fn solve_graded_counted<F: Flux + ?Sized>(
+    flux: &F,
+    a: &FluxAnalysis,
+    psi_a: f64,
+    sr: f64,
+) -> Result<(GradedSolution, GradedWork)> {
+    a.check_flux(flux)?;
+    let (mut sol, work) = construct_graded(flux, a, psi_a, sr)?;
+    sol.fingerprint = Some(FluxFingerprint::of(flux, a.phi_max));
+    Ok((sol, work))
+}
+
+/// [`solve_graded_counted`] without the check and the fingerprint.
+fn construct_graded<F: Flux + ?Sized>(
     flux: &F,
     a: &FluxAnalysis,
     psi_a: f64,

@@ -3,6 +3,7 @@
 
 use crate::analysis::{image_point, FluxAnalysis};
 use crate::error::{Error, Result};
+use crate::fingerprint::FluxFingerprint;
 use crate::flux::Flux;
 use crate::solution::{wave_params, HomogeneousRegime, HomogeneousSolution, Point, Wave, WaveKind};
 
@@ -75,7 +76,24 @@ pub fn check_open_unit(name: &str, value: f64) -> Result<f64> {
 /// the curved shock EF (5.12) and F (5.13); or the fan at A with phi0 in place of phi0°
 /// (section 5.3). Only F, F' and the image point (3.6) are needed: the EF ODE (5.11)
 /// integrates in closed form for every flux.
+///
+/// `a` must be the analysis of `flux`: another flux's analysis is refused
+/// ([`crate::error::Defect::OtherFlux`]), and the solution records the fingerprint of
+/// `flux`, which its [`crate::Field`] methods check.
 pub fn solve_homogeneous<F: Flux + ?Sized>(
+    flux: &F,
+    a: &FluxAnalysis,
+    phi0: f64,
+    sr: f64,
+) -> Result<HomogeneousSolution> {
+    a.check_flux(flux)?;
+    let mut sol = construct_homogeneous(flux, a, phi0, sr)?;
+    sol.fingerprint = Some(FluxFingerprint::of(flux, a.phi_max));
+    Ok(sol)
+}
+
+/// [`solve_homogeneous`] without the check and the fingerprint.
+fn construct_homogeneous<F: Flux + ?Sized>(
     flux: &F,
     a: &FluxAnalysis,
     phi0: f64,
@@ -116,6 +134,7 @@ pub fn solve_homogeneous<F: Flux + ?Sized>(
                 xi_f,
                 waves,
                 mirrored: None,
+                fingerprint: None,
             })
         }
         HomogeneousRegime::SemiShock | HomogeneousRegime::Fan => {
@@ -175,6 +194,7 @@ pub fn solve_homogeneous<F: Flux + ?Sized>(
                 xi_f,
                 waves,
                 mirrored: None,
+                fingerprint: None,
             })
         }
     }

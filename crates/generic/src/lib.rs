@@ -49,6 +49,7 @@ pub mod analysis;
 pub mod error;
 pub mod family;
 pub mod field;
+pub mod fingerprint;
 pub mod flux;
 pub mod graded;
 pub mod homogeneous;
@@ -77,6 +78,7 @@ pub use analysis::{
 pub use error::{Error, Result};
 pub use family::{load_flux, ExprFlux, FluxFamily};
 pub use field::{Field, Law, Piece, Profile};
+pub use fingerprint::FluxFingerprint;
 pub use flux::{
     characteristic_speed, segregation_velocities, shock_speed, Flux, FnFlux, Quadratic,
     SegregationVelocities,

@@ -236,6 +236,7 @@ pub fn mirror_analysis<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis) -> Result<F
         inflections: a.inflections.iter().rev().map(|x| 1.0 - x).collect(),
         phi_c: None,
         phi_d: None,
+        fingerprint: Some(crate::fingerprint::FluxFingerprint::of(&m, 1.0 - a.phi_max)),
     };
     if !b.convex {
         b.phi_c = image_point(&m, &b, 1.0)?;
@@ -359,6 +360,7 @@ fn reflect_homogeneous(inner: HomogeneousSolution, phi0: f64) -> HomogeneousSolu
             .map(|w| reflect_wave(w, ('A', 'B')))
             .collect(),
         mirrored: Some(Box::new(inner)),
+        fingerprint: None,
     }
 }
 

@@ -22,7 +22,8 @@
 //! What is neither here nor at the crate root is an implementation detail of the generic
 //! engine that may change without notice, even where a module still shows it.
 
-pub use crate::error::{check_positive, check_unit, Error, Structure};
+pub use crate::error::{check_positive, check_unit, Defect, Error, Structure};
+pub use crate::fingerprint::FluxFingerprint;
 pub use crate::model::{Engine, Regime};
 pub use crate::numerics::{brent, newton_bracketed};
 pub use crate::solution::{

@@ -438,6 +438,11 @@ pub struct HomogeneousSolution {
     /// (phi = 1 - phi~(xi, 1 - psi)), which evaluates the field. See [`crate::mirror`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mirrored: Option<Box<HomogeneousSolution>>,
+    /// The fingerprint of the flux the solution was computed for, checked by the
+    /// [`crate::Field`] methods against the flux they are given. Not serialised: a
+    /// solution read back from JSON (or built by hand with `None`) is not checked.
+    #[serde(skip)]
+    pub fingerprint: Option<crate::fingerprint::FluxFingerprint>,
 }
 
 /// The exact solution of the normally graded inflow problem, section 6: phi = 1 above
@@ -497,6 +502,11 @@ pub struct GradedSolution {
     /// [`crate::mirror`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mirrored: Option<Box<GradedSolution>>,
+    /// The fingerprint of the flux the solution was computed for, checked by the
+    /// [`crate::Field`] methods against the flux they are given. Not serialised: a
+    /// solution read back from JSON (or built by hand with `None`) is not checked.
+    #[serde(skip)]
+    pub fingerprint: Option<crate::fingerprint::FluxFingerprint>,
 }
 
 impl GradedSolution {
@@ -534,6 +544,7 @@ impl GradedSolution {
             ef: None,
             waves: Vec::new(),
             mirrored: None,
+            fingerprint: None,
         }
     }
 
