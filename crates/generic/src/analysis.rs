@@ -12,7 +12,7 @@ use crate::numerics::{newton_bracketed, sign_changes};
 /// sin(pi phi) give F(1) ~ 1e-16 by rounding, which (2.13) must not reject.
 pub const END_ZERO_RTOL: f64 = 1e-12;
 /// Interior points where validation checks F > 0 and finite derivatives.
-pub const VALIDATION_POINTS: usize = 256;
+pub(crate) const VALIDATION_POINTS: usize = 256;
 
 /// Check a flux against (2.13): F(0) = F(1) = 0, F > 0 and F, F', F'' finite inside, and
 /// F' finite at the ends (the characteristic speeds at the walls, (4.7)).
@@ -307,12 +307,12 @@ pub(crate) fn image_point_with<F: Flux + ?Sized>(
 
 /// |G| at a wall below this fraction of the flux's scale counts as zero: G's rounding there
 /// is a few ulps of F(phi) and F'.
-pub const IMAGE_END_RTOL: f64 = 1e-13;
+pub(crate) const IMAGE_END_RTOL: f64 = 1e-13;
 
 /// Within this distance of an inflection point the image point is found from the
 /// integral form K of (3.6) (see [`image_point`]): G is O(d^3) there and its rounding
 /// of ~1e-16 would bound the image's accuracy by ~(1e-16)^(1/3) relative.
-pub const NEAR_INFLECTION: f64 = 1e-2;
+pub(crate) const NEAR_INFLECTION: f64 = 1e-2;
 
 /// 8-point Gauss-Legendre on [0, 1]: exact for polynomial F'' up to degree 14, and to
 /// rounding for an analytic F'' over the short intervals (< 2 NEAR_INFLECTION) it is used on.

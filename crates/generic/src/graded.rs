@@ -73,19 +73,19 @@ use crate::solution::{
 
 /// Relative tolerance of the DE and EF integrations: one decade below the 1e-12 wanted on
 /// the key points, which DOP853 reaches in a few dozen steps on these smooth curves.
-pub const CURVE_RTOL: f64 = 1e-13;
+pub(crate) const CURVE_RTOL: f64 = 1e-13;
 /// Absolute tolerance of the same: xi and phi are O(1/S_r) and O(1).
-pub const CURVE_ATOL: f64 = 1e-15;
+pub(crate) const CURVE_ATOL: f64 = 1e-15;
 /// For a double zero of F at 1 the EF integration stops this fraction of [phi_D, phi_E]
 /// short of phi_D, where its equation is singular; 1/xi_EF is linear over that last
 /// stretch, so the continuation to 0 is exact to O(offset^2) ~ 1e-18.
-pub const EF_END_OFFSET: f64 = 1e-9;
+pub(crate) const EF_END_OFFSET: f64 = 1e-9;
 /// For a triple zero of F at 1 the EF (HF) integration, in s = sqrt(phi - phi_D), stops at
 /// this fraction of s at E (or H), where the lens states are within about 1e-4 (1 - phi_E°)
 /// of 1 and F'' there has lost four digits; the rest is the two-term expansion of 1/xi_EF,
 /// c2 s^2 + c3 s^3, whose relative error O((s/s_E)^2) is below 1e-4 over that stretch,
 /// which lies beyond xi = 1e4 xi_E.
-pub const TRIPLE_EF_END_S: f64 = 1e-2;
+pub(crate) const TRIPLE_EF_END_S: f64 = 1e-2;
 /// For F'(1) = 0 the EF (HF) integration, and for a triple zero of F at 1 also GH, stop
 /// where the lens state comes within this of 1: F' (double zero) or F'' (triple zero) is
 /// O(1 - phi°) there and known to only ~1e-10 relative (phi° itself rounds to 1.1e-16),
@@ -93,20 +93,20 @@ pub const TRIPLE_EF_END_S: f64 = 1e-2;
 /// by its two-term expansion at phi_D matched in value and slope (in phi - phi_D for a
 /// double zero, in s for a triple zero, see [`TRIPLE_EF_END_S`]), whose relative error is
 /// O(offset^2); GH not reaching the surface by then is [`Structure::GhMissesSurface`].
-pub const TRIPLE_MIN_GAP: f64 = 1e-6;
+pub(crate) const TRIPLE_MIN_GAP: f64 = 1e-6;
 /// The search for H along GH stops this fraction of [phi_D, phi_C] short of phi_D, where
 /// GH's equation is singular (phi° = 1): H is far from it in every case of the class with
 /// F'(1) < 0, and for F'(1) = 0 psi_GH grows like 1/(phi - phi_D) there.
-pub const GH_END_OFFSET: f64 = 1e-12;
+pub(crate) const GH_END_OFFSET: f64 = 1e-12;
 
 /// xi on the shock CF/CE (6.6) for fan characteristic phi: (1 - psi_A)/(S_r (F - phi F')).
-pub fn xi_cf<F: Flux + ?Sized>(flux: &F, psi_a: f64, sr: f64, phi: f64) -> f64 {
+pub(crate) fn xi_cf<F: Flux + ?Sized>(flux: &F, psi_a: f64, sr: f64, phi: f64) -> f64 {
     let [f, d1] = flux.eval1(phi);
     (1.0 - psi_a) / (sr * (f - phi * d1))
 }
 
 /// xi on the shock BF/BD (6.8) for fan characteristic phi: psi_A/(S_r (F + (1 - phi) F')).
-pub fn xi_bf<F: Flux + ?Sized>(flux: &F, psi_a: f64, sr: f64, phi: f64) -> f64 {
+pub(crate) fn xi_bf<F: Flux + ?Sized>(flux: &F, psi_a: f64, sr: f64, phi: f64) -> f64 {
     let [f, d1] = flux.eval1(phi);
     psi_a / (sr * (f + (1.0 - phi) * d1))
 }
@@ -119,7 +119,7 @@ pub(crate) fn psi_fan(flux: &(impl Flux + ?Sized), psi_a: f64, sr: f64, phi: f64
 /// The left side minus the right side of (6.9) times the denominators:
 /// H(phi) = psi_A (F - phi F') - (1 - psi_A)(F + (1 - phi) F'), zero at phi_F. H is strictly
 /// increasing where F'' < 0 (H' = -F'' (phi psi_A + (1 - phi)(1 - psi_A))).
-pub fn phi_f_residual<F: Flux + ?Sized>(flux: &F, psi_a: f64, phi: f64) -> (f64, f64) {
+pub(crate) fn phi_f_residual<F: Flux + ?Sized>(flux: &F, psi_a: f64, phi: f64) -> (f64, f64) {
     let [f, d1, d2] = flux.eval2(phi);
     let h = psi_a * (f - phi * d1) - (1.0 - psi_a) * (f + (1.0 - phi) * d1);
     let dh = -d2 * (phi * psi_a + (1.0 - phi) * (1.0 - psi_a));
@@ -174,9 +174,9 @@ fn image_slope<F: Flux + ?Sized>(flux: &F, p: f64, dp: f64, q: f64) -> ([f64; 3]
 /// fraction of [phi_D, phi_C] above D from the image point found by root finding and the
 /// first-order Taylor step of (6.15) (its error, O(offset^2), is far below the 1e-13
 /// tolerance). One decade below [`EF_END_OFFSET`], where EF stops.
-pub const DE_START_OFFSET: f64 = 1e-10;
+pub(crate) const DE_START_OFFSET: f64 = 1e-10;
 /// |F''(1)| below this fraction of |F'(0)| counts as zero (see [`DE_START_OFFSET`]).
-pub const FLAT_AT_ONE_RTOL: f64 = 1e-12;
+pub(crate) const FLAT_AT_ONE_RTOL: f64 = 1e-12;
 
 /// Solve the normally graded inflow problem of section 6 for any flux of the paper's class.
 ///

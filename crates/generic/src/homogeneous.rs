@@ -10,7 +10,7 @@ use crate::solution::{wave_params, HomogeneousRegime, HomogeneousSolution, Point
 /// |F'(1)| below this fraction of max |F'| on [0, 1] is a double zero of F at 1 (the cubic
 /// with gamma = 1): the phi = 1 characteristic is then horizontal and F lies at infinity.
 /// Rounding in F'(1) of a formula with an exact double zero is ~1e-16 of its scale.
-pub const DOUBLE_ZERO_RTOL: f64 = 1e-13;
+pub(crate) const DOUBLE_ZERO_RTOL: f64 = 1e-13;
 
 /// Check the flux is in the class the section 5-6 constructions are derived for, and return
 /// its single inflection point phi_inf (None for a convex flux).
@@ -59,7 +59,7 @@ pub fn homogeneous_regime(a: &FluxAnalysis, phi_inf: Option<f64>, phi0: f64) -> 
 }
 
 /// Check an inflow concentration or discontinuity height lies strictly inside (0, 1).
-pub fn check_open_unit(name: &str, value: f64) -> Result<f64> {
+pub(crate) fn check_open_unit(name: &str, value: f64) -> Result<f64> {
     if value > 0.0 && value < 1.0 {
         Ok(value)
     } else {
@@ -202,7 +202,7 @@ fn construct_homogeneous<F: Flux + ?Sized>(
 
 /// A point of the shock EF, (5.12): xi = phi0 / (S_r (F - phi F')), psi = -S_r F' xi; at
 /// phi = 1 this is F (5.13), at infinity (psi = phi0) for a double zero of F at 1.
-pub fn ef_point<F: Flux + ?Sized>(flux: &F, phi0: f64, sr: f64, phi: f64) -> Point {
+pub(crate) fn ef_point<F: Flux + ?Sized>(flux: &F, phi0: f64, sr: f64, phi: f64) -> Point {
     if phi >= 1.0 {
         let d1 = slope_at_one(flux);
         let xi = if d1 == 0.0 {
@@ -218,7 +218,7 @@ pub fn ef_point<F: Flux + ?Sized>(flux: &F, phi0: f64, sr: f64, phi: f64) -> Poi
 }
 
 /// A straight wave from `p` to `q`.
-pub fn straight(name: &str, kind: WaveKind, p: Point, q: Point) -> Wave {
+pub(crate) fn straight(name: &str, kind: WaveKind, p: Point, q: Point) -> Wave {
     Wave {
         name: name.to_string(),
         kind,

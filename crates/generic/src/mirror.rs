@@ -124,7 +124,7 @@ use crate::solution::{GradedSolution, HomogeneousSolution, PinchedParts, Point, 
 /// The reflected flux F~(phi) = F(1 - phi), with F~' = -F'(1 - phi), F~'' = F''(1 - phi),
 /// F~''' = -F'''(1 - phi).
 #[derive(Debug, Clone, Copy)]
-pub struct Mirror<F>(pub F);
+pub(crate) struct Mirror<F>(pub F);
 
 impl<F: Flux> Flux for Mirror<F> {
     fn f(&self, phi: f64) -> f64 {
@@ -203,13 +203,13 @@ impl<F: Flux + ?Sized> Flux for ByRef<'_, F> {
 
 /// Whether the flux of this analysis is in the mirrored class: a single inflection point
 /// in (0, phi_max).
-pub fn is_mirrored(a: &FluxAnalysis) -> bool {
+pub(crate) fn is_mirrored(a: &FluxAnalysis) -> bool {
     a.inflection_side() == Some(InflectionSide::BelowMax)
 }
 
 /// The regime of the graded problem of a mirrored flux (that of the reflected problem) and
 /// phi_F reflected; see [`crate::graded::graded_regime`].
-pub fn graded_regime<F: Flux + ?Sized>(
+pub(crate) fn graded_regime<F: Flux + ?Sized>(
     flux: &F,
     a: &FluxAnalysis,
     psi_a: f64,
@@ -225,7 +225,10 @@ pub fn graded_regime<F: Flux + ?Sized>(
 /// positivity carry over exactly under the reflection, phi_max~ = 1 - phi_max, the same
 /// maximum and normalisation, inflections 1 - x (ascending); phi_C~ and phi_D~ (3.3), (3.9)
 /// are then found on F~ by the same routines as for any flux.
-pub fn mirror_analysis<F: Flux + ?Sized>(flux: &F, a: &FluxAnalysis) -> Result<FluxAnalysis> {
+pub(crate) fn mirror_analysis<F: Flux + ?Sized>(
+    flux: &F,
+    a: &FluxAnalysis,
+) -> Result<FluxAnalysis> {
     let by = ByRef(flux);
     let m = Mirror(&by as &dyn Flux);
     let mut b = FluxAnalysis {
@@ -261,7 +264,7 @@ fn reflect_parameter(name: &str, x: f64) -> Result<f64> {
 
 /// The homogeneous problem (section 5) of a flux of the mirrored class: the reflection of
 /// the problem of F~ with inflow 1 - phi0.
-pub fn solve_homogeneous<F: Flux + ?Sized>(
+pub(crate) fn solve_homogeneous<F: Flux + ?Sized>(
     flux: &F,
     a: &FluxAnalysis,
     phi0: f64,
@@ -278,7 +281,7 @@ pub fn solve_homogeneous<F: Flux + ?Sized>(
 
 /// The normally graded problem (section 6) of a flux of the mirrored class: the reflection
 /// of the graded problem of F~ with the discontinuity at 1 - psi_A.
-pub fn solve_graded<F: Flux + ?Sized>(
+pub(crate) fn solve_graded<F: Flux + ?Sized>(
     flux: &F,
     a: &FluxAnalysis,
     psi_a: f64,
@@ -308,7 +311,7 @@ pub fn solve_graded<F: Flux + ?Sized>(
 }
 
 /// (xi, psi) -> (xi, 1 - psi).
-pub fn reflect_point(p: Point) -> Point {
+pub(crate) fn reflect_point(p: Point) -> Point {
     Point::new(p.xi, 1.0 - p.psi)
 }
 
@@ -408,7 +411,11 @@ fn reflect_graded(inner: GradedSolution, psi_a: f64) -> GradedSolution {
 /// [1 - hi, 1 - lo] (psi = 1 - psi~ = (1 - psi_c) - S_r F'(phi)(xi - xi_c), by
 /// F~'(phi~) = -F'(phi)); a non-centred fan keeps its DE parameters of F~ and is evaluated
 /// through `inner` ([`eval_law`]).
-pub fn profile_at<S: Field, F: Flux + ?Sized>(inner: &S, flux: &F, xi: f64) -> Result<Profile> {
+pub(crate) fn profile_at<S: Field, F: Flux + ?Sized>(
+    inner: &S,
+    flux: &F,
+    xi: f64,
+) -> Result<Profile> {
     let p = inner.profile_at(&Mirror(flux), xi)?;
     let pieces = p
         .pieces
@@ -437,7 +444,7 @@ pub fn profile_at<S: Field, F: Flux + ?Sized>(inner: &S, flux: &F, xi: f64) -> R
 
 /// A law of a mirrored profile at (xi, psi): constants and centred fans are laws of F
 /// (see [`profile_at`]); a non-centred fan is 1 - phi~(xi, 1 - psi) of the problem of F~.
-pub fn eval_law<S: Field, F: Flux + ?Sized>(
+pub(crate) fn eval_law<S: Field, F: Flux + ?Sized>(
     inner: &S,
     flux: &F,
     law: &Law,
@@ -451,7 +458,7 @@ pub fn eval_law<S: Field, F: Flux + ?Sized>(
 }
 
 /// The mass of a mirrored solution at `xi`: 1 minus that of the problem of F~.
-pub fn mass_at<S: Field, F: Flux + ?Sized>(inner: &S, flux: &F, xi: f64) -> Result<f64> {
+pub(crate) fn mass_at<S: Field, F: Flux + ?Sized>(inner: &S, flux: &F, xi: f64) -> Result<f64> {
     Ok(1.0 - inner.mass_at(&Mirror(flux), xi)?)
 }
 

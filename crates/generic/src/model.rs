@@ -215,7 +215,7 @@ pub struct Model<F = ExprFlux> {
 /// Bisection tolerance of psi_A*, the smallest psi_A a graded construction covers (filled
 /// into [`Error::NotCovered`] by [`Model::solve`]): 1e-12, far below any
 /// inflow height a measurement resolves, in ~40 graded solves.
-pub const PSI_A_MIN_TOL: f64 = 1e-12;
+pub(crate) const PSI_A_MIN_TOL: f64 = 1e-12;
 
 impl<F: Engine> Model<F> {
     /// Validate and analyse `flux` (section 3).
