@@ -48,9 +48,9 @@
 pub mod analysis;
 pub mod error;
 pub mod family;
-pub mod field;
+mod field;
 pub mod fingerprint;
-pub mod flux;
+mod flux;
 pub mod graded;
 pub mod homogeneous;
 pub mod inflow;

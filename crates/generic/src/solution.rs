@@ -1,7 +1,7 @@
 //! The exact steady solutions as data: regimes, key points, waves, and the curves they
 //! are made of. Both engines (generic here, closed forms in segflux-cubic) fill these
 //! same types, so the verification compares like with like; the concentration anywhere
-//! is evaluated from them by [`crate::field`].
+//! is evaluated from them by [`crate::Field`].
 
 use serde::{Deserialize, Serialize};
 
