@@ -3,13 +3,14 @@
 
 use crate::analysis::{image_point, FluxAnalysis};
 use crate::error::{Error, Result};
+use crate::fingerprint::FluxFingerprint;
 use crate::flux::Flux;
 use crate::solution::{wave_params, HomogeneousRegime, HomogeneousSolution, Point, Wave, WaveKind};
 
 /// |F'(1)| below this fraction of max |F'| on [0, 1] is a double zero of F at 1 (the cubic
 /// with gamma = 1): the phi = 1 characteristic is then horizontal and F lies at infinity.
 /// Rounding in F'(1) of a formula with an exact double zero is ~1e-16 of its scale.
-pub const DOUBLE_ZERO_RTOL: f64 = 1e-13;
+pub(crate) const DOUBLE_ZERO_RTOL: f64 = 1e-13;
 
 /// Check the flux is in the class the section 5-6 constructions are derived for, and return
 /// its single inflection point phi_inf (None for a convex flux).
@@ -58,7 +59,7 @@ pub fn homogeneous_regime(a: &FluxAnalysis, phi_inf: Option<f64>, phi0: f64) -> 
 }
 
 /// Check an inflow concentration or discontinuity height lies strictly inside (0, 1).
-pub fn check_open_unit(name: &str, value: f64) -> Result<f64> {
+pub(crate) fn check_open_unit(name: &str, value: f64) -> Result<f64> {
     if value > 0.0 && value < 1.0 {
         Ok(value)
     } else {
@@ -75,7 +76,24 @@ pub fn check_open_unit(name: &str, value: f64) -> Result<f64> {
 /// the curved shock EF (5.12) and F (5.13); or the fan at A with phi0 in place of phi0°
 /// (section 5.3). Only F, F' and the image point (3.6) are needed: the EF ODE (5.11)
 /// integrates in closed form for every flux.
+///
+/// `a` must be the analysis of `flux`: another flux's analysis is refused
+/// ([`crate::error::Defect::OtherFlux`]), and the solution records the fingerprint of
+/// `flux`, which its [`crate::Field`] methods check.
 pub fn solve_homogeneous<F: Flux + ?Sized>(
+    flux: &F,
+    a: &FluxAnalysis,
+    phi0: f64,
+    sr: f64,
+) -> Result<HomogeneousSolution> {
+    a.check_flux(flux)?;
+    let mut sol = construct_homogeneous(flux, a, phi0, sr)?;
+    sol.fingerprint = Some(FluxFingerprint::of(flux, a.phi_max));
+    Ok(sol)
+}
+
+/// [`solve_homogeneous`] without the check and the fingerprint.
+fn construct_homogeneous<F: Flux + ?Sized>(
     flux: &F,
     a: &FluxAnalysis,
     phi0: f64,
@@ -116,6 +134,7 @@ pub fn solve_homogeneous<F: Flux + ?Sized>(
                 xi_f,
                 waves,
                 mirrored: None,
+                fingerprint: None,
             })
         }
         HomogeneousRegime::SemiShock | HomogeneousRegime::Fan => {
@@ -175,6 +194,7 @@ pub fn solve_homogeneous<F: Flux + ?Sized>(
                 xi_f,
                 waves,
                 mirrored: None,
+                fingerprint: None,
             })
         }
     }
@@ -182,7 +202,7 @@ pub fn solve_homogeneous<F: Flux + ?Sized>(
 
 /// A point of the shock EF, (5.12): xi = phi0 / (S_r (F - phi F')), psi = -S_r F' xi; at
 /// phi = 1 this is F (5.13), at infinity (psi = phi0) for a double zero of F at 1.
-pub fn ef_point<F: Flux + ?Sized>(flux: &F, phi0: f64, sr: f64, phi: f64) -> Point {
+pub(crate) fn ef_point<F: Flux + ?Sized>(flux: &F, phi0: f64, sr: f64, phi: f64) -> Point {
     if phi >= 1.0 {
         let d1 = slope_at_one(flux);
         let xi = if d1 == 0.0 {
@@ -198,7 +218,7 @@ pub fn ef_point<F: Flux + ?Sized>(flux: &F, phi0: f64, sr: f64, phi: f64) -> Poi
 }
 
 /// A straight wave from `p` to `q`.
-pub fn straight(name: &str, kind: WaveKind, p: Point, q: Point) -> Wave {
+pub(crate) fn straight(name: &str, kind: WaveKind, p: Point, q: Point) -> Wave {
     Wave {
         name: name.to_string(),
         kind,

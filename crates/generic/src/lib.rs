@@ -47,19 +47,17 @@
 
 pub mod analysis;
 pub mod error;
-pub mod expr;
 pub mod family;
-pub mod field;
-pub mod flux;
+mod field;
+pub mod fingerprint;
+mod flux;
 pub mod graded;
 pub mod homogeneous;
 pub mod inflow;
 pub mod input;
-pub mod interval;
 pub mod mirror;
 pub mod model;
 pub mod numerics;
-pub mod ode;
 pub mod riemann;
 pub mod rigorous;
 pub mod seam;
@@ -80,6 +78,7 @@ pub use analysis::{
 pub use error::{Error, Result};
 pub use family::{load_flux, ExprFlux, FluxFamily};
 pub use field::{Field, Law, Piece, Profile};
+pub use fingerprint::FluxFingerprint;
 pub use flux::{
     characteristic_speed, segregation_velocities, shock_speed, Flux, FnFlux, Quadratic,
     SegregationVelocities,
@@ -96,3 +95,11 @@ pub use solution::{
     WaveKind,
 };
 pub use velocity::VelocityProfile;
+
+/// Formulas, their derivatives and tapes, interval arithmetic and enclosures
+/// (segflux-expr).
+pub use segflux_expr as expr;
+/// Outward-rounded interval arithmetic (segflux-expr).
+pub use segflux_expr::interval;
+/// The ODE integrator (DOP853 with dense output) of segflux-numerics.
+pub use segflux_numerics::ode;
