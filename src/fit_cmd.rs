@@ -103,8 +103,9 @@ pub struct FitArgs {
     /// exactly those of its parameters (FAMILY: none).
     #[arg(long, value_delimiter = ',', value_name = "FAMILY[:NAME+NAME]")]
     pub compare: Vec<String>,
-    /// Draw the data against the fitted model as SVG.
-    #[arg(long, value_name = "FILE.svg")]
+    /// Draw the data with their error bars against the fitted model, with the residuals
+    /// per station; the format is the file's extension: .svg, .png or .pdf.
+    #[arg(long, value_name = "FILE.svg|FILE.png|FILE.pdf")]
     pub plot: Option<std::path::PathBuf>,
     /// Half-width of the window a point datum averages over (a probe of finite size); 0,
     /// the default, compares each point with the model's value at its depth.
@@ -264,6 +265,10 @@ fn parameters_json(r: &FitResult) -> Value {
 
 /// Run `segflux fit`.
 pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
+    // The figure's format comes from its extension: refused before the fit runs.
+    if let Some(path) = &args.plot {
+        segflux_plot::Format::from_path(path)?;
+    }
     let velocity = args
         .velocity
         .as_deref()
@@ -318,8 +323,10 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
         ka.0.total_cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
     });
     if let Some(path) = &args.plot {
-        let svg = crate::fit_plot::svg(&s.problem, &data, &result)?;
-        std::fs::write(path, svg).map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
+        let figure = fit_figure(&s.problem, &data, &result)?;
+        let out = segflux_plot::Output::default();
+        let scene = segflux_plot::fit_scene(&figure, &out.opts)?;
+        segflux_plot::save_file(&scene, path, &out)?;
     }
     let names: Vec<String> = result.parameters.iter().map(|e| e.name.clone()).collect();
     if args.json {
@@ -453,8 +460,86 @@ fn fmt_end(x: Option<f64>) -> String {
 /// Points of each model curve in the plot.
 pub const PLOT_SAMPLES: usize = 101;
 
+/// The data of the `--plot` figure: each datum with the fitted model's value for it, the
+/// model's profile at each station, and the fitted values.
+fn fit_figure(
+    problem: &Problem,
+    data: &Data,
+    fit: &FitResult,
+) -> Result<segflux_plot::FitPlot, BoxError> {
+    use segflux_plot::fit::{FitData, ObservableDatum, ProfileDatum, Station};
+    let data = match data {
+        Data::Profiles(p) => {
+            let (xis, curves) = curve_data(data).ok_or("no profiles")?;
+            let model = problem.predict(&fit.values, &curves)?.values;
+            let stations = xis
+                .iter()
+                .enumerate()
+                .map(|(k, &xi)| Station {
+                    xi,
+                    data: p
+                        .rows
+                        .iter()
+                        .zip(&fit.model)
+                        .filter(|(r, _)| r.xi.to_bits() == xi.to_bits())
+                        .map(|(r, &m)| ProfileDatum {
+                            depth: match r.sample {
+                                Sample::Point(d) => (d, d),
+                                Sample::Bin { lo, hi } => (lo, hi),
+                            },
+                            phi: r.phi,
+                            sigma: r.sigma,
+                            model: m,
+                        })
+                        .collect(),
+                    curve: (0..PLOT_SAMPLES)
+                        .map(|i| {
+                            (
+                                i as f64 / (PLOT_SAMPLES - 1) as f64,
+                                model[k * PLOT_SAMPLES + i],
+                            )
+                        })
+                        .collect(),
+                })
+                .collect();
+            FitData::Profiles {
+                physical: p.physical,
+                stations,
+            }
+        }
+        Data::Observables(o) => FitData::Observables(
+            o.rows
+                .iter()
+                .zip(&fit.model)
+                .map(|(r, &m)| ObservableDatum {
+                    name: r.name.clone(),
+                    value: r.value,
+                    sigma: r.sigma,
+                    model: m,
+                })
+                .collect(),
+        ),
+    };
+    // Without sigmas the fit estimates the noise as sqrt(chi2 / dof).
+    let noise = (!fit.sigma_known && fit.dof > 0)
+        .then(|| (fit.chi2 / fit.dof as f64).sqrt())
+        .filter(|s| s.is_finite() && *s > 0.0);
+    Ok(segflux_plot::FitPlot {
+        family: problem.family.name().to_string(),
+        parameters: fit
+            .parameters
+            .iter()
+            .map(|e| (e.name.clone(), e.value))
+            .collect(),
+        chi2: fit.chi2,
+        dof: fit.dof,
+        noise,
+        data,
+    })
+}
+
 /// Data for the plotted model curves: `PLOT_SAMPLES` points per station of `data`.
-pub fn curve_data(data: &Data) -> Option<(Vec<f64>, Data)> {
+fn curve_data(data: &Data) -> Option<(Vec<f64>, Data)> {
     let Data::Profiles(p) = data else {
         return None;
     };

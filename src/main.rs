@@ -3,7 +3,6 @@
 
 mod commands;
 mod fit_cmd;
-mod fit_plot;
 mod flags;
 mod mixture_cmd;
 mod output;

@@ -108,11 +108,55 @@ fn profiles_compare_and_plot() {
     assert_eq!(v["flux"]["parameters"]["gamma"].as_f64(), Some(gamma));
     assert_eq!(ranking[0]["flux"], v["flux"]);
     assert!(ranking[0]["aic"].as_f64() < ranking[1]["aic"].as_f64());
+    // The figure of segflux-plot: a data panel and a residual panel per station.
     let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg"), "an SVG");
+    assert_eq!(text.matches("<g class=\"panel\"").count(), 10, "5 stations");
+    for xi in ["0.5", "1", "1.5", "2", "2.5"] {
+        assert!(
+            text.contains(&format!("data-text=\"ξ = {xi}\"")),
+            "station {xi}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `--plot` takes the format from the extension: a PNG is a PNG, a PDF a PDF; an unknown
+/// extension is refused before the fit runs, and nothing is written.
+#[test]
+fn plot_format_comes_from_the_extension() {
+    let dir = std::env::temp_dir().join(format!("segflux-fit-ext-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let args = |plot: &str| {
+        vec![
+            "fit".to_string(),
+            "--flux".into(),
+            "cubic".into(),
+            "--free".into(),
+            "gamma,sr".into(),
+            "--observables".into(),
+            "data/section63_observables_sigma.csv".into(),
+            "--psi-a".into(),
+            "0.374".into(),
+            "--plot".into(),
+            dir.join(plot).to_str().unwrap().into(),
+            "--json".into(),
+        ]
+    };
+    for (name, magic) in [("fit.png", &b"\x89PNG\r\n"[..]), ("fit.pdf", b"%PDF-")] {
+        let a = args(name);
+        let v = segflux_json(&a.iter().map(String::as_str).collect::<Vec<_>>());
+        assert!(v["parameters"]["gamma"]["value"].as_f64().is_some());
+        let bytes = std::fs::read(dir.join(name)).unwrap();
+        assert!(bytes.starts_with(magic), "{name}");
+    }
+    let a = args("fit.jpg");
+    let e = segflux_err(&a.iter().map(String::as_str).collect::<Vec<_>>());
     assert!(
-        text.starts_with("<svg") && text.matches("<polyline").count() == 5,
-        "5 stations"
+        e.contains("cannot tell the format of") && e.contains("fit.jpg") && e.contains(".png"),
+        "{e}"
     );
+    assert!(!dir.join("fit.jpg").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
 

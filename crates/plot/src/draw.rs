@@ -242,6 +242,28 @@ pub fn ticks(lo: f64, hi: f64, n: usize) -> (Vec<f64>, usize) {
     (v, dec)
 }
 
+/// Ticks at the multiples of `step` in [lo, hi], and the decimals to show.
+pub fn ticks_every(lo: f64, hi: f64, step: f64) -> (Vec<f64>, usize) {
+    let span = (hi - lo).abs();
+    if !(step.is_finite() && step > 0.0 && span.is_finite() && span / step < 1e3) {
+        return ticks(lo, hi, 5);
+    }
+    let (a, b) = (lo.min(hi), lo.max(hi));
+    let mut v = Vec::new();
+    let mut k = (a / step - 1e-9).ceil();
+    while k * step <= b + 1e-9 * span {
+        v.push(k * step);
+        k += 1.0;
+    }
+    let dec = (0..8)
+        .find(|&d| {
+            let m = step * 10f64.powi(d as i32);
+            (m - m.round()).abs() < 1e-6 * m.max(1.0)
+        })
+        .unwrap_or(8);
+    (v, dec)
+}
+
 /// A number as a tick label: fixed decimals, a true minus sign, never "−0".
 pub fn tick_label(v: f64, dec: usize) -> String {
     let s = format!("{:.*}", dec, v);
@@ -584,26 +606,31 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
     };
     // An inset without axis labels is a picture: no ticks either.
     let bare = p.inset && p.x.label.is_empty() && p.y.label.is_empty();
-    let (xt, xd) = if bare {
-        (vec![], 0)
-    } else {
-        ticks(p.x.range.0, p.x.range.1, n_x)
+    let axis_ticks = |a: &crate::scene::Axis, n: usize| match a.step {
+        _ if bare => (vec![], 0),
+        Some(step) => ticks_every(a.range.0, a.range.1, step),
+        None => ticks(a.range.0, a.range.1, n),
     };
-    let (yt, yd) = if bare {
-        (vec![], 0)
+    let (xt, xd) = axis_ticks(&p.x, n_x);
+    let (yt, yd) = axis_ticks(&p.y, n_y);
+    let ylabels: Vec<String> = if p.shared_y {
+        vec![String::new(); yt.len()]
     } else {
-        ticks(p.y.range.0, p.y.range.1, n_y)
+        yt.iter().map(|&v| tick_label(v, yd)).collect()
     };
-    let ylabels: Vec<String> = yt.iter().map(|&v| tick_label(v, yd)).collect();
     let ytw = ylabels
         .iter()
         .map(|s| text::width(s, em))
         .fold(0.0, f64::max);
     let tick = TICK_EM * em;
     let gap = GAP_EM * em;
-    let has_ylabel = !p.y.label.is_empty();
+    let has_ylabel = !p.y.label.is_empty() && !p.shared_y;
     let has_xlabel = !p.x.label.is_empty();
-    let left = tick + gap + ytw + if has_ylabel { gap + 1.25 * em } else { 0.0 } + gap;
+    let left = if p.shared_y {
+        tick + gap
+    } else {
+        tick + gap + ytw + if has_ylabel { gap + 1.25 * em } else { 0.0 } + gap
+    };
     let bottom = tick + gap + 1.0 * em + if has_xlabel { gap + 1.2 * em } else { 0.0 } + gap;
     let mut top = 0.5 * em;
     let title_lines = wrap(&p.title, em, w - 0.5 * em);
@@ -843,8 +870,10 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
         let (x, y) = f.map((p.x.range.0, v));
         tsegs.push(Seg::M(x, y));
         tsegs.push(Seg::L(x - tick, y));
-        let pl = set_text(&ylabels[k], em, (x - tick - gap, y), Anchor::Right);
-        out.label(pl, &ylabels[k], em, tick_halo);
+        if !p.shared_y {
+            let pl = set_text(&ylabels[k], em, (x - tick - gap, y), Anchor::Right);
+            out.label(pl, &ylabels[k], em, tick_halo);
+        }
     }
     if let Some(top) = &p.top {
         let (tt, td) = ticks(

@@ -20,6 +20,7 @@
 pub mod draw;
 pub mod figures;
 pub mod fill;
+pub mod fit;
 pub mod maps;
 pub mod output;
 pub mod palette;
@@ -31,8 +32,9 @@ pub mod text;
 
 pub use draw::{Options, Style};
 pub use figures::{figure, figure_scene, FIGURES};
+pub use fit::{fit_scene, FitPlot};
 pub use plots::{plot_flux, plot_graded, plot_homogeneous};
-pub use render::{parse_style, parse_width, render, render_svg, save, Format, Output};
+pub use render::{parse_style, parse_width, render, render_svg, save, save_file, Format, Output};
 pub use scene::Scene;
 
 use segflux_generic::error::{Naming, OwnNames};
@@ -71,6 +73,14 @@ pub enum Error {
         format: String,
         /// The list as given.
         list: String,
+    },
+    /// A file name whose extension names no format (see [`Format::from_path`]).
+    #[error(
+        "cannot tell the format of `{path}` from its extension: name the file .svg, .png or .pdf"
+    )]
+    UnknownExtension {
+        /// The path as given.
+        path: String,
     },
     /// A `format` list names no format at all.
     #[error("{}", self.named(&OwnNames).unwrap_or_default())]

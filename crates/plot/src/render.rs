@@ -27,6 +27,18 @@ impl Format {
             Format::Png => "png",
         }
     }
+    /// The format a file's extension names: `.svg`, `.pdf` or `.png` (any case).
+    pub fn from_path(path: &Path) -> Result<Format> {
+        let ext = path.extension().and_then(|e| e.to_str());
+        match ext.map(str::to_ascii_lowercase).as_deref() {
+            Some("svg") => Ok(Format::Svg),
+            Some("pdf") => Ok(Format::Pdf),
+            Some("png") => Ok(Format::Png),
+            _ => Err(Error::UnknownExtension {
+                path: path.display().to_string(),
+            }),
+        }
+    }
     /// Parse a comma-separated list such as `svg,pdf,png`.
     pub fn parse_list(s: &str) -> Result<Vec<Format>> {
         let mut v = Vec::new();
@@ -130,7 +142,30 @@ pub fn render(scene: &Scene, format: Format, out: &Output) -> Result<Vec<u8>> {
 
 /// Write `stem.svg`, `stem.pdf`, `stem.png` (those asked for); the paths written.
 pub fn save(scene: &Scene, stem: &Path, out: &Output) -> Result<Vec<PathBuf>> {
-    if let Some(dir) = stem.parent() {
+    make_parent(stem)?;
+    let doc = lower(scene, &out.opts);
+    let mut paths = Vec::new();
+    for &f in &out.formats {
+        let path = stem.with_extension(f.ext());
+        write_doc(&doc, f, &path, out)?;
+        paths.push(path);
+    }
+    Ok(paths)
+}
+
+/// Write one file, `path` exactly, in the format its extension names
+/// ([`Format::from_path`]; `out.formats` is not used). An extension that is not `.svg`,
+/// `.pdf` or `.png` is an error, and nothing is written.
+pub fn save_file(scene: &Scene, path: &Path, out: &Output) -> Result<PathBuf> {
+    let format = Format::from_path(path)?;
+    make_parent(path)?;
+    write_doc(&lower(scene, &out.opts), format, path, out)?;
+    Ok(path.to_path_buf())
+}
+
+/// Create the directory a file goes into.
+fn make_parent(path: &Path) -> Result<()> {
+    if let Some(dir) = path.parent() {
         if !dir.as_os_str().is_empty() {
             std::fs::create_dir_all(dir).map_err(|e| Error::Io {
                 path: dir.display().to_string(),
@@ -138,22 +173,19 @@ pub fn save(scene: &Scene, stem: &Path, out: &Output) -> Result<Vec<PathBuf>> {
             })?;
         }
     }
-    let doc = lower(scene, &out.opts);
-    let mut paths = Vec::new();
-    for &f in &out.formats {
-        let bytes = match f {
-            Format::Svg => output::svg(&doc).into_bytes(),
-            Format::Pdf => output::pdf(&doc),
-            Format::Png => output::png(&doc, out.dpi)?,
-        };
-        let path = stem.with_extension(f.ext());
-        std::fs::write(&path, bytes).map_err(|e| Error::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
-        paths.push(path);
-    }
-    Ok(paths)
+    Ok(())
+}
+
+fn write_doc(doc: &crate::draw::Doc, f: Format, path: &Path, out: &Output) -> Result<()> {
+    let bytes = match f {
+        Format::Svg => output::svg(doc).into_bytes(),
+        Format::Pdf => output::pdf(doc),
+        Format::Png => output::png(doc, out.dpi)?,
+    };
+    std::fs::write(path, bytes).map_err(|e| Error::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
 }
 
 /// What to say when the output directory `dir` cannot be created. `create_dir_all` fails
@@ -222,5 +254,51 @@ mod tests {
             assert_eq!(e.to_string(), own);
             assert_eq!(e.message_with(&flags), cli);
         }
+    }
+}
+
+#[cfg(test)]
+mod file_tests {
+    use super::*;
+
+    /// The format of `save_file` is its extension's; an unknown one writes nothing.
+    #[test]
+    fn the_extension_gives_the_format() {
+        assert_eq!(
+            Format::from_path(Path::new("a/fit.PNG")).unwrap(),
+            Format::Png
+        );
+        assert_eq!(
+            Format::from_path(Path::new("fit.pdf")).unwrap(),
+            Format::Pdf
+        );
+        assert_eq!(
+            Format::from_path(Path::new("fit.svg")).unwrap(),
+            Format::Svg
+        );
+        for bad in ["fit.jpg", "fit", "fit.svg.bak"] {
+            let e = Format::from_path(Path::new(bad)).unwrap_err().to_string();
+            assert_eq!(
+                e,
+                format!("cannot tell the format of `{bad}` from its extension: name the file .svg, .png or .pdf")
+            );
+        }
+        let dir = std::env::temp_dir().join(format!("segflux-plot-ext-{}", std::process::id()));
+        let scene = Scene::grid("t", 200.0, 8.0, 1, 1, false, 0.7).0;
+        let out = Output::default();
+        for (name, magic) in [
+            ("a.png", &b"\x89PNG"[..]),
+            ("a.pdf", b"%PDF"),
+            ("a.svg", b"<svg"),
+        ] {
+            let p = save_file(&scene, &dir.join(name), &out).unwrap();
+            let bytes = std::fs::read(&p).unwrap();
+            assert!(bytes.starts_with(magic), "{name}");
+        }
+        assert!(save_file(&scene, &dir.join("b.jpg"), &out).is_err());
+        assert!(!dir.join("b.jpg").exists());
+        let written: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+        assert_eq!(written.len(), 3, "one file per call");
+        std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -236,6 +236,9 @@ pub struct Axis {
     pub range: (f64, f64),
     /// Its label (markup).
     pub label: String,
+    /// The tick spacing, where the automatic choice (about one tick per 4.5 em) would
+    /// leave too few ticks to read the axis by (a narrow panel); None: automatic.
+    pub step: Option<f64>,
 }
 
 impl Axis {
@@ -244,6 +247,14 @@ impl Axis {
         Axis {
             range: (lo, hi),
             label: label.to_string(),
+            step: None,
+        }
+    }
+    /// The same axis with ticks every `step`.
+    pub fn with_step(self, step: f64) -> Self {
+        Axis {
+            step: Some(step),
+            ..self
         }
     }
 }
@@ -281,6 +292,10 @@ pub struct Panel {
     /// For an inset: the index of the panel it sits in and its place there as fractions
     /// (left, top, width, height) of that panel's axes box; `rect` is then ignored.
     pub within: Option<(usize, Rect)>,
+    /// The vertical axis is the one of the panel to its left, at the same height: its ticks
+    /// are drawn, its tick labels and axis label are not, and the panel sits close to that
+    /// one (a residual panel beside its data).
+    pub shared_y: bool,
     /// Items, drawn in order.
     pub items: Vec<Item>,
 }
@@ -296,6 +311,7 @@ impl Panel {
             top: None,
             inset: false,
             within: None,
+            shared_y: false,
             items: Vec::new(),
         }
     }
