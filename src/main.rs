@@ -11,7 +11,6 @@ mod riemann_cmd;
 mod simulate_cmd;
 mod sweep_cmd;
 mod track_cmd;
-mod track_plot;
 
 use std::io::Write;
 

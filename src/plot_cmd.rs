@@ -231,7 +231,7 @@ fn exact_scene(
 }
 
 /// `plot graded|homogeneous --engine track`: the field from front tracking
-/// (src/track_plot.rs).
+/// (segflux_plot::tracked).
 fn tracked_scene(
     args: &PlotArgs,
     flux: &segflux_generic::ExprFlux,
@@ -291,7 +291,7 @@ fn tracked_scene(
         &inflow,
         args.delta,
         xi_max,
-        crate::track_plot::MAX_PLOT_FRONTS,
+        segflux_plot::tracked::MAX_PLOT_FRONTS,
     )
     .map_err(|e| match e.downcast_ref::<segflux_track::Error>() {
         Some(segflux_track::Error::TooMany {
@@ -300,17 +300,17 @@ fn tracked_scene(
             "`plot --engine track` draws every front, and stops at {} fronts and \
              interactions: {count} {what} by xi = {xi} of --xi-max {xi_max} (use a larger \
              --delta or a smaller --xi-max)",
-            crate::track_plot::MAX_PLOT_FRONTS
+            segflux_plot::tracked::MAX_PLOT_FRONTS
         )
         .into(),
         _ => e,
     })?;
-    let work = crate::track_plot::sweep_work(&sol, xi_max);
-    if work > crate::track_plot::MAX_PLOT_WORK {
+    let work = segflux_plot::tracked::sweep_work(&sol, xi_max);
+    if work > segflux_plot::tracked::MAX_PLOT_WORK {
         // The work grows about as 1/delta^2: the delta that would bring it under the cap,
         // with a margin of 10 % for that "about", rounded up to two digits.
         let d = args.delta.unwrap_or(f64::NAN);
-        let x = 1.1 * d * (work as f64 / crate::track_plot::MAX_PLOT_WORK as f64).sqrt();
+        let x = 1.1 * d * (work as f64 / segflux_plot::tracked::MAX_PLOT_WORK as f64).sqrt();
         let unit = 10f64.powf(x.log10().floor() - 1.0);
         let suggest = (x / unit).ceil() * unit;
         return Err(format!(
@@ -319,7 +319,7 @@ fn tracked_scene(
              {suggest:.1e} or more) or a smaller --xi-max",
             sol.fronts.len(),
             sol.events.len(),
-            crate::track_plot::MAX_PLOT_WORK
+            segflux_plot::tracked::MAX_PLOT_WORK
         )
         .into());
     }
@@ -340,7 +340,7 @@ fn tracked_scene(
             v.name()
         ))
     );
-    Ok(crate::track_plot::scene(
+    Ok(segflux_plot::tracked::scene(
         &sol, &title, xi_max, velocity, &draw.opts,
     ))
 }

@@ -29,6 +29,7 @@ pub mod plots;
 pub mod render;
 pub mod scene;
 pub mod text;
+pub mod tracked;
 
 pub use draw::{Options, Style};
 pub use figures::{figure, figure_scene, FIGURES};

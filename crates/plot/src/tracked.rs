@@ -1,4 +1,5 @@
-//! `segflux plot graded|homogeneous --engine track --delta D`: the field from front tracking.
+//! The field of a front-tracking solution (segflux-track): what `segflux plot
+//! graded|homogeneous --engine track --delta D` draws.
 //!
 //! The tracked solution is piecewise constant between straight fronts, so it is drawn
 //! exactly, not rasterised: the domain is cut into strips at the xi of every event (an
@@ -13,10 +14,14 @@
 //! thin grey line (at most [`MAX_STEP_LINES`]), like the characteristics of the exact plots.
 
 use segflux_generic::{VelocityProfile, WaveKind};
-use segflux_plot::palette::{class, class_color};
-use segflux_plot::panels::LEVELS;
-use segflux_plot::scene::{weight, Axis, Dash, Item, Key, Panel, Scene, Stroke, GREY};
 use segflux_track::{FrontKind, TrackSolution};
+
+use crate::draw::Options;
+use crate::palette::{class, class_color};
+use crate::panels::LEVELS;
+use crate::scene::{
+    weight, Axis, Dash, Item, Key, Panel, Rect, Scene, Stroke, COLUMN_WIDTH_CM, GREY, PT_PER_CM,
+};
 
 /// At most this many fan steps are drawn as thin lines, every k-th in order of creation
 /// (the steps of one fan are created together, so these are evenly spread in phi): more
@@ -45,7 +50,7 @@ const PHYSICAL_SAMPLES: usize = 24;
 /// `velocity` in (x, z).
 pub fn panel(
     sol: &TrackSolution,
-    rect: segflux_plot::scene::Rect,
+    rect: Rect,
     title: &str,
     xi_max: f64,
     velocity: Option<&VelocityProfile>,
@@ -226,11 +231,9 @@ pub fn scene(
     title: &str,
     xi_max: f64,
     velocity: Option<&VelocityProfile>,
-    opts: &segflux_plot::Options,
+    opts: &Options,
 ) -> Scene {
-    let w = opts
-        .width
-        .unwrap_or(segflux_plot::scene::COLUMN_WIDTH_CM * segflux_plot::scene::PT_PER_CM);
+    let w = opts.width.unwrap_or(COLUMN_WIDTH_CM * PT_PER_CM);
     let (mut scene, rects) = Scene::grid(title, w, opts.style.font, 1, 1, true, 0.78);
     let words = format!(
         "front tracking: {} fronts, {} interactions",
@@ -282,7 +285,7 @@ mod tests {
         let sol = segflux_track::solve(
             &flux,
             0.5,
-            &segflux_fv::Inflow::Graded { psi_a: 0.5 },
+            &segflux_generic::Inflow::Graded { psi_a: 0.5 },
             1.0 / 64.0,
             xi_max,
         )
@@ -335,8 +338,8 @@ mod tests {
     fn sweep_work_is_the_count_of_the_sweep() {
         let flux = segflux_generic::load_flux("cubic", &["gamma=0.9".into()]).unwrap();
         for (inflow, xi_max) in [
-            (segflux_fv::Inflow::Graded { psi_a: 0.5 }, 8.0),
-            (segflux_fv::Inflow::Homogeneous { phi0: 0.4 }, 3.0),
+            (segflux_generic::Inflow::Graded { psi_a: 0.5 }, 8.0),
+            (segflux_generic::Inflow::Homogeneous { phi0: 0.4 }, 3.0),
         ] {
             let sol = segflux_track::solve(&flux, 0.5, &inflow, 1.0 / 128.0, xi_max).unwrap();
             let cuts = strip_cuts(&sol, xi_max);
