@@ -143,7 +143,7 @@ fn strip_cuts(sol: &TrackSolution, xi_max: f64) -> Vec<f64> {
 }
 
 /// The work of drawing `sol` up to `xi_max`: the number of (front, strip) pairs the sweep
-/// of [`fill`] visits, each front counted in every strip it crosses (it is sorted and
+/// of the band fill visits, each front counted in every strip it crosses (it is sorted and
 /// its trapezoid edges are emitted there). This is what the drawing's time and the size
 /// of the picture grow with, about as 1/delta^2 (1/delta fronts through 1/delta strips);
 /// it is counted exactly, by a binary search per front, before anything is drawn.
