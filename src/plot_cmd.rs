@@ -9,9 +9,11 @@ use segflux_generic::{load_flux, VelocityProfile};
 /// How a figure is written: formats, page width, style, title and grid.
 #[derive(Args, Clone)]
 pub struct DrawArgs {
-    /// Formats to write, comma-separated: svg, pdf, png.
-    #[arg(long, default_value = "svg,pdf,png")]
-    pub format: String,
+    /// Formats to write, comma-separated: svg, pdf, png. Default: `figure` writes all
+    /// three; `plot` writes the one its --out extension names (all three when --out has
+    /// no extension or is a directory).
+    #[arg(long)]
+    pub format: Option<String>,
     /// Page width with a unit (13cm, 130mm, 5.1in, 368pt). Default: 13 cm (the JFM
     /// text width) for figures with panels side by side, 8.5 cm for one-panel figures.
     #[arg(long)]
@@ -31,9 +33,23 @@ pub struct DrawArgs {
 }
 
 impl DrawArgs {
-    /// The output settings, or a typed error naming the bad option.
+    /// The output settings, or a typed error naming the bad option; without `--format`,
+    /// every format.
     pub fn output(&self) -> Result<segflux_plot::Output, segflux_plot::Error> {
-        let formats = segflux_plot::Format::parse_list(&self.format)?;
+        self.output_with(None)
+    }
+
+    /// The output settings with `default` as the formats when `--format` is not given
+    /// (None: every format).
+    fn output_with(
+        &self,
+        default: Option<segflux_plot::Format>,
+    ) -> Result<segflux_plot::Output, segflux_plot::Error> {
+        let formats = match (&self.format, default) {
+            (Some(list), _) => segflux_plot::Format::parse_list(list)?,
+            (None, Some(f)) => vec![f],
+            (None, None) => segflux_plot::Output::default().formats,
+        };
         let style = segflux_plot::parse_style(&self.style)?;
         let width = self
             .width
@@ -108,9 +124,10 @@ pub struct PlotArgs {
     /// exponential:BETA, linear:SLIP or a RON file. Default: mapped (xi, psi).
     #[arg(long)]
     pub velocity: Option<String>,
-    /// Output file (its extension is replaced by each format's); a directory (an existing
-    /// one, or a path ending in `/`): `homogeneous`, `graded` or `flux` inside it; `-`:
-    /// standard output (one SVG: `--format svg`).
+    /// Output file: its extension (.svg, .pdf, .png) is the format unless --format is
+    /// given (then it is replaced by each format's; no extension: all three); a directory
+    /// (an existing one, or a path ending in `/`): `homogeneous`, `graded` or `flux`
+    /// inside it; `-`: standard output (one SVG: `--format svg`).
     #[arg(long)]
     pub out: String,
     /// Engine: the exact construction, or front tracking (needs --delta; graded and
@@ -170,7 +187,8 @@ fn check_plot_flags(args: &PlotArgs) -> Result<(), segflux_generic::Error> {
 /// Draw a plot.
 pub fn plot(args: &PlotArgs) -> Result<String, Box<dyn std::error::Error>> {
     check_plot_flags(args)?;
-    let draw = args.draw.output()?;
+    let named = out_format(args)?;
+    let draw = args.draw.output_with(named)?;
     let to_stdout = args.out == "-";
     if to_stdout && draw.formats != [segflux_plot::Format::Svg] {
         return Err(segflux_generic::Error::BadArgument {
@@ -200,6 +218,11 @@ pub fn plot(args: &PlotArgs) -> Result<String, Box<dyn std::error::Error>> {
     if to_stdout {
         let bytes = segflux_plot::render(&scene, segflux_plot::Format::Svg, &draw)?;
         return Ok(String::from_utf8(bytes)?);
+    }
+    if named.is_some() {
+        // The file as named, in the format of its extension.
+        let path = segflux_plot::save_file(&scene, Path::new(&args.out), &draw)?;
+        return Ok(written(&[path]));
     }
     let paths = segflux_plot::save(&scene, &plot_stem(&args.out, args.what), &draw)?;
     Ok(written(&paths))
@@ -345,11 +368,36 @@ fn tracked_scene(
     ))
 }
 
+/// The format `--out` names by its extension when `--format` is not given (as matplotlib's
+/// `savefig` takes it): `.svg`, `.pdf` or `.png`; None for no extension, a directory or
+/// standard output (then every format); another extension is an error, since it would
+/// otherwise be replaced silently.
+fn out_format(args: &PlotArgs) -> Result<Option<segflux_plot::Format>, segflux_plot::Error> {
+    let path = Path::new(&args.out);
+    if args.draw.format.is_some() || is_dir_arg(&args.out) || path.extension().is_none() {
+        return Ok(None);
+    }
+    segflux_plot::Format::from_path(path)
+        .map(Some)
+        .map_err(|_| {
+            segflux_plot::Error::Invalid(format!(
+                "cannot tell the format of `{}` from its extension: name the file .svg, .png \
+                 or .pdf, or give --format",
+                args.out
+            ))
+        })
+}
+
+/// `--out` names a directory: an existing one, or a path ending in `/`.
+fn is_dir_arg(out: &str) -> bool {
+    out.ends_with('/') || out.ends_with(std::path::MAIN_SEPARATOR) || Path::new(out).is_dir()
+}
+
 /// The path of the files without their extension: `--out` with a known extension removed,
 /// or the kind's name inside `--out` when it is a directory (exists, or ends in `/`).
 fn plot_stem(out: &str, what: PlotKind) -> PathBuf {
     let path = Path::new(out);
-    if out.ends_with('/') || out.ends_with(std::path::MAIN_SEPARATOR) || path.is_dir() {
+    if is_dir_arg(out) {
         let name = what
             .to_possible_value()
             .map_or_else(|| "plot".to_string(), |v| v.get_name().to_string());

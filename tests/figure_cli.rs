@@ -80,3 +80,62 @@ fn bad_figure_options_are_named() {
     let e = segflux_err(&["figure", "14", "--out", "/tmp"]);
     assert!(e.contains("no figure 14"), "{e}");
 }
+
+/// `plot --out FILE` writes the one format its extension names (as matplotlib's savefig);
+/// `--format` overrides it (the extension then replaced by each format's); no extension
+/// writes every format; an extension that names no format is refused, nothing written.
+#[test]
+fn plot_takes_the_format_from_the_out_extension() {
+    let dir = tmp("plot-ext");
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |out: &str, extra: &[&str]| {
+        let path = dir.join(out);
+        let mut args = vec![
+            "plot",
+            "flux",
+            "--flux",
+            "cubic",
+            "--dpi",
+            "30",
+            "--out",
+            path.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        segflux(&args)
+    };
+    let listing = || {
+        let mut v: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+    assert!(run("a.png", &[]).status.success());
+    assert_eq!(listing(), ["a.png"]);
+    assert!(std::fs::read(dir.join("a.png"))
+        .unwrap()
+        .starts_with(b"\x89PNG"));
+    assert!(run("b.PDF", &[]).status.success());
+    assert_eq!(listing(), ["a.png", "b.PDF"]);
+    assert!(std::fs::read(dir.join("b.PDF"))
+        .unwrap()
+        .starts_with(b"%PDF"));
+    assert!(run("c.png", &["--format", "svg"]).status.success());
+    assert_eq!(listing(), ["a.png", "b.PDF", "c.svg"]);
+    assert!(run("d", &[]).status.success());
+    assert_eq!(
+        listing(),
+        ["a.png", "b.PDF", "c.svg", "d.pdf", "d.png", "d.svg"]
+    );
+    let out = run("e.jpg", &[]);
+    assert!(!out.status.success());
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        e.contains("cannot tell the format of") && e.contains("e.jpg") && e.contains("--format"),
+        "{e}"
+    );
+    assert_eq!(listing().len(), 6, "nothing written for e.jpg");
+    std::fs::remove_dir_all(&dir).ok();
+}
