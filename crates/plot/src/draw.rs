@@ -380,6 +380,7 @@ impl Out {
             data: vec![
                 ("text".into(), text::plain(s)),
                 ("size-pt".into(), format!("{size:.2}")),
+                ("bbox".into(), bbox_attr(p.bbox)),
             ],
         });
         self.prims.push(Prim::Path {
@@ -395,6 +396,12 @@ impl Out {
         });
         self.prims.push(Prim::End);
     }
+}
+
+/// A box (left, top, right, bottom) in points as an SVG data attribute: four numbers to
+/// 0.01 pt.
+fn bbox_attr(b: (f64, f64, f64, f64)) -> String {
+    format!("{:.2} {:.2} {:.2} {:.2}", b.0, b.1, b.2, b.3)
 }
 
 fn line_of(s: &Stroke, st: &Style) -> Line {
@@ -592,7 +599,27 @@ fn draw_marker(out: &mut Out, p: (f64, f64), shape: Shape, size: f64, c: Rgba, s
 }
 
 /// Draw a panel; returns its axes box.
-fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
+/// Where a panel's parts go: its axes box and its ticks.
+struct PanelLayout {
+    b: Rect,
+    xt: Vec<f64>,
+    xd: usize,
+    yt: Vec<f64>,
+    ylabels: Vec<String>,
+    ytw: f64,
+    title_lines: Vec<String>,
+    has_xlabel: bool,
+    has_ylabel: bool,
+    n_x: usize,
+}
+
+/// The axes box of a panel on the page (points from the top left of the figure body; an
+/// inset's as given in its `rect`), as [`lower`] lays it out.
+pub fn axes_box(p: &Panel, opts: &Options) -> Rect {
+    panel_layout(p, 0.0, opts).b
+}
+
+fn panel_layout(p: &Panel, dy: f64, opts: &Options) -> PanelLayout {
     let st = opts.style;
     let em = st.font;
     let (l, t, w, h) = p.rect;
@@ -604,8 +631,12 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
     } else {
         (n_x, n_y)
     };
-    // An inset without axis labels is a picture: no ticks either.
-    let bare = p.inset && p.x.label.is_empty() && p.y.label.is_empty();
+    // An inset without axis labels or tick steps is a picture: no ticks either.
+    let bare = p.inset
+        && p.x.label.is_empty()
+        && p.y.label.is_empty()
+        && p.x.step.is_none()
+        && p.y.step.is_none();
     let axis_ticks = |a: &crate::scene::Axis, n: usize| match a.step {
         _ if bare => (vec![], 0),
         Some(step) => ticks_every(a.range.0, a.range.1, step),
@@ -655,6 +686,39 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
             (h - top - bottom).max(1.0),
         )
     };
+    PanelLayout {
+        b,
+        xt,
+        xd,
+        yt,
+        ylabels,
+        ytw,
+        title_lines,
+        has_xlabel,
+        has_ylabel,
+        n_x,
+    }
+}
+
+fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
+    let st = opts.style;
+    let em = st.font;
+    let (l, t, w, _) = p.rect;
+    let t = t + dy;
+    let tick = TICK_EM * em;
+    let gap = GAP_EM * em;
+    let PanelLayout {
+        b,
+        xt,
+        xd,
+        yt,
+        ylabels,
+        ytw,
+        title_lines,
+        has_xlabel,
+        has_ylabel,
+        n_x,
+    } = panel_layout(p, dy, opts);
     let f = Frame {
         x: p.x.range,
         y: p.y.range,
@@ -673,7 +737,11 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
     let tick_halo = p.inset.then_some(0.25 * em);
     out.prims.push(Prim::Begin {
         class: "panel".into(),
-        data: vec![("title".into(), text::plain(&p.title))],
+        data: vec![
+            ("title".into(), text::plain(&p.title)),
+            ("axes".into(), bbox_attr((b.0, b.1, b.0 + b.2, b.1 + b.3))),
+            ("inset".into(), p.inset.to_string()),
+        ],
     });
     if opts.grid {
         let mut segs = Vec::new();
@@ -852,6 +920,15 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
             };
             hard.push(placed.bbox);
             out.label(placed, s, size, Some(0.5 * st.font / 4.0));
+            // The point the label names, for tools that check labelling.
+            if let Some(Prim::Begin { data, .. }) = out
+                .prims
+                .iter_mut()
+                .rev()
+                .find(|p| matches!(p, Prim::Begin { .. }))
+            {
+                data.push(("at".into(), format!("{:.2} {:.2}", q.0, q.1)));
+            }
         }
     }
     // Frame, ticks, tick labels, axis labels, title.

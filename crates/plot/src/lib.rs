@@ -9,7 +9,9 @@
 //! Sans and outlined ([`text`]), so the three files show the same letters with no font
 //! lookup. In the SVG every wave of a solution is a group
 //! `<g class="segflux-wave" data-wave="AF" data-kind="shock">` and every label a group
-//! `<g class="label" data-text=".." data-size-pt="..">`, so tools can find and check them.
+//! `<g class="label" data-text=".." data-size-pt=".." data-bbox="left top right bottom">`
+//! (its box in points) and every panel a group `<g class="panel" data-axes="..">`, so tools
+//! can find and check them.
 //!
 //! Conventions of the paper's figures 7, 10 and 13: shocks solid thick, semi-shocks
 //! dash-dot thick, fan edges dashed thick, characteristics thin solid black; the
@@ -17,6 +19,7 @@
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]
 
+pub mod crowd;
 pub mod draw;
 pub mod figures;
 pub mod fill;

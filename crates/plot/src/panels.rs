@@ -11,6 +11,10 @@ use segflux_generic::{
 use crate::scene::{Anchor, Axis, Item, Key, Panel, Rect, Shape, Stroke, WaveTag, BLACK};
 use crate::Result;
 
+/// Key points closer than this (relative in xi, absolute in psi) are one point with one
+/// label: the construction places a coinciding pair (H at C) at the same station up to
+/// its root-finding tolerance, far below this, and distinct points lie far above it.
+const COINCIDENT: f64 = 1e-9;
 /// Number of concentration bands of the filled contour.
 pub const LEVELS: usize = 20;
 /// Every this many samples of a curved wave (65 samples, uniform in phi), a fan
@@ -86,6 +90,34 @@ impl Sol<'_> {
             }
         }
         v
+    }
+    /// The key points to label: [`Sol::points`] with the points that coincide on one
+    /// label, their names joined by ` = ` (the pinched structure's H where it is C:
+    /// `C = H`), so every point of the structure is named.
+    pub fn labelled_points(&self) -> Vec<(String, Point)> {
+        let mut all: Vec<(&'static str, Point)> = self.points();
+        if let Sol::Graded(s) = self {
+            if let Some(p) = &s.pinched {
+                if !all.iter().any(|(n, _)| *n == "H") {
+                    all.push(("H", p.h));
+                }
+            }
+        }
+        let same = |a: &Point, b: &Point| {
+            let scale = a.xi.abs().max(b.xi.abs()).max(1.0);
+            (a.xi - b.xi).abs() <= COINCIDENT * scale && (a.psi - b.psi).abs() <= COINCIDENT
+        };
+        let mut out: Vec<(String, Point)> = Vec::new();
+        for (name, p) in all {
+            match out.iter_mut().find(|(_, q)| same(q, &p)) {
+                Some((n, _)) => {
+                    n.push_str(" = ");
+                    n.push_str(name);
+                }
+                None => out.push((name.to_string(), p)),
+            }
+        }
+        out
     }
     /// The segregation distance xi_F.
     pub fn xi_f(&self) -> f64 {
@@ -391,7 +423,7 @@ pub fn solution_view<F: Flux + ?Sized>(
             }),
         });
     }
-    for (name, p) in sol.points() {
+    for (name, p) in sol.labelled_points() {
         if !p.xi.is_finite() || p.xi > xr.1 || p.xi < xr.0 {
             continue;
         }

@@ -116,6 +116,7 @@ fn solution_scene(
         s.default_xi_max(),
         velocity,
     )?);
+    crate::crowd::resolve(flux, s, &mut scene, 0, velocity, opts)?;
     scene.legend = solution_legend(&[s]);
     Ok(scene)
 }

@@ -485,3 +485,190 @@ fn pinched_structure_is_drawn_with_its_waves_and_points() {
         assert!(svg.contains("data-text=\"G\""), "G is labelled");
     }
 }
+
+/// A label's text and its box (left, top, right, bottom) from the SVG's layout, and
+/// whether it is drawn in an inset.
+fn label_boxes(svg: &str) -> Vec<(String, [f64; 4], bool)> {
+    let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
+    let mut v = Vec::new();
+    for n in doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("label"))
+    {
+        let b: Vec<f64> = n
+            .attribute("data-bbox")
+            .expect("a label's box")
+            .split(' ')
+            .map(|x| x.parse().unwrap())
+            .collect();
+        let inset = n
+            .ancestors()
+            .find(|a| a.attribute("class") == Some("panel"))
+            .is_some_and(|p| p.attribute("data-inset") == Some("true"));
+        v.push((
+            n.attribute("data-text").unwrap().to_string(),
+            [b[0], b[1], b[2], b[3]],
+            inset,
+        ));
+    }
+    v
+}
+
+/// The page points that key-point labels name (`data-at`), with their labels' boxes.
+fn label_points(svg: &str) -> Vec<(String, (f64, f64), [f64; 4])> {
+    let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
+    doc.descendants()
+        .filter(|n| n.attribute("class") == Some("label"))
+        .filter_map(|n| {
+            let at: Vec<f64> = n
+                .attribute("data-at")?
+                .split(' ')
+                .map(|x| x.parse().unwrap())
+                .collect();
+            let b: Vec<f64> = n
+                .attribute("data-bbox")?
+                .split(' ')
+                .map(|x| x.parse().unwrap())
+                .collect();
+            Some((
+                n.attribute("data-text")?.to_string(),
+                (at[0], at[1]),
+                [b[0], b[1], b[2], b[3]],
+            ))
+        })
+        .collect()
+}
+
+/// Distance from a point to a box.
+fn to_box(p: (f64, f64), b: &[f64; 4]) -> f64 {
+    let dx = (b[0] - p.0).max(p.0 - b[2]).max(0.0);
+    let dy = (b[1] - p.1).max(p.1 - b[3]).max(0.0);
+    (dx * dx + dy * dy).sqrt()
+}
+
+/// The axes boxes of the insets.
+fn inset_axes(svg: &str) -> Vec<[f64; 4]> {
+    let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
+    doc.descendants()
+        .filter(|n| n.attribute("data-inset") == Some("true"))
+        .map(|n| {
+            let b: Vec<f64> = n
+                .attribute("data-axes")
+                .unwrap()
+                .split(' ')
+                .map(|x| x.parse().unwrap())
+                .collect();
+            [b[0], b[1], b[2], b[3]]
+        })
+        .collect()
+}
+
+fn overlap(a: &[f64; 4], b: &[f64; 4]) -> bool {
+    a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
+}
+
+/// A key point's label: capitals joined by ` = ` (`A`, `C = H`).
+fn is_key_label(t: &str) -> bool {
+    t.split(" = ")
+        .all(|p| p.len() == 1 && p.chars().all(|c| c.is_ascii_uppercase()))
+}
+
+/// The pinched graded plot (psi_A = 0.03, where A, B and D lie within two points of
+/// the origin on the page): no key-point label overlaps another or a tick label, none of
+/// the panel's hides under an inset, and every point A to H is named (H coincides with
+/// C here and shares its label). In (xi, psi) and through the Bagnold profile, at the
+/// default width and in the slides style at 13 cm.
+#[test]
+fn crowded_key_points_have_labels_that_do_not_overlap() {
+    let f = load_flux("cubic", &["gamma=0.9".to_string()]).unwrap();
+    let bagnold = segflux_generic::VelocityProfile::Bagnold;
+    let slides = Options {
+        style: segflux_plot::draw::Style::SLIDES,
+        width: Some(13.0 * segflux_plot::scene::PT_PER_CM),
+        ..Options::default()
+    };
+    for v in [None, Some(&bagnold)] {
+        for o in [Options::default(), slides] {
+            let s = segflux_plot::plots::graded_scene(&f, 0.03, 0.5, v, &o).unwrap();
+            let svg = segflux_plot::output::svg(&segflux_plot::draw::lower(&s, &o));
+            let labels = label_boxes(&svg);
+            let keys: Vec<&(String, [f64; 4], bool)> =
+                labels.iter().filter(|l| is_key_label(&l.0)).collect();
+            let ticks: Vec<&(String, [f64; 4], bool)> = labels
+                .iter()
+                .filter(|l| l.0.replace('\u{2212}', "-").parse::<f64>().is_ok())
+                .collect();
+            let what = format!("velocity {:?}, font {}", v.map(|v| v.name()), o.style.font);
+            let mut named: Vec<&str> = keys.iter().flat_map(|k| k.0.split(" = ")).collect();
+            named.sort();
+            named.dedup();
+            assert_eq!(named, ["A", "B", "C", "D", "F", "G", "H"], "{what}");
+            assert!(keys.iter().any(|k| k.0 == "C = H"), "{what}");
+            for (i, a) in keys.iter().enumerate() {
+                for b in &keys[i + 1..] {
+                    assert!(!overlap(&a.1, &b.1), "{what}: {} overlaps {}", a.0, b.0);
+                }
+                for t in &ticks {
+                    assert!(
+                        !overlap(&a.1, &t.1),
+                        "{what}: {} overlaps tick {}",
+                        a.0,
+                        t.0
+                    );
+                }
+            }
+            // Each key label is nearer its own point than any other key point of its
+            // panel (by more than a line width): it cannot be read as naming another.
+            let in_panel = |b: &[f64; 4]| labels.iter().find(|l| l.1 == *b).map(|l| l.2);
+            let named: Vec<_> = label_points(&svg)
+                .into_iter()
+                .filter(|n| is_key_label(&n.0))
+                .collect();
+            for (t, at, b) in &named {
+                let own = to_box(*at, b);
+                for (u, other, ob) in &named {
+                    if u == t || in_panel(ob) != in_panel(b) {
+                        continue;
+                    }
+                    let d = to_box(*other, b);
+                    assert!(
+                        own + 0.5 < d,
+                        "{what}: {t} is {own:.2} pt from its point, {d:.2} from {u}'s"
+                    );
+                }
+            }
+            let insets = inset_axes(&svg);
+            assert_eq!(insets.len(), 1, "{what}: one inset");
+            for k in keys.iter().filter(|k| !k.2) {
+                assert!(
+                    !overlap(&k.1, &insets[0]),
+                    "{what}: {} under the inset",
+                    k.0
+                );
+            }
+            // B and D lie within a point of each other in both spaces; A is 0.03 above
+            // them in psi, but 0.16 in z through the Bagnold profile (clear of them).
+            let in_inset: Vec<&str> = keys.iter().filter(|k| k.2).map(|k| k.0.as_str()).collect();
+            let crowded: &[&str] = if v.is_none() {
+                &["A", "B", "D"]
+            } else {
+                &["B", "D"]
+            };
+            for p in crowded {
+                assert!(in_inset.contains(p), "{what}: {p} in the inset");
+            }
+        }
+    }
+}
+
+/// Key points that are not crowded get no inset: the graded cubic at psi_A = 0.5
+/// (figure 10(c)'s structure).
+#[test]
+fn uncrowded_key_points_get_no_inset() {
+    let f = load_flux("cubic", &["gamma=0.9".to_string()]).unwrap();
+    let o = Options::default();
+    let s = segflux_plot::plots::graded_scene(&f, 0.5, 0.5, None, &o).unwrap();
+    assert_eq!(s.panels.len(), 1);
+    let svg = segflux_plot::output::svg(&segflux_plot::draw::lower(&s, &o));
+    assert!(inset_axes(&svg).is_empty());
+}
