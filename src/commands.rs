@@ -29,7 +29,8 @@ pub enum Command {
     /// Reproduce figure N of the paper (SVG, PDF and PNG).
     Figure(crate::plot_cmd::FigureArgs),
     /// Draw the solutions or the flux of any flux family.
-    Plot(crate::plot_cmd::PlotArgs),
+    #[command(subcommand)]
+    Plot(crate::plot_cmd::PlotCommand),
     /// March the segregation equation with the finite-volume solver.
     Simulate(crate::simulate_cmd::SimulateArgs),
     /// Fit flux parameters, S_r, D_r and the inflow to measured profiles or observables.
@@ -215,7 +216,7 @@ pub fn run(cmd: Command) -> Result<String, Box<dyn std::error::Error>> {
         Command::Field(a) => field(&a)?,
         Command::Verify(a) => verify(&a)?,
         Command::Figure(a) => crate::plot_cmd::figure(&a)?,
-        Command::Plot(a) => crate::plot_cmd::plot(&a)?,
+        Command::Plot(a) => crate::plot_cmd::plot(&a.into_args())?,
         Command::Simulate(a) => crate::simulate_cmd::simulate(&a)?,
         Command::Fit(a) => crate::fit_cmd::fit(&a)?,
         Command::Riemann(a) => crate::riemann_cmd::riemann(&a)?,

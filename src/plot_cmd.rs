@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use clap::{Args, ValueEnum};
+use clap::{Args, Subcommand, ValueEnum};
 
 use segflux_generic::{load_flux, VelocityProfile};
 
@@ -88,6 +88,34 @@ pub struct FigureArgs {
     pub draw: DrawArgs,
 }
 
+/// `segflux plot homogeneous|graded|flux ...`: each kind a subcommand with its own help.
+#[derive(Subcommand)]
+pub enum PlotCommand {
+    /// Draw the homogeneous inflow solution (section 5) of any flux: concentration, waves,
+    /// characteristics and key points; needs --phi0.
+    Homogeneous(PlotArgs),
+    /// Draw the normally graded inflow solution (section 6) of any flux: concentration,
+    /// waves, characteristics and key points (crowded ones magnified in an inset); needs
+    /// --psi-a.
+    Graded(PlotArgs),
+    /// Draw a flux: -F with its maximum, inflections, phi_C and phi_D, and the segregation
+    /// velocities (3.1).
+    Flux(PlotArgs),
+}
+
+impl PlotCommand {
+    /// The arguments, with the kind of plot they are for.
+    pub fn into_args(self) -> PlotArgs {
+        let (what, mut args) = match self {
+            PlotCommand::Homogeneous(a) => (PlotKind::Homogeneous, a),
+            PlotCommand::Graded(a) => (PlotKind::Graded, a),
+            PlotCommand::Flux(a) => (PlotKind::Flux, a),
+        };
+        args.what = what;
+        args
+    }
+}
+
 /// What `segflux plot` draws.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
 pub enum PlotKind {
@@ -102,8 +130,8 @@ pub enum PlotKind {
 /// `segflux plot homogeneous|graded|flux --flux F ... --out FILE.svg`.
 #[derive(Args)]
 pub struct PlotArgs {
-    /// What to draw.
-    #[arg(value_enum)]
+    /// What to draw: set from the subcommand ([`PlotCommand`]).
+    #[arg(skip = PlotKind::Flux)]
     pub what: PlotKind,
     /// A built-in family (quadratic, cubic, quartic, logarithmic) or a RON file.
     #[arg(long)]

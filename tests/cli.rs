@@ -99,3 +99,68 @@ fn bad_flux_files_give_located_errors() {
     let e = segflux_err(&["analyse", "--flux", &p]);
     assert!(e.contains("default 2 of `k` is outside"), "{e}");
 }
+
+/// The subcommands `segflux PATH --help` lists under "Commands:" (without `help`).
+fn listed_subcommands(help: &str) -> Vec<String> {
+    help.lines()
+        .skip_while(|l| l.trim() != "Commands:")
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|c| *c != "help")
+        .map(str::to_string)
+        .collect()
+}
+
+/// `segflux X --help` and `segflux X Y --help` print the help of X and of X Y themselves,
+/// for every subcommand at every level (walked from the listings), with the usage line
+/// naming the whole path; `plot homogeneous|graded|flux` are subcommands of their own
+/// (`plot homogeneous --help` printed `plot --help`), each with its own about line.
+#[test]
+fn every_subcommand_and_plot_kind_prints_its_own_help() {
+    let help = |path: &[String]| {
+        let mut args: Vec<&str> = path.iter().map(String::as_str).collect();
+        args.push("--help");
+        let out = crate::segflux(&args);
+        assert!(out.status.success(), "{path:?} --help");
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let top = help(&[]);
+    let mut stack: Vec<Vec<String>> = listed_subcommands(&top)
+        .into_iter()
+        .map(|c| vec![c])
+        .collect();
+    assert!(stack.len() >= 15, "{top}");
+    let mut seen = 0;
+    while let Some(path) = stack.pop() {
+        let text = help(&path);
+        let usage = format!("Usage: segflux {}", path.join(" "));
+        assert!(
+            text.lines()
+                .any(|l| l == usage || l.starts_with(&format!("{usage} "))),
+            "{path:?}: {text}"
+        );
+        for sub in listed_subcommands(&text) {
+            let mut p = path.clone();
+            p.push(sub);
+            stack.push(p);
+        }
+        seen += 1;
+    }
+    let plot = help(&["plot".into()]);
+    assert_eq!(listed_subcommands(&plot), ["homogeneous", "graded", "flux"]);
+    for (kind, about, flag) in [
+        ("homogeneous", "homogeneous inflow solution", "--phi0"),
+        ("graded", "normally graded inflow solution", "--psi-a"),
+        ("flux", "Draw a flux", "--flux"),
+    ] {
+        let text = help(&["plot".into(), kind.into()]);
+        assert!(text.starts_with("Draw "), "{kind}: {text}");
+        assert!(
+            text.contains(about) && text.contains(flag),
+            "{kind}: {text}"
+        );
+        assert_ne!(text, plot, "{kind}");
+    }
+    assert!(seen >= 20, "{seen} help pages");
+}
