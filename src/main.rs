@@ -3,7 +3,6 @@
 
 mod commands;
 mod fit_cmd;
-mod fit_plot;
 mod flags;
 mod mixture_cmd;
 mod output;
@@ -12,7 +11,6 @@ mod riemann_cmd;
 mod simulate_cmd;
 mod sweep_cmd;
 mod track_cmd;
-mod track_plot;
 
 use std::io::Write;
 

@@ -242,6 +242,28 @@ pub fn ticks(lo: f64, hi: f64, n: usize) -> (Vec<f64>, usize) {
     (v, dec)
 }
 
+/// Ticks at the multiples of `step` in [lo, hi], and the decimals to show.
+pub fn ticks_every(lo: f64, hi: f64, step: f64) -> (Vec<f64>, usize) {
+    let span = (hi - lo).abs();
+    if !(step.is_finite() && step > 0.0 && span.is_finite() && span / step < 1e3) {
+        return ticks(lo, hi, 5);
+    }
+    let (a, b) = (lo.min(hi), lo.max(hi));
+    let mut v = Vec::new();
+    let mut k = (a / step - 1e-9).ceil();
+    while k * step <= b + 1e-9 * span {
+        v.push(k * step);
+        k += 1.0;
+    }
+    let dec = (0..8)
+        .find(|&d| {
+            let m = step * 10f64.powi(d as i32);
+            (m - m.round()).abs() < 1e-6 * m.max(1.0)
+        })
+        .unwrap_or(8);
+    (v, dec)
+}
+
 /// A number as a tick label: fixed decimals, a true minus sign, never "−0".
 pub fn tick_label(v: f64, dec: usize) -> String {
     let s = format!("{:.*}", dec, v);
@@ -358,6 +380,7 @@ impl Out {
             data: vec![
                 ("text".into(), text::plain(s)),
                 ("size-pt".into(), format!("{size:.2}")),
+                ("bbox".into(), bbox_attr(p.bbox)),
             ],
         });
         self.prims.push(Prim::Path {
@@ -373,6 +396,12 @@ impl Out {
         });
         self.prims.push(Prim::End);
     }
+}
+
+/// A box (left, top, right, bottom) in points as an SVG data attribute: four numbers to
+/// 0.01 pt.
+fn bbox_attr(b: (f64, f64, f64, f64)) -> String {
+    format!("{:.2} {:.2} {:.2} {:.2}", b.0, b.1, b.2, b.3)
 }
 
 fn line_of(s: &Stroke, st: &Style) -> Line {
@@ -570,7 +599,27 @@ fn draw_marker(out: &mut Out, p: (f64, f64), shape: Shape, size: f64, c: Rgba, s
 }
 
 /// Draw a panel; returns its axes box.
-fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
+/// Where a panel's parts go: its axes box and its ticks.
+struct PanelLayout {
+    b: Rect,
+    xt: Vec<f64>,
+    xd: usize,
+    yt: Vec<f64>,
+    ylabels: Vec<String>,
+    ytw: f64,
+    title_lines: Vec<String>,
+    has_xlabel: bool,
+    has_ylabel: bool,
+    n_x: usize,
+}
+
+/// The axes box of a panel on the page (points from the top left of the figure body; an
+/// inset's as given in its `rect`), as [`lower`] lays it out.
+pub fn axes_box(p: &Panel, opts: &Options) -> Rect {
+    panel_layout(p, 0.0, opts).b
+}
+
+fn panel_layout(p: &Panel, dy: f64, opts: &Options) -> PanelLayout {
     let st = opts.style;
     let em = st.font;
     let (l, t, w, h) = p.rect;
@@ -582,28 +631,37 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
     } else {
         (n_x, n_y)
     };
-    // An inset without axis labels is a picture: no ticks either.
-    let bare = p.inset && p.x.label.is_empty() && p.y.label.is_empty();
-    let (xt, xd) = if bare {
-        (vec![], 0)
-    } else {
-        ticks(p.x.range.0, p.x.range.1, n_x)
+    // An inset without axis labels or tick steps is a picture: no ticks either.
+    let bare = p.inset
+        && p.x.label.is_empty()
+        && p.y.label.is_empty()
+        && p.x.step.is_none()
+        && p.y.step.is_none();
+    let axis_ticks = |a: &crate::scene::Axis, n: usize| match a.step {
+        _ if bare => (vec![], 0),
+        Some(step) => ticks_every(a.range.0, a.range.1, step),
+        None => ticks(a.range.0, a.range.1, n),
     };
-    let (yt, yd) = if bare {
-        (vec![], 0)
+    let (xt, xd) = axis_ticks(&p.x, n_x);
+    let (yt, yd) = axis_ticks(&p.y, n_y);
+    let ylabels: Vec<String> = if p.shared_y {
+        vec![String::new(); yt.len()]
     } else {
-        ticks(p.y.range.0, p.y.range.1, n_y)
+        yt.iter().map(|&v| tick_label(v, yd)).collect()
     };
-    let ylabels: Vec<String> = yt.iter().map(|&v| tick_label(v, yd)).collect();
     let ytw = ylabels
         .iter()
         .map(|s| text::width(s, em))
         .fold(0.0, f64::max);
     let tick = TICK_EM * em;
     let gap = GAP_EM * em;
-    let has_ylabel = !p.y.label.is_empty();
+    let has_ylabel = !p.y.label.is_empty() && !p.shared_y;
     let has_xlabel = !p.x.label.is_empty();
-    let left = tick + gap + ytw + if has_ylabel { gap + 1.25 * em } else { 0.0 } + gap;
+    let left = if p.shared_y {
+        tick + gap
+    } else {
+        tick + gap + ytw + if has_ylabel { gap + 1.25 * em } else { 0.0 } + gap
+    };
     let bottom = tick + gap + 1.0 * em + if has_xlabel { gap + 1.2 * em } else { 0.0 } + gap;
     let mut top = 0.5 * em;
     let title_lines = wrap(&p.title, em, w - 0.5 * em);
@@ -628,6 +686,39 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
             (h - top - bottom).max(1.0),
         )
     };
+    PanelLayout {
+        b,
+        xt,
+        xd,
+        yt,
+        ylabels,
+        ytw,
+        title_lines,
+        has_xlabel,
+        has_ylabel,
+        n_x,
+    }
+}
+
+fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
+    let st = opts.style;
+    let em = st.font;
+    let (l, t, w, _) = p.rect;
+    let t = t + dy;
+    let tick = TICK_EM * em;
+    let gap = GAP_EM * em;
+    let PanelLayout {
+        b,
+        xt,
+        xd,
+        yt,
+        ylabels,
+        ytw,
+        title_lines,
+        has_xlabel,
+        has_ylabel,
+        n_x,
+    } = panel_layout(p, dy, opts);
     let f = Frame {
         x: p.x.range,
         y: p.y.range,
@@ -646,7 +737,11 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
     let tick_halo = p.inset.then_some(0.25 * em);
     out.prims.push(Prim::Begin {
         class: "panel".into(),
-        data: vec![("title".into(), text::plain(&p.title))],
+        data: vec![
+            ("title".into(), text::plain(&p.title)),
+            ("axes".into(), bbox_attr((b.0, b.1, b.0 + b.2, b.1 + b.3))),
+            ("inset".into(), p.inset.to_string()),
+        ],
     });
     if opts.grid {
         let mut segs = Vec::new();
@@ -825,6 +920,15 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
             };
             hard.push(placed.bbox);
             out.label(placed, s, size, Some(0.5 * st.font / 4.0));
+            // The point the label names, for tools that check labelling.
+            if let Some(Prim::Begin { data, .. }) = out
+                .prims
+                .iter_mut()
+                .rev()
+                .find(|p| matches!(p, Prim::Begin { .. }))
+            {
+                data.push(("at".into(), format!("{:.2} {:.2}", q.0, q.1)));
+            }
         }
     }
     // Frame, ticks, tick labels, axis labels, title.
@@ -843,8 +947,10 @@ fn draw_panel(out: &mut Out, p: &Panel, dy: f64, opts: &Options) -> Rect {
         let (x, y) = f.map((p.x.range.0, v));
         tsegs.push(Seg::M(x, y));
         tsegs.push(Seg::L(x - tick, y));
-        let pl = set_text(&ylabels[k], em, (x - tick - gap, y), Anchor::Right);
-        out.label(pl, &ylabels[k], em, tick_halo);
+        if !p.shared_y {
+            let pl = set_text(&ylabels[k], em, (x - tick - gap, y), Anchor::Right);
+            out.label(pl, &ylabels[k], em, tick_halo);
+        }
     }
     if let Some(top) = &p.top {
         let (tt, td) = ticks(

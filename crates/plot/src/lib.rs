@@ -9,7 +9,9 @@
 //! Sans and outlined ([`text`]), so the three files show the same letters with no font
 //! lookup. In the SVG every wave of a solution is a group
 //! `<g class="segflux-wave" data-wave="AF" data-kind="shock">` and every label a group
-//! `<g class="label" data-text=".." data-size-pt="..">`, so tools can find and check them.
+//! `<g class="label" data-text=".." data-size-pt=".." data-bbox="left top right bottom">`
+//! (its box in points) and every panel a group `<g class="panel" data-axes="..">`, so tools
+//! can find and check them.
 //!
 //! Conventions of the paper's figures 7, 10 and 13: shocks solid thick, semi-shocks
 //! dash-dot thick, fan edges dashed thick, characteristics thin solid black; the
@@ -17,9 +19,11 @@
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]
 
+pub mod crowd;
 pub mod draw;
 pub mod figures;
 pub mod fill;
+pub mod fit;
 pub mod maps;
 pub mod output;
 pub mod palette;
@@ -28,11 +32,13 @@ pub mod plots;
 pub mod render;
 pub mod scene;
 pub mod text;
+pub mod tracked;
 
 pub use draw::{Options, Style};
 pub use figures::{figure, figure_scene, FIGURES};
+pub use fit::{fit_scene, FitPlot};
 pub use plots::{plot_flux, plot_graded, plot_homogeneous};
-pub use render::{parse_style, parse_width, render, render_svg, save, Format, Output};
+pub use render::{parse_style, parse_width, render, render_svg, save, save_file, Format, Output};
 pub use scene::Scene;
 
 use segflux_generic::error::{Naming, OwnNames};
@@ -71,6 +77,14 @@ pub enum Error {
         format: String,
         /// The list as given.
         list: String,
+    },
+    /// A file name whose extension names no format (see [`Format::from_path`]).
+    #[error(
+        "cannot tell the format of `{path}` from its extension: name the file .svg, .png or .pdf"
+    )]
+    UnknownExtension {
+        /// The path as given.
+        path: String,
     },
     /// A `format` list names no format at all.
     #[error("{}", self.named(&OwnNames).unwrap_or_default())]
