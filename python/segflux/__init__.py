@@ -2034,3 +2034,334 @@ def fit(
         correlation=None if corr is None else np.asarray(corr, dtype=np.float64),
         **d,
     )
+
+
+# Parameter sweeps: the study of `segflux sweep` (segflux_generic::study), on all cores.
+
+import operator as _operator
+from dataclasses import field as _field
+
+#: The key points in the order of the paper's figures (the CSV's point columns).
+_SWEEP_POINTS = ("A", "B", "C", "D", "E", "F", "G", "H")
+#: The case fields with one number each (None where the case has none).
+_SWEEP_NUMBERS = ("xi_f", "phi_f", "phi_e")
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """The cases of a parameter study (:func:`sweep`), as ``segflux sweep --json`` has them.
+
+    The fields are the JSON's keys, with the same values, except that an infinite distance
+    is ``math.inf`` (the JSON's ``"infinity"``). Grid-shaped numpy arrays of any column come
+    from :meth:`array` (also ``sweep[name]``), the CSV's columns from :meth:`columns`.
+    Sweeps pickle, and two sweeps are equal when their cases are.
+
+    Attributes
+    ----------
+    flux : dict
+        ``{"family": .., "parameters": {..}}``: the family and the parameters fixed for
+        every case.
+    problem : str
+        ``homogeneous`` (an inflow phi0, section 5) or ``graded`` (psi_A, section 6).
+    axes : list of dict
+        ``{"name": .., "lo": .., "hi": .., "n": ..}`` for each axis, in order; the cases
+        are their product, the first axis varying slowest.
+    cases : list of dict
+        One record per case, in that order, with the keys ``values`` (axis name -> value),
+        ``regime``, ``xi_f``, ``phi_f``, ``phi_e``, ``points`` (name -> ``{"xi": ..,
+        "psi": ..}``) and ``error``: the message when the case has no solution (its
+        regime and numbers are then None and its points empty), otherwise None.
+    coords : dict of str to numpy.ndarray
+        The values of each axis (the numbers the cases were solved at).
+
+    Examples
+    --------
+    >>> import segflux
+    >>> s = segflux.sweep("cubic", {"gamma": (0.3, 0.9, 3)}, phi0=0.5, sr=0.5)
+    >>> len(s), s.shape, s.problem
+    (3, (3,), 'homogeneous')
+    >>> s.cases[0]["values"], s.cases[0]["regime"]
+    ({'gamma': 0.3}, 'three-shock')
+    """
+
+    flux: Dict[str, object]
+    problem: str
+    axes: List[Dict[str, object]]
+    cases: List[Dict[str, object]]
+    coords: Dict[str, np.ndarray] = _field(compare=False, repr=False)
+
+    @property
+    def shape(self) -> Tuple[int, ...]:
+        """The grid's shape: the number of values of each axis, in axis order."""
+        return tuple(int(a["n"]) for a in self.axes)
+
+    def __len__(self) -> int:
+        return len(self.cases)
+
+    def __repr__(self) -> str:
+        solved = sum(c["error"] is None for c in self.cases)
+        grid = " x ".join(f"{a['name']} ({a['n']})" for a in self.axes)
+        return f"segflux.Sweep({self.problem} over {grid}: {len(self.cases)} cases, {solved} solved)"
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.array(name)
+
+    def _names(self) -> List[str]:
+        """Every column name :meth:`array` takes."""
+        points = [f"{p}.{c}" for p in _SWEEP_POINTS for c in ("xi", "psi")]
+        return [a["name"] for a in self.axes] + ["regime", *_SWEEP_NUMBERS, *points, "error"]
+
+    def _column(self, name: str) -> np.ndarray:
+        axes = [a["name"] for a in self.axes]
+        if name in axes:
+            return np.array([c["values"][name] for c in self.cases], dtype=np.float64)
+        if name in ("regime", "error"):
+            out = np.empty(len(self.cases), dtype=object)
+            out[:] = [c[name] for c in self.cases]
+            return out
+        if name in _SWEEP_NUMBERS:
+            return np.array([np.nan if c[name] is None else c[name] for c in self.cases],
+                            dtype=np.float64)
+        point, _, coord = name.partition(".")
+        if point in _SWEEP_POINTS and coord in ("xi", "psi"):
+            return np.array([c["points"][point][coord] if point in c["points"] else np.nan
+                             for c in self.cases], dtype=np.float64)
+        raise KeyError(f"{name!r} is not a column of this sweep: {', '.join(self._names())}")
+
+    def array(self, name: str) -> np.ndarray:
+        """One column of the cases as an array of the grid's shape (:attr:`shape`).
+
+        Parameters
+        ----------
+        name : str
+            An axis name (the case's value on it), ``regime`` or ``error`` (object arrays
+            of str or None), ``xi_f``, ``phi_f``, ``phi_e``, or a key point's coordinate
+            ``A.xi``, ``A.psi``, ... ``H.psi`` (float arrays, NaN where the case has no such
+            number or did not solve).
+
+        Returns
+        -------
+        numpy.ndarray
+            Indexed by the axes in order: ``array(name)[i, j]`` is the case at the i-th
+            value of the first axis and the j-th of the second.
+
+        Raises
+        ------
+        KeyError
+            If ``name`` is not one of those.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> s = segflux.sweep("cubic", {"gamma": (0.2, 0.9, 3), "psi_a": (0.3, 0.7, 2)}, sr=0.5)
+        >>> s["xi_f"].shape, s["gamma"][:, 0].tolist()
+        ((3, 2), [0.2, 0.55, 0.9])
+        >>> s["regime"][2, 1]
+        'non-convex-semi-shock'
+        """
+        return self._column(name).reshape(self.shape)
+
+    def columns(self) -> Dict[str, np.ndarray]:
+        """The CSV of ``segflux sweep --csv`` as 1-D arrays, one per column, in its order.
+
+        The axes, ``regime``, ``xi_f``, ``phi_f``, ``phi_e``, ``NAME.xi`` and ``NAME.psi``
+        for the key points that occur in any case, and ``error``; one entry per case, in
+        case order (the values and missing-value conventions of :meth:`array`). A
+        ``pandas.DataFrame(sweep.columns())`` is the CSV's table.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Column name -> values.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> s = segflux.sweep("cubic", {"gamma": (0.3, 0.9, 3)}, phi0=0.5, sr=0.5)
+        >>> list(s.columns())[:6]
+        ['gamma', 'regime', 'xi_f', 'phi_f', 'phi_e', 'A.xi']
+        """
+        present = [p for p in _SWEEP_POINTS if any(p in c["points"] for c in self.cases)]
+        names = [a["name"] for a in self.axes] + ["regime", *_SWEEP_NUMBERS]
+        names += [f"{p}.{c}" for p in present for c in ("xi", "psi")] + ["error"]
+        return {n: self._column(n) for n in names}
+
+    def to_xarray(self):
+        """The sweep as an ``xarray.Dataset`` on the grid (xarray is an optional dependency).
+
+        One dimension per axis, with its values as coordinates; data variables ``regime``,
+        ``xi_f``, ``phi_f``, ``phi_e``, the present key points' ``NAME.xi`` and
+        ``NAME.psi`` and ``error``, each of the grid's shape (:meth:`array`).
+
+        Returns
+        -------
+        xarray.Dataset
+            With the flux, its fixed parameters and the problem as attributes.
+
+        Raises
+        ------
+        ImportError
+            If xarray is not installed.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> s = segflux.sweep("cubic", {"gamma": (0.3, 0.9, 3)}, phi0=0.5, sr=0.5)
+        >>> ds = s.to_xarray()  # doctest: +SKIP
+        >>> ds["xi_f"].sel(gamma=0.9)  # doctest: +SKIP
+        """
+        xr = _xarray()
+        dims = [a["name"] for a in self.axes]
+        data = {n: (dims, v.reshape(self.shape)) for n, v in self.columns().items() if n not in dims}
+        attrs = {"family": self.flux["family"], "problem": self.problem,
+                 "segflux_version": __version__}
+        attrs.update({f"parameter_{k}": v for k, v in self.flux["parameters"].items()})
+        return xr.Dataset(data, coords={n: self.coords[n] for n in dims}, attrs=attrs)
+
+
+def _grid_axis(name, spec) -> str:
+    """One axis of :func:`sweep`'s grid as the library reads it, ``NAME=LO:HI:N``."""
+    if isinstance(spec, str):
+        return f"{name}={spec}"
+    try:
+        lo, hi, n = spec
+    except (TypeError, ValueError):
+        raise ParameterError(
+            f"grid[{name!r}] = {spec!r}: expected (lo, hi, n), n values from lo to hi inclusive"
+        ) from None
+    try:
+        lo, hi = float(lo), float(hi)
+    except (TypeError, ValueError):
+        raise ParameterError(f"grid[{name!r}]: lo and hi must be numbers, not {spec!r}") from None
+    if isinstance(n, float) and n.is_integer():
+        n = int(n)
+    try:
+        n = _operator.index(n)
+    except TypeError:
+        raise ParameterError(f"grid[{name!r}]: n = {n!r} is not a count of values") from None
+    # repr round-trips a float exactly; the library reads it back (nan and inf it refuses).
+    return f"{name}={lo!r}:{hi!r}:{n}"
+
+
+def sweep(
+    flux: Union[str, "os.PathLike[str]", Flux],
+    grid,
+    *,
+    sr: Optional[float] = None,
+    phi0: Optional[float] = None,
+    psi_a: Optional[float] = None,
+    threads: Optional[int] = None,
+    progress=None,
+    **parameters: float,
+) -> Sweep:
+    """Solve the exact problem over a grid of flux parameters, inflows and S_r (``segflux sweep``).
+
+    Every case is the homogeneous (section 5) or graded (section 6) solve of a single
+    :meth:`Flux.homogeneous` or :meth:`Flux.graded`, made by the library that ``segflux
+    sweep`` runs, on ``threads`` threads (all cores by default) with the GIL released. A
+    case that cannot be solved keeps its error and the others go on. Ctrl-C stops a sweep
+    (``KeyboardInterrupt``), as does a ``progress`` callback that raises.
+
+    Parameters
+    ----------
+    flux : str, os.PathLike or Flux
+        A family name or RON file, or a :class:`Flux` (its family, its parameter values
+        fixed for every case except those an axis varies).
+    grid : mapping or sequence of str
+        The axes, in order (the first varies slowest): a mapping ``name -> (lo, hi, n)``,
+        n values from lo to hi inclusive, evenly spaced, or a sequence of ``"NAME=LO:HI:N"``
+        as ``--grid`` takes them. A name is a family parameter, ``sr``, ``phi0`` or
+        ``psi_a``.
+    sr : float, optional
+        S_r > 0 for every case (or an axis ``sr``).
+    phi0 : float, optional
+        A homogeneous inflow phi0 for every case (or an axis ``phi0``).
+    psi_a : float, optional
+        A normally graded inflow psi_A for every case (or an axis ``psi_a``). Exactly one
+        of phi0 and psi_a, given or an axis.
+    threads : int, optional
+        Threads to solve on (default: every core, as the command line).
+    progress : callable, optional
+        Called as ``progress(done, total)`` (case counts) about ten times a second while the
+        sweep runs and once at its end, on the calling thread.
+    **parameters : float
+        Family parameters fixed for every case (``--set``).
+
+    Returns
+    -------
+    Sweep
+        The cases, with the JSON's field names, and numpy arrays of them.
+
+    Raises
+    ------
+    ParameterError
+        If an axis is not ``(lo, hi, n)`` with finite ends and 1 <= n, a name is not a
+        parameter of the family, ``sr``, ``phi0`` or ``psi_a``, a value is given twice
+        (fixed and an axis), S_r or the inflow is missing, both inflows are given, the grid
+        has more than 10^6 cases, or ``threads`` < 1.
+    FamilyError
+        If the family cannot be read.
+    TypeError
+        If ``progress`` is not callable.
+
+    Examples
+    --------
+    A regime map like figure 11 of the paper: the graded problem over gamma and psi_A.
+
+    >>> import segflux
+    >>> s = segflux.sweep("cubic", {"gamma": (0, 1, 11), "psi_a": (0.05, 0.95, 10)}, sr=0.5)
+    >>> s.shape, sorted(set(s["regime"].ravel()))
+    ((11, 10), ['convex', 'non-convex', 'non-convex-pinched', 'non-convex-semi-shock'])
+    >>> s.cases[-1]["values"], s.cases[-1]["regime"]
+    ({'gamma': 1.0, 'psi_a': 0.95}, 'non-convex-semi-shock')
+    """
+    if isinstance(grid, Mapping):
+        axes = [_grid_axis(str(n), spec) for n, spec in grid.items()]
+    elif isinstance(grid, str):
+        axes = [grid]
+    else:
+        axes = [str(g) for g in grid]
+    names = [a.partition("=")[0].strip() for a in axes]
+    settings: Dict[str, float] = {}
+    if isinstance(flux, Flux):
+        settings.update({k: v for k, v in flux.parameters.items() if k not in names})
+        native = flux._native
+    else:
+        native = os.fspath(flux)
+    settings.update({k: _scalar(v, k) for k, v in parameters.items()})
+    for key, value in (("phi0", phi0), ("psi_a", psi_a)):
+        if value is not None:
+            settings[key] = _scalar(value, key)
+    if threads is not None:
+        try:
+            threads = _operator.index(threads)
+        except TypeError:
+            raise ParameterError(f"threads = {threads!r} is not a count of threads") from None
+        if threads < 1:
+            raise ParameterError(f"threads = {threads}: a sweep needs at least 1 thread")
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress must be callable as progress(done, total), not {progress!r}")
+    d = _native.sweep_study(native, settings, axes, _opt(sr, "sr"), threads, progress)
+    axis_names = [a[0] for a in d["axes"]]
+    cases = [
+        {
+            "values": dict(zip(axis_names, values)),
+            "regime": regime,
+            "xi_f": xi_f,
+            "phi_f": phi_f,
+            "phi_e": phi_e,
+            "points": {n: {"xi": x, "psi": p} for n, x, p in points},
+            "error": error,
+        }
+        for values, regime, xi_f, phi_f, phi_e, points, error in d["cases"]
+    ]
+    return Sweep(
+        flux={"family": d["family"], "parameters": dict(d["parameters"])},
+        problem=d["problem"],
+        axes=[{"name": n, "lo": lo, "hi": hi, "n": k} for n, lo, hi, k, _ in d["axes"]],
+        cases=cases,
+        coords={n: np.asarray(v, dtype=np.float64) for n, _, _, _, v in d["axes"]},
+    )
+
+
+__all__ += ["Sweep", "sweep"]

@@ -29,7 +29,7 @@ for a computation that did not finish.
 """
 from dataclasses import dataclass
 import os
-from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 import numpy as np
 import numpy.typing as npt
 ArrayLike = npt.ArrayLike
@@ -1625,4 +1625,197 @@ def fit(flux: Union[str, Flux], free: Union[str, Sequence[str]], *, profiles: Un
     ...                 psi_a=0.374)
     >>> round(r.best["gamma"], 6), r.dof, r.chi2 < 1e-20
     (0.463122, 0, True)
+    """
+
+@dataclass(frozen=True)
+class Sweep:
+    """The cases of a parameter study (:func:`sweep`), as ``segflux sweep --json`` has them.
+
+    The fields are the JSON's keys, with the same values, except that an infinite distance
+    is ``math.inf`` (the JSON's ``"infinity"``). Grid-shaped numpy arrays of any column come
+    from :meth:`array` (also ``sweep[name]``), the CSV's columns from :meth:`columns`.
+    Sweeps pickle, and two sweeps are equal when their cases are.
+
+    Attributes
+    ----------
+    flux : dict
+        ``{"family": .., "parameters": {..}}``: the family and the parameters fixed for
+        every case.
+    problem : str
+        ``homogeneous`` (an inflow phi0, section 5) or ``graded`` (psi_A, section 6).
+    axes : list of dict
+        ``{"name": .., "lo": .., "hi": .., "n": ..}`` for each axis, in order; the cases
+        are their product, the first axis varying slowest.
+    cases : list of dict
+        One record per case, in that order, with the keys ``values`` (axis name -> value),
+        ``regime``, ``xi_f``, ``phi_f``, ``phi_e``, ``points`` (name -> ``{"xi": ..,
+        "psi": ..}``) and ``error``: the message when the case has no solution (its
+        regime and numbers are then None and its points empty), otherwise None.
+    coords : dict of str to numpy.ndarray
+        The values of each axis (the numbers the cases were solved at).
+
+    Examples
+    --------
+    >>> import segflux
+    >>> s = segflux.sweep("cubic", {"gamma": (0.3, 0.9, 3)}, phi0=0.5, sr=0.5)
+    >>> len(s), s.shape, s.problem
+    (3, (3,), 'homogeneous')
+    >>> s.cases[0]["values"], s.cases[0]["regime"]
+    ({'gamma': 0.3}, 'three-shock')
+    """
+    flux: Dict[str, object]
+    problem: str
+    axes: List[Dict[str, object]]
+    cases: List[Dict[str, object]]
+    coords: Dict[str, npt.NDArray[np.float64]]
+
+    @property
+    def shape(self) -> Tuple[int, ...]:
+        """The grid's shape: the number of values of each axis, in axis order."""
+
+    def __len__(self) -> int:
+        ...
+
+    def __getitem__(self, name: str) -> npt.NDArray[Any]:
+        ...
+
+    def array(self, name: str) -> npt.NDArray[Any]:
+        """One column of the cases as an array of the grid's shape (:attr:`shape`).
+
+        Parameters
+        ----------
+        name : str
+            An axis name (the case's value on it), ``regime`` or ``error`` (object arrays
+            of str or None), ``xi_f``, ``phi_f``, ``phi_e``, or a key point's coordinate
+            ``A.xi``, ``A.psi``, ... ``H.psi`` (float arrays, NaN where the case has no such
+            number or did not solve).
+
+        Returns
+        -------
+        numpy.ndarray
+            Indexed by the axes in order: ``array(name)[i, j]`` is the case at the i-th
+            value of the first axis and the j-th of the second.
+
+        Raises
+        ------
+        KeyError
+            If ``name`` is not one of those.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> s = segflux.sweep("cubic", {"gamma": (0.2, 0.9, 3), "psi_a": (0.3, 0.7, 2)}, sr=0.5)
+        >>> s["xi_f"].shape, s["gamma"][:, 0].tolist()
+        ((3, 2), [0.2, 0.55, 0.9])
+        >>> s["regime"][2, 1]
+        'non-convex-semi-shock'
+        """
+
+    def columns(self) -> Dict[str, npt.NDArray[Any]]:
+        """The CSV of ``segflux sweep --csv`` as 1-D arrays, one per column, in its order.
+
+        The axes, ``regime``, ``xi_f``, ``phi_f``, ``phi_e``, ``NAME.xi`` and ``NAME.psi``
+        for the key points that occur in any case, and ``error``; one entry per case, in
+        case order (the values and missing-value conventions of :meth:`array`). A
+        ``pandas.DataFrame(sweep.columns())`` is the CSV's table.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Column name -> values.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> s = segflux.sweep("cubic", {"gamma": (0.3, 0.9, 3)}, phi0=0.5, sr=0.5)
+        >>> list(s.columns())[:6]
+        ['gamma', 'regime', 'xi_f', 'phi_f', 'phi_e', 'A.xi']
+        """
+
+    def to_xarray(self) -> Any:
+        """The sweep as an ``xarray.Dataset`` on the grid (xarray is an optional dependency).
+
+        One dimension per axis, with its values as coordinates; data variables ``regime``,
+        ``xi_f``, ``phi_f``, ``phi_e``, the present key points' ``NAME.xi`` and
+        ``NAME.psi`` and ``error``, each of the grid's shape (:meth:`array`).
+
+        Returns
+        -------
+        xarray.Dataset
+            With the flux, its fixed parameters and the problem as attributes.
+
+        Raises
+        ------
+        ImportError
+            If xarray is not installed.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> s = segflux.sweep("cubic", {"gamma": (0.3, 0.9, 3)}, phi0=0.5, sr=0.5)
+        >>> ds = s.to_xarray()  # doctest: +SKIP
+        >>> ds["xi_f"].sel(gamma=0.9)  # doctest: +SKIP
+        """
+
+def sweep(flux: Union[str, os.PathLike[str], Flux], grid: Union[Mapping[str, Union[Tuple[float, float, int], str]], Sequence[str]], *, sr: Optional[float]=None, phi0: Optional[float]=None, psi_a: Optional[float]=None, threads: Optional[int]=None, progress: Optional[Callable[[int, int], object]]=None, **parameters: float) -> Sweep:
+    """Solve the exact problem over a grid of flux parameters, inflows and S_r (``segflux sweep``).
+
+    Every case is the homogeneous (section 5) or graded (section 6) solve of a single
+    :meth:`Flux.homogeneous` or :meth:`Flux.graded`, made by the library that ``segflux
+    sweep`` runs, on ``threads`` threads (all cores by default) with the GIL released. A
+    case that cannot be solved keeps its error and the others go on. Ctrl-C stops a sweep
+    (``KeyboardInterrupt``), as does a ``progress`` callback that raises.
+
+    Parameters
+    ----------
+    flux : str, os.PathLike or Flux
+        A family name or RON file, or a :class:`Flux` (its family, its parameter values
+        fixed for every case except those an axis varies).
+    grid : mapping or sequence of str
+        The axes, in order (the first varies slowest): a mapping ``name -> (lo, hi, n)``,
+        n values from lo to hi inclusive, evenly spaced, or a sequence of ``"NAME=LO:HI:N"``
+        as ``--grid`` takes them. A name is a family parameter, ``sr``, ``phi0`` or
+        ``psi_a``.
+    sr : float, optional
+        S_r > 0 for every case (or an axis ``sr``).
+    phi0 : float, optional
+        A homogeneous inflow phi0 for every case (or an axis ``phi0``).
+    psi_a : float, optional
+        A normally graded inflow psi_A for every case (or an axis ``psi_a``). Exactly one
+        of phi0 and psi_a, given or an axis.
+    threads : int, optional
+        Threads to solve on (default: every core, as the command line).
+    progress : callable, optional
+        Called as ``progress(done, total)`` (case counts) about ten times a second while the
+        sweep runs and once at its end, on the calling thread.
+    **parameters : float
+        Family parameters fixed for every case (``--set``).
+
+    Returns
+    -------
+    Sweep
+        The cases, with the JSON's field names, and numpy arrays of them.
+
+    Raises
+    ------
+    ParameterError
+        If an axis is not ``(lo, hi, n)`` with finite ends and 1 <= n, a name is not a
+        parameter of the family, ``sr``, ``phi0`` or ``psi_a``, a value is given twice
+        (fixed and an axis), S_r or the inflow is missing, both inflows are given, the grid
+        has more than 10^6 cases, or ``threads`` < 1.
+    FamilyError
+        If the family cannot be read.
+    TypeError
+        If ``progress`` is not callable.
+
+    Examples
+    --------
+    A regime map like figure 11 of the paper: the graded problem over gamma and psi_A.
+
+    >>> import segflux
+    >>> s = segflux.sweep("cubic", {"gamma": (0, 1, 11), "psi_a": (0.05, 0.95, 10)}, sr=0.5)
+    >>> s.shape, sorted(set(s["regime"].ravel()))
+    ((11, 10), ['convex', 'non-convex', 'non-convex-pinched', 'non-convex-semi-shock'])
+    >>> s.cases[-1]["values"], s.cases[-1]["regime"]
+    ({'gamma': 1.0, 'psi_a': 0.95}, 'non-convex-semi-shock')
     """

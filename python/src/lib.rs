@@ -15,6 +15,7 @@ use segflux_generic::{
 mod errors;
 mod fit;
 mod riemann;
+mod sweep;
 mod track;
 
 pub(crate) use errors::{fv_to_py, to_py, DataError, FitError, NumericalError, ParameterError};
@@ -599,6 +600,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<riemann::NativeRiemann>()?;
     m.add_class::<track::NativeTrack>()?;
     m.add_function(wrap_pyfunction!(fit_family, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_study, m)?)?;
     errors::register(m)?;
     // The Cargo package version: python/Cargo.toml, which pyproject.toml reads too.
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -24,7 +24,7 @@
 //! assert!(cases.iter().all(|c| c.outcome.is_ok()));
 //! ```
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use crate::error::{Error, Result};
@@ -326,12 +326,32 @@ impl Study {
     /// Solve every case on `threads` threads (at least one), calling `done(count)` as
     /// cases finish; the cases come back in index order.
     pub fn run(&self, threads: usize, done: &(dyn Fn(usize) + Sync)) -> Vec<Case> {
+        self.run_while(threads, &|n| {
+            done(n);
+            true
+        })
+        .unwrap_or_default()
+    }
+
+    /// [`Study::run`] that can be stopped: `go_on(count)` is asked as each case finishes,
+    /// and once it says `false` no new case starts, the cases being solved finish, and the
+    /// result is `None` (a caller's interrupt or a failed progress report). Otherwise the
+    /// cases, in index order.
+    pub fn run_while(
+        &self,
+        threads: usize,
+        go_on: &(dyn Fn(usize) -> bool + Sync),
+    ) -> Option<Vec<Case>> {
         let next = AtomicUsize::new(0);
         let finished = AtomicUsize::new(0);
+        let stopped = AtomicBool::new(false);
         let out: Mutex<Vec<Option<Case>>> = Mutex::new(vec![None; self.cases]);
         std::thread::scope(|s| {
             for _ in 0..threads.max(1).min(self.cases.max(1)) {
                 s.spawn(|| loop {
+                    if stopped.load(Ordering::Relaxed) {
+                        break;
+                    }
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     if i >= self.cases {
                         break;
@@ -340,16 +360,23 @@ impl Study {
                     if let Ok(mut o) = out.lock() {
                         o[i] = Some(case);
                     }
-                    done(finished.fetch_add(1, Ordering::Relaxed) + 1);
+                    if !go_on(finished.fetch_add(1, Ordering::Relaxed) + 1) {
+                        stopped.store(true, Ordering::Relaxed);
+                    }
                 });
             }
         });
-        out.into_inner()
-            .unwrap_or_default()
-            .into_iter()
-            .enumerate()
-            .map(|(i, c)| c.unwrap_or_else(|| self.solve(i)))
-            .collect()
+        if stopped.into_inner() {
+            return None;
+        }
+        Some(
+            out.into_inner()
+                .unwrap_or_default()
+                .into_iter()
+                .enumerate()
+                .map(|(i, c)| c.unwrap_or_else(|| self.solve(i)))
+                .collect(),
+        )
     }
 }
 
@@ -428,6 +455,28 @@ mod tests {
         let cases = s.run(2, &|_| {});
         assert!(cases[0].outcome.is_err());
         assert!(cases[1].outcome.is_ok() && cases[2].outcome.is_ok());
+    }
+
+    #[test]
+    fn a_stopped_study_returns_nothing_and_starts_no_new_case() {
+        let s = Study::new(
+            cubic(),
+            vec![("psi_a".into(), 0.5)],
+            vec![Axis::parse("gamma=0:0.9:40").unwrap()],
+            Some(0.5),
+        )
+        .unwrap();
+        let asked = AtomicUsize::new(0);
+        let out = s.run_while(1, &|n| {
+            asked.store(n, Ordering::Relaxed);
+            n < 3
+        });
+        assert!(out.is_none());
+        // One thread: it stops after the third case, of 40.
+        assert_eq!(asked.load(Ordering::Relaxed), 3);
+        let all = s.run_while(2, &|_| true).unwrap();
+        assert_eq!(all.len(), 40);
+        assert!(all.iter().enumerate().all(|(i, c)| c.index == i));
     }
 
     #[test]
