@@ -2039,7 +2039,7 @@ def fit(
 # Parameter sweeps: the study of `segflux sweep` (segflux_generic::study), on all cores.
 
 import operator as _operator
-from dataclasses import field as _field
+from dataclasses import field as _dataclass_field
 
 #: The key points in the order of the paper's figures (the CSV's point columns).
 _SWEEP_POINTS = ("A", "B", "C", "D", "E", "F", "G", "H")
@@ -2088,7 +2088,7 @@ class Sweep:
     problem: str
     axes: List[Dict[str, object]]
     cases: List[Dict[str, object]]
-    coords: Dict[str, np.ndarray] = _field(compare=False, repr=False)
+    coords: Dict[str, np.ndarray] = _dataclass_field(compare=False, repr=False)
 
     @property
     def shape(self) -> Tuple[int, ...]:

@@ -27,9 +27,10 @@ Every error raised by the package is a subclass of :class:`SegfluxError` and of 
 it means: ``ValueError`` for bad values, parameters, data and input files, ``RuntimeError``
 for a computation that did not finish.
 """
+from __future__ import annotations
 from dataclasses import dataclass
 import os
-from typing import Any, Callable, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, ClassVar, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 import numpy as np
 import numpy.typing as npt
 ArrayLike = npt.ArrayLike
@@ -232,8 +233,12 @@ class Profile:
     psi_lo: npt.NDArray[np.float64]
     psi_hi: npt.NDArray[np.float64]
     kind: str
+    __hash__: ClassVar[None]
 
     def __iter__(self) -> Iterator[npt.NDArray[np.float64]]:
+        ...
+
+    def __eq__(self, other: object) -> bool:
         ...
 
     def to_xarray(self) -> Any:
