@@ -2295,10 +2295,10 @@ def sweep(
     Raises
     ------
     ParameterError
-        If an axis is not ``(lo, hi, n)`` with finite ends and 1 <= n, a name is not a
-        parameter of the family, ``sr``, ``phi0`` or ``psi_a``, a value is given twice
-        (fixed and an axis), S_r or the inflow is missing, both inflows are given, the grid
-        has more than 10^6 cases, or ``threads`` < 1.
+        If the grid has no axis, an axis is not ``(lo, hi, n)`` with finite ends and
+        1 <= n, a name is not a parameter of the family, ``sr``, ``phi0`` or ``psi_a``, a
+        value is given twice (fixed and an axis), S_r or the inflow is missing, both
+        inflows are given, the grid has more than 10^6 cases, or ``threads`` < 1.
     FamilyError
         If the family cannot be read.
     TypeError
@@ -2321,6 +2321,8 @@ def sweep(
         axes = [grid]
     else:
         axes = [str(g) for g in grid]
+    if not axes:
+        raise ParameterError("grid has no axis: a sweep needs at least one, e.g. {'gamma': (0, 1, 11)}")
     names = [a.partition("=")[0].strip() for a in axes]
     settings: Dict[str, float] = {}
     if isinstance(flux, Flux):

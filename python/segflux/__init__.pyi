@@ -1804,10 +1804,10 @@ def sweep(flux: Union[str, os.PathLike[str], Flux], grid: Union[Mapping[str, Uni
     Raises
     ------
     ParameterError
-        If an axis is not ``(lo, hi, n)`` with finite ends and 1 <= n, a name is not a
-        parameter of the family, ``sr``, ``phi0`` or ``psi_a``, a value is given twice
-        (fixed and an axis), S_r or the inflow is missing, both inflows are given, the grid
-        has more than 10^6 cases, or ``threads`` < 1.
+        If the grid has no axis, an axis is not ``(lo, hi, n)`` with finite ends and
+        1 <= n, a name is not a parameter of the family, ``sr``, ``phi0`` or ``psi_a``, a
+        value is given twice (fixed and an axis), S_r or the inflow is missing, both
+        inflows are given, the grid has more than 10^6 cases, or ``threads`` < 1.
     FamilyError
         If the family cannot be read.
     TypeError

@@ -1,6 +1,7 @@
 """segflux.sweep is the study of `segflux sweep`: the same cases, numbers and messages as the
 CLI's --json and --csv, on every core, with a progress callback, and a result that pickles."""
 
+import _thread
 import csv
 import io
 import json
@@ -122,6 +123,14 @@ def test_a_raising_callback_stops_the_sweep():
         segflux.sweep("cubic", {"gamma": (0, 1, 50), "psi_a": (0.05, 0.95, 50)}, sr=0.5, progress=stop)
 
 
+def test_ctrl_c_stops_the_sweep():
+    # SIGINT while the sweep runs (here from its own progress report): the sweep looks for
+    # it between reports and raises KeyboardInterrupt.
+    with pytest.raises(KeyboardInterrupt):
+        segflux.sweep("cubic", {"gamma": (0, 1, 50), "psi_a": (0.05, 0.95, 50)}, sr=0.5,
+                      progress=lambda done, total: _thread.interrupt_main())
+
+
 def test_failing_cases_keep_their_error():
     s = segflux.sweep("cubic", {"sr": (0, 1, 3)}, phi0=0.5)
     bad = s.cases[0]
@@ -151,6 +160,7 @@ def test_sweeps_pickle():
     (dict(grid=["gamma=0:1"], phi0=0.5, sr=1), "expected NAME=LO:HI:N"),
     (dict(grid={"gamma": (0, 1, 1000), "sr": (1, 2, 1001)}, phi0=0.5), "more than 1000000 cases"),
     (dict(grid={"gamma": (0, 1, 3)}, phi0=0.5, sr=1, threads=0), "at least 1 thread"),
+    (dict(grid={}, phi0=0.5, sr=1), "grid has no axis"),
 ])
 def test_bad_sweeps_are_value_errors_that_say_why(kwargs, match):
     with pytest.raises(segflux.ParameterError, match=match) as e:
