@@ -36,25 +36,25 @@ def sweep_row(family, gamma, psi_a_axis, sr):
 def distributed_sweep(client, family=FAMILY, gamma_axis=GAMMA, psi_a_axis=PSI_A, sr=SR):
     """The sweep over gamma x psi_A with one task per gamma: the same cases as
     ``segflux.sweep(family, {"gamma": gamma_axis, "psi_a": psi_a_axis}, sr=sr)``."""
-    # The gamma values are the library's (a one-axis sweep with nothing to solve but its
-    # axis would do as well): taken from a one-case-per-gamma sweep at one psi_A.
+    # The gammas the whole grid is solved at are the library's axis values (the ends
+    # exact): the coordinates of a one-axis sweep over gamma, at one solve per gamma.
     gammas = segflux.sweep(family, {"gamma": gamma_axis}, psi_a=psi_a_axis[0], sr=sr).coords["gamma"]
     futures = client.map(sweep_row, [family] * len(gammas), gammas.tolist(),
                          [psi_a_axis] * len(gammas), [sr] * len(gammas))
     rows = client.gather(futures)
-    cases = [
-        {**case, "values": {"gamma": g, **case["values"]}}
-        for g, row in zip(gammas.tolist(), rows)
-        for case in row.cases
-    ]
+    # Row k holds the cases at the k-th gamma, in psi_A order: stacked, they are the cases
+    # of the whole grid in its order (gamma slowest).
     first = rows[0]
+    names = {n for row in rows for n in row.columns()}
+    columns = {n: np.concatenate([row.array(n).ravel() for row in rows]) for n in names}
+    columns["gamma"] = np.repeat(gammas, len(first))
     lo, hi, n = gamma_axis
     return segflux.Sweep(
         flux={"family": first.flux["family"], "parameters": {}},
         problem=first.problem,
         axes=[{"name": "gamma", "lo": float(lo), "hi": float(hi), "n": int(n)}, *first.axes],
-        cases=cases,
         coords={"gamma": gammas, **first.coords},
+        columns=columns,
     )
 
 

@@ -2039,7 +2039,6 @@ def fit(
 # Parameter sweeps: the study of `segflux sweep` (segflux_generic::study), on all cores.
 
 import operator as _operator
-from dataclasses import field as _dataclass_field
 
 #: The key points in the order of the paper's figures (the CSV's point columns).
 _SWEEP_POINTS = ("A", "B", "C", "D", "E", "F", "G", "H")
@@ -2047,14 +2046,29 @@ _SWEEP_POINTS = ("A", "B", "C", "D", "E", "F", "G", "H")
 _SWEEP_NUMBERS = ("xi_f", "phi_f", "phi_e")
 
 
-@dataclass(frozen=True)
 class Sweep:
     """The cases of a parameter study (:func:`sweep`), as ``segflux sweep --json`` has them.
 
-    The fields are the JSON's keys, with the same values, except that an infinite distance
-    is ``math.inf`` (the JSON's ``"infinity"``). Grid-shaped numpy arrays of any column come
-    from :meth:`array` (also ``sweep[name]``), the CSV's columns from :meth:`columns`.
-    Sweeps pickle, and two sweeps are equal when their cases are.
+    :attr:`cases` are the JSON's records, with the same values, except that an infinite
+    distance is ``math.inf`` (the JSON's ``"infinity"``); they are made when first asked
+    for, from the columns the sweep keeps (about 200 bytes a case). Grid-shaped numpy
+    arrays of any column come from :meth:`array` (also ``sweep[name]``), the CSV's columns
+    from :meth:`columns`. Sweeps pickle, and two sweeps are equal when their cases are.
+
+    Parameters
+    ----------
+    flux : dict
+        ``{"family": .., "parameters": {..}}``.
+    problem : str
+        ``homogeneous`` or ``graded``.
+    axes : list of dict
+        ``{"name": .., "lo": .., "hi": .., "n": ..}`` for each axis.
+    coords : mapping of str to array_like
+        The values of each axis.
+    columns : mapping of str to array_like
+        One entry per case, in case order, under every name :meth:`array` takes (a key
+        point's coordinates may be left out where no case has the point). Sweeps are made
+        by :func:`sweep`; this is for joining the parts of a distributed one.
 
     Attributes
     ----------
@@ -2066,11 +2080,6 @@ class Sweep:
     axes : list of dict
         ``{"name": .., "lo": .., "hi": .., "n": ..}`` for each axis, in order; the cases
         are their product, the first axis varying slowest.
-    cases : list of dict
-        One record per case, in that order, with the keys ``values`` (axis name -> value),
-        ``regime``, ``xi_f``, ``phi_f``, ``phi_e``, ``points`` (name -> ``{"xi": ..,
-        "psi": ..}``) and ``error``: the message when the case has no solution (its
-        regime and numbers are then None and its points empty), otherwise None.
     coords : dict of str to numpy.ndarray
         The values of each axis (the numbers the cases were solved at).
 
@@ -2084,24 +2093,111 @@ class Sweep:
     ({'gamma': 0.3}, 'three-shock')
     """
 
-    flux: Dict[str, object]
-    problem: str
-    axes: List[Dict[str, object]]
-    cases: List[Dict[str, object]]
-    coords: Dict[str, np.ndarray] = _dataclass_field(compare=False, repr=False)
+    __slots__ = ("_flux", "_problem", "_axes", "_coords", "_columns", "_cases")
+
+    def __init__(self, flux, problem, axes, coords, columns):
+        self._flux = flux
+        self._problem = problem
+        self._axes = axes
+        self._coords = {n: np.asarray(v, dtype=np.float64) for n, v in coords.items()}
+        n = int(np.prod([int(a["n"]) for a in axes]))
+        cols = {}
+        for name in self._names():
+            if name in ("regime", "error"):
+                col = np.empty(n, dtype=object)
+                col[:] = list(columns[name])
+            elif name in columns:
+                col = np.asarray(columns[name], dtype=np.float64)
+            elif "." in name:
+                col = np.full(n, np.nan)
+            else:
+                raise ParameterError(f"the columns of a Sweep lack {name!r}")
+            if col.shape != (n,):
+                raise ParameterError(f"column {name!r} has {col.size} entries for {n} cases")
+            cols[name] = col
+        self._columns = cols
+        self._cases = None
+
+    def __getstate__(self):
+        return (self._flux, self._problem, self._axes, self._coords, self._columns)
+
+    def __setstate__(self, state):
+        self._flux, self._problem, self._axes, self._coords, self._columns = state
+        self._cases = None
+
+    @property
+    def flux(self) -> Dict[str, object]:
+        """The family and the parameters fixed for every case, ``{"family", "parameters"}``."""
+        return self._flux
+
+    @property
+    def problem(self) -> str:
+        """``homogeneous`` (an inflow phi0, section 5) or ``graded`` (psi_A, section 6)."""
+        return self._problem
+
+    @property
+    def axes(self) -> List[Dict[str, object]]:
+        """Each axis as ``{"name", "lo", "hi", "n"}``, in order (the first varies slowest)."""
+        return self._axes
+
+    @property
+    def coords(self) -> Dict[str, np.ndarray]:
+        """The values of each axis, by name (the numbers the cases were solved at)."""
+        return self._coords
 
     @property
     def shape(self) -> Tuple[int, ...]:
         """The grid's shape: the number of values of each axis, in axis order."""
         return tuple(int(a["n"]) for a in self.axes)
 
+    @property
+    def cases(self) -> List[Dict[str, object]]:
+        """One record per case, in case order: the JSON's ``cases``.
+
+        Keys ``values`` (axis name -> value), ``regime``, ``xi_f``, ``phi_f``, ``phi_e``,
+        ``points`` (name -> ``{"xi": .., "psi": ..}``) and ``error``: the message when the
+        case has no solution (its regime and numbers are then None and its points empty),
+        otherwise None.
+        """
+        if self._cases is None:
+            c = self._columns
+            axes = [a["name"] for a in self.axes]
+            values = np.column_stack([c[a] for a in axes]).tolist() if axes else []
+            nums = {k: c[k].tolist() for k in _SWEEP_NUMBERS}
+            points = {p: (c[f"{p}.xi"].tolist(), c[f"{p}.psi"].tolist()) for p in _SWEEP_POINTS}
+            none = lambda x: None if x != x else x  # noqa: E731  (NaN: no such number)
+            out = []
+            for i, (regime, error) in enumerate(zip(c["regime"], c["error"])):
+                out.append({
+                    "values": dict(zip(axes, values[i])),
+                    "regime": regime,
+                    **{k: none(v[i]) for k, v in nums.items()},
+                    "points": {p: {"xi": xi[i], "psi": psi[i]}
+                               for p, (xi, psi) in points.items() if psi[i] == psi[i]},
+                    "error": error,
+                })
+            self._cases = out
+        return self._cases
+
     def __len__(self) -> int:
-        return len(self.cases)
+        return len(self._columns["regime"])
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, Sweep):
+            return NotImplemented
+        if (self.flux, self.problem, self.axes) != (other.flux, other.problem, other.axes):
+            return False
+        return all(
+            list(a) == list(other._columns[n]) if a.dtype == object
+            else np.array_equal(a, other._columns[n], equal_nan=True)
+            for n, a in self._columns.items())
+
+    __hash__ = None
 
     def __repr__(self) -> str:
-        solved = sum(c["error"] is None for c in self.cases)
+        solved = sum(e is None for e in self._columns["error"])
         grid = " x ".join(f"{a['name']} ({a['n']})" for a in self.axes)
-        return f"segflux.Sweep({self.problem} over {grid}: {len(self.cases)} cases, {solved} solved)"
+        return f"segflux.Sweep({self.problem} over {grid}: {len(self)} cases, {solved} solved)"
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.array(name)
@@ -2110,23 +2206,6 @@ class Sweep:
         """Every column name :meth:`array` takes."""
         points = [f"{p}.{c}" for p in _SWEEP_POINTS for c in ("xi", "psi")]
         return [a["name"] for a in self.axes] + ["regime", *_SWEEP_NUMBERS, *points, "error"]
-
-    def _column(self, name: str) -> np.ndarray:
-        axes = [a["name"] for a in self.axes]
-        if name in axes:
-            return np.array([c["values"][name] for c in self.cases], dtype=np.float64)
-        if name in ("regime", "error"):
-            out = np.empty(len(self.cases), dtype=object)
-            out[:] = [c[name] for c in self.cases]
-            return out
-        if name in _SWEEP_NUMBERS:
-            return np.array([np.nan if c[name] is None else c[name] for c in self.cases],
-                            dtype=np.float64)
-        point, _, coord = name.partition(".")
-        if point in _SWEEP_POINTS and coord in ("xi", "psi"):
-            return np.array([c["points"][point][coord] if point in c["points"] else np.nan
-                             for c in self.cases], dtype=np.float64)
-        raise KeyError(f"{name!r} is not a column of this sweep: {', '.join(self._names())}")
 
     def array(self, name: str) -> np.ndarray:
         """One column of the cases as an array of the grid's shape (:attr:`shape`).
@@ -2143,7 +2222,7 @@ class Sweep:
         -------
         numpy.ndarray
             Indexed by the axes in order: ``array(name)[i, j]`` is the case at the i-th
-            value of the first axis and the j-th of the second.
+            value of the first axis and the j-th of the second (a copy).
 
         Raises
         ------
@@ -2159,7 +2238,9 @@ class Sweep:
         >>> s["regime"][2, 1]
         'non-convex-semi-shock'
         """
-        return self._column(name).reshape(self.shape)
+        if name not in self._columns:
+            raise KeyError(f"{name!r} is not a column of this sweep: {', '.join(self._names())}")
+        return self._columns[name].reshape(self.shape).copy()
 
     def columns(self) -> Dict[str, np.ndarray]:
         """The CSV of ``segflux sweep --csv`` as 1-D arrays, one per column, in its order.
@@ -2172,7 +2253,7 @@ class Sweep:
         Returns
         -------
         dict of str to numpy.ndarray
-            Column name -> values.
+            Column name -> values (copies).
 
         Examples
         --------
@@ -2181,10 +2262,11 @@ class Sweep:
         >>> list(s.columns())[:6]
         ['gamma', 'regime', 'xi_f', 'phi_f', 'phi_e', 'A.xi']
         """
-        present = [p for p in _SWEEP_POINTS if any(p in c["points"] for c in self.cases)]
+        c = self._columns
+        present = [p for p in _SWEEP_POINTS if not np.isnan(c[f"{p}.psi"]).all()]
         names = [a["name"] for a in self.axes] + ["regime", *_SWEEP_NUMBERS]
-        names += [f"{p}.{c}" for p in present for c in ("xi", "psi")] + ["error"]
-        return {n: self._column(n) for n in names}
+        names += [f"{p}.{x}" for p in present for x in ("xi", "psi")] + ["error"]
+        return {n: c[n].copy() for n in names}
 
     def to_xarray(self):
         """The sweep as an ``xarray.Dataset`` on the grid (xarray is an optional dependency).
@@ -2212,7 +2294,8 @@ class Sweep:
         """
         xr = _xarray()
         dims = [a["name"] for a in self.axes]
-        data = {n: (dims, v.reshape(self.shape)) for n, v in self.columns().items() if n not in dims}
+        data = {n: (dims, v.reshape(self.shape))
+                for n, v in self.columns().items() if n not in dims}
         attrs = {"family": self.flux["family"], "problem": self.problem,
                  "segflux_version": __version__}
         attrs.update({f"parameter_{k}": v for k, v in self.flux["parameters"].items()})
@@ -2322,7 +2405,8 @@ def sweep(
     else:
         axes = [str(g) for g in grid]
     if not axes:
-        raise ParameterError("grid has no axis: a sweep needs at least one, e.g. {'gamma': (0, 1, 11)}")
+        raise ParameterError(
+            "grid has no axis: a sweep needs at least one, e.g. {'gamma': (0, 1, 11)}")
     names = [a.partition("=")[0].strip() for a in axes]
     settings: Dict[str, float] = {}
     if isinstance(flux, Flux):
@@ -2344,25 +2428,12 @@ def sweep(
     if progress is not None and not callable(progress):
         raise TypeError(f"progress must be callable as progress(done, total), not {progress!r}")
     d = _native.sweep_study(native, settings, axes, _opt(sr, "sr"), threads, progress)
-    axis_names = [a[0] for a in d["axes"]]
-    cases = [
-        {
-            "values": dict(zip(axis_names, values)),
-            "regime": regime,
-            "xi_f": xi_f,
-            "phi_f": phi_f,
-            "phi_e": phi_e,
-            "points": {n: {"xi": x, "psi": p} for n, x, p in points},
-            "error": error,
-        }
-        for values, regime, xi_f, phi_f, phi_e, points, error in d["cases"]
-    ]
     return Sweep(
         flux={"family": d["family"], "parameters": dict(d["parameters"])},
         problem=d["problem"],
         axes=[{"name": n, "lo": lo, "hi": hi, "n": k} for n, lo, hi, k, _ in d["axes"]],
-        cases=cases,
-        coords={n: np.asarray(v, dtype=np.float64) for n, _, _, _, v in d["axes"]},
+        coords={n: v for n, _, _, _, v in d["axes"]},
+        columns=d["columns"],
     )
 
 

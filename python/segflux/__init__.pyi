@@ -1632,14 +1632,29 @@ def fit(flux: Union[str, Flux], free: Union[str, Sequence[str]], *, profiles: Un
     (0.463122, 0, True)
     """
 
-@dataclass(frozen=True)
 class Sweep:
     """The cases of a parameter study (:func:`sweep`), as ``segflux sweep --json`` has them.
 
-    The fields are the JSON's keys, with the same values, except that an infinite distance
-    is ``math.inf`` (the JSON's ``"infinity"``). Grid-shaped numpy arrays of any column come
-    from :meth:`array` (also ``sweep[name]``), the CSV's columns from :meth:`columns`.
-    Sweeps pickle, and two sweeps are equal when their cases are.
+    :attr:`cases` are the JSON's records, with the same values, except that an infinite
+    distance is ``math.inf`` (the JSON's ``"infinity"``); they are made when first asked
+    for, from the columns the sweep keeps (about 200 bytes a case). Grid-shaped numpy
+    arrays of any column come from :meth:`array` (also ``sweep[name]``), the CSV's columns
+    from :meth:`columns`. Sweeps pickle, and two sweeps are equal when their cases are.
+
+    Parameters
+    ----------
+    flux : dict
+        ``{"family": .., "parameters": {..}}``.
+    problem : str
+        ``homogeneous`` or ``graded``.
+    axes : list of dict
+        ``{"name": .., "lo": .., "hi": .., "n": ..}`` for each axis.
+    coords : mapping of str to array_like
+        The values of each axis.
+    columns : mapping of str to array_like
+        One entry per case, in case order, under every name :meth:`array` takes (a key
+        point's coordinates may be left out where no case has the point). Sweeps are made
+        by :func:`sweep`; this is for joining the parts of a distributed one.
 
     Attributes
     ----------
@@ -1651,11 +1666,6 @@ class Sweep:
     axes : list of dict
         ``{"name": .., "lo": .., "hi": .., "n": ..}`` for each axis, in order; the cases
         are their product, the first axis varying slowest.
-    cases : list of dict
-        One record per case, in that order, with the keys ``values`` (axis name -> value),
-        ``regime``, ``xi_f``, ``phi_f``, ``phi_e``, ``points`` (name -> ``{"xi": ..,
-        "psi": ..}``) and ``error``: the message when the case has no solution (its
-        regime and numbers are then None and its points empty), otherwise None.
     coords : dict of str to numpy.ndarray
         The values of each axis (the numbers the cases were solved at).
 
@@ -1668,11 +1678,39 @@ class Sweep:
     >>> s.cases[0]["values"], s.cases[0]["regime"]
     ({'gamma': 0.3}, 'three-shock')
     """
-    flux: Dict[str, object]
-    problem: str
-    axes: List[Dict[str, object]]
-    cases: List[Dict[str, object]]
-    coords: Dict[str, npt.NDArray[np.float64]]
+    __hash__: ClassVar[None]
+
+    def __init__(self, flux: Dict[str, object], problem: str, axes: List[Dict[str, object]], coords: Mapping[str, ArrayLike], columns: Mapping[str, ArrayLike]) -> None:
+        ...
+
+    @property
+    def flux(self) -> Dict[str, object]:
+        """The family and the parameters fixed for every case, ``{"family", "parameters"}``."""
+
+    @property
+    def problem(self) -> str:
+        """``homogeneous`` (an inflow phi0, section 5) or ``graded`` (psi_A, section 6)."""
+
+    @property
+    def axes(self) -> List[Dict[str, object]]:
+        """Each axis as ``{"name", "lo", "hi", "n"}``, in order (the first varies slowest)."""
+
+    @property
+    def coords(self) -> Dict[str, npt.NDArray[np.float64]]:
+        """The values of each axis, by name (the numbers the cases were solved at)."""
+
+    @property
+    def cases(self) -> List[Dict[str, object]]:
+        """One record per case, in case order: the JSON's ``cases``.
+
+        Keys ``values`` (axis name -> value), ``regime``, ``xi_f``, ``phi_f``, ``phi_e``,
+        ``points`` (name -> ``{"xi": .., "psi": ..}``) and ``error``: the message when the
+        case has no solution (its regime and numbers are then None and its points empty),
+        otherwise None.
+        """
+
+    def __eq__(self, other: object) -> bool:
+        ...
 
     @property
     def shape(self) -> Tuple[int, ...]:
@@ -1699,7 +1737,7 @@ class Sweep:
         -------
         numpy.ndarray
             Indexed by the axes in order: ``array(name)[i, j]`` is the case at the i-th
-            value of the first axis and the j-th of the second.
+            value of the first axis and the j-th of the second (a copy).
 
         Raises
         ------
@@ -1727,7 +1765,7 @@ class Sweep:
         Returns
         -------
         dict of str to numpy.ndarray
-            Column name -> values.
+            Column name -> values (copies).
 
         Examples
         --------

@@ -5,10 +5,11 @@
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
+use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use segflux_generic::study::{Axis, Kind, Study};
+use segflux_generic::study::{Axis, Kind, Solved, Study};
 use segflux_generic::FluxFamily;
 
 use crate::{to_py, NativeFlux, ParameterError};
@@ -20,24 +21,17 @@ const REPORT_INTERVAL: Duration = Duration::from_millis(100);
 
 /// An axis as plain values: (name, lo, hi, n, its values).
 type AxisState = (String, f64, f64, usize, Vec<f64>);
-/// A key point as plain values: (name, xi, psi).
-type PointState = (&'static str, f64, f64);
-/// A case as plain values: (axis values, regime, xi_f, phi_f, phi_e, points, error); the
-/// regime and xi_f are None, and the points empty, exactly when the error is given.
-type CaseState = (
-    Vec<f64>,
-    Option<&'static str>,
-    Option<f64>,
-    Option<f64>,
-    Option<f64>,
-    Vec<PointState>,
-    Option<String>,
-);
+
+/// The key points a case may have, in the order of the paper's figures.
+const POINTS: [&str; 8] = ["A", "B", "C", "D", "E", "F", "G", "H"];
 
 /// Solve a study: `flux` a family name, a RON file or a NativeFlux (its family); `settings`
 /// the fixed family parameters and the inflow parameter (`phi0` or `psi_a`) when no axis
 /// varies it; `grid` the axes as `NAME=LO:HI:N`. Returns a dict: `family`, `parameters`
-/// (the fixed family parameters), `problem`, `axes` and `cases`, as plain values.
+/// (the fixed family parameters), `problem`, `axes`, and `columns`: one entry per case in
+/// each, float arrays for the axes, `xi_f`, `phi_f`, `phi_e` and `NAME.xi`, `NAME.psi` of
+/// every key point (NaN where the case has no such number: the library never gives NaN),
+/// lists of str or None for `regime` and `error`.
 #[pyfunction]
 #[pyo3(signature = (flux, settings, grid, sr=None, threads=None, progress=None))]
 pub(crate) fn sweep_study<'py>(
@@ -147,29 +141,44 @@ pub(crate) fn sweep_study<'py>(
         })
         .collect();
     d.set_item("axes", axes)?;
-    let rows: Vec<CaseState> = cases
-        .into_iter()
-        .map(|c| match c.outcome {
-            Ok(s) => (
-                c.values,
-                Some(s.regime.as_str()),
-                Some(s.xi_f),
-                s.phi_f,
-                s.phi_e,
-                s.points.iter().map(|(n, p)| (*n, p.xi, p.psi)).collect(),
-                None,
-            ),
-            Err(e) => (
-                c.values,
-                None,
-                None,
-                None,
-                None,
-                vec![],
-                Some(e.to_string()),
-            ),
-        })
-        .collect();
-    d.set_item("cases", rows)?;
+    let n = cases.len();
+    let columns = PyDict::new(py);
+    for (k, a) in study.axes().iter().enumerate() {
+        let v: Vec<f64> = cases.iter().map(|c| c.values[k]).collect();
+        columns.set_item(&a.name, v.into_pyarray(py))?;
+    }
+    let number = |f: &dyn Fn(&Solved) -> Option<f64>| -> Vec<f64> {
+        cases
+            .iter()
+            .map(|c| c.outcome.as_ref().ok().and_then(f).unwrap_or(f64::NAN))
+            .collect()
+    };
+    columns.set_item("xi_f", number(&|s| Some(s.xi_f)).into_pyarray(py))?;
+    columns.set_item("phi_f", number(&|s| s.phi_f).into_pyarray(py))?;
+    columns.set_item("phi_e", number(&|s| s.phi_e).into_pyarray(py))?;
+    for name in POINTS {
+        let at = |s: &Solved| s.points.iter().find(|(m, _)| *m == name).map(|(_, p)| *p);
+        let xi = number(&|s| at(s).map(|p| p.xi));
+        let psi = number(&|s| at(s).map(|p| p.psi));
+        columns.set_item(format!("{name}.xi"), xi.into_pyarray(py))?;
+        columns.set_item(format!("{name}.psi"), psi.into_pyarray(py))?;
+    }
+    let mut regime: Vec<Option<&str>> = Vec::with_capacity(n);
+    let mut error: Vec<Option<String>> = Vec::with_capacity(n);
+    for c in &cases {
+        match &c.outcome {
+            Ok(s) => {
+                regime.push(Some(s.regime.as_str()));
+                error.push(None);
+            }
+            Err(e) => {
+                regime.push(None);
+                error.push(Some(e.to_string()));
+            }
+        }
+    }
+    columns.set_item("regime", regime)?;
+    columns.set_item("error", error)?;
+    d.set_item("columns", columns)?;
     Ok(d)
 }
