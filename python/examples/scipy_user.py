@@ -98,15 +98,15 @@ for k, station in enumerate(stations):
     top.errorbar(profiles["psi"][at], profiles["phi"][at], yerr=profiles["sigma"][at], fmt="o",
                  ms=3, color="k", label="data")
     p = model.profile(station, 201)
-    top.plot(p.psi, p.phi, "r-", label=f"fit: gamma = {gamma.value:.3f}, S_r = {sr.value:.3f}")
-    top.set_title(f"xi = {station:g}")
+    top.plot(p.psi, p.phi, "r-", label=rf"fit: $\gamma$ = {gamma.value:.3f}, $S_r$ = {sr.value:.3f}")
+    top.set_title(rf"$\xi$ = {station:g}")
     residual = (profiles["phi"][at] - fit.fitted[at]) / profiles["sigma"][at]
     bottom.axhline(0, color="0.6", lw=0.8)
     bottom.plot(profiles["psi"][at], residual, "k.", ms=4)
-    bottom.set_xlabel("psi")
-axes[0, 0].set_ylabel("phi")
-axes[1, 0].set_ylabel("residual / sigma")
-axes[0, 0].legend(loc="upper left", fontsize=8)
+    bottom.set_xlabel(r"$\psi$")
+axes[0, 0].set_ylabel(r"$\phi$")
+axes[1, 0].set_ylabel(r"residual / $\sigma$")
+axes[0, min(1, len(stations) - 1)].legend(loc="lower right", fontsize=8)
 fig.tight_layout()
 figure = out_dir / "fit.png"
 fig.savefig(figure, dpi=150)
