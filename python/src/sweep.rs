@@ -110,11 +110,13 @@ pub(crate) fn sweep_study<'py>(
     if let Some(e) = failure {
         return Err(e);
     }
+    // Not stopped (no failure), the study returns every case; an Err is a solve that
+    // panicked, which the library's typed errors are meant to rule out.
     let cases = match cases {
         Ok(Some(c)) => c,
         _ => {
             return Err(crate::NumericalError::new_err(
-                "the sweep stopped before every case was solved",
+                "a case of the sweep did not finish (a solve panicked: a defect of segflux)",
             ))
         }
     };
