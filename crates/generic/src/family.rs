@@ -181,6 +181,47 @@ impl FluxFamily {
         Self::from_spec(spec)
     }
 
+    /// A family from a formula alone, as a user types it inline (`segflux --formula`,
+    /// Python's `Flux.from_formula`): each of `parameters` is declared with its value as
+    /// the default and no bounds, and `name` names it in messages and output.
+    ///
+    /// ```
+    /// use segflux_generic::FluxFamily;
+    /// let f = FluxFamily::from_formula("phi*(1-phi)*(1-g*phi)^2", &[("g".into(), 0.6)], true, "formula")?;
+    /// assert_eq!(f.spec().parameters["g"].default, 0.6);
+    /// # Ok::<(), segflux_generic::Error>(())
+    /// ```
+    pub fn from_formula(
+        formula: &str,
+        parameters: &[(String, f64)],
+        normalise: bool,
+        name: &str,
+    ) -> Result<Self> {
+        let mut spec = FamilySpec {
+            name: name.to_string(),
+            formula: formula.to_string(),
+            parameters: BTreeMap::new(),
+            normalise,
+            citation: None,
+            description: None,
+        };
+        for (k, v) in parameters {
+            let p = ParameterSpec {
+                default: *v,
+                min: None,
+                max: None,
+                description: None,
+            };
+            if spec.parameters.insert(k.clone(), p).is_some() {
+                return Err(Error::BadFamily {
+                    family: name.to_string(),
+                    message: format!("the parameter `{k}` is given twice"),
+                });
+            }
+        }
+        Self::from_spec(spec)
+    }
+
     /// Build a family from its specification.
     pub fn from_spec(spec: FamilySpec) -> Result<Self> {
         for (name, p) in &spec.parameters {
