@@ -312,12 +312,13 @@ fn residual_range(rs: impl Iterator<Item = f64>, scaled: bool) -> f64 {
     }
 }
 
-/// The tick spacing of a residual axis of half range `r`: the largest of 1, 2, 5 times a
-/// power of ten within `r`, so a narrow panel shows -s, 0 and s (the ±2σ guides when
-/// the residuals are scaled and small).
+/// The tick spacing of a residual axis of half range `r`: the largest of 1, 2, 4, 5 times a
+/// power of ten within `r`, so a narrow panel shows just -s, 0 and s (each candidate is at
+/// least half the next, so 2s > r); with the usual scaled range of 3 this puts ticks on
+/// the ±2σ guides.
 fn residual_step(r: f64) -> f64 {
     let mag = 10f64.powf(r.log10().floor());
-    [5.0, 2.0, 1.0]
+    [5.0, 4.0, 2.0, 1.0]
         .iter()
         .map(|m| m * mag)
         .find(|s| *s <= r)
@@ -645,6 +646,18 @@ mod tests {
         let x = &scene.panels[1].x;
         assert!(x.range.0 <= -RESIDUAL_MIN_RANGE && x.range.1 >= RESIDUAL_MIN_RANGE);
         assert_eq!(x.step, Some(2.0));
+        // Three labels across the narrow panel at any range.
+        for (r, step) in [
+            (3.3, 2.0),
+            (4.3, 4.0),
+            (6.0, 5.0),
+            (12.0, 10.0),
+            (0.05, 0.05),
+        ] {
+            assert!((residual_step(r) - step).abs() < 1e-12, "{r}");
+            let (t, _) = crate::draw::ticks_every(-r, r, residual_step(r));
+            assert_eq!(t.len(), 3, "{r}");
+        }
     }
 
     /// Labels in math markup: Greek symbols, subscripts; no ASCII `phi`, `psi`, `gamma`.
