@@ -189,9 +189,8 @@ pub enum Engine {
 /// Options shared by every command that takes a flux.
 #[derive(Args)]
 pub struct FluxArgs {
-    /// A built-in family (quadratic, cubic, quartic, logarithmic, two-inflection) or a RON file.
-    #[arg(long)]
-    pub flux: String,
+    #[command(flatten)]
+    pub flux: crate::flux_arg::FluxSource,
     /// Set a family parameter, NAME=VALUE (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
@@ -254,7 +253,7 @@ struct Setup {
 
 impl Setup {
     fn load(args: &FluxArgs) -> Result<Setup, Error> {
-        let family = FluxFamily::load(&args.flux)?;
+        let family = args.flux.family(&args.set)?;
         let settings = family.parse_settings(&args.set)?;
         let member = family.instantiate(&settings)?;
         let name = member.name();

@@ -44,9 +44,8 @@ pub enum ModelArg {
 #[command(group(ArgGroup::new("data").required(true).args(["profiles", "observables"])))]
 #[command(group(ArgGroup::new("inflow").required(true).args(["phi0", "psi_a", "z_a"])))]
 pub struct FitArgs {
-    /// A built-in family (quadratic, cubic, quartic, logarithmic, two-inflection) or a RON file.
-    #[arg(long)]
-    pub flux: String,
+    #[command(flatten)]
+    pub flux: crate::flux_arg::FluxSource,
     /// Set a family parameter, NAME=VALUE (repeatable); free ones start from it.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
@@ -113,7 +112,7 @@ type BoxError = Box<dyn std::error::Error>;
 /// The library's request for `args` with the family `flux` (the defaults, the model rule
 /// and the checks are segflux-fit's, [`segflux_fit::Request`]).
 fn request(args: &FitArgs, velocity: &Option<VelocityProfile>) -> Result<Request, BoxError> {
-    let family = FluxFamily::load(&args.flux)?;
+    let family = args.flux.family(&args.set)?;
     let mut r = Request::new(family);
     r.settings = r.family.parse_settings(&args.set)?;
     r.free = args.free.clone();
@@ -187,7 +186,7 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
             FluxFamily::load(&c.family).map_err(|e| format!("--compare {}: {e}", c.family))?;
         let free = free_names(&s.problem.family, &family, &main_free, c.shape.as_deref())
             .map_err(|e| format!("--compare {spec}: {e}"))?;
-        if c.family != args.flux && !compared.iter().any(|(n, _)| *n == c.family) {
+        if c.family != args.flux.name() && !compared.iter().any(|(n, _)| *n == c.family) {
             compared.push((c.family, free));
         }
     }
@@ -195,8 +194,11 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
     let result = f.run()?;
     let mut warnings = result.warnings.clone();
     let identity = flux_json(&s.problem.flux(&result.values)?);
-    let mut ranking: Vec<(String, FitResult, Value)> =
-        vec![(args.flux.clone(), result.clone(), identity.clone())];
+    let mut ranking: Vec<(String, FitResult, Value)> = vec![(
+        args.flux.name().to_string(),
+        result.clone(),
+        identity.clone(),
+    )];
     for (other, free) in compared {
         let run = FluxFamily::load(&other)
             .map_err(BoxError::from)
@@ -275,7 +277,7 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
     };
     t.push_str(&format!(
         "fit of {} ({} model) to {what}\n",
-        args.flux,
+        args.flux.name(),
         s.problem.model.name()
     ));
     let w = names.iter().map(|n| n.len()).max().unwrap_or(0);

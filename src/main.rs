@@ -4,6 +4,7 @@
 mod commands;
 mod fit_cmd;
 mod flags;
+mod flux_arg;
 mod mixture_cmd;
 mod output;
 mod plot_cmd;

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand, ValueEnum};
 
-use segflux_generic::{load_flux, VelocityProfile};
+use segflux_generic::VelocityProfile;
 
 /// How a figure is written: formats, page width, style, title and grid.
 #[derive(Args, Clone)]
@@ -133,9 +133,8 @@ pub struct PlotArgs {
     /// What to draw: set from the subcommand ([`PlotCommand`]).
     #[arg(skip = PlotKind::Flux)]
     pub what: PlotKind,
-    /// A built-in family (quadratic, cubic, quartic, logarithmic, two-inflection) or a RON file.
-    #[arg(long)]
-    pub flux: String,
+    #[command(flatten)]
+    pub flux: crate::flux_arg::FluxSource,
     /// Set a family parameter, NAME=VALUE (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
@@ -228,7 +227,7 @@ pub fn plot(args: &PlotArgs) -> Result<String, Box<dyn std::error::Error>> {
         }
         .into());
     }
-    let flux = load_flux(&args.flux, &args.set)?;
+    let flux = args.flux.member(&args.set)?;
     let velocity = args
         .velocity
         .as_deref()

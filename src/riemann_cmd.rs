@@ -13,16 +13,15 @@ use clap::Args;
 use serde_json::{json, Value};
 
 use segflux_generic::riemann::{solve_riemann, RiemannSolution, RiemannWaveKind};
-use segflux_generic::{load_flux, Error};
+use segflux_generic::Error;
 
 use crate::output::num;
 
 /// `segflux riemann ...`.
 #[derive(Args)]
 pub struct RiemannArgs {
-    /// A built-in family (quadratic, cubic, quartic, logarithmic, two-inflection) or a RON file.
-    #[arg(long)]
-    pub flux: String,
+    #[command(flatten)]
+    pub flux: crate::flux_arg::FluxSource,
     /// Set a family parameter, NAME=VALUE (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
@@ -92,7 +91,7 @@ fn wave_json(w: &segflux_generic::riemann::RiemannWave) -> Value {
 
 /// Run `segflux riemann`.
 pub fn riemann(args: &RiemannArgs) -> Result<String, Box<dyn std::error::Error>> {
-    let flux = load_flux(&args.flux, &args.set)?;
+    let flux = args.flux.member(&args.set)?;
     segflux_generic::validate(&flux)?;
     let at = parse_at_line(&args.at)?;
     let sol: RiemannSolution = solve_riemann(&flux, args.left, args.right, args.sr)?;

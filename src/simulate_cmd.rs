@@ -19,7 +19,7 @@ use segflux_fv::{
     l1_error, simulate as run_simulation, Config, Diffusivity, Grid, Inflow, Limiter, Order,
 };
 use segflux_generic::error::Num;
-use segflux_generic::{analyse, load_flux, solve_graded, solve_homogeneous};
+use segflux_generic::{analyse, solve_graded, solve_homogeneous};
 
 use crate::output::num;
 
@@ -100,9 +100,8 @@ pub enum GridArg {
 #[derive(Args)]
 #[command(group(ArgGroup::new("inflow_kind").required(true).args(["phi0", "psi_a", "inflow"])))]
 pub struct SimulateArgs {
-    /// A built-in family (quadratic, cubic, quartic, logarithmic, two-inflection) or a RON file.
-    #[arg(long)]
-    pub flux: String,
+    #[command(flatten)]
+    pub flux: crate::flux_arg::FluxSource,
     /// Set a family parameter, NAME=VALUE (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
@@ -174,7 +173,7 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
     // The solver keeps about a dozen f64 arrays over the cells (state, stages, slopes,
     // fluxes, the tridiagonal diffusion system): ~128 bytes a cell.
     segflux_generic::input::check_memory("cells", args.cells as u128, 128)?;
-    let flux = load_flux(&args.flux, &args.set)?;
+    let flux = args.flux.member(&args.set)?;
     let profile = args
         .velocity
         .as_deref()

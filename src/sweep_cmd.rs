@@ -27,9 +27,8 @@ const POINTS: [&str; 8] = ["A", "B", "C", "D", "E", "F", "G", "H"];
 /// `segflux sweep ...`.
 #[derive(Args)]
 pub struct SweepArgs {
-    /// A built-in family (quadratic, cubic, quartic, logarithmic, two-inflection) or a RON file.
-    #[arg(long)]
-    pub flux: String,
+    #[command(flatten)]
+    pub flux: crate::flux_arg::FluxSource,
     /// Set a family parameter, NAME=VALUE (repeatable), for every case.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
@@ -59,7 +58,7 @@ pub struct SweepArgs {
 
 /// Run a sweep.
 pub fn sweep(args: &SweepArgs) -> Result<String, Box<dyn std::error::Error>> {
-    let family = FluxFamily::load(&args.flux)?;
+    let family = args.flux.family(&args.set)?;
     let mut fixed = family.parse_settings(&args.set)?;
     if let Some(p) = args.phi0 {
         fixed.push(("phi0".into(), p));

@@ -15,7 +15,7 @@ use clap::{ArgGroup, Args};
 use serde_json::{json, Value};
 
 use segflux_fv::Inflow;
-use segflux_generic::{load_flux, Flux};
+use segflux_generic::Flux;
 use segflux_track::{solve, solve_capped, GroupKind};
 
 use crate::output::num;
@@ -84,9 +84,8 @@ pub fn field(
 #[derive(Args)]
 #[command(group(ArgGroup::new("inflow_kind").required(true).args(["phi0", "psi_a", "inflow"])))]
 pub struct TrackArgs {
-    /// A built-in family (quadratic, cubic, quartic, logarithmic, two-inflection) or a RON file.
-    #[arg(long)]
-    pub flux: String,
+    #[command(flatten)]
+    pub flux: crate::flux_arg::FluxSource,
     /// Set a family parameter, NAME=VALUE (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
@@ -130,7 +129,7 @@ pub struct TrackArgs {
 
 /// Run `segflux track`.
 pub fn track(args: &TrackArgs) -> Result<String, Box<dyn std::error::Error>> {
-    let flux = load_flux(&args.flux, &args.set)?;
+    let flux = args.flux.member(&args.set)?;
     let is_table = args
         .inflow
         .as_deref()

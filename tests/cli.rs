@@ -263,3 +263,42 @@ fn every_subcommand_and_plot_kind_prints_its_own_help() {
     }
     assert!(seen >= 20, "{seen} help pages");
 }
+
+/// `--formula EXPR --set NAME=VALUE` is the family a RON file with that formula and those
+/// defaults would be: the same numbers, with `formula` as its family name.
+#[test]
+fn inline_formula_is_the_family_it_writes() {
+    let dir = std::env::temp_dir().join(format!("segflux-formula-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let ron = dir.join("g.ron");
+    std::fs::write(
+        &ron,
+        r#"(name: "g", formula: "phi*(1-phi)*(1-g*phi)^2", parameters: { "g": (default: 0.6) })"#,
+    )
+    .unwrap();
+    let inline = ["--formula", "phi*(1-phi)*(1-g*phi)^2", "--set", "g=0.6"];
+    let file = ["--flux", ron.to_str().unwrap()];
+    for sub in [
+        vec!["graded", "--psi-a", "0.3", "--sr", "1", "--json"],
+        vec!["analyse", "--json"],
+        vec![
+            "riemann", "--left", "0.2", "--right", "0.9", "--sr", "1", "--json",
+        ],
+    ] {
+        let a = segflux_json(&[sub.clone(), inline.to_vec()].concat());
+        let b = segflux_json(&[sub.clone(), file.to_vec()].concat());
+        assert_eq!(a["flux"]["family"], "formula", "{sub:?}");
+        let strip = |mut v: serde_json::Value| {
+            v.as_object_mut().unwrap().remove("flux");
+            v
+        };
+        assert_eq!(strip(a), strip(b), "{sub:?}");
+    }
+    let e = segflux_err(&["analyse", "--formula", "phi*(1-phi)*(1-g*phi)"]);
+    assert!(e.contains('g'), "{e}");
+    let e = segflux_err(&["analyse", "--formula", "phi*(1-phi)", "--set", "g=1"]);
+    assert!(e.contains("`g` names no identifier"), "{e}");
+    let e = segflux_err(&["analyse", "--formula", "phi*(1-phi)", "--flux", "cubic"]);
+    assert!(e.contains("cannot be used with"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

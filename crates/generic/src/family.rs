@@ -325,28 +325,9 @@ impl FluxFamily {
         [self.formula.to_string(), d1, d2, d3]
     }
 
-    /// Parse `name=value` parameter settings.
+    /// Parse `name=value` parameter settings ([`parse_assignments`]).
     pub fn parse_settings(&self, settings: &[String]) -> Result<Vec<(String, f64)>> {
-        settings
-            .iter()
-            .map(|s| {
-                let (name, value) = s.split_once('=').ok_or_else(|| Error::BadSetting {
-                    text: s.clone(),
-                    reason: "expected NAME=VALUE".to_string(),
-                })?;
-                let value: f64 = value.trim().parse().map_err(|_| Error::BadSetting {
-                    text: s.clone(),
-                    reason: format!("`{}` is not a number", value.trim()),
-                })?;
-                if !value.is_finite() {
-                    return Err(Error::BadSetting {
-                        text: s.clone(),
-                        reason: "the value must be finite".to_string(),
-                    });
-                }
-                Ok((name.trim().to_string(), value))
-            })
-            .collect()
+        parse_assignments(settings)
     }
 
     /// The full parameter set: defaults overridden by `settings`, each checked.
@@ -670,6 +651,32 @@ pub fn load_flux(name_or_path: &str, settings: &[String]) -> Result<ExprFlux> {
     let family = FluxFamily::load(name_or_path)?;
     let parsed = family.parse_settings(settings)?;
     family.instantiate(&parsed)
+}
+
+/// Parse `name=value` settings (whitespace around either side is dropped; the value must be
+/// a finite number), with no family to check the names against: [`FluxFamily::from_formula`]
+/// declares its parameters from them.
+pub fn parse_assignments(settings: &[String]) -> Result<Vec<(String, f64)>> {
+    settings
+        .iter()
+        .map(|s| {
+            let (name, value) = s.split_once('=').ok_or_else(|| Error::BadSetting {
+                text: s.clone(),
+                reason: "expected NAME=VALUE".to_string(),
+            })?;
+            let value: f64 = value.trim().parse().map_err(|_| Error::BadSetting {
+                text: s.clone(),
+                reason: format!("`{}` is not a number", value.trim()),
+            })?;
+            if !value.is_finite() {
+                return Err(Error::BadSetting {
+                    text: s.clone(),
+                    reason: "the value must be finite".to_string(),
+                });
+            }
+            Ok((name.trim().to_string(), value))
+        })
+        .collect()
 }
 
 #[cfg(test)]
