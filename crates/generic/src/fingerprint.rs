@@ -1,6 +1,7 @@
 //! The fingerprint of a flux that an analysis or a solution records, so that the functions
 //! taking a flux beside an analysis ([`crate::solve_graded`], [`crate::solve_homogeneous`],
-//! [`crate::graded::graded_regime`]) or beside a solution (the [`crate::Field`] methods)
+//! [`crate::graded::graded_regime`]) or beside a solution (the [`crate::Field`] methods,
+//! [`crate::riemann::RiemannSolution::phi_at`])
 //! refuse a flux other than the one it was computed for, instead of answering for a
 //! problem that was never posed.
 //!
@@ -32,6 +33,8 @@ pub enum Recorded {
     Analysis,
     /// A solution ([`crate::GradedSolution`], [`crate::HomogeneousSolution`]).
     Solution,
+    /// A Riemann solution ([`crate::riemann::RiemannSolution`]).
+    Riemann,
 }
 
 impl std::fmt::Display for Recorded {
@@ -39,6 +42,7 @@ impl std::fmt::Display for Recorded {
         f.write_str(match self {
             Recorded::Analysis => "flux analysis",
             Recorded::Solution => "solution",
+            Recorded::Riemann => "Riemann solution",
         })
     }
 }
@@ -51,6 +55,8 @@ pub struct FluxFingerprint {
     phi: [f64; 6],
     /// F at each point.
     values: [f64; 6],
+    /// The largest of `values`: the scale of the comparison.
+    scale: f64,
 }
 
 impl FluxFingerprint {
@@ -58,22 +64,35 @@ impl FluxFingerprint {
     pub fn of<F: Flux + ?Sized>(flux: &F, phi_max: f64) -> Self {
         let mut phi = [phi_max; 6];
         phi[..5].copy_from_slice(&FINGERPRINT_PHI);
-        FluxFingerprint {
-            phi,
-            values: phi.map(|x| flux.f(x)),
-        }
+        Self::at(flux, phi)
     }
 
-    /// The recorded maximum of F, the scale of the comparison.
-    pub fn f_max(&self) -> f64 {
-        self.values[5]
+    /// The fingerprint of `flux` where its maximum is not known (a Riemann solution): the
+    /// sixth point is the one of [`FINGERPRINT_PHI`] where F is largest.
+    pub fn sampled<F: Flux + ?Sized>(flux: &F) -> Self {
+        let mut phi = [FINGERPRINT_PHI[0]; 6];
+        phi[..5].copy_from_slice(&FINGERPRINT_PHI);
+        phi[5] = FINGERPRINT_PHI
+            .into_iter()
+            .max_by(|a, b| flux.f(*a).total_cmp(&flux.f(*b)))
+            .unwrap_or(FINGERPRINT_PHI[0]);
+        Self::at(flux, phi)
+    }
+
+    fn at<F: Flux + ?Sized>(flux: &F, phi: [f64; 6]) -> Self {
+        let values = phi.map(|x| flux.f(x));
+        FluxFingerprint {
+            phi,
+            values,
+            scale: values.iter().fold(0.0f64, |m, v| m.max(v.abs())),
+        }
     }
 
     /// `Ok` if `flux` has this fingerprint within [`FINGERPRINT_RTOL`]; otherwise
     /// [`Error::MalformedSolution`] with [`Defect::OtherFlux`], which names the first
     /// point where they differ and both values.
     pub fn check<F: Flux + ?Sized>(&self, flux: &F, recorded: Recorded) -> Result<()> {
-        let tol = FINGERPRINT_RTOL * self.f_max().abs();
+        let tol = FINGERPRINT_RTOL * self.scale;
         for (&phi, &was) in self.phi.iter().zip(&self.values) {
             let given = flux.f(phi);
             let same = (given - was).abs() <= tol; // false when either side is NaN
@@ -168,6 +187,29 @@ mod tests {
         other_flux(e);
         let e = crate::graded::graded_regime(&f9, &analyse(&f1).unwrap(), 0.2).unwrap_err();
         other_flux(e);
+    }
+
+    /// Speeds in the fan are of order S_r |F'| ~ 0.5 and its state is a root of F' found to
+    /// a few ulps: 1e-12 is a thousand times the rounding.
+    const FAN_SPEED_TOL: f64 = 1e-12;
+
+    /// A Riemann solution evaluated in its fan with another flux: refused, wrapped in
+    /// RiemannError::Flux; with its own flux, the fan state has -S_r F'(phi) = psi / xi.
+    #[test]
+    fn a_riemann_solution_refuses_another_flux() {
+        use crate::riemann::{solve_riemann, RiemannError};
+        let (f9, f1) = (cubic(0.9), cubic(0.1));
+        let sol = solve_riemann(&f9, 0.0, 1.0, 0.5).unwrap();
+        let fan = sol.waves.iter().find(|w| w.speed_lo < w.speed_hi).unwrap();
+        let s = 0.5 * (fan.speed_lo + fan.speed_hi);
+        let phi = sol.phi_at(&f9, 1.0, s).unwrap();
+        assert!((-0.5 * f9.df(phi) - s).abs() < FAN_SPEED_TOL, "phi {phi}");
+        match sol.phi_at(&f1, 1.0, s) {
+            Err(RiemannError::Flux(e)) => {
+                other_flux(e);
+            }
+            other => panic!("{other:?}"),
+        }
     }
 
     /// The tolerance separates a parameter change of 1e-8 from the same flux: gamma

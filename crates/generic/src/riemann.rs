@@ -259,6 +259,11 @@ pub struct RiemannSolution {
     pub sr: f64,
     /// The waves in increasing order of speed; empty when `left == right`.
     pub waves: Vec<RiemannWave>,
+    /// The fingerprint of the flux solved for, checked by [`RiemannSolution::phi_at`]
+    /// against the flux it is given. Not serialised: a solution read back from JSON
+    /// carries none and is not checked.
+    #[serde(skip)]
+    pub fingerprint: Option<crate::fingerprint::FluxFingerprint>,
 }
 
 /// A piece of the envelope of h = sigma g on [lo, hi], ascending in phi.
@@ -418,6 +423,7 @@ pub fn solve_riemann<F: Flux + ?Sized>(
             right,
             sr,
             waves: Vec::new(),
+            fingerprint: Some(crate::fingerprint::FluxFingerprint::sampled(flux)),
         });
     }
     let stretches = Stretches::of(flux)?;
@@ -481,19 +487,27 @@ pub fn solve_riemann<F: Flux + ?Sized>(
         right,
         sr,
         waves,
+        fingerprint: Some(crate::fingerprint::FluxFingerprint::sampled(flux)),
     })
 }
 
 impl RiemannSolution {
     /// phi at (xi, psi): the self-similar solution phi(psi / xi), with the fan states the
     /// roots of -S_r F'(phi) = psi / xi, (4.7). At xi = 0 the initial jump (A for psi < 0,
-    /// B for psi >= 0). On a jump either side's value may be returned.
+    /// B for psi >= 0). On a jump either side's value may be returned. `flux` must be the
+    /// flux solved for: another is refused ([`RiemannError::Flux`] with
+    /// [`crate::error::Defect::OtherFlux`]).
     pub fn phi_at<F: Flux + ?Sized>(
         &self,
         flux: &F,
         xi: f64,
         psi: f64,
     ) -> Result<f64, RiemannError> {
+        crate::fingerprint::check_flux(
+            &self.fingerprint,
+            flux,
+            crate::fingerprint::Recorded::Riemann,
+        )?;
         if !(xi.is_finite() && xi >= 0.0) {
             return Err(RiemannError::BadPoint { xi });
         }
