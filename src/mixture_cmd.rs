@@ -25,10 +25,9 @@ use std::io::IsTerminal;
 use clap::{Args, Subcommand};
 use serde_json::{json, Value};
 
-use segflux_mix::analysis::default_divisions;
 use segflux_mix::{
-    analyse as analyse_mixture, load_mixture, simulate as march, EllipticPolicy, Error as MixError,
-    Grid, MixConfig, MixInflow, MixRun, Mixture, Order, TernaryExact,
+    analyse_checked, load_mixture, simulate as march, EllipticPolicy, Error as MixError, Grid,
+    MixConfig, MixInflow, MixRun, Mixture, Order, TernaryExact,
 };
 
 use crate::output::{num, opt};
@@ -36,9 +35,6 @@ use crate::simulate_cmd::{GridArg, LimiterArg};
 
 /// Draw a progress bar only for runs of more than this many cell-species updates (~1 s).
 const PROGRESS_MIN_WORK: f64 = 5e7;
-/// Largest lattice divisions `--divisions` accepts: 2000 gives two million compositions for
-/// three species (a few seconds), far finer than any feature the map shows.
-const MAX_DIVISIONS: usize = 2000;
 
 /// `segflux mixture ...`.
 #[derive(Args)]
@@ -171,21 +167,7 @@ fn composition_text(mix: &Mixture, phi: &[f64]) -> String {
 
 fn analyse(args: &MixAnalyseArgs) -> Result<String, Box<dyn std::error::Error>> {
     let mix = load_mixture(&args.file.mixture, &args.file.set)?;
-    let divisions = match args.divisions {
-        Some(d) if !(1..=MAX_DIVISIONS).contains(&d) => {
-            return Err(segflux_generic::Error::BadArgument {
-                field: "divisions".into(),
-                text: d.to_string(),
-                reason: format!("it must lie in [1, {MAX_DIVISIONS}]"),
-            }
-            .into())
-        }
-        Some(d) => d,
-        None => default_divisions(mix.len()),
-    };
-    let points = segflux_mix::law::lattice_points(mix.len(), divisions);
-    segflux_generic::input::check_memory("--divisions", points, 64 * mix.len() as u128)?;
-    let h = analyse_mixture(&mix, divisions)?;
+    let h = analyse_checked(&mix, args.divisions)?;
     if let Some(path) = &args.samples {
         let mut s = String::from("class");
         for name in mix.species() {

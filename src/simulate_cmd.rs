@@ -15,11 +15,9 @@ use std::io::IsTerminal;
 use clap::{ArgGroup, Args, ValueEnum};
 use serde_json::{json, Value};
 
-use segflux_fv::{
-    l1_error, simulate as run_simulation, Config, Diffusivity, Grid, Inflow, Limiter, Order,
-};
+use segflux_fv::{Diffusivity, Inflow, Limiter, Order, Outcome, Placement, Setup};
 use segflux_generic::error::Num;
-use segflux_generic::{analyse, load_flux, solve_graded, solve_homogeneous};
+use segflux_generic::load_flux;
 
 use crate::output::num;
 
@@ -35,6 +33,26 @@ pub enum LimiterArg {
     VanLeer,
     /// Monotonised central.
     Mc,
+}
+
+impl From<LimiterArg> for Limiter {
+    fn from(a: LimiterArg) -> Self {
+        match a {
+            LimiterArg::Minmod => Limiter::Minmod,
+            LimiterArg::VanLeer => Limiter::VanLeer,
+            LimiterArg::Mc => Limiter::MonotonisedCentral,
+        }
+    }
+}
+
+impl From<Limiter> for LimiterArg {
+    fn from(l: Limiter) -> Self {
+        match l {
+            Limiter::Minmod => LimiterArg::Minmod,
+            Limiter::MonotonisedCentral => LimiterArg::Mc,
+            _ => LimiterArg::VanLeer,
+        }
+    }
 }
 
 /// How a tabulated inflow is read between its samples.
@@ -94,6 +112,15 @@ pub enum GridArg {
     Mapped,
     /// Uniform in z (physical coordinates).
     Physical,
+}
+
+impl From<GridArg> for Placement {
+    fn from(g: GridArg) -> Self {
+        match g {
+            GridArg::Mapped => Placement::Mapped,
+            GridArg::Physical => Placement::Physical,
+        }
+    }
 }
 
 /// `segflux simulate ...`.
@@ -171,9 +198,6 @@ pub struct SimulateArgs {
 /// Run a simulation.
 pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error>> {
     check_flags(args)?;
-    // The solver keeps about a dozen f64 arrays over the cells (state, stages, slopes,
-    // fluxes, the tridiagonal diffusion system): ~128 bytes a cell.
-    segflux_generic::input::check_memory("cells", args.cells as u128, 128)?;
     let flux = load_flux(&args.flux, &args.set)?;
     let profile = args
         .velocity
@@ -187,38 +211,18 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
         profile.as_ref(),
         args.interpolation,
     )?;
-    inflow.validate(&source)?;
-    let diffusivity = Diffusivity::parse(&args.dr)?;
-    let order = if args.order == 1 {
-        Order::First
-    } else {
-        Order::Second
-    };
-    let limiter_arg = args.limiter.unwrap_or(LimiterArg::VanLeer);
-    let limiter = match limiter_arg {
-        LimiterArg::Minmod => Limiter::Minmod,
-        LimiterArg::VanLeer => Limiter::VanLeer,
-        LimiterArg::Mc => Limiter::MonotonisedCentral,
-    };
-    let mut cfg = Config::new(args.sr)
-        .order(order)
-        .limiter(limiter)
-        .cfl(args.cfl)
-        .diffusivity(diffusivity.clone());
-    cfg.max_steps = args.max_steps;
-    let grid = match &profile {
-        Some(profile) => {
-            match args.grid.unwrap_or(GridArg::Mapped) {
-                GridArg::Mapped => {
-                    // z(psi) fails only for psi outside [0, 1]; the edges are inside.
-                    let z = |psi: f64| profile.z(psi).unwrap_or(f64::NAN);
-                    Grid::mapped(args.cells, z)?
-                }
-                GridArg::Physical => Grid::physical(args.cells, |z| profile.psi(z))?,
-            }
-        }
-        None => Grid::uniform(args.cells)?,
-    };
+    let mut setup = Setup::new(inflow, &source, args.sr, args.cells, args.xi_end);
+    setup.diffusivity = Diffusivity::parse(&args.dr)?;
+    if args.order == 1 {
+        setup.order = Order::First;
+    }
+    setup.limiter = args.limiter.map(Into::into);
+    setup.cfl = args.cfl;
+    setup.max_steps = args.max_steps;
+    setup.velocity = profile;
+    setup.placement = args.grid.map(Into::into);
+    setup.stations = args.stations.clone();
+    let limiter = setup.limiter();
 
     // A progress bar on stderr, for long runs on a terminal only.
     let bar = (std::io::stderr().is_terminal()
@@ -244,62 +248,18 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
             }
         }
     };
-    let result = run_simulation(
-        &flux,
-        grid,
-        &inflow,
-        cfg,
-        args.xi_end,
-        &args.stations,
-        &mut progress,
-    );
+    let result = setup.run(&flux, &mut progress);
     if let Some(pb) = &bar {
         pb.finish_and_clear();
     }
-    let run = result?;
-
-    // The exact solution, where one exists.
-    let mut exact_note: Option<String> = None;
-    let l1 = if diffusivity.is_none() {
-        let st = run.last();
-        let exact = || -> Result<Option<f64>, Box<dyn std::error::Error>> {
-            let a = analyse(&flux)?;
-            Ok(match inflow {
-                Inflow::Homogeneous { phi0 } => {
-                    let sol = solve_homogeneous(&flux, &a, phi0, args.sr)?;
-                    Some(l1_error(&sol, &flux, &run.grid, st.xi, &st.phi)?)
-                }
-                Inflow::Graded { psi_a } => {
-                    let sol = solve_graded(&flux, &a, psi_a, args.sr)?;
-                    Some(l1_error(&sol, &flux, &run.grid, st.xi, &st.phi)?)
-                }
-                _ => None,
-            })
-        };
-        let exact = exact().map_err(|e| crate::flags::message(&*e));
-        match exact {
-            Ok(v) => v,
-            Err(e) => {
-                exact_note = Some(e);
-                None
-            }
-        }
-    } else {
-        None
-    };
-
-    // With diffusion: the distance to the fully developed balance S_r F = -D_r dphi/dz
-    // (meaningful far downstream, where the march has converged to it).
-    let balance_l1 = if diffusivity.is_none() {
-        None
-    } else {
-        segflux_fv::fully_developed(&flux, args.sr, &diffusivity, s_mass(&run))
-            .ok()
-            .map(|b| {
-                run.grid
-                    .l1_distance(&run.last().phi, &b.cell_averages(&run.grid))
-            })
-    };
+    let Outcome {
+        run,
+        l1_error: l1,
+        exact_unavailable,
+        balance_l1_error: balance_l1,
+    } = result?;
+    let exact_note = exact_unavailable.map(|e| crate::flags::message(&e));
+    let diffusivity = &setup.diffusivity;
 
     if let Some(path) = &args.csv {
         std::fs::write(path, field_csv(&run, args.velocity.is_some()))
@@ -312,14 +272,14 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
         let v = json!({
             "flux": crate::output::flux_json(&flux),
             "sr": num(args.sr),
-            "dr": match &diffusivity {
+            "dr": match diffusivity {
                 Diffusivity::Constant(d) => num(*d),
                 Diffusivity::None => num(0.0),
                 other => Value::String(other.describe()),
             },
             "cells": args.cells,
             "order": args.order,
-            "limiter": limiter_arg.to_possible_value().map(|v| v.get_name().to_string()),
+            "limiter": LimiterArg::from(limiter).to_possible_value().map(|v| v.get_name().to_string()),
             "cfl": num(args.cfl),
             "xi_end": num(args.xi_end),
             "steps": s.steps,
@@ -398,36 +358,14 @@ fn field_csv(run: &segflux_fv::Run, physical: bool) -> String {
     s
 }
 
-/// Refuse flags that would do nothing in this combination, naming them.
+/// Refuse flags that would do nothing on the command line (the settings of the run itself
+/// are checked by [`Setup::validate`]).
 fn check_flags(args: &SimulateArgs) -> Result<(), segflux_generic::Error> {
-    use crate::commands::ignored;
-    if args.order == 1 && args.limiter.is_some() {
-        return Err(ignored(
-            "limiter",
-            "the first-order Godunov scheme (--order 1) reconstructs no slopes",
-        ));
-    }
-    if args.grid.is_some() && args.velocity.is_none() {
-        return Err(ignored(
-            "grid",
-            "cells are placed in z only with --velocity",
-        ));
-    }
     if !args.stations.is_empty() && args.csv.is_none() {
-        return Err(ignored(
+        return Err(crate::commands::ignored(
             "stations",
             "the profiles at the stations are written only with --csv FILE",
         ));
-    }
-    if let Some(s) = args.stations.iter().find(|&&s| s > args.xi_end) {
-        return Err(segflux_generic::Error::BadArgument {
-            field: "stations".into(),
-            text: crate::output::text(*s),
-            reason: format!(
-                "the station lies beyond --xi-end {}, where the march stops",
-                crate::output::text(args.xi_end)
-            ),
-        });
     }
     Ok(())
 }
@@ -438,9 +376,4 @@ fn estimated_work(args: &SimulateArgs) -> f64 {
     let n = args.cells as f64;
     let per_step = if args.order == 1 { 1.0 } else { 4.0 };
     args.xi_end * 2.0 * args.sr * n / args.cfl.max(1e-3) * n * per_step
-}
-
-/// The mass of a run at its inflow.
-fn s_mass(run: &segflux_fv::Run) -> f64 {
-    run.stats.mass_inflow
 }

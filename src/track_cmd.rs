@@ -6,7 +6,7 @@
 //! ```
 //! JSON keys: `fronts` (number of fronts created), `interactions` (number of collisions
 //! resolved), `mass_drift` (largest relative change of the integral of phi over psi in
-//! [0, 1] from the inflow's, over 17 stations from 0 to xi-end), `at` (with `--at`), and
+//! [0, 1] from the inflow's, over `segflux_track::MASS_STATIONS` stations from 0 to xi-end), `at` (with `--at`), and
 //! `flux`, `sr`, `delta`, `nodes`, `xi_end`, `mass_inflow`, `fronts_at_end`, `groups`
 //! ({`centred_fan`, `non_centred_fan`, `shock`}: counts). `--fronts FILE.csv` writes every
 //! front: geometry, states, kind, group and the events that created and ended it.
@@ -19,9 +19,6 @@ use segflux_generic::{load_flux, Flux};
 use segflux_track::{solve, solve_capped, GroupKind};
 
 use crate::output::num;
-
-/// Stations at which the mass is measured for `mass_drift`.
-const MASS_STATIONS: usize = 17;
 
 /// Which engine `segflux field` uses.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -53,30 +50,13 @@ pub fn track_for_field(
 pub fn field(
     sol: &segflux_track::TrackSolution,
     grid: &segflux_generic::Grid,
-    mut done: impl FnMut(usize),
+    done: impl FnMut(usize),
 ) -> Result<segflux_generic::FieldValues, Box<dyn std::error::Error>> {
-    let psi = grid.psi();
-    let mut phi = Vec::with_capacity(grid.xi().len() * psi.len());
-    for (i, &xi) in grid.xi().iter().enumerate() {
-        let prof = sol.profile_at(xi.min(sol.xi_end))?;
-        let mut j = 0;
-        for &p in psi {
-            // Depth points ascend in psi; on a front, the value above it.
-            while j > 0 && p < prof[j].psi_lo {
-                j -= 1;
-            }
-            while j + 1 < prof.len() && p >= prof[j].psi_hi {
-                j += 1;
-            }
-            phi.push(prof[j].phi);
-        }
-        done(i);
-    }
     Ok(segflux_generic::FieldValues {
         xi: grid.xi().to_vec(),
-        psi: psi.to_vec(),
+        psi: grid.psi().to_vec(),
         z: grid.z().map(<[f64]>::to_vec),
-        phi,
+        phi: sol.phi_on_grid(grid.xi(), grid.psi(), done)?,
     })
 }
 
@@ -167,10 +147,7 @@ pub fn track(args: &TrackArgs) -> Result<String, Box<dyn std::error::Error>> {
     };
     let at = crate::riemann_cmd::parse_at_line(&args.at)?;
     let sol = solve(&flux, args.sr, &inflow, args.delta, args.xi_end)?;
-    let stations: Vec<f64> = (0..MASS_STATIONS)
-        .map(|i| args.xi_end * i as f64 / (MASS_STATIONS - 1) as f64)
-        .collect();
-    let drift = sol.mass_drift(&stations)?;
+    let drift = sol.run_mass_drift()?;
     let mut values = Vec::with_capacity(at.len());
     for &(xi, psi) in &at {
         values.push((xi, psi, sol.phi_at(xi, psi)?));

@@ -1,6 +1,6 @@
 //! The error type of segflux-fv.
 
-use segflux_generic::error::{Naming, OwnNames};
+use segflux_generic::error::{Naming, Num, OwnNames};
 use segflux_generic::ode::OdeError;
 
 /// Everything that can go wrong in segflux-fv, with the values that explain it.
@@ -92,6 +92,14 @@ pub enum Error {
     /// ODE integration failed in the fully developed balance profile.
     #[error("fully developed profile: {0}")]
     Ode(#[from] OdeError),
+    /// A station asked for lies beyond the end of the march, where no profile is made.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    StationBeyondEnd {
+        /// The station.
+        station: f64,
+        /// Where the march ends.
+        xi_end: f64,
+    },
     /// A file could not be read.
     #[error("cannot read `{path}`: {message}")]
     Io {
@@ -135,6 +143,12 @@ impl Error {
                  shorter {}, or raise the step limit ({})",
                 names.field("xi_end"),
                 names.field("max_steps")
+            ),
+            Error::StationBeyondEnd { station, xi_end } => format!(
+                "cannot read {}: the station lies beyond {} {}, where the march stops",
+                names.argument("stations", &Num(*station).to_string()),
+                names.field("xi_end"),
+                Num(*xi_end)
             ),
             _ => return None,
         })

@@ -45,6 +45,7 @@ pub mod exact;
 pub mod godunov;
 pub mod grid;
 pub mod inflow;
+pub mod setup;
 pub mod solver;
 
 pub use balance::{fully_developed, fully_developed_with, Balance};
@@ -54,4 +55,5 @@ pub use exact::{exact_cell_averages, l1_error};
 pub use godunov::Godunov;
 pub use grid::Grid;
 pub use inflow::{Inflow, Interpolation, Layer, Table};
+pub use setup::{grid_for, Outcome, Placement, Setup};
 pub use solver::{simulate, Config, Limiter, Order, Run, Solver, Station, Stats};

@@ -255,6 +255,35 @@ impl Table {
         Table::new(psi, phi, interpolation, source_name)
     }
 
+    /// A table from samples at heights `z` in [0, 1] (physical coordinates), mapped to psi
+    /// through `velocity` by (4.2), then checked as [`Table::new`] checks.
+    ///
+    /// # Errors
+    /// [`Error::BadInflow`] for a height outside [0, 1] or a table [`Table::new`] refuses.
+    pub fn from_heights(
+        z: &[f64],
+        phi: Vec<f64>,
+        velocity: &VelocityProfile,
+        interpolation: Interpolation,
+        source_name: &str,
+    ) -> Result<Table> {
+        let psi = z
+            .iter()
+            .enumerate()
+            .map(|(i, &z)| {
+                if (0.0..=1.0).contains(&z) {
+                    Ok(velocity.psi(z))
+                } else {
+                    Err(Error::BadInflow {
+                        source_name: source_name.to_string(),
+                        reason: format!("sample {}: z = {z} must lie in [0, 1]", i + 1),
+                    })
+                }
+            })
+            .collect::<Result<Vec<f64>>>()?;
+        Table::new(psi, phi, interpolation, source_name)
+    }
+
     /// The sample positions in psi, ascending from 0 to 1.
     pub fn psi(&self) -> &[f64] {
         &self.psi

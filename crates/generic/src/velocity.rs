@@ -290,25 +290,52 @@ impl VelocityProfile {
         Ok(Point::new(p.xi, self.z(p.psi.clamp(0.0, 1.0))?))
     }
 
-    /// A wave in physical coordinates: straight segments are refined into `samples` points
-    /// each first (they become curves), then every point is mapped.
+    /// The straight segment from `p` to `q` of mapped coordinates in physical ones:
+    /// `samples` points (at least 2) uniform along it in (xi, psi), each mapped, so that
+    /// the segment becomes the curve it is in (x, z). A segment with an end at infinity
+    /// (xi = +inf) is its two ends.
+    ///
+    /// # Errors
+    /// [`Error::OutOfUnitInterval`] for a psi outside [0, 1] beyond rounding.
+    pub fn segment_to_physical(&self, p: Point, q: Point, samples: usize) -> Result<Vec<Point>> {
+        if !(p.xi.is_finite() && q.xi.is_finite()) {
+            return Ok(vec![self.to_physical(p)?, self.to_physical(q)?]);
+        }
+        let n = samples.max(2);
+        (0..n)
+            .map(|i| {
+                // The ends exactly; the points between on the line.
+                let m = match i {
+                    0 => p,
+                    _ if i == n - 1 => q,
+                    _ => {
+                        let t = i as f64 / (n - 1) as f64;
+                        Point::new(p.xi + t * (q.xi - p.xi), p.psi + t * (q.psi - p.psi))
+                    }
+                };
+                self.to_physical(m)
+            })
+            .collect()
+    }
+
+    /// A wave in physical coordinates. A straight wave (a shock or fan edge given by its
+    /// corners, `phi` absent) is refined first: each segment into `samples` points
+    /// ([`VelocityProfile::segment_to_physical`]; two end points mapped alone would draw
+    /// the chord, not the curve); a curved wave, sampled already, is mapped point by point.
+    ///
+    /// # Errors
+    /// As [`VelocityProfile::segment_to_physical`].
     pub fn wave_to_physical(&self, w: &Wave, samples: usize) -> Result<Wave> {
-        let mut path = Vec::new();
+        let mut path: Vec<Point> = Vec::new();
         if w.phi.is_none() {
             for seg in w.path.windows(2) {
-                let (p, q) = (seg[0], seg[1]);
-                if !q.xi.is_finite() || !p.xi.is_finite() {
-                    path.push(self.to_physical(p)?);
-                    path.push(self.to_physical(q)?);
-                    continue;
-                }
-                for i in 0..samples {
-                    let t = i as f64 / (samples - 1).max(1) as f64;
-                    path.push(self.to_physical(Point::new(
-                        p.xi + t * (q.xi - p.xi),
-                        p.psi + t * (q.psi - p.psi),
-                    ))?);
-                }
+                let pts = self.segment_to_physical(seg[0], seg[1], samples)?;
+                // Each corner once: a segment starts where the one before ended.
+                let skip = usize::from(!path.is_empty());
+                path.extend(pts.into_iter().skip(skip));
+            }
+            if w.path.len() == 1 {
+                path.push(self.to_physical(w.path[0])?);
             }
         } else {
             for p in &w.path {

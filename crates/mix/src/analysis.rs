@@ -127,6 +127,44 @@ fn classed(mix: &Mixture, phi: &[f64]) -> Result<crate::speeds::Speeds> {
     Ok(classify(ev, n - 1))
 }
 
+/// Largest lattice divisions [`analyse_checked`] accepts: 2000 gives two million
+/// compositions for three species (a few seconds), far finer than any feature the map
+/// shows.
+pub const MAX_DIVISIONS: usize = 2000;
+
+/// Bytes a lattice composition of one species costs in the map (its composition, class
+/// and speeds).
+const BYTES_PER_SAMPLE_SPECIES: u128 = 64;
+
+/// The hyperbolicity map of `mix` on the lattice of `divisions` ([`default_divisions`]
+/// when `None`), after checking the request: divisions in [1, [`MAX_DIVISIONS`]] and a
+/// lattice that fits in memory. The one entry point of the command line and Python.
+///
+/// # Errors
+/// [`crate::Error::Generic`] with `BadArgument` (field `divisions`) or `TooLarge`; those of
+/// [`analyse`].
+pub fn analyse_checked(mix: &Mixture, divisions: Option<usize>) -> Result<Hyperbolicity> {
+    let divisions = match divisions {
+        Some(d) if !(1..=MAX_DIVISIONS).contains(&d) => {
+            return Err(segflux_generic::Error::BadArgument {
+                field: "divisions".into(),
+                text: d.to_string(),
+                reason: format!("it must lie in [1, {MAX_DIVISIONS}]"),
+            }
+            .into())
+        }
+        Some(d) => d,
+        None => default_divisions(mix.len()),
+    };
+    let points = crate::law::lattice_points(mix.len(), divisions);
+    segflux_generic::input::check_memory(
+        "divisions",
+        points,
+        BYTES_PER_SAMPLE_SPECIES * mix.len() as u128,
+    )?;
+    analyse(mix, divisions)
+}
+
 /// The hyperbolicity map of `mix` on the lattice of `divisions` (see the module docs).
 pub fn analyse(mix: &Mixture, divisions: usize) -> Result<Hyperbolicity> {
     let n = mix.len();

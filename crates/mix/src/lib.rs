@@ -67,7 +67,7 @@ pub mod speeds;
 #[cfg(test)]
 mod tests;
 
-pub use analysis::{analyse, Hyperbolicity, MostElliptic, Umbilic};
+pub use analysis::{analyse, analyse_checked, Hyperbolicity, MostElliptic, Umbilic};
 pub use error::{Error, Result};
 pub use exact::{ExactShock, TernaryExact};
 pub use inflow::{MixInflow, MixLayer};

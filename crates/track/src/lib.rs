@@ -83,7 +83,7 @@ pub mod solve;
 pub use error::{Error, Result};
 pub use solve::{
     node_intervals, solve_capped, Event, Front, FrontKind, Group, GroupKind, ProfilePiece,
-    TrackSolution, DELTA_MAX, MAX_COUNT, MERGE_TOL,
+    TrackSolution, DELTA_MAX, MASS_STATIONS, MAX_COUNT, MERGE_TOL,
 };
 
 /// Front tracking of (4.3) for `inflow` up to `xi_end`, with F_delta on nodes of spacing at

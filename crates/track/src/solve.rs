@@ -550,6 +550,17 @@ impl Tracker {
     }
 }
 
+/// Stations at which [`TrackSolution::run_mass_drift`] measures the mass, uniform on
+/// [0, xi_end]: 16 intervals catch a drift anywhere along a run whose fronts interact
+/// at many stations, at the cost of 17 profiles.
+pub const MASS_STATIONS: usize = 17;
+
+/// phi in a profile at psi: on a front, the value above it.
+fn phi_in_profile(prof: &[ProfilePiece], psi: f64) -> f64 {
+    let k = prof.partition_point(|q| q.psi_hi <= psi);
+    prof.get(k).or(prof.last()).map_or(0.0, |q| q.phi)
+}
+
 /// One piece of a profile: phi constant on [psi_lo, psi_hi].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ProfilePiece {
@@ -667,6 +678,83 @@ impl TrackSolution {
             worst = worst.max((self.mass_at(xi)? - self.mass_inflow).abs() / scale);
         }
         Ok(worst)
+    }
+
+    /// The stations at which [`TrackSolution::run_mass_drift`] measures the mass:
+    /// [`MASS_STATIONS`] of them, uniform on [0, xi_end].
+    pub fn mass_stations(&self) -> Vec<f64> {
+        (0..MASS_STATIONS)
+            .map(|i| self.xi_end * i as f64 / (MASS_STATIONS - 1) as f64)
+            .collect()
+    }
+
+    /// The largest relative change of the mass from the inflow's over the run: over
+    /// [`TrackSolution::mass_stations`] (the `mass_drift` of `segflux track`).
+    pub fn run_mass_drift(&self) -> Result<f64> {
+        self.mass_drift(&self.mass_stations())
+    }
+
+    /// phi at the points (xi[k], psi[k]) (on a front, the value above it, as
+    /// [`TrackSolution::phi_at`]), building one profile per distinct station: a grid of
+    /// m stations costs m profiles, not one per point.
+    ///
+    /// # Errors
+    /// [`Error::BadPoint`] for a point outside [0, xi_end] x [0, 1]; [`Error::BadPoint`]
+    /// too when the two slices differ in length (for the first point without a partner).
+    pub fn phi_at_points(&self, xi: &[f64], psi: &[f64]) -> Result<Vec<f64>> {
+        if xi.len() != psi.len() {
+            let k = xi.len().min(psi.len());
+            return Err(Error::BadPoint {
+                xi: xi.get(k).copied().unwrap_or(f64::NAN),
+                psi: psi.get(k).copied().unwrap_or(f64::NAN),
+                xi_end: self.xi_end,
+            });
+        }
+        let mut order: Vec<usize> = (0..xi.len()).collect();
+        order.sort_by(|&a, &b| xi[a].total_cmp(&xi[b]));
+        let mut out = vec![0.0; xi.len()];
+        let mut k = 0;
+        while k < order.len() {
+            let x = xi[order[k]];
+            let mut end = k;
+            while end < order.len() && xi[order[end]].to_bits() == x.to_bits() {
+                end += 1;
+            }
+            for &i in &order[k..end] {
+                self.check_xi(x, psi[i])?;
+            }
+            let prof = self.profile_at(x)?;
+            for &i in &order[k..end] {
+                out[i] = phi_in_profile(&prof, psi[i]);
+            }
+            k = end;
+        }
+        Ok(out)
+    }
+
+    /// phi on the grid `stations` x `depths`, station-major (`depths.len()` values per
+    /// station), calling `done(i)` after station `i`. A station beyond xi_end is read at
+    /// xi_end (the last station of a grid over [0, xi_end] may pass it by rounding).
+    ///
+    /// # Errors
+    /// [`Error::BadPoint`] for a negative station or a depth outside [0, 1].
+    pub fn phi_on_grid(
+        &self,
+        stations: &[f64],
+        depths: &[f64],
+        mut done: impl FnMut(usize),
+    ) -> Result<Vec<f64>> {
+        let mut phi = Vec::with_capacity(stations.len() * depths.len());
+        for (i, &xi) in stations.iter().enumerate() {
+            let x = xi.min(self.xi_end);
+            for &p in depths {
+                self.check_xi(x, p)?;
+            }
+            let prof = self.profile_at(x)?;
+            phi.extend(depths.iter().map(|&p| phi_in_profile(&prof, p)));
+            done(i);
+        }
+        Ok(phi)
     }
 
     /// The fronts as CSV: one row per front, its geometry, states, kind, group and topology.

@@ -1,0 +1,250 @@
+//! A finite-volume run as a front end asks for it: the inflow, the numbers, the velocity
+//! profile and where the cells lie, the stations to keep, checked together
+//! ([`Setup::validate`]) and run with the comparisons that exist for it ([`Setup::run`]):
+//! the L1 distance to the exact solution (D_r = 0, homogeneous or graded inflow) and to
+//! the fully developed balance (D_r > 0). The command line's `segflux simulate` and
+//! Python's `segflux.simulate` both build one.
+
+use segflux_generic::{analyse, solve_graded, solve_homogeneous, Flux, VelocityProfile};
+
+use crate::error::{Error, Result};
+use crate::{
+    fully_developed, l1_error, simulate, Config, Diffusivity, Grid, Inflow, Limiter, Order, Run,
+};
+
+/// Bytes a cell of a run needs: the solver keeps about a dozen f64 arrays over the cells
+/// (state, stages, slopes, fluxes, the tridiagonal diffusion system).
+pub const BYTES_PER_CELL: u128 = 128;
+
+/// Where the cells of a run with a velocity profile lie.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Placement {
+    /// Uniform in psi (mapped coordinates), placed in z by the inverse of (4.2): the step
+    /// is that of plug flow.
+    Mapped,
+    /// Uniform in z (physical coordinates): the base cell is thin in psi where u(0) = 0,
+    /// and sets a much smaller step.
+    Physical,
+}
+
+impl Placement {
+    /// The name on the command line and in Python: `mapped` or `physical`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Placement::Mapped => "mapped",
+            Placement::Physical => "physical",
+        }
+    }
+}
+
+/// The grid of `cells` cells: uniform in psi without a velocity profile; with one, placed
+/// as `placement` says (mapped by default).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for zero cells or a grid whose cells would be empty.
+pub fn grid_for(
+    cells: usize,
+    velocity: Option<&VelocityProfile>,
+    placement: Option<Placement>,
+) -> Result<Grid> {
+    match velocity {
+        Some(profile) => match placement.unwrap_or(Placement::Mapped) {
+            Placement::Mapped => {
+                // z(psi) fails only for psi outside [0, 1]; the edges are inside.
+                Grid::mapped(cells, |psi| profile.z(psi).unwrap_or(f64::NAN))
+            }
+            Placement::Physical => Grid::physical(cells, |z| profile.psi(z)),
+        },
+        None => Grid::uniform(cells),
+    }
+}
+
+/// Everything a finite-volume run needs besides the flux.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    /// The inflow profile phi(0, psi).
+    pub inflow: Inflow,
+    /// The inflow's name in messages (a file name, or the field that gave it).
+    pub source: String,
+    /// Segregation number S_r > 0, (2.19a).
+    pub sr: f64,
+    /// Diffusive remixing, (2.19b).
+    pub diffusivity: Diffusivity,
+    /// Cells across the depth.
+    pub cells: usize,
+    /// Where the march ends.
+    pub xi_end: f64,
+    /// First or second order.
+    pub order: Order,
+    /// The limiter of the second order (van Leer when `None`); giving one with the first
+    /// order is an error.
+    pub limiter: Option<Limiter>,
+    /// Step as a fraction of the stability limit, in (0, 1].
+    pub cfl: f64,
+    /// Largest number of steps the run may take.
+    pub max_steps: usize,
+    /// The velocity profile that places the cells in z.
+    pub velocity: Option<VelocityProfile>,
+    /// Where the cells lie (only with a velocity profile).
+    pub placement: Option<Placement>,
+    /// Stations in [0, xi_end] whose profiles are kept besides xi_end's.
+    pub stations: Vec<f64>,
+}
+
+/// A finished run with the comparisons that exist for it.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// The profiles at the stations and xi_end, and the run's statistics.
+    pub run: Run,
+    /// The L1 distance in psi between the cell averages at xi_end and those of the exact
+    /// solution (D_r = 0 with homogeneous or graded inflow only).
+    pub l1_error: Option<f64>,
+    /// Why there is no exact comparison where one was looked for (the exact construction
+    /// does not cover this flux or inflow).
+    pub exact_unavailable: Option<Error>,
+    /// With diffusion: the L1 distance at xi_end to the fully developed balance
+    /// S_r F = -D_r dphi/dz (meaningful far downstream, where the march converges to it).
+    pub balance_l1_error: Option<f64>,
+}
+
+impl Setup {
+    /// A run of `cells` cells from `inflow` to `xi_end`: second order, van Leer, no
+    /// diffusion, the default CFL number and step limit, cells uniform in psi, no stations.
+    pub fn new(inflow: Inflow, source: &str, sr: f64, cells: usize, xi_end: f64) -> Self {
+        Setup {
+            inflow,
+            source: source.to_string(),
+            sr,
+            diffusivity: Diffusivity::None,
+            cells,
+            xi_end,
+            order: Order::Second,
+            limiter: None,
+            cfl: crate::solver::DEFAULT_CFL,
+            max_steps: crate::solver::DEFAULT_MAX_STEPS,
+            velocity: None,
+            placement: None,
+            stations: Vec::new(),
+        }
+    }
+
+    /// The limiter the run uses: the one given, or van Leer.
+    pub fn limiter(&self) -> Limiter {
+        self.limiter.unwrap_or(Limiter::VanLeer)
+    }
+
+    /// Check what the march itself does not: the inflow, the memory the cells need, and
+    /// settings that would do nothing (a limiter with the first order, a placement
+    /// without a velocity profile) or that the march would drop (a station beyond
+    /// xi_end).
+    ///
+    /// # Errors
+    /// [`Error::Generic`] with `IgnoredArgument` (fields `limiter`, `grid`), `TooLarge`
+    /// (`cells`) or the inflow's error; [`Error::StationBeyondEnd`].
+    pub fn validate(&self) -> Result<()> {
+        use segflux_generic::Error as G;
+        if self.order == Order::First && self.limiter.is_some() {
+            return Err(G::IgnoredArgument {
+                field: "limiter".into(),
+                reason: "the first-order Godunov scheme (order 1) reconstructs no slopes".into(),
+            }
+            .into());
+        }
+        if self.placement.is_some() && self.velocity.is_none() {
+            return Err(G::IgnoredArgument {
+                field: "grid".into(),
+                reason: "cells are placed in z only with a velocity profile".into(),
+            }
+            .into());
+        }
+        if let Some(&station) = self.stations.iter().find(|&&s| s > self.xi_end) {
+            return Err(Error::StationBeyondEnd {
+                station,
+                xi_end: self.xi_end,
+            });
+        }
+        segflux_generic::input::check_memory("cells", self.cells as u128, BYTES_PER_CELL)?;
+        self.inflow.validate(&self.source)?;
+        Ok(())
+    }
+
+    /// The solver's settings.
+    pub fn config(&self) -> Config {
+        let mut cfg = Config::new(self.sr)
+            .order(self.order)
+            .limiter(self.limiter())
+            .cfl(self.cfl)
+            .diffusivity(self.diffusivity.clone());
+        cfg.max_steps = self.max_steps;
+        cfg
+    }
+
+    /// The grid ([`grid_for`]).
+    ///
+    /// # Errors
+    /// As [`grid_for`].
+    pub fn grid(&self) -> Result<Grid> {
+        grid_for(self.cells, self.velocity.as_ref(), self.placement)
+    }
+
+    /// Validate, march (calling `progress(xi)` after every step), and compare with the
+    /// exact solution or the fully developed balance where one exists.
+    ///
+    /// # Errors
+    /// Those of [`Setup::validate`], [`grid_for`] and [`simulate`]. A failed comparison is
+    /// no error: it is reported in [`Outcome::exact_unavailable`] (or the balance is
+    /// left out).
+    pub fn run<F: Flux + ?Sized>(
+        &self,
+        flux: &F,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<Outcome> {
+        self.validate()?;
+        let run = simulate(
+            flux,
+            self.grid()?,
+            &self.inflow,
+            self.config(),
+            self.xi_end,
+            &self.stations,
+            progress,
+        )?;
+        let (mut l1, mut exact_unavailable, mut balance) = (None, None, None);
+        if self.diffusivity.is_none() {
+            match self.exact_l1(flux, &run) {
+                Ok(v) => l1 = v,
+                Err(e) => exact_unavailable = Some(e),
+            }
+        } else {
+            balance = fully_developed(flux, self.sr, &self.diffusivity, run.stats.mass_inflow)
+                .ok()
+                .map(|b| {
+                    run.grid
+                        .l1_distance(&run.last().phi, &b.cell_averages(&run.grid))
+                });
+        }
+        Ok(Outcome {
+            run,
+            l1_error: l1,
+            exact_unavailable,
+            balance_l1_error: balance,
+        })
+    }
+
+    /// The L1 distance at xi_end to the exact solution, for homogeneous and graded inflow.
+    fn exact_l1<F: Flux + ?Sized>(&self, flux: &F, run: &Run) -> Result<Option<f64>> {
+        let last = run.last();
+        let a = analyse(flux)?;
+        Ok(match self.inflow {
+            Inflow::Homogeneous { phi0 } => {
+                let sol = solve_homogeneous(flux, &a, phi0, self.sr)?;
+                Some(l1_error(&sol, flux, &run.grid, last.xi, &last.phi)?)
+            }
+            Inflow::Graded { psi_a } => {
+                let sol = solve_graded(flux, &a, psi_a, self.sr)?;
+                Some(l1_error(&sol, flux, &run.grid, last.xi, &last.phi)?)
+            }
+            _ => None,
+        })
+    }
+}
