@@ -312,15 +312,44 @@ pub(crate) fn fv_to_py(e: segflux_fv::Error) -> PyErr {
     let msg = e.to_string();
     match e {
         E::Generic(g) => to_py(g),
-        E::InvalidParameter { .. } | E::Formula { .. } | E::BadDiffusivity { .. } => {
-            Class::Parameter.err(msg)
-        }
+        E::InvalidParameter { .. }
+        | E::Formula { .. }
+        | E::BadDiffusivity { .. }
+        | E::StationBeyondEnd { .. } => Class::Parameter.err(msg),
         E::Io { path, .. } => with_attrs(Class::Data.err(msg), |v| v.setattr("file", path)),
         E::TooManySteps { .. }
         | E::PicardNotConverged { .. }
         | E::NonFinite { .. }
         | E::Balance { .. } => Class::Simulation.err(msg),
         E::Ode(_) => Class::Numerical.err(msg),
+        // Forced by #[non_exhaustive]; test_conventions.py fails on any variant not above.
+        _ => Class::Segflux.err(msg),
+    }
+}
+
+/// A mixture error as the exception of its class.
+pub(crate) fn mix_to_py(e: segflux_mix::Error) -> PyErr {
+    use segflux_mix::Error as E;
+    let msg = e.to_string();
+    match e {
+        E::Generic(g) => to_py(g),
+        E::Fv(f) => fv_to_py(f),
+        E::Ron { .. } | E::BadMixture { .. } | E::Formula { .. } => Class::Family.err(msg),
+        E::BadRate { .. }
+        | E::UnknownParameter { .. }
+        | E::ParameterOutOfRange { .. }
+        | E::BadSetting { .. }
+        | E::BadInflow { .. }
+        | E::InvalidParameter { .. }
+        | E::ExactUnavailable { .. } => Class::Parameter.err(msg),
+        E::PairLawNotPositive { .. }
+        | E::PairLawNotProven { .. }
+        | E::PairLawDerivative { .. } => Class::Flux.err(msg),
+        E::Elliptic { .. }
+        | E::PositivityLost { .. }
+        | E::NonFinite { .. }
+        | E::TooManySteps { .. } => Class::Simulation.err(msg),
+        E::Eigenvalues { .. } => Class::Numerical.err(msg),
         // Forced by #[non_exhaustive]; test_conventions.py fails on any variant not above.
         _ => Class::Segflux.err(msg),
     }
@@ -625,6 +654,107 @@ pub(crate) fn error_cases(py: Python<'_>) -> Vec<(&'static str, String, Py<PyAny
             path: s(),
             message: s(),
         },
+        segflux_fv::Error::StationBeyondEnd {
+            station: 2.0,
+            xi_end: 1.0,
+        },
+    ];
+    let mix = vec![
+        segflux_mix::Error::Generic(generic_one()),
+        segflux_mix::Error::Fv(segflux_fv::Error::Balance { reason: s() }),
+        segflux_mix::Error::Ron {
+            source_name: s(),
+            line: 1,
+            column: 2,
+            message: s(),
+        },
+        segflux_mix::Error::BadMixture {
+            mixture: s(),
+            message: s(),
+        },
+        segflux_mix::Error::Formula {
+            pair: s(),
+            formula: s(),
+            column: 1,
+            message: s(),
+            caret: s(),
+        },
+        segflux_mix::Error::BadRate {
+            pair: s(),
+            rate: -1.0,
+        },
+        segflux_mix::Error::UnknownParameter {
+            mixture: s(),
+            name: s(),
+            known: s(),
+        },
+        segflux_mix::Error::ParameterOutOfRange {
+            mixture: s(),
+            name: s(),
+            value: 2.0,
+            min: 0.0,
+            max: 1.0,
+        },
+        segflux_mix::Error::BadSetting {
+            text: s(),
+            reason: s(),
+        },
+        segflux_mix::Error::PairLawNotPositive {
+            pair: s(),
+            formula: s(),
+            composition: s(),
+            value: -1.0,
+        },
+        segflux_mix::Error::PairLawNotProven {
+            pair: s(),
+            formula: s(),
+            variable: s(),
+            lo: 0.0,
+            hi: 1.0,
+            reason: s(),
+        },
+        segflux_mix::Error::PairLawDerivative {
+            pair: s(),
+            formula: s(),
+            variable: s(),
+            composition: s(),
+            value: f64::NAN,
+        },
+        segflux_mix::Error::BadInflow {
+            source_name: s(),
+            reason: s(),
+        },
+        segflux_mix::Error::InvalidParameter {
+            name: s(),
+            value: 0.0,
+            requirement: s(),
+        },
+        segflux_mix::Error::Elliptic {
+            xi: 0.5,
+            psi: 0.5,
+            cell: 3,
+            composition: s(),
+            imaginary: 0.1,
+        },
+        segflux_mix::Error::PositivityLost {
+            xi: 0.5,
+            cell: 3,
+            species: s(),
+            value: -0.1,
+        },
+        segflux_mix::Error::NonFinite { xi: 0.5, cell: 3 },
+        segflux_mix::Error::TooManySteps {
+            xi_end: 1.0,
+            steps: 1e9,
+            step: 1e-9,
+            cells: 10,
+            max_steps: 10,
+        },
+        segflux_mix::Error::ExactUnavailable { reason: s() },
+        segflux_mix::Error::Eigenvalues {
+            size: 2,
+            composition: s(),
+        },
     ];
     let track = || {
         vec![
@@ -701,6 +831,9 @@ pub(crate) fn error_cases(py: Python<'_>) -> Vec<(&'static str, String, Py<PyAny
     }
     for e in track() {
         add("segflux_track::Error", format!("{e:?}"), track_to_py(e));
+    }
+    for e in mix {
+        add("segflux_mix::Error", format!("{e:?}"), mix_to_py(e));
     }
     for e in fit {
         add(

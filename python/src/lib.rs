@@ -14,13 +14,16 @@ use segflux_generic::{
 
 mod errors;
 mod fit;
+mod mixture;
 mod riemann;
+mod simulate;
 mod track;
+mod velocity;
 
 pub(crate) use errors::{fv_to_py, to_py, DataError, FitError, NumericalError, ParameterError};
 
 type Shared = Arc<Model<ExprFlux>>;
-type Array<'py> = Bound<'py, PyArray1<f64>>;
+pub(crate) type Array<'py> = Bound<'py, PyArray1<f64>>;
 /// A declared parameter as plain values: (name, default, min, max, description).
 type ParameterState = (String, f64, Option<f64>, Option<f64>, Option<String>);
 /// A flux as plain values, for pickling: the family's specification (name, formula,
@@ -45,7 +48,7 @@ struct NativeFlux {
     family: FluxFamily,
 }
 
-fn settings(params: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, f64)>> {
+pub(crate) fn settings(params: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, f64)>> {
     let mut out = Vec::new();
     if let Some(d) = params {
         for (k, v) in d.iter() {
@@ -256,8 +259,13 @@ impl NativeFlux {
         self.solve(p.into())
     }
 
-    /// The finite-volume march: returns (psi centres, phi at xi_end, stats dict).
-    #[pyo3(signature = (sr, cells, xi_end, phi0=None, psi_a=None, dr=0.0, order=2))]
+    /// The finite-volume march from exactly one inflow (`segflux simulate`): a dict of
+    /// the run.
+    #[pyo3(signature = (sr, cells, xi_end, phi0=None, psi_a=None, layers=None, formula=None,
+        inflow=None, table=None, heights=None, interpolation=None, dr=None, order=2,
+        limiter=None, cfl=segflux_fv::solver::DEFAULT_CFL,
+        max_steps=segflux_fv::solver::DEFAULT_MAX_STEPS, velocity=None, grid=None,
+        stations=Vec::new()))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
@@ -267,49 +275,54 @@ impl NativeFlux {
         xi_end: f64,
         phi0: Option<f64>,
         psi_a: Option<f64>,
-        dr: f64,
+        layers: Option<Vec<(f64, f64)>>,
+        formula: Option<String>,
+        inflow: Option<String>,
+        table: Option<track::TableState>,
+        heights: Option<track::TableState>,
+        interpolation: Option<String>,
+        dr: Option<String>,
         order: u8,
-    ) -> PyResult<(Array<'py>, Array<'py>, Array<'py>, Bound<'py, PyDict>)> {
-        use segflux_fv::{Config, Diffusivity, Grid, Inflow, Order};
-        let inflow = match (phi0, psi_a) {
-            (Some(phi0), None) => Inflow::Homogeneous { phi0 },
-            (None, Some(psi_a)) => Inflow::Graded { psi_a },
-            _ => {
-                return Err(ParameterError::new_err(
-                    "give exactly one of phi0 (homogeneous) or psi_a (graded inflow)",
-                ))
-            }
+        limiter: Option<String>,
+        cfl: f64,
+        max_steps: usize,
+        velocity: Option<PyRef<'py, velocity::NativeVelocity>>,
+        grid: Option<String>,
+        stations: Vec<f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let v = velocity.as_ref().map(|v| v.v.clone());
+        let given = track::Given {
+            phi0,
+            psi_a,
+            layers,
+            formula,
+            path: inflow,
+            table,
+            heights,
+            velocity: v.as_ref(),
         };
-        inflow.validate("inflow").map_err(to_py)?;
-        let order = match order {
-            1 => Order::First,
-            2 => Order::Second,
-            _ => return Err(ParameterError::new_err("order must be 1 or 2")),
+        let source = track::source(&given);
+        let how = interpolation
+            .as_deref()
+            .map(track::interpolation)
+            .transpose()?
+            .unwrap_or_default();
+        let inflow = track::inflow(given, how, track::Reader::Simulate)?;
+        let options = simulate::Options {
+            sr,
+            cells,
+            xi_end,
+            dr,
+            order,
+            limiter,
+            cfl,
+            max_steps,
+            velocity: v,
+            grid,
+            stations,
         };
-        let d = if dr == 0.0 {
-            Diffusivity::None
-        } else {
-            Diffusivity::constant(dr).map_err(fv_to_py)?
-        };
-        let cfg = Config::new(sr).order(order).diffusivity(d);
-        let grid = Grid::uniform(cells).map_err(fv_to_py)?;
-        let flux = &self.flux;
-        let run = py
-            .detach(|| segflux_fv::simulate(flux, grid, &inflow, cfg, xi_end, &[], &mut |_| {}))
-            .map_err(fv_to_py)?;
-        let stats = PyDict::new(py);
-        let s = &run.stats;
-        stats.set_item("steps", s.steps)?;
-        stats.set_item("mass", s.mass)?;
-        stats.set_item("mass_inflow", s.mass_inflow)?;
-        stats.set_item("mass_drift", s.mass_drift)?;
-        stats.set_item("march_phi_min", s.phi_min)?;
-        stats.set_item("march_phi_max", s.phi_max)?;
-        stats.set_item("xi", run.last().xi)?;
-        let psi = run.grid.psi_centres().to_vec().into_pyarray(py);
-        let edges = run.grid.psi_edges().to_vec().into_pyarray(py);
-        let phi = run.last().phi.clone().into_pyarray(py);
-        Ok((psi, phi, edges, stats))
+        let setup = simulate::setup(inflow, &source, options)?;
+        simulate::run(py, &self.flux, &setup)
     }
 
     /// The Riemann problem `left` (psi < 0) | `right` (psi > 0) on the whole psi-line.
@@ -331,7 +344,9 @@ impl NativeFlux {
     }
 
     /// Front tracking from exactly one inflow up to xi_end with F_delta of spacing delta.
-    #[pyo3(signature = (sr, delta, xi_end, phi0=None, psi_a=None, layers=None, formula=None, inflow=None, cap=segflux_track::MAX_COUNT, table=None))]
+    #[pyo3(signature = (sr, delta, xi_end, phi0=None, psi_a=None, layers=None, formula=None,
+        inflow=None, cap=segflux_track::MAX_COUNT, table=None, heights=None, interpolation=None,
+        velocity=None))]
     #[allow(clippy::too_many_arguments)]
     fn track(
         &self,
@@ -346,6 +361,9 @@ impl NativeFlux {
         inflow: Option<String>,
         cap: usize,
         table: Option<track::TableState>,
+        heights: Option<track::TableState>,
+        interpolation: Option<String>,
+        velocity: Option<PyRef<'_, velocity::NativeVelocity>>,
     ) -> PyResult<track::NativeTrack> {
         let given = track::Given {
             phi0,
@@ -354,8 +372,15 @@ impl NativeFlux {
             formula,
             path: inflow,
             table,
+            heights,
+            velocity: velocity.as_ref().map(|v| &v.v),
         };
-        let inflow = track::inflow(given)?;
+        let how = interpolation
+            .as_deref()
+            .map(track::interpolation)
+            .transpose()?
+            .unwrap_or_default();
+        let inflow = track::inflow(given, how, track::Reader::Track)?;
         let flux = &self.flux;
         let sol = py
             .detach(|| segflux_track::solve_capped(flux, sr, &inflow, delta, xi_end, cap))
@@ -494,24 +519,32 @@ impl NativeSolution {
 
     /// The waves as [(name, kind, xi array, psi array)].
     fn waves<'py>(&self, py: Python<'py>) -> Vec<(String, &'static str, Array<'py>, Array<'py>)> {
-        use segflux_generic::WaveKind;
         self.s
             .waves()
             .iter()
             .map(|w| {
-                let kind = match w.kind {
-                    WaveKind::Shock => "shock",
-                    WaveKind::SemiShock => "semi-shock",
-                    _ => "fan-edge",
-                };
-                let xi: Vec<f64> = w.path.iter().map(|p| p.xi).collect();
-                let psi: Vec<f64> = w.path.iter().map(|p| p.psi).collect();
-                (
-                    w.name.clone(),
-                    kind,
-                    xi.into_pyarray(py),
-                    psi.into_pyarray(py),
-                )
+                let (xi, psi) = velocity::path_arrays(py, &w.path);
+                (w.name.clone(), wave_kind(w.kind), xi, psi)
+            })
+            .collect()
+    }
+
+    /// The waves in physical coordinates through `velocity`, as [(name, kind, x, z)]: the
+    /// straight ones refined into `samples` points a segment
+    /// (`VelocityProfile::wave_to_physical`).
+    fn waves_physical<'py>(
+        &self,
+        py: Python<'py>,
+        velocity: PyRef<'py, velocity::NativeVelocity>,
+        samples: usize,
+    ) -> PyResult<Vec<(String, &'static str, Array<'py>, Array<'py>)>> {
+        self.s
+            .waves()
+            .iter()
+            .map(|w| {
+                let m = velocity.v.wave_to_physical(w, samples).map_err(to_py)?;
+                let (x, z) = velocity::path_arrays(py, &m.path);
+                Ok((m.name, wave_kind(m.kind), x, z))
             })
             .collect()
     }
@@ -564,6 +597,16 @@ impl NativeSolution {
     }
 }
 
+/// A wave's kind as the JSON names it.
+fn wave_kind(k: segflux_generic::WaveKind) -> &'static str {
+    use segflux_generic::WaveKind;
+    match k {
+        WaveKind::Shock => "shock",
+        WaveKind::SemiShock => "semi-shock",
+        _ => "fan-edge",
+    }
+}
+
 fn evaluate(s: &Solution<'static, ExprFlux>, xi: &[f64], psi: &[f64]) -> Result<Vec<f64>, Error> {
     let serial = |xi: &[f64], psi: &[f64]| -> Result<Vec<f64>, Error> {
         xi.iter().zip(psi).map(|(&x, &p)| s.phi_at(x, p)).collect()
@@ -598,6 +641,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<NativeSolution>()?;
     m.add_class::<riemann::NativeRiemann>()?;
     m.add_class::<track::NativeTrack>()?;
+    m.add_class::<velocity::NativeVelocity>()?;
+    m.add_class::<mixture::NativeMixture>()?;
     m.add_function(wrap_pyfunction!(fit_family, m)?)?;
     errors::register(m)?;
     // The Cargo package version: python/Cargo.toml, which pyproject.toml reads too.

@@ -6,30 +6,52 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use segflux_generic::{Inflow, Interpolation, Layer, Table};
-use segflux_track::{FrontKind, GroupKind, ProfilePiece, TrackSolution};
+use segflux_track::{FrontKind, GroupKind, TrackSolution};
 
 pub(crate) use crate::errors::track_to_py;
 use crate::{to_py, ParameterError};
-
-/// Stations for `mass_drift`, as `segflux track` measures it (`MASS_STATIONS` there).
-pub(crate) const MASS_STATIONS: usize = 17;
 
 /// A table inflow as plain values: (psi, phi, interpolation), the samples of
 /// `segflux_generic::Table` and `constant` or `linear`.
 pub(crate) type TableState = (Vec<f64>, Vec<f64>, String);
 
-/// The inflow keywords of `Flux.track`; exactly one is given. `table` is the form a
-/// pickled track carries a tabulated inflow in.
-pub(crate) struct Given {
+/// The inflow keywords of `Flux.track` and `simulate`; exactly one inflow is given.
+/// `table` is a tabulated inflow phi(psi) (the form a pickled track carries one in),
+/// `heights` one phi(z) that `velocity` maps; `velocity` and `interpolation` also read an
+/// inflow file that is a CSV table.
+pub(crate) struct Given<'a> {
     pub phi0: Option<f64>,
     pub psi_a: Option<f64>,
     pub layers: Option<Vec<(f64, f64)>>,
     pub formula: Option<String>,
     pub path: Option<String>,
     pub table: Option<TableState>,
+    pub heights: Option<TableState>,
+    pub velocity: Option<&'a segflux_generic::VelocityProfile>,
 }
 
-fn interpolation(name: &str) -> PyResult<Interpolation> {
+/// How an inflow file is read: as `segflux track` reads it (errors naming the file in
+/// segflux-track's words) or as `segflux simulate` does.
+#[derive(Clone, Copy)]
+pub(crate) enum Reader {
+    Track,
+    Simulate,
+}
+
+/// The name of the keyword that gave an inflow, or the file: the inflow's name in
+/// messages.
+pub(crate) fn source(g: &Given<'_>) -> String {
+    match () {
+        _ if g.phi0.is_some() => "phi0".into(),
+        _ if g.psi_a.is_some() => "psi_a".into(),
+        _ if g.layers.is_some() => "layers".into(),
+        _ if g.formula.is_some() => "formula".into(),
+        _ if g.heights.is_some() => "table (z, phi)".into(),
+        _ => g.path.clone().unwrap_or_else(|| "table".into()),
+    }
+}
+
+pub(crate) fn interpolation(name: &str) -> PyResult<Interpolation> {
     match name {
         "constant" => Ok(Interpolation::Constant),
         "linear" => Ok(Interpolation::Linear),
@@ -39,8 +61,9 @@ fn interpolation(name: &str) -> PyResult<Interpolation> {
     }
 }
 
-/// The inflow from exactly one of the keyword forms.
-pub(crate) fn inflow(g: Given) -> PyResult<Inflow> {
+/// The inflow from exactly one of the keyword forms; `how` reads a file between the
+/// samples of a CSV table.
+pub(crate) fn inflow(g: Given<'_>, how: Interpolation, reader: Reader) -> PyResult<Inflow> {
     let count = [
         g.phi0.is_some(),
         g.psi_a.is_some(),
@@ -48,6 +71,7 @@ pub(crate) fn inflow(g: Given) -> PyResult<Inflow> {
         g.formula.is_some(),
         g.path.is_some(),
         g.table.is_some(),
+        g.heights.is_some(),
     ]
     .iter()
     .filter(|&&b| b)
@@ -55,7 +79,8 @@ pub(crate) fn inflow(g: Given) -> PyResult<Inflow> {
     let one = || {
         ParameterError::new_err(
             "give exactly one inflow: phi0 (homogeneous), psi_a (graded), layers \
-             [(top, phi), ...], formula (in psi) or inflow (a RON or CSV file)",
+             [(top, phi), ...], formula (in psi), table (psi or z, phi) or inflow (a RON or \
+             CSV file)",
         )
     };
     if count != 1 {
@@ -75,9 +100,19 @@ pub(crate) fn inflow(g: Given) -> PyResult<Inflow> {
         return Ok(Inflow::Formula(f));
     }
     if let Some(p) = g.path {
-        let inflow = segflux_track::inflow::read_inflow(&p, None, Default::default())
-            .map_err(track_to_py)?;
-        return Ok(inflow);
+        return match reader {
+            Reader::Track => {
+                segflux_track::inflow::read_inflow(&p, g.velocity, how).map_err(track_to_py)
+            }
+            Reader::Simulate => Inflow::from_file(&p, g.velocity, how).map_err(to_py),
+        };
+    }
+    if let Some((z, phi, how)) = g.heights {
+        let v = g.velocity.ok_or_else(|| {
+            ParameterError::new_err("a table of heights z needs a velocity profile to map z to psi")
+        })?;
+        let t = Table::from_heights(&z, phi, v, interpolation(&how)?, "table").map_err(to_py)?;
+        return Ok(Inflow::Table(t));
     }
     match g.table {
         Some((psi, phi, how)) => {
@@ -134,54 +169,18 @@ pub(crate) struct NativeTrack {
     pub(crate) inflow: Inflow,
 }
 
-/// phi in a profile at psi: on a front, the value above it (`TrackSolution::phi_at`).
-fn phi_in(prof: &[ProfilePiece], psi: f64) -> f64 {
-    let k = prof.partition_point(|q| q.psi_hi <= psi);
-    prof.get(k).or(prof.last()).map_or(0.0, |q| q.phi)
-}
-
-fn evaluate(sol: &TrackSolution, xi: &[f64], psi: &[f64]) -> segflux_track::Result<Vec<f64>> {
-    // Points grouped by station: one profile per distinct xi (a grid has few).
-    let mut order: Vec<usize> = (0..xi.len()).collect();
-    order.sort_by(|&a, &b| xi[a].total_cmp(&xi[b]));
-    let mut out = vec![0.0; xi.len()];
-    let mut k = 0;
-    while k < order.len() {
-        let x = xi[order[k]];
-        let mut end = k;
-        while end < order.len() && xi[order[end]].to_bits() == x.to_bits() {
-            end += 1;
-        }
-        for &i in &order[k..end] {
-            // The point checks (domain) of phi_at, without a profile per point.
-            if !(0.0..=1.0).contains(&psi[i]) {
-                sol.phi_at(x, psi[i])?;
-            }
-        }
-        let prof = sol.profile_at(x)?;
-        for &i in &order[k..end] {
-            out[i] = phi_in(&prof, psi[i]);
-        }
-        k = end;
-    }
-    Ok(out)
-}
-
 #[pymethods]
 impl NativeTrack {
     /// Scalars of the run: the JSON keys of `segflux track` (without `flux` and `at`).
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = &self.sol;
         let d = PyDict::new(py);
-        let stations: Vec<f64> = (0..MASS_STATIONS)
-            .map(|i| s.xi_end * i as f64 / (MASS_STATIONS - 1) as f64)
-            .collect();
         d.set_item("sr", self.sr)?;
         d.set_item("delta", self.delta)?;
         d.set_item("nodes", s.flux_delta.intervals() + 1)?;
         d.set_item("xi_end", s.xi_end)?;
         d.set_item("interactions", s.interactions)?;
-        d.set_item("mass_drift", s.mass_drift(&stations).map_err(track_to_py)?)?;
+        d.set_item("mass_drift", s.run_mass_drift().map_err(track_to_py)?)?;
         d.set_item("mass_inflow", s.mass_inflow)?;
         d.set_item(
             "fronts_at_end",
@@ -289,7 +288,9 @@ impl NativeTrack {
             return Err(ParameterError::new_err("xi and psi differ in length"));
         }
         let sol = &self.sol;
-        let out = py.detach(|| evaluate(sol, xi, psi)).map_err(track_to_py)?;
+        let out = py
+            .detach(|| sol.phi_at_points(xi, psi))
+            .map_err(track_to_py)?;
         Ok(out.into_pyarray(py))
     }
 
@@ -347,6 +348,26 @@ impl NativeTrack {
     /// The inflow as the keyword of `Flux.track` that rebuilds it: (keyword, value).
     fn inflow_state<'py>(&self, py: Python<'py>) -> PyResult<(&'static str, Bound<'py, PyAny>)> {
         inflow_state(py, &self.inflow)
+    }
+
+    /// Every front in physical coordinates, through `velocity`: (x, z) arrays per front,
+    /// the straight front refined into `samples` points (it is a curve in (x, z)).
+    fn fronts_physical<'py>(
+        &self,
+        py: Python<'py>,
+        velocity: PyRef<'py, crate::velocity::NativeVelocity>,
+        samples: usize,
+    ) -> PyResult<Vec<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)>> {
+        use segflux_generic::Point;
+        let s = &self.sol;
+        let ends = s.fronts.iter().map(|f| {
+            let xi1 = f.xi1.min(s.xi_end);
+            (
+                Point::new(f.xi0, f.psi0),
+                Point::new(xi1, f.psi_at(xi1)),
+            )
+        });
+        crate::velocity::segments(py, &velocity.v, ends, samples)
     }
 
     /// The fronts as the CSV that `segflux track --fronts FILE` writes.

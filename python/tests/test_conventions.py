@@ -98,7 +98,14 @@ EXPECTED = {
     ("segflux_fv::Error", "crates/fv/src/error.rs", "Error"): {
         "Generic": WRAPPED, "InvalidParameter": P, "Formula": P, "BadDiffusivity": P,
         "TooManySteps": SIM, "PicardNotConverged": SIM, "NonFinite": SIM, "Balance": SIM,
-        "Ode": NUM, "Io": D,
+        "Ode": NUM, "Io": D, "StationBeyondEnd": P,
+    },
+    ("segflux_mix::Error", "crates/mix/src/error.rs", "Error"): {
+        "Generic": WRAPPED, "Fv": SIM, "Ron": FAM, "BadMixture": FAM, "Formula": FAM,
+        "BadRate": P, "UnknownParameter": P, "ParameterOutOfRange": P, "BadSetting": P,
+        "PairLawNotPositive": F, "PairLawNotProven": F, "PairLawDerivative": F,
+        "BadInflow": P, "InvalidParameter": P, "Elliptic": SIM, "PositivityLost": SIM,
+        "NonFinite": SIM, "TooManySteps": SIM, "ExactUnavailable": P, "Eigenvalues": NUM,
     },
     ("segflux_track::Error", "crates/track/src/error.rs", "Error"): {
         "BadDelta": P, "BadXiEnd": P, "BadSr": P, "BadPoint": P, "TooMany": TR, "Inflow": P,
