@@ -293,7 +293,7 @@ class Profile:
     psi_lo: np.ndarray
     psi_hi: np.ndarray
     kind: str
-    z: Optional[np.ndarray] = None
+    z: Optional[np.ndarray]
 
     def __iter__(self):
         # The tuples these methods returned before Profile: (psi, phi) for samples and
@@ -745,9 +745,9 @@ class PhysicalSolution:
         --------
         >>> import segflux
         >>> sol = segflux.Flux.family("cubic", gamma=0.9).graded(psi_a=0.5, sr=0.5)
-        >>> w = sol.to_physical("bagnold").waves()[2]
+        >>> w = sol.to_physical("bagnold").waves()[0]  # straight in (xi, psi)
         >>> w.name, w.kind, len(w.x)
-        ('BD', 'shock', 48)
+        ('AB', 'fan-edge', 48)
         """
         n = _samples(samples)
         return [PhysicalWave(name, kind, x, z) for name, kind, x, z in
@@ -1746,16 +1746,16 @@ class Simulation:
     march_phi_max: float
     xi: float
     psi_edges: np.ndarray
-    step: float = float("nan")
-    max_step_mass_change: float = float("nan")
-    l1_error: Optional[float] = None
-    balance_l1_error: Optional[float] = None
-    exact_unavailable: Optional[str] = None
-    limiter: str = "van-leer"
-    dr: str = "0"
-    z: Optional[np.ndarray] = None
-    z_edges: Optional[np.ndarray] = None
-    stations: List[Profile] = ()
+    step: float
+    max_step_mass_change: float
+    l1_error: Optional[float]
+    balance_l1_error: Optional[float]
+    exact_unavailable: Optional[str]
+    limiter: str
+    dr: str
+    z: Optional[np.ndarray]
+    z_edges: Optional[np.ndarray]
+    stations: List[Profile]
 
     @property
     def profile(self) -> Profile:
@@ -2330,7 +2330,7 @@ class Track:
         >>> import segflux
         >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
         >>> [len(p.phi) for p in t.profiles([0.0, 3.0])]
-        [2, 9]
+        [2, 16]
         """
         xs = _floats(stations, "stations").ravel()
         return [self.profile(float(x)) for x in xs]
@@ -2580,8 +2580,8 @@ class Mixture:
     Examples
     --------
     >>> import segflux
-    >>> m = segflux.Mixture.load("mixtures/ternary-nonmonotone.ron")  # doctest: +SKIP
-    >>> m.species  # doctest: +SKIP
+    >>> m = segflux.Mixture.load("mixtures/ternary-nonmonotone.ron")
+    >>> m.species
     ['fine', 'medium', 'coarse']
     """
 
@@ -2618,7 +2618,7 @@ class Mixture:
         Examples
         --------
         >>> import segflux
-        >>> segflux.Mixture.load("mixtures/ternary-nonmonotone.ron").name  # doctest: +SKIP
+        >>> segflux.Mixture.load("mixtures/ternary-nonmonotone.ron").name
         'ternary-nonmonotone'
         """
         settings = {k: _scalar(v, k) for k, v in parameters.items()}
@@ -2666,8 +2666,8 @@ class Mixture:
         Examples
         --------
         >>> import segflux
-        >>> m = segflux.Mixture.load("mixtures/ternary-nonmonotone.ron")  # doctest: +SKIP
-        >>> abs(m.flux([0.2, 0.3, 0.5]).sum()) < 1e-15  # doctest: +SKIP
+        >>> m = segflux.Mixture.load("mixtures/ternary-nonmonotone.ron")
+        >>> abs(float(m.flux([0.2, 0.3, 0.5]).sum())) < 1e-15
         True
         """
         v = _floats(phi, "phi").ravel()
@@ -2699,9 +2699,10 @@ class Mixture:
         Examples
         --------
         >>> import segflux
-        >>> m = segflux.Mixture.load("mixtures/ternary-nonmonotone.ron")  # doctest: +SKIP
-        >>> m.analyse().hyperbolic  # doctest: +SKIP
-        False
+        >>> m = segflux.Mixture.load("mixtures/ternary-nonmonotone.ron")
+        >>> h = m.analyse()
+        >>> h.hyperbolic, h.counts["elliptic"] > 0
+        (False, True)
         """
         d = self._native.analyse(None if divisions is None else int(divisions))
         comp, n = d.pop("sample_compositions")

@@ -214,6 +214,11 @@ class Profile:
     kind : str
         ``samples`` (exact values at points), ``cells`` (finite-volume cell averages) or
         ``pieces`` (the constant pieces of a front-tracked profile).
+    z : numpy.ndarray or None
+        The physical heights of ``psi`` through a velocity profile, (4.2): for a profile
+        in physical coordinates (:meth:`PhysicalSolution.profile`,
+        :meth:`PhysicalTrack.profile`, a :func:`simulate` run with ``velocity``); None
+        otherwise.
 
     Examples
     --------
@@ -232,6 +237,7 @@ class Profile:
     psi_lo: npt.NDArray[np.float64]
     psi_hi: npt.NDArray[np.float64]
     kind: str
+    z: Optional[npt.NDArray[np.float64]]
 
     def __iter__(self) -> Iterator[npt.NDArray[np.float64]]:
         ...
@@ -615,7 +621,7 @@ class Flux:
         ['fan', 'semi-shock']
         """
 
-    def track(self, sr: float, delta: float, xi_end: float, phi0: Optional[float]=None, psi_a: Optional[float]=None, layers: Optional[Sequence[Tuple[float, float]]]=None, formula: Optional[str]=None, inflow: Optional[Union[str, os.PathLike[str]]]=None, cap: int=10000000) -> Track:
+    def track(self, sr: float, delta: float, xi_end: float, phi0: Optional[float]=None, psi_a: Optional[float]=None, layers: Optional[Sequence[Tuple[float, float]]]=None, formula: Optional[str]=None, inflow: Optional[Union[str, os.PathLike[str]]]=None, cap: int=10000000, *, table: Optional[Mapping[str, ArrayLike]]=None, interpolation: Optional[str]=None, velocity: Union[None, Velocity, str, os.PathLike[str]]=None) -> Track:
         """Wave-front tracking from any inflow (the CLI's ``segflux track``).
 
         The exact entropy solution for F_delta, the piecewise-linear interpolant of this
@@ -639,9 +645,19 @@ class Flux:
         formula : str, optional
             A formula phi(psi) in ``psi`` with values in [0, 1].
         inflow : str or os.PathLike, optional
-            A file: RON (the format of ``simulate --inflow``) or a CSV table ``psi,phi``.
+            A file: RON (the format of ``simulate --inflow``) or a CSV table ``psi,phi``
+            (or ``z,phi`` with ``velocity``).
         cap : int, default 10**7
             The most fronts or interactions the run may need (at most 10**7).
+        table : mapping, optional
+            A tabulated inflow: columns ``psi`` (or ``z``, mapped by ``velocity``) and
+            ``phi``, ascending from 0 to 1, as a CSV inflow file holds them.
+        interpolation : {"linear", "constant"}, optional
+            How a tabulated inflow (``table``, or a CSV file) is read between its samples
+            (default linear).
+        velocity : Velocity or str, optional
+            The profile that maps the ``z`` column of a tabulated inflow to psi (the
+            track itself is in mapped coordinates: see :meth:`Track.to_physical`).
 
         Returns
         -------
@@ -850,6 +866,33 @@ class Solution:
         [('AB', 'fan-edge'), ('AC', 'semi-shock'), ('BD', 'shock')]
         """
 
+    def to_physical(self, velocity: Union[Velocity, str, os.PathLike[str]]) -> PhysicalSolution:
+        """This solution in physical coordinates (x, z) through a velocity profile, (4.2).
+
+        Parameters
+        ----------
+        velocity : Velocity, str or os.PathLike
+            The profile, or a name or RON file as :class:`Velocity` takes it
+            (``bagnold``, ``exponential:3.3``, ...).
+
+        Returns
+        -------
+        PhysicalSolution
+            phi(x, z), the key points, profiles uniform in z and the waves as curves.
+
+        Raises
+        ------
+        ParameterError
+            If the profile's name or parameter is not one :class:`Velocity` accepts.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> sol = segflux.Flux.family("quartic").graded(psi_a=0.5, sr=0.5)
+        >>> sol.to_physical("bagnold")
+        segflux.PhysicalSolution(graded, non-convex-semi-shock, bagnold)
+        """
+
     def to_xarray(self, xi: Optional[ArrayLike]=None, psi: Optional[ArrayLike]=None, *, nx: int=200, npsi: int=100) -> Any:
         """The concentration field as an xarray object (xarray is an optional dependency).
 
@@ -887,7 +930,9 @@ class Solution:
 
 @dataclass(frozen=True)
 class Simulation:
-    """A finite-volume march (:func:`simulate`): the profile at xi_end and the run's work.
+    """A finite-volume march (:func:`simulate`): the profiles it kept and the run's work.
+
+    The keys of ``segflux simulate --json``. Simulations pickle.
 
     Attributes
     ----------
@@ -910,6 +955,26 @@ class Simulation:
         The station of the profile (xi_end).
     psi_edges : numpy.ndarray
         The cell edges in psi, from 0 to 1 (one more than the cells).
+    step : float
+        The full step in xi (the last one may be shorter).
+    max_step_mass_change : float
+        The largest relative change of the mass in one step.
+    l1_error : float or None
+        The L1 distance in psi at xi_end to the exact solution's cell averages (D_r = 0
+        with homogeneous or graded inflow; None otherwise).
+    balance_l1_error : float or None
+        With diffusion, the L1 distance at xi_end to the fully developed balance
+        S_r F = -D_r dphi/dz.
+    exact_unavailable : str or None
+        Why there is no exact comparison where one was looked for.
+    limiter : str
+        The limiter of the second order (``van-leer`` unless given).
+    dr : str
+        D_r as the run used it: ``0``, a number, or the formula.
+    z, z_edges : numpy.ndarray or None
+        With ``velocity``, the cell centres and edges in z (physical heights).
+    stations : list of Profile
+        The kept profiles, of kind ``cells``: one per station asked for, then xi_end's.
     profile : Profile
         The profile at xi_end, of kind ``cells``.
 
@@ -931,6 +996,16 @@ class Simulation:
     march_phi_max: float
     xi: float
     psi_edges: npt.NDArray[np.float64]
+    step: float
+    max_step_mass_change: float
+    l1_error: Optional[float]
+    balance_l1_error: Optional[float]
+    exact_unavailable: Optional[str]
+    limiter: str
+    dr: str
+    z: Optional[npt.NDArray[np.float64]]
+    z_edges: Optional[npt.NDArray[np.float64]]
+    stations: List[Profile]
 
     @property
     def profile(self) -> Profile:
@@ -959,10 +1034,12 @@ class Simulation:
         True
         """
 
-def simulate(flux: Flux, sr: float, cells: int, xi_end: float, phi0: Optional[float]=None, psi_a: Optional[float]=None, dr: float=0.0, order: int=2) -> Simulation:
+def simulate(flux: Flux, sr: float, cells: int, xi_end: float, phi0: Optional[float]=None, psi_a: Optional[float]=None, dr: Union[float, str]=0.0, order: int=2, *, layers: Optional[Sequence[Tuple[float, float]]]=None, formula: Optional[str]=None, inflow: Optional[Union[str, os.PathLike[str]]]=None, table: Optional[Mapping[str, ArrayLike]]=None, interpolation: Optional[str]=None, velocity: Union[None, Velocity, str, os.PathLike[str]]=None, grid: Optional[str]=None, stations: Sequence[float]=(), limiter: Optional[str]=None, cfl: Optional[float]=None, max_steps: Optional[int]=None) -> Simulation:
     """March the segregation equation by finite volumes (the CLI's ``segflux simulate``).
 
-    With or without diffusive remixing.
+    With or without diffusive remixing, from any inflow, in mapped or physical
+    coordinates. Exactly one of ``phi0``, ``psi_a``, ``layers``, ``formula``, ``inflow``
+    and ``table`` is given.
 
     Parameters
     ----------
@@ -971,28 +1048,58 @@ def simulate(flux: Flux, sr: float, cells: int, xi_end: float, phi0: Optional[fl
     sr : float
         The segregation number S_r > 0.
     cells : int
-        Cells across the depth, uniform in psi.
+        Cells across the depth.
     xi_end : float
         Where the march ends, > 0.
     phi0 : float, optional
         Homogeneous inflow.
     psi_a : float, optional
-        Normally graded inflow with its jump at psi_a. Exactly one of phi0 and psi_a.
-    dr : float, default 0
-        The diffusive-remixing number D_r >= 0.
+        Normally graded inflow with its jump at psi_a.
+    dr : float or str, default 0
+        The diffusive-remixing number D_r >= 0, or a formula D_r(phi) in ``phi``.
     order : {1, 2}, default 2
         First order (exact Godunov fluxes) or second (MUSCL reconstruction and SSP
         Runge-Kutta in xi, with an entropy guard at inflections).
+    layers : sequence of (top, phi), optional
+        Piecewise-constant layers from the base up; the last top is 1.
+    formula : str, optional
+        A formula phi(psi) in ``psi`` with values in [0, 1].
+    inflow : str or os.PathLike, optional
+        A file: RON (``Homogeneous(phi0: X)``, ``Graded(psi_a: X)``, ``Layers([..])``,
+        ``Formula("..")``) or a CSV table ``psi,phi`` (or ``z,phi`` with ``velocity``).
+    table : mapping, optional
+        A tabulated inflow: columns ``psi`` (or ``z``, mapped by ``velocity``) and ``phi``,
+        ascending from 0 to 1.
+    interpolation : {"linear", "constant"}, optional
+        How a tabulated inflow is read between its samples (default linear).
+    velocity : Velocity or str, optional
+        March in physical coordinates: the cells are placed in z through this profile,
+        which also maps the ``z`` column of a tabulated inflow.
+    grid : {"mapped", "physical"}, optional
+        With ``velocity``: cells uniform in psi (``mapped``, the default; fast) or uniform
+        in z (``physical``; the thin base cell sets a much smaller step).
+    stations : sequence of float, default ()
+        Also keep the profiles at these stations in [0, xi_end] (:attr:`Simulation.stations`).
+    limiter : {"minmod", "van-leer", "mc"}, optional
+        The slope limiter of the second order (default van Leer).
+    cfl : float, optional
+        The step as a fraction of the stability limit, in (0, 1].
+    max_steps : int, optional
+        The most steps the run may take.
 
     Returns
     -------
     Simulation
-        The profile at xi_end and the run's statistics.
+        The kept profiles and the run's statistics.
 
     Raises
     ------
     ParameterError
-        If an argument is out of range, or not exactly one inflow is given.
+        If an argument is out of range, not exactly one inflow is given, or a setting would
+        do nothing (a limiter with order 1, a grid without velocity, a station beyond
+        xi_end).
+    FamilyError
+        If an inflow file cannot be read.
     SimulationError
         If the march would need more steps than the limit, or did not finish.
 
@@ -1004,6 +1111,10 @@ def simulate(flux: Flux, sr: float, cells: int, xi_end: float, phi0: Optional[fl
     >>> exact = flux.graded(psi_a=0.5, sr=0.5).phi(1.0, r.psi)
     >>> float(np.mean(np.abs(r.phi - exact))) < 0.01  # L1 distance to the exact solution
     True
+    >>> r = segflux.simulate(flux, sr=0.5, cells=100, xi_end=1.0, velocity="bagnold",
+    ...                      layers=[(0.3, 1.0), (1.0, 0.2)], stations=[0.5])
+    >>> [p.xi for p in r.stations], r.z.shape
+    ([0.5, 1.0], (100,))
     """
 
 @dataclass(frozen=True)
@@ -1333,6 +1444,58 @@ class Track:
         ([0.0, 0.5], [0.5, 1.0], [0.0, 1.0])
         """
 
+    def profiles(self, stations: ArrayLike) -> List[Profile]:
+        """The profiles at several stations (one profile is built per station).
+
+        Parameters
+        ----------
+        stations : array_like
+            Stations in [0, xi_end] (1-D).
+
+        Returns
+        -------
+        list of Profile
+            One profile of kind ``pieces`` per station, in the order given.
+
+        Raises
+        ------
+        ParameterError
+            If a station is outside [0, xi_end] or not finite.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+        >>> [len(p.phi) for p in t.profiles([0.0, 3.0])]
+        [2, 16]
+        """
+
+    def to_physical(self, velocity: Union[Velocity, str, os.PathLike[str]]) -> PhysicalTrack:
+        """This track in physical coordinates (x, z) through a velocity profile, (4.2).
+
+        Parameters
+        ----------
+        velocity : Velocity, str or os.PathLike
+            The profile, or a name or RON file as :class:`Velocity` takes it.
+
+        Returns
+        -------
+        PhysicalTrack
+            phi(x, z), profiles with heights, and the fronts as curves.
+
+        Raises
+        ------
+        ParameterError
+            If the profile's name or parameter is not one :class:`Velocity` accepts.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+        >>> t.to_physical("exponential:3.3").velocity.name
+        'exponential(beta=3.3)'
+        """
+
     def cell_averages(self, xi: float, edges: ArrayLike) -> npt.NDArray[np.float64]:
         """Exact averages of the profile at one station over cells.
 
@@ -1472,6 +1635,618 @@ def track(flux: Flux, sr: float, delta: float, xi_end: float, phi0: Optional[flo
     >>> segflux.track(flux, 0.5, 1/64, 3, psi_a=0.5).interactions
     30
     """
+
+class Velocity:
+    """A downslope velocity profile u(z) and the map (4.2) between coordinates.
+
+    Physical coordinates are (x, z), mapped ones (xi, psi) with x = xi and psi(z) the
+    integral of u from 0 to z, scaled so that psi(1) = 1 (section 6.4). The profiles of the
+    CLI's ``--velocity``: ``bagnold`` (6.34), ``plug``, ``exponential:BETA`` (6.30),
+    ``linear:SLIP``, a RON file ``(name: .., formula: "u(z)")``, or a formula
+    (:meth:`from_formula`). Velocity profiles pickle.
+
+    Parameters
+    ----------
+    spec : str or os.PathLike
+        The profile's name as ``--velocity`` takes it, or a RON file.
+
+    Raises
+    ------
+    ParameterError
+        If the name is unknown or its parameter is out of range (``exponential:0``).
+    FamilyError
+        If a RON file cannot be read or its formula does not parse.
+
+    Examples
+    --------
+    >>> import segflux
+    >>> v = segflux.Velocity("bagnold")
+    >>> round(v.z(0.5), 3)  # figure 13: psi_A = 0.5 is z_A = 0.676
+    0.676
+    >>> round(v.psi(v.z(0.3)), 12)
+    0.3
+    """
+
+    def __init__(self, spec: Union[str, os.PathLike[str]]) -> None:
+        ...
+
+    @staticmethod
+    def from_formula(formula: str, name: str='user') -> Velocity:
+        """A profile from a formula u(z) in ``z``, scaled so that psi(1) = 1.
+
+        Parameters
+        ----------
+        formula : str
+            u(z), finite and >= 0 on [0, 1] (the expression language of the fluxes).
+        name : str, default "user"
+            The profile's name in messages.
+
+        Returns
+        -------
+        Velocity
+            The profile.
+
+        Raises
+        ------
+        FamilyError
+            If the formula does not parse.
+        ParameterError
+            If u cannot be shown finite and positive on (0, 1).
+
+        Examples
+        --------
+        >>> import segflux
+        >>> v = segflux.Velocity.from_formula("1 + z")  # psi = (z + z^2 / 2) / (3 / 2)
+        >>> round(v.psi(0.5), 12), round((0.5 + 0.125) / 1.5, 12)
+        (0.416666666667, 0.416666666667)
+        """
+
+    @property
+    def name(self) -> str:
+        """A short name, e.g. ``exponential(beta=3.3)``."""
+
+    def u(self, z: ArrayLike) -> FloatOrArray:
+        """The velocity u(z), normalised to a depth average of 1.
+
+        Parameters
+        ----------
+        z : array_like
+            Heights in [0, 1]; NaN gives NaN.
+
+        Returns
+        -------
+        float or numpy.ndarray
+            A float for a scalar, else an array of the shape of ``z``.
+
+        Raises
+        ------
+        ParameterError
+            If a height is outside [0, 1].
+
+        Examples
+        --------
+        >>> import segflux
+        >>> segflux.Velocity("plug").u([0.0, 1.0]).tolist()
+        [1.0, 1.0]
+        """
+
+    def psi(self, z: ArrayLike) -> FloatOrArray:
+        """The mapped depth psi(z), (4.2).
+
+        Parameters
+        ----------
+        z : array_like
+            Heights in [0, 1]; NaN gives NaN.
+
+        Returns
+        -------
+        float or numpy.ndarray
+            A float for a scalar, else an array of the shape of ``z``.
+
+        Raises
+        ------
+        ParameterError
+            If a height is outside [0, 1].
+
+        Examples
+        --------
+        >>> import segflux
+        >>> v = segflux.Velocity("exponential:3.3")  # (6.30): (e^(beta z) - 1) / (e^beta - 1)
+        >>> import math; round(v.psi(0.7) - math.expm1(3.3 * 0.7) / math.expm1(3.3), 15)
+        0.0
+        """
+
+    def z(self, psi: ArrayLike) -> FloatOrArray:
+        """The height z(psi), the inverse of (4.2).
+
+        Parameters
+        ----------
+        psi : array_like
+            Depths in [0, 1]; NaN gives NaN.
+
+        Returns
+        -------
+        float or numpy.ndarray
+            A float for a scalar, else an array of the shape of ``psi``.
+
+        Raises
+        ------
+        ParameterError
+            If a depth is outside [0, 1].
+
+        Examples
+        --------
+        >>> import segflux
+        >>> segflux.Velocity("linear:1").z(0.25)  # slip 1 is a plug
+        0.25
+        """
+
+@dataclass(frozen=True, eq=False)
+class PhysicalWave:
+    """A wave of an exact solution in physical coordinates (:meth:`PhysicalSolution.waves`).
+
+    Attributes
+    ----------
+    name : str
+        Its name in the paper, e.g. ``DE``.
+    kind : str
+        ``shock``, ``semi-shock`` or ``fan-edge``.
+    x, z : numpy.ndarray
+        Its path in (x, z): a straight wave of (xi, psi) is refined before it is mapped,
+        since it is a curve in (x, z).
+    """
+    name: str
+    kind: str
+    x: npt.NDArray[np.float64]
+    z: npt.NDArray[np.float64]
+
+class PhysicalSolution:
+    """An exact solution in physical coordinates (x, z) (:meth:`Solution.to_physical`).
+
+    The same solution read through a velocity profile, (4.2): x = xi, psi = psi(z).
+    Physical solutions pickle.
+
+    Attributes
+    ----------
+    solution : Solution
+        The solution in mapped coordinates.
+    velocity : Velocity
+        The profile that maps it.
+    regime : str
+        The solution's regime.
+    points : dict of str to (float, float)
+        The key points in (x, z).
+
+    Examples
+    --------
+    >>> import segflux
+    >>> sol = segflux.Flux.family("cubic", gamma=0.9).graded(psi_a=0.5, sr=0.5)
+    >>> ph = sol.to_physical("bagnold")
+    >>> x, z = ph.points["A"]
+    >>> round(z, 3)  # psi_A = 0.5 is z_A = 0.676 (figure 13)
+    0.676
+    """
+
+    def __init__(self, solution: Solution, velocity: Union[Velocity, str, os.PathLike[str]]) -> None:
+        ...
+
+    @property
+    def solution(self) -> Solution:
+        """The solution in mapped coordinates."""
+
+    @property
+    def velocity(self) -> Velocity:
+        """The velocity profile."""
+
+    @property
+    def regime(self) -> str:
+        """The solution's regime, as the JSON names it."""
+
+    @property
+    def points(self) -> Dict[str, Tuple[float, float]]:
+        """The key points that exist, ``{"A": (x, z), ...}``."""
+
+    def phi(self, x: ArrayLike, z: ArrayLike) -> FloatOrArray:
+        """The concentration phi at (x, z), vectorised as numpy's functions are.
+
+        Parameters
+        ----------
+        x : array_like
+            Stations, >= 0 (x = xi).
+        z : array_like
+            Heights in [0, 1], broadcast against ``x``.
+
+        Returns
+        -------
+        float or numpy.ndarray
+            A float for scalars, else an array of the broadcast shape; NaN where ``x`` or
+            ``z`` is NaN.
+
+        Raises
+        ------
+        ParameterError
+            If a station is negative, a height is outside [0, 1], or the arguments do not
+            broadcast.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> sol = segflux.Flux.family("cubic", gamma=0.9).graded(psi_a=0.5, sr=0.5)
+        >>> ph = sol.to_physical("bagnold")
+        >>> ph.phi(0.0, [0.6, 0.7]).tolist()  # below and above z_A = 0.676 at the inflow
+        [0.0, 1.0]
+        """
+
+    def profile(self, x: float, n: int=21) -> Profile:
+        """The profile at one station, sampled at heights uniform in z.
+
+        The samples of ``segflux profile --velocity V --points n``.
+
+        Parameters
+        ----------
+        x : float
+            The station, >= 0.
+        n : int, default 21
+            The number of heights, from z = 0 to 1 (at least 2).
+
+        Returns
+        -------
+        Profile
+            Of kind ``samples``, with ``z`` the heights and ``psi`` = psi(z).
+
+        Raises
+        ------
+        ParameterError
+            If x is negative or not finite, or n < 2.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> sol = segflux.Flux.family("cubic", gamma=0.9).graded(psi_a=0.5, sr=0.5)
+        >>> p = sol.to_physical("plug").profile(1.0, n=5)  # a plug maps z to psi = z
+        >>> p.z.tolist() == p.psi.tolist()
+        True
+        """
+
+    def waves(self, samples: int=48) -> List[PhysicalWave]:
+        """The waves in (x, z), straight ones refined into curves.
+
+        Parameters
+        ----------
+        samples : int, default 48
+            Points each straight segment of a wave is refined into before mapping (at
+            least 2): a shock is straight in (xi, psi) but curved in (x, z).
+
+        Returns
+        -------
+        list of PhysicalWave
+            In the order of :meth:`Solution.waves`.
+
+        Raises
+        ------
+        ParameterError
+            If samples < 2.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> sol = segflux.Flux.family("cubic", gamma=0.9).graded(psi_a=0.5, sr=0.5)
+        >>> w = sol.to_physical("bagnold").waves()[0]  # straight in (xi, psi)
+        >>> w.name, w.kind, len(w.x)
+        ('AB', 'fan-edge', 48)
+        """
+
+class PhysicalTrack:
+    """A front-tracked solution in physical coordinates (x, z) (:meth:`Track.to_physical`).
+
+    Physical tracks pickle.
+
+    Attributes
+    ----------
+    track : Track
+        The tracked solution in mapped coordinates.
+    velocity : Velocity
+        The profile that maps it.
+
+    Examples
+    --------
+    >>> import segflux
+    >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+    >>> ph = t.to_physical("bagnold")
+    >>> ph.phi(0.0, [0.6, 0.7]).tolist()
+    [0.0, 1.0]
+    """
+
+    def __init__(self, track: Track, velocity: Union[Velocity, str, os.PathLike[str]]) -> None:
+        ...
+
+    @property
+    def track(self) -> Track:
+        """The tracked solution in mapped coordinates."""
+
+    @property
+    def velocity(self) -> Velocity:
+        """The velocity profile."""
+
+    def phi(self, x: ArrayLike, z: ArrayLike) -> FloatOrArray:
+        """The tracked concentration at (x, z), vectorised; on a front, the value above it.
+
+        Parameters
+        ----------
+        x : array_like
+            Stations in [0, xi_end].
+        z : array_like
+            Heights in [0, 1], broadcast against ``x``.
+
+        Returns
+        -------
+        float or numpy.ndarray
+            A float for scalars, else an array of the broadcast shape; NaN where ``x`` or
+            ``z`` is NaN.
+
+        Raises
+        ------
+        ParameterError
+            If a point lies outside the tracked domain, or the arguments do not broadcast.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+        >>> t.to_physical("plug").phi(0.0, 0.75) == t.phi(0.0, 0.75)
+        True
+        """
+
+    def profile(self, x: float) -> Profile:
+        """The piecewise-constant profile at one station, with the heights of its pieces.
+
+        Parameters
+        ----------
+        x : float
+            The station, in [0, xi_end].
+
+        Returns
+        -------
+        Profile
+            Of kind ``pieces``; ``z`` holds the heights of the pieces' midpoints in psi
+            (``velocity.z(psi_lo)`` and ``velocity.z(psi_hi)`` are their ends).
+
+        Raises
+        ------
+        ParameterError
+            If x is outside [0, xi_end].
+
+        Examples
+        --------
+        >>> import segflux
+        >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+        >>> p = t.to_physical("plug").profile(0.0)
+        >>> p.z.tolist()
+        [0.25, 0.75]
+        """
+
+    def fronts(self, samples: int=48) -> List[Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]]:
+        """Every front in (x, z), each refined into a curve.
+
+        Parameters
+        ----------
+        samples : int, default 48
+            Points each front (straight in (xi, psi)) is refined into before mapping (at
+            least 2).
+
+        Returns
+        -------
+        list of (numpy.ndarray, numpy.ndarray)
+            ``(x, z)`` per front, in the order of :attr:`Track.fronts`.
+
+        Raises
+        ------
+        ParameterError
+            If samples < 2.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+        >>> f = t.to_physical("bagnold").fronts(samples=10)
+        >>> len(f) == len(t.fronts), len(f[0][0])
+        (True, 10)
+        """
+
+@dataclass(frozen=True)
+class Umbilic:
+    """A composition where two wave speeds of a mixture coincide (:class:`Hyperbolicity`).
+
+    Attributes
+    ----------
+    composition : tuple of float
+        The composition, one concentration per species.
+    speed : float
+        The repeated speed (times S_r = 1).
+    diagonalisable : bool
+        Whether the reduced Jacobian is a multiple of the identity there (umbilic); else
+        a Jordan block.
+    found_on : str
+        ``edge`` (a root on an edge of the simplex) or ``lattice``.
+    """
+    composition: Tuple[float, ...]
+    speed: float
+    diagonalisable: bool
+    found_on: str
+
+@dataclass(frozen=True, eq=False)
+class Hyperbolicity:
+    """The hyperbolicity map of a mixture (:meth:`Mixture.analyse`).
+
+    The keys of ``segflux mixture analyse --json``, and every lattice composition with its
+    class and speeds (the ``--samples`` CSV).
+
+    Attributes
+    ----------
+    hyperbolic : bool
+        No composition sampled has complex wave speeds.
+    elliptic_fraction : float
+        The area fraction of the simplex with complex speeds.
+    most_elliptic : tuple of float or None
+        The composition with the largest imaginary part, if any is elliptic.
+    most_elliptic_imaginary : float or None
+        That imaginary part.
+    umbilic : list of Umbilic
+        Isolated coincidences of two speeds.
+    coincident_segments : list of (tuple, tuple)
+        Edges of the simplex along which two speeds coincide, by their end compositions.
+    divisions : int
+        The lattice divisions M (compositions k / M).
+    counts : dict of str to int
+        ``strictly_hyperbolic``, ``non_strictly_hyperbolic`` and ``elliptic`` lattice
+        compositions.
+    speed_range : (float, float)
+        The smallest and largest real part of a wave speed (times S_r = 1).
+    compositions : numpy.ndarray
+        Every lattice composition, one row each (species in columns).
+    speeds : numpy.ndarray of complex
+        Its N - 1 wave speeds per row, real parts ascending.
+    classes : list of str
+        Its class: ``strictly-hyperbolic``, ``non-strictly-hyperbolic`` or ``elliptic``.
+    """
+    hyperbolic: bool
+    elliptic_fraction: float
+    most_elliptic: Optional[Tuple[float, ...]]
+    most_elliptic_imaginary: Optional[float]
+    umbilic: List[Umbilic]
+    coincident_segments: List[Tuple[Tuple[float, ...], Tuple[float, ...]]]
+    divisions: int
+    counts: Dict[str, int]
+    speed_range: Tuple[float, float]
+    compositions: npt.NDArray[np.float64]
+    speeds: npt.NDArray[np.complex128]
+    classes: List[str]
+
+class Mixture:
+    """A polydisperse mixture: N species with pairwise segregation laws (segflux-mix).
+
+    Read from a RON file (the format of ``mixtures/``, :doc:`mixtures`), as
+    ``segflux mixture --mixture FILE --set k=v`` reads it. Mixtures pickle (the file's text
+    travels, not its name).
+
+    Attributes
+    ----------
+    name : str
+        The mixture's name.
+    species : list of str
+        The species, smallest first.
+    parameters : dict of str to float
+        Every parameter value.
+
+    Examples
+    --------
+    >>> import segflux
+    >>> m = segflux.Mixture.load("mixtures/ternary-nonmonotone.ron")
+    >>> m.species
+    ['fine', 'medium', 'coarse']
+    """
+
+    @staticmethod
+    def load(path: Union[str, os.PathLike[str]], **parameters: float) -> Mixture:
+        """A mixture from a RON file, with parameter values.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The RON file: species smallest first, pairs, parameters.
+        **parameters : float
+            Parameter values; the file's defaults for the others.
+
+        Returns
+        -------
+        Mixture
+            The mixture, its pair laws checked.
+
+        Raises
+        ------
+        FamilyError
+            If the file cannot be read, is not valid RON, or a formula does not parse.
+        ParameterError
+            If a parameter is unknown or out of its range.
+        FluxError
+            If a pair law is not positive on the simplex.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> segflux.Mixture.load("mixtures/ternary-nonmonotone.ron").name
+        'ternary-nonmonotone'
+        """
+
+    @property
+    def name(self) -> str:
+        """The mixture's name."""
+
+    @property
+    def species(self) -> List[str]:
+        """The species, smallest first."""
+
+    @property
+    def parameters(self) -> Dict[str, float]:
+        """Every parameter value, by name."""
+
+    def flux(self, phi: ArrayLike) -> npt.NDArray[np.float64]:
+        """The segregation flux of every species at one composition.
+
+        Parameters
+        ----------
+        phi : array_like
+            One concentration per species, each in [0, 1].
+
+        Returns
+        -------
+        numpy.ndarray
+            One flux per species (they sum to zero).
+
+        Raises
+        ------
+        ParameterError
+            If phi has the wrong length or a value outside [0, 1].
+
+        Examples
+        --------
+        >>> import segflux
+        >>> m = segflux.Mixture.load("mixtures/ternary-nonmonotone.ron")
+        >>> abs(float(m.flux([0.2, 0.3, 0.5]).sum())) < 1e-15
+        True
+        """
+
+    def analyse(self, divisions: Optional[int]=None) -> Hyperbolicity:
+        """The hyperbolicity map: wave speeds over the simplex, elliptic regions, umbilics.
+
+        ``segflux mixture analyse``.
+
+        Parameters
+        ----------
+        divisions : int, optional
+            Lattice divisions M in [1, 2000] (compositions k / M); by default 200 for three
+            species, about 20 000 compositions beyond.
+
+        Returns
+        -------
+        Hyperbolicity
+            The map.
+
+        Raises
+        ------
+        ParameterError
+            If divisions is outside [1, 2000] or the lattice would not fit in memory.
+        NumericalError
+            If the eigenvalues at a composition cannot be computed.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> m = segflux.Mixture.load("mixtures/ternary-nonmonotone.ron")
+        >>> h = m.analyse()
+        >>> h.hyperbolic, h.counts["elliptic"] > 0
+        (False, True)
+        """
 
 @dataclass(frozen=True)
 class Estimate:
