@@ -342,9 +342,9 @@ pub(crate) fn mix_to_py(e: segflux_mix::Error) -> PyErr {
         | E::BadInflow { .. }
         | E::InvalidParameter { .. }
         | E::ExactUnavailable { .. } => Class::Parameter.err(msg),
-        E::PairLawNotPositive { .. }
-        | E::PairLawNotProven { .. }
-        | E::PairLawDerivative { .. } => Class::Flux.err(msg),
+        E::PairLawNotPositive { .. } | E::PairLawNotProven { .. } | E::PairLawDerivative { .. } => {
+            Class::Flux.err(msg)
+        }
         E::Elliptic { .. }
         | E::PositivityLost { .. }
         | E::NonFinite { .. }

@@ -17,6 +17,7 @@ mod fit;
 mod mixture;
 mod riemann;
 mod simulate;
+mod sweep;
 mod track;
 mod velocity;
 
@@ -302,11 +303,7 @@ impl NativeFlux {
             velocity: v.as_ref(),
         };
         let source = track::source(&given);
-        let how = interpolation
-            .as_deref()
-            .map(track::interpolation)
-            .transpose()?
-            .unwrap_or_default();
+        let how = track::interpolation_or_default(interpolation.as_deref())?;
         let inflow = track::inflow(given, how, track::Reader::Simulate)?;
         let options = simulate::Options {
             sr,
@@ -375,11 +372,7 @@ impl NativeFlux {
             heights,
             velocity: velocity.as_ref().map(|v| &v.v),
         };
-        let how = interpolation
-            .as_deref()
-            .map(track::interpolation)
-            .transpose()?
-            .unwrap_or_default();
+        let how = track::interpolation_or_default(interpolation.as_deref())?;
         let inflow = track::inflow(given, how, track::Reader::Track)?;
         let flux = &self.flux;
         let sol = py
@@ -644,6 +637,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<velocity::NativeVelocity>()?;
     m.add_class::<mixture::NativeMixture>()?;
     m.add_function(wrap_pyfunction!(fit_family, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_family, m)?)?;
     errors::register(m)?;
     // The Cargo package version: python/Cargo.toml, which pyproject.toml reads too.
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -54,7 +54,11 @@ impl NativeMixture {
 
     /// The mixture as plain values; `from_state` rebuilds it (no file is read again).
     fn state(&self) -> MixtureState {
-        (self.text.clone(), self.source.clone(), self.settings.clone())
+        (
+            self.text.clone(),
+            self.source.clone(),
+            self.settings.clone(),
+        )
     }
 
     /// The mixture's name.
@@ -143,7 +147,10 @@ impl NativeMixture {
             .collect();
         let class: Vec<&'static str> = h.samples.iter().map(|s| s.class.as_str()).collect();
         d.set_item("sample_compositions", (comp.into_pyarray(py), n))?;
-        d.set_item("sample_speeds", (re.into_pyarray(py), im.into_pyarray(py), n - 1))?;
+        d.set_item(
+            "sample_speeds",
+            (re.into_pyarray(py), im.into_pyarray(py), n - 1),
+        )?;
         d.set_item("sample_classes", class)?;
         Ok(d)
     }

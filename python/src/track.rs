@@ -51,7 +51,12 @@ pub(crate) fn source(g: &Given<'_>) -> String {
     }
 }
 
-pub(crate) fn interpolation(name: &str) -> PyResult<Interpolation> {
+/// The interpolation named, or the default (linear) when none is.
+pub(crate) fn interpolation_or_default(name: Option<&str>) -> PyResult<Interpolation> {
+    Ok(name.map(interpolation).transpose()?.unwrap_or_default())
+}
+
+fn interpolation(name: &str) -> PyResult<Interpolation> {
     match name {
         "constant" => Ok(Interpolation::Constant),
         "linear" => Ok(Interpolation::Linear),
@@ -362,10 +367,7 @@ impl NativeTrack {
         let s = &self.sol;
         let ends = s.fronts.iter().map(|f| {
             let xi1 = f.xi1.min(s.xi_end);
-            (
-                Point::new(f.xi0, f.psi0),
-                Point::new(xi1, f.psi_at(xi1)),
-            )
+            (Point::new(f.xi0, f.psi0), Point::new(xi1, f.psi_at(xi1)))
         });
         crate::velocity::segments(py, &velocity.v, ends, samples)
     }

@@ -75,8 +75,9 @@ impl NativeVelocity {
             VelocityProfile::User(u) => (None, Some((self.v.name(), u.formula().to_string()))),
             // VelocityProfile is #[non_exhaustive]; a new profile needs its state here.
             other => {
-                return Err(crate::errors::Class::Segflux
-                    .err(format!("this velocity profile cannot be pickled yet: {other:?}")))
+                return Err(crate::errors::Class::Segflux.err(format!(
+                    "this velocity profile cannot be pickled yet: {other:?}"
+                )))
             }
         })
     }
