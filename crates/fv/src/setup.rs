@@ -248,3 +248,94 @@ impl Setup {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use segflux_generic::load_flux;
+
+    fn cubic() -> segflux_generic::ExprFlux {
+        load_flux("cubic", &["gamma=0.9".to_string()]).unwrap()
+    }
+
+    #[test]
+    fn settings_that_do_nothing_are_refused_in_the_libraries_words() {
+        let graded = || Setup::new(Inflow::Graded { psi_a: 0.5 }, "psi_a", 0.5, 20, 0.5);
+        let mut s = graded();
+        s.order = Order::First;
+        s.limiter = Some(Limiter::Minmod);
+        assert!(s
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("`limiter` has no effect"));
+        let mut s = graded();
+        s.placement = Some(Placement::Physical);
+        assert!(s
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("`grid` has no effect"));
+        let mut s = graded();
+        s.stations = vec![0.2, 0.7];
+        let e = s.validate().unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "cannot read stations `0.7`: the station lies beyond xi_end 0.5, where the march stops"
+        );
+        let flags = |f: &str| format!("--{}", f.replace('_', "-"));
+        assert_eq!(
+            e.message_with(&flags),
+            "cannot read --stations `0.7`: the station lies beyond --xi-end 0.5, where the march stops"
+        );
+        let mut s = graded();
+        s.cells = usize::MAX;
+        assert!(s.validate().unwrap_err().to_string().contains("cells"));
+        assert!(graded().validate().is_ok());
+    }
+
+    #[test]
+    fn a_run_compares_with_the_exact_solution_or_the_balance() {
+        let f = cubic();
+        let mut s = Setup::new(Inflow::Graded { psi_a: 0.5 }, "psi_a", 0.5, 100, 1.0);
+        s.stations = vec![0.5];
+        let out = s.run(&f, &mut |_| {}).unwrap();
+        assert_eq!(out.run.stations.len(), 2);
+        let l1 = out.l1_error.unwrap();
+        // The same distance as segflux-fv's own comparison of the run.
+        let a = analyse(&f).unwrap();
+        let exact = solve_graded(&f, &a, 0.5, 0.5).unwrap();
+        let last = out.run.last();
+        let again = l1_error(&exact, &f, &out.run.grid, 1.0, &last.phi).unwrap();
+        assert_eq!(l1.to_bits(), again.to_bits());
+        assert!(l1 < 0.02 && out.balance_l1_error.is_none());
+        // Layers have no exact solution here; with diffusion, the balance is compared.
+        let layers = Inflow::Layers(vec![
+            crate::Layer { top: 0.4, phi: 1.0 },
+            crate::Layer { top: 1.0, phi: 0.0 },
+        ]);
+        let mut s = Setup::new(layers, "layers", 0.5, 40, 0.5);
+        let out = s.run(&f, &mut |_| {}).unwrap();
+        assert!(out.l1_error.is_none() && out.exact_unavailable.is_none());
+        s.diffusivity = Diffusivity::constant(0.05).unwrap();
+        let out = s.run(&f, &mut |_| {}).unwrap();
+        assert!(out.l1_error.is_none() && out.balance_l1_error.unwrap() > 0.0);
+    }
+
+    #[test]
+    fn cells_are_placed_through_the_velocity_profile() {
+        let v = VelocityProfile::Bagnold;
+        let mapped = grid_for(10, Some(&v), None).unwrap();
+        for (p, z) in mapped.psi_edges().iter().zip(mapped.z_edges()) {
+            assert!((v.psi(*z) - p).abs() < 1e-12);
+        }
+        let physical = grid_for(10, Some(&v), Some(Placement::Physical)).unwrap();
+        for (k, z) in physical.z_edges().iter().enumerate() {
+            assert!((z - k as f64 / 10.0).abs() < 1e-15);
+        }
+        assert_eq!(
+            grid_for(10, None, None).unwrap().psi_edges()[5].to_bits(),
+            0.5f64.to_bits()
+        );
+    }
+}

@@ -570,6 +570,24 @@ pub fn gauss_average(lo: f64, hi: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_table_of_heights_is_the_table_of_their_mapped_depths() {
+        let v = VelocityProfile::Bagnold;
+        let z = [0.0, 0.3, 0.8, 1.0];
+        let phi = vec![0.9, 0.6, 0.2, 0.1];
+        let t = Table::from_heights(&z, phi.clone(), &v, Interpolation::Constant, "t").unwrap();
+        let psi: Vec<f64> = z.iter().map(|&z| v.psi(z)).collect();
+        assert_eq!(
+            t,
+            Table::new(psi, phi.clone(), Interpolation::Constant, "t").unwrap()
+        );
+        let e = Table::from_heights(&[0.0, 1.2], vec![0.5, 0.5], &v, Interpolation::Linear, "t");
+        assert!(e
+            .unwrap_err()
+            .to_string()
+            .contains("sample 2: z = 1.2 must lie in [0, 1]"));
+    }
+
     use super::*;
 
     fn uniform(n: usize) -> Vec<f64> {

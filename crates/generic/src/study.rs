@@ -385,6 +385,20 @@ mod tests {
     }
 
     #[test]
+    fn an_axis_is_checked_however_it_is_given() {
+        assert_eq!(
+            Axis::new("gamma", 0.0, 1.0, 11).unwrap(),
+            Axis::parse("gamma=0:1:11").unwrap()
+        );
+        for (lo, n) in [(f64::NAN, 3), (0.0, 0), (0.0, MAX_CASES + 1)] {
+            assert!(matches!(
+                Axis::new("gamma", lo, 1.0, n),
+                Err(Error::BadAxis { .. })
+            ));
+        }
+    }
+
+    #[test]
     fn axes_read_and_space_their_values() {
         let a = Axis::parse("gamma=0:0.9:4").unwrap();
         assert_eq!(a.name, "gamma");

@@ -357,6 +357,35 @@ mod tests {
     use approx::assert_relative_eq;
 
     #[test]
+    fn a_straight_segment_maps_to_points_on_it() {
+        let v = VelocityProfile::Exponential { beta: 3.3 };
+        let (p, q) = (Point::new(0.5, 0.1), Point::new(2.5, 0.9));
+        let pts = v.segment_to_physical(p, q, 9).unwrap();
+        assert_eq!(pts.len(), 9);
+        assert_eq!(pts[0], v.to_physical(p).unwrap());
+        assert_eq!(pts[8], v.to_physical(q).unwrap());
+        for m in &pts {
+            // Back in mapped coordinates, each point lies on the line from p to q.
+            let t = (m.xi - p.xi) / (q.xi - p.xi);
+            assert!((v.psi(m.psi) - (p.psi + t * (q.psi - p.psi))).abs() < 1e-13);
+        }
+        // The curve is not the chord of its mapped ends.
+        assert!((pts[4].psi - 0.5 * (pts[0].psi + pts[8].psi)).abs() > 1e-2);
+        let far = v
+            .segment_to_physical(p, Point::new(f64::INFINITY, 0.5), 9)
+            .unwrap();
+        assert_eq!(far.len(), 2);
+        // A wave of two segments: the shared corner once.
+        let w = Wave {
+            name: "XY".into(),
+            kind: crate::solution::WaveKind::Shock,
+            path: vec![p, q, Point::new(3.0, 0.95)],
+            phi: None,
+        };
+        assert_eq!(v.wave_to_physical(&w, 5).unwrap().path.len(), 9);
+    }
+
+    #[test]
     fn bagnold_maps_psi_half_to_the_papers_z_a() {
         // Figure 13: psi_A = 0.5 maps to z_A = 0.676.
         let z = VelocityProfile::Bagnold.z(0.5).unwrap();

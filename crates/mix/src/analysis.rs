@@ -496,6 +496,21 @@ mod tests {
         .unwrap()
     }
 
+    #[test]
+    fn a_checked_request_is_the_map_of_its_divisions() {
+        let m = constant([1.0, 0.2, 1.0]);
+        assert_eq!(
+            analyse_checked(&m, Some(40)).unwrap(),
+            analyse(&m, 40).unwrap()
+        );
+        let d = analyse_checked(&m, None).unwrap().divisions;
+        assert_eq!(d, default_divisions(3));
+        for bad in [0, MAX_DIVISIONS + 1] {
+            let e = analyse_checked(&m, Some(bad)).unwrap_err().to_string();
+            assert!(e.contains(&format!("divisions `{bad}`")), "{e}");
+        }
+    }
+
     /// Constant rates that increase with the size ratio (r_31 >= r_21, r_32) give a
     /// hyperbolic system (Gray & Ancey 2011, section 4); rates with r_31 below the others
     /// give an elliptic region.

@@ -459,3 +459,55 @@ fn graded_corner_below_psi_a_star_converges_to_the_pinched_exact_solution() {
         assert!(errs[0][k] > 2.5 * errs[1][k], "{errs:?}");
     }
 }
+
+#[test]
+fn evaluation_at_points_and_on_grids_is_phi_at_point_by_point() {
+    let f = flux("cubic", &["gamma=0.9"]);
+    for inflow in inflows() {
+        let sol = solve(&f, 0.5, &inflow, 1.0 / 64.0, 2.0).unwrap();
+        let stations = [0.0, 0.3, 1.1, 2.0];
+        // Depths on fronts too: the profile's own breaks at xi = 1.1.
+        let mut depths: Vec<f64> = (0..=20).map(|j| j as f64 / 20.0).collect();
+        depths.extend(sol.profile_at(1.1).unwrap().iter().map(|q| q.psi_lo));
+        let grid = sol.phi_on_grid(&stations, &depths, |_| {}).unwrap();
+        let (mut xs, mut ps) = (Vec::new(), Vec::new());
+        for (i, &x) in stations.iter().enumerate() {
+            for (j, &p) in depths.iter().enumerate() {
+                let one = sol.phi_at(x, p).unwrap();
+                assert_eq!(
+                    grid[i * depths.len() + j].to_bits(),
+                    one.to_bits(),
+                    "{x} {p}"
+                );
+                xs.push(x);
+                ps.push(p);
+            }
+        }
+        // Points in any order give the same values.
+        xs.reverse();
+        ps.reverse();
+        let points = sol.phi_at_points(&xs, &ps).unwrap();
+        for (k, v) in points.iter().enumerate() {
+            assert_eq!(v.to_bits(), sol.phi_at(xs[k], ps[k]).unwrap().to_bits());
+        }
+        assert!(matches!(
+            sol.phi_at_points(&[0.5], &[1.5]),
+            Err(Error::BadPoint { .. })
+        ));
+        assert!(matches!(
+            sol.phi_at_points(&[0.5, 0.6], &[0.5]),
+            Err(Error::BadPoint { .. })
+        ));
+        let stations = sol.mass_stations();
+        assert_eq!(stations.len(), crate::MASS_STATIONS);
+        assert_eq!(
+            (stations[0].to_bits(), stations[16].to_bits()),
+            (0.0f64.to_bits(), 2.0f64.to_bits())
+        );
+        assert_eq!(
+            sol.run_mass_drift().unwrap().to_bits(),
+            sol.mass_drift(&stations).unwrap().to_bits()
+        );
+        assert!(sol.run_mass_drift().unwrap() < ROUNDING);
+    }
+}
