@@ -694,7 +694,7 @@ impl TrackSolution {
         self.mass_drift(&self.mass_stations())
     }
 
-    /// phi at the points (xi[k], psi[k]) (on a front, the value above it, as
+    /// phi at the points `(xi[k], psi[k])` (on a front, the value above it, as
     /// [`TrackSolution::phi_at`]), building one profile per distinct station: a grid of
     /// m stations costs m profiles, not one per point.
     ///
