@@ -99,8 +99,8 @@ impl NativeMixture {
     ) -> PyResult<Bound<'py, PyDict>> {
         let mix = &self.mix;
         let h = py
-            .detach(|| analyse_checked(mix, divisions))
-            .map_err(mix_to_py)?;
+            .detach(|| analyse_checked(mix, divisions).map_err(Box::new))
+            .map_err(|e| mix_to_py(*e))?;
         let d = PyDict::new(py);
         d.set_item("hyperbolic", h.hyperbolic)?;
         d.set_item("elliptic_fraction", h.elliptic_fraction)?;

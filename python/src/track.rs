@@ -362,7 +362,7 @@ impl NativeTrack {
         py: Python<'py>,
         velocity: PyRef<'py, crate::velocity::NativeVelocity>,
         samples: usize,
-    ) -> PyResult<Vec<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)>> {
+    ) -> PyResult<Vec<(crate::Array<'py>, crate::Array<'py>)>> {
         use segflux_generic::Point;
         let s = &self.sol;
         let ends = s.fronts.iter().map(|f| {
