@@ -832,11 +832,8 @@ impl std::fmt::Display for VerificationFailed {
 impl std::error::Error for VerificationFailed {}
 
 fn verify(args: &VerifyArgs) -> Result<String, Box<dyn std::error::Error>> {
-    let grid = match args.grid.as_str() {
-        "full" => segflux_verify::Grid::full(),
-        "ci" => segflux_verify::Grid::ci(),
-        other => return Err(format!("--grid {other}: expected `full` or `ci`").into()),
-    };
+    let grid = segflux_verify::Grid::named(&args.grid)
+        .ok_or_else(|| format!("--grid {}: expected `full` or `ci`", args.grid))?;
     let report = segflux_verify::run(&grid);
     let text = if args.json {
         let mut v = serde_json::to_value(&report)?;

@@ -2341,6 +2341,91 @@ def sweep(flux: Union[str, os.PathLike[str], Flux], grid: Mapping[str, Tuple[flo
     """
 
 @dataclass(frozen=True)
+class VerifyCheck:
+    """One compared quantity of :func:`verify` (the JSON's ``checks`` entries).
+
+    Attributes
+    ----------
+    quantity : str
+        What is compared, e.g. ``scale A_g``.
+    equation : str
+        The paper's equation or figure.
+    cases : int
+        Values compared.
+    worst_abs, worst_rel : float
+        The largest absolute and relative difference between the generic engine and the
+        closed form.
+    worst_at : str
+        Where the worst difference occurs.
+    tolerance : float
+        The tolerance: |difference| <= tolerance * max(|closed form|, 1).
+    failures : int
+        Cases outside the tolerance or of another kind.
+    first_failure : str or None
+        The first failure, described.
+    max_allowance : float
+        The largest conditioning allowance added to the tolerance.
+    passed : bool
+        No failure, and at least one case.
+    """
+    quantity: str
+    equation: str
+    cases: int
+    worst_abs: float
+    worst_rel: float
+    worst_at: str
+    tolerance: float
+    failures: int
+    first_failure: Optional[str]
+    max_allowance: float
+    passed: bool
+
+@dataclass(frozen=True)
+class Verification:
+    """The report of :func:`verify`.
+
+    Attributes
+    ----------
+    passed : bool
+        Every check passed.
+    checks : list of VerifyCheck
+        The checks, in the order of ``segflux verify``.
+    """
+    passed: bool
+    checks: List[VerifyCheck]
+
+def verify(grid: str='full') -> Verification:
+    """The generic engine against every closed form of the cubic family (``segflux verify``).
+
+    Every quantity the closed forms of section 3, 5 and 6 give for the cubic (3.4) (scale,
+    image points, regime boundaries, key points, phi fields), compared with the generic
+    construction over a grid of gamma, inflows and S_r. Unlike the CLI, a failed check does
+    not raise: the report says so.
+
+    Parameters
+    ----------
+    grid : {"full", "ci"}, default "full"
+        gamma densely over (0, 1], or the smaller grid the tests run.
+
+    Returns
+    -------
+    Verification
+        ``passed`` and one :class:`VerifyCheck` per quantity.
+
+    Raises
+    ------
+    ParameterError
+        If the grid is neither ``full`` nor ``ci``.
+
+    Examples
+    --------
+    >>> import segflux
+    >>> r = segflux.verify("ci")
+    >>> r.passed, r.checks[0].quantity
+    (True, 'scale A_g')
+    """
+
+@dataclass(frozen=True)
 class Estimate:
     """A fitted parameter (:attr:`FitResult.parameters`).
 

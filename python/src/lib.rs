@@ -20,6 +20,7 @@ mod simulate;
 mod sweep;
 mod track;
 mod velocity;
+mod verify;
 
 pub(crate) use errors::{fv_to_py, to_py, DataError, FitError, NumericalError, ParameterError};
 
@@ -638,6 +639,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<mixture::NativeMixture>()?;
     m.add_function(wrap_pyfunction!(fit_family, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_family, m)?)?;
+    m.add_function(wrap_pyfunction!(verify::verify_grid, m)?)?;
     errors::register(m)?;
     // The Cargo package version: python/Cargo.toml, which pyproject.toml reads too.
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

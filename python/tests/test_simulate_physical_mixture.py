@@ -510,3 +510,22 @@ def test_sweep_cases_are_the_exact_solutions():
         segflux.sweep("cubic", {"gamma": (0, 1, 2)}, psi_a=0.5, sr=0.5, threads=0)
     back = pickle.loads(pickle.dumps(s))
     assert back == s
+
+
+# ---------------------------------------------------------------- verify
+
+
+@needs_cli
+def test_verify_matches_the_cli():
+    r = segflux.verify("ci")
+    v = cli("verify", "--grid", "ci")
+    assert r.passed and v["passed"]
+    assert len(r.checks) == len(v["checks"])
+    for c, w in zip(r.checks, v["checks"]):
+        for key in ("quantity", "equation", "cases", "worst_abs", "worst_rel", "worst_at",
+                    "tolerance", "failures", "first_failure", "max_allowance"):
+            assert getattr(c, key) == w[key], (c.quantity, key)
+        # The verdict follows from the counts.
+        assert c.passed == (c.failures == 0 and c.cases > 0)
+    with pytest.raises(segflux.ParameterError, match="'full' or 'ci'"):
+        segflux.verify("fast")

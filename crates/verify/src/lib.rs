@@ -155,6 +155,16 @@ pub struct Grid {
 }
 
 impl Grid {
+    /// The grid of a name: `full` ([`Grid::full`]) or `ci` ([`Grid::ci`]); `None` for any
+    /// other name.
+    pub fn named(name: &str) -> Option<Grid> {
+        match name {
+            "full" => Some(Grid::full()),
+            "ci" => Some(Grid::ci()),
+            _ => None,
+        }
+    }
+
     /// The full grid: gamma densely over (0, 1] with extra points near 1/2 and 1.
     pub fn full() -> Grid {
         let mut gammas: Vec<f64> = (1..=40).map(|i| i as f64 / 40.0).collect();
