@@ -75,8 +75,6 @@ __all__ = [
     "SimulationError",
     "Simulation",
     "Solution",
-    "Sweep",
-    "SweepCase",
     "Track",
     "TrackingError",
     "Umbilic",
@@ -86,7 +84,6 @@ __all__ = [
     "Wave",
     "fit",
     "simulate",
-    "sweep",
     "track",
     "verify",
 ]
@@ -2733,129 +2730,6 @@ class Mixture:
 
 def _mixture_from_state(state) -> Mixture:
     return Mixture(_native.NativeMixture.from_state(state))
-
-
-@dataclass(frozen=True)
-class SweepCase:
-    """One case of a parameter sweep (:func:`sweep`): the JSON's ``cases`` entries.
-
-    Attributes
-    ----------
-    values : dict of str to float
-        The value on each axis.
-    regime : str or None
-        The regime of the exact solution (None where the case did not solve).
-    xi_f : float or None
-        The segregation distance xi_F (infinite for gamma = 1).
-    phi_f, phi_e : float or None
-        phi_F and phi_E of the graded structures that have them.
-    points : dict of str to (float, float)
-        The key points that exist, ``{"A": (xi, psi), ...}``.
-    error : str or None
-        Why the case has no solution (the library's message), else None.
-    """
-
-    values: Dict[str, float]
-    regime: Optional[str]
-    xi_f: Optional[float]
-    phi_f: Optional[float]
-    phi_e: Optional[float]
-    points: Dict[str, Tuple[float, float]]
-    error: Optional[str]
-
-
-@dataclass(frozen=True)
-class Sweep:
-    """A parameter sweep (:func:`sweep`): the JSON of ``segflux sweep``.
-
-    Attributes
-    ----------
-    family : str
-        The flux family.
-    problem : str
-        ``homogeneous`` or ``graded``.
-    axes : list of (str, float, float, int)
-        Each axis: name, first value, last value, count.
-    cases : list of SweepCase
-        Every case of the Cartesian product of the axes, the first axis slowest.
-    """
-
-    family: str
-    problem: str
-    axes: List[Tuple[str, float, float, int]]
-    cases: List[SweepCase]
-
-
-def sweep(
-    flux: Union[str, "os.PathLike[str]", Flux],
-    grid: Mapping[str, Tuple[float, float, int]],
-    *,
-    sr: Optional[float] = None,
-    phi0: Optional[float] = None,
-    psi_a: Optional[float] = None,
-    threads: Optional[int] = None,
-    **parameters: float,
-) -> Sweep:
-    """The exact solutions over a grid of flux parameters, inflows and S_r (``segflux sweep``).
-
-    On all cores; a case that does not solve carries its error instead of stopping the
-    sweep.
-
-    Parameters
-    ----------
-    flux : str, os.PathLike or Flux
-        A family name or RON file, or a :class:`Flux` (its values for the parameters no
-        axis varies).
-    grid : mapping of str to (lo, hi, n)
-        The axes, in order (the first slowest): ``n`` values from ``lo`` to ``hi``
-        inclusive, of a family parameter, ``sr``, ``phi0`` or ``psi_a`` (``--grid
-        NAME=LO:HI:N``).
-    sr : float, optional
-        S_r for every case, unless an axis varies it.
-    phi0, psi_a : float, optional
-        The homogeneous or graded inflow for every case, unless an axis varies it.
-    threads : int, optional
-        Threads to solve on (all cores by default).
-    **parameters : float
-        Family parameter values for every case.
-
-    Returns
-    -------
-    Sweep
-        Every case with its regime, key points and scalars.
-
-    Raises
-    ------
-    ParameterError
-        If an axis is malformed or names no parameter, the problem or S_r is missing or
-        given twice, or there are more cases than the limit.
-    FamilyError
-        If the family cannot be read.
-
-    Examples
-    --------
-    >>> import segflux
-    >>> s = segflux.sweep("cubic", {"gamma": (0.1, 0.9, 3)}, psi_a=0.5, sr=0.5)
-    >>> [(c.values["gamma"], c.regime) for c in s.cases]
-    [(0.1, 'convex'), (0.5, 'convex'), (0.9, 'non-convex-semi-shock')]
-    """
-    settings = {k: _scalar(v, k) for k, v in parameters.items()}
-    native = flux._native if isinstance(flux, Flux) else os.fspath(flux)
-    axes = []
-    for name, spec in grid.items():
-        try:
-            lo, hi, n = spec
-        except (TypeError, ValueError):
-            raise ParameterError(f"grid[{name!r}] must be (lo, hi, n)") from None
-        axes.append((str(name), _scalar(lo, f"{name} lo"), _scalar(hi, f"{name} hi"), int(n)))
-    family, problem, rows = _native.sweep_family(
-        native, settings, axes, sr=_opt(sr, "sr"), phi0=_opt(phi0, "phi0"),
-        psi_a=_opt(psi_a, "psi_a"), threads=None if threads is None else int(threads))
-    names = [a[0] for a in axes]
-    cases = [SweepCase(dict(zip(names, v)), regime, xi_f, phi_f, phi_e,
-                       {n: (x, p) for n, x, p in points}, error)
-             for v, regime, xi_f, phi_f, phi_e, points, error in rows]
-    return Sweep(family=family, problem=problem, axes=axes, cases=cases)
 
 
 @dataclass(frozen=True)

@@ -17,7 +17,6 @@ mod fit;
 mod mixture;
 mod riemann;
 mod simulate;
-mod sweep;
 mod track;
 mod velocity;
 mod verify;
@@ -638,7 +637,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<velocity::NativeVelocity>()?;
     m.add_class::<mixture::NativeMixture>()?;
     m.add_function(wrap_pyfunction!(fit_family, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep::sweep_family, m)?)?;
     m.add_function(wrap_pyfunction!(verify::verify_grid, m)?)?;
     errors::register(m)?;
     // The Cargo package version: python/Cargo.toml, which pyproject.toml reads too.

@@ -468,50 +468,6 @@ def test_mixture_conventions():
         segflux.Mixture.load(str(ROOT / "mixtures" / "no-such-mixture.ron"))
 
 
-# ---------------------------------------------------------------- sweep
-
-
-@needs_cli
-@pytest.mark.parametrize("grid,fixed,args", [
-    # The tour's sweep.
-    ({"gamma": (0, 1, 11), "psi_a": (0.05, 0.95, 10)}, {"sr": 0.5},
-     ["--grid", "gamma=0:1:11", "--grid", "psi_a=0.05:0.95:10", "--sr", "0.5"]),
-    ({"phi0": (0.1, 0.9, 5), "sr": (0.5, 2, 3)}, {"gamma": 0.4},
-     ["--grid", "phi0=0.1:0.9:5", "--grid", "sr=0.5:2:3", "--set", "gamma=0.4"]),
-])
-def test_sweep_matches_the_cli(grid, fixed, args):
-    s = segflux.sweep("cubic", grid, **fixed)
-    v = cli("sweep", "--flux", "cubic", *args)
-    assert s.problem == v["problem"] and s.family == v["flux"]["family"]
-    assert [(a[0], a[1], a[2], a[3]) for a in s.axes] == \
-        [(a["name"], a["lo"], a["hi"], a["n"]) for a in v["axes"]]
-    assert len(s.cases) == len(v["cases"])
-    for c, w in zip(s.cases, v["cases"]):
-        assert c.values == w["values"] and c.regime == w["regime"] and c.error == w["error"]
-        if c.regime is not None:
-            assert (c.phi_f, c.phi_e) == (w["phi_f"], w["phi_e"])
-            assert c.xi_f == (math.inf if w["xi_f"] == "infinity" else w["xi_f"])
-            assert {n: (p[0], p[1]) for n, p in c.points.items()} == {
-                n: (math.inf if p["xi"] == "infinity" else p["xi"], p["psi"])
-                for n, p in w["points"].items()}
-
-
-def test_sweep_cases_are_the_exact_solutions():
-    # Independent of the sweep's machinery: each case solved one by one.
-    s = segflux.sweep(segflux.Flux.family("cubic", gamma=0.9), {"psi_a": (0.1, 0.9, 5)}, sr=0.5)
-    for c in s.cases:
-        sol = segflux.Flux.family("cubic", gamma=0.9).graded(psi_a=c.values["psi_a"], sr=0.5)
-        assert c.regime == sol.regime and c.points == sol.points
-    with pytest.raises(segflux.ParameterError, match="not a parameter"):
-        segflux.sweep("cubic", {"beta": (0, 1, 3)}, psi_a=0.5, sr=0.5)
-    with pytest.raises(segflux.ParameterError, match="count"):
-        segflux.sweep("cubic", {"gamma": (0, 1, 0)}, psi_a=0.5, sr=0.5)
-    with pytest.raises(segflux.ParameterError, match="threads"):
-        segflux.sweep("cubic", {"gamma": (0, 1, 2)}, psi_a=0.5, sr=0.5, threads=0)
-    back = pickle.loads(pickle.dumps(s))
-    assert back == s
-
-
 # ---------------------------------------------------------------- verify
 
 

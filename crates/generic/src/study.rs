@@ -75,36 +75,13 @@ impl Axis {
             .trim()
             .parse()
             .map_err(|_| bad(&format!("`{n}` is not a count of values")))?;
-        Axis::checked(name.trim(), num(lo)?, num(hi)?, n)
-            .map_err(|_| bad(&format!("the count must lie in 1..={MAX_CASES}")))
-    }
-
-    /// The axis `name` of `n` values from `lo` to `hi`, checked: finite ends, a count in
-    /// 1..=[`MAX_CASES`].
-    ///
-    /// # Errors
-    /// [`Error::BadAxis`] naming the axis as `NAME=LO:HI:N`.
-    pub fn new(name: &str, lo: f64, hi: f64, n: usize) -> Result<Axis> {
-        let bad = |reason: &str| Error::BadAxis {
-            text: format!("{name}={lo}:{hi}:{n}"),
-            reason: reason.to_string(),
-        };
-        if !(lo.is_finite() && hi.is_finite()) {
-            return Err(bad("the ends must be finite numbers"));
-        }
-        Axis::checked(name, lo, hi, n)
-            .map_err(|_| bad(&format!("the count must lie in 1..={MAX_CASES}")))
-    }
-
-    /// The axis with a count checked; the ends are finite already.
-    fn checked(name: &str, lo: f64, hi: f64, n: usize) -> std::result::Result<Axis, ()> {
         if n == 0 || n > MAX_CASES {
-            return Err(());
+            return Err(bad(&format!("the count must lie in 1..={MAX_CASES}")));
         }
         Ok(Axis {
-            name: name.to_string(),
-            lo,
-            hi,
+            name: name.trim().to_string(),
+            lo: num(lo)?,
+            hi: num(hi)?,
             n,
         })
     }
@@ -382,20 +359,6 @@ mod tests {
 
     fn cubic() -> FluxFamily {
         FluxFamily::load("cubic").unwrap()
-    }
-
-    #[test]
-    fn an_axis_is_checked_however_it_is_given() {
-        assert_eq!(
-            Axis::new("gamma", 0.0, 1.0, 11).unwrap(),
-            Axis::parse("gamma=0:1:11").unwrap()
-        );
-        for (lo, n) in [(f64::NAN, 3), (0.0, 0), (0.0, MAX_CASES + 1)] {
-            assert!(matches!(
-                Axis::new("gamma", lo, 1.0, n),
-                Err(Error::BadAxis { .. })
-            ));
-        }
     }
 
     #[test]
