@@ -296,7 +296,8 @@ impl VelocityProfile {
     /// (xi = +inf) is its two ends.
     ///
     /// # Errors
-    /// [`Error::OutOfUnitInterval`] for a psi outside [0, 1] beyond rounding.
+    /// [`Error::OutOfUnitInterval`] for a NaN psi ([`VelocityProfile::to_physical`] clamps
+    /// psi to [0, 1] first).
     pub fn segment_to_physical(&self, p: Point, q: Point, samples: usize) -> Result<Vec<Point>> {
         if !(p.xi.is_finite() && q.xi.is_finite()) {
             return Ok(vec![self.to_physical(p)?, self.to_physical(q)?]);
