@@ -255,6 +255,35 @@ impl Table {
         Table::new(psi, phi, interpolation, source_name)
     }
 
+    /// A table from samples at heights `z` in [0, 1] (physical coordinates), mapped to psi
+    /// through `velocity` by (4.2), then checked as [`Table::new`] checks.
+    ///
+    /// # Errors
+    /// [`Error::BadInflow`] for a height outside [0, 1] or a table [`Table::new`] refuses.
+    pub fn from_heights(
+        z: &[f64],
+        phi: Vec<f64>,
+        velocity: &VelocityProfile,
+        interpolation: Interpolation,
+        source_name: &str,
+    ) -> Result<Table> {
+        let psi = z
+            .iter()
+            .enumerate()
+            .map(|(i, &z)| {
+                if (0.0..=1.0).contains(&z) {
+                    Ok(velocity.psi(z))
+                } else {
+                    Err(Error::BadInflow {
+                        source_name: source_name.to_string(),
+                        reason: format!("sample {}: z = {z} must lie in [0, 1]", i + 1),
+                    })
+                }
+            })
+            .collect::<Result<Vec<f64>>>()?;
+        Table::new(psi, phi, interpolation, source_name)
+    }
+
     /// The sample positions in psi, ascending from 0 to 1.
     pub fn psi(&self) -> &[f64] {
         &self.psi
@@ -541,6 +570,24 @@ pub fn gauss_average(lo: f64, hi: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_table_of_heights_is_the_table_of_their_mapped_depths() {
+        let v = VelocityProfile::Bagnold;
+        let z = [0.0, 0.3, 0.8, 1.0];
+        let phi = vec![0.9, 0.6, 0.2, 0.1];
+        let t = Table::from_heights(&z, phi.clone(), &v, Interpolation::Constant, "t").unwrap();
+        let psi: Vec<f64> = z.iter().map(|&z| v.psi(z)).collect();
+        assert_eq!(
+            t,
+            Table::new(psi, phi.clone(), Interpolation::Constant, "t").unwrap()
+        );
+        let e = Table::from_heights(&[0.0, 1.2], vec![0.5, 0.5], &v, Interpolation::Linear, "t");
+        assert!(e
+            .unwrap_err()
+            .to_string()
+            .contains("sample 2: z = 1.2 must lie in [0, 1]"));
+    }
+
     use super::*;
 
     fn uniform(n: usize) -> Vec<f64> {
