@@ -238,8 +238,8 @@ class Profile:
     psi_lo: npt.NDArray[np.float64]
     psi_hi: npt.NDArray[np.float64]
     kind: str
-    __hash__: ClassVar[None]
     z: Optional[npt.NDArray[np.float64]]
+    __hash__: ClassVar[None]
 
     def __iter__(self) -> Iterator[npt.NDArray[np.float64]]:
         ...
