@@ -360,7 +360,7 @@ fn simulate(args: &MixSimulateArgs) -> Result<String, Box<dyn std::error::Error>
                 Some(1000),
                 indicatif::ProgressDrawTarget::stderr(),
             );
-            pb.set_message("mixture simulate");
+            crate::output::march_style(&pb, "mixture simulate", args.xi_end);
             pb
         });
     let xi_end = args.xi_end;

@@ -63,3 +63,17 @@ pub fn npy(shape: &[usize], data: &[f64]) -> Vec<u8> {
     }
     out
 }
+
+/// The style of a march's progress bar (`simulate`, `mixture simulate`), whose position
+/// counts thousandths of the way to `xi_end`: the label, the bar, the percentage and the
+/// station it is heading for, and the time left.
+pub fn march_style(bar: &indicatif::ProgressBar, label: &str, xi_end: f64) {
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{prefix} {bar:40} {percent}% of the march to xi = {msg} ({eta} left)",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.set_prefix(label.to_string());
+    bar.set_message(xi_end.to_string());
+}

@@ -232,7 +232,7 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, Box<dyn std::error::Error
                 Some(1000),
                 indicatif::ProgressDrawTarget::stderr(),
             );
-            pb.set_message("simulate");
+            crate::output::march_style(&pb, "simulate", args.xi_end);
             pb
         });
     let mut last_tick = 0u64;

@@ -3,6 +3,7 @@
 //! ```text
 //! segflux track --flux F [--set k=v]... --sr S (--phi0 X | --psi-a X | --inflow FILE)
 //!               --delta D --xi-end X [--json] [--at XI,PSI]... [--fronts FILE.csv]
+//!               [--stations XI,...] [--csv FILE]
 //! ```
 //! JSON keys: `fronts` (number of fronts created), `interactions` (number of collisions
 //! resolved), `mass_drift` (largest relative change of the integral of phi over psi in
@@ -102,6 +103,15 @@ pub struct TrackArgs {
     /// Write every front (geometry, states, group, topology) as CSV to this file.
     #[arg(long, value_name = "FILE.csv")]
     pub fronts: Option<std::path::PathBuf>,
+    /// Also write the profiles at these stations (comma-separated, in [0, xi-end]) with
+    /// --csv.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub stations: Vec<f64>,
+    /// Write the profiles at the stations and at xi-end as CSV to this file:
+    /// `xi,psi_lo,psi_hi,phi`, one row per constant piece between fronts (the tracked
+    /// profile exactly; the columns of binned `fit --profiles` data).
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<std::path::PathBuf>,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -109,6 +119,24 @@ pub struct TrackArgs {
 
 /// Run `segflux track`.
 pub fn track(args: &TrackArgs) -> Result<String, Box<dyn std::error::Error>> {
+    if !args.stations.is_empty() && args.csv.is_none() {
+        return Err(crate::commands::ignored(
+            "stations",
+            "the profiles at the stations are written only with --csv FILE",
+        )
+        .into());
+    }
+    if let Some(&xi) = args
+        .stations
+        .iter()
+        .find(|&&x| !(x >= 0.0 && x <= args.xi_end))
+    {
+        return Err(format!(
+            "--stations: {xi} is outside the tracked range [0, --xi-end = {}]",
+            args.xi_end
+        )
+        .into());
+    }
     let flux = args.flux.member(&args.set)?;
     let is_table = args
         .inflow
@@ -153,6 +181,12 @@ pub fn track(args: &TrackArgs) -> Result<String, Box<dyn std::error::Error>> {
     }
     if let Some(path) = &args.fronts {
         std::fs::write(path, sol.fronts_csv())
+            .map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
+    }
+    if let Some(path) = &args.csv {
+        let mut stations = args.stations.clone();
+        stations.push(args.xi_end);
+        std::fs::write(path, profiles_csv(&sol, &stations)?)
             .map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
     }
     let count = |k: GroupKind| sol.groups.iter().filter(|g| g.kind == k).count();
@@ -206,6 +240,21 @@ pub fn track(args: &TrackArgs) -> Result<String, Box<dyn std::error::Error>> {
     );
     for (xi, psi, phi) in values {
         s += &format!("phi({xi}, {psi}) = {phi}\n");
+    }
+    Ok(s)
+}
+
+/// The tracked profiles at `stations` as CSV, `xi,psi_lo,psi_hi,phi`: one row per constant
+/// piece, in the order of the stations and upwards through the depth.
+fn profiles_csv(
+    sol: &segflux_track::TrackSolution,
+    stations: &[f64],
+) -> Result<String, segflux_track::Error> {
+    let mut s = String::from("xi,psi_lo,psi_hi,phi\n");
+    for &xi in stations {
+        for p in sol.profile_at(xi)? {
+            s.push_str(&format!("{xi},{},{},{}\n", p.psi_lo, p.psi_hi, p.phi));
+        }
     }
     Ok(s)
 }

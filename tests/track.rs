@@ -384,3 +384,71 @@ fn plot_engine_track_is_capped_like_track() {
     assert!(!std::path::Path::new(&format!("{out}.svg")).exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `track --csv --stations` writes the tracked profile exactly: at every station the pieces
+/// tile [0, 1] without gaps, integrate to the inflow's mass (front tracking conserves it to
+/// rounding), and each piece's value is what `--at` gives at its midpoint.
+#[test]
+fn track_csv_writes_the_profiles_at_the_stations() {
+    let dir = std::env::temp_dir().join(format!("segflux-track-csv-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("p.csv");
+    let base = [
+        "track", "--flux", "cubic", "--sr", "0.5", "--psi-a", "0.4", "--delta", "0.01", "--xi-end",
+        "2",
+    ];
+    let o = crate::segflux(
+        &[
+            &base[..],
+            &["--csv", csv.to_str().unwrap(), "--stations", "0,0.3,1.1"],
+        ]
+        .concat(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("xi,psi_lo,psi_hi,phi"));
+    let rows: Vec<[f64; 4]> = lines
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|c| c.parse().unwrap()).collect();
+            [v[0], v[1], v[2], v[3]]
+        })
+        .collect();
+    let mut at = Vec::new();
+    for xi in [0.0, 0.3, 1.1, 2.0] {
+        let pieces: Vec<&[f64; 4]> = rows.iter().filter(|r| r[0] == xi).collect();
+        assert!(!pieces.is_empty(), "station {xi}");
+        assert_eq!(pieces[0][1], 0.0);
+        assert_eq!(pieces.last().unwrap()[2], 1.0);
+        for w in pieces.windows(2) {
+            assert_eq!(w[0][2], w[1][1], "pieces at {xi} are contiguous");
+        }
+        let mass: f64 = pieces.iter().map(|r| r[3] * (r[2] - r[1])).sum();
+        assert!((mass - 0.6).abs() < 1e-12, "mass {mass} at {xi}");
+        for r in pieces.iter().filter(|r| r[2] - r[1] > 1e-6).step_by(7) {
+            at.push((xi, 0.5 * (r[1] + r[2]), r[3]));
+        }
+    }
+    let mut args: Vec<String> = base.iter().map(|s| s.to_string()).collect();
+    for (xi, psi, _) in &at {
+        args.extend(["--at".to_string(), format!("{xi},{psi}")]);
+    }
+    args.push("--json".into());
+    let a: Vec<&str> = args.iter().map(String::as_str).collect();
+    let v = crate::segflux_json(&a);
+    for (k, (_, _, phi)) in at.iter().enumerate() {
+        let got = v["at"][k]["phi"].as_f64().unwrap();
+        assert!((got - phi).abs() < 1e-12, "{:?}: {got}", at[k]);
+    }
+    let e = crate::segflux_err(&[&base[..], &["--stations", "0.5"]].concat());
+    assert!(e.contains("--stations") && e.contains("--csv"), "{e}");
+    let e = crate::segflux_err(
+        &[
+            &base[..],
+            &["--stations", "3", "--csv", csv.to_str().unwrap()],
+        ]
+        .concat(),
+    );
+    assert!(e.contains("outside the tracked range"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
