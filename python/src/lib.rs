@@ -88,26 +88,10 @@ impl NativeFlux {
         normalise: bool,
         name: &str,
     ) -> PyResult<Self> {
-        let mut spec = segflux_generic::family::FamilySpec {
-            name: name.to_string(),
-            formula: formula.to_string(),
-            parameters: Default::default(),
-            normalise,
-            citation: None,
-            description: None,
-        };
-        for (k, v) in settings(params)? {
-            spec.parameters.insert(
-                k,
-                segflux_generic::family::ParameterSpec {
-                    default: v,
-                    min: None,
-                    max: None,
-                    description: None,
-                },
-            );
-        }
-        build(&FluxFamily::from_spec(spec).map_err(to_py)?, None)
+        let parameters = settings(params)?;
+        let family =
+            FluxFamily::from_formula(formula, &parameters, normalise, name).map_err(to_py)?;
+        build(&family, None)
     }
 
     /// The flux as plain values (for pickling): rebuilt by `from_state`, it evaluates and
