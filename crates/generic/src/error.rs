@@ -201,9 +201,9 @@ pub enum Error {
     },
     /// An argument that must be finite and at least zero is not (a station xi: xi = 0 is
     /// the inflow).
-    #[error("{name} = {value} must be finite and >= 0")]
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
     NotFiniteNonNegative {
-        /// Which argument.
+        /// Which argument (a field such as `xi`, written through [`Error::message_with`]).
         name: String,
         /// The value given.
         value: f64,
@@ -700,6 +700,9 @@ impl Error {
                     names.field(name)
                 )
             }
+            Error::NotFiniteNonNegative { name, value } => {
+                format!("{} = {value} must be finite and >= 0", names.field(name))
+            }
             Error::BadArgument {
                 field,
                 text,
@@ -822,6 +825,11 @@ mod tests {
                 check_positive("sr", -1.0).unwrap_err(),
                 "sr = -1 must be positive and finite",
                 "--sr = -1 must be positive and finite",
+            ),
+            (
+                check_non_negative("sr", -1.0).unwrap_err(),
+                "sr = -1 must be finite and >= 0",
+                "--sr = -1 must be finite and >= 0",
             ),
         ];
         for (e, own, cli) in cases {
