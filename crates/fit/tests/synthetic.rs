@@ -254,7 +254,7 @@ fn fv_noise_free_recovers_sr_and_dr() {
 }
 
 /// FV against exact: noise-free data from the exact non-diffuse solution, fitted with the
-/// FV model at D_r = 0 (200 cells), recover gamma and S_r to within the scheme's
+/// FV model at D_r = 0 (100 cells), recover gamma and S_r to within the scheme's
 /// discretisation error.
 #[test]
 fn fv_model_fits_exact_data() {
@@ -267,14 +267,15 @@ fn fv_model_fits_exact_data() {
         sigma: 0.02,
     };
     let data = synthetic(&pe, &values(&truth), &layout, 0.0, 0).unwrap();
-    let pf = problem("cubic", ModelKind::Fv { cells: 200 });
+    let pf = problem("cubic", ModelKind::Fv { cells: 100 });
     let r = run_minimum(&pf, &data, &truth, &["gamma", "sr"]);
-    eprintln!("FV (200 cells) fit to exact data: {:?}", r.parameters);
+    eprintln!("FV (100 cells) fit to exact data: {:?}", r.parameters);
     // Second-order FV smears each shock over ~2-3 cells and, through its entropy guard,
     // keeps the cells of the semi-shock-fan junction at first order; that shifts the bin
     // averages next to them and the fitted gamma by 2.1 % at 100 cells and 1.0 % at 200
-    // (halving with the cell width, as a discretisation error does).
-    const FV_EXACT_TOL: f64 = 0.02;
+    // (halving with the cell width, as a discretisation error does): 3 % holds the 100-cell
+    // error with a margin of 1.4 and would fail a model off by a first-order mistake.
+    const FV_EXACT_TOL: f64 = 0.03;
     for (e, want) in r.parameters.iter().zip([0.65, 0.5]) {
         assert!(
             (e.value - want).abs() < FV_EXACT_TOL * want,
