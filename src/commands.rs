@@ -283,7 +283,6 @@ impl Setup {
         problem: &ProblemArgs,
         sr: f64,
     ) -> Result<Solution<'_, Box<dyn generic::Engine>>, Error> {
-        check_extremes(problem, sr)?;
         match (problem.phi0, problem.psi_a) {
             (Some(phi0), _) => self.model.solve(Homogeneous::new(phi0, sr)?),
             (_, Some(psi_a)) => self.model.solve(Graded::new(psi_a, sr)?),
@@ -293,35 +292,6 @@ impl Setup {
 }
 
 type Sol<'m> = Solution<'m, Box<dyn generic::Engine>>;
-
-use segflux_generic::model::SR_RANGE;
-
-/// Refuse inputs whose results would overflow, or that carry no precision (subnormal
-/// concentrations such as 5e-324), with the flag named.
-fn check_extremes(problem: &ProblemArgs, sr: f64) -> Result<(), Error> {
-    if sr.is_finite() && sr > 0.0 && !(SR_RANGE.0..=SR_RANGE.1).contains(&sr) {
-        return Err(Error::BadArgument {
-            field: "sr".into(),
-            text: sr.to_string(),
-            reason: format!(
-                "S_r must lie in [{:e}, {:e}]: the solution's distances scale as 1/S_r and would overflow or underflow",
-                SR_RANGE.0, SR_RANGE.1
-            ),
-        });
-    }
-    for (field, v) in [("phi0", problem.phi0), ("psi_a", problem.psi_a)] {
-        if let Some(v) = v {
-            if v > 0.0 && v < f64::MIN_POSITIVE {
-                return Err(Error::BadArgument {
-                    field: field.into(),
-                    text: v.to_string(),
-                    reason: "a subnormal value carries too few digits to solve with; use at least 2.2250738585072014e-308".into(),
-                });
-            }
-        }
-    }
-    Ok(())
-}
 
 fn analyse(args: &AnalyseArgs) -> Result<String, Error> {
     let setup = Setup::load(&args.flux)?;
@@ -408,11 +378,6 @@ fn homogeneous(args: &HomogeneousArgs) -> Result<String, Error> {
     }
     let setup = Setup::load(&args.flux)?;
     let at = parse_at(&args.at)?;
-    let problem = ProblemArgs {
-        phi0: Some(args.phi0),
-        psi_a: None,
-    };
-    check_extremes(&problem, args.sr)?;
     let solution = setup.model.solve(Homogeneous::new(args.phi0, args.sr)?)?;
     let Exact::Homogeneous(sol) = solution.exact() else {
         unreachable!("a homogeneous problem has a homogeneous solution")
@@ -469,11 +434,6 @@ fn graded(args: &GradedArgs) -> Result<String, Error> {
     }
     let setup = Setup::load(&args.flux)?;
     let at = parse_at(&args.at)?;
-    let problem = ProblemArgs {
-        phi0: None,
-        psi_a: Some(args.psi_a),
-    };
-    check_extremes(&problem, args.sr)?;
     let solution = setup.model.solve(Graded::new(args.psi_a, args.sr)?)?;
     let Exact::Graded(sol) = solution.exact() else {
         unreachable!("a graded problem has a graded solution")

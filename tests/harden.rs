@@ -570,7 +570,8 @@ fn extreme_values_are_clear_errors() {
             sr,
         ]);
         assert!(
-            e.contains("cannot read `--sr") && e.contains("S_r must lie in"),
+            e.contains(&format!("--sr = {:e}", sr.parse::<f64>().unwrap()))
+                && e.contains("S_r must lie in"),
             "{sr}: {e}"
         );
     }
@@ -583,7 +584,10 @@ fn extreme_values_are_clear_errors() {
         "--sr",
         "1",
     ]);
-    assert!(e.contains("`--phi0") && e.contains("subnormal"), "{e}");
+    assert!(
+        e.contains("--phi0 = 5e-324") && e.contains("subnormal"),
+        "{e}"
+    );
     let v = segflux_json(&[
         "homogeneous",
         "--flux",

@@ -58,7 +58,7 @@ pub enum Error {
     /// A problem parameter is a valid number but one the solvers cannot work with: S_r so
     /// small or large that the distances (which scale as 1/S_r) overflow, or a subnormal
     /// concentration that carries too few digits.
-    #[error("{name} = {value:e}: {reason}")]
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
     Unsolvable {
         /// The parameter (`sr`, `phi0`, `psi_a`).
         name: String,
@@ -700,6 +700,11 @@ impl Error {
                     names.field(name)
                 )
             }
+            Error::Unsolvable {
+                name,
+                value,
+                reason,
+            } => format!("{} = {value:e}: {reason}", names.field(name)),
             Error::NotFiniteNonNegative { name, value } => {
                 format!("{} = {value} must be finite and >= 0", names.field(name))
             }
