@@ -261,28 +261,15 @@ impl MixtureFamily {
         &self.spec
     }
 
-    /// Parse `name=value` settings (the command line's `--set`).
+    /// Parse `name=value` settings (the command line's `--set`), by the rule of flux
+    /// families ([`segflux_generic::family::parse_assignments`]).
     pub fn parse_settings(&self, settings: &[String]) -> Result<Vec<(String, f64)>> {
-        settings
-            .iter()
-            .map(|s| {
-                let (name, value) = s.split_once('=').ok_or_else(|| Error::BadSetting {
-                    text: s.clone(),
-                    reason: "expected NAME=VALUE".into(),
-                })?;
-                let value: f64 = value.trim().parse().map_err(|_| Error::BadSetting {
-                    text: s.clone(),
-                    reason: format!("`{}` is not a number", value.trim()),
-                })?;
-                if !value.is_finite() {
-                    return Err(Error::BadSetting {
-                        text: s.clone(),
-                        reason: "the value must be finite".into(),
-                    });
-                }
-                Ok((name.trim().to_string(), value))
-            })
-            .collect()
+        segflux_generic::family::parse_assignments(settings).map_err(|e| match e {
+            segflux_generic::Error::BadSetting { text, reason } => {
+                Error::BadSetting { text, reason }
+            }
+            other => Error::Generic(other),
+        })
     }
 
     /// The full parameter set: defaults overridden by `settings`, each checked.
