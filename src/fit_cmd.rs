@@ -2,7 +2,8 @@
 //!
 //! ```text
 //! segflux fit --flux F [--set k=v]... --free NAME[,NAME]... (--profiles CSV | --observables CSV)
-//!             (--phi0 X | --psi-a X | --z-a Z --velocity V) [--sr S] [--dr D]
+//!             (--phi0 X | --psi-a X | --z-a Z --velocity V | --inflow FILE
+//!              [--interpolation linear|constant]) [--sr S] [--dr D]
 //!             [--model exact|fv|track] [--delta D] [--compare F1,F2,...] [--plot FILE.svg]
 //!             [--json]
 //! ```
@@ -22,7 +23,7 @@ use serde_json::{json, Map, Value};
 use segflux_fit::{
     compare::{free_names, CompareSpec},
     data::{read_observables, read_profiles, Sample},
-    Data, Fit, FitResult, ModelChoice, Problem, Request,
+    Data, Fit, FitResult, InflowSource, ModelChoice, Problem, Request,
 };
 use segflux_generic::{FluxFamily, VelocityProfile};
 
@@ -42,7 +43,7 @@ pub enum ModelArg {
 /// `segflux fit ...`.
 #[derive(Args)]
 #[command(group(ArgGroup::new("data").required(true).args(["profiles", "observables"])))]
-#[command(group(ArgGroup::new("inflow").required(true).args(["phi0", "psi_a", "z_a"])))]
+#[command(group(ArgGroup::new("inflow_kind").required(true).args(["phi0", "psi_a", "z_a", "inflow"])))]
 pub struct FitArgs {
     #[command(flatten)]
     pub flux: crate::flux_arg::FluxSource,
@@ -69,8 +70,19 @@ pub struct FitArgs {
     /// --velocity by (4.2).
     #[arg(long = "z-a", allow_hyphen_values = true, requires = "velocity")]
     pub z_a: Option<f64>,
+    /// A fixed, measured inflow profile, read as `simulate` and `track` read it: a RON file
+    /// (Homogeneous, Graded, Layers, Formula) or a CSV table psi,phi (or z,phi with
+    /// --velocity). Solved by the fv and track models (the default: track, or fv when D_r is
+    /// free or > 0); psi_a and phi0 cannot be free.
+    #[arg(long, value_name = "FILE")]
+    pub inflow: Option<String>,
+    /// How a CSV inflow table is read between its samples: linear, or constant (each value
+    /// holds up to the next sample) [default: linear].
+    #[arg(long, value_enum)]
+    pub interpolation: Option<crate::simulate_cmd::InterpolationArg>,
     /// Velocity profile (bagnold, plug, exponential:BETA, linear:SLIP, or a RON file): maps
-    /// z to psi for --z-a and physical (x, z) data; the FV model marches on cells uniform in z.
+    /// z to psi for --z-a, a z,phi inflow table and physical (x, z) data; the FV model
+    /// marches on cells uniform in z.
     #[arg(long)]
     pub velocity: Option<String>,
     /// Segregation number S_r > 0 (fixed, or the start if sr is free).
@@ -79,7 +91,8 @@ pub struct FitArgs {
     /// Diffusive-remixing number D_r >= 0 (fixed, or the start if dr is free).
     #[arg(long, allow_hyphen_values = true)]
     pub dr: Option<f64>,
-    /// Forward model (default: exact, or fv when D_r is free or given > 0).
+    /// Forward model (default: exact, or fv when D_r is free or given > 0; with --inflow,
+    /// track, or fv when D_r is free or given > 0).
     #[arg(long, value_enum)]
     pub model: Option<ModelArg>,
     /// Node spacing of F_delta for --model track, in [1/65536, 0.1] (default 1/1024).
@@ -119,6 +132,8 @@ fn request(args: &FitArgs, velocity: &Option<VelocityProfile>) -> Result<Request
     r.phi0 = args.phi0;
     r.psi_a = args.psi_a;
     r.z_a = args.z_a;
+    r.inflow = args.inflow.clone().map(InflowSource::File);
+    r.interpolation = args.interpolation.map(Into::into);
     r.velocity = velocity.clone();
     r.sr = args.sr;
     r.dr = args.dr;
@@ -280,6 +295,9 @@ pub fn fit(args: &FitArgs) -> Result<String, BoxError> {
         args.flux.name(),
         s.problem.model.name()
     ));
+    if let segflux_fit::InflowKind::Given(g) = &s.problem.inflow {
+        t.push_str(&format!("inflow: {} (fixed)\n", g.source()));
+    }
     let w = names.iter().map(|n| n.len()).max().unwrap_or(0);
     for e in &result.parameters {
         let se = e.stderr.map_or("-".to_string(), |s| format!("{s:.4e}"));

@@ -464,3 +464,226 @@ fn bad_input_is_a_clear_error() {
     ]);
     assert!(!out.status.success());
 }
+
+/// A measured inflow, fines-rich at the base (inversely graded), read linearly between
+/// its samples: the inflow of the fits below.
+const MEASURED_INFLOW: &str = "psi,phi\n0,0.9\n0.3,0.7\n0.6,0.3\n1,0.1\n";
+
+/// The 95 % interval of `name` in a fit's JSON, both ends closed.
+fn interval(v: &serde_json::Value, name: &str) -> (f64, f64) {
+    let iv = v["parameters"][name]["interval"].as_array().unwrap();
+    (iv[0].as_f64().unwrap(), iv[1].as_f64().unwrap())
+}
+
+/// `--inflow TABLE.csv` with the default model, front tracking (D_r = 0, not free), fitted
+/// to profiles that another engine made: the finite-volume march of `simulate` (second
+/// order, 50 cells) from the same tabulated inflow at gamma = 0.7, S_r = 0.6. Both
+/// generating values lie inside the fit's 95 % intervals.
+#[test]
+fn tabulated_inflow_fit_to_simulated_profiles() {
+    let inflow = write("measured_inflow.csv", MEASURED_INFLOW);
+    let data = inflow.with_file_name("simulated.csv");
+    let (i, d) = (inflow.to_str().unwrap(), data.to_str().unwrap());
+    let sim = segflux(&[
+        "simulate",
+        "--flux",
+        "cubic",
+        "--set",
+        "gamma=0.7",
+        "--sr",
+        "0.6",
+        "--inflow",
+        i,
+        "--cells",
+        "50",
+        "--xi-end",
+        "1",
+        "--csv",
+        d,
+    ]);
+    assert!(
+        sim.status.success(),
+        "{}",
+        String::from_utf8_lossy(&sim.stderr)
+    );
+    let v = segflux_json(&[
+        "fit",
+        "--flux",
+        "cubic",
+        "--set",
+        "gamma=0.5",
+        "--free",
+        "gamma,sr",
+        "--sr",
+        "1",
+        "--profiles",
+        d,
+        "--inflow",
+        i,
+        "--delta",
+        "0.00390625",
+        "--json",
+    ]);
+    assert_eq!(v["model"], "track");
+    assert!(v["values"].get("psi_a").is_none(), "{}", v["values"]);
+    for (name, truth) in [("gamma", 0.7), ("sr", 0.6)] {
+        let (lo, hi) = interval(&v, name);
+        assert!(
+            lo < truth && truth < hi,
+            "{name}: {truth} outside [{lo}, {hi}]"
+        );
+    }
+}
+
+/// The fv model with `--inflow TABLE.csv`, fitted to profiles from the other engine: the
+/// tracked solution (`track --csv --stations`, delta = 1/256) at gamma = 0.7, S_r = 0.6,
+/// read at 40 depths per station, with seeded noise of sigma 0.02. S_r = 0.6 lies inside
+/// the 95 % interval. At D_r = 0 the march needs its cells: the noise-free fit gives
+/// S_r = 0.5994 at 200 cells but 0.6082 at 100 (smeared shocks and fan corners), outside
+/// the interval; front tracking is the default non-diffuse model for this reason.
+#[test]
+fn tabulated_inflow_fv_fit_to_tracked_profiles() {
+    let inflow = write("measured_inflow_fv.csv", MEASURED_INFLOW);
+    let pieces = inflow.with_file_name("tracked_pieces.csv");
+    let (i, p) = (inflow.to_str().unwrap(), pieces.to_str().unwrap());
+    let tr = segflux(&[
+        "track",
+        "--flux",
+        "cubic",
+        "--set",
+        "gamma=0.7",
+        "--sr",
+        "0.6",
+        "--inflow",
+        i,
+        "--delta",
+        "0.00390625",
+        "--xi-end",
+        "1",
+        "--stations",
+        "0.5",
+        "--csv",
+        p,
+    ]);
+    assert!(
+        tr.status.success(),
+        "{}",
+        String::from_utf8_lossy(&tr.stderr)
+    );
+    let text = std::fs::read_to_string(&pieces).unwrap();
+    let rows: Vec<[f64; 4]> = text
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let c: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            [c[0], c[1], c[2], c[3]]
+        })
+        .collect();
+    let mut noise = segflux_fit::testing::Noise::new(22);
+    let mut csv = String::from("xi,psi,phi,sigma\n");
+    for xi in [0.5, 1.0] {
+        for k in 0..40 {
+            let psi = (k as f64 + 0.5) / 40.0;
+            let piece = rows
+                .iter()
+                .find(|r| r[0] == xi && r[1] <= psi && psi < r[2])
+                .expect("the pieces cover the depth");
+            let phi = piece[3] + 0.02 * noise.normal();
+            csv.push_str(&format!("{xi},{psi},{phi},0.02\n"));
+        }
+    }
+    let data = write("tracked_points.csv", &csv);
+    let v = segflux_json(&[
+        "fit",
+        "--flux",
+        "cubic",
+        "--set",
+        "gamma=0.7",
+        "--free",
+        "sr",
+        "--sr",
+        "1",
+        "--profiles",
+        data.to_str().unwrap(),
+        "--inflow",
+        i,
+        "--model",
+        "fv",
+        "--cells",
+        "200",
+        "--json",
+    ]);
+    assert_eq!(v["model"], "fv");
+    let (lo, hi) = interval(&v, "sr");
+    assert!(lo < 0.6 && 0.6 < hi, "sr: 0.6 outside [{lo}, {hi}]");
+}
+
+/// The errors of a fixed inflow, each in the command line's words.
+#[test]
+fn tabulated_inflow_errors() {
+    let inflow = write("measured_inflow_err.csv", MEASURED_INFLOW);
+    let layers = write(
+        "layers.ron",
+        "Layers([(top: 0.5, phi: 1.0), (top: 1.0, phi: 0.0)])",
+    );
+    let ok = write("ok_inflow.csv", "xi,psi,phi\n0.5,0.2,0.1\n1,0.5,0.3\n");
+    let (i, l, d) = (
+        inflow.to_str().unwrap(),
+        layers.to_str().unwrap(),
+        ok.to_str().unwrap(),
+    );
+    let base = [
+        "fit",
+        "--flux",
+        "cubic",
+        "--free",
+        "gamma",
+        "--sr",
+        "0.5",
+        "--profiles",
+        d,
+    ];
+    let run = |extra: &[&str]| segflux_err(&[&base[..], extra].concat());
+    let e = run(&["--inflow", i, "--model", "exact"]);
+    assert!(
+        e.contains("the exact model solves the homogeneous (--phi0) and graded (--psi-a)")
+            && e.contains("`--model fv` or `--model track`"),
+        "{e}"
+    );
+    let e = segflux_err(&[
+        "fit",
+        "--flux",
+        "cubic",
+        "--free",
+        "psi_a",
+        "--sr",
+        "0.5",
+        "--profiles",
+        d,
+        "--inflow",
+        i,
+    ]);
+    assert!(
+        e.contains("`psi_a` cannot be free: the inflow is the fixed profile of --inflow"),
+        "{e}"
+    );
+    let e = run(&["--inflow", l, "--interpolation", "constant"]);
+    assert!(
+        e.contains("--interpolation reads a tabulated inflow"),
+        "{e}"
+    );
+    let e = run(&["--psi-a", "0.5", "--interpolation", "constant"]);
+    assert!(
+        e.contains("--interpolation reads a tabulated inflow"),
+        "{e}"
+    );
+    let depth = write("depth_inflow.csv", "z,phi\n0,1\n1,0\n");
+    let e = run(&["--inflow", depth.to_str().unwrap()]);
+    assert!(e.contains("velocity"), "{e}");
+    let bad = write("bad_inflow.csv", "psi,phi\n0,0.5\n0.6,0.2\n0.5,0.1\n1,0\n");
+    let e = run(&["--inflow", bad.to_str().unwrap()]);
+    assert!(e.contains("psi must ascend"), "{e}");
+    // clap refuses two inflows before the library sees them.
+    let e = run(&["--inflow", i, "--psi-a", "0.5"]);
+    assert!(e.contains("cannot be used with"), "{e}");
+}

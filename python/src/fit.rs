@@ -33,6 +33,21 @@ pub(crate) fn fit_to_py(e: segflux_fit::Error) -> PyErr {
             });
             err
         }
+        E::Columns {
+            source_name,
+            row,
+            column,
+            ..
+        } => {
+            let err = DataError::new_err(msg);
+            Python::attach(|py| {
+                let v = err.value(py);
+                let _ = v.setattr("file", source_name);
+                let _ = v.setattr("row", row);
+                let _ = v.setattr("column", column);
+            });
+            err
+        }
         E::Io { path, .. } => {
             let err = DataError::new_err(msg);
             Python::attach(|py| {
@@ -50,6 +65,9 @@ pub(crate) fn fit_to_py(e: segflux_fit::Error) -> PyErr {
         | E::DeltaNeedsTrack
         | E::ListedTwice { .. }
         | E::InflowNotFree { .. }
+        | E::ExactGivenInflow { .. }
+        | E::GivenInflowNotFree { .. }
+        | E::InterpolationNeedsTable
         | E::ProfilesOnly { .. } => ParameterError::new_err(msg),
         E::Track(t) => crate::track::track_to_py(t),
         E::Failed(_) => FitError::new_err(msg),

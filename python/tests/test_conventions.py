@@ -112,10 +112,11 @@ EXPECTED = {
         "Flux": WRAPPED,
     },
     ("segflux_fit::Error", "crates/fit/src/error.rs", "Error"): {
-        "Io": D, "Data": D, "Generic": WRAPPED, "Fv": SIM, "Track": P, "Setup": P,
+        "Io": D, "Data": D, "Columns": D, "Generic": WRAPPED, "Fv": SIM, "Track": P, "Setup": P,
         "Failed": FIT, "Svd": NUM, "SrRequired": P, "InflowChoice": P, "NeedsVelocity": P,
         "OutOfRange": P, "DiffuseNeedsFv": P, "DrNotFree": P, "DeltaNeedsTrack": P,
-        "ListedTwice": P, "InflowNotFree": P, "ProfilesOnly": P,
+        "ListedTwice": P, "InflowNotFree": P, "ProfilesOnly": P, "ExactGivenInflow": P,
+        "GivenInflowNotFree": P, "InterpolationNeedsTable": P,
     },
     ("segflux_generic::riemann::RiemannError", "crates/generic/src/riemann.rs", "RiemannError"): {
         "BadState": P, "BadSr": P, "BadPoint": P, "Contact": NUM, "EnvelopeCrossing": NUM,
@@ -152,6 +153,8 @@ def test_the_mapping_covers_every_variant():
     assert notcov.psi_a_min == 0.02
     data = cases["segflux_fit::Error"]["Data"]
     assert (data.file, data.line, data.column) == ("x", 2, 3)
+    columns = cases["segflux_fit::Error"]["Columns"]
+    assert (columns.file, columns.row, columns.column) == ("x", 2, "phi")
 
 
 # ---------------------------------------------------------------- version

@@ -48,7 +48,8 @@ pub struct Measurement {
     pub phi: f64,
     /// Its standard deviation, if given.
     pub sigma: Option<f64>,
-    /// 1-based line in the file (0 for data built in code).
+    /// 1-based line in the file (the 1-based row for data from columns; 0 for data built
+    /// in code).
     pub line: usize,
 }
 
@@ -144,7 +145,8 @@ pub struct ObservableRow {
     pub value: f64,
     /// Its standard deviation, if given.
     pub sigma: Option<f64>,
-    /// 1-based line in the file (0 for data built in code).
+    /// 1-based line in the file (the 1-based row for data from columns; 0 for data built
+    /// in code).
     pub line: usize,
 }
 
@@ -205,12 +207,24 @@ fn read(path: &str) -> Result<String> {
     })
 }
 
-/// A CSV table: header names and rows of cells, with their line numbers.
+/// One cell of a table: text from a CSV file, or a number from a column (NaN: empty).
+#[derive(Debug, Clone, Copy)]
+enum Cell<'a> {
+    Text(&'a str),
+    Number(f64),
+}
+
+/// A table: header names and rows of cells, with their positions: lines of a CSV file, or
+/// rows of columns given in code ([`Profiles::from_columns`], [`Observables::from_columns`]),
+/// whose errors are [`Error::Columns`].
 struct Table<'a> {
     file: &'a str,
     header: Vec<String>,
+    /// The header's line (0 for columns).
     header_line: usize,
-    rows: Vec<(usize, Vec<&'a str>)>,
+    rows: Vec<(usize, Vec<Cell<'a>>)>,
+    /// Built from columns: positions are 1-based rows.
+    columns: bool,
 }
 
 impl<'a> Table<'a> {
@@ -241,7 +255,7 @@ impl<'a> Table<'a> {
         }
         let mut rows = Vec::new();
         for (line, l) in lines {
-            let cells: Vec<&str> = l.split(',').map(str::trim).collect();
+            let cells: Vec<Cell> = l.split(',').map(|c| Cell::Text(c.trim())).collect();
             if cells.len() != header.len() {
                 return Err(Error::Data {
                     file: file.into(),
@@ -270,25 +284,124 @@ impl<'a> Table<'a> {
             header,
             header_line,
             rows,
+            columns: false,
         })
+    }
+
+    /// A table of named columns of equal length; `text` are columns of names (the
+    /// observables' `name`), put first.
+    fn from_columns(
+        file: &'a str,
+        text: &[(&str, &'a [&'a str])],
+        numbers: &[(&str, &'a [f64])],
+    ) -> Result<Table<'a>> {
+        let header: Vec<String> = text
+            .iter()
+            .map(|c| c.0)
+            .chain(numbers.iter().map(|c| c.0))
+            .map(|n| n.trim().to_string())
+            .collect();
+        let lens: Vec<usize> = text
+            .iter()
+            .map(|c| c.1.len())
+            .chain(numbers.iter().map(|c| c.1.len()))
+            .collect();
+        let mut t = Table {
+            file,
+            header,
+            header_line: 0,
+            rows: Vec::new(),
+            columns: true,
+        };
+        for (i, name) in t.header.iter().enumerate() {
+            if t.header[..i].contains(name) {
+                return Err(t.err(0, i + 1, format!("column `{name}` appears twice")));
+            }
+        }
+        let Some(&n) = lens.first() else {
+            return Err(t.err(0, 1, "no columns".into()));
+        };
+        if let Some(i) = lens.iter().position(|&l| l != n) {
+            return Err(t.err(
+                0,
+                i + 1,
+                format!(
+                    "{} rows, but `{}` has {n}: the columns differ in length",
+                    lens[i], t.header[0]
+                ),
+            ));
+        }
+        if n == 0 {
+            return Err(t.err(0, 1, "no data rows".into()));
+        }
+        t.rows = (0..n)
+            .map(|r| {
+                let cells = text
+                    .iter()
+                    .map(|c| Cell::Text(c.1[r].trim()))
+                    .chain(numbers.iter().map(|c| Cell::Number(c.1[r])))
+                    .collect();
+                (r + 1, cells)
+            })
+            .collect();
+        Ok(t)
+    }
+
+    /// "the header has a,b" (a file) or "the columns are a, b" (columns), for messages.
+    fn have(&self) -> String {
+        if self.columns {
+            format!("the columns are {}", self.header.join(", "))
+        } else {
+            format!("the header has {}", self.header.join(","))
+        }
+    }
+
+    /// The text of a cell (a number written as Rust writes it).
+    fn text(cells: &[Cell<'a>], col: usize) -> std::borrow::Cow<'a, str> {
+        match cells[col] {
+            Cell::Text(s) => s.into(),
+            Cell::Number(v) => v.to_string().into(),
+        }
     }
 
     fn column(&self, name: &str) -> Option<usize> {
         self.header.iter().position(|h| h == name)
     }
 
+    /// The error at `line` (a row of columns; the header's line for the whole table) and
+    /// 1-based `column` (one past the last for a missing column).
     fn err(&self, line: usize, column: usize, message: String) -> Error {
-        Error::Data {
-            file: self.file.into(),
-            line,
-            column,
-            message,
+        if self.columns {
+            Error::Columns {
+                source_name: self.file.into(),
+                row: (line != self.header_line).then_some(line),
+                column: self.header.get(column.wrapping_sub(1)).cloned(),
+                message,
+            }
+        } else {
+            Error::Data {
+                file: self.file.into(),
+                line,
+                column,
+                message,
+            }
         }
     }
 
-    /// The number in a cell; `None` if the cell is empty.
-    fn number(&self, line: usize, cells: &[&str], col: usize) -> Result<Option<f64>> {
-        let s = cells[col];
+    /// The number in a cell; `None` if the cell is empty (a NaN in a column).
+    fn number(&self, line: usize, cells: &[Cell], col: usize) -> Result<Option<f64>> {
+        let s = match cells[col] {
+            Cell::Text(s) => s,
+            Cell::Number(v) if v.is_nan() => return Ok(None),
+            Cell::Number(v) if !v.is_finite() => {
+                return Err(self.err(
+                    line,
+                    col + 1,
+                    format!("`{}` = {v}: must be a finite number", self.header[col]),
+                ))
+            }
+            Cell::Number(v) => return Ok(Some(v)),
+        };
         if s.is_empty() {
             return Ok(None);
         }
@@ -309,9 +422,11 @@ impl<'a> Table<'a> {
         Ok(Some(v))
     }
 
-    fn required(&self, line: usize, cells: &[&str], col: usize) -> Result<f64> {
-        self.number(line, cells, col)?
-            .ok_or_else(|| self.err(line, col + 1, format!("`{}` is empty", self.header[col])))
+    fn required(&self, line: usize, cells: &[Cell], col: usize) -> Result<f64> {
+        self.number(line, cells, col)?.ok_or_else(|| {
+            let what = if self.columns { "empty (NaN)" } else { "empty" };
+            self.err(line, col + 1, format!("`{}` is {what}", self.header[col]))
+        })
     }
 }
 
@@ -322,7 +437,45 @@ pub fn read_profiles(path: &str) -> Result<Profiles> {
 
 /// Parse profiles CSV text; `file` names it in messages.
 pub fn parse_profiles(file: &str, text: &str) -> Result<Profiles> {
-    let t = Table::parse(file, text)?;
+    profiles(Table::parse(file, text)?)
+}
+
+impl Profiles {
+    /// Profiles from named columns of equal length, as a file has them (`xi`, `psi` or
+    /// `psi_lo,psi_hi`, `phi`, optional `sigma`; or `x`, `z` or `z_lo,z_hi`, ...), checked
+    /// as [`parse_profiles`] checks a file; a NaN is an empty cell (each row gives a point
+    /// or a bin). `source` names the data in messages, and each [`Measurement::line`] is
+    /// its 1-based row.
+    ///
+    /// # Errors
+    /// [`Error::Columns`], naming the row and the column.
+    pub fn from_columns(source: &str, columns: &[(&str, &[f64])]) -> Result<Profiles> {
+        profiles(Table::from_columns(source, &[], columns)?)
+    }
+}
+
+impl Observables {
+    /// Observables from columns of equal length: the names (`B.xi`, `C.xi/B.xi`, ...), the
+    /// values and optionally their standard deviations, checked as [`parse_observables`]
+    /// checks a file. `source` names the data in messages, and each
+    /// [`ObservableRow::line`] is its 1-based row.
+    ///
+    /// # Errors
+    /// [`Error::Columns`], naming the row and the column.
+    pub fn from_columns(
+        source: &str,
+        names: &[&str],
+        values: &[f64],
+        sigmas: Option<&[f64]>,
+    ) -> Result<Observables> {
+        let mut numbers = vec![("value", values)];
+        numbers.extend(sigmas.map(|s| ("sigma", s)));
+        observables(Table::from_columns(source, &[("name", names)], &numbers)?)
+    }
+}
+
+fn profiles(t: Table) -> Result<Profiles> {
+    let file = t.file;
     let (physical, station, depth) = match (t.column("xi"), t.column("x")) {
         (Some(c), None) => (false, c, "psi"),
         (None, Some(c)) => (true, c, "z"),
@@ -338,9 +491,8 @@ pub fn parse_profiles(file: &str, text: &str) -> Result<Profiles> {
                 t.header_line,
                 1,
                 format!(
-                    "missing column `xi` (mapped: xi,psi,phi) or `x` (physical: x,z,phi); \
-                     the header has {}",
-                    t.header.join(",")
+                    "missing column `xi` (mapped: xi,psi,phi) or `x` (physical: x,z,phi); {}",
+                    t.have()
                 ),
             ))
         }
@@ -354,10 +506,7 @@ pub fn parse_profiles(file: &str, text: &str) -> Result<Profiles> {
         t.err(
             t.header_line,
             t.header.len() + 1,
-            format!(
-                "missing column `phi`; the header has {}",
-                t.header.join(",")
-            ),
+            format!("missing column `phi`; {}", t.have()),
         )
     })?;
     let sigma = t.column("sigma");
@@ -551,7 +700,7 @@ pub fn sigma_problem(sigma: f64, scale: f64) -> Option<String> {
     }
 }
 
-fn positive_sigma(t: &Table, line: usize, cells: &[&str], c: usize, scale: f64) -> Result<f64> {
+fn positive_sigma(t: &Table, line: usize, cells: &[Cell], c: usize, scale: f64) -> Result<f64> {
     let s = t.required(line, cells, c)?;
     match sigma_problem(s, scale) {
         None => Ok(s),
@@ -566,14 +715,18 @@ pub fn read_observables(path: &str) -> Result<Observables> {
 
 /// Parse observables CSV text; `file` names it in messages.
 pub fn parse_observables(file: &str, text: &str) -> Result<Observables> {
-    let t = Table::parse(file, text)?;
+    observables(Table::parse(file, text)?)
+}
+
+fn observables(t: Table) -> Result<Observables> {
+    let file = t.file;
     let missing = |name: &str| {
         t.err(
             t.header_line,
             t.header.len() + 1,
             format!(
-                "missing column `{name}` (observables have name,value[,sigma]); the header has {}",
-                t.header.join(",")
+                "missing column `{name}` (observables have name,value[,sigma]); {}",
+                t.have()
             ),
         )
     };
@@ -592,7 +745,8 @@ pub fn parse_observables(file: &str, text: &str) -> Result<Observables> {
     let mut rows = Vec::with_capacity(t.rows.len());
     for (line, cells) in &t.rows {
         let line = *line;
-        let n = cells[name];
+        let n = Table::text(cells, name);
+        let n = n.as_ref();
         let observable = Observable::parse(n).ok_or_else(|| {
             t.err(
                 line,
@@ -695,6 +849,145 @@ mod tests {
         assert!(m.contains("sigma"), "{m}");
         let (_, _, m) = data_err(parse_profiles("p.csv", ""));
         assert!(m.contains("empty file"), "{m}");
+    }
+
+    fn columns_err(r: Result<impl std::fmt::Debug>) -> (Option<usize>, Option<String>, String) {
+        match r {
+            Err(Error::Columns {
+                row,
+                column,
+                message,
+                ..
+            }) => (row, column, message),
+            other => panic!("expected a columns error, got {other:?}"),
+        }
+    }
+
+    /// Columns give the same profiles as the file with the same numbers, and the file's
+    /// checks, with rows for lines and column names for numbers.
+    #[test]
+    fn profiles_from_columns() {
+        let nan = f64::NAN;
+        let cols = |phi: f64, psi: f64| {
+            vec![
+                ("xi", vec![0.5, 0.5]),
+                ("psi", vec![0.2, nan]),
+                ("psi_lo", vec![nan, 0.3]),
+                ("psi_hi", vec![nan, 0.4]),
+                ("phi", vec![0.1, phi]),
+                ("sigma", vec![0.02, 0.02]),
+            ]
+            .into_iter()
+            .map(|(n, mut v)| {
+                if n == "psi" {
+                    v[0] = psi;
+                }
+                (n, v)
+            })
+            .collect::<Vec<_>>()
+        };
+        let run = |c: Vec<(&str, Vec<f64>)>| {
+            let refs: Vec<(&str, &[f64])> = c.iter().map(|(n, v)| (*n, v.as_slice())).collect();
+            Profiles::from_columns("arrays", &refs)
+        };
+        let p = run(cols(0.6, 0.2)).unwrap();
+        let f = parse_profiles(
+            "arrays",
+            "xi,psi,psi_lo,psi_hi,phi,sigma
+0.5,0.2,,,0.1,0.02
+0.5,,0.3,0.4,0.6,0.02
+",
+        )
+        .unwrap();
+        assert_eq!(p.physical, f.physical);
+        for (a, b) in p.rows.iter().zip(&f.rows) {
+            assert_eq!(
+                (a.xi, a.sample, a.phi, a.sigma),
+                (b.xi, b.sample, b.phi, b.sigma)
+            );
+        }
+        assert_eq!(p.rows[1].line, 2);
+        let (r, c, m) = columns_err(run(cols(1.6, 0.2)));
+        assert_eq!((r, c.as_deref()), (Some(2), Some("phi")));
+        assert!(m.contains("far outside [0, 1]"), "{m}");
+        let (r, c, m) = columns_err(run(cols(0.6, 1.5)));
+        assert_eq!((r, c.as_deref()), (Some(1), Some("psi")));
+        assert!(m.contains("outside the depth"), "{m}");
+        let (r, c, m) = columns_err(run(cols(0.6, nan)));
+        assert_eq!((r, c.as_deref()), (Some(1), Some("psi")));
+        assert!(m.contains("no depth"), "{m}");
+        let (r, c, m) = columns_err(run(cols(f64::INFINITY, 0.2)));
+        assert_eq!((r, c.as_deref()), (Some(2), Some("phi")));
+        assert!(m.contains("finite"), "{m}");
+        let (r, c, m) = columns_err(run(vec![("xi", vec![1.0]), ("psi", vec![0.5])]));
+        assert_eq!((r, c), (None, None));
+        assert!(
+            m.contains("missing column `phi`; the columns are xi, psi"),
+            "{m}"
+        );
+        let (r, c, m) = columns_err(run(vec![
+            ("xi", vec![1.0, 2.0]),
+            ("psi", vec![0.5]),
+            ("phi", vec![0.2, 0.3]),
+        ]));
+        assert_eq!((r, c.as_deref()), (None, Some("psi")));
+        assert!(m.contains("differ in length"), "{m}");
+        let (_, c, m) = columns_err(run(vec![("xi", vec![]), ("psi", vec![]), ("phi", vec![])]));
+        assert_eq!(c.as_deref(), Some("xi"));
+        assert!(m.contains("no data rows"), "{m}");
+        let e = run(cols(1.6, 0.2)).unwrap_err().to_string();
+        assert!(
+            e.starts_with("arrays: row 2, column `phi`: `phi` = 1.6"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn observables_from_columns() {
+        let o = Observables::from_columns(
+            "mapping",
+            &["B.xi", "C.xi/B.xi"],
+            &[0.17, 3.1],
+            Some(&[0.01, 0.2]),
+        )
+        .unwrap();
+        let f = parse_observables(
+            "m",
+            "name,value,sigma
+B.xi,0.17,0.01
+C.xi/B.xi,3.1,0.2
+",
+        )
+        .unwrap();
+        for (a, b) in o.rows.iter().zip(&f.rows) {
+            assert_eq!(
+                (&a.name, a.observable, a.value, a.sigma),
+                (&b.name, b.observable, b.value, b.sigma)
+            );
+        }
+        let (r, c, m) = columns_err(Observables::from_columns(
+            "m",
+            &["B.xi", "K.xi"],
+            &[0.17, 1.0],
+            None,
+        ));
+        assert_eq!((r, c.as_deref()), (Some(2), Some("name")));
+        assert!(m.contains("unknown observable `K.xi`"), "{m}");
+        let (r, c, m) = columns_err(Observables::from_columns(
+            "m",
+            &["B.xi"],
+            &[0.17],
+            Some(&[0.0]),
+        ));
+        assert_eq!((r, c.as_deref()), (Some(1), Some("sigma")));
+        assert!(m.contains("sigma"), "{m}");
+        let (r, c, _) = columns_err(Observables::from_columns(
+            "m",
+            &["B.xi", "B.xi"],
+            &[0.17, 0.2],
+            None,
+        ));
+        assert_eq!((r, c.as_deref()), (Some(2), Some("name")));
     }
 
     #[test]

@@ -26,6 +26,19 @@ pub enum Error {
         /// What is wrong.
         message: String,
     },
+    /// Data given as columns are malformed: the source, the 1-based row (none for the
+    /// whole table), the column, and what is wrong.
+    #[error("{source_name}: {}{message}", place(*row, column.as_deref()))]
+    Columns {
+        /// The name of the data.
+        source_name: String,
+        /// 1-based row, or `None` for a problem of the whole table (a missing column).
+        row: Option<usize>,
+        /// The column, or `None` for a problem of no one column.
+        column: Option<String>,
+        /// What is wrong.
+        message: String,
+    },
     /// A problem in the flux, the velocity profile or the exact solution.
     #[error(transparent)]
     Generic(#[from] segflux_generic::Error),
@@ -42,7 +55,7 @@ pub enum Error {
     /// S_r (`sr`) was neither given nor free.
     #[error("{}", self.named(&OwnNames).unwrap_or_default())]
     SrRequired,
-    /// Not exactly one of the inflow inputs `phi0`, `psi_a`, `z_a` was given.
+    /// Not exactly one of the inflow inputs `phi0`, `psi_a`, `z_a`, `inflow` was given.
     #[error("{}", self.named(&OwnNames).unwrap_or_default())]
     InflowChoice {
         /// How many were given.
@@ -98,6 +111,22 @@ pub enum Error {
         /// The problem's own inflow parameter.
         inflow: &'static str,
     },
+    /// The exact model was asked to solve a given inflow profile (it solves the
+    /// homogeneous and graded inflows only).
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    ExactGivenInflow {
+        /// Where the profile came from (a file name, `table`).
+        source_name: String,
+    },
+    /// `psi_a` or `phi0` was named free with a given inflow profile, which has no parameter.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    GivenInflowNotFree {
+        /// The name given.
+        name: String,
+    },
+    /// An interpolation was given for an inflow that is not a table of samples.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    InterpolationNeedsTable,
     /// A model that fits profiles only was given observables.
     #[error("{}", self.named(&OwnNames).unwrap_or_default())]
     ProfilesOnly {
@@ -117,6 +146,8 @@ pub enum Error {
 pub enum VelocityNeed {
     /// The depth `z_a` of a graded inflow.
     ZA,
+    /// A tabulated inflow of heights z.
+    InflowHeights,
     /// A data file with physical columns (x, z).
     PhysicalData {
         /// The file.
@@ -143,15 +174,44 @@ impl Error {
         Some(match self {
             Error::SrRequired => format!("{} is required unless sr is free", n.field("sr")),
             Error::InflowChoice { given } => format!(
-                "give exactly one inflow ({given} given): {} (homogeneous), {} or {} (graded)",
+                "give exactly one inflow ({given} given): {} (homogeneous), {} or {} (graded), \
+                 or {} (a fixed profile: a table, layers or a formula)",
                 n.field("phi0"),
                 n.field("psi_a"),
-                n.field("z_a")
+                n.field("z_a"),
+                n.field("inflow")
+            ),
+            Error::ExactGivenInflow { source_name } => format!(
+                "the exact model solves the homogeneous ({}) and graded ({}) inflows only, \
+                 not the profile of {} `{source_name}`: use {} or {}",
+                n.field("phi0"),
+                n.field("psi_a"),
+                n.field("inflow"),
+                n.argument("model", "fv"),
+                n.argument("model", "track")
+            ),
+            Error::GivenInflowNotFree { name } => format!(
+                "`{name}` cannot be free: the inflow is the fixed profile of {}, which has no \
+                 parameter (give {} for a fitted inflow)",
+                n.field("inflow"),
+                n.field(name)
+            ),
+            Error::InterpolationNeedsTable => format!(
+                "{} reads a tabulated inflow between its samples: it needs {} a table (a CSV \
+                 file psi,phi or z,phi)",
+                n.field("interpolation"),
+                n.field("inflow")
             ),
             Error::NeedsVelocity { what } => match what {
                 VelocityNeed::ZA => format!(
                     "{} needs a velocity profile ({}) to map z_A to psi_A by (4.2)",
                     n.field("z_a"),
+                    n.field("velocity")
+                ),
+                VelocityNeed::InflowHeights => format!(
+                    "a tabulated {} of heights z needs a velocity profile ({}) to map z to psi \
+                     by (4.2)",
+                    n.field("inflow"),
                     n.field("velocity")
                 ),
                 VelocityNeed::PhysicalData { file } => format!(
@@ -209,6 +269,16 @@ impl Error {
             ),
             _ => return None,
         })
+    }
+}
+
+/// `row 3, column `phi`: ` and its shorter forms, for [`Error::Columns`].
+fn place(row: Option<usize>, column: Option<&str>) -> String {
+    match (row, column) {
+        (Some(r), Some(c)) => format!("row {r}, column `{c}`: "),
+        (Some(r), None) => format!("row {r}: "),
+        (None, Some(c)) => format!("column `{c}`: "),
+        (None, None) => String::new(),
     }
 }
 

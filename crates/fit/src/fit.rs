@@ -315,11 +315,19 @@ pub fn free_parameter(problem: &Problem, name: &str, default: f64) -> Result<Fre
     let (lo, hi, scale) = match name {
         "sr" | "dr" => (0.0, f64::INFINITY, Scale::Log),
         "psi_a" | "phi0" => {
-            if name != problem.inflow.parameter() {
-                return Err(Error::InflowNotFree {
-                    name: name.to_string(),
-                    inflow: problem.inflow.parameter(),
-                });
+            match problem.inflow.parameter() {
+                Some(p) if p == name => {}
+                Some(p) => {
+                    return Err(Error::InflowNotFree {
+                        name: name.to_string(),
+                        inflow: p,
+                    })
+                }
+                None => {
+                    return Err(Error::GivenInflowNotFree {
+                        name: name.to_string(),
+                    })
+                }
             }
             (
                 OPEN_MARGIN,
@@ -334,7 +342,8 @@ pub fn free_parameter(problem: &Problem, name: &str, default: f64) -> Result<Fre
             let spec = problem.family.spec();
             let p = spec.parameters.get(name).ok_or_else(|| {
                 let mut known: Vec<String> = spec.parameters.keys().cloned().collect();
-                known.extend(["sr", "dr", problem.inflow.parameter()].map(String::from));
+                known.extend(["sr", "dr"].map(String::from));
+                known.extend(problem.inflow.parameter().map(String::from));
                 Error::Setup(format!(
                     "`{name}` is not a parameter of family `{}` nor of the problem (free names: {})",
                     spec.name,

@@ -41,5 +41,5 @@ pub mod testing;
 pub use data::{read_observables, read_profiles, Data, Measurement, Observables, Profiles, Sample};
 pub use error::{Error, Result};
 pub use fit::{Estimate, Fit, FitResult, Interval, IntervalEnd};
-pub use model::{InflowKind, ModelKind, Problem};
-pub use request::{ModelChoice, Request, Setup};
+pub use model::{GivenInflow, InflowKind, ModelKind, Problem};
+pub use request::{InflowSource, ModelChoice, Request, Setup};

@@ -34,21 +34,88 @@ enum Window {
 }
 
 /// The inflow problem.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum InflowKind {
     /// Homogeneous inflow phi0, (5.1); parameter `phi0`.
     Homogeneous,
     /// Normally graded inflow with the jump at psi_A, (6.1); parameter `psi_a`.
     Graded,
+    /// A fixed inflow profile (a measured table, layers, a formula), with no parameter to
+    /// fit; built by [`InflowKind::given`], which checks it. Only the marching models
+    /// ([`ModelKind::Fv`], [`ModelKind::Track`]) solve it: the exact solutions are those of
+    /// the homogeneous and graded inflows.
+    Given(GivenInflow),
 }
 
+/// A checked inflow profile of [`InflowKind::Given`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct GivenInflow {
+    inflow: segflux_generic::Inflow,
+    source: String,
+}
+
+impl GivenInflow {
+    /// The profile.
+    pub fn inflow(&self) -> &segflux_generic::Inflow {
+        &self.inflow
+    }
+    /// Where it came from (a file name, `table`), for messages.
+    pub fn source(&self) -> &str {
+        &self.source
+    }
+}
+
+/// Cells on which [`InflowKind::given`] checks a formula's values (5 Gauss points each):
+/// 1024 cells sample it at 5120 depths, finer than any grid a fit marches on by default.
+const FORMULA_CHECK_CELLS: usize = 1024;
+
 impl InflowKind {
-    /// The parameter name of the inflow.
-    pub fn parameter(self) -> &'static str {
-        match self {
-            InflowKind::Homogeneous => "phi0",
-            InflowKind::Graded => "psi_a",
+    /// The inflow kind of the fixed profile `inflow` from `source` (a file name, `table`):
+    /// the profile is checked as the marching engines check it (concentrations in [0, 1],
+    /// layers ascending to the surface, a formula that parses in psi and stays in [0, 1]).
+    ///
+    /// # Errors
+    /// [`Error::Generic`] with `segflux_generic::Error::BadInflow` (or the formula's
+    /// error) naming `source`.
+    pub fn given(inflow: segflux_generic::Inflow, source: &str) -> Result<InflowKind> {
+        inflow.validate(source)?;
+        if matches!(inflow, Inflow::Formula(_)) {
+            // A formula's values are checked where it is averaged: here, once, rather than
+            // in every solve of the fit.
+            let edges: Vec<f64> = (0..=FORMULA_CHECK_CELLS)
+                .map(|i| i as f64 / FORMULA_CHECK_CELLS as f64)
+                .collect();
+            inflow.cell_averages(&edges)?;
         }
+        Ok(InflowKind::Given(GivenInflow {
+            inflow,
+            source: source.to_string(),
+        }))
+    }
+
+    /// The parameter name of the inflow (`phi0`, `psi_a`); `None` for a given profile.
+    pub fn parameter(&self) -> Option<&'static str> {
+        match self {
+            InflowKind::Homogeneous => Some("phi0"),
+            InflowKind::Graded => Some("psi_a"),
+            InflowKind::Given(_) => None,
+        }
+    }
+
+    /// The inflow profile at these parameter values (`phi0` or `psi_a` from `values`).
+    fn profile(&self, values: &BTreeMap<String, f64>) -> Result<std::borrow::Cow<'_, Inflow>> {
+        use std::borrow::Cow;
+        let p = match self {
+            InflowKind::Homogeneous => Inflow::Homogeneous {
+                phi0: Problem::get(values, "phi0")?,
+            },
+            InflowKind::Graded => Inflow::Graded {
+                psi_a: Problem::get(values, "psi_a")?,
+            },
+            InflowKind::Given(g) => return Ok(Cow::Borrowed(&g.inflow)),
+        };
+        p.validate(self.parameter().unwrap_or("inflow"))?;
+        Ok(Cow::Owned(p))
     }
 }
 
@@ -292,7 +359,7 @@ impl Problem {
     pub fn with_model(&self, model: ModelKind) -> Problem {
         let mut p = Problem::new(
             self.family.clone(),
-            self.inflow,
+            self.inflow.clone(),
             self.velocity.clone(),
             model,
         );
@@ -360,10 +427,20 @@ impl Problem {
         values: &BTreeMap<String, f64>,
     ) -> Result<Exact> {
         let sr = Self::get(values, "sr")?;
-        let x = Self::get(values, self.inflow.parameter())?;
-        Ok(match self.inflow {
-            InflowKind::Homogeneous => Exact::Homogeneous(solve_homogeneous(flux, a, x, sr)?),
-            InflowKind::Graded => Exact::Graded(solve_graded(flux, a, x, sr)?),
+        Ok(match &self.inflow {
+            InflowKind::Homogeneous => {
+                let phi0 = Self::get(values, "phi0")?;
+                Exact::Homogeneous(solve_homogeneous(flux, a, phi0, sr)?)
+            }
+            InflowKind::Graded => {
+                let psi_a = Self::get(values, "psi_a")?;
+                Exact::Graded(solve_graded(flux, a, psi_a, sr)?)
+            }
+            InflowKind::Given(g) => {
+                return Err(Error::ExactGivenInflow {
+                    source_name: g.source.clone(),
+                })
+            }
         })
     }
 
@@ -387,9 +464,21 @@ impl Problem {
         }
     }
 
+    /// Whether the forward model solves the inflow: the exact model solves the homogeneous
+    /// and graded inflows only ([`Error::ExactGivenInflow`] for a given profile).
+    pub fn check_model(&self) -> Result<()> {
+        match (&self.inflow, self.model) {
+            (InflowKind::Given(g), ModelKind::Exact) => Err(Error::ExactGivenInflow {
+                source_name: g.source.clone(),
+            }),
+            _ => Ok(()),
+        }
+    }
+
     /// Whether the model can read `data` at all: physical columns need a velocity profile,
     /// and observables (key points of the exact solution) need the exact model.
     pub(crate) fn check_data(&self, data: &Data) -> Result<()> {
+        self.check_model()?;
         if matches!(data, Data::Observables(_)) && self.model != ModelKind::Exact {
             return Err(Error::ProfilesOnly {
                 model: self.model.name(),
@@ -551,12 +640,7 @@ impl Problem {
         };
         let sr = Self::get(values, "sr")?;
         let dr = Self::get(values, "dr")?;
-        let x = Self::get(values, self.inflow.parameter())?;
-        let inflow = match self.inflow {
-            InflowKind::Homogeneous => Inflow::Homogeneous { phi0: x },
-            InflowKind::Graded => Inflow::Graded { psi_a: x },
-        };
-        inflow.validate(self.inflow.parameter())?;
+        let inflow = self.inflow.profile(values)?;
         let grid = match &self.velocity {
             Some(v) => Grid::physical(cells, |z| v.psi(z))?,
             None => Grid::uniform(cells)?,
@@ -646,12 +730,7 @@ impl Problem {
             });
         }
         let sr = Self::get(values, "sr")?;
-        let x = Self::get(values, self.inflow.parameter())?;
-        let inflow = match self.inflow {
-            InflowKind::Homogeneous => Inflow::Homogeneous { phi0: x },
-            InflowKind::Graded => Inflow::Graded { psi_a: x },
-        };
-        inflow.validate(self.inflow.parameter())?;
+        let inflow = self.inflow.profile(values)?;
         let xi_end = p
             .rows
             .iter()
@@ -789,7 +868,7 @@ mod tests {
         ] {
             let mut problem = Problem::new(
                 FluxFamily::load("cubic").unwrap(),
-                inflow,
+                inflow.clone(),
                 None,
                 ModelKind::Exact,
             );
@@ -809,7 +888,7 @@ mod tests {
                         ("gamma", gamma),
                         ("sr", s),
                         ("dr", 0.0),
-                        (inflow.parameter(), x),
+                        (inflow.parameter().unwrap(), x),
                     ]);
                     problem.predict(&v, &data).unwrap()
                 };

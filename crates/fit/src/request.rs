@@ -7,7 +7,7 @@
 
 use std::collections::BTreeMap;
 
-use segflux_generic::{FluxFamily, VelocityProfile};
+use segflux_generic::{FluxFamily, Inflow, Interpolation, Table, VelocityProfile};
 
 use crate::error::{Error, Result, VelocityNeed};
 use crate::fit::free_parameter;
@@ -22,8 +22,8 @@ pub const DEFAULT_SR_START: f64 = 1.0;
 /// range measured in experiments (section 2.3 quotes Pe > 10).
 pub const DEFAULT_DR_START: f64 = 0.01;
 
-/// The forward model a user names ([`Request::model`]); `None` there picks exact, or fv
-/// when D_r is free or given > 0.
+/// The forward model a user names ([`Request::model`]); `None` there picks the default
+/// ([`Request::model_kind`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ModelChoice {
     /// The exact non-diffuse solution (sections 5-6).
@@ -45,6 +45,67 @@ impl ModelChoice {
     }
 }
 
+/// A fixed inflow profile as a front end gives it ([`Request::inflow`]): measured, or
+/// known, and not fitted.
+#[derive(Debug, Clone, PartialEq)]
+pub enum InflowSource {
+    /// An inflow file as `simulate` and `track` read it ([`Inflow::from_file`]): RON
+    /// (`Homogeneous`, `Graded`, `Layers`, `Formula`), or for a name ending in `.csv` a
+    /// table `psi,phi` or `z,phi` read with the request's `velocity` and `interpolation`.
+    File(String),
+    /// A table of samples phi(psi), read between them by the request's `interpolation`.
+    Table {
+        /// Depths psi, ascending from 0 to 1.
+        psi: Vec<f64>,
+        /// Concentrations in [0, 1].
+        phi: Vec<f64>,
+    },
+    /// A table of samples phi(z) at heights z in [0, 1], mapped to psi by the request's
+    /// `velocity` (4.2) and read by its `interpolation`.
+    Heights {
+        /// Heights z, ascending from 0 to 1.
+        z: Vec<f64>,
+        /// Concentrations in [0, 1].
+        phi: Vec<f64>,
+    },
+    /// A profile built already.
+    Profile(Inflow),
+}
+
+impl InflowSource {
+    /// Whether the source is a table of samples (what `interpolation` applies to).
+    pub fn is_table(&self) -> bool {
+        match self {
+            InflowSource::File(p) => p.to_ascii_lowercase().ends_with(".csv"),
+            InflowSource::Table { .. } | InflowSource::Heights { .. } => true,
+            InflowSource::Profile(_) => false,
+        }
+    }
+
+    /// The profile and its name in messages (the file, or `table`).
+    fn read(
+        &self,
+        velocity: Option<&VelocityProfile>,
+        how: Interpolation,
+    ) -> Result<(Inflow, String)> {
+        Ok(match self {
+            InflowSource::File(p) => (Inflow::from_file(p, velocity, how)?, p.clone()),
+            InflowSource::Table { psi, phi } => (
+                Inflow::Table(Table::new(psi.clone(), phi.clone(), how, "table")?),
+                "table".into(),
+            ),
+            InflowSource::Heights { z, phi } => {
+                let v = velocity.ok_or(Error::NeedsVelocity {
+                    what: VelocityNeed::InflowHeights,
+                })?;
+                let t = Table::from_heights(z, phi.clone(), v, how, "table")?;
+                (Inflow::Table(t), "table".into())
+            }
+            InflowSource::Profile(i) => (i.clone(), "profile".into()),
+        })
+    }
+}
+
 /// A fit as a user asks for it. Inputs left `None` take the documented defaults.
 #[derive(Debug, Clone)]
 pub struct Request {
@@ -60,14 +121,19 @@ pub struct Request {
     pub psi_a: Option<f64>,
     /// Normally graded inflow with the jump at depth z_A, mapped to psi_A by (4.2).
     pub z_a: Option<f64>,
-    /// The velocity profile (for `z_a` and physical data).
+    /// A fixed inflow profile (a table, layers, a formula), in place of `phi0`, `psi_a` or
+    /// `z_a`: solved by the fv and track models only, with no inflow parameter to fit.
+    pub inflow: Option<InflowSource>,
+    /// How a tabulated `inflow` is read between its samples (linear if not given).
+    pub interpolation: Option<Interpolation>,
+    /// The velocity profile (for `z_a`, physical data and a table of heights).
     pub velocity: Option<VelocityProfile>,
     /// S_r, fixed or the start if free ([`DEFAULT_SR_START`] if free and not given).
     pub sr: Option<f64>,
     /// D_r, fixed or the start if free ([`DEFAULT_DR_START`] if free and not given; 0 if
     /// neither).
     pub dr: Option<f64>,
-    /// The forward model; `None`: exact, or fv when D_r is free or given > 0.
+    /// The forward model; `None`: the default of [`Request::model_kind`].
     pub model: Option<ModelChoice>,
     /// Cells of the fv model.
     pub cells: usize,
@@ -100,6 +166,8 @@ impl Request {
             phi0: None,
             psi_a: None,
             z_a: None,
+            inflow: None,
+            interpolation: None,
             velocity: None,
             sr: None,
             dr: None,
@@ -131,26 +199,33 @@ impl Request {
         self.free.iter().any(|f| f.trim() == name)
     }
 
-    /// The forward model: the one named, or exact unless D_r is free or given > 0 (then fv);
-    /// a non-diffuse model with D_r > 0, or `delta` without the track model, is an error.
+    /// The forward model: the one named, or by default exact (the non-diffuse solutions
+    /// of sections 5-6) when D_r is neither free nor given > 0, fv when it is, and for a
+    /// fixed `inflow` profile, which the exact model does not solve, track (non-diffuse)
+    /// or fv (diffuse). A non-diffuse model with D_r > 0, `delta` without the track model,
+    /// or the exact model with `inflow` is an error.
     pub fn model_kind(&self) -> Result<ModelKind> {
         let dr_given = self.dr.filter(|&d| d > 0.0);
         let diffuse = self.is_free("dr") || dr_given.is_some();
-        let fv = ModelKind::Fv { cells: self.cells };
-        if self.delta.is_some() && self.model != Some(ModelChoice::Track) {
-            return Err(Error::DeltaNeedsTrack);
-        }
-        match (self.model, dr_given) {
-            (None, _) => Ok(if diffuse { fv } else { ModelKind::Exact }),
+        let choice = match (self.model, dr_given) {
             (Some(m @ (ModelChoice::Exact | ModelChoice::Track)), Some(dr)) => {
-                Err(Error::DiffuseNeedsFv {
+                return Err(Error::DiffuseNeedsFv {
                     model: m.name(),
                     dr,
                 })
             }
-            (Some(ModelChoice::Exact), None) => Ok(ModelKind::Exact),
-            (Some(ModelChoice::Fv), _) => Ok(fv),
-            (Some(ModelChoice::Track), None) => {
+            (Some(m), _) => m,
+            (None, _) if diffuse => ModelChoice::Fv,
+            (None, _) if self.inflow.is_some() => ModelChoice::Track,
+            (None, _) => ModelChoice::Exact,
+        };
+        if self.delta.is_some() && choice != ModelChoice::Track {
+            return Err(Error::DeltaNeedsTrack);
+        }
+        match choice {
+            ModelChoice::Exact => Ok(ModelKind::Exact),
+            ModelChoice::Fv => Ok(ModelKind::Fv { cells: self.cells }),
+            ModelChoice::Track => {
                 let delta = self.delta.unwrap_or(TRACK_DEFAULT_DELTA);
                 // The fit's own floor first (far above the memory cap of a single track
                 // solve), then track's check of (0, 0.1] and NaN.
@@ -198,16 +273,24 @@ impl Request {
             None => 0.0,
         };
         values.insert("dr".into(), dr);
-        let inflow = match (self.phi0, self.psi_a, self.z_a) {
-            (Some(phi0), None, None) => {
+        if self.interpolation.is_some() && !self.inflow.as_ref().is_some_and(|i| i.is_table()) {
+            return Err(Error::InterpolationNeedsTable);
+        }
+        let inflow = match (self.phi0, self.psi_a, self.z_a, &self.inflow) {
+            (None, None, None, Some(source)) => {
+                let how = self.interpolation.unwrap_or_default();
+                let (profile, name) = source.read(self.velocity.as_ref(), how)?;
+                InflowKind::given(profile, &name)?
+            }
+            (Some(phi0), None, None, None) => {
                 values.insert("phi0".into(), phi0);
                 InflowKind::Homogeneous
             }
-            (None, Some(psi_a), None) => {
+            (None, Some(psi_a), None, None) => {
                 values.insert("psi_a".into(), psi_a);
                 InflowKind::Graded
             }
-            (None, None, Some(z_a)) => {
+            (None, None, Some(z_a), None) => {
                 let v = self.velocity.as_ref().ok_or(Error::NeedsVelocity {
                     what: VelocityNeed::ZA,
                 })?;
@@ -222,8 +305,9 @@ impl Request {
                 values.insert("psi_a".into(), v.psi(z_a));
                 InflowKind::Graded
             }
-            (a, b, c) => {
-                let given = [a, b, c].iter().filter(|v| v.is_some()).count();
+            (a, b, c, d) => {
+                let given =
+                    [a, b, c].iter().filter(|v| v.is_some()).count() + usize::from(d.is_some());
                 return Err(Error::InflowChoice { given });
             }
         };
@@ -238,6 +322,12 @@ impl Request {
         let model = self.model_kind()?;
         let mut problem = Problem::new(self.family.clone(), inflow, self.velocity.clone(), model);
         problem.point_half_width = self.point_window;
+        problem.check_model()?;
+        // Every free name against the problem's own inflow (`psi_a` with `phi0`, or either
+        // with a fixed profile).
+        for name in &free {
+            free_parameter(&problem, name, 1.0)?;
+        }
         Ok(Setup {
             problem,
             values,
@@ -301,7 +391,8 @@ mod tests {
         r.phi0 = Some(0.5);
         assert_eq!(
             r.setup().unwrap_err().to_string(),
-            "give exactly one inflow (2 given): phi0 (homogeneous), psi_a or z_a (graded)"
+            "give exactly one inflow (2 given): phi0 (homogeneous), psi_a or z_a (graded), or \
+             inflow (a fixed profile: a table, layers or a formula)"
         );
         let mut r = cubic();
         r.delta = Some(0.01);
@@ -330,6 +421,132 @@ mod tests {
             r.setup().unwrap_err().message_with(&flags),
             "--z-a needs a velocity profile (--velocity) to map z_A to psi_A by (4.2)"
         );
+    }
+
+    fn layered() -> Request {
+        let mut r = Request::new(FluxFamily::load("cubic").unwrap());
+        r.free = vec!["gamma".into()];
+        r.sr = Some(0.5);
+        r.inflow = Some(InflowSource::Profile(Inflow::Layers(vec![
+            segflux_generic::Layer { top: 0.4, phi: 1.0 },
+            segflux_generic::Layer { top: 1.0, phi: 0.2 },
+        ])));
+        r
+    }
+
+    /// A fixed profile: track by default (non-diffuse), fv when D_r is free or > 0, no
+    /// inflow parameter among the values.
+    #[test]
+    fn given_inflow_model_rule() {
+        let s = layered().setup().unwrap();
+        assert_eq!(
+            s.problem.model,
+            ModelKind::Track {
+                delta: TRACK_DEFAULT_DELTA
+            }
+        );
+        assert!(matches!(s.problem.inflow, InflowKind::Given(_)));
+        assert!(!s.values.contains_key("psi_a") && !s.values.contains_key("phi0"));
+        let mut r = layered();
+        r.delta = Some(1.0 / 256.0);
+        assert_eq!(
+            r.setup().unwrap().problem.model,
+            ModelKind::Track { delta: 1.0 / 256.0 }
+        );
+        let mut r = layered();
+        r.free.push("dr".into());
+        assert_eq!(
+            r.setup().unwrap().problem.model,
+            ModelKind::Fv {
+                cells: FV_DEFAULT_CELLS
+            }
+        );
+        let mut r = layered();
+        r.inflow = Some(InflowSource::Table {
+            psi: vec![0.0, 0.5, 1.0],
+            phi: vec![0.9, 0.5, 0.1],
+        });
+        r.interpolation = Some(Interpolation::Constant);
+        let s = r.setup().unwrap();
+        let InflowKind::Given(g) = &s.problem.inflow else {
+            panic!("a given inflow")
+        };
+        assert_eq!(g.source(), "table");
+        assert!(
+            matches!(g.inflow(), Inflow::Table(t) if t.interpolation() == Interpolation::Constant)
+        );
+    }
+
+    /// Each error of a fixed profile, in the library's words.
+    #[test]
+    fn given_inflow_errors() {
+        let mut r = layered();
+        r.model = Some(ModelChoice::Exact);
+        assert_eq!(
+            r.setup().unwrap_err(),
+            Error::ExactGivenInflow {
+                source_name: "profile".into()
+            }
+        );
+        let e = r.setup().unwrap_err().to_string();
+        assert!(
+            e.starts_with("the exact model solves the homogeneous (phi0) and graded (psi_a)")
+                && e.ends_with("use model `fv` or model `track`"),
+            "{e}"
+        );
+        for name in ["psi_a", "phi0"] {
+            let mut r = layered();
+            r.free = vec![name.into()];
+            assert_eq!(
+                r.setup().unwrap_err(),
+                Error::GivenInflowNotFree { name: name.into() }
+            );
+        }
+        let mut r = layered();
+        r.interpolation = Some(Interpolation::Linear);
+        assert_eq!(r.setup().unwrap_err(), Error::InterpolationNeedsTable);
+        let mut r = cubic();
+        r.interpolation = Some(Interpolation::Linear);
+        assert_eq!(r.setup().unwrap_err(), Error::InterpolationNeedsTable);
+        let mut r = layered();
+        r.psi_a = Some(0.5);
+        assert_eq!(r.setup().unwrap_err(), Error::InflowChoice { given: 2 });
+        let mut r = layered();
+        r.inflow = Some(InflowSource::Heights {
+            z: vec![0.0, 1.0],
+            phi: vec![1.0, 0.0],
+        });
+        let e = r.setup().unwrap_err();
+        assert_eq!(
+            e,
+            Error::NeedsVelocity {
+                what: VelocityNeed::InflowHeights
+            }
+        );
+        r.velocity = Some(VelocityProfile::parse("bagnold").unwrap());
+        r.setup().unwrap();
+        let mut r = layered();
+        r.inflow = Some(InflowSource::Table {
+            psi: vec![0.0, 0.6, 0.5, 1.0],
+            phi: vec![0.5; 4],
+        });
+        let e = r.setup().unwrap_err().to_string();
+        assert!(e.contains("psi must ascend"), "{e}");
+        let mut r = layered();
+        r.inflow = Some(InflowSource::Profile(Inflow::Formula("2 + psi".into())));
+        let e = r.setup().unwrap_err().to_string();
+        assert!(e.contains("[0, 1]"), "{e}");
+        r.inflow = Some(InflowSource::Profile(Inflow::Formula(
+            "0.5 + 0.4 * psi".into(),
+        )));
+        r.setup().unwrap();
+        // A problem built in code with the exact model refuses the profile too.
+        let s = layered().setup().unwrap();
+        let exact = s.problem.with_model(ModelKind::Exact);
+        assert!(matches!(
+            exact.check_model(),
+            Err(Error::ExactGivenInflow { .. })
+        ));
     }
 
     #[test]

@@ -93,7 +93,7 @@ fn cases(full: bool) -> Vec<Case> {
         c(
             "normal (10b)",
             "cubic",
-            graded,
+            graded.clone(),
             ("gamma", 0.65),
             0.5,
             0.5,
@@ -105,7 +105,7 @@ fn cases(full: bool) -> Vec<Case> {
         c(
             "normal (10b)",
             "cubic",
-            graded,
+            graded.clone(),
             ("gamma", 0.65),
             0.5,
             0.5,
@@ -117,7 +117,7 @@ fn cases(full: bool) -> Vec<Case> {
         c(
             "pinched",
             "cubic",
-            graded,
+            graded.clone(),
             ("gamma", 0.9),
             0.5,
             0.03,
@@ -129,7 +129,7 @@ fn cases(full: bool) -> Vec<Case> {
         c(
             "pinched",
             "cubic",
-            graded,
+            graded.clone(),
             ("gamma", 0.9),
             0.5,
             0.03,
@@ -141,7 +141,7 @@ fn cases(full: bool) -> Vec<Case> {
         c(
             "mirrored pinched",
             "mirrored-cubic",
-            graded,
+            graded.clone(),
             ("k", 0.9),
             0.5,
             0.97,
@@ -153,7 +153,7 @@ fn cases(full: bool) -> Vec<Case> {
         c(
             "mirrored pinched",
             "mirrored-cubic",
-            graded,
+            graded.clone(),
             ("k", 0.9),
             0.5,
             0.97,
@@ -191,7 +191,7 @@ fn cases(full: bool) -> Vec<Case> {
         out.push(c(
             "mirrored pinched",
             "mirrored-cubic",
-            graded,
+            graded.clone(),
             ("k", 0.9),
             0.5,
             0.97,
@@ -212,7 +212,7 @@ fn coverage(case: &Case, draws: u64) -> ([usize; 2], [usize; 2]) {
         case.shape,
         ("sr", case.sr),
         ("dr", 0.0),
-        (case.inflow.parameter(), case.x),
+        (case.inflow.parameter().unwrap(), case.x),
     ]);
     let sigma = 0.02;
     let layout = Layout {
@@ -222,9 +222,9 @@ fn coverage(case: &Case, draws: u64) -> ([usize; 2], [usize; 2]) {
         sigma,
     };
     let skeleton = layout.skeleton();
-    let gen = Problem::new(fam.clone(), case.inflow, None, case.data);
+    let gen = Problem::new(fam.clone(), case.inflow.clone(), None, case.data);
     let clean = gen.predict(&truth, &skeleton).unwrap().values;
-    let p = Problem::new(fam, case.inflow, None, case.fit);
+    let p = Problem::new(fam, case.inflow.clone(), None, case.fit);
     let free = [case.shape.0.to_string(), "sr".to_string()];
     let want = [case.shape.1, case.sr];
     let (mut covered, mut computed) = ([0; 2], [0; 2]);

@@ -127,12 +127,12 @@ fn never_worse_than_the_start() {
         ),
     ];
     for (name, inflow, shape, value, sr, x, points) in cases {
-        let p = Problem::new(family(name), inflow, None, ModelKind::Exact);
+        let p = Problem::new(family(name), inflow.clone(), None, ModelKind::Exact);
         let truth = values(&[
             (shape, value),
             ("sr", sr),
             ("dr", 0.0),
-            (inflow.parameter(), x),
+            (inflow.parameter().unwrap(), x),
         ]);
         {
             let layout = Layout {
@@ -207,12 +207,12 @@ fn far_starts_find_the_truth() {
         ),
     ];
     for (name, inflow, gamma, sr, x, points, starts) in cases {
-        let p = Problem::new(family(name), inflow, None, ModelKind::Exact);
+        let p = Problem::new(family(name), inflow.clone(), None, ModelKind::Exact);
         let truth = values(&[
             ("gamma", gamma),
             ("sr", sr),
             ("dr", 0.0),
-            (inflow.parameter(), x),
+            (inflow.parameter().unwrap(), x),
         ]);
         let layout = Layout {
             stations: vec![0.3, 0.6, 0.9],
@@ -227,7 +227,7 @@ fn far_starts_find_the_truth() {
                 ("gamma", g0),
                 ("sr", s0),
                 ("dr", 0.0),
-                (inflow.parameter(), x),
+                (inflow.parameter().unwrap(), x),
             ]);
             let r = fit(&p, &data, &start, &["gamma", "sr"]);
             eprintln!(
