@@ -2958,18 +2958,29 @@ class FitResult:
         return {k: e.value for k, e in self.parameters.items()}
 
 
-def _csv(columns: Mapping[str, object], kind: str) -> str:
-    """A table of equal-length columns as CSV text (numbers written to round-trip)."""
-    names = list(columns)
-    cols = []
-    for n in names:
-        a = _floats(columns[n], f"{kind}[{n!r}]").ravel()
-        cols.append(a)
-    if len({len(c) for c in cols}) > 1:
-        raise ParameterError(f"the columns of {kind} differ in length")
-    rows = [",".join(names)]
-    rows += [",".join(repr(float(c[i])) for c in cols) for i in range(len(cols[0]) if cols else 0)]
-    return "\n".join(rows) + "\n"
+def _columns(columns: Mapping[str, object], kind: str):
+    """A mapping of columns as (name, list of floats) pairs, for segflux-fit's
+    ``from_columns`` (which checks lengths, names and values as it checks a file; NaN is an
+    empty cell)."""
+    out = []
+    for n, col in columns.items():
+        try:
+            a = np.asarray(col, dtype=np.float64).ravel()
+        except (TypeError, ValueError) as e:
+            raise DataError(f"{kind}[{n!r}] is not an array of numbers: {e}") from None
+        out.append((str(n), a.tolist()))
+    return out
+
+
+def _fit_table(table, velocity):
+    """A tabulated inflow of :func:`fit` as the native keywords ``table`` (psi, phi) or
+    ``heights`` (z, phi)."""
+    if not isinstance(table, Mapping) or "phi" not in table or (("psi" in table) == ("z" in table)):
+        raise ParameterError("table must be a mapping of columns: 'psi' or 'z', and 'phi'")
+    phi = _floats(table["phi"], "table['phi']").ravel().tolist()
+    if "psi" in table:
+        return {"table": (_floats(table["psi"], "table['psi']").ravel().tolist(), phi)}
+    return {"heights": (_floats(table["z"], "table['z']").ravel().tolist(), phi)}
 
 
 def fit(
@@ -2981,6 +2992,9 @@ def fit(
     phi0: Optional[float] = None,
     psi_a: Optional[float] = None,
     z_a: Optional[float] = None,
+    inflow: Optional[Union[str, "os.PathLike[str]"]] = None,
+    table: Optional[Mapping[str, object]] = None,
+    interpolation: Optional[str] = None,
     velocity: Optional[str] = None,
     sr: Optional[float] = None,
     dr: Optional[float] = None,
@@ -3006,7 +3020,8 @@ def fit(
     profiles : str, os.PathLike or mapping, optional
         Concentration data: a CSV file with columns ``xi,psi,phi[,sigma]`` (``psi_lo,psi_hi``
         in place of ``psi`` for bins, or ``x,z,...`` with ``velocity``), or a mapping of
-        those column names to arrays.
+        those column names to arrays, checked as a file is (a NaN is an empty cell: a row
+        gives ``psi`` or ``psi_lo,psi_hi``).
     observables : str, os.PathLike or mapping, optional
         Key-point data: a CSV file ``name,value[,sigma]`` or a mapping name -> value or
         name -> (value, sigma), with names such as ``B.xi``, ``C.xi``, ``xi_f`` and
@@ -3015,16 +3030,30 @@ def fit(
         The inflow (homogeneous or graded); the start when it is free.
     z_a : float, optional
         The graded inflow's jump in physical height, mapped by ``velocity`` (4.2).
-        Exactly one of ``phi0``, ``psi_a`` and ``z_a``.
+        Exactly one of ``phi0``, ``psi_a``, ``z_a``, ``inflow`` and ``table``.
+    inflow : str or os.PathLike, optional
+        A fixed, measured inflow profile from a file, read as ``segflux simulate`` and
+        ``segflux track`` read it: RON (``Homogeneous(..)``, ``Graded(..)``, ``Layers([..])``,
+        ``Formula("..")``) or a CSV table ``psi,phi`` (or ``z,phi`` with ``velocity``). The
+        exact model does not solve it: the model is ``"track"`` by default (``"fv"`` when D_r
+        is free or > 0), and ``psi_a``, ``phi0`` cannot be free.
+    table : mapping, optional
+        A fixed, tabulated inflow: columns ``psi`` (or ``z``, mapped by ``velocity``) and
+        ``phi``, ascending from 0 to 1, as a CSV inflow file holds them; as ``inflow``.
+    interpolation : {"linear", "constant"}, optional
+        How a tabulated inflow (``table``, or a CSV file) is read between its samples
+        (default linear).
     velocity : str, optional
-        The velocity profile u(z) for physical data, e.g. ``exponential:3.3``.
+        The velocity profile u(z) for physical data, ``z_a`` and a ``z`` inflow table,
+        e.g. ``exponential:3.3``.
     sr : float, optional
         S_r (required unless ``sr`` is free; the start when it is).
     dr : float, optional
         D_r (0 unless given; the start when ``dr`` is free).
     model : {"exact", "fv", "track"}, optional
         The forward model: the exact solution (default), finite volumes (default when D_r
-        is free or > 0) or front tracking.
+        is free or > 0) or front tracking (default with ``inflow`` or ``table`` and no
+        diffusion).
     cells : int, default 200
         Cells across the depth for ``model="fv"``.
     delta : float, optional
@@ -3046,9 +3075,12 @@ def fit(
     ------
     ParameterError
         If the set-up is inconsistent: an unknown free name, no sr, not exactly one inflow
-        or one kind of data, a model that cannot fit the free names.
+        or one kind of data, a model that cannot fit the free names or solve the inflow
+        (``model="exact"`` with ``inflow``), a free ``psi_a`` with a fixed inflow, or a bad
+        inflow table.
     DataError
-        If a data file or mapping cannot be read (with file, line and column).
+        If a data file cannot be read (with ``file``, ``line`` and ``column``) or a mapping
+        of data holds bad values (with ``file``, ``row`` and ``column``, the column's name).
     FamilyError
         If the family cannot be read.
     FitError
@@ -3083,23 +3115,30 @@ def fit(
         if isinstance(data, (str, os.PathLike)):
             kw[key] = os.fspath(data)
         elif isinstance(data, Mapping) and key == "profiles":
-            kw["profiles_text"] = ("profiles (arrays; line = row + 2)", _csv(data, key))
+            kw["profiles_columns"] = ("profiles", _columns(data, key))
         elif isinstance(data, Mapping):
-            rows = ["name,value,sigma"] if any(
-                isinstance(v, (tuple, list)) for v in data.values()
-            ) else ["name,value"]
+            pairs = [isinstance(v, (tuple, list)) for v in data.values()]
+            if any(pairs) and not all(pairs):
+                raise ParameterError("give sigma for every observable or for none")
+            names, values, sigmas = [], [], []
             for n, v in data.items():
                 if isinstance(v, (tuple, list)):
                     if len(v) != 2:
                         raise ParameterError(f"observables[{n!r}] must be value or (value, sigma)")
-                    rows.append(f"{n},{_scalar(v[0], n)!r},{_scalar(v[1], n)!r}")
-                elif len(rows[0].split(",")) == 3:
-                    raise ParameterError("give sigma for every observable or for none")
+                    values.append(_scalar(v[0], n))
+                    sigmas.append(_scalar(v[1], n))
                 else:
-                    rows.append(f"{n},{_scalar(v, n)!r}")
-            kw["observables_text"] = ("observables (mapping; line = entry + 2)", "\n".join(rows) + "\n")
+                    values.append(_scalar(v, n))
+                names.append(str(n))
+            kw["observables_columns"] = ("observables", names, values, sigmas if any(pairs) else None)
         else:
             raise ParameterError(f"{key} must be a file name or a mapping of columns")
+    if inflow is not None:
+        kw["inflow"] = os.fspath(inflow)
+    if table is not None:
+        kw.update(_fit_table(table, velocity))
+    if interpolation is not None:
+        kw["interpolation"] = str(interpolation)
     d = _native.fit_family(
         native,
         settings,

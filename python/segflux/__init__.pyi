@@ -2416,7 +2416,7 @@ class FitResult:
     def best(self) -> Dict[str, float]:
         """The best values of the free parameters, by name."""
 
-def fit(flux: Union[str, Flux], free: Union[str, Sequence[str]], *, profiles: Union[None, str, os.PathLike[str], Mapping[str, ArrayLike]]=None, observables: Union[None, str, os.PathLike[str], Mapping[str, Union[float, Tuple[float, float]]]]=None, phi0: Optional[float]=None, psi_a: Optional[float]=None, z_a: Optional[float]=None, velocity: Optional[str]=None, sr: Optional[float]=None, dr: Optional[float]=None, model: Optional[str]=None, cells: int=200, delta: Optional[float]=None, point_window: float=0.005, intervals: bool=True, **parameters: float) -> FitResult:
+def fit(flux: Union[str, Flux], free: Union[str, Sequence[str]], *, profiles: Union[None, str, os.PathLike[str], Mapping[str, ArrayLike]]=None, observables: Union[None, str, os.PathLike[str], Mapping[str, Union[float, Tuple[float, float]]]]=None, phi0: Optional[float]=None, psi_a: Optional[float]=None, z_a: Optional[float]=None, inflow: Union[None, str, os.PathLike[str]]=None, table: Optional[Mapping[str, ArrayLike]]=None, interpolation: Optional[str]=None, velocity: Optional[str]=None, sr: Optional[float]=None, dr: Optional[float]=None, model: Optional[str]=None, cells: int=200, delta: Optional[float]=None, point_window: float=0.005, intervals: bool=True, **parameters: float) -> FitResult:
     """Fit flux parameters, S_r, D_r or the inflow to measurements (``segflux fit``).
 
     Weighted least squares by Levenberg-Marquardt, profile-likelihood intervals.
@@ -2432,7 +2432,8 @@ def fit(flux: Union[str, Flux], free: Union[str, Sequence[str]], *, profiles: Un
     profiles : str, os.PathLike or mapping, optional
         Concentration data: a CSV file with columns ``xi,psi,phi[,sigma]`` (``psi_lo,psi_hi``
         in place of ``psi`` for bins, or ``x,z,...`` with ``velocity``), or a mapping of
-        those column names to arrays.
+        those column names to arrays, checked as a file is (a NaN is an empty cell: a row
+        gives ``psi`` or ``psi_lo,psi_hi``).
     observables : str, os.PathLike or mapping, optional
         Key-point data: a CSV file ``name,value[,sigma]`` or a mapping name -> value or
         name -> (value, sigma), with names such as ``B.xi``, ``C.xi``, ``xi_f`` and
@@ -2441,16 +2442,30 @@ def fit(flux: Union[str, Flux], free: Union[str, Sequence[str]], *, profiles: Un
         The inflow (homogeneous or graded); the start when it is free.
     z_a : float, optional
         The graded inflow's jump in physical height, mapped by ``velocity`` (4.2).
-        Exactly one of ``phi0``, ``psi_a`` and ``z_a``.
+        Exactly one of ``phi0``, ``psi_a``, ``z_a``, ``inflow`` and ``table``.
+    inflow : str or os.PathLike, optional
+        A fixed, measured inflow profile from a file, read as ``segflux simulate`` and
+        ``segflux track`` read it: RON (``Homogeneous(..)``, ``Graded(..)``, ``Layers([..])``,
+        ``Formula("..")``) or a CSV table ``psi,phi`` (or ``z,phi`` with ``velocity``). The
+        exact model does not solve it: the model is ``"track"`` by default (``"fv"`` when D_r
+        is free or > 0), and ``psi_a``, ``phi0`` cannot be free.
+    table : mapping, optional
+        A fixed, tabulated inflow: columns ``psi`` (or ``z``, mapped by ``velocity``) and
+        ``phi``, ascending from 0 to 1, as a CSV inflow file holds them; as ``inflow``.
+    interpolation : {"linear", "constant"}, optional
+        How a tabulated inflow (``table``, or a CSV file) is read between its samples
+        (default linear).
     velocity : str, optional
-        The velocity profile u(z) for physical data, e.g. ``exponential:3.3``.
+        The velocity profile u(z) for physical data, ``z_a`` and a ``z`` inflow table,
+        e.g. ``exponential:3.3``.
     sr : float, optional
         S_r (required unless ``sr`` is free; the start when it is).
     dr : float, optional
         D_r (0 unless given; the start when ``dr`` is free).
     model : {"exact", "fv", "track"}, optional
         The forward model: the exact solution (default), finite volumes (default when D_r
-        is free or > 0) or front tracking.
+        is free or > 0) or front tracking (default with ``inflow`` or ``table`` and no
+        diffusion).
     cells : int, default 200
         Cells across the depth for ``model="fv"``.
     delta : float, optional
@@ -2472,9 +2487,12 @@ def fit(flux: Union[str, Flux], free: Union[str, Sequence[str]], *, profiles: Un
     ------
     ParameterError
         If the set-up is inconsistent: an unknown free name, no sr, not exactly one inflow
-        or one kind of data, a model that cannot fit the free names.
+        or one kind of data, a model that cannot fit the free names or solve the inflow
+        (``model="exact"`` with ``inflow``), a free ``psi_a`` with a fixed inflow, or a bad
+        inflow table.
     DataError
-        If a data file or mapping cannot be read (with file, line and column).
+        If a data file cannot be read (with ``file``, ``line`` and ``column``) or a mapping
+        of data holds bad values (with ``file``, ``row`` and ``column``, the column's name).
     FamilyError
         If the family cannot be read.
     FitError

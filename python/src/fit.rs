@@ -7,11 +7,11 @@ use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use segflux_fit::data::{parse_observables, parse_profiles, read_observables, read_profiles};
-use segflux_fit::{Data, Fit, FitResult, ModelChoice};
+use segflux_fit::data::{read_observables, read_profiles};
+use segflux_fit::{Data, Fit, FitResult, InflowSource, ModelChoice, Observables, Profiles};
 use segflux_generic::{FluxFamily, VelocityProfile};
 
-use crate::{fv_to_py, to_py, DataError, FitError, NumericalError, ParameterError};
+use crate::{fv_to_py, to_py, DataError, FitError, NativeFlux, NumericalError, ParameterError};
 
 /// The fit error as the exception of the same kind; a data error carries file, line and
 /// column.
@@ -77,10 +77,16 @@ pub(crate) fn fit_to_py(e: segflux_fit::Error) -> PyErr {
     }
 }
 
-/// Where the data come from: a file, or CSV text made by the Python layer from arrays.
-pub(crate) enum Source {
+/// Profiles given as named columns: the source's name and the columns.
+pub(crate) type ProfileColumns = (String, Vec<(String, Vec<f64>)>);
+/// Observables given as columns: the source's name, the names, values and sigmas.
+pub(crate) type ObservableColumns = (String, Vec<String>, Vec<f64>, Option<Vec<f64>>);
+
+/// Where the data come from: a file, or columns of numbers from the Python layer (checked
+/// by segflux-fit's `from_columns`, as a file is).
+pub(crate) enum Source<C> {
     File(String),
-    Text { name: String, text: String },
+    Columns(C),
 }
 
 /// Everything a fit needs, owned (so it runs without the GIL).
@@ -88,11 +94,13 @@ pub(crate) struct Request {
     pub family: FluxFamily,
     pub settings: Vec<(String, f64)>,
     pub free: Vec<String>,
-    pub profiles: Option<Source>,
-    pub observables: Option<Source>,
+    pub profiles: Option<Source<ProfileColumns>>,
+    pub observables: Option<Source<ObservableColumns>>,
     pub phi0: Option<f64>,
     pub psi_a: Option<f64>,
     pub z_a: Option<f64>,
+    pub inflow: Option<InflowSource>,
+    pub interpolation: Option<String>,
     pub velocity: Option<String>,
     pub sr: Option<f64>,
     pub dr: Option<f64>,
@@ -117,12 +125,20 @@ impl Request {
         let f = fit_to_py;
         Ok(match (&self.profiles, &self.observables) {
             (Some(Source::File(p)), None) => Data::Profiles(read_profiles(p).map_err(f)?),
-            (Some(Source::Text { name, text }), None) => {
-                Data::Profiles(parse_profiles(name, text).map_err(f)?)
+            (Some(Source::Columns((name, cols))), None) => {
+                let refs: Vec<(&str, &[f64])> = cols
+                    .iter()
+                    .map(|(n, v)| (n.as_str(), v.as_slice()))
+                    .collect();
+                Data::Profiles(Profiles::from_columns(name, &refs).map_err(f)?)
             }
             (None, Some(Source::File(p))) => Data::Observables(read_observables(p).map_err(f)?),
-            (None, Some(Source::Text { name, text })) => {
-                Data::Observables(parse_observables(name, text).map_err(f)?)
+            (None, Some(Source::Columns((name, names, values, sigmas)))) => {
+                let names: Vec<&str> = names.iter().map(String::as_str).collect();
+                Data::Observables(
+                    Observables::from_columns(name, &names, values, sigmas.as_deref())
+                        .map_err(f)?,
+                )
             }
             _ => {
                 return Err(setup_err(
@@ -158,6 +174,12 @@ impl Request {
         r.phi0 = self.phi0;
         r.psi_a = self.psi_a;
         r.z_a = self.z_a;
+        r.inflow = self.inflow.clone();
+        r.interpolation = self
+            .interpolation
+            .as_deref()
+            .map(|h| crate::track::interpolation_or_default(Some(h)))
+            .transpose()?;
         r.velocity = velocity;
         r.sr = self.sr;
         r.dr = self.dr;
@@ -181,6 +203,88 @@ impl Request {
         let identity = (member.family().to_string(), member.parameters().clone());
         Ok((s.problem.model.name().to_string(), r, identity))
     }
+}
+
+/// Fit the free parameters of a family to measurements: a dict of the result. The inflow is
+/// `phi0`, `psi_a`, `z_a`, or a fixed profile: `inflow` (a file), `table` (psi, phi) or
+/// `heights` (z, phi), read by `interpolation`.
+#[pyfunction]
+#[pyo3(signature = (flux, settings, free, profiles=None, profiles_columns=None,
+    observables=None, observables_columns=None, phi0=None, psi_a=None, z_a=None, inflow=None,
+    table=None, heights=None, interpolation=None, velocity=None, sr=None, dr=None,
+    model=None, cells=segflux_fit::model::FV_DEFAULT_CELLS, delta=None,
+    point_window=segflux_fit::average::POINT_HALF_WIDTH, intervals=true))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn fit_family<'py>(
+    py: Python<'py>,
+    flux: &Bound<'py, PyAny>,
+    settings: Option<&Bound<'py, PyDict>>,
+    free: Vec<String>,
+    profiles: Option<String>,
+    profiles_columns: Option<ProfileColumns>,
+    observables: Option<String>,
+    observables_columns: Option<ObservableColumns>,
+    phi0: Option<f64>,
+    psi_a: Option<f64>,
+    z_a: Option<f64>,
+    inflow: Option<String>,
+    table: Option<(Vec<f64>, Vec<f64>)>,
+    heights: Option<(Vec<f64>, Vec<f64>)>,
+    interpolation: Option<String>,
+    velocity: Option<String>,
+    sr: Option<f64>,
+    dr: Option<f64>,
+    model: Option<String>,
+    cells: usize,
+    delta: Option<f64>,
+    point_window: f64,
+    intervals: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let family = match flux.cast::<NativeFlux>() {
+        Ok(f) => f.get().family.clone(),
+        Err(_) => FluxFamily::load(&flux.extract::<String>()?).map_err(to_py)?,
+    };
+    fn source<C>(file: Option<String>, columns: Option<C>) -> Option<Source<C>> {
+        match (file, columns) {
+            (Some(f), _) => Some(Source::File(f)),
+            (_, Some(c)) => Some(Source::Columns(c)),
+            _ => None,
+        }
+    }
+    let given = [inflow.is_some(), table.is_some(), heights.is_some()];
+    if given.iter().filter(|&&g| g).count() > 1 {
+        return Err(setup_err(
+            "give one fixed inflow: inflow (a file) or table (psi or z, phi)".into(),
+        ));
+    }
+    let inflow = match (inflow, table, heights) {
+        (Some(p), _, _) => Some(InflowSource::File(p)),
+        (_, Some((psi, phi)), _) => Some(InflowSource::Table { psi, phi }),
+        (_, _, Some((z, phi))) => Some(InflowSource::Heights { z, phi }),
+        _ => None,
+    };
+    let req = Request {
+        family,
+        settings: crate::settings(settings)?,
+        free,
+        profiles: source(profiles, profiles_columns),
+        observables: source(observables, observables_columns),
+        phi0,
+        psi_a,
+        z_a,
+        inflow,
+        interpolation,
+        velocity,
+        sr,
+        dr,
+        model,
+        cells,
+        delta,
+        point_window,
+        intervals,
+    };
+    let (model, r, identity) = py.detach(|| req.run())?;
+    result_dict(py, &model, &r, &identity)
 }
 
 /// The result as a dict (the Python layer makes it a dataclass).

@@ -388,65 +388,6 @@ impl NativeFlux {
     }
 }
 
-/// Fit the free parameters of a family to measurements: a dict of the result.
-#[pyfunction]
-#[pyo3(signature = (flux, settings, free, profiles=None, profiles_text=None, observables=None,
-    observables_text=None, phi0=None, psi_a=None, z_a=None, velocity=None, sr=None, dr=None,
-    model=None, cells=segflux_fit::model::FV_DEFAULT_CELLS, delta=None,
-    point_window=segflux_fit::average::POINT_HALF_WIDTH, intervals=true))]
-#[allow(clippy::too_many_arguments)]
-fn fit_family<'py>(
-    py: Python<'py>,
-    flux: &Bound<'py, PyAny>,
-    settings: Option<&Bound<'py, PyDict>>,
-    free: Vec<String>,
-    profiles: Option<String>,
-    profiles_text: Option<(String, String)>,
-    observables: Option<String>,
-    observables_text: Option<(String, String)>,
-    phi0: Option<f64>,
-    psi_a: Option<f64>,
-    z_a: Option<f64>,
-    velocity: Option<String>,
-    sr: Option<f64>,
-    dr: Option<f64>,
-    model: Option<String>,
-    cells: usize,
-    delta: Option<f64>,
-    point_window: f64,
-    intervals: bool,
-) -> PyResult<Bound<'py, PyDict>> {
-    let family = match flux.cast::<NativeFlux>() {
-        Ok(f) => f.get().family.clone(),
-        Err(_) => FluxFamily::load(&flux.extract::<String>()?).map_err(to_py)?,
-    };
-    let source = |file: Option<String>, text: Option<(String, String)>| match (file, text) {
-        (Some(f), _) => Some(fit::Source::File(f)),
-        (_, Some((name, text))) => Some(fit::Source::Text { name, text }),
-        _ => None,
-    };
-    let req = fit::Request {
-        family,
-        settings: self::settings(settings)?,
-        free,
-        profiles: source(profiles, profiles_text),
-        observables: source(observables, observables_text),
-        phi0,
-        psi_a,
-        z_a,
-        velocity,
-        sr,
-        dr,
-        model,
-        cells,
-        delta,
-        point_window,
-        intervals,
-    };
-    let (model, r, identity) = py.detach(|| req.run())?;
-    fit::result_dict(py, &model, &r, &identity)
-}
-
 impl NativeFlux {
     fn solve(&self, p: Problem) -> PyResult<NativeSolution> {
         let s = self.model.solve_shared(p).map_err(to_py)?;
@@ -637,7 +578,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<track::NativeTrack>()?;
     m.add_class::<velocity::NativeVelocity>()?;
     m.add_class::<mixture::NativeMixture>()?;
-    m.add_function(wrap_pyfunction!(fit_family, m)?)?;
+    m.add_function(wrap_pyfunction!(fit::fit_family, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_study, m)?)?;
     m.add_function(wrap_pyfunction!(verify::verify_grid, m)?)?;
     errors::register(m)?;

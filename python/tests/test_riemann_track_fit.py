@@ -361,9 +361,80 @@ def test_fit_bad_input(tmp_path):
     with pytest.raises(segflux.DataError) as e:
         segflux.fit("cubic", ["gamma", "sr"], profiles=bad, psi_a=0.5, sr=1.0)
     assert e.value.line == 3 and e.value.file == str(bad)
-    with pytest.raises(segflux.ParameterError):
+    # Arrays are checked as a file is, with rows for lines: a NaN is an empty cell.
+    with pytest.raises(segflux.DataError) as e:
         segflux.fit("cubic", ["gamma", "sr"], profiles={"xi": [1.0], "psi": [np.nan], "phi": [0.2]},
                     psi_a=0.5, sr=1.0)
-    with pytest.raises(segflux.ParameterError):
+    assert (e.value.file, e.value.row, e.value.column) == ("profiles", 1, "psi")
+    assert "no depth" in str(e.value)
+    with pytest.raises(segflux.DataError) as e:
         segflux.fit("cubic", ["gamma", "sr"], profiles={"xi": [1.0, 2.0], "psi": [0.5], "phi": [0.2]},
                     psi_a=0.5, sr=1.0)
+    assert "differ in length" in str(e.value) and e.value.column == "psi"
+    with pytest.raises(segflux.DataError) as e:
+        segflux.fit("cubic", ["gamma", "sr"], psi_a=0.5, sr=1.0,
+                    profiles={"xi": [1.0, 1.0], "psi": [0.5, 0.6], "phi": [0.2, 1.7]})
+    assert (e.value.row, e.value.column) == (2, "phi") and "far outside [0, 1]" in str(e.value)
+    with pytest.raises(segflux.DataError) as e:
+        segflux.fit("cubic", ["gamma", "sr"], psi_a=0.5, observables={"B.xi": 0.17, "K.xi": 0.5})
+    assert (e.value.row, e.value.column) == (2, "name") and "K.xi" in str(e.value)
+
+
+# ---------------------------------------------------------------- fit: a fixed inflow
+
+MEASURED_INFLOW = {"psi": [0.0, 0.3, 0.6, 1.0], "phi": [0.9, 0.7, 0.3, 0.1]}
+
+
+def _inflow_csv(tmp_path):
+    path = tmp_path / "measured.csv"
+    rows = zip(MEASURED_INFLOW["psi"], MEASURED_INFLOW["phi"])
+    path.write_text("psi,phi\n" + "".join(f"{p},{v}\n" for p, v in rows))
+    return path
+
+
+@needs_cli
+def test_fit_tabulated_inflow_cli_and_python_agree(tmp_path):
+    # Profiles of a tabulated inflow marched by finite volumes (`simulate --csv`, 50 cells,
+    # gamma = 0.7, S_r = 0.6) fitted by front tracking (the default with a fixed inflow and
+    # no diffusion): S_r = 0.6 lies inside the 95 % interval, and the CLI with the file,
+    # Python with the file and Python with the table as a mapping and the data as arrays
+    # give the same fit, bit for bit.
+    inflow = _inflow_csv(tmp_path)
+    data = tmp_path / "simulated.csv"
+    subprocess.run([BIN, "simulate", "--flux", "cubic", "--set", "gamma=0.7", "--sr", "0.6",
+                    "--inflow", str(inflow), "--cells", "50", "--xi-end", "1", "--csv", str(data)],
+                   check=True, capture_output=True)
+    c = cli("fit", "--flux", "cubic", "--set", "gamma=0.7", "--free", "sr", "--sr", "1",
+            "--profiles", str(data), "--inflow", str(inflow), "--delta", "0.00390625")
+    a = segflux.fit("cubic", ["sr"], profiles=data, inflow=inflow, sr=1.0, gamma=0.7,
+                    delta=1 / 256)
+    cols = _read_csv(data)
+    b = segflux.fit("cubic", ["sr"], profiles=cols, table=MEASURED_INFLOW, sr=1.0, gamma=0.7,
+                    delta=1 / 256)
+    assert c["model"] == a.model == b.model == "track"
+    lo, hi = c["parameters"]["sr"]["interval"]
+    assert lo < 0.6 < hi
+    for r in (a, b):
+        assert r.best["sr"] == c["parameters"]["sr"]["value"]
+        assert r.chi2 == c["chi2"]
+        assert r.parameters["sr"].interval == (lo, hi)
+        assert "psi_a" not in r.values and "phi0" not in r.values
+
+
+def test_fit_tabulated_inflow_errors(tmp_path):
+    data = {"xi": [0.5, 1.0], "psi": [0.2, 0.5], "phi": [0.1, 0.3]}
+    base = dict(profiles=data, sr=0.5)
+    with pytest.raises(segflux.ParameterError, match="the exact model solves the homogeneous"):
+        segflux.fit("cubic", ["gamma"], table=MEASURED_INFLOW, model="exact", **base)
+    with pytest.raises(segflux.ParameterError, match="`psi_a` cannot be free"):
+        segflux.fit("cubic", ["psi_a"], table=MEASURED_INFLOW, **base)
+    with pytest.raises(segflux.ParameterError, match="interpolation reads a tabulated inflow"):
+        segflux.fit("cubic", ["gamma"], psi_a=0.5, interpolation="constant", **base)
+    with pytest.raises(segflux.ParameterError, match="give exactly one inflow"):
+        segflux.fit("cubic", ["gamma"], psi_a=0.5, table=MEASURED_INFLOW, **base)
+    with pytest.raises(segflux.ParameterError, match="velocity"):
+        segflux.fit("cubic", ["gamma"], table={"z": [0, 1], "phi": [1, 0]}, **base)
+    with pytest.raises(segflux.ParameterError, match="psi must ascend"):
+        segflux.fit("cubic", ["gamma"], table={"psi": [0, 0.6, 0.5, 1], "phi": [0.5] * 4}, **base)
+    with pytest.raises(segflux.ParameterError, match="interpolation"):
+        segflux.fit("cubic", ["gamma"], table=MEASURED_INFLOW, interpolation="cubic", **base)
