@@ -2972,7 +2972,7 @@ def _columns(columns: Mapping[str, object], kind: str):
     return out
 
 
-def _fit_table(table, velocity):
+def _fit_table(table):
     """A tabulated inflow of :func:`fit` as the native keywords ``table`` (psi, phi) or
     ``heights`` (z, phi)."""
     if not isinstance(table, Mapping) or "phi" not in table or (("psi" in table) == ("z" in table)):
@@ -3136,7 +3136,7 @@ def fit(
     if inflow is not None:
         kw["inflow"] = os.fspath(inflow)
     if table is not None:
-        kw.update(_fit_table(table, velocity))
+        kw.update(_fit_table(table))
     if interpolation is not None:
         kw["interpolation"] = str(interpolation)
     d = _native.fit_family(
