@@ -419,6 +419,11 @@ def test_fit_tabulated_inflow_cli_and_python_agree(tmp_path):
         assert r.chi2 == c["chi2"]
         assert r.parameters["sr"].interval == (lo, hi)
         assert "psi_a" not in r.values and "phi0" not in r.values
+    # The table given in heights z through plug flow (psi = z, (4.2)) is the same inflow.
+    z = segflux.fit("cubic", ["sr"], profiles=cols, sr=1.0, gamma=0.7, delta=1 / 256,
+                    table={"z": MEASURED_INFLOW["psi"], "phi": MEASURED_INFLOW["phi"]},
+                    velocity="plug", intervals=False)
+    assert z.best == a.best and z.chi2 == a.chi2
 
 
 def test_fit_tabulated_inflow_errors(tmp_path):
