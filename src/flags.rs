@@ -27,6 +27,7 @@ pub const FLAGS: &[(&str, &str)] = &[
     ("cfl", "--cfl"),
     ("delta", "--delta"),
     ("divisions", "--divisions"),
+    ("dpi", "--dpi"),
     ("dr", "--dr"),
     ("flux", "--flux"),
     ("format", "--format"),

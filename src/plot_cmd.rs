@@ -1,8 +1,8 @@
 //! `segflux figure` and `segflux plot`: drawing is done by segflux-plot.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use clap::{Args, Subcommand, ValueEnum};
+use clap::{Args, Subcommand};
 
 use segflux_generic::VelocityProfile;
 
@@ -33,45 +33,16 @@ pub struct DrawArgs {
 }
 
 impl DrawArgs {
-    /// The output settings, or a typed error naming the bad option; without `--format`,
-    /// every format.
-    pub fn output(&self) -> Result<segflux_plot::Output, segflux_plot::Error> {
-        self.output_with(None)
-    }
-
-    /// The output settings with `default` as the formats when `--format` is not given
-    /// (None: every format).
-    fn output_with(
-        &self,
-        default: Option<segflux_plot::Format>,
-    ) -> Result<segflux_plot::Output, segflux_plot::Error> {
-        let formats = match (&self.format, default) {
-            (Some(list), _) => segflux_plot::Format::parse_list(list)?,
-            (None, Some(f)) => vec![f],
-            (None, None) => segflux_plot::Output::default().formats,
-        };
-        let style = segflux_plot::parse_style(&self.style)?;
-        let width = self
-            .width
-            .as_deref()
-            .map(segflux_plot::parse_width)
-            .transpose()?;
-        if !(self.dpi.is_finite() && self.dpi >= 10.0 && self.dpi <= 2400.0) {
-            return Err(segflux_plot::Error::Invalid(format!(
-                "--dpi {} is outside 10 to 2400",
-                self.dpi
-            )));
-        }
-        Ok(segflux_plot::Output {
-            formats,
+    /// The request these flags make (checked by segflux-plot).
+    pub fn request(&self) -> segflux_plot::DrawRequest {
+        segflux_plot::DrawRequest {
+            format: self.format.clone(),
+            width: self.width.clone(),
+            style: self.style.clone(),
+            title: self.title,
+            grid: self.grid,
             dpi: self.dpi,
-            opts: segflux_plot::Options {
-                style,
-                title: self.title,
-                grid: self.grid,
-                width,
-            },
-        })
+        }
     }
 }
 
@@ -107,32 +78,21 @@ impl PlotCommand {
     /// The arguments, with the kind of plot they are for.
     pub fn into_args(self) -> PlotArgs {
         let (what, mut args) = match self {
-            PlotCommand::Homogeneous(a) => (PlotKind::Homogeneous, a),
-            PlotCommand::Graded(a) => (PlotKind::Graded, a),
-            PlotCommand::Flux(a) => (PlotKind::Flux, a),
+            PlotCommand::Homogeneous(a) => (segflux_plot::PlotKind::Homogeneous, a),
+            PlotCommand::Graded(a) => (segflux_plot::PlotKind::Graded, a),
+            PlotCommand::Flux(a) => (segflux_plot::PlotKind::Flux, a),
         };
         args.what = what;
         args
     }
 }
 
-/// What `segflux plot` draws.
-#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
-pub enum PlotKind {
-    /// The homogeneous inflow solution (section 5); needs --phi0.
-    Homogeneous,
-    /// The normally graded inflow solution (section 6); needs --psi-a.
-    Graded,
-    /// The flux curve, its key points and the segregation velocities (3.1).
-    Flux,
-}
-
 /// `segflux plot homogeneous|graded|flux --flux F ... --out FILE.svg`.
 #[derive(Args)]
 pub struct PlotArgs {
     /// What to draw: set from the subcommand ([`PlotCommand`]).
-    #[arg(skip = PlotKind::Flux)]
-    pub what: PlotKind,
+    #[arg(skip = segflux_plot::PlotKind::Flux)]
+    pub what: segflux_plot::PlotKind,
     #[command(flatten)]
     pub flux: crate::flux_arg::FluxSource,
     /// Set a family parameter, NAME=VALUE (repeatable).
@@ -181,102 +141,50 @@ fn written(paths: &[PathBuf]) -> String {
 
 /// Draw figure N.
 pub fn figure(args: &FigureArgs) -> Result<String, Box<dyn std::error::Error>> {
-    let out = args.draw.output()?;
-    let paths = segflux_plot::figure(args.number, Path::new(&args.out), &out)?;
-    Ok(written(&paths))
+    let request = segflux_plot::FigureRequest {
+        number: args.number,
+        dir: PathBuf::from(&args.out),
+        draw: args.draw.request(),
+    };
+    Ok(written(&request.run()?))
 }
 
-/// S_r of `segflux plot` when `--sr` is not given.
-const DEFAULT_PLOT_SR: f64 = 0.5;
-
-/// Refuse the flags a kind of plot would ignore, naming them.
-fn check_plot_flags(args: &PlotArgs) -> Result<(), segflux_generic::Error> {
-    use crate::commands::ignored;
-    let (kind, unused): (&str, &[(&str, bool)]) = match args.what {
-        PlotKind::Homogeneous => ("homogeneous", &[("psi_a", args.psi_a.is_some())]),
-        PlotKind::Graded => ("graded", &[("phi0", args.phi0.is_some())]),
-        PlotKind::Flux => (
-            "flux",
-            &[
-                ("phi0", args.phi0.is_some()),
-                ("psi_a", args.psi_a.is_some()),
-                ("sr", args.sr.is_some()),
-                ("velocity", args.velocity.is_some()),
-            ],
-        ),
-    };
-    match unused.iter().find(|(_, given)| *given) {
-        Some((field, _)) => Err(ignored(field, &format!("`plot {kind}` does not use it"))),
-        None => Ok(()),
+impl PlotArgs {
+    /// The request these flags make (the velocity profile parsed).
+    fn request(&self) -> Result<segflux_plot::PlotRequest, segflux_generic::Error> {
+        Ok(segflux_plot::PlotRequest {
+            kind: self.what,
+            phi0: self.phi0,
+            psi_a: self.psi_a,
+            sr: self.sr,
+            velocity: self
+                .velocity
+                .as_deref()
+                .map(VelocityProfile::parse)
+                .transpose()?,
+            out: self.out.clone(),
+            draw: self.draw.request(),
+        })
     }
 }
 
 /// Draw a plot.
 pub fn plot(args: &PlotArgs) -> Result<String, Box<dyn std::error::Error>> {
-    check_plot_flags(args)?;
-    let named = out_format(args)?;
-    let draw = args.draw.output_with(named)?;
-    let to_stdout = args.out == "-";
-    if to_stdout && draw.formats != [segflux_plot::Format::Svg] {
-        return Err(segflux_generic::Error::BadArgument {
-            field: "out".into(),
-            text: "-".into(),
-            reason:
-                "standard output takes one text image: add `--format svg` (PDF and PNG need a file)"
-                    .into(),
-        }
-        .into());
-    }
+    let request = args.request()?;
+    request.check_fields()?;
+    let draw = request.output()?;
     let flux = args.flux.member(&args.set)?;
-    let velocity = args
-        .velocity
-        .as_deref()
-        .map(VelocityProfile::parse)
-        .transpose()?;
-    let sr = args.sr.unwrap_or(DEFAULT_PLOT_SR);
     let scene = if args.engine == crate::track_cmd::FieldEngine::Track {
-        tracked_scene(args, &flux, sr, velocity.as_ref(), &draw)?
+        tracked_scene(args, &request, &flux, &draw)?
     } else {
         if args.delta.is_some() || args.xi_max.is_some() {
             return Err("--delta and --xi-max belong to `--engine track`".into());
         }
-        exact_scene(args, &flux, sr, velocity.as_ref(), &draw)?
+        request.exact_scene(&flux, &draw)?
     };
-    if to_stdout {
-        let bytes = segflux_plot::render(&scene, segflux_plot::Format::Svg, &draw)?;
-        return Ok(String::from_utf8(bytes)?);
-    }
-    if named.is_some() {
-        // The file as named, in the format of its extension.
-        let path = segflux_plot::save_file(&scene, Path::new(&args.out), &draw)?;
-        return Ok(written(&[path]));
-    }
-    let paths = segflux_plot::save(&scene, &plot_stem(&args.out, args.what), &draw)?;
-    Ok(written(&paths))
-}
-
-/// The scene of `plot` from the exact construction.
-fn exact_scene(
-    args: &PlotArgs,
-    flux: &segflux_generic::ExprFlux,
-    sr: f64,
-    velocity: Option<&VelocityProfile>,
-    draw: &segflux_plot::Output,
-) -> Result<segflux_plot::Scene, Box<dyn std::error::Error>> {
-    Ok(match args.what {
-        PlotKind::Homogeneous => {
-            let phi0 = args
-                .phi0
-                .ok_or("`plot homogeneous` needs --phi0 X (the inflow concentration)")?;
-            segflux_plot::plots::homogeneous_scene(flux, phi0, sr, velocity, &draw.opts)?
-        }
-        PlotKind::Graded => {
-            let psi_a = args
-                .psi_a
-                .ok_or("`plot graded` needs --psi-a X (the height of the initial interface)")?;
-            segflux_plot::plots::graded_scene(flux, psi_a, sr, velocity, &draw.opts)?
-        }
-        PlotKind::Flux => segflux_plot::plots::flux_scene(flux, &draw.opts)?,
+    Ok(match request.write(&scene, &draw)? {
+        segflux_plot::Written::Stdout(svg) => svg,
+        segflux_plot::Written::Files(paths) => written(&paths),
     })
 }
 
@@ -284,35 +192,28 @@ fn exact_scene(
 /// (segflux_plot::tracked).
 fn tracked_scene(
     args: &PlotArgs,
+    request: &segflux_plot::PlotRequest,
     flux: &segflux_generic::ExprFlux,
-    sr: f64,
-    velocity: Option<&VelocityProfile>,
     draw: &segflux_plot::Output,
 ) -> Result<segflux_plot::Scene, Box<dyn std::error::Error>> {
     use segflux_generic::{Exact, Flux, Graded, Homogeneous, Model, Problem};
     use segflux_plot::panels::Sol;
-    let (inflow, problem, what): (_, Problem, String) = match args.what {
-        PlotKind::Homogeneous => {
-            let phi0 = args
-                .phi0
-                .ok_or("`plot homogeneous` needs --phi0 X (the inflow concentration)")?;
-            (
-                segflux_fv::Inflow::Homogeneous { phi0 },
-                Homogeneous::new(phi0, sr)?.into(),
-                format!("Homogeneous inflow, {}, $φ_0 = {phi0}$", flux.name()),
-            )
-        }
-        PlotKind::Graded => {
-            let psi_a = args
-                .psi_a
-                .ok_or("`plot graded` needs --psi-a X (the height of the initial interface)")?;
-            (
-                segflux_fv::Inflow::Graded { psi_a },
-                Graded::new(psi_a, sr)?.into(),
-                format!("Normally graded inflow, {}, $ψ_A = {psi_a}$", flux.name()),
-            )
-        }
-        PlotKind::Flux => return Err("`plot flux` has no --engine track: it draws F itself".into()),
+    use segflux_plot::PlotKind;
+    let sr = request.sr();
+    let velocity = request.velocity.as_ref();
+    let value = request.inflow_value()?;
+    let (inflow, problem, what): (_, Problem, String) = match (args.what, value) {
+        (PlotKind::Homogeneous, Some(phi0)) => (
+            segflux_fv::Inflow::Homogeneous { phi0 },
+            Homogeneous::new(phi0, sr)?.into(),
+            format!("Homogeneous inflow, {}, $φ_0 = {phi0}$", flux.name()),
+        ),
+        (PlotKind::Graded, Some(psi_a)) => (
+            segflux_fv::Inflow::Graded { psi_a },
+            Graded::new(psi_a, sr)?.into(),
+            format!("Normally graded inflow, {}, $ψ_A = {psi_a}$", flux.name()),
+        ),
+        _ => return Err("`plot flux` has no --engine track: it draws F itself".into()),
     };
     let xi_max = match args.xi_max {
         Some(x) => segflux_generic::error::check_positive("xi_max", x)?,
@@ -393,45 +294,4 @@ fn tracked_scene(
     Ok(segflux_plot::tracked::scene(
         &sol, &title, xi_max, velocity, &draw.opts,
     ))
-}
-
-/// The format `--out` names by its extension when `--format` is not given (as matplotlib's
-/// `savefig` takes it): `.svg`, `.pdf` or `.png`; None for no extension, a directory or
-/// standard output (then every format); another extension is an error, since it would
-/// otherwise be replaced silently.
-fn out_format(args: &PlotArgs) -> Result<Option<segflux_plot::Format>, segflux_plot::Error> {
-    let path = Path::new(&args.out);
-    if args.draw.format.is_some() || is_dir_arg(&args.out) || path.extension().is_none() {
-        return Ok(None);
-    }
-    segflux_plot::Format::from_path(path)
-        .map(Some)
-        .map_err(|_| {
-            segflux_plot::Error::Invalid(format!(
-                "cannot tell the format of `{}` from its extension: name the file .svg, .png \
-                 or .pdf, or give --format",
-                args.out
-            ))
-        })
-}
-
-/// `--out` names a directory: an existing one, or a path ending in `/`.
-fn is_dir_arg(out: &str) -> bool {
-    out.ends_with('/') || out.ends_with(std::path::MAIN_SEPARATOR) || Path::new(out).is_dir()
-}
-
-/// The path of the files without their extension: `--out` with a known extension removed,
-/// or the kind's name inside `--out` when it is a directory (exists, or ends in `/`).
-fn plot_stem(out: &str, what: PlotKind) -> PathBuf {
-    let path = Path::new(out);
-    if is_dir_arg(out) {
-        let name = what
-            .to_possible_value()
-            .map_or_else(|| "plot".to_string(), |v| v.get_name().to_string());
-        return path.join(name);
-    }
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("svg") | Some("png") | Some("pdf") => path.with_extension(""),
-        _ => path.to_path_buf(),
-    }
 }

@@ -738,7 +738,7 @@ fn flags_that_do_nothing_are_refused() {
         ]);
         assert!(
             e.contains(&format!(
-                "`{}` has no effect here: `plot flux` does not use it",
+                "`{}` has no effect here: a flux plot does not use it",
                 flag[0]
             )),
             "{e}"
@@ -799,7 +799,7 @@ fn plot_out_is_stdout_or_inside_a_directory() {
     assert!(!std::path::Path::new("-").exists() && !std::path::Path::new("-.svg").exists());
     let e = segflux_err(&["plot", "flux", "--flux", "cubic", "--out", "-"]);
     assert!(
-        e.contains("cannot read `--out -`") && e.contains("--format svg"),
+        e.contains("`--out -` writes to standard output") && e.contains("`--format svg`"),
         "{e}"
     );
 

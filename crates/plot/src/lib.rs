@@ -30,6 +30,7 @@ pub mod palette;
 pub mod panels;
 pub mod plots;
 pub mod render;
+pub mod request;
 pub mod scene;
 pub mod text;
 pub mod tracked;
@@ -39,6 +40,7 @@ pub use figures::{figure, figure_scene, FIGURES};
 pub use fit::{fit_scene, FitPlot};
 pub use plots::{plot_flux, plot_graded, plot_homogeneous};
 pub use render::{parse_style, parse_width, render, render_svg, save, save_file, Format, Output};
+pub use request::{DrawRequest, FigureRequest, PlotKind, PlotRequest, Written};
 pub use scene::Scene;
 
 use segflux_generic::error::{Naming, OwnNames};
@@ -107,6 +109,32 @@ pub enum Error {
         /// The style as given.
         style: String,
     },
+    /// A PNG resolution `dpi` outside [`request::DPI_RANGE`].
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    DpiOutOfRange {
+        /// The resolution as given.
+        dpi: f64,
+    },
+    /// A plot request without the inflow value its kind needs.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    Missing {
+        /// The field, `phi0` or `psi_a`.
+        field: &'static str,
+        /// The kind of plot, `homogeneous` or `graded`.
+        kind: &'static str,
+        /// What the field is, in words.
+        meaning: &'static str,
+    },
+    /// A plot to standard output (`out` = `-`) in a format other than SVG alone.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    StdoutNotSvg,
+    /// A plot's output path whose extension names no format, with no `format` given
+    /// ([`PlotRequest`]).
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    OutExtension {
+        /// The path as given.
+        path: String,
+    },
 }
 
 impl Error {
@@ -141,6 +169,28 @@ impl Error {
                     names.field("width")
                 )
             }
+            Error::DpiOutOfRange { dpi } => format!(
+                "{} {dpi} is outside {} to {}",
+                names.field("dpi"),
+                request::DPI_RANGE.0,
+                request::DPI_RANGE.1
+            ),
+            Error::Missing {
+                field,
+                kind,
+                meaning,
+            } => format!("a {kind} plot needs {} ({meaning})", names.field(field)),
+            Error::StdoutNotSvg => format!(
+                "{} writes to standard output, which takes one text image: add {} (PDF and \
+                 PNG need a file)",
+                names.argument("out", "-"),
+                names.argument("format", "svg")
+            ),
+            Error::OutExtension { path } => format!(
+                "cannot tell the format of `{path}` from its extension: name the file .svg, \
+                 .png or .pdf, or give {}",
+                names.field("format")
+            ),
             Error::UnknownStyle { style } => format!(
                 "unknown {} `{style}`: the styles are paper and slides",
                 names.field("style")
