@@ -202,16 +202,14 @@ fn tracked_scene(
     let sr = request.sr();
     let velocity = request.velocity.as_ref();
     let value = request.inflow_value()?;
-    let (inflow, problem, what): (_, Problem, String) = match (args.what, value) {
+    let (inflow, problem): (_, Problem) = match (args.what, value) {
         (PlotKind::Homogeneous, Some(phi0)) => (
             segflux_fv::Inflow::Homogeneous { phi0 },
             Homogeneous::new(phi0, sr)?.into(),
-            format!("Homogeneous inflow, {}, $φ_0 = {phi0}$", flux.name()),
         ),
         (PlotKind::Graded, Some(psi_a)) => (
             segflux_fv::Inflow::Graded { psi_a },
             Graded::new(psi_a, sr)?.into(),
-            format!("Normally graded inflow, {}, $ψ_A = {psi_a}$", flux.name()),
         ),
         _ => return Err("`plot flux` has no --engine track: it draws F itself".into()),
     };
@@ -256,42 +254,14 @@ fn tracked_scene(
         .into(),
         _ => e,
     })?;
-    let work = segflux_plot::tracked::sweep_work(&sol, xi_max);
-    if work > segflux_plot::tracked::MAX_PLOT_WORK {
-        // The work grows about as 1/delta^2: the delta that would bring it under the cap,
-        // with a margin of 10 % for that "about", rounded up to two digits.
-        let d = args.delta.unwrap_or(f64::NAN);
-        let x = 1.1 * d * (work as f64 / segflux_plot::tracked::MAX_PLOT_WORK as f64).sqrt();
-        let unit = 10f64.powf(x.log10().floor() - 1.0);
-        let suggest = (x / unit).ceil() * unit;
-        return Err(format!(
-            "`plot --engine track` would draw {work} front segments ({} fronts through {} \
-             strips between events), more than its cap of {}: use a larger --delta (about \
-             {suggest:.1e} or more) or a smaller --xi-max",
-            sol.fronts.len(),
-            sol.events.len(),
-            segflux_plot::tracked::MAX_PLOT_WORK
-        )
-        .into());
-    }
-    // delta as 1/N when it is one (1/1024 reads better than 0.0009765625).
-    let delta = args.delta.map_or(String::new(), |d| {
-        let n = (1.0 / d).round();
-        if n > 1.0 && (1.0 / n - d).abs() <= 4.0 * f64::EPSILON * d {
-            format!("1/{n}")
-        } else {
-            format!("{d}")
-        }
-    });
-    let title = format!(
-        "{what}, $S_r = {}$, front tracking $δ = {delta}${}",
+    let plot = segflux_plot::TrackedPlot {
+        sol: &sol,
+        flux_name: &flux.name(),
+        inflow: &inflow,
         sr,
-        velocity.map_or(String::new(), |v| format!(
-            ", physical space ({} velocity)",
-            v.name()
-        ))
-    );
-    Ok(segflux_plot::tracked::scene(
-        &sol, &title, xi_max, velocity, &draw.opts,
-    ))
+        delta: args.delta.unwrap_or(f64::NAN),
+        xi_max,
+        velocity,
+    };
+    Ok(plot.scene(&draw.opts)?)
 }

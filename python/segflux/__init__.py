@@ -29,6 +29,7 @@ for a computation that did not finish.
 from __future__ import annotations
 
 import os
+import pathlib
 from dataclasses import dataclass
 from typing import Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
@@ -82,6 +83,7 @@ __all__ = [
     "Verification",
     "VerifyCheck",
     "Wave",
+    "figure",
     "fit",
     "simulate",
     "track",
@@ -544,6 +546,28 @@ class Velocity:
         return _evaluate(self._native.z, ("psi",), psi)
 
 
+
+def _formats(format) -> Optional[str]:
+    """A ``format`` keyword as the comma-separated list segflux-plot takes."""
+    if format is None:
+        return None
+    if isinstance(format, str):
+        return format
+    return ",".join(str(f) for f in format)
+
+
+def _draw_keywords(format, width, style, title, grid, dpi) -> Dict[str, object]:
+    """The drawing keywords of ``plot`` and ``figure`` as ``_native`` takes them."""
+    return dict(format=_formats(format), width=None if width is None else str(width),
+                style=str(style), title=bool(title), grid=bool(grid), dpi=_scalar(dpi, "dpi"))
+
+
+def _plot(flux: Flux, kind: str, path, velocity=None, **kw) -> List[pathlib.Path]:
+    """Draw through ``segflux plot``'s request; the paths written."""
+    native_velocity = None if velocity is None else _velocity(velocity)._native
+    return [pathlib.Path(p) for p in
+            _native.plot(flux._native, kind, os.fspath(path), velocity=native_velocity, **kw)]
+
 def _velocity_from_state(state) -> Velocity:
     v = Velocity.__new__(Velocity)
     v._native = _native.NativeVelocity.from_state(state)
@@ -725,6 +749,45 @@ class PhysicalSolution:
         phi = np.asarray(self._solution.phi(x, psi), dtype=np.float64)
         return _profile(x, "samples", psi, phi, psi, psi, z)
 
+    def plot(self, path: Union[str, "os.PathLike[str]"], *,
+             format: Union[str, Sequence[str], None] = None, width: Optional[str] = None,
+             style: str = "paper", title: bool = False, grid: bool = False,
+             dpi: float = 300.0) -> List[pathlib.Path]:
+        """Draw this solution in physical coordinates, as ``segflux plot ... --velocity``.
+
+        The same as ``self.solution.plot(path, velocity=self.velocity, ...)``
+        (:meth:`Solution.plot`, where the keywords are described).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file, or a directory (see :meth:`Solution.plot`).
+        format, width, style, title, grid, dpi : optional
+            As for :meth:`Solution.plot`.
+
+        Returns
+        -------
+        list of pathlib.Path
+            The files written, in the order of the formats.
+
+        Raises
+        ------
+        ParameterError
+            If a keyword is out of range or ``path``'s extension names no format.
+        DataError
+            If a file or directory cannot be written.
+
+        Examples
+        --------
+        >>> import segflux, tempfile, os
+        >>> sol = segflux.Flux.family("quartic").graded(psi_a=0.5, sr=0.5)
+        >>> out = os.path.join(tempfile.mkdtemp(), "q.svg")
+        >>> [p.name for p in sol.to_physical("bagnold").plot(out)]
+        ['q.svg']
+        """
+        return self._solution.plot(path, velocity=self._velocity, format=format,
+                                   width=width, style=style, title=title, grid=grid, dpi=dpi)
+
     def waves(self, samples: int = WAVE_SAMPLES) -> List[PhysicalWave]:
         """The waves in (x, z), straight ones refined into curves.
 
@@ -862,6 +925,45 @@ class PhysicalTrack:
         p = self._track.profile(x)
         return _profile(p.xi, p.kind, p.psi, p.phi, p.psi_lo, p.psi_hi,
                         np.asarray(self._velocity.z(p.psi), dtype=np.float64))
+
+    def plot(self, path: Union[str, "os.PathLike[str]"], *,
+             format: Union[str, Sequence[str], None] = None, width: Optional[str] = None,
+             style: str = "paper", title: bool = False, grid: bool = False,
+             dpi: float = 300.0) -> List[pathlib.Path]:
+        """Draw this track in physical coordinates, as ``segflux plot ... --engine track``.
+
+        The same as ``self.track.plot(path, velocity=self.velocity, ...)``
+        (:meth:`Track.plot`).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file, or a directory (see :meth:`Track.plot`).
+        format, width, style, title, grid, dpi : optional
+            As for :meth:`Solution.plot`.
+
+        Returns
+        -------
+        list of pathlib.Path
+            The files written, in the order of the formats.
+
+        Raises
+        ------
+        ParameterError
+            If a keyword is out of range or ``path``'s extension names no format.
+        DataError
+            If a file or directory cannot be written.
+
+        Examples
+        --------
+        >>> import segflux, tempfile, os
+        >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+        >>> out = os.path.join(tempfile.mkdtemp(), "t.png")
+        >>> [p.name for p in t.to_physical("bagnold").plot(out)]
+        ['t.png']
+        """
+        return self._track.plot(path, velocity=self._velocity, format=format, width=width,
+                                style=style, title=title, grid=grid, dpi=dpi)
 
     def fronts(self, samples: int = WAVE_SAMPLES) -> List[Tuple[np.ndarray, np.ndarray]]:
         """Every front in (x, z), each refined into a curve.
@@ -1271,6 +1373,63 @@ class Flux:
         args = (_scalar(left, "left"), _scalar(right, "right"), _scalar(sr, "sr"))
         return Riemann(self._native.riemann(*args), self, args)
 
+    def plot(self, path: Union[str, "os.PathLike[str]"], *,
+             format: Union[str, Sequence[str], None] = None, width: Optional[str] = None,
+             style: str = "paper", title: bool = False, grid: bool = False,
+             dpi: float = 300.0) -> List[pathlib.Path]:
+        """Draw this flux as ``segflux plot flux`` does (SVG, PDF, PNG).
+
+        (a) -F with its maximum, inflection points, phi_C and phi_D and their chords, and
+        one image-point chord (3.6); (b) the segregation speeds (3.1) per unit S_r. The
+        files are byte for byte those of the CLI for the same arguments.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file (its extension names the format unless ``format`` is given; with
+            ``format``, one file per format with the extension replaced), or a directory (an
+            existing one, or a path ending in ``/``) to write ``flux.svg`` ... into.
+        format : str or sequence of str, optional
+            ``svg``, ``pdf`` and ``png``, as a list or comma-separated. Default: the one
+            ``path``'s extension names (as ``matplotlib.pyplot.savefig``), or all three when
+            ``path`` has no extension or is a directory.
+        width : str, optional
+            Page width with a unit: ``13cm``, ``130mm``, ``5.1in`` or ``368pt`` (4 to 60
+            cm). Default: 8.5 cm for one panel, 13 cm (the JFM text width) for two.
+        style : {"paper", "slides"}, default "paper"
+            8 pt text and 0.5 pt thinnest line, or 14 pt and 1 pt.
+        title : bool, default False
+            Draw the figure's title across the top.
+        grid : bool, default False
+            Draw grid lines at the ticks.
+        dpi : float, default 300
+            PNG resolution in dots per inch, 10 to 2400 (recorded in the file's pHYs
+            chunk).
+
+        Returns
+        -------
+        list of pathlib.Path
+            The files written, in the order of the formats.
+
+        Raises
+        ------
+        ParameterError
+            If a keyword is out of range (``width``, ``style``, ``format``, ``dpi``) or
+            ``path``'s extension names no format and ``format`` is not given.
+        DataError
+            If a file or directory cannot be written.
+
+        Examples
+        --------
+        >>> import segflux, tempfile, os
+        >>> flux = segflux.Flux.family("cubic", gamma=0.9)
+        >>> d = tempfile.mkdtemp() + "/"
+        >>> [p.name for p in flux.plot(d, format="svg,pdf")]
+        ['flux.svg', 'flux.pdf']
+        """
+        return _plot(self, "flux", path, **_draw_keywords(format, width, style, title, grid,
+                                                          dpi))
+
     def track(
         self,
         sr: float,
@@ -1634,6 +1793,71 @@ class Solution:
         segflux.PhysicalSolution(graded, non-convex-semi-shock, bagnold)
         """
         return PhysicalSolution(self, velocity)
+
+    def plot(self, path: Union[str, "os.PathLike[str]"], *, velocity=None,
+             format: Union[str, Sequence[str], None] = None, width: Optional[str] = None,
+             style: str = "paper", title: bool = False, grid: bool = False,
+             dpi: float = 300.0) -> List[pathlib.Path]:
+        """Draw this solution as ``segflux plot homogeneous|graded`` does (SVG, PDF, PNG).
+
+        The concentration as a filled contour bounded by the exact waves, the
+        characteristics, the key points (crowded ones magnified in an inset) and a legend;
+        the files are byte for byte those of the CLI for the same arguments.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file (its extension names the format unless ``format`` is given; with
+            ``format``, one file per format with the extension replaced), or a directory (an
+            existing one, or a path ending in ``/``) to write ``homogeneous.svg`` or
+            ``graded.svg`` ... into.
+        velocity : Velocity, str or os.PathLike, optional
+            Draw in physical coordinates (x, z) through this profile (the CLI's
+            ``--velocity``); default: mapped (xi, psi).
+        format : str or sequence of str, optional
+            ``svg``, ``pdf`` and ``png``, as a list or comma-separated. Default: the one
+            ``path``'s extension names (as ``matplotlib.pyplot.savefig``), or all three when
+            ``path`` has no extension or is a directory.
+        width : str, optional
+            Page width with a unit: ``13cm``, ``130mm``, ``5.1in`` or ``368pt`` (4 to 60
+            cm). Default: 8.5 cm for one panel, 13 cm (the JFM text width) for two.
+        style : {"paper", "slides"}, default "paper"
+            8 pt text and 0.5 pt thinnest line, or 14 pt and 1 pt.
+        title : bool, default False
+            Draw the figure's title across the top.
+        grid : bool, default False
+            Draw grid lines at the ticks.
+        dpi : float, default 300
+            PNG resolution in dots per inch, 10 to 2400 (recorded in the file's pHYs
+            chunk).
+
+        Returns
+        -------
+        list of pathlib.Path
+            The files written, in the order of the formats.
+
+        Raises
+        ------
+        ParameterError
+            If a keyword is out of range (``width``, ``style``, ``format``, ``dpi``) or
+            ``path``'s extension names no format and ``format`` is not given.
+        DataError
+            If a file or directory cannot be written.
+
+        Examples
+        --------
+        >>> import segflux, tempfile, os
+        >>> sol = segflux.Flux.family("quartic").graded(psi_a=0.5, sr=0.5)
+        >>> d = tempfile.mkdtemp()
+        >>> [p.name for p in sol.plot(os.path.join(d, "q.svg"), velocity="bagnold")]
+        ['q.svg']
+        >>> [p.name for p in sol.plot(os.path.join(d, "q"), format=["svg", "png"])]
+        ['q.svg', 'q.png']
+        """
+        kind, value, sr = self._args
+        key = "phi0" if kind == "homogeneous" else "psi_a"
+        return _plot(self._flux, kind, path, velocity, sr=sr, **{key: value},
+                     **_draw_keywords(format, width, style, title, grid, dpi))
 
     def to_xarray(self, xi=None, psi=None, *, nx: int = 200, npsi: int = 100):
         """The concentration field as an xarray object (xarray is an optional dependency).
@@ -2365,6 +2589,55 @@ class Track:
         """
         return PhysicalTrack(self, velocity)
 
+    def plot(self, path: Union[str, "os.PathLike[str]"], *, velocity=None,
+             format: Union[str, Sequence[str], None] = None, width: Optional[str] = None,
+             style: str = "paper", title: bool = False, grid: bool = False,
+             dpi: float = 300.0) -> List[pathlib.Path]:
+        """Draw this track from xi = 0 to ``xi_end``, as ``segflux plot ... --engine track``.
+
+        Every front of F_delta, drawn exactly (the field is piecewise constant between
+        straight fronts): the concentration in 20 bands, shock fronts thick, fan steps thin.
+        For a homogeneous or graded inflow the files are byte for byte those of
+        ``segflux plot homogeneous|graded --engine track --delta D --xi-max XI_END``.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file (its extension names the format unless ``format`` is given), or a
+            directory (an existing one, or a path ending in ``/``) to write ``track.svg``
+            ... into.
+        velocity : Velocity, str or os.PathLike, optional
+            Draw in physical coordinates (x, z) through this profile; default: mapped
+            (xi, psi).
+        format, width, style, title, grid, dpi : optional
+            As for :meth:`Solution.plot`.
+
+        Returns
+        -------
+        list of pathlib.Path
+            The files written, in the order of the formats.
+
+        Raises
+        ------
+        ParameterError
+            If a keyword is out of range, ``path``'s extension names no format, or drawing
+            every front would pass the cap of 10^8 (front, strip) pairs (track with a
+            larger ``delta`` or a smaller ``xi_end``).
+        DataError
+            If a file or directory cannot be written.
+
+        Examples
+        --------
+        >>> import segflux, tempfile, os
+        >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+        >>> [p.name for p in t.plot(os.path.join(tempfile.mkdtemp(), "t.svg"))]
+        ['t.svg']
+        """
+        native_velocity = None if velocity is None else _velocity(velocity)._native
+        return [pathlib.Path(p) for p in _native.plot_track(
+            self._native, self._flux._native, os.fspath(path), self.xi_end,
+            velocity=native_velocity, **_draw_keywords(format, width, style, title, grid, dpi))]
+
     def cell_averages(self, xi: float, edges) -> np.ndarray:
         """Exact averages of the profile at one station over cells.
 
@@ -2822,6 +3095,64 @@ def verify(grid: str = "full") -> Verification:
     """
     passed, checks = _native.verify_grid(str(grid))
     return Verification(passed=passed, checks=[VerifyCheck(**c) for c in checks])
+
+
+def figure(number: int, out_dir: Union[str, "os.PathLike[str]"] = ".", *,
+           formats: Union[str, Sequence[str]] = ("svg", "png"), width: Optional[str] = None,
+           style: str = "paper", title: bool = False, grid: bool = False,
+           dpi: float = 300.0) -> List[pathlib.Path]:
+    """Draw figure ``number`` of the paper, as ``segflux figure N`` does.
+
+    Written as ``figure_NN.svg`` (and ``.pdf``, ``.png``, those asked for) into
+    ``out_dir``, byte for byte the files of the CLI for the same arguments.
+
+    Parameters
+    ----------
+    number : int
+        3 to 13 (12 is the non-centred fan of figure 10(c); 1 and 2 are sketches with no
+        data).
+    out_dir : str or os.PathLike, default "."
+        The directory written into (made if missing).
+    formats : str or sequence of str, default ("svg", "png")
+        ``svg``, ``pdf`` and ``png``, as a list or comma-separated. (The CLI writes all
+        three by default; PDF is left out here as a notebook shows SVG and PNG.)
+    width : str, optional
+        Page width with a unit: ``13cm``, ``130mm``, ``5.1in`` or ``368pt`` (4 to 60 cm).
+        Default: 13 cm (the JFM text width) for figures with panels side by side, 8.5 cm
+        for one-panel figures.
+    style : {"paper", "slides"}, default "paper"
+        8 pt text and 0.5 pt thinnest line, or 14 pt and 1 pt.
+    title : bool, default False
+        Draw the figure's title across the top.
+    grid : bool, default False
+        Draw grid lines at the ticks.
+    dpi : float, default 300
+        PNG resolution in dots per inch, 10 to 2400.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written, in the order of ``formats``.
+
+    Raises
+    ------
+    ParameterError
+        If there is no such figure or a keyword is out of range.
+    DataError
+        If a file or directory cannot be written.
+
+    Examples
+    --------
+    >>> import segflux, tempfile
+    >>> [p.name for p in segflux.figure(10, tempfile.mkdtemp(), formats="svg")]
+    ['figure_10.svg']
+    """
+    if (isinstance(number, bool) or not isinstance(number, (int, np.integer))
+            or not 0 <= number < 2**32):
+        raise ParameterError(f"figure number {number!r}: give a figure of the paper, 3 to 13")
+    return [pathlib.Path(p) for p in
+            _native.figure(int(number), os.fspath(out_dir),
+                           **_draw_keywords(formats, width, style, title, grid, dpi))]
 
 
 def _flux_from_state(state) -> Flux:

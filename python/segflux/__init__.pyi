@@ -30,6 +30,7 @@ for a computation that did not finish.
 from __future__ import annotations
 from dataclasses import dataclass
 import os
+import pathlib
 from typing import Any, Callable, ClassVar, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 import numpy as np
 import numpy.typing as npt
@@ -591,6 +592,58 @@ class Flux:
         ['A', 'B', 'C', 'D', 'E', 'F']
         """
 
+    def plot(self, path: Union[str, os.PathLike[str]], *, format: Union[str, Sequence[str], None]=None, width: Optional[str]=None, style: str='paper', title: bool=False, grid: bool=False, dpi: float=300.0) -> List[pathlib.Path]:
+        """Draw this flux as ``segflux plot flux`` does (SVG, PDF, PNG).
+
+        (a) -F with its maximum, inflection points, phi_C and phi_D and their chords, and
+        one image-point chord (3.6); (b) the segregation speeds (3.1) per unit S_r. The
+        files are byte for byte those of the CLI for the same arguments.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file (its extension names the format unless ``format`` is given; with
+            ``format``, one file per format with the extension replaced), or a directory (an
+            existing one, or a path ending in ``/``) to write ``flux.svg`` ... into.
+        format : str or sequence of str, optional
+            ``svg``, ``pdf`` and ``png``, as a list or comma-separated. Default: the one
+            ``path``'s extension names (as ``matplotlib.pyplot.savefig``), or all three when
+            ``path`` has no extension or is a directory.
+        width : str, optional
+            Page width with a unit: ``13cm``, ``130mm``, ``5.1in`` or ``368pt`` (4 to 60
+            cm). Default: 8.5 cm for one panel, 13 cm (the JFM text width) for two.
+        style : {"paper", "slides"}, default "paper"
+            8 pt text and 0.5 pt thinnest line, or 14 pt and 1 pt.
+        title : bool, default False
+            Draw the figure's title across the top.
+        grid : bool, default False
+            Draw grid lines at the ticks.
+        dpi : float, default 300
+            PNG resolution in dots per inch, 10 to 2400 (recorded in the file's pHYs
+            chunk).
+
+        Returns
+        -------
+        list of pathlib.Path
+            The files written, in the order of the formats.
+
+        Raises
+        ------
+        ParameterError
+            If a keyword is out of range (``width``, ``style``, ``format``, ``dpi``) or
+            ``path``'s extension names no format and ``format`` is not given.
+        DataError
+            If a file or directory cannot be written.
+
+        Examples
+        --------
+        >>> import segflux, tempfile, os
+        >>> flux = segflux.Flux.family("cubic", gamma=0.9)
+        >>> d = tempfile.mkdtemp() + "/"
+        >>> [p.name for p in flux.plot(d, format="svg,pdf")]
+        ['flux.svg', 'flux.pdf']
+        """
+
     def riemann(self, left: float, right: float, sr: float) -> Riemann:
         """The exact entropy solution of a Riemann problem of (4.3) on the whole psi-line.
 
@@ -869,6 +922,64 @@ class Solution:
         >>> sol = segflux.Flux.family("cubic", gamma=0.9).graded(psi_a=0.5, sr=0.5)
         >>> [(w.name, w.kind) for w in sol.waves()][:3]
         [('AB', 'fan-edge'), ('AC', 'semi-shock'), ('BD', 'shock')]
+        """
+
+    def plot(self, path: Union[str, os.PathLike[str]], *, velocity: Union[Velocity, str, os.PathLike[str], None]=None, format: Union[str, Sequence[str], None]=None, width: Optional[str]=None, style: str='paper', title: bool=False, grid: bool=False, dpi: float=300.0) -> List[pathlib.Path]:
+        """Draw this solution as ``segflux plot homogeneous|graded`` does (SVG, PDF, PNG).
+
+        The concentration as a filled contour bounded by the exact waves, the
+        characteristics, the key points (crowded ones magnified in an inset) and a legend;
+        the files are byte for byte those of the CLI for the same arguments.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file (its extension names the format unless ``format`` is given; with
+            ``format``, one file per format with the extension replaced), or a directory (an
+            existing one, or a path ending in ``/``) to write ``homogeneous.svg`` or
+            ``graded.svg`` ... into.
+        velocity : Velocity, str or os.PathLike, optional
+            Draw in physical coordinates (x, z) through this profile (the CLI's
+            ``--velocity``); default: mapped (xi, psi).
+        format : str or sequence of str, optional
+            ``svg``, ``pdf`` and ``png``, as a list or comma-separated. Default: the one
+            ``path``'s extension names (as ``matplotlib.pyplot.savefig``), or all three when
+            ``path`` has no extension or is a directory.
+        width : str, optional
+            Page width with a unit: ``13cm``, ``130mm``, ``5.1in`` or ``368pt`` (4 to 60
+            cm). Default: 8.5 cm for one panel, 13 cm (the JFM text width) for two.
+        style : {"paper", "slides"}, default "paper"
+            8 pt text and 0.5 pt thinnest line, or 14 pt and 1 pt.
+        title : bool, default False
+            Draw the figure's title across the top.
+        grid : bool, default False
+            Draw grid lines at the ticks.
+        dpi : float, default 300
+            PNG resolution in dots per inch, 10 to 2400 (recorded in the file's pHYs
+            chunk).
+
+        Returns
+        -------
+        list of pathlib.Path
+            The files written, in the order of the formats.
+
+        Raises
+        ------
+        ParameterError
+            If a keyword is out of range (``width``, ``style``, ``format``, ``dpi``) or
+            ``path``'s extension names no format and ``format`` is not given.
+        DataError
+            If a file or directory cannot be written.
+
+        Examples
+        --------
+        >>> import segflux, tempfile, os
+        >>> sol = segflux.Flux.family("quartic").graded(psi_a=0.5, sr=0.5)
+        >>> d = tempfile.mkdtemp()
+        >>> [p.name for p in sol.plot(os.path.join(d, "q.svg"), velocity="bagnold")]
+        ['q.svg']
+        >>> [p.name for p in sol.plot(os.path.join(d, "q"), format=["svg", "png"])]
+        ['q.svg', 'q.png']
         """
 
     def to_physical(self, velocity: Union[Velocity, str, os.PathLike[str]]) -> PhysicalSolution:
@@ -1475,6 +1586,48 @@ class Track:
         [2, 16]
         """
 
+    def plot(self, path: Union[str, os.PathLike[str]], *, velocity: Union[Velocity, str, os.PathLike[str], None]=None, format: Union[str, Sequence[str], None]=None, width: Optional[str]=None, style: str='paper', title: bool=False, grid: bool=False, dpi: float=300.0) -> List[pathlib.Path]:
+        """Draw this track from xi = 0 to ``xi_end``, as ``segflux plot ... --engine track``.
+
+        Every front of F_delta, drawn exactly (the field is piecewise constant between
+        straight fronts): the concentration in 20 bands, shock fronts thick, fan steps thin.
+        For a homogeneous or graded inflow the files are byte for byte those of
+        ``segflux plot homogeneous|graded --engine track --delta D --xi-max XI_END``.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file (its extension names the format unless ``format`` is given), or a
+            directory (an existing one, or a path ending in ``/``) to write ``track.svg``
+            ... into.
+        velocity : Velocity, str or os.PathLike, optional
+            Draw in physical coordinates (x, z) through this profile; default: mapped
+            (xi, psi).
+        format, width, style, title, grid, dpi : optional
+            As for :meth:`Solution.plot`.
+
+        Returns
+        -------
+        list of pathlib.Path
+            The files written, in the order of the formats.
+
+        Raises
+        ------
+        ParameterError
+            If a keyword is out of range, ``path``'s extension names no format, or drawing
+            every front would pass the cap of 10^8 (front, strip) pairs (track with a
+            larger ``delta`` or a smaller ``xi_end``).
+        DataError
+            If a file or directory cannot be written.
+
+        Examples
+        --------
+        >>> import segflux, tempfile, os
+        >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+        >>> [p.name for p in t.plot(os.path.join(tempfile.mkdtemp(), "t.svg"))]
+        ['t.svg']
+        """
+
     def to_physical(self, velocity: Union[Velocity, str, os.PathLike[str]]) -> PhysicalTrack:
         """This track in physical coordinates (x, z) through a velocity profile, (4.2).
 
@@ -1913,6 +2066,40 @@ class PhysicalSolution:
         True
         """
 
+    def plot(self, path: Union[str, os.PathLike[str]], *, format: Union[str, Sequence[str], None]=None, width: Optional[str]=None, style: str='paper', title: bool=False, grid: bool=False, dpi: float=300.0) -> List[pathlib.Path]:
+        """Draw this solution in physical coordinates, as ``segflux plot ... --velocity``.
+
+        The same as ``self.solution.plot(path, velocity=self.velocity, ...)``
+        (:meth:`Solution.plot`, where the keywords are described).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file, or a directory (see :meth:`Solution.plot`).
+        format, width, style, title, grid, dpi : optional
+            As for :meth:`Solution.plot`.
+
+        Returns
+        -------
+        list of pathlib.Path
+            The files written, in the order of the formats.
+
+        Raises
+        ------
+        ParameterError
+            If a keyword is out of range or ``path``'s extension names no format.
+        DataError
+            If a file or directory cannot be written.
+
+        Examples
+        --------
+        >>> import segflux, tempfile, os
+        >>> sol = segflux.Flux.family("quartic").graded(psi_a=0.5, sr=0.5)
+        >>> out = os.path.join(tempfile.mkdtemp(), "q.svg")
+        >>> [p.name for p in sol.to_physical("bagnold").plot(out)]
+        ['q.svg']
+        """
+
     def waves(self, samples: int=48) -> List[PhysicalWave]:
         """The waves in (x, z), straight ones refined into curves.
 
@@ -2028,6 +2215,40 @@ class PhysicalTrack:
         >>> p = t.to_physical("plug").profile(0.0)
         >>> p.z.tolist()
         [0.25, 0.75]
+        """
+
+    def plot(self, path: Union[str, os.PathLike[str]], *, format: Union[str, Sequence[str], None]=None, width: Optional[str]=None, style: str='paper', title: bool=False, grid: bool=False, dpi: float=300.0) -> List[pathlib.Path]:
+        """Draw this track in physical coordinates, as ``segflux plot ... --engine track``.
+
+        The same as ``self.track.plot(path, velocity=self.velocity, ...)``
+        (:meth:`Track.plot`).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file, or a directory (see :meth:`Track.plot`).
+        format, width, style, title, grid, dpi : optional
+            As for :meth:`Solution.plot`.
+
+        Returns
+        -------
+        list of pathlib.Path
+            The files written, in the order of the formats.
+
+        Raises
+        ------
+        ParameterError
+            If a keyword is out of range or ``path``'s extension names no format.
+        DataError
+            If a file or directory cannot be written.
+
+        Examples
+        --------
+        >>> import segflux, tempfile, os
+        >>> t = segflux.Flux.family("cubic", gamma=0.9).track(sr=0.5, delta=1/64, xi_end=3, psi_a=0.5)
+        >>> out = os.path.join(tempfile.mkdtemp(), "t.png")
+        >>> [p.name for p in t.to_physical("bagnold").plot(out)]
+        ['t.png']
         """
 
     def fronts(self, samples: int=48) -> List[Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]]:
@@ -2306,6 +2527,54 @@ class Verification:
     """
     passed: bool
     checks: List[VerifyCheck]
+
+def figure(number: int, out_dir: Union[str, os.PathLike[str]]='.', *, formats: Union[str, Sequence[str]]=('svg', 'png'), width: Optional[str]=None, style: str='paper', title: bool=False, grid: bool=False, dpi: float=300.0) -> List[pathlib.Path]:
+    """Draw figure ``number`` of the paper, as ``segflux figure N`` does.
+
+    Written as ``figure_NN.svg`` (and ``.pdf``, ``.png``, those asked for) into
+    ``out_dir``, byte for byte the files of the CLI for the same arguments.
+
+    Parameters
+    ----------
+    number : int
+        3 to 13 (12 is the non-centred fan of figure 10(c); 1 and 2 are sketches with no
+        data).
+    out_dir : str or os.PathLike, default "."
+        The directory written into (made if missing).
+    formats : str or sequence of str, default ("svg", "png")
+        ``svg``, ``pdf`` and ``png``, as a list or comma-separated. (The CLI writes all
+        three by default; PDF is left out here as a notebook shows SVG and PNG.)
+    width : str, optional
+        Page width with a unit: ``13cm``, ``130mm``, ``5.1in`` or ``368pt`` (4 to 60 cm).
+        Default: 13 cm (the JFM text width) for figures with panels side by side, 8.5 cm
+        for one-panel figures.
+    style : {"paper", "slides"}, default "paper"
+        8 pt text and 0.5 pt thinnest line, or 14 pt and 1 pt.
+    title : bool, default False
+        Draw the figure's title across the top.
+    grid : bool, default False
+        Draw grid lines at the ticks.
+    dpi : float, default 300
+        PNG resolution in dots per inch, 10 to 2400.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written, in the order of ``formats``.
+
+    Raises
+    ------
+    ParameterError
+        If there is no such figure or a keyword is out of range.
+    DataError
+        If a file or directory cannot be written.
+
+    Examples
+    --------
+    >>> import segflux, tempfile
+    >>> [p.name for p in segflux.figure(10, tempfile.mkdtemp(), formats="svg")]
+    ['figure_10.svg']
+    """
 
 def verify(grid: str='full') -> Verification:
     """The generic engine against every closed form of the cubic family (``segflux verify``).

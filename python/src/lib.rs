@@ -15,9 +15,10 @@ use segflux_generic::{
 mod errors;
 mod fit;
 mod mixture;
+mod plot;
 mod riemann;
-mod sweep;
 mod simulate;
+mod sweep;
 mod track;
 mod velocity;
 mod verify;
@@ -638,6 +639,10 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<velocity::NativeVelocity>()?;
     m.add_class::<mixture::NativeMixture>()?;
     m.add_function(wrap_pyfunction!(fit_family, m)?)?;
+    m.add_function(wrap_pyfunction!(plot::plot, m)?)?;
+    m.add_function(wrap_pyfunction!(plot::plot_track, m)?)?;
+    m.add_function(wrap_pyfunction!(plot::figure, m)?)?;
+    m.add_function(wrap_pyfunction!(plot::plot_error_cases, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_study, m)?)?;
     m.add_function(wrap_pyfunction!(verify::verify_grid, m)?)?;
     errors::register(m)?;

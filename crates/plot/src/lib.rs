@@ -40,7 +40,7 @@ pub use figures::{figure, figure_scene, FIGURES};
 pub use fit::{fit_scene, FitPlot};
 pub use plots::{plot_flux, plot_graded, plot_homogeneous};
 pub use render::{parse_style, parse_width, render, render_svg, save, save_file, Format, Output};
-pub use request::{DrawRequest, FigureRequest, PlotKind, PlotRequest, Written};
+pub use request::{DrawRequest, FigureRequest, PlotKind, PlotRequest, TrackedPlot, Written};
 pub use scene::Scene;
 
 use segflux_generic::error::{Naming, OwnNames};
@@ -125,6 +125,19 @@ pub enum Error {
         /// What the field is, in words.
         meaning: &'static str,
     },
+    /// Drawing every front of a tracked solution would pass
+    /// [`tracked::MAX_PLOT_WORK`] (front, strip) pairs.
+    #[error("{}", self.named(&OwnNames).unwrap_or_default())]
+    TooMuchWork {
+        /// The (front, strip) pairs the drawing would visit.
+        work: u128,
+        /// The fronts.
+        fronts: usize,
+        /// The events (strips between them).
+        events: usize,
+        /// A node spacing that would fit, with a margin.
+        suggest_delta: f64,
+    },
     /// A plot to standard output (`out` = `-`) in a format other than SVG alone.
     #[error("{}", self.named(&OwnNames).unwrap_or_default())]
     StdoutNotSvg,
@@ -180,6 +193,19 @@ impl Error {
                 kind,
                 meaning,
             } => format!("a {kind} plot needs {} ({meaning})", names.field(field)),
+            Error::TooMuchWork {
+                work,
+                fronts,
+                events,
+                suggest_delta,
+            } => format!(
+                "drawing the tracked solution would draw {work} front segments ({fronts} \
+                 fronts through {events} strips between events), more than its cap of {}: use \
+                 a larger {} (about {suggest_delta:.1e} or more) or a smaller {}",
+                tracked::MAX_PLOT_WORK,
+                names.field("delta"),
+                names.field("xi_max")
+            ),
             Error::StdoutNotSvg => format!(
                 "{} writes to standard output, which takes one text image: add {} (PDF and \
                  PNG need a file)",

@@ -100,6 +100,9 @@ pub enum PlotKind {
     Graded,
     /// The flux curve, its key points and the segregation velocities (3.1).
     Flux,
+    /// A front-tracked solution from any inflow, drawn by [`TrackedPlot`] (its inflow,
+    /// S_r and delta are the track's).
+    Track,
 }
 
 impl PlotKind {
@@ -110,6 +113,7 @@ impl PlotKind {
             PlotKind::Homogeneous => "homogeneous",
             PlotKind::Graded => "graded",
             PlotKind::Flux => "flux",
+            PlotKind::Track => "track",
         }
     }
 }
@@ -178,6 +182,14 @@ impl PlotRequest {
                     ("velocity", self.velocity.is_some()),
                 ],
             ),
+            PlotKind::Track => (
+                "track",
+                &[
+                    ("phi0", self.phi0.is_some()),
+                    ("psi_a", self.psi_a.is_some()),
+                    ("sr", self.sr.is_some()),
+                ],
+            ),
         };
         match unused.iter().find(|(_, given)| *given) {
             Some((field, _)) => Err(segflux_generic::Error::IgnoredArgument {
@@ -190,7 +202,7 @@ impl PlotRequest {
     }
 
     /// The inflow value the kind needs: `phi0` (homogeneous) or `psi_a` (graded); an error
-    /// naming it when it is missing, None for a flux plot.
+    /// naming it when it is missing, None for a flux or track plot.
     pub fn inflow_value(&self) -> Result<Option<f64>> {
         match self.kind {
             PlotKind::Homogeneous => self.phi0.map(Some).ok_or(Error::Missing {
@@ -203,7 +215,7 @@ impl PlotRequest {
                 kind: "graded",
                 meaning: "the height of the initial interface",
             }),
-            PlotKind::Flux => Ok(None),
+            PlotKind::Flux | PlotKind::Track => Ok(None),
         }
     }
 
@@ -217,7 +229,8 @@ impl PlotRequest {
         Ok(draw)
     }
 
-    /// The scene of the exact construction (or of the flux itself).
+    /// The scene of the exact construction (or of the flux itself); a track plot has
+    /// none (its scene is [`TrackedPlot::scene`]).
     pub fn exact_scene(&self, flux: &ExprFlux, out: &Output) -> Result<Scene> {
         let v = self.velocity.as_ref();
         match (self.kind, self.inflow_value()?) {
@@ -227,7 +240,12 @@ impl PlotRequest {
             (PlotKind::Graded, Some(psi_a)) => {
                 crate::plots::graded_scene(flux, psi_a, self.sr(), v, &out.opts)
             }
-            _ => crate::plots::flux_scene(flux, &out.opts),
+            (PlotKind::Flux, _) => crate::plots::flux_scene(flux, &out.opts),
+            _ => Err(Error::Invalid(
+                "a track plot is drawn from its tracked solution (TrackedPlot), not from the \
+                 exact construction"
+                    .into(),
+            )),
         }
     }
 
@@ -294,6 +312,87 @@ impl PlotRequest {
 /// `out` names a directory: an existing one, or a path ending in `/`.
 fn is_dir(out: &str) -> bool {
     out.ends_with('/') || out.ends_with(std::path::MAIN_SEPARATOR) || Path::new(out).is_dir()
+}
+
+/// A front-tracked solution drawn as `plot graded|homogeneous --engine track` draws it:
+/// [`TrackedPlot::scene`] refuses a drawing over [`crate::tracked::MAX_PLOT_WORK`] and titles
+/// the picture by the inflow, S_r and delta.
+#[derive(Debug, Clone, Copy)]
+pub struct TrackedPlot<'a> {
+    /// The tracked solution.
+    pub sol: &'a segflux_track::TrackSolution,
+    /// The name of the flux F_delta interpolates.
+    pub flux_name: &'a str,
+    /// The inflow it was tracked from.
+    pub inflow: &'a segflux_generic::Inflow,
+    /// The segregation number it was tracked with.
+    pub sr: f64,
+    /// The node spacing of F_delta.
+    pub delta: f64,
+    /// Downstream end of the picture.
+    pub xi_max: f64,
+    /// Draw in physical (x, z) through this profile; None: mapped (xi, psi).
+    pub velocity: Option<&'a VelocityProfile>,
+}
+
+impl TrackedPlot<'_> {
+    /// The scene, or [`Error::TooMuchWork`] (with the delta that would fit) when drawing
+    /// every front would pass [`crate::tracked::MAX_PLOT_WORK`].
+    pub fn scene(&self, opts: &Options) -> Result<Scene> {
+        use crate::tracked::MAX_PLOT_WORK;
+        let work = crate::tracked::sweep_work(self.sol, self.xi_max);
+        if work > MAX_PLOT_WORK {
+            // The work grows about as 1/delta^2: the delta that would bring it under the
+            // cap, with a margin of 10 % for that "about", rounded up to two digits.
+            let x = 1.1 * self.delta * (work as f64 / MAX_PLOT_WORK as f64).sqrt();
+            let unit = 10f64.powf(x.log10().floor() - 1.0);
+            return Err(Error::TooMuchWork {
+                work,
+                fronts: self.sol.fronts.len(),
+                events: self.sol.events.len(),
+                suggest_delta: (x / unit).ceil() * unit,
+            });
+        }
+        Ok(crate::tracked::scene(
+            self.sol,
+            &self.title(),
+            self.xi_max,
+            self.velocity,
+            opts,
+        ))
+    }
+
+    /// The title: the inflow, S_r, delta (as 1/N when it is one) and the space.
+    pub fn title(&self) -> String {
+        let name = self.flux_name;
+        let what = match self.inflow {
+            segflux_generic::Inflow::Homogeneous { phi0 } => {
+                format!("Homogeneous inflow, {name}, $φ_0 = {phi0}$")
+            }
+            segflux_generic::Inflow::Graded { psi_a } => {
+                format!("Normally graded inflow, {name}, $ψ_A = {psi_a}$")
+            }
+            segflux_generic::Inflow::Layers(_) => format!("Layered inflow, {name}"),
+            segflux_generic::Inflow::Formula(f) => format!("Inflow $φ = {f}$, {name}"),
+            _ => format!("Tabulated inflow, {name}"),
+        };
+        // delta as 1/N when it is one (1/1024 reads better than 0.0009765625).
+        let d = self.delta;
+        let n = (1.0 / d).round();
+        let delta = if n > 1.0 && (1.0 / n - d).abs() <= 4.0 * f64::EPSILON * d {
+            format!("1/{n}")
+        } else {
+            format!("{d}")
+        };
+        format!(
+            "{what}, $S_r = {}$, front tracking $δ = {delta}${}",
+            self.sr,
+            self.velocity.map_or(String::new(), |v| format!(
+                ", physical space ({} velocity)",
+                v.name()
+            ))
+        )
+    }
 }
 
 /// One of the paper's figures, written as `figure_NN.<ext>` into `dir` in each format of
