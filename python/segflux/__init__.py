@@ -558,8 +558,8 @@ def _formats(format) -> Optional[str]:
 
 def _draw_keywords(format, width, style, title, grid, dpi) -> Dict[str, object]:
     """The drawing keywords of ``plot`` and ``figure`` as ``_native`` takes them."""
-    return dict(format=_formats(format), width=None if width is None else str(width),
-                style=str(style), title=bool(title), grid=bool(grid), dpi=_scalar(dpi, "dpi"))
+    return dict(draw_state=(_formats(format), None if width is None else str(width),
+                            str(style), bool(title), bool(grid), _scalar(dpi, "dpi")))
 
 
 def _plot(flux: Flux, kind: str, path, velocity=None, **kw) -> List[pathlib.Path]:

@@ -39,15 +39,12 @@ pub(crate) fn plot_to_py(e: segflux_plot::Error) -> PyErr {
     }
 }
 
+/// The drawing keywords as plain values: (format, width, style, title, grid, dpi), the
+/// fields of `DrawRequest`.
+type DrawState = (Option<String>, Option<String>, String, bool, bool, f64);
+
 /// The request of the drawing keywords.
-fn draw(
-    format: Option<String>,
-    width: Option<String>,
-    style: String,
-    title: bool,
-    grid: bool,
-    dpi: f64,
-) -> DrawRequest {
+fn draw((format, width, style, title, grid, dpi): DrawState) -> DrawRequest {
     DrawRequest {
         format,
         width,
@@ -58,6 +55,25 @@ fn draw(
     }
 }
 
+/// Refuse `-` (standard output): a Python call writes files.
+fn file_target(out: &str) -> PyResult<()> {
+    if out == "-" {
+        return Err(Class::Parameter.err(
+            "path `-` (standard output) is the command line's: give a file name or a \
+             directory",
+        ));
+    }
+    Ok(())
+}
+
+/// The paths of what was written.
+fn files(w: Written) -> PyResult<Vec<String>> {
+    match w {
+        Written::Files(p) => Ok(paths(p)),
+        Written::Stdout(_) => Err(Class::Segflux.err("standard output is not a file")),
+    }
+}
+
 fn paths(p: Vec<PathBuf>) -> Vec<String> {
     p.into_iter().map(|p| p.display().to_string()).collect()
 }
@@ -65,25 +81,19 @@ fn paths(p: Vec<PathBuf>) -> Vec<String> {
 /// Draw a flux (`kind` = `flux`) or one of its exact solutions (`homogeneous` with
 /// `phi0`, `graded` with `psi_a`) to `out`, as `segflux plot KIND` does; the paths written.
 #[pyfunction]
-#[pyo3(signature = (flux, kind, out, phi0=None, psi_a=None, sr=None, velocity=None,
-    format=None, width=None, style="paper".to_string(), title=false, grid=false,
-    dpi=segflux_plot::render::DEFAULT_DPI))]
+#[pyo3(signature = (flux, kind, out, draw_state, phi0=None, psi_a=None, sr=None,
+    velocity=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn plot(
     py: Python<'_>,
     flux: PyRef<'_, NativeFlux>,
     kind: &str,
     out: String,
+    draw_state: DrawState,
     phi0: Option<f64>,
     psi_a: Option<f64>,
     sr: Option<f64>,
     velocity: Option<PyRef<'_, NativeVelocity>>,
-    format: Option<String>,
-    width: Option<String>,
-    style: String,
-    title: bool,
-    grid: bool,
-    dpi: f64,
 ) -> PyResult<Vec<String>> {
     let kind = match kind {
         "homogeneous" => PlotKind::Homogeneous,
@@ -95,12 +105,7 @@ pub(crate) fn plot(
             )))
         }
     };
-    if out == "-" {
-        return Err(Class::Parameter.err(
-            "path `-` (standard output) is the command line's: give a file name or a \
-             directory",
-        ));
-    }
+    file_target(&out)?;
     let request = PlotRequest {
         kind,
         phi0,
@@ -108,21 +113,16 @@ pub(crate) fn plot(
         sr,
         velocity: velocity.map(|v| v.v.clone()),
         out,
-        draw: draw(format, width, style, title, grid, dpi),
+        draw: draw(draw_state),
     };
     let f = &flux.flux;
-    match py.detach(|| request.run(f)).map_err(plot_to_py)? {
-        Written::Files(p) => Ok(paths(p)),
-        Written::Stdout(_) => Err(Class::Segflux.err("standard output is not a file")),
-    }
+    files(py.detach(|| request.run(f)).map_err(plot_to_py)?)
 }
 
 /// Draw a front-tracked solution of `flux` over the whole track (to its xi_end), as
 /// `segflux plot graded|homogeneous --engine track` does; the paths written.
 #[pyfunction]
-#[pyo3(signature = (track, flux, out, xi_end, velocity=None, format=None, width=None,
-    style="paper".to_string(), title=false, grid=false,
-    dpi=segflux_plot::render::DEFAULT_DPI))]
+#[pyo3(signature = (track, flux, out, xi_end, draw_state, velocity=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn plot_track(
     py: Python<'_>,
@@ -130,13 +130,8 @@ pub(crate) fn plot_track(
     flux: PyRef<'_, NativeFlux>,
     out: String,
     xi_end: f64,
+    draw_state: DrawState,
     velocity: Option<PyRef<'_, NativeVelocity>>,
-    format: Option<String>,
-    width: Option<String>,
-    style: String,
-    title: bool,
-    grid: bool,
-    dpi: f64,
 ) -> PyResult<Vec<String>> {
     if out == "-" {
         return Err(Class::Parameter.err(
@@ -147,7 +142,7 @@ pub(crate) fn plot_track(
     let velocity = velocity.map(|v| v.v.clone());
     let request = PlotRequest {
         velocity: velocity.clone(),
-        draw: draw(format, width, style, title, grid, dpi),
+        draw: draw(draw_state),
         ..PlotRequest::new(PlotKind::Track, out)
     };
     let name = segflux_generic::Flux::name(&flux.flux);
@@ -167,33 +162,23 @@ pub(crate) fn plot_track(
         .scene(&output.opts)?;
         request.write(&scene, &output)
     };
-    match py.detach(run).map_err(plot_to_py)? {
-        Written::Files(p) => Ok(paths(p)),
-        Written::Stdout(_) => Err(Class::Segflux.err("standard output is not a file")),
-    }
+    files(py.detach(run).map_err(plot_to_py)?)
 }
 
 /// Draw figure `number` of the paper into `dir`, as `segflux figure` does; the paths
 /// written.
 #[pyfunction]
-#[pyo3(signature = (number, dir, format=None, width=None, style="paper".to_string(),
-    title=false, grid=false, dpi=segflux_plot::render::DEFAULT_DPI))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (number, dir, draw_state))]
 pub(crate) fn figure(
     py: Python<'_>,
     number: u32,
     dir: String,
-    format: Option<String>,
-    width: Option<String>,
-    style: String,
-    title: bool,
-    grid: bool,
-    dpi: f64,
+    draw_state: DrawState,
 ) -> PyResult<Vec<String>> {
     let request = FigureRequest {
         number,
         dir: PathBuf::from(dir),
-        draw: draw(format, width, style, title, grid, dpi),
+        draw: draw(draw_state),
     };
     py.detach(|| request.run()).map(paths).map_err(plot_to_py)
 }
