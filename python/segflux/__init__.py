@@ -1258,7 +1258,7 @@ class Flux:
             return self._native.image_point(float(v))
         return _evaluate(self._native.image_points, ("phi",), phi)
 
-    def homogeneous(self, phi0: float, sr: float) -> Solution:
+    def homogeneous(self, phi0: float, sr: float, *, path: str = "generic") -> Solution:
         """The exact solution for homogeneous inflow phi = phi0 (section 5).
 
         Parameters
@@ -1267,6 +1267,10 @@ class Flux:
             The inflow concentration of small particles, in (0, 1), (5.1).
         sr : float
             The segregation number S_r > 0, (2.19).
+        path : {"generic", "closed-form"}, default "generic"
+            The engine, as the CLI's ``--path``: the generic construction (any flux of the
+            class), or the closed forms of the cubic (3.4) (a ``FluxError`` for another
+            flux).
 
         Returns
         -------
@@ -1294,9 +1298,10 @@ class Flux:
         0.0
         """
         phi0, sr = float(phi0), float(sr)
-        return Solution(self._native.homogeneous(phi0, sr), self, ("homogeneous", phi0, sr))
+        native = self._native.homogeneous(phi0, sr, str(path))
+        return Solution(native, self, ("homogeneous", phi0, sr, str(path)))
 
-    def graded(self, psi_a: float, sr: float) -> Solution:
+    def graded(self, psi_a: float, sr: float, *, path: str = "generic") -> Solution:
         """The exact solution for normally graded inflow, section 6.
 
         Large particles (phi = 0) below psi_A, small ones (phi = 1) above, (6.1).
@@ -1307,6 +1312,10 @@ class Flux:
             The height of the inflow's jump in psi, in (0, 1).
         sr : float
             The segregation number S_r > 0, (2.19).
+        path : {"generic", "closed-form"}, default "generic"
+            The engine, as the CLI's ``--path``: the generic construction (any flux of the
+            class), or the closed forms of the cubic (3.4) (a ``FluxError`` for another
+            flux).
 
         Returns
         -------
@@ -1332,9 +1341,14 @@ class Flux:
         'non-convex-semi-shock'
         >>> sorted(sol.points)
         ['A', 'B', 'C', 'D', 'E', 'F']
+        >>> # `segflux graded --flux cubic --set gamma=0.9 --psi-a 0.5 --sr 0.5 --path closed-form`
+        >>> closed = segflux.Flux.family("cubic", gamma=0.9).graded(0.5, 0.5, path="closed-form")
+        >>> closed.path, closed.regime
+        ('closed-form', 'non-convex-semi-shock')
         """
         psi_a, sr = float(psi_a), float(sr)
-        return Solution(self._native.graded(psi_a, sr), self, ("graded", psi_a, sr))
+        native = self._native.graded(psi_a, sr, str(path))
+        return Solution(native, self, ("graded", psi_a, sr, str(path)))
 
     def riemann(self, left: float, right: float, sr: float) -> Riemann:
         """The exact entropy solution of a Riemann problem of (4.3) on the whole psi-line.
@@ -1572,6 +1586,8 @@ class Solution:
         The structure, as the JSON names it.
     problem : str
         ``homogeneous`` or ``graded``.
+    path : str
+        The engine that built it, ``generic`` or ``closed-form``.
     points : dict of str to (float, float)
         The key points that exist, ``{"A": (xi, psi), ...}``.
     quantities : dict of str to float or None
@@ -1612,6 +1628,11 @@ class Solution:
         ``non-convex``, ``non-convex-semi-shock`` or ``non-convex-pinched`` (graded).
         """
         return self._native.regime
+
+    @property
+    def path(self) -> str:
+        """The engine that built it: ``generic`` or ``closed-form`` (the JSON's ``path``)."""
+        return self._native.path
 
     @property
     def problem(self) -> str:
@@ -1854,7 +1875,7 @@ class Solution:
         >>> [p.name for p in sol.plot(os.path.join(d, "q"), format=["svg", "png"])]
         ['q.svg', 'q.png']
         """
-        kind, value, sr = self._args
+        kind, value, sr = self._args[:3]
         key = "phi0" if kind == "homogeneous" else "psi_a"
         return _plot(self._flux, kind, path, velocity, sr=sr, **{key: value},
                      **_draw_keywords(format, width, style, title, grid, dpi))
@@ -1895,7 +1916,7 @@ class Solution:
         """
         xs = _axis(xi, nx, self.xi_extent() if xi is None else 0.0, "xi")
         ps = _axis(psi, npsi, 1.0, "psi")
-        kind, value, sr = self._args
+        kind, value, sr = self._args[:3]
         attrs = {**_flux_attrs(self._flux), "problem": kind,
                  ("phi0" if kind == "homogeneous" else "psi_a"): value, "sr": sr,
                  "regime": self.regime}
@@ -3159,8 +3180,9 @@ def _flux_from_state(state) -> Flux:
     return Flux(_native.NativeFlux.from_state(state))
 
 
-def _solution_from_state(flux: Flux, problem: str, value: float, sr: float) -> Solution:
-    return getattr(flux, problem)(value, sr)
+def _solution_from_state(flux: Flux, problem: str, value: float, sr: float,
+                         path: str = "generic") -> Solution:
+    return getattr(flux, problem)(value, sr, path=path)
 
 
 def _riemann_from_state(flux: Flux, left: float, right: float, sr: float) -> Riemann:

@@ -518,7 +518,7 @@ class Flux:
         [nan, 0.555556]
         """
 
-    def homogeneous(self, phi0: float, sr: float) -> Solution:
+    def homogeneous(self, phi0: float, sr: float, *, path: str='generic') -> Solution:
         """The exact solution for homogeneous inflow phi = phi0 (section 5).
 
         Parameters
@@ -527,6 +527,10 @@ class Flux:
             The inflow concentration of small particles, in (0, 1), (5.1).
         sr : float
             The segregation number S_r > 0, (2.19).
+        path : {"generic", "closed-form"}, default "generic"
+            The engine, as the CLI's ``--path``: the generic construction (any flux of the
+            class), or the closed forms of the cubic (3.4) (a ``FluxError`` for another
+            flux).
 
         Returns
         -------
@@ -554,7 +558,7 @@ class Flux:
         0.0
         """
 
-    def graded(self, psi_a: float, sr: float) -> Solution:
+    def graded(self, psi_a: float, sr: float, *, path: str='generic') -> Solution:
         """The exact solution for normally graded inflow, section 6.
 
         Large particles (phi = 0) below psi_A, small ones (phi = 1) above, (6.1).
@@ -565,6 +569,10 @@ class Flux:
             The height of the inflow's jump in psi, in (0, 1).
         sr : float
             The segregation number S_r > 0, (2.19).
+        path : {"generic", "closed-form"}, default "generic"
+            The engine, as the CLI's ``--path``: the generic construction (any flux of the
+            class), or the closed forms of the cubic (3.4) (a ``FluxError`` for another
+            flux).
 
         Returns
         -------
@@ -590,6 +598,10 @@ class Flux:
         'non-convex-semi-shock'
         >>> sorted(sol.points)
         ['A', 'B', 'C', 'D', 'E', 'F']
+        >>> # `segflux graded --flux cubic --set gamma=0.9 --psi-a 0.5 --sr 0.5 --path closed-form`
+        >>> closed = segflux.Flux.family("cubic", gamma=0.9).graded(0.5, 0.5, path="closed-form")
+        >>> closed.path, closed.regime
+        ('closed-form', 'non-convex-semi-shock')
         """
 
     def plot(self, path: Union[str, os.PathLike[str]], *, format: Union[str, Sequence[str], None]=None, width: Optional[str]=None, style: str='paper', title: bool=False, grid: bool=False, dpi: float=300.0) -> List[pathlib.Path]:
@@ -757,6 +769,8 @@ class Solution:
         The structure, as the JSON names it.
     problem : str
         ``homogeneous`` or ``graded``.
+    path : str
+        The engine that built it, ``generic`` or ``closed-form``.
     points : dict of str to (float, float)
         The key points that exist, ``{"A": (xi, psi), ...}``.
     quantities : dict of str to float or None
@@ -783,6 +797,10 @@ class Solution:
         ``three-shock``, ``semi-shock`` or ``fan`` (homogeneous); ``convex``,
         ``non-convex``, ``non-convex-semi-shock`` or ``non-convex-pinched`` (graded).
         """
+
+    @property
+    def path(self) -> str:
+        """The engine that built it: ``generic`` or ``closed-form`` (the JSON's ``path``)."""
 
     @property
     def problem(self) -> str:

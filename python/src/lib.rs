@@ -25,7 +25,10 @@ mod verify;
 
 pub(crate) use errors::{fv_to_py, to_py, DataError, FitError, NumericalError, ParameterError};
 
-type Shared = Arc<Model<ExprFlux>>;
+/// The engine behind a model: the generic constructions, or the closed forms of the cubic
+/// (segflux-cubic), as the CLI's `--path` chooses.
+type DynEngine = Box<dyn segflux_generic::Engine + Send + Sync>;
+type Shared = Arc<Model<DynEngine>>;
 pub(crate) type Array<'py> = Bound<'py, PyArray1<f64>>;
 /// A declared parameter as plain values: (name, default, min, max, description).
 type ParameterState = (String, f64, Option<f64>, Option<f64>, Option<String>);
@@ -63,7 +66,7 @@ pub(crate) fn settings(params: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(Stri
 
 fn build(family: &FluxFamily, params: Option<&Bound<'_, PyDict>>) -> PyResult<NativeFlux> {
     let member = family.instantiate(&settings(params)?).map_err(to_py)?;
-    let model = Model::new(member.clone()).map_err(to_py)?;
+    let model = Model::new(Box::new(member.clone()) as DynEngine).map_err(to_py)?;
     Ok(NativeFlux {
         model: Arc::new(model),
         flux: member,
@@ -157,7 +160,7 @@ impl NativeFlux {
         };
         let family = FluxFamily::from_spec(spec).map_err(to_py)?;
         let member = family.instantiate(&values).map_err(to_py)?;
-        let model = Model::new(member.clone()).map_err(to_py)?;
+        let model = Model::new(Box::new(member.clone()) as DynEngine).map_err(to_py)?;
         Ok(NativeFlux {
             model: Arc::new(model),
             flux: member,
@@ -250,16 +253,18 @@ impl NativeFlux {
         Ok(out.into_pyarray(py))
     }
 
-    /// The homogeneous inflow problem, section 5.
-    fn homogeneous(&self, phi0: f64, sr: f64) -> PyResult<NativeSolution> {
+    /// The homogeneous inflow problem, section 5, by the engine `path` names.
+    #[pyo3(signature = (phi0, sr, path="generic"))]
+    fn homogeneous(&self, phi0: f64, sr: f64, path: &str) -> PyResult<NativeSolution> {
         let p = Homogeneous::new(phi0, sr).map_err(to_py)?;
-        self.solve(p.into())
+        self.solve(p.into(), path)
     }
 
-    /// The normally graded inflow problem, section 6.
-    fn graded(&self, psi_a: f64, sr: f64) -> PyResult<NativeSolution> {
+    /// The normally graded inflow problem, section 6, by the engine `path` names.
+    #[pyo3(signature = (psi_a, sr, path="generic"))]
+    fn graded(&self, psi_a: f64, sr: f64, path: &str) -> PyResult<NativeSolution> {
         let p = Graded::new(psi_a, sr).map_err(to_py)?;
-        self.solve(p.into())
+        self.solve(p.into(), path)
     }
 
     /// The finite-volume march from exactly one inflow (`segflux simulate`): a dict of
@@ -449,8 +454,23 @@ fn fit_family<'py>(
 }
 
 impl NativeFlux {
-    fn solve(&self, p: Problem) -> PyResult<NativeSolution> {
-        let s = self.model.solve_shared(p).map_err(to_py)?;
+    /// Solve `p` by the generic engine (`path` = `generic`) or the closed forms of the
+    /// cubic (3.4) (`closed-form`, the CLI's `--path closed-form`).
+    fn solve(&self, p: Problem, path: &str) -> PyResult<NativeSolution> {
+        let model = match path {
+            "generic" => Arc::clone(&self.model),
+            "closed-form" => {
+                let cubic =
+                    segflux_cubic::Cubic::try_from(&self.flux).map_err(|e| to_py(e.into()))?;
+                Arc::new(Model::new(Box::new(cubic) as DynEngine).map_err(to_py)?)
+            }
+            other => {
+                return Err(ParameterError::new_err(format!(
+                    "path `{other}`: the paths are generic and closed-form"
+                )))
+            }
+        };
+        let s = model.solve_shared(p).map_err(to_py)?;
         Ok(NativeSolution { s })
     }
 }
@@ -462,11 +482,17 @@ const PARALLEL_MIN_POINTS: usize = 4096;
 /// An exact solution with its model.
 #[pyclass(frozen, module = "segflux._native")]
 struct NativeSolution {
-    s: Solution<'static, ExprFlux>,
+    s: Solution<'static, DynEngine>,
 }
 
 #[pymethods]
 impl NativeSolution {
+    /// The engine that built it, as the JSON's `path` names it.
+    #[getter]
+    fn path(&self) -> &'static str {
+        self.s.model().flux().engine_name()
+    }
+
     /// The JSON regime name.
     #[getter]
     fn regime(&self) -> &'static str {
@@ -602,7 +628,7 @@ fn wave_kind(k: segflux_generic::WaveKind) -> &'static str {
     }
 }
 
-fn evaluate(s: &Solution<'static, ExprFlux>, xi: &[f64], psi: &[f64]) -> Result<Vec<f64>, Error> {
+fn evaluate(s: &Solution<'static, DynEngine>, xi: &[f64], psi: &[f64]) -> Result<Vec<f64>, Error> {
     let serial = |xi: &[f64], psi: &[f64]| -> Result<Vec<f64>, Error> {
         xi.iter().zip(psi).map(|(&x, &p)| s.phi_at(x, p)).collect()
     };
