@@ -947,7 +947,9 @@ class Solution:
 
         The concentration as a filled contour bounded by the exact waves, the
         characteristics, the key points (crowded ones magnified in an inset) and a legend;
-        the files are byte for byte those of the CLI for the same arguments.
+        the files are byte for byte those of the CLI for the same arguments. The picture
+        is built by the generic construction whatever ``path`` made this solution, as
+        ``segflux plot`` (which has no ``--path``) builds it.
 
         Parameters
         ----------
