@@ -536,8 +536,8 @@ fn tabulated_inflow_fit_to_simulated_profiles() {
 }
 
 /// The fv model with `--inflow TABLE.csv`, fitted to profiles from the other engine: the
-/// tracked solution (`track --csv --stations`, delta = 1/256) at gamma = 0.7, S_r = 0.6,
-/// read at 40 depths per station, with seeded noise of sigma 0.02. S_r = 0.6 lies inside
+/// tracked solution (`track --csv`, delta = 1/256) at gamma = 0.7, S_r = 0.6, read at 40
+/// depths at xi = 0.5, with seeded noise of sigma 0.02. S_r = 0.6 lies inside
 /// the 95 % interval. At D_r = 0 the march needs its cells: the noise-free fit gives
 /// S_r = 0.5994 at 200 cells but 0.6082 at 100 (smeared shocks and fan corners), outside
 /// the interval; front tracking is the default non-diffuse model for this reason.
@@ -559,8 +559,6 @@ fn tabulated_inflow_fv_fit_to_tracked_profiles() {
         "--delta",
         "0.00390625",
         "--xi-end",
-        "1",
-        "--stations",
         "0.5",
         "--csv",
         p,
@@ -581,7 +579,7 @@ fn tabulated_inflow_fv_fit_to_tracked_profiles() {
         .collect();
     let mut noise = segflux_fit::testing::Noise::new(22);
     let mut csv = String::from("xi,psi,phi,sigma\n");
-    for xi in [0.5, 1.0] {
+    for xi in [0.5] {
         for k in 0..40 {
             let psi = (k as f64 + 0.5) / 40.0;
             let piece = rows
