@@ -300,25 +300,39 @@ fn case(command: &'static str, args: &[&str], expect: &[(&'static str, Value)]) 
 
 /// Run the cases; every failure (schema or expectation) is reported, all at once.
 fn check(cases: &[Case]) {
-    let mut failures = Vec::new();
-    for c in cases {
-        let mut args: Vec<&str> = c.args.iter().map(String::as_str).collect();
-        args.push("--json");
-        let v = segflux_json(&args);
-        let mut e = errors(c.command, &v);
-        for (pointer, want) in &c.expect {
-            match v.pointer(pointer) {
-                None => e.push(format!("{pointer} is missing")),
-                Some(_) if want == "*" => {}
-                Some(got) if json_eq(got, want) => {}
-                Some(got) => e.push(format!("{pointer} = {got}, expected {want}")),
-            }
-        }
-        if !e.is_empty() {
-            failures.push(format!("segflux {}:\n  {}", args.join(" "), e.join("\n  ")));
+    // The cases are independent runs of the binary: spread over the cores, so that the
+    // longest test of the suite does not hold its end alone.
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let chunk = cases.len().div_ceil(threads).max(1);
+    let mut failures: Vec<String> = std::thread::scope(|scope| {
+        let handles: Vec<_> = cases
+            .chunks(chunk)
+            .map(|part| scope.spawn(move || part.iter().filter_map(check_one).collect::<Vec<_>>()))
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("a schema case panicked"))
+            .collect()
+    });
+    failures.sort();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// One case: its JSON against its schema and its expected values; `Some` with what failed.
+fn check_one(c: &Case) -> Option<String> {
+    let mut args: Vec<&str> = c.args.iter().map(String::as_str).collect();
+    args.push("--json");
+    let v = segflux_json(&args);
+    let mut e = errors(c.command, &v);
+    for (pointer, want) in &c.expect {
+        match v.pointer(pointer) {
+            None => e.push(format!("{pointer} is missing")),
+            Some(_) if want == "*" => {}
+            Some(got) if json_eq(got, want) => {}
+            Some(got) => e.push(format!("{pointer} = {got}, expected {want}")),
         }
     }
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    (!e.is_empty()).then(|| format!("segflux {}:\n  {}", args.join(" "), e.join("\n  ")))
 }
 
 const C9: [&str; 4] = ["--flux", "cubic", "--set", "gamma=0.9"];
@@ -814,8 +828,10 @@ fn other_cases() -> Vec<Case> {
                 "0.6",
                 "--model",
                 "fv",
+                // The schema needs an fv fit's output, not its accuracy: 30 cells fit in
+                // about a second (100 took 12 s).
                 "--cells",
-                "100",
+                "30",
             ],
             &[("/model", json!("fv"))],
         ),

@@ -257,8 +257,31 @@ fn table(draws: u64, full: bool) -> [(usize, usize); 2] {
     eprintln!(
         "| regime | data | data engine | fitted model | shape covered | S_r covered |\n|---|---|---|---|---|---|"
     );
-    for case in cases(full) {
-        let (cov, comp) = coverage(&case, draws);
+    // The cases are independent: spread over the cores (case k on thread k mod n), so the
+    // test's wall time is about its work divided by the cores; printed in order after.
+    let all = cases(full);
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut results: Vec<Option<([usize; 2], [usize; 2])>> = vec![None; all.len()];
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|t| {
+                let all = &all;
+                scope.spawn(move || {
+                    (t..all.len())
+                        .step_by(threads)
+                        .map(|k| (k, coverage(&all[k], draws)))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        for h in handles {
+            for (k, r) in h.join().expect("a coverage case panicked") {
+                results[k] = Some(r);
+            }
+        }
+    });
+    for (case, r) in all.iter().zip(results) {
+        let (cov, comp) = r.expect("every case ran");
         eprintln!(
             "| {} | {} | {} | {} | {} = {}: {}/{} | {}/{} |",
             case.regime,

@@ -255,8 +255,12 @@ fn fv_noise_free_recovers_sr_and_dr() {
 
 /// FV against exact: noise-free data from the exact non-diffuse solution, fitted with the
 /// FV model at D_r = 0 (100 cells), recover gamma and S_r to within the scheme's
-/// discretisation error.
+/// discretisation error. Slow (about 20 s: thousands of FV solves), so in the long mode
+/// (`cargo test -p segflux-fit --test synthetic -- --ignored`); the default run fits the
+/// fv model in `fv_noise_free_recovers_sr_and_dr` and in the CLI's fit to tracked profiles
+/// (tests/fit.rs).
 #[test]
+#[ignore]
 fn fv_model_fits_exact_data() {
     let pe = problem("cubic", ModelKind::Exact);
     let truth = [("gamma", 0.65), ("sr", 0.5), ("dr", 0.0), ("psi_a", 0.5)];
