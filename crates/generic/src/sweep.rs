@@ -98,95 +98,133 @@ fn stations(end: f64) -> impl Iterator<Item = f64> {
 
 #[test]
 fn every_corner_of_the_built_in_families_solves_and_conserves_mass() {
-    let mut cases = 0usize;
-    let mut bad: Vec<String> = Vec::new();
-    let mut regimes = std::collections::BTreeSet::new();
-    for family in ["cubic", "quartic", "logarithmic"] {
-        for set in parameter_values(family) {
-            let flux = load_flux(family, std::slice::from_ref(&set)).unwrap();
-            let a = analyse(&flux).unwrap_or_else(|e| panic!("{family} {set}: {e}"));
-            let tol = mass_tol(&flux);
-            for &x in &INFLOWS {
-                for &sr in &SRS {
-                    let at = format!("{family} {set} inflow {x} S_r {sr}");
-                    match solve_graded(&flux, &a, x, sr) {
-                        Ok(s) => {
-                            regimes.insert(format!("graded {}", s.regime.as_str()));
-                            let tol = if triple_zero(&flux) && x < 1e-3 {
-                                TRIPLE_ZERO_THIN_MASS_TOL
-                            } else {
-                                tol
-                            };
-                            let end = if s.f.xi.is_finite() {
-                                s.f.xi
-                            } else {
-                                3.0 * s.c.xi.max(s.b.xi)
-                            };
-                            assert!(end.is_finite() && end > 0.0, "{at}: {end}");
-                            for xi in stations(end) {
-                                let m = match s.mass_at(&flux, xi) {
-                                    Ok(m) => m,
-                                    Err(e) => {
-                                        bad.push(format!("{at} graded xi {xi}: {e}"));
-                                        continue;
+    // The members are independent: spread over the cores (member k on thread k mod n).
+    let members: Vec<(&str, String)> = ["cubic", "quartic", "logarithmic"]
+        .into_iter()
+        .flat_map(|f| parameter_values(f).into_iter().map(move |s| (f, s)))
+        .collect();
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    type Part = (usize, Vec<String>, std::collections::BTreeSet<String>);
+    let parts: Vec<Part> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|t| {
+                let members = &members;
+                scope.spawn(move || {
+                    let mut cases = 0usize;
+                    let mut bad: Vec<String> = Vec::new();
+                    let mut regimes = std::collections::BTreeSet::new();
+                    for (family, set) in members.iter().skip(t).step_by(threads) {
+                        let family: &str = family;
+                        {
+                            let flux = load_flux(family, std::slice::from_ref(&set)).unwrap();
+                            let a =
+                                analyse(&flux).unwrap_or_else(|e| panic!("{family} {set}: {e}"));
+                            let tol = mass_tol(&flux);
+                            for &x in &INFLOWS {
+                                for &sr in &SRS {
+                                    let at = format!("{family} {set} inflow {x} S_r {sr}");
+                                    match solve_graded(&flux, &a, x, sr) {
+                                        Ok(s) => {
+                                            regimes.insert(format!("graded {}", s.regime.as_str()));
+                                            let tol = if triple_zero(&flux) && x < 1e-3 {
+                                                TRIPLE_ZERO_THIN_MASS_TOL
+                                            } else {
+                                                tol
+                                            };
+                                            let end = if s.f.xi.is_finite() {
+                                                s.f.xi
+                                            } else {
+                                                3.0 * s.c.xi.max(s.b.xi)
+                                            };
+                                            assert!(end.is_finite() && end > 0.0, "{at}: {end}");
+                                            for xi in stations(end) {
+                                                let m = match s.mass_at(&flux, xi) {
+                                                    Ok(m) => m,
+                                                    Err(e) => {
+                                                        bad.push(format!(
+                                                            "{at} graded xi {xi}: {e}"
+                                                        ));
+                                                        continue;
+                                                    }
+                                                };
+                                                if (tol < MEANINGLESS_TOL
+                                                    && (m - (1.0 - x)).abs() >= tol)
+                                                    || !m.is_finite()
+                                                {
+                                                    bad.push(format!(
+                                                        "{at} graded xi {xi} {:?}: mass error {:e}",
+                                                        s.regime,
+                                                        m - (1.0 - x)
+                                                    ));
+                                                }
+                                            }
+                                            cases += 1;
+                                        }
+                                        Err(Error::OutsideClass { .. }) => {}
+                                        // For a triple zero at 1 and the thinnest basal layers H lies on lens
+                                        // states closer to 1 than double precision resolves (see the error).
+                                        Err(Error::NotCovered {
+                                            structure: crate::error::Structure::GhMissesSurface,
+                                            ..
+                                        }) if tol >= TRIPLE_ZERO_MASS_TOL => {
+                                            regimes.insert("graded: GH misses the surface".into());
+                                        }
+                                        Err(e) => bad.push(format!("{at} graded: {e}")),
                                     }
-                                };
-                                if (tol < MEANINGLESS_TOL && (m - (1.0 - x)).abs() >= tol)
-                                    || !m.is_finite()
-                                {
-                                    bad.push(format!(
-                                        "{at} graded xi {xi} {:?}: mass error {:e}",
-                                        s.regime,
-                                        m - (1.0 - x)
-                                    ));
-                                }
-                            }
-                            cases += 1;
-                        }
-                        Err(Error::OutsideClass { .. }) => {}
-                        // For a triple zero at 1 and the thinnest basal layers H lies on lens
-                        // states closer to 1 than double precision resolves (see the error).
-                        Err(Error::NotCovered {
-                            structure: crate::error::Structure::GhMissesSurface,
-                            ..
-                        }) if tol >= TRIPLE_ZERO_MASS_TOL => {
-                            regimes.insert("graded: GH misses the surface".into());
-                        }
-                        Err(e) => bad.push(format!("{at} graded: {e}")),
-                    }
-                    match solve_homogeneous(&flux, &a, x, sr) {
-                        Ok(s) => {
-                            regimes.insert(format!("homogeneous {}", s.regime.as_str()));
-                            let end = if s.xi_f.is_finite() {
-                                s.xi_f
-                            } else {
-                                3.0 * s.e.map_or(1.0, |e| e.xi)
-                            };
-                            for xi in stations(end) {
-                                let m = match s.mass_at(&flux, xi) {
-                                    Ok(m) => m,
-                                    Err(e) => {
-                                        bad.push(format!("{at} homogeneous xi {xi}: {e}"));
-                                        continue;
-                                    }
-                                };
-                                if (tol < MEANINGLESS_TOL && (m - x).abs() >= tol) || !m.is_finite()
-                                {
-                                    bad.push(format!(
+                                    match solve_homogeneous(&flux, &a, x, sr) {
+                                        Ok(s) => {
+                                            regimes.insert(format!(
+                                                "homogeneous {}",
+                                                s.regime.as_str()
+                                            ));
+                                            let end = if s.xi_f.is_finite() {
+                                                s.xi_f
+                                            } else {
+                                                3.0 * s.e.map_or(1.0, |e| e.xi)
+                                            };
+                                            for xi in stations(end) {
+                                                let m = match s.mass_at(&flux, xi) {
+                                                    Ok(m) => m,
+                                                    Err(e) => {
+                                                        bad.push(format!(
+                                                            "{at} homogeneous xi {xi}: {e}"
+                                                        ));
+                                                        continue;
+                                                    }
+                                                };
+                                                if (tol < MEANINGLESS_TOL && (m - x).abs() >= tol)
+                                                    || !m.is_finite()
+                                                {
+                                                    bad.push(format!(
                                         "{at} homogeneous xi {xi} {:?}: mass error {:e}",
                                         s.regime,
                                         m - x
                                     ));
+                                                }
+                                            }
+                                            cases += 1;
+                                        }
+                                        Err(Error::OutsideClass { .. }) => {}
+                                        Err(e) => bad.push(format!("{at} homogeneous: {e}")),
+                                    }
                                 }
                             }
-                            cases += 1;
                         }
-                        Err(Error::OutsideClass { .. }) => {}
-                        Err(e) => bad.push(format!("{at} homogeneous: {e}")),
                     }
-                }
-            }
-        }
+                    (cases, bad, regimes)
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("a member of the sweep panicked"))
+            .collect()
+    });
+    let (mut cases, mut bad, mut regimes) = (0usize, Vec::new(), std::collections::BTreeSet::new());
+    for (c, b, r) in parts {
+        cases += c;
+        bad.extend(b);
+        regimes.extend(r);
     }
     assert!(
         bad.is_empty(),
