@@ -116,7 +116,7 @@ fn every_corner_of_the_built_in_families_solves_and_conserves_mass() {
                     for (family, set) in members.iter().skip(t).step_by(threads) {
                         let family: &str = family;
                         {
-                            let flux = load_flux(family, std::slice::from_ref(&set)).unwrap();
+                            let flux = load_flux(family, std::slice::from_ref(set)).unwrap();
                             let a =
                                 analyse(&flux).unwrap_or_else(|e| panic!("{family} {set}: {e}"));
                             let tol = mass_tol(&flux);
