@@ -163,20 +163,43 @@ impl Packed {
         }
     }
 
+    // The loops of the evaluations below index instead of zipping iterators: this is
+    // the innermost code of every finite-volume step and fit, and in the unoptimised and
+    // opt-level-1 builds that run the tests, `zip` and its length arithmetic stay
+    // out-of-line calls (they were 28 % of a finite-volume refinement study's time).
     #[inline(always)]
     fn eval_lanes<const L: usize>(&self, x: f64, out: &mut [f64]) {
         let mut h = [1.0; L];
-        for (hi, c) in h.iter_mut().zip(&self.c[..L]) {
+        let mut l = 0;
+        while l < L {
+            let c = &self.c[l];
             // Zero-padded coefficients: for finite x the padded Horner steps are exact.
-            *hi = ((c[3] * x + c[2]) * x + c[1]) * x + c[0];
+            h[l] = ((c[3] * x + c[2]) * x + c[1]) * x + c[0];
+            l += 1;
         }
-        for ((o, &s), &(a, b)) in out.iter_mut().zip(&self.scale).zip(&self.ranges) {
-            let mut acc = s;
-            for &f in &h[a as usize..b as usize] {
-                acc *= f;
+        let n_out = least(out.len(), PACK_OUT);
+        let mut o = 0;
+        while o < n_out {
+            let (a, b) = self.ranges[o];
+            let mut acc = self.scale[o];
+            let mut l = a as usize;
+            while l < b as usize {
+                acc *= h[l];
+                l += 1;
             }
-            *o = acc;
+            out[o] = acc;
+            o += 1;
         }
+    }
+}
+
+/// The smaller of two lengths; `usize::min` is an out-of-line call at opt-level 1.
+#[inline(always)]
+fn least(a: usize, b: usize) -> usize {
+    if a < b {
+        a
+    } else {
+        b
     }
 }
 
@@ -323,27 +346,41 @@ impl PolyProg {
     #[inline]
     fn eval(&self, x: f64, out: &mut [f64]) {
         const SMALL: usize = 12;
-        if self.factors.len() <= SMALL {
+        // Index loops, as in `Packed::eval_lanes` (and for the same reason).
+        let (factors, outs) = (&self.factors, &self.outs);
+        let n_out = least(out.len(), outs.len());
+        if factors.len() <= SMALL {
             // All factors first (independent, so they pipeline), then the products.
             let mut h = [0.0; SMALL];
-            for (h, f) in h.iter_mut().zip(&self.factors) {
-                *h = f.eval(x, &self.long);
+            let mut k = 0;
+            while k < factors.len() {
+                h[k] = factors[k].eval(x, &self.long);
+                k += 1;
             }
-            let mut hs = h.iter();
-            for (o, &(scale, count)) in out.iter_mut().zip(&self.outs) {
-                *o = hs
-                    .by_ref()
-                    .take(count as usize)
-                    .fold(scale, |acc, &h| acc * h);
+            let (mut o, mut k) = (0, 0);
+            while o < n_out {
+                let (scale, count) = outs[o];
+                let end = least(k + count as usize, factors.len());
+                let mut acc = scale;
+                while k < end {
+                    acc *= h[k];
+                    k += 1;
+                }
+                out[o] = acc;
+                o += 1;
             }
         } else {
-            let mut fs = self.factors.iter();
-            for (o, &(scale, count)) in out.iter_mut().zip(&self.outs) {
+            let (mut o, mut k) = (0, 0);
+            while o < n_out {
+                let (scale, count) = outs[o];
+                let end = least(k + count as usize, factors.len());
                 let mut acc = scale;
-                for f in fs.by_ref().take(count as usize) {
-                    acc *= f.eval(x, &self.long);
+                while k < end {
+                    acc *= factors[k].eval(x, &self.long);
+                    k += 1;
                 }
-                *o = acc;
+                out[o] = acc;
+                o += 1;
             }
         }
     }
@@ -358,9 +395,12 @@ impl RegProg {
 
     #[inline]
     fn exec(&self, regs: &mut [f64], x: f64, out: &mut [f64]) {
-        for (i, op) in self.ops.iter().enumerate() {
+        // Index loops, as in `Packed::eval_lanes` (and for the same reason).
+        let ops = &self.ops;
+        let mut i = 0;
+        while i < ops.len() {
             let r = |k: u32| regs[k as usize];
-            let v = match *op {
+            let v = match ops[i] {
                 Op::Const(c) => c,
                 Op::Var => x,
                 Op::Add(a, b) => r(a) + r(b),
@@ -382,9 +422,12 @@ impl RegProg {
                 Op::Horner(s, l) => horner(&self.coeffs[s as usize..(s + l) as usize], x),
             };
             regs[i] = v;
+            i += 1;
         }
-        for (o, &k) in out.iter_mut().zip(&self.outs) {
-            *o = regs[k as usize];
+        let mut o = 0;
+        while o < least(out.len(), self.outs.len()) {
+            out[o] = regs[self.outs[o] as usize];
+            o += 1;
         }
     }
 }

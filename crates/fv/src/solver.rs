@@ -442,8 +442,10 @@ impl<'a, F: Flux + ?Sized> Solver<'a, F> {
                 let mut s2 = std::mem::take(&mut self.work.s2);
                 self.stage(&phi, &mut s1, dxi)?;
                 self.stage(&s1, &mut s2, dxi)?;
-                for i in 0..n {
+                let mut i = 0;
+                while i < n {
                     phi[i] = 0.5 * (phi[i] + s2[i]);
+                    i += 1;
                 }
                 self.work.s2 = s2;
             }
@@ -470,9 +472,11 @@ impl<'a, F: Flux + ?Sized> Solver<'a, F> {
         s.max_step_mass_change = s.max_step_mass_change.max((m - s.mass).abs() / scale);
         s.mass_drift = s.mass_drift.max((m - s.mass_inflow).abs() / scale);
         s.mass = m;
-        for &p in &self.phi {
-            s.phi_min = s.phi_min.min(p);
-            s.phi_max = s.phi_max.max(p);
+        let mut i = 0;
+        while i < self.phi.len() {
+            s.phi_min = s.phi_min.min(self.phi[i]);
+            s.phi_max = s.phi_max.max(self.phi[i]);
+            i += 1;
         }
         Ok(())
     }
@@ -483,16 +487,23 @@ impl<'a, F: Flux + ?Sized> Solver<'a, F> {
         self.interface_fluxes(src);
         let w = self.grid.widths();
         let g = &self.work.iface;
-        for i in 0..src.len() {
+        // The loops of a step index with `while`: in the opt-level-1 builds that run the
+        // tests, a `for` over a range or a `zip` is an out-of-line call per cell (a fifth
+        // of a refinement study's time), and these loops are most of every march and fit.
+        let mut i = 0;
+        while i < src.len() {
             dst[i] = src[i] - dxi * (g[i + 1] - g[i]) / w[i];
+            i += 1;
         }
         if !self.cfg.diffusivity.is_none() {
             self.diffuse(src, dst, dxi)?;
         }
-        for p in dst.iter_mut() {
-            if p.abs() < self.flush_below {
-                *p = 0.0;
+        let mut i = 0;
+        while i < dst.len() {
+            if dst[i].abs() < self.flush_below {
+                dst[i] = 0.0;
             }
+            i += 1;
         }
         Ok(())
     }
@@ -508,11 +519,15 @@ impl<'a, F: Flux + ?Sized> Solver<'a, F> {
         wk.iface[n] = 0.0;
         match self.cfg.order {
             Order::First => {
-                for (fc, &p) in wk.fcell.iter_mut().zip(phi) {
-                    *fc = flux.f(p);
+                let mut i = 0;
+                while i < n {
+                    wk.fcell[i] = flux.f(phi[i]);
+                    i += 1;
                 }
-                for i in 1..n {
+                let mut i = 1;
+                while i < n {
                     wk.iface[i] = -sr * god.f_hat(phi[i - 1], wk.fcell[i - 1], phi[i], wk.fcell[i]);
+                    i += 1;
                 }
             }
             Order::Second => {
@@ -525,7 +540,9 @@ impl<'a, F: Flux + ?Sized> Solver<'a, F> {
                 wk.top[n - 1] = phi[n - 1];
                 wk.bottom[n - 1] = phi[n - 1];
                 let infl = &self.inflections;
-                for i in 1..n - 1 {
+                let mut i = 0;
+                while i + 2 < n {
+                    i += 1;
                     let d_back = phi[i] - phi[i - 1];
                     let d_fwd = phi[i + 1] - phi[i];
                     // Entropy guard (see the module docs): no slope where the stencil
@@ -550,9 +567,11 @@ impl<'a, F: Flux + ?Sized> Solver<'a, F> {
                     wk.top[i] = phi[i] + up;
                     wk.bottom[i] = phi[i] - down;
                 }
-                for i in 1..n {
+                let mut i = 1;
+                while i < n {
                     let (a, b) = (wk.top[i - 1], wk.bottom[i]);
                     wk.iface[i] = -sr * god.f_hat(a, flux.f(a), b, flux.f(b));
+                    i += 1;
                 }
             }
         }

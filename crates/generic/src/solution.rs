@@ -285,7 +285,11 @@ impl ChebPiece {
         let cached = (n == CURVE_DEGREE).then(curve_nodes);
         let mut num = 0.0;
         let mut den = 0.0;
-        for (k, v) in self.values.iter().enumerate() {
+        // An index loop: every field value of a curved wave comes through here, and in the
+        // opt-level-1 test builds an iterator adapter is an out-of-line call per node.
+        let mut k = 0;
+        while k <= n {
+            let v = &self.values[k];
             let tk = match cached {
                 Some(nodes) => nodes[k],
                 None => (std::f64::consts::PI * k as f64 / n as f64).cos(),
@@ -301,6 +305,7 @@ impl ChebPiece {
             let q = w / d;
             num += q * v;
             den += q;
+            k += 1;
         }
         num / den
     }
