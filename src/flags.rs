@@ -98,6 +98,8 @@ pub fn message(e: &(dyn std::error::Error + 'static)) -> String {
         e.message_with(&Flags)
     } else if let Some(e) = e.downcast_ref::<segflux_fit::Error>() {
         e.message_with(&Flags)
+    } else if let Some(e) = e.downcast_ref::<segflux_mix::Error>() {
+        e.message_with(&Flags)
     } else {
         e.to_string()
     }

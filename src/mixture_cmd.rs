@@ -26,9 +26,11 @@ use clap::{Args, Subcommand};
 use serde_json::{json, Value};
 
 use segflux_mix::{
-    analyse_checked, load_mixture, simulate as march, EllipticPolicy, Error as MixError, Grid,
-    MixConfig, MixInflow, MixRun, Mixture, Order, TernaryExact,
+    analyse_checked, load_mixture, Error as MixError, MixInflow, MixRun, Mixture, Order, Outcome,
+    Setup,
 };
+
+use crate::flags::Flags;
 
 use crate::output::{num, opt};
 use crate::simulate_cmd::{GridArg, LimiterArg};
@@ -271,88 +273,47 @@ fn analyse(args: &MixAnalyseArgs) -> Result<String, Box<dyn std::error::Error>> 
     Ok(out)
 }
 
-/// Refuse flags that would do nothing, and combinations the march refuses, in flag terms.
+/// Refuse a flag that only the command line has and that would do nothing here; the
+/// rest is checked by segflux-mix's [`Setup::validate`].
 fn check_flags(args: &MixSimulateArgs) -> Result<(), segflux_generic::Error> {
-    use crate::commands::ignored;
-    if args.order == 1 && args.limiter.is_some() {
-        return Err(ignored(
-            "--limiter",
-            "the first-order scheme (--order 1) reconstructs no slopes",
-        ));
-    }
-    if args.grid.is_some() && args.velocity.is_none() {
-        return Err(ignored(
-            "--grid",
-            "cells are placed in z only with --velocity",
-        ));
-    }
     if !args.stations.is_empty() && args.csv.is_none() {
-        return Err(ignored(
+        return Err(crate::commands::ignored(
             "--stations",
             "the profiles at the stations are written only with --csv FILE",
         ));
     }
-    if let Some(s) = args.stations.iter().find(|&&s| s > args.xi_end) {
-        return Err(segflux_generic::Error::BadArgument {
-            field: "stations".into(),
-            text: crate::output::text(*s),
-            reason: format!(
-                "the station lies beyond --xi-end {}, where the march stops",
-                crate::output::text(args.xi_end)
-            ),
-        });
-    }
-    if args.allow_elliptic && args.dr.is_finite() && args.dr <= 0.0 {
-        return Err(segflux_generic::Error::BadArgument {
-            field: "allow_elliptic".into(),
-            text: String::new(),
-            reason: "continuing through elliptic states needs --dr > 0: without diffusion the problem is ill-posed there".into(),
-        });
-    }
     Ok(())
+}
+
+/// The march's set-up from the flags.
+fn setup(args: &MixSimulateArgs) -> Result<Setup, Box<dyn std::error::Error>> {
+    let mut setup = Setup::new(args.sr, args.cells, args.xi_end);
+    setup.dr = args.dr;
+    if args.order == 1 {
+        setup.order = Order::First;
+    }
+    setup.limiter = args.limiter.map(Into::into);
+    setup.cfl = args.cfl;
+    setup.max_steps = args.max_steps;
+    setup.allow_elliptic = args.allow_elliptic;
+    setup.velocity = args
+        .velocity
+        .as_deref()
+        .map(segflux_generic::VelocityProfile::parse)
+        .transpose()?;
+    setup.placement = args.grid.map(Into::into);
+    setup.stations = args.stations.clone();
+    Ok(setup)
 }
 
 fn simulate(args: &MixSimulateArgs) -> Result<String, Box<dyn std::error::Error>> {
     check_flags(args)?;
     let mix = load_mixture(&args.file.mixture, &args.file.set)?;
     let n = mix.len();
-    // Work arrays: about 16 values per cell and species (state, stages, reconstructions,
-    // fluxes, speeds), 8 bytes each.
-    segflux_generic::input::check_memory("--cells", (args.cells as u128) * n as u128, 128)?;
+    let setup = setup(args)?;
+    setup.validate(&mix).map_err(|e| e.message_with(&Flags))?;
     let inflow = MixInflow::load(&args.inflow, n)?;
-    let order = if args.order == 1 {
-        Order::First
-    } else {
-        Order::Second
-    };
-    let limiter_arg = args.limiter.unwrap_or(LimiterArg::VanLeer);
-    let limiter = match limiter_arg {
-        LimiterArg::Minmod => segflux_mix::Limiter::Minmod,
-        LimiterArg::VanLeer => segflux_mix::Limiter::VanLeer,
-        LimiterArg::Mc => segflux_mix::Limiter::MonotonisedCentral,
-    };
-    let mut cfg = MixConfig::new(args.sr)
-        .order(order)
-        .limiter(limiter)
-        .cfl(args.cfl)
-        .dr(args.dr);
-    cfg.max_steps = args.max_steps;
-    if args.allow_elliptic {
-        cfg = cfg.elliptic(EllipticPolicy::Proceed);
-    }
-    let grid = match &args.velocity {
-        Some(v) => {
-            let profile = segflux_generic::VelocityProfile::parse(v)?;
-            match args.grid.unwrap_or(GridArg::Mapped) {
-                GridArg::Mapped => {
-                    let z = |psi: f64| profile.z(psi).unwrap_or(f64::NAN);
-                    Grid::mapped(args.cells, z)?
-                }
-                GridArg::Physical => Grid::physical(args.cells, |z| profile.psi(z))?,
-            }
-        }
-        None => Grid::uniform(args.cells)?,
-    };
+    let limiter_arg = LimiterArg::from(setup.limiter());
     let work = args.xi_end.max(0.0) * args.sr.max(0.0) * (args.cells as f64).powi(2) * n as f64;
     let bar = (std::io::stderr().is_terminal() && work.is_finite() && work > PROGRESS_MIN_WORK)
         .then(|| {
@@ -374,19 +335,15 @@ fn simulate(args: &MixSimulateArgs) -> Result<String, Box<dyn std::error::Error>
             }
         }
     };
-    let result = march(
-        &mix,
-        grid,
-        &inflow,
-        cfg,
-        args.xi_end,
-        &args.stations,
-        &mut progress,
-    );
+    let result = setup.run(&mix, &inflow, &mut progress);
     if let Some(pb) = &bar {
         pb.finish_and_clear();
     }
-    let run = match result {
+    let Outcome {
+        run,
+        exact,
+        exact_unavailable,
+    } = match result {
         Ok(r) => r,
         Err(MixError::Elliptic {
             xi,
@@ -403,11 +360,17 @@ fn simulate(args: &MixSimulateArgs) -> Result<String, Box<dyn std::error::Error>
             )
             .into())
         }
-        Err(e) => return Err(e.into()),
+        Err(e) => return Err(e.message_with(&Flags).into()),
     };
-
-    // The exact ternary solution, where the construction applies.
-    let (exact, exact_note) = exact_comparison(&mix, &inflow, args, &run);
+    let exact = exact.map(|c| {
+        json!({
+            "l1": num(c.l1),
+            "l1_species": composition_json(&c.l1_species),
+            "purity_distance": composition_json(&c.purity_distance),
+            "meet": [num(c.meet.0), num(c.meet.1)],
+        })
+    });
+    let exact_note = exact_unavailable.map(|e| e.message_with(&Flags));
 
     if let Some(path) = &args.csv {
         std::fs::write(path, field_csv(&run, args.velocity.is_some()))
@@ -546,47 +509,6 @@ fn simulate(args: &MixSimulateArgs) -> Result<String, Box<dyn std::error::Error>
         }
     }
     Ok(out)
-}
-
-/// The exact ternary solution's comparison with the run, or why there is none (`None` when
-/// the question does not arise: diffusion, or not three species).
-fn exact_comparison(
-    mix: &Mixture,
-    inflow: &MixInflow,
-    args: &MixSimulateArgs,
-    run: &MixRun,
-) -> (Option<Value>, Option<String>) {
-    if mix.len() != 3 || args.dr > 0.0 {
-        return (None, None);
-    }
-    let MixInflow::Uniform(u0) = inflow else {
-        return (
-            None,
-            Some("the exact ternary solution is for a uniform inflow".into()),
-        );
-    };
-    match TernaryExact::new(mix, u0, args.sr) {
-        Err(e) => (None, Some(e.to_string())),
-        Ok(ex) => {
-            let last = run.last();
-            let exact = ex.cell_averages(last.xi, run.grid.psi_edges());
-            let w = run.grid.widths();
-            let mut per = [0.0; 3];
-            for (idx, (a, b)) in last.phi.iter().zip(&exact).enumerate() {
-                per[idx % 3] += w[idx / 3] * (a - b).abs();
-            }
-            let pure = ex.purity_distances();
-            (
-                Some(json!({
-                    "l1": num(per.iter().sum()),
-                    "l1_species": composition_json(&per),
-                    "purity_distance": composition_json(&pure),
-                    "meet": [num(ex.meet.0), num(ex.meet.1)],
-                })),
-                None,
-            )
-        }
-    }
 }
 
 /// The kept profiles as CSV: `xi,psi,phi_NAME...` (mapped) or `x,z,psi,phi_NAME...`

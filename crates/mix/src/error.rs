@@ -196,6 +196,12 @@ pub enum Error {
         /// The limit.
         max_steps: usize,
     },
+    /// Continuing through elliptic states was asked for without diffusion.
+    #[error("allow_elliptic: continuing through elliptic states needs dr > 0 (D_r = {dr}): without diffusion the problem is ill-posed there")]
+    EllipticNeedsDiffusion {
+        /// The D_r given.
+        dr: f64,
+    },
     /// The exact ternary solution does not cover this mixture or inflow.
     #[error("no exact solution: {reason}")]
     ExactUnavailable {
@@ -210,6 +216,24 @@ pub enum Error {
         /// Where.
         composition: String,
     },
+}
+
+impl Error {
+    /// The message with every field it names written by `names`
+    /// ([`segflux_generic::error::Naming`]): flags on the command line, keywords in Python.
+    pub fn message_with(&self, names: &dyn segflux_generic::error::Naming) -> String {
+        match self {
+            Error::Generic(e) => e.message_with(names),
+            Error::Fv(e) => e.message_with(names),
+            Error::EllipticNeedsDiffusion { dr } => format!(
+                "{}: continuing through elliptic states needs {} > 0 (D_r = {dr}): without \
+                 diffusion the problem is ill-posed there",
+                names.field("allow_elliptic"),
+                names.field("dr")
+            ),
+            other => other.to_string(),
+        }
+    }
 }
 
 /// Result alias of this crate.

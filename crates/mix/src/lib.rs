@@ -61,6 +61,7 @@ pub mod inflow;
 pub mod law;
 pub mod mixture;
 pub mod observables;
+pub mod setup;
 pub mod solver;
 pub mod speeds;
 
@@ -74,6 +75,7 @@ pub use inflow::{MixInflow, MixLayer};
 pub use mixture::{load_mixture, Mixture, MixtureFamily, MixtureSpec, Pair, PairSpec};
 pub use observables::{FinalLayer, Observables};
 pub use segflux_fv::{Grid, Limiter, Order};
+pub use setup::{ExactComparison, Outcome, Setup};
 pub use solver::{
     simulate, EllipticEvent, EllipticPolicy, MixConfig, MixRun, MixSolver, MixStation, MixStats,
 };
