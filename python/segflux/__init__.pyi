@@ -2321,6 +2321,106 @@ class Umbilic:
     found_on: str
 
 @dataclass(frozen=True, eq=False)
+class MixtureSimulation:
+    """A mixture march (:meth:`Mixture.simulate`): the profiles it kept and the run's work.
+
+    The keys of ``segflux mixture simulate --json``, with the profiles as arrays.
+
+    Attributes
+    ----------
+    species : list of str
+        The species, smallest first.
+    xi : float
+        The station of the profile (xi_end).
+    psi : numpy.ndarray
+        Cell centres in psi.
+    psi_edges : numpy.ndarray
+        The cell edges in psi, from 0 to 1 (one more than the cells).
+    phi : numpy.ndarray
+        Cell averages at xi_end, one row per species (shape species x cells).
+    z : numpy.ndarray or None
+        With ``velocity``, the cell centres in z (physical heights).
+    mass, mass_inflow : numpy.ndarray
+        The mass of each species at xi_end and in the inflow.
+    mass_drift : float
+        The largest relative change of a species' mass from the inflow's during the march.
+    elliptic : dict or None
+        The first elliptic state met (``xi``, ``psi``, ``cell``, ``composition``,
+        ``imaginary``), with ``allow_elliptic``; None if there was none.
+    elliptic_steps : int
+        Steps taken with an elliptic state in the column.
+    sr, dr : float
+        S_r and D_r of the run.
+    cells, order : int
+        The cells and the order of the scheme.
+    limiter : str or None
+        The limiter of the second order (None for the first).
+    cfl : float
+        The step as a fraction of the positivity limit.
+    steps, retries : int
+        The steps taken, and the steps repeated with a smaller size.
+    step_range : (float, float)
+        The smallest and largest step in xi.
+    sum_error : float
+        The largest |sum of the concentrations - 1| in a cell.
+    march_phi_min : float
+        The smallest concentration during the march.
+    negative_flushes : int
+        Rounding-level negative values set to zero.
+    observables : dict
+        ``layers`` ((species, bottom, top) from the base, predicted), ``layers_determined``,
+        ``purity_distance`` (where each species' final layer becomes pure, or None),
+        ``deviation``, ``purity_threshold``, ``order`` (species from the base) and
+        ``centre_of_mass``.
+    mass_along_xi : (numpy.ndarray, numpy.ndarray)
+        The stations of the mass record and each species' mass there (species x stations).
+    exact : dict or None
+        Three species, uniform inflow and D_r = 0: ``l1`` (the L1 distance in psi to the
+        exact ternary solution, all species), ``l1_species``, ``purity_distance`` and
+        ``meet``.
+    exact_unavailable : str or None
+        Why there is no exact comparison for a ternary run without diffusion.
+    stations : list of (float, numpy.ndarray)
+        The kept profiles (xi, species x cells): one per station asked for, then xi_end's.
+
+    Examples
+    --------
+    >>> import segflux
+    >>> m = segflux.Mixture.load("mixtures/ternary-linear.ron")
+    >>> r = m.simulate(sr=1.0, cells=80, xi_end=0.3, uniform=[0.3, 0.3, 0.4])
+    >>> r.phi.shape, r.mass_drift < 1e-12, r.exact["l1"] < 0.05
+    ((3, 80), True, True)
+    """
+    species: List[str]
+    xi: float
+    psi: npt.NDArray[np.float64]
+    psi_edges: npt.NDArray[np.float64]
+    phi: npt.NDArray[np.float64]
+    z: Optional[npt.NDArray[np.float64]]
+    mass: npt.NDArray[np.float64]
+    mass_inflow: npt.NDArray[np.float64]
+    mass_drift: float
+    elliptic: Optional[Dict[str, Any]]
+    elliptic_steps: int
+    sr: float
+    dr: float
+    cells: int
+    order: int
+    limiter: Optional[str]
+    cfl: float
+    steps: int
+    retries: int
+    step_range: Tuple[float, float]
+    sum_error: float
+    march_phi_min: float
+    negative_flushes: int
+    observables: Dict[str, Any]
+    mass_along_xi: Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]
+    exact: Optional[Dict[str, Any]]
+    exact_unavailable: Optional[str]
+    stations: List[Tuple[float, npt.NDArray[np.float64]]]
+
+@dataclass(frozen=True, eq=False)
 class Hyperbolicity:
     """The hyperbolicity map of a mixture (:meth:`Mixture.analyse`).
 
@@ -2492,6 +2592,77 @@ class Mixture:
         >>> h = m.analyse()
         >>> h.hyperbolic, h.counts["elliptic"] > 0
         (False, True)
+        """
+
+    def simulate(self, sr: float, cells: int, xi_end: float, uniform: Optional[ArrayLike]=None, layers: Optional[Sequence[Tuple[float, ArrayLike]]]=None, inflow: Optional[str]=None, dr: float=0.0, order: int=2, limiter: Optional[str]=None, cfl: Optional[float]=None, max_steps: Optional[int]=None, allow_elliptic: bool=False, velocity: Optional[Union[Velocity, str]]=None, grid: Optional[str]=None, stations: Sequence[float]=()) -> MixtureSimulation:
+        """March the N-species segregation equations with finite volumes.
+
+        ``segflux mixture simulate``: the same set-up (segflux-mix's ``Setup``), the same
+        numbers.
+
+        Parameters
+        ----------
+        sr : float
+            Segregation number S_r > 0, (2.19a).
+        cells : int
+            Cells across the depth.
+        xi_end : float
+            March from xi = 0 to this station.
+        uniform : array_like, optional
+            One composition through the depth (one concentration per species, summing
+            to 1).
+        layers : sequence of (float, array_like), optional
+            Layers (top, composition) from the base up; the last top is 1.
+        inflow : str, optional
+            A RON inflow file: ``Uniform([..])`` or ``Layers([(top: PSI, phi: [..]), ..])``.
+            Exactly one of ``uniform``, ``layers`` and ``inflow`` is given.
+        dr : float, default 0
+            Diffusive-remixing number D_r >= 0, (2.19b), the same for every species.
+        order : {1, 2}, default 2
+            1: HLL with forward Euler; 2: MUSCL with SSP Runge-Kutta.
+        limiter : {"minmod", "van-leer", "mc"}, optional
+            The slope limiter of the second order (default van Leer).
+        cfl : float, optional
+            The step as a fraction of the positivity limit, in (0, 1].
+        max_steps : int, optional
+            The most steps the run may take.
+        allow_elliptic : bool, default False
+            Continue through elliptic states (complex wave speeds) instead of stopping;
+            only with ``dr`` > 0.
+        velocity : Velocity or str, optional
+            Place the cells in z through this profile.
+        grid : {"mapped", "physical"}, optional
+            With ``velocity``: cells uniform in psi (the default) or in z.
+        stations : sequence of float, default ()
+            Also keep the profiles at these stations in [0, xi_end].
+
+        Returns
+        -------
+        MixtureSimulation
+            The kept profiles, the run's statistics, the observables and the comparison
+            with the exact ternary solution where it exists.
+
+        Raises
+        ------
+        ParameterError
+            If not exactly one inflow is given, an inflow composition is not one per
+            species summing to 1, an argument is out of range, or a setting would do
+            nothing (a limiter with order 1, a grid without velocity, a station beyond
+            xi_end, allow_elliptic without dr > 0).
+        FamilyError
+            If an inflow file cannot be read.
+        SimulationError
+            If the march meets an elliptic state (without ``allow_elliptic``), needs more
+            steps than the limit, or loses positivity.
+
+        Examples
+        --------
+        >>> import segflux
+        >>> m = segflux.Mixture.load("mixtures/ternary-linear.ron")
+        >>> r = m.simulate(sr=1.0, cells=80, xi_end=0.3, uniform=[0.3, 0.3, 0.4],
+        ...                stations=[0.1])
+        >>> [x for x, _ in r.stations], r.observables["order"]
+        ([0.1, 0.3], ['fine', 'medium', 'coarse'])
         """
 
 @dataclass(frozen=True)

@@ -356,7 +356,8 @@ pub(crate) fn mix_to_py(e: segflux_mix::Error) -> PyErr {
         | E::BadSetting { .. }
         | E::BadInflow { .. }
         | E::InvalidParameter { .. }
-        | E::ExactUnavailable { .. } => Class::Parameter.err(msg),
+        | E::ExactUnavailable { .. }
+        | E::EllipticNeedsDiffusion { .. } => Class::Parameter.err(msg),
         E::PairLawNotPositive { .. } | E::PairLawNotProven { .. } | E::PairLawDerivative { .. } => {
             Class::Flux.err(msg)
         }
@@ -766,6 +767,7 @@ pub(crate) fn error_cases(py: Python<'_>) -> Vec<(&'static str, String, Py<PyAny
             max_steps: 10,
         },
         segflux_mix::Error::ExactUnavailable { reason: s() },
+        segflux_mix::Error::EllipticNeedsDiffusion { dr: 0.0 },
         segflux_mix::Error::Eigenvalues {
             size: 2,
             composition: s(),

@@ -26,7 +26,7 @@ pub(crate) struct Options {
     pub stations: Vec<f64>,
 }
 
-fn limiter(name: &str) -> PyResult<Limiter> {
+pub(crate) fn limiter(name: &str) -> PyResult<Limiter> {
     match name {
         "minmod" => Ok(Limiter::Minmod),
         "van-leer" => Ok(Limiter::VanLeer),
@@ -38,7 +38,7 @@ fn limiter(name: &str) -> PyResult<Limiter> {
 }
 
 /// The name of a limiter, as `limiter` takes it.
-fn limiter_name(l: Limiter) -> &'static str {
+pub(crate) fn limiter_name(l: Limiter) -> &'static str {
     match l {
         Limiter::Minmod => "minmod",
         Limiter::MonotonisedCentral => "mc",
@@ -46,7 +46,7 @@ fn limiter_name(l: Limiter) -> &'static str {
     }
 }
 
-fn placement(name: &str) -> PyResult<Placement> {
+pub(crate) fn placement(name: &str) -> PyResult<Placement> {
     match name {
         "mapped" => Ok(Placement::Mapped),
         "physical" => Ok(Placement::Physical),

@@ -106,6 +106,7 @@ EXPECTED = {
         "PairLawNotPositive": F, "PairLawNotProven": F, "PairLawDerivative": F,
         "BadInflow": P, "InvalidParameter": P, "Elliptic": SIM, "PositivityLost": SIM,
         "NonFinite": SIM, "TooManySteps": SIM, "ExactUnavailable": P, "Eigenvalues": NUM,
+        "EllipticNeedsDiffusion": P,
     },
     ("segflux_track::Error", "crates/track/src/error.rs", "Error"): {
         "BadDelta": P, "BadXiEnd": P, "BadSr": P, "BadPoint": P, "TooMany": TR, "Inflow": P,

@@ -485,3 +485,103 @@ def test_verify_matches_the_cli():
         assert c.passed == (c.failures == 0 and c.cases > 0)
     with pytest.raises(segflux.ParameterError, match="'full' or 'ci'"):
         segflux.verify("fast")
+
+
+# -- Mixture.simulate: the march of `segflux mixture simulate` --------------------------------
+
+MIXTURES = ROOT / "mixtures"
+
+
+@needs_cli
+@pytest.mark.parametrize("args,kw", [
+    # Uniform inflow, the exact ternary comparison.
+    ([], dict(uniform=[0.3, 0.3, 0.4])),
+    # Layers from a file, first order, stations.
+    (["--order", "1", "--stations", "0.05"], dict(order=1, stations=[0.05])),
+    # Diffusion, a velocity profile with cells uniform in z, another limiter.
+    (["--dr", "0.02", "--velocity", "bagnold", "--grid", "physical", "--limiter", "mc"],
+     dict(dr=0.02, velocity="bagnold", grid="physical", limiter="mc")),
+])
+def test_mixture_simulate_matches_the_cli(args, kw, tmp_path):
+    """The same set-up (segflux-mix's Setup) from both front ends: the same numbers."""
+    m = segflux.Mixture.load(str(MIXTURES / "ternary-linear.ron"))
+    inflow = "uniform-ternary.ron" if "uniform" in kw else "layers-ternary.ron"
+    if "uniform" not in kw:
+        kw = dict(kw, inflow=str(MIXTURES / inflow))
+    csv_args = ["--csv", str(tmp_path / "p.csv")] if "--stations" in args else []
+    v = cli("mixture", "simulate", "--mixture", str(MIXTURES / "ternary-linear.ron"),
+            "--inflow", str(MIXTURES / inflow), "--sr", "1", "--cells", "40",
+            "--xi-end", "0.2", *args, *csv_args)
+    r = m.simulate(sr=1.0, cells=40, xi_end=0.2, **kw)
+    assert r.species == v["species"]
+    assert r.steps == v["steps"] and r.retries == v["retries"]
+    np.testing.assert_allclose(r.phi, np.array(v["profile"]["phi"]), rtol=0, atol=SAME_CODE)
+    np.testing.assert_allclose(r.psi, v["profile"]["psi"], rtol=0, atol=SAME_CODE)
+    np.testing.assert_allclose(r.mass, v["mass"], rtol=0, atol=SAME_CODE)
+    assert r.limiter == v["limiter"]
+    assert r.observables["order"] == v["observables"]["order"]
+    assert [list(layer) for layer in r.observables["layers"]] == [
+        [x["species"], x["bottom"], x["top"]] for x in v["observables"]["layers"]]
+    if v["exact"] is None:
+        assert r.exact is None
+    else:
+        assert abs(r.exact["l1"] - v["exact"]["l1"]) <= SAME_CODE
+    if "velocity" in kw:
+        np.testing.assert_allclose(r.z, v["profile"]["z"], rtol=0, atol=SAME_CODE)
+    if "stations" in kw:
+        rows = list(csv.DictReader(open(tmp_path / "p.csv")))
+        first = [row for row in rows if float(row["xi"]) == 0.05]
+        kept = r.stations[0][1]
+        assert r.stations[0][0] == 0.05 and len(first) == 40
+        for k, name in enumerate(r.species):
+            np.testing.assert_allclose([float(row[f"phi_{name}"]) for row in first], kept[k],
+                                       rtol=0, atol=SAME_CODE)
+
+
+def test_mixture_simulate_conserves_each_species_and_approaches_the_exact_solution():
+    """Independent checks: each species' mass is the inflow's (a uniform inflow's mass is
+    its composition), the concentrations sum to one in every cell, and the distance to the
+    exact ternary solution falls when the cells are doubled."""
+    m = segflux.Mixture.load(str(MIXTURES / "ternary-linear.ron"))
+    u0 = [0.3, 0.3, 0.4]
+    runs = [m.simulate(sr=1.0, cells=n, xi_end=0.3, uniform=u0) for n in (40, 80)]
+    for r in runs:
+        np.testing.assert_allclose(r.mass, u0, rtol=0, atol=FV_MASS_ROUNDING)
+        np.testing.assert_allclose(r.phi.sum(axis=0), 1.0, rtol=0, atol=FV_MASS_ROUNDING)
+        assert r.exact["l1"] == pytest.approx(sum(r.exact["l1_species"]), abs=1e-15)
+    assert runs[1].exact["l1"] < runs[0].exact["l1"]
+    layered = m.simulate(sr=1.0, cells=40, xi_end=0.1,
+                         layers=[(0.5, [1.0, 0.0, 0.0]), (1.0, [0.0, 0.5, 0.5])])
+    assert layered.exact is None and "uniform inflow" in layered.exact_unavailable
+    np.testing.assert_allclose(layered.mass, [0.5, 0.25, 0.25], rtol=0, atol=FV_MASS_ROUNDING)
+
+
+def test_mixture_simulate_errors():
+    """Each refusal as the exception of its class, in Python's words."""
+    m = segflux.Mixture.load(str(MIXTURES / "ternary-linear.ron"))
+    base = dict(sr=1.0, cells=20, xi_end=0.2)
+    u = [0.3, 0.3, 0.4]
+    cases = [
+        (dict(), "exactly one inflow"),
+        (dict(uniform=u, layers=[(1.0, u)]), "exactly one inflow"),
+        (dict(uniform=[0.5, 0.5, 0.5]), "sum to 1.5"),
+        (dict(uniform=[0.5, 0.5]), "2 concentrations given for 3 species"),
+        (dict(uniform=u, allow_elliptic=True), "needs dr > 0"),
+        (dict(uniform=u, order=1, limiter="minmod"), "`limiter` has no effect"),
+        (dict(uniform=u, grid="physical"), "`grid` has no effect"),
+        (dict(uniform=u, stations=[0.5]), "beyond xi_end"),
+        (dict(uniform=u, limiter="superbee"), "limiter"),
+        (dict(uniform=u, order=3), "order must be 1 or 2"),
+    ]
+    for kw, text in cases:
+        with pytest.raises(segflux.ParameterError, match=text):
+            m.simulate(**base, **kw)
+        assert issubclass(segflux.ParameterError, ValueError)
+    with pytest.raises(segflux.ParameterError, match="S_r = -1"):
+        m.simulate(sr=-1.0, cells=20, xi_end=0.2, uniform=u)
+    elliptic = segflux.Mixture.load(str(MIXTURES / "ternary-nonmonotone.ron"))
+    with pytest.raises(segflux.SimulationError, match="elliptic state"):
+        elliptic.simulate(**base, uniform=u)
+    r = elliptic.simulate(sr=1.0, cells=20, xi_end=0.05, uniform=u, dr=0.05,
+                          allow_elliptic=True)
+    assert r.elliptic is not None and r.elliptic["imaginary"] > 0 and r.elliptic_steps > 0
