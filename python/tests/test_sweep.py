@@ -2,6 +2,7 @@
 CLI's --json and --csv, on every core, with a progress callback, and a result that pickles."""
 
 import _thread
+import signal
 import csv
 import io
 import json
@@ -125,10 +126,17 @@ def test_a_raising_callback_stops_the_sweep():
 
 def test_ctrl_c_stops_the_sweep():
     # SIGINT while the sweep runs (here from its own progress report): the sweep looks for
-    # it between reports and raises KeyboardInterrupt.
-    with pytest.raises(KeyboardInterrupt):
-        segflux.sweep("cubic", {"gamma": (0, 1, 50), "psi_a": (0.05, 0.95, 50)}, sr=0.5,
-                      progress=lambda done, total: _thread.interrupt_main())
+    # it between reports and raises KeyboardInterrupt. Python's own SIGINT handler is put
+    # in place for the call, so that the signal means KeyboardInterrupt whatever an earlier
+    # test's library (dask, joblib) installed: interrupt_main does nothing while SIGINT is
+    # ignored or left to the system, and another handler need not raise.
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            segflux.sweep("cubic", {"gamma": (0, 1, 50), "psi_a": (0.05, 0.95, 50)}, sr=0.5,
+                          progress=lambda done, total: _thread.interrupt_main())
+    finally:
+        signal.signal(signal.SIGINT, old)
 
 
 def test_failing_cases_keep_their_error():
