@@ -55,5 +55,5 @@ pub use exact::{exact_cell_averages, l1_error};
 pub use godunov::Godunov;
 pub use grid::Grid;
 pub use inflow::{Inflow, Interpolation, Layer, Table};
-pub use setup::{grid_for, Outcome, Placement, Setup};
+pub use setup::{check_march, grid_for, Outcome, Placement, Setup};
 pub use solver::{simulate, Config, Limiter, Order, Run, Solver, Station, Stats};

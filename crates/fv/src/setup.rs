@@ -59,6 +59,42 @@ pub fn grid_for(
     }
 }
 
+/// The checks every march's set-up shares (this crate's and the mixtures'): a limiter
+/// given with the first order, a cell placement without a velocity profile, a station
+/// beyond `xi_end`.
+///
+/// # Errors
+/// [`Error::Generic`] with `IgnoredArgument` (fields `limiter`, `grid`);
+/// [`Error::StationBeyondEnd`].
+pub fn check_march(
+    order: Order,
+    limiter_given: bool,
+    placement_given: bool,
+    velocity_given: bool,
+    stations: &[f64],
+    xi_end: f64,
+) -> Result<()> {
+    use segflux_generic::Error as G;
+    if order == Order::First && limiter_given {
+        return Err(G::IgnoredArgument {
+            field: "limiter".into(),
+            reason: "the first-order scheme (order 1) reconstructs no slopes".into(),
+        }
+        .into());
+    }
+    if placement_given && !velocity_given {
+        return Err(G::IgnoredArgument {
+            field: "grid".into(),
+            reason: "cells are placed in z only with a velocity profile".into(),
+        }
+        .into());
+    }
+    if let Some(&station) = stations.iter().find(|&&s| s > xi_end) {
+        return Err(Error::StationBeyondEnd { station, xi_end });
+    }
+    Ok(())
+}
+
 /// Everything a finite-volume run needs besides the flux.
 #[derive(Debug, Clone)]
 pub struct Setup {
@@ -142,27 +178,14 @@ impl Setup {
     /// [`Error::Generic`] with `IgnoredArgument` (fields `limiter`, `grid`), `TooLarge`
     /// (`cells`) or the inflow's error; [`Error::StationBeyondEnd`].
     pub fn validate(&self) -> Result<()> {
-        use segflux_generic::Error as G;
-        if self.order == Order::First && self.limiter.is_some() {
-            return Err(G::IgnoredArgument {
-                field: "limiter".into(),
-                reason: "the first-order Godunov scheme (order 1) reconstructs no slopes".into(),
-            }
-            .into());
-        }
-        if self.placement.is_some() && self.velocity.is_none() {
-            return Err(G::IgnoredArgument {
-                field: "grid".into(),
-                reason: "cells are placed in z only with a velocity profile".into(),
-            }
-            .into());
-        }
-        if let Some(&station) = self.stations.iter().find(|&&s| s > self.xi_end) {
-            return Err(Error::StationBeyondEnd {
-                station,
-                xi_end: self.xi_end,
-            });
-        }
+        check_march(
+            self.order,
+            self.limiter.is_some(),
+            self.placement.is_some(),
+            self.velocity.is_some(),
+            &self.stations,
+            self.xi_end,
+        )?;
         segflux_generic::input::check_memory("cells", self.cells as u128, BYTES_PER_CELL)?;
         self.inflow.validate(&self.source)?;
         Ok(())

@@ -5,7 +5,7 @@
 //! The command line's `segflux mixture simulate` and Python's `Mixture.simulate` both
 //! build one.
 
-use segflux_fv::{grid_for, Placement};
+use segflux_fv::{check_march, grid_for, Placement};
 use segflux_generic::VelocityProfile;
 
 use crate::error::{Error, Result};
@@ -111,28 +111,14 @@ impl Setup {
     /// [`Error::Generic`] with `IgnoredArgument` (fields `limiter`, `grid`) or `TooLarge`
     /// (`cells`); [`Error::Fv`] with `StationBeyondEnd`; [`Error::EllipticNeedsDiffusion`].
     pub fn validate(&self, mix: &Mixture) -> Result<()> {
-        use segflux_generic::Error as G;
-        if self.order == Order::First && self.limiter.is_some() {
-            return Err(G::IgnoredArgument {
-                field: "limiter".into(),
-                reason: "the first-order scheme (order 1) reconstructs no slopes".into(),
-            }
-            .into());
-        }
-        if self.placement.is_some() && self.velocity.is_none() {
-            return Err(G::IgnoredArgument {
-                field: "grid".into(),
-                reason: "cells are placed in z only with a velocity profile".into(),
-            }
-            .into());
-        }
-        if let Some(&station) = self.stations.iter().find(|&&s| s > self.xi_end) {
-            return Err(segflux_fv::Error::StationBeyondEnd {
-                station,
-                xi_end: self.xi_end,
-            }
-            .into());
-        }
+        check_march(
+            self.order,
+            self.limiter.is_some(),
+            self.placement.is_some(),
+            self.velocity.is_some(),
+            &self.stations,
+            self.xi_end,
+        )?;
         if self.allow_elliptic && self.dr.is_finite() && self.dr <= 0.0 {
             return Err(Error::EllipticNeedsDiffusion { dr: self.dr });
         }
