@@ -416,10 +416,10 @@ mod tests {
             "z_a needs a velocity profile (velocity) to map z_A to psi_A by (4.2)"
         );
         // A naming of a front end writes the inputs its way.
-        let flags = |f: &str| format!("--{}", f.replace('_', "-"));
+        let flags = |f: &str| format!("<{}>", f.replace('_', "-"));
         assert_eq!(
             r.setup().unwrap_err().message_with(&flags),
-            "--z-a needs a velocity profile (--velocity) to map z_A to psi_A by (4.2)"
+            "<z-a> needs a velocity profile (<velocity>) to map z_A to psi_A by (4.2)"
         );
     }
 

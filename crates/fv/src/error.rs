@@ -191,8 +191,8 @@ mod tests {
     #[test]
     fn messages_name_fields_and_a_front_end_names_them_its_way() {
         let flags = |word: &str| match word {
-            "xi_end" => "--xi-end".to_string(),
-            "max_steps" => "--max-steps".to_string(),
+            "xi_end" => "<xi-end>".to_string(),
+            "max_steps" => "<max-steps>".to_string(),
             other => other.to_owned(),
         };
         let e = Error::TooManySteps {
@@ -211,8 +211,8 @@ mod tests {
         );
         assert!(
             e.message_with(&flags).ends_with(
-                "more than the limit of 10; use fewer cells, a shorter --xi-end, or raise the \
-                 step limit (--max-steps)"
+                "more than the limit of 10; use fewer cells, a shorter <xi-end>, or raise the \
+                 step limit (<max-steps>)"
             ),
             "{}",
             e.message_with(&flags)
@@ -224,7 +224,7 @@ mod tests {
         );
         assert_eq!(
             e.message_with(&flags),
-            "--xi-end = -1 is not allowed: it must be >= 0 and finite"
+            "<xi-end> = -1 is not allowed: it must be >= 0 and finite"
         );
         // Errors of segflux-generic inside are named the same way.
         let e = Error::from(segflux_generic::Error::NotPositiveFinite {
@@ -233,7 +233,7 @@ mod tests {
         });
         assert_eq!(
             e.message_with(&flags),
-            "--xi-end = 0 must be positive and finite"
+            "<xi-end> = 0 must be positive and finite"
         );
     }
 }

@@ -306,10 +306,10 @@ mod tests {
             e.to_string(),
             "cannot read stations `0.7`: the station lies beyond xi_end 0.5, where the march stops"
         );
-        let flags = |f: &str| format!("--{}", f.replace('_', "-"));
+        let flags = |f: &str| format!("<{}>", f.replace('_', "-"));
         assert_eq!(
             e.message_with(&flags),
-            "cannot read --stations `0.7`: the station lies beyond --xi-end 0.5, where the march stops"
+            "cannot read <stations> `0.7`: the station lies beyond <xi-end> 0.5, where the march stops"
         );
         let mut s = graded();
         s.cells = usize::MAX;

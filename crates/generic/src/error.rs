@@ -753,16 +753,16 @@ impl Error {
 mod tests {
     use super::*;
 
-    /// A command line's naming: the fields it has flags for as `--flag`, an argument as
+    /// A command line's naming: the fields it has flags for as `<flag>`, an argument as
     /// typed.
     struct Cli;
 
     impl Naming for Cli {
         fn field(&self, field: &str) -> String {
             match field {
-                "psi_a" => "--psi-a".into(),
+                "psi_a" => "<psi-a>".into(),
                 "phi0" | "velocity" | "waves" | "setting" | "nx" | "nz" | "sr" | "flux" => {
-                    format!("--{}", if field == "setting" { "set" } else { field })
+                    format!("<{}>", if field == "setting" { "set" } else { field })
                 }
                 other => other.to_owned(),
             }
@@ -781,7 +781,7 @@ mod tests {
                     reason: "`x` is not a number".into(),
                 },
                 "cannot read setting `gamma=x`: `x` is not a number",
-                "cannot read `--set gamma=x`: `x` is not a number",
+                "cannot read `<set> gamma=x`: `x` is not a number",
             ),
             (
                 Error::BadArgument {
@@ -790,7 +790,7 @@ mod tests {
                     reason: "beta must be non-zero".into(),
                 },
                 "cannot read velocity `exponential:0`: beta must be non-zero",
-                "cannot read `--velocity exponential:0`: beta must be non-zero",
+                "cannot read `<velocity> exponential:0`: beta must be non-zero",
             ),
             (
                 Error::IgnoredArgument {
@@ -798,7 +798,7 @@ mod tests {
                     reason: "it adds to the JSON output".into(),
                 },
                 "`waves` has no effect here: it adds to the JSON output",
-                "`--waves` has no effect here: it adds to the JSON output",
+                "`<waves>` has no effect here: it adds to the JSON output",
             ),
             (
                 Error::TooLarge {
@@ -808,7 +808,7 @@ mod tests {
                     limit: 2,
                 },
                 "nx * nz = 4 needs about 8 bytes, more than the limit of 2 bytes; use fewer points",
-                "--nx * --nz = 4 needs about 8 bytes, more than the limit of 2 bytes; use fewer \
+                "<nx> * <nz> = 4 needs about 8 bytes, more than the limit of 2 bytes; use fewer \
                  points",
             ),
             (
@@ -823,18 +823,18 @@ mod tests {
                 },
                 "psi_a = 1 must lie strictly inside (0, 1): at 0 or 1 the inflow is a single pure \
                  phase, which does not segregate",
-                "--psi-a = 1 must lie strictly inside (0, 1): at 0 or 1 the inflow is a single \
+                "<psi-a> = 1 must lie strictly inside (0, 1): at 0 or 1 the inflow is a single \
                  pure phase, which does not segregate",
             ),
             (
                 check_positive("sr", -1.0).unwrap_err(),
                 "sr = -1 must be positive and finite",
-                "--sr = -1 must be positive and finite",
+                "<sr> = -1 must be positive and finite",
             ),
             (
                 check_non_negative("sr", -1.0).unwrap_err(),
                 "sr = -1 must be finite and >= 0",
-                "--sr = -1 must be finite and >= 0",
+                "<sr> = -1 must be finite and >= 0",
             ),
         ];
         for (e, own, cli) in cases {
@@ -848,11 +848,11 @@ mod tests {
             "flux `f`: closed forms exist for the cubic family (3.4) only (flux `cubic`); use \
              the generic engine for this flux"
         );
-        assert!(e.message_with(&Cli).contains("only (`--flux cubic`); use"));
+        assert!(e.message_with(&Cli).contains("only (`<flux> cubic`); use"));
         // A variant that names no input reads the same for every naming.
         let e = Error::NoPhiD { flux: "f".into() };
         assert_eq!(e.message_with(&Cli), e.to_string());
         assert_eq!(name_fields("delta nodes", &Cli), "delta nodes");
-        assert_eq!(name_fields("(nx*nz)", &Cli), "(--nx*--nz)");
+        assert_eq!(name_fields("(nx*nz)", &Cli), "(<nx>*<nz>)");
     }
 }

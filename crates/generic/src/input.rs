@@ -131,10 +131,10 @@ mod tests {
             "{e}"
         );
         // A front end names the fields its own way, and only the fields.
-        let flags = |f: &str| format!("--{f}");
+        let flags = |f: &str| format!("<{f}>");
         assert!(
             e.message_with(&flags)
-                .starts_with("--nx * --nz = 10000000000 needs about 640000000000 bytes"),
+                .starts_with("<nx> * <nz> = 10000000000 needs about 640000000000 bytes"),
             "{}",
             e.message_with(&flags)
         );

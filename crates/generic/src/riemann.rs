@@ -1400,15 +1400,15 @@ mod tests {
         assert!(matches!(e, RiemannError::BadSr { .. }));
         assert_eq!(e.to_string(), "sr = 0 must be positive and finite");
         // A front end names the fields its own way.
-        let flags = |f: &str| format!("--{f}");
+        let flags = |f: &str| format!("<{f}>");
         assert_eq!(
             e.message_with(&flags),
-            "--sr = 0 must be positive and finite"
+            "<sr> = 0 must be positive and finite"
         );
         let e = solve_riemann(&Quadratic, 1.5, 0.5, 1.0).unwrap_err();
         assert_eq!(
             e.message_with(&flags),
-            "--left = 1.5 is not a concentration in [0, 1]"
+            "<left> = 1.5 is not a concentration in [0, 1]"
         );
         let s = solve_riemann(&Quadratic, 0.1, 0.5, 1.0).unwrap();
         assert!(s.phi_at(&Quadratic, -1.0, 0.0).is_err());

@@ -222,32 +222,32 @@ mod tests {
 
     #[test]
     fn option_errors_name_the_fields_and_a_front_end_names_them_its_way() {
-        let flags = |f: &str| format!("--{f}");
+        let flags = |f: &str| format!("<{f}>");
         let cases = [
             (
                 Format::parse_list("svg,jpg").unwrap_err(),
                 "unknown format `jpg` in format `svg,jpg`: the formats are svg, pdf and png",
-                "unknown format `jpg` in --format `svg,jpg`: the formats are svg, pdf and png",
+                "unknown format `jpg` in <format> `svg,jpg`: the formats are svg, pdf and png",
             ),
             (
                 Format::parse_list(" , ").unwrap_err(),
                 "format needs at least one of svg, pdf, png",
-                "--format needs at least one of svg, pdf, png",
+                "<format> needs at least one of svg, pdf, png",
             ),
             (
                 parse_width("13").unwrap_err(),
                 "width `13`: give a number with a unit, e.g. 13cm, 130mm, 5.1in or 368pt",
-                "--width `13`: give a number with a unit, e.g. 13cm, 130mm, 5.1in or 368pt",
+                "<width> `13`: give a number with a unit, e.g. 13cm, 130mm, 5.1in or 368pt",
             ),
             (
                 parse_width("1cm").unwrap_err(),
                 "width `1cm` is outside 4 to 60 cm",
-                "--width `1cm` is outside 4 to 60 cm",
+                "<width> `1cm` is outside 4 to 60 cm",
             ),
             (
                 parse_style("poster").unwrap_err(),
                 "unknown style `poster`: the styles are paper and slides",
-                "unknown --style `poster`: the styles are paper and slides",
+                "unknown <style> `poster`: the styles are paper and slides",
             ),
         ];
         for (e, own, cli) in cases {

@@ -238,14 +238,14 @@ fn bad_input_is_a_typed_error_naming_the_field() {
     // A front end writes the fields its own way (here as a command line would), and other
     // words as they are.
     let flags = |word: &str| match word {
-        "delta" | "xi_end" | "sr" | "phi0" | "inflow" => format!("--{}", word.replace('_', "-")),
+        "delta" | "xi_end" | "sr" | "phi0" | "inflow" => format!("<{}>", word.replace('_', "-")),
         other => other.to_owned(),
     };
     for d in [0.0, -1.0, 0.2, f64::NAN] {
         let e = solve(&f, 0.5, &g, d, 1.0).unwrap_err();
         assert!(matches!(e, Error::BadDelta { .. }), "{e}");
         assert!(e.to_string().starts_with("delta = "), "{e}");
-        assert!(e.message_with(&flags).starts_with("--delta = "), "{e}");
+        assert!(e.message_with(&flags).starts_with("<delta> = "), "{e}");
     }
     // So small a delta that its nodes do not fit in memory: refused before allocation
     // (1e-9 aborted the process on an 8 GB allocation; 5e-324 would overflow the u32 count).
@@ -257,13 +257,13 @@ fn bad_input_is_a_typed_error_naming_the_field() {
         );
         assert!(e.to_string().starts_with("delta nodes = "), "{e}");
         assert!(
-            e.message_with(&flags).starts_with("--delta nodes = "),
+            e.message_with(&flags).starts_with("<delta> nodes = "),
             "{e}"
         );
     }
     let e = solve(&f, 0.5, &g, 0.05, -1.0).unwrap_err();
     assert!(e.to_string().starts_with("xi_end = -1"), "{e}");
-    assert!(e.message_with(&flags).starts_with("--xi-end = -1"), "{e}");
+    assert!(e.message_with(&flags).starts_with("<xi-end> = -1"), "{e}");
     let e = solve(&f, -0.5, &g, 0.05, 1.0).unwrap_err();
     assert_eq!(e.to_string(), "sr = -0.5 must be positive and finite");
     let bad = Inflow::Layers(vec![
@@ -286,7 +286,7 @@ fn bad_input_is_a_typed_error_naming_the_field() {
     );
     assert!(e.to_string().starts_with("phi0: phi0 = 1.5"), "{e}");
     assert!(
-        e.message_with(&flags).starts_with("--phi0: phi0 = 1.5"),
+        e.message_with(&flags).starts_with("<phi0>: phi0 = 1.5"),
         "{e}"
     );
     // A file's errors name the file, and the line of a CSV table.
@@ -300,7 +300,7 @@ fn bad_input_is_a_typed_error_naming_the_field() {
     assert_eq!(e.to_string(), "inflow t.csv: line 3: psi must ascend");
     assert_eq!(
         e.message_with(&flags),
-        "--inflow t.csv: line 3: psi must ascend"
+        "<inflow> t.csv: line 3: psi must ascend"
     );
 }
 
